@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.16)
+project(animix VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---- options ------------------------------------------------------------------
+option(AMX_WERROR "Treat warnings as errors" OFF)
+option(AMX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AMX_BUILD_TESTS "Build the tests, examples and header checks" ON)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 11)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+
+set(AMX_C_WARNINGS
+  -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Wstrict-prototypes
+  -Wmissing-prototypes -Wdouble-promotion -Wcast-qual -Wundef -Wvla -Wformat=2
+  -Wwrite-strings -Wswitch-enum)
+set(AMX_CXX_WARNINGS -Wall -Wextra -Wpedantic -Wconversion -Wshadow)
+if(AMX_WERROR)
+  list(APPEND AMX_C_WARNINGS -Werror)
+  list(APPEND AMX_CXX_WARNINGS -Werror)
+endif()
+# Same float results whatever the compiler decides about fused multiply-add.
+add_compile_options(-ffp-contract=off)
+if(AMX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
+# ---- the library: one folder per module ---------------------------------------
+set(AMX_MODULES base math value track animation mixer transform)
+set(AMX_SOURCES "")
+foreach(module IN LISTS AMX_MODULES)
+  file(GLOB module_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${module}/*.c)
+  list(APPEND AMX_SOURCES ${module_sources})
+endforeach()
+file(GLOB AMX_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/animix/*.h)
+
+add_library(animix_objects OBJECT ${AMX_SOURCES})
+set_target_properties(animix_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET default)
+target_include_directories(animix_objects PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/base)
+target_compile_options(animix_objects PRIVATE ${AMX_C_WARNINGS})
+
+add_library(animix STATIC $<TARGET_OBJECTS:animix_objects>)
+add_library(animix_shared SHARED $<TARGET_OBJECTS:animix_objects>)
+set_target_properties(animix_shared PROPERTIES OUTPUT_NAME animix
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+foreach(t animix animix_shared)
+  target_include_directories(${t} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${t} PUBLIC m)
+endforeach()
+add_library(animix::animix ALIAS animix)
+add_library(animix::animix_shared ALIAS animix_shared)
+
+# ---- install, CMake package, pkg-config ---------------------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS animix animix_shared EXPORT animixTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${AMX_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/animix)
+install(EXPORT animixTargets NAMESPACE animix:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animix)
+configure_package_config_file(cmake/animixConfig.cmake.in ${PROJECT_BINARY_DIR}/animixConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animix)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/animixConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/animixConfig.cmake ${PROJECT_BINARY_DIR}/animixConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animix)
+configure_file(cmake/animix.pc.in ${PROJECT_BINARY_DIR}/animix.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/animix.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# ---- tests, examples, header checks -------------------------------------------
+if(AMX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+  add_subdirectory(examples)
+endif()

@@ -1,0 +1,25 @@
+/* animix/animix.h - the whole public API of animix.
+ *
+ * animix is a C11 runtime for keyframed animation: typed values that blend
+ * (value.h), objects that expose them (animatable.h, transform.h), keyframe
+ * tracks (track.h), animations and animation sets (animation.h,
+ * animation_set.h), skeleton weight templates (weight_template.h) and the
+ * channel mixer that layers up to 8 animations (mixer.h). Maths in math.h,
+ * errors in result.h, allocators in alloc.h, version in version.h. */
+#ifndef AMX_ANIMIX_H
+#define AMX_ANIMIX_H
+
+#include "alloc.h"
+#include "animatable.h"
+#include "animation.h"
+#include "animation_set.h"
+#include "math.h"
+#include "mixer.h"
+#include "result.h"
+#include "track.h"
+#include "transform.h"
+#include "value.h"
+#include "version.h"
+#include "weight_template.h"
+
+#endif /* AMX_ANIMIX_H */

@@ -1,0 +1,175 @@
+/* animix/mixer.h - the channel mixer: up to 8 animations layered per channel.
+ *
+ * Setup: create a mixer, select an animation set, and let objects add their
+ * values as channels (amx_animatable_register, or amx_mixer_add_channel). A
+ * value whose name no animation of the set animates is not added
+ * (AMX_ERR_NOT_FOUND): it is never driven by this mixer.
+ *
+ * Each of the AMX_MIXER_SLOT_COUNT slots holds an animation, a local time and a
+ * weight; each channel has a weight per slot (1 by default), set directly or
+ * from a skeleton weight template (upper body, ...). The list of channels used
+ * by the current slots is rebuilt only when a slot's animation or the channels
+ * change, so eval() touches only those channels. A channel that no slot
+ * animates is reset to its default value when it leaves the list.
+ *
+ * Evaluation of one channel with the active slots s (animation set, weight > 0),
+ * in slot order, with contributions b_s = channel_weight[s] * slot_weight[s]:
+ * - slots with b_s == 0 are skipped; a slot whose animation lacks the channel
+ *   contributes the channel's default value;
+ * - linear types: the seed's normalised formula, dst = v_0, then
+ *   blend(dst, v_k, S/(S + b_k)), S += b_k - the weighted mean sum(b v)/sum(b);
+ * - bool and string: the contributor whose weight exceeds the sum of all the
+ *   earlier ones wins (ties keep the earlier);
+ * - quaternions: every contributor is first moved to the hemisphere of the
+ *   result so far; AMX_QUAT_BLEND_WEIGHTED_SUM (the default) then normalises the
+ *   weighted sum (order-independent); AMX_QUAT_BLEND_CHAINED_SLERP chains slerps
+ *   with the seed's factors (order-dependent, as the original engine);
+ * - a lone contributor gives its value unchanged, whatever its weight;
+ * - when every b_s is 0 the channel takes its default value;
+ * - with AMX_MIXER_FILL_REST and sum(b) < 1, the default (rest) value is
+ *   blended in with weight 1 - sum(b), so a lone slot fading out goes to rest.
+ * Written values are touched on their animatable. No active slot: nothing is
+ * written (values keep their last state).
+ *
+ * Weights: slot weights must be finite (negative or 0 means inactive); channel
+ * weights must be finite and >= 0. Other values are rejected with an error and
+ * leave the mixer unchanged.
+ *
+ * Channels are "global" (transforms of scene nodes) or "detail" (bones,
+ * materials): eval() takes which lists to evaluate. Each channel has a user and
+ * a LOD enable flag; a disabled channel is not evaluated and keeps its value.
+ *
+ * Memory: selecting a set allocates per-channel state once; adding channels,
+ * setting slots and evaluating never allocate. Threading: a mixer and the values
+ * it drives belong to one thread at a time; the animation set it reads is
+ * immutable and may be shared by mixers on other threads.
+ * Ownership: the mixer borrows the set, the values, the default tracks and the
+ * animatables; they must outlive it (or be removed / the set replaced). */
+#ifndef AMX_MIXER_H
+#define AMX_MIXER_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "alloc.h"
+#include "animatable.h"
+#include "animation_set.h"
+#include "result.h"
+#include "track.h"
+#include "value.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define AMX_MIXER_SLOT_COUNT 8
+
+typedef struct amx_mixer amx_mixer;
+
+typedef enum amx_quat_blend {
+    AMX_QUAT_BLEND_WEIGHTED_SUM,  /* default: sum of hemisphere-aligned b*q, normalised */
+    AMX_QUAT_BLEND_CHAINED_SLERP, /* the seed: slerp(dst, q_k, b_k / (S + b_k)) in slot order */
+    AMX_QUAT_BLEND_COUNT
+} amx_quat_blend;
+
+/* Flags of amx_mixer_desc.flags. */
+#define AMX_MIXER_FILL_REST 1u /* blend toward the default value when sum(b) < 1 */
+
+typedef struct amx_mixer_desc {
+    const amx_animation_set *set; /* may be NULL: select one later */
+    amx_quat_blend quat_blend;    /* default AMX_QUAT_BLEND_WEIGHTED_SUM */
+    uint32_t flags;               /* AMX_MIXER_* flags, default 0 */
+} amx_mixer_desc;
+
+/* desc may be NULL (all defaults). On success *out owns a new mixer. */
+amx_result amx_mixer_create(const amx_mixer_desc *desc, const amx_allocator *allocator, amx_mixer **out);
+void amx_mixer_free(amx_mixer *mixer);
+
+/* Selects a set (NULL: none): removes every channel and empties every slot.
+ * Allocates the per-channel state (AMX_ERR_OUT_OF_MEMORY leaves the mixer as it was). */
+amx_result amx_mixer_set_animation_set(amx_mixer *mixer, const amx_animation_set *set);
+const amx_animation_set *amx_mixer_animation_set(const amx_mixer *mixer);
+
+typedef struct amx_channel_desc {
+    const char *prefix;             /* may be NULL; channel name = prefix + name */
+    const char *name;
+    amx_value *value;               /* driven value; its type must be the channel's */
+    const amx_track *default_track; /* rest value, same type */
+    amx_animatable *owner;          /* may be NULL; touched as owner[value_index] */
+    uint32_t value_index;
+    bool detail;                    /* detail list (true) or global list (false) */
+} amx_channel_desc;
+
+/* Adds a channel: *out_id receives the set's channel id. The value is set to the
+ * default track's value and touched. A channel of the same id is replaced.
+ * AMX_ERR_NO_ANIMATION_SET, AMX_ERR_NOT_FOUND (no animation of the set animates
+ * the name: nothing added), AMX_ERR_TYPE_MISMATCH (value or default track type
+ * differs from the channel's), AMX_ERR_INVALID_ARGUMENT (NULL value/track/name). */
+amx_result amx_mixer_add_channel(amx_mixer *mixer, const amx_channel_desc *desc, uint32_t *out_id);
+/* Removes a channel (its value keeps its last state). AMX_ERR_NOT_FOUND if absent. */
+amx_result amx_mixer_remove_channel(amx_mixer *mixer, uint32_t channel);
+/* Removes every channel. */
+void amx_mixer_reset_channels(amx_mixer *mixer);
+bool amx_mixer_has_channel(const amx_mixer *mixer, uint32_t channel);
+
+/* User / LOD enable flags (both default true). AMX_ERR_NOT_FOUND for an absent channel. */
+amx_result amx_mixer_enable_channel(amx_mixer *mixer, uint32_t channel, bool enable);
+amx_result amx_mixer_lod_enable_channel(amx_mixer *mixer, uint32_t channel, bool enable);
+bool amx_mixer_is_channel_enabled(const amx_mixer *mixer, uint32_t channel);
+bool amx_mixer_is_channel_lod_enabled(const amx_mixer *mixer, uint32_t channel);
+
+/* Slots. Every function returns AMX_ERR_INDEX_RANGE for slot >= AMX_MIXER_SLOT_COUNT. */
+/* animation: an index in the set (AMX_ERR_INDEX_RANGE otherwise, AMX_ERR_NO_ANIMATION_SET). */
+amx_result amx_mixer_set_slot_animation(amx_mixer *mixer, uint32_t slot, uint32_t animation);
+/* Removes the slot's animation; its time, weight and channel weights are kept. */
+amx_result amx_mixer_empty_slot(amx_mixer *mixer, uint32_t slot);
+/* Empties every slot. */
+void amx_mixer_reset_slots(amx_mixer *mixer);
+/* -1 when empty or out of range. */
+int32_t amx_mixer_slot_animation(const amx_mixer *mixer, uint32_t slot);
+/* Local time of the slot's animation (seconds). AMX_ERR_NON_FINITE for NaN/inf. */
+amx_result amx_mixer_set_slot_time(amx_mixer *mixer, uint32_t slot, float time);
+/* AMX_ERR_NON_FINITE for NaN/inf; <= 0 makes the slot inactive. Default 1. */
+amx_result amx_mixer_set_slot_weight(amx_mixer *mixer, uint32_t slot, float weight);
+float amx_mixer_slot_time(const amx_mixer *mixer, uint32_t slot);
+float amx_mixer_slot_weight(const amx_mixer *mixer, uint32_t slot);
+
+/* Per-channel weights of a slot. AMX_ERR_INVALID_WEIGHT for NaN/inf/negative,
+ * AMX_ERR_NOT_FOUND for an absent channel. */
+amx_result amx_mixer_set_channel_weight(amx_mixer *mixer, uint32_t slot, uint32_t channel, float weight);
+/* The weight, or 0 for an absent channel or bad slot. */
+float amx_mixer_channel_weight(const amx_mixer *mixer, uint32_t slot, uint32_t channel);
+/* Sets the slot's channel weights from template `tpl` of the set: w for each
+ * listed channel present in the mixer (1 - w when invert), 1 for the others.
+ * AMX_ERR_INDEX_RANGE for a bad template index. */
+amx_result amx_mixer_apply_template(amx_mixer *mixer, uint32_t slot, uint32_t tpl, bool invert);
+/* Sets every channel weight of the slot back to 1. */
+amx_result amx_mixer_reset_template(amx_mixer *mixer, uint32_t slot);
+
+/* Which channel lists amx_mixer_eval evaluates. */
+#define AMX_EVAL_GLOBAL 1u
+#define AMX_EVAL_DETAIL 2u
+#define AMX_EVAL_ALL 3u
+
+/* Evaluates the enabled channels of the chosen lists (refreshing the list of
+ * used channels first if a slot or channel changed). */
+void amx_mixer_eval(amx_mixer *mixer, uint32_t lists);
+/* Evaluates the detail list once per frame: does nothing when frame equals the
+ * frame of the previous call (so several objects sharing a mixer evaluate it
+ * once). A negative frame always evaluates. */
+void amx_mixer_eval_detail(amx_mixer *mixer, int64_t frame);
+/* Forces the blended evaluation of the given channels, ignoring enable flags
+ * and lists. AMX_ERR_NOT_FOUND (nothing evaluated) if an id is absent. */
+amx_result amx_mixer_eval_channels(amx_mixer *mixer, const uint32_t *channels, size_t count);
+
+/* The channels the current slots animate in one list (AMX_EVAL_GLOBAL or
+ * AMX_EVAL_DETAIL), in channel-id order, enabled or not. The array belongs to
+ * the mixer and changes with it. */
+void amx_mixer_used_channels(amx_mixer *mixer, uint32_t list, const uint32_t **channels, size_t *count);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AMX_MIXER_H */

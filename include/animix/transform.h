@@ -1,0 +1,117 @@
+/* animix/transform.h - animatable transforms (scene nodes).
+ *
+ * A transform has five animated values - pos (vec3), roteuler (vec3, radians
+ * by axis), rotquat (quat), scale (vec3), pivot (vec3) - and one rotation mode:
+ * quaternion (the default) or Euler with one of the 6 orders. Both rotation
+ * values always exist (and may both be channels); the mode selects the one the
+ * matrix uses. Local matrix (column vectors):
+ *
+ *     L = T(pos) * T(pivot) * R * S(scale) * T(-pivot)
+ *
+ * World matrix through the parent (the seed's two formulas):
+ *     inherit_scale:     W = W_parent * L
+ *     not inherit_scale: W = W_parent * T(pos) * S(parent scale)^-1 * T(pivot) * R * S * T(-pivot)
+ * (a zero parent scale component inverts to 0). Matrices are rebuilt only when
+ * a value was touched (by the mixer or a setter) or the parent changed.
+ *
+ * amx_transform is a transparent struct so it can be embedded without
+ * allocation; treat its fields as private and use the functions. It points into
+ * itself: initialise it in place and never copy or move it afterwards.
+ * Not thread-safe: a transform belongs to one thread at a time. */
+#ifndef AMX_TRANSFORM_H
+#define AMX_TRANSFORM_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "animatable.h"
+#include "math.h"
+#include "result.h"
+#include "value.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Value indices (and channel-name suffixes). */
+typedef enum amx_transform_value {
+    AMX_TRANSFORM_POS,      /* "pos" */
+    AMX_TRANSFORM_ROTEULER, /* "roteuler" */
+    AMX_TRANSFORM_ROTQUAT,  /* "rotquat" */
+    AMX_TRANSFORM_SCALE,    /* "scale" */
+    AMX_TRANSFORM_PIVOT,    /* "pivot" */
+    AMX_TRANSFORM_VALUE_COUNT
+} amx_transform_value;
+
+typedef enum amx_rotation_mode {
+    AMX_ROTATION_MODE_QUAT,  /* default */
+    AMX_ROTATION_MODE_EULER,
+    AMX_ROTATION_MODE_COUNT
+} amx_rotation_mode;
+
+typedef struct amx_transform amx_transform;
+struct amx_transform {
+    amx_animatable animatable;
+    amx_value values[AMX_TRANSFORM_VALUE_COUNT];
+    const amx_track *defaults[AMX_TRANSFORM_VALUE_COUNT];
+    uint32_t flags[AMX_ANIMATABLE_FLAG_WORDS(AMX_TRANSFORM_VALUE_COUNT, 0)];
+    amx_rotation_mode mode;
+    amx_euler_order order;
+    bool inherit_scale;
+    amx_transform *parent;
+    amx_mat34 local;
+    amx_mat34 world;
+    uint64_t local_version;  /* incremented at each local rebuild */
+    uint64_t world_version;  /* incremented at each world rebuild */
+    uint64_t seen_local_version;
+    uint64_t seen_parent_version;
+    bool world_valid;
+};
+
+typedef struct amx_transform_desc {
+    /* Rest values, one DEFAULT-style track per value (NULL: pos 0, euler 0,
+     * identity, scale 1, pivot 0). Borrowed: must outlive the transform. */
+    const amx_track *default_tracks[AMX_TRANSFORM_VALUE_COUNT];
+    amx_rotation_mode mode;   /* default AMX_ROTATION_MODE_QUAT */
+    amx_euler_order order;    /* Euler order, default AMX_EULER_ORDER_XYZ */
+    bool no_inherit_scale;    /* default false: inherit the parent's scale */
+} amx_transform_desc;
+
+/* Initialises t in place with its values at their defaults. desc may be NULL.
+ * AMX_ERR_TYPE_MISMATCH when a default track has the wrong type,
+ * AMX_ERR_INVALID_ARGUMENT for a bad mode or order; t untouched on failure. */
+amx_result amx_transform_init(amx_transform *t, const amx_transform_desc *desc, amx_error *err);
+
+/* Changes the rotation mode and Euler order (components are kept; the matrix
+ * is rebuilt). AMX_ERR_INVALID_ARGUMENT for bad values. */
+amx_result amx_transform_set_mode(amx_transform *t, amx_rotation_mode mode, amx_euler_order order);
+/* Sets (or clears, with NULL) the parent. AMX_ERR_CYCLE if parent is t or below t. */
+amx_result amx_transform_set_parent(amx_transform *t, amx_transform *parent);
+
+/* Setters touch the value. Non-finite components: AMX_ERR_NON_FINITE, unchanged. */
+amx_result amx_transform_set_pos(amx_transform *t, amx_vec3 pos);
+amx_result amx_transform_set_rot_euler(amx_transform *t, amx_vec3 angles);
+amx_result amx_transform_set_rot_quat(amx_transform *t, amx_quat q);
+amx_result amx_transform_set_scale(amx_transform *t, amx_vec3 scale);
+amx_result amx_transform_set_pivot(amx_transform *t, amx_vec3 pivot);
+
+/* The local matrix, rebuilt first if a value was touched since the last build
+ * (the touch flags are then cleared). */
+const amx_mat34 *amx_transform_local_matrix(amx_transform *t);
+/* The world matrix, updating the parent chain first; rebuilt only when the
+ * local matrix or the parent's world matrix changed. */
+const amx_mat34 *amx_transform_world_matrix(amx_transform *t);
+
+/* Registers the five values with the mixer as prefix + "pos", ... (global
+ * channels unless detail). out_channel_ids: NULL or 5 entries (-1 = not added). */
+amx_result amx_transform_register(amx_transform *t, amx_mixer *mixer, const char *prefix, bool detail,
+                                  int32_t *out_channel_ids);
+
+/* Value names: "pos", "roteuler", "rotquat", "scale", "pivot"; NULL if invalid. */
+const char *amx_transform_value_name(amx_transform_value v);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AMX_TRANSFORM_H */

@@ -1,0 +1,38 @@
+# Every tests/test_*.c is one executable and one CTest test, linked with the
+# harness and the static library.
+add_library(amx_harness STATIC harness.c)
+target_link_libraries(amx_harness PUBLIC animix)
+target_compile_definitions(amx_harness PRIVATE AMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(amx_harness PRIVATE ${AMX_C_WARNINGS})
+
+file(GLOB AMX_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src IN LISTS AMX_TEST_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE amx_harness animix m)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src
+    ${PROJECT_SOURCE_DIR}/src/base)
+  target_compile_options(${name} PRIVATE ${AMX_C_WARNINGS})
+  target_compile_definitions(${name} PRIVATE AMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+endforeach()
+
+# Each public header compiles alone, as C11 and as C++11.
+set(AMX_HEADER_CHECK_SOURCES "")
+foreach(header IN LISTS AMX_PUBLIC_HEADERS)
+  get_filename_component(hname ${header} NAME_WE)
+  foreach(ext c cpp)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/hdrchk/${hname}_alone.${ext})
+    file(WRITE ${out}.tmp "#include \"animix/${hname}.h\"\n#include \"animix/${hname}.h\"\nint amx_header_check_${hname}_${ext}(void);\nint amx_header_check_${hname}_${ext}(void) { return 0; }\n")
+    configure_file(${out}.tmp ${out} COPYONLY)
+    list(APPEND AMX_HEADER_CHECK_SOURCES ${out})
+  endforeach()
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/hdrchk/main.c.tmp "int main(void) { return 0; }\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/hdrchk/main.c.tmp ${CMAKE_CURRENT_BINARY_DIR}/hdrchk/main.c COPYONLY)
+add_executable(header_check ${AMX_HEADER_CHECK_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/hdrchk/main.c)
+target_include_directories(header_check PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(header_check PRIVATE $<$<COMPILE_LANGUAGE:C>:${AMX_C_WARNINGS}>
+  $<$<COMPILE_LANGUAGE:CXX>:${AMX_CXX_WARNINGS}>)
+add_test(NAME header_check COMMAND header_check)

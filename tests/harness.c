@@ -1,0 +1,139 @@
+#include "harness.h"
+
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "animix/result.h"
+
+int amx_test_checks;
+static int current_failures;
+static const char *current_name;
+
+void amx_test_fail(const char *file, int line, const char *fmt, ...)
+{
+    va_list ap;
+    current_failures++;
+    if (current_failures > 20)
+        return; /* keep the log readable */
+    fprintf(stderr, "  FAIL %s (%s:%d): ", current_name, file, line);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+int amx_test_run(int argc, char **argv, const amx_test_case *cases, size_t count)
+{
+    int passed = 0, failed = 0, ran = 0;
+    printf("seed %llu (set AMX_TEST_SEED to repeat)\n", (unsigned long long)amx_test_seed());
+    for (size_t i = 0; i < count; i++) {
+        if (argc > 1 && strcmp(argv[1], cases[i].name) != 0)
+            continue;
+        current_name = cases[i].name;
+        current_failures = 0;
+        cases[i].fn();
+        ran++;
+        if (current_failures) {
+            failed++;
+            printf("FAIL %s (%d failed checks)\n", cases[i].name, current_failures);
+        } else {
+            passed++;
+            printf("ok   %s\n", cases[i].name);
+        }
+    }
+    if (argc > 1 && ran == 0) {
+        fprintf(stderr, "no test named %s\n", argv[1]);
+        return 2;
+    }
+    printf("%d checks\n%d passed, %d failed\n", amx_test_checks, passed, failed);
+    return failed ? 1 : 0;
+}
+
+static void *test_alloc(void *user, size_t size, size_t align)
+{
+    amx_test_allocator *a = (amx_test_allocator *)user;
+    a->attempts++;
+    if (a->fail_at > 0 && (a->attempts == a->fail_at || (a->persistent && a->attempts > a->fail_at)))
+        return NULL;
+    if (align < sizeof(void *))
+        align = sizeof(void *);
+    /* Header of 64 bytes keeps any alignment <= 64 and remembers the size. */
+    unsigned char *raw = (unsigned char *)malloc(size + 64);
+    if (!raw)
+        return NULL;
+    memcpy(raw, &size, sizeof size);
+    a->allocations++;
+    a->live_blocks++;
+    a->live_bytes += (long long)size;
+    return raw + 64;
+}
+
+static void test_free(void *user, void *ptr, size_t size)
+{
+    amx_test_allocator *a = (amx_test_allocator *)user;
+    unsigned char *raw = (unsigned char *)ptr - 64;
+    size_t stored;
+    memcpy(&stored, raw, sizeof stored);
+    if (stored != size) {
+        fprintf(stderr, "  FAIL %s: free of %zu bytes, block had %zu\n", current_name, size, stored);
+        current_failures++;
+    }
+    a->frees++;
+    a->live_blocks--;
+    a->live_bytes -= (long long)size;
+    free(raw);
+}
+
+void amx_test_allocator_init(amx_test_allocator *a, long fail_at)
+{
+    memset(a, 0, sizeof *a);
+    a->allocator.alloc = test_alloc;
+    a->allocator.free = test_free;
+    a->allocator.user = a;
+    a->fail_at = fail_at;
+}
+
+uint64_t amx_test_seed(void)
+{
+    static uint64_t seed;
+    if (!seed) {
+        const char *env = getenv("AMX_TEST_SEED");
+        seed = env ? strtoull(env, NULL, 10) : 0x9E3779B97F4A7C15ull;
+        if (!seed)
+            seed = 1;
+    }
+    return seed;
+}
+
+uint32_t amx_test_rand_u32(uint64_t *state)
+{
+    uint64_t x = *state ? *state : 1;
+    x ^= x >> 12;
+    x ^= x << 25;
+    x ^= x >> 27;
+    *state = x;
+    return (uint32_t)((x * 0x2545F4914F6CDD1Dull) >> 32);
+}
+
+float amx_test_rand_float(uint64_t *state, float lo, float hi)
+{
+    double u = (double)amx_test_rand_u32(state) / 4294967296.0;
+    return (float)((double)lo + ((double)hi - (double)lo) * u);
+}
+
+const char *amx_test_shared_data(void)
+{
+    static char path[4096];
+    struct stat st;
+    const char *env = getenv("AMX_SHARED_DATA");
+    if (env && stat(env, &st) == 0 && S_ISDIR(st.st_mode))
+        return env;
+#ifdef AMX_SOURCE_DIR
+    snprintf(path, sizeof path, "%s/../shared/data", AMX_SOURCE_DIR);
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        return path;
+#endif
+    return NULL;
+}
