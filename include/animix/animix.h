@@ -21,5 +21,7 @@
 #include "value.h"
 #include "version.h"
 #include "weight_template.h"
+#include "skeleton.h"
+#include "playlist.h"
 
 #endif /* AMX_ANIMIX_H */
