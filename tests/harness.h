@@ -28,6 +28,9 @@ int amx_test_run(int argc, char **argv, const amx_test_case *cases, size_t count
         return amx_test_run(argc, argv, cases_, sizeof cases_ / sizeof cases_[0]);       \
     }
 
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((format(printf, 3, 4)))
+#endif
 void amx_test_fail(const char *file, int line, const char *fmt, ...);
 extern int amx_test_checks;
 

@@ -12,7 +12,8 @@
  *
  * Robustness contract: every function that returns a rotation returns a unit
  * quaternion for every finite input, including zero, non-unit, nearly equal and
- * nearly antipodal ones (a zero quaternion counts as the identity).
+ * nearly antipodal ones (a zero quaternion counts as the identity). The purely
+ * algebraic operations (make, mul, conjugate, inverse) do not normalise.
  * Pure functions: thread-safe, no allocation, no global state. */
 #ifndef AMX_MATH_H
 #define AMX_MATH_H
@@ -71,6 +72,7 @@ amx_vec3 amx_vec3_lerp(amx_vec3 a, amx_vec3 b, float t);
 /* ---- quaternions ---- */
 amx_quat amx_quat_identity(void);
 amx_quat amx_quat_make(float x, float y, float z, float w);
+/* Hamilton product a * b (not normalised). */
 amx_quat amx_quat_mul(amx_quat a, amx_quat b);
 amx_quat amx_quat_conjugate(amx_quat q);
 /* conj(q) / |q|^2; the zero quaternion gives the identity. */
@@ -102,17 +104,22 @@ amx_quat amx_quat_slerp_direct(amx_quat a, amx_quat b, float t);
  * squad(q0, a0, a1, q1, t) = slerp_direct(slerp_direct(q0, q1, t), slerp_direct(a0, a1, t), 2t(1 - t)).
  * Unit result. */
 amx_quat amx_quat_squad(amx_quat q0, amx_quat a0, amx_quat a1, amx_quat q1, float t);
-/* Logarithm of a unit quaternion: (axis * angle / 2, 0). |xyz| < 1e-6 gives zero.
- * w is clamped to [-1, 1] before acos. */
+/* Logarithm of normalize(q) = (u sin h, cos h): (u h, 0) = (axis * angle / 2, 0)
+ * with h = atan2(|xyz|, w) in [0, pi] (equal to acos(w), without acos's loss of
+ * precision near w = +-1). |xyz| < 1e-6 gives zero, so exp(log(q)) == q except
+ * for q within 1e-6 of -1, which gives the identity (the same rotation). */
 amx_quat amx_quat_log(amx_quat q);
-/* Exponential of a pure quaternion (v, 0): (v/|v| sin|v|, cos|v|); |v| < 1e-6 gives the identity. */
+/* Exponential of a pure quaternion (v, 0): (v/|v| sin|v|, cos|v|); |v| < 1e-6 gives
+ * the identity. The w of the argument is ignored. */
 amx_quat amx_quat_exp(amx_quat q);
 
-/* Rotation from Euler angles (by axis, radians) composed in the given order. */
+/* Rotation from Euler angles (by axis, radians) composed in the given order.
+ * An invalid order gives the identity (and zero angles for to_euler). */
 amx_quat amx_quat_from_euler(amx_vec3 angles, amx_euler_order order);
 /* Euler angles (by axis) of normalize(q) for the order: the first and last angles
  * in (-pi, pi], the middle one in [-pi/2, pi/2]. At the gimbal lock (middle angle
- * +-pi/2) the last angle is set to 0. from_euler(to_euler(q)) == +-q. */
+ * +-pi/2, detected as cos(middle) < 1e-9) the last angle is set to 0.
+ * from_euler(to_euler(q)) == +-q. */
 amx_vec3 amx_quat_to_euler(amx_quat q, amx_euler_order order);
 /* "XYZ", "XZY", ... ; NULL for an invalid value. */
 const char *amx_euler_order_name(amx_euler_order order);
@@ -134,7 +141,11 @@ amx_mat34 amx_mat34_translation(amx_vec3 t);
 amx_mat34 amx_mat34_scaling(amx_vec3 s);
 /* T(t) * R(q) * S(s) */
 amx_mat34 amx_mat34_from_trs(amx_vec3 t, amx_quat q, amx_vec3 s);
-/* Unit rotation of the orthonormalised 3x3 part (for a rotation matrix: exact inverse of from_quat up to sign). */
+/* Unit rotation of the orthonormalised 3x3 part (for a rotation matrix: exact inverse
+ * of from_quat up to sign). Gram-Schmidt on columns X, Y with Z = X x Y, so scale
+ * and shear are removed and a mirror is dropped; if X or Y is zero or they are
+ * parallel, the next pair (X, Z) then (Y, Z) is used; a non-finite column counts
+ * as zero; rank < 2 gives the identity. */
 amx_quat amx_quat_from_mat34(const amx_mat34 *m);
 amx_mat44 amx_mat44_from_mat34(const amx_mat34 *m);
 /* True when every element differs by at most eps. */
