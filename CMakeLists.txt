@@ -34,7 +34,7 @@ if(AMX_SANITIZE)
 endif()
 
 # ---- the library: one folder per module ---------------------------------------
-set(AMX_MODULES base math value track animation mixer transform skeleton playlist)
+set(AMX_MODULES base math value track animation mixer transform skeleton playlist io)
 set(AMX_SOURCES "")
 foreach(module IN LISTS AMX_MODULES)
   file(GLOB module_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${module}/*.c)
@@ -62,9 +62,36 @@ endforeach()
 add_library(animix::animix ALIAS animix)
 add_library(animix::animix_shared ALIAS animix_shared)
 
+# ---- animix_io: importers and the JSON format (cJSON; Assimp when found) -----
+find_package(cJSON REQUIRED)
+# src/io/assimp/*.c is always compiled; it calls Assimp only when AMX_HAVE_ASSIMP.
+file(GLOB AMX_ASSIMP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/assimp/*.c)
+file(GLOB AMX_IO_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/src/io/gltf/*.c ${PROJECT_SOURCE_DIR}/src/io/bvh/*.c ${PROJECT_SOURCE_DIR}/src/io/json/*.c)
+# The formats library: JSON, glTF, BVH (and Assimp) readers and writers.
+add_library(animix_io STATIC ${AMX_IO_SOURCES} ${AMX_ASSIMP_SOURCES})
+target_include_directories(animix_io PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/base ${CJSON_INCLUDE_DIRS})
+target_link_libraries(animix_io PUBLIC animix PRIVATE ${CJSON_LIBRARIES})
+target_compile_options(animix_io PRIVATE ${AMX_C_WARNINGS})
+add_library(animix::animix_io ALIAS animix_io)
+option(AMX_WITH_ASSIMP "Build the Assimp importer when Assimp is found" ON)
+if(AMX_WITH_ASSIMP)
+  find_package(assimp QUIET)
+endif()
+if(assimp_FOUND)
+  message(STATUS "animix: Assimp importer enabled")
+  target_compile_definitions(animix_io PRIVATE AMX_HAVE_ASSIMP=1)
+  target_link_libraries(animix_io PRIVATE assimp::assimp)
+else()
+  message(STATUS "animix: Assimp importer disabled (install libassimp-dev)")
+  target_compile_definitions(animix_io PRIVATE AMX_HAVE_ASSIMP=0)
+endif()
+
 # ---- install, CMake package, pkg-config ---------------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS animix animix_shared EXPORT animixTargets
+install(TARGETS animix animix_shared animix_io EXPORT animixTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

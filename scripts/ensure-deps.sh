@@ -12,7 +12,9 @@ for pair in $need; do
     pkg=${pair#*:}
     command -v "$cmd" >/dev/null 2>&1 || missing="$missing $pkg"
 done
-for pkg in "$@"; do
+# Debian packages (libraries) the build needs, plus those given as arguments.
+packages="libcjson-dev $*"
+for pkg in $packages; do
     dpkg -s "$pkg" >/dev/null 2>&1 || missing="$missing $pkg"
 done
 

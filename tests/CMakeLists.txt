@@ -9,7 +9,7 @@ file(GLOB AMX_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.
 foreach(src IN LISTS AMX_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE amx_harness animix m)
+  target_link_libraries(${name} PRIVATE amx_harness animix_io animix m)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src
     ${PROJECT_SOURCE_DIR}/src/base)
   target_compile_options(${name} PRIVATE ${AMX_C_WARNINGS})

@@ -1,0 +1,65 @@
+/* animix/asset.h - a loaded file's content: an animation set and skeletons.
+ *
+ * Importers (glTF, BVH, Assimp) and the native readers (binary .amx, JSON)
+ * produce an amx_asset: one animation set (possibly without animations) and
+ * zero or more named skeletons. Immutable once created; share it freely across
+ * threads.
+ *
+ * Ownership: amx_asset_create takes ownership of the set and skeletons on
+ * success (freed with the asset); on failure the caller keeps them. */
+#ifndef AMX_ASSET_H
+#define AMX_ASSET_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "alloc.h"
+#include "animation_set.h"
+#include "result.h"
+#include "skeleton.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct amx_asset amx_asset;
+
+typedef struct amx_asset_desc {
+    amx_animation_set *set;              /* required */
+    amx_skeleton *const *skeletons;      /* [skeleton_count] */
+    const char *const *skeleton_names;   /* [skeleton_count], unique, copied */
+    uint32_t skeleton_count;
+} amx_asset_desc;
+
+/* AMX_ERR_INVALID_ARGUMENT (NULL set or entries), AMX_ERR_DUPLICATE_NAME. */
+amx_result amx_asset_create(const amx_asset_desc *desc, const amx_allocator *allocator, amx_asset **out,
+                            amx_error *err);
+void amx_asset_free(amx_asset *asset);
+
+const amx_animation_set *amx_asset_animation_set(const amx_asset *asset);
+uint32_t amx_asset_skeleton_count(const amx_asset *asset);
+const amx_skeleton *amx_asset_skeleton(const amx_asset *asset, uint32_t index);
+const char *amx_asset_skeleton_name(const amx_asset *asset, uint32_t index);
+amx_result amx_asset_find_skeleton(const amx_asset *asset, const char *name, uint32_t *index);
+
+/* A block of bytes produced by a writer; free it with amx_buffer_free. */
+typedef struct amx_buffer {
+    void *data;
+    size_t size;             /* bytes of content */
+    size_t capacity;         /* bytes allocated (>= size) */
+    amx_allocator allocator; /* the one it was allocated with */
+} amx_buffer;
+
+void amx_buffer_free(amx_buffer *buffer);
+
+/* Reads a whole file into a buffer (one NUL byte follows the content, not
+ * counted in size, so text parsers may rely on it) (AMX_ERR_IO with the path and errno text,
+ * AMX_ERR_LIMIT when larger than max_size; 0 = no limit). */
+amx_result amx_read_file(const char *path, size_t max_size, const amx_allocator *allocator, amx_buffer *out,
+                         amx_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AMX_ASSET_H */
