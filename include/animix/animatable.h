@@ -58,33 +58,48 @@ typedef struct amx_animatable_desc {
     uint32_t flag_words;  /* size of flags, checked */
 } amx_animatable_desc;
 
-/* Initialises a with every flag clear and every value set to its default
- * track's value. AMX_ERR_INVALID_ARGUMENT when an array is missing or flags is
- * too small; AMX_ERR_TYPE_MISMATCH when a default track's type differs from its
- * value's type. a is untouched on failure. */
+/* Initialises a with every flag clear, no parent, and every value set to its
+ * default track's value (evaluated at t = 0). The caller sets each
+ * values[i].type beforehand: it is the value's type, and its default track must
+ * have it. The arrays may be NULL when value_count is 0; names and default
+ * tracks must be non-NULL. AMX_ERR_INVALID_ARGUMENT when a, desc, an array, a
+ * name or a default track is missing, flags is too small, or the bit count
+ * 1 + value_count + child_bit_count exceeds UINT32_MAX - 31;
+ * AMX_ERR_TYPE_MISMATCH when a default track's type differs from its value's
+ * type. a and the values are untouched on failure (err names the value). */
 amx_result amx_animatable_init(amx_animatable *a, const amx_animatable_desc *desc, amx_error *err);
 
 /* Attaches child under parent at child bit child_bit (< parent's child_bit_count),
- * or detaches it when parent is NULL, and propagates child's touched state.
- * AMX_ERR_INDEX_RANGE for a bad bit, AMX_ERR_CYCLE when parent is child or below it. */
+ * or detaches it when parent is NULL (child_bit ignored). When child's owner bit
+ * is set the touch propagates from child at once. AMX_ERR_INDEX_RANGE for a bad
+ * bit, AMX_ERR_CYCLE when parent is child or below it, AMX_ERR_INVALID_ARGUMENT
+ * for a NULL child; nothing changes on failure. */
 amx_result amx_animatable_set_parent(amx_animatable *child, amx_animatable *parent, uint32_t child_bit);
 
-/* Marks value `value_index` touched (and the owner bit), then propagates. */
+/* Marks value `value_index` touched (and the owner bit), then propagates.
+ * An index >= value_count (or a NULL a) is ignored. */
 void amx_animatable_touch(amx_animatable *a, uint32_t value_index);
-/* Marks child bit `child_bit` touched (and the owner bit), then propagates. */
+/* Marks child bit `child_bit` touched (and the owner bit), then propagates.
+ * A bit >= child_bit_count is ignored. */
 void amx_animatable_touch_child(amx_animatable *a, uint32_t child_bit);
+/* False for an index out of range. */
 bool amx_animatable_is_touched(const amx_animatable *a, uint32_t value_index);
 bool amx_animatable_is_child_touched(const amx_animatable *a, uint32_t child_bit);
 /* The owner bit: something in a or below it was touched since the last clear. */
 bool amx_animatable_any_touched(const amx_animatable *a);
-/* Clears every flag of a (not of its parent or children). */
+/* Clears every flag of a (not of its parent or children). Clear an object
+ * before (or with) its descendants: a touch stops at the first ancestor whose
+ * bit is still set. */
 void amx_animatable_clear_flags(amx_animatable *a);
 
 /* Adds every value to the mixer as channel prefix + value_names[i] (prefix may
- * be NULL or ""), detail or global. out_channel_ids (may be NULL; else
- * value_count entries) receives each channel id, or -1 for a value that no
- * animation of the mixer's set animates (not added). Returns AMX_OK even when
- * some values were not added; other errors as amx_mixer_add_channel. */
+ * be NULL or ""), detail or global, owned by a at index i (the mixer touches
+ * it). out_channel_ids (may be NULL; else value_count entries) receives each
+ * channel id, or -1 for a value that no animation of the mixer's set animates
+ * (not added). Returns AMX_OK even when some values were not added. Any other
+ * error of amx_mixer_add_channel stops the loop and is returned: the values
+ * before it stay registered, the later ones keep id -1.
+ * AMX_ERR_INVALID_ARGUMENT for a NULL a or mixer. */
 amx_result amx_animatable_register(amx_animatable *a, amx_mixer *mixer, const char *prefix, bool detail,
                                    int32_t *out_channel_ids);
 

@@ -5,7 +5,9 @@
  * tracks (track.h), animations and animation sets (animation.h,
  * animation_set.h), skeleton weight templates (weight_template.h) and the
  * channel mixer that layers up to 8 animations (mixer.h). Maths in math.h,
- * errors in result.h, allocators in alloc.h, version in version.h. */
+ * errors in result.h, allocators in alloc.h, version in version.h, file
+ * contents in asset.h, skeletons in skeleton.h, play lists in playlist.h.
+ * The importers (gltf.h, bvh.h, assimp.h) are in the animix_io library. */
 #ifndef AMX_ANIMIX_H
 #define AMX_ANIMIX_H
 
@@ -13,6 +15,8 @@
 #include "animatable.h"
 #include "animation.h"
 #include "animation_set.h"
+#include "asset.h"
+#include "formats.h"
 #include "math.h"
 #include "mixer.h"
 #include "result.h"

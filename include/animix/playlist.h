@@ -7,33 +7,53 @@
  * and an end weight with their (global) times, a weight smoothness and a wrap
  * mode. amx_playlist_setup_mixer() sets the mixer's slots for a global time:
  *
- *   local time   t = begin + (global - origin) * speed, then wrapped:
+ *   local time   t = begin + (global - origin) * speed (in double), then wrapped:
  *                CLAMP   to [begin, end]
- *                REPEAT  begin + ((t - begin) mod (end - begin)), mod >= 0
- *                        (an animation of zero length plays its begin time)
+ *                REPEAT  begin + ((t - begin) mod (end - begin)), mod >= 0, so
+ *                        t lies in [begin, end) (an exact negative multiple
+ *                        gives begin; an animation of zero length plays its begin)
  *                DISABLE the slot is emptied while t is outside [begin, end]
- *   weight       w = w0 before t0, w1 after t1, between them
- *                lin = w0 + (w1 - w0) x with x = (global - t0) / (t1 - t0),
- *                smooth = w0 + (w1 - w0)(3x^2 - 2x^3),
+ *   weight       w = w0 when global <= t0 (checked first), w1 when global >= t1,
+ *                between them, with x = (global - t0) / (t1 - t0):
+ *                lin = w0 + (w1 - w0) x, smooth = w0 + (w1 - w0)(3x^2 - 2x^3),
  *                w = lin + smoothness (smooth - lin), smoothness in [0, 1]
+ *                (below 1e-4 the fade is exactly linear)
+ *
+ * Fading to rest: the mixer normalises the slot weights, so a lone slot plays
+ * its full pose whatever its weight, and fading it out changes nothing until
+ * the weight reaches 0 (then the mixer stops writing: the pose freezes). To
+ * fade a lone slot toward the rest pose, create the mixer with
+ * AMX_MIXER_FILL_REST: when the weights sum to less than 1, the rest value
+ * fills the remainder.
  *
  * Sync groups: slots with the same sync group (>= 0) play at one normalised
  * phase p in [0, 1). The group's cycle length is the weighted mean of its
- * slots' lengths, L = sum(w_i L_i) / sum(w_i), and the phase advances by
- * (global - previous global) * speed / L at each setup, so a walk (1.0 s) at
- * 25% and a run (0.7 s) at 75% keep their feet in step; each slot's local time
- * is begin_i + p * L_i. (Speed is that of the group's first slot.)
+ * non-empty slots' lengths L_i = end_i - begin_i over the slots of weight
+ * w_i > 0, L = sum(w_i L_i) / sum(w_i) (the plain mean when no weight is > 0),
+ * and the phase advances by (global - previous global) * speed / L at each
+ * setup, so a walk (1.0 s) at 25% and a run (0.7 s) at 75% keep their feet in
+ * step (cycle 0.775 s); each slot's local time is begin_i + p * L_i. Speed is
+ * that of the group's first (lowest) non-empty slot. When a group starts (at
+ * the first setup where it has a non-empty slot) p is taken from its first
+ * slot's unwrapped local time, (t - begin) / L_1 mod 1. A slot in a group
+ * plays cyclically whatever its wrap mode, and its time origin only matters
+ * when the group starts. A group without a non-empty slot stops (restarts
+ * from its first slot's time when it gets one again).
  *
  * Transitions: amx_playlist_transition() starts an animation in a free slot
- * (or the weakest one) fading in from 0 to 1 over `duration` while every other
- * playing slot fades from its current weight to 0; a new transition during one
- * starts from the weights of that moment, so nothing pops. Slots whose weight
- * has reached 0 for good are emptied.
+ * (or the one of lowest current weight, whose animation is then cut) fading in
+ * linearly from 0 to 1 over `duration` while every other playing slot fades
+ * linearly from its current weight to 0; a new transition during one starts
+ * from the weights of that moment, so nothing pops, and weights that summed to
+ * 1 keep summing to 1. The slots a transition fades out are marked `release`:
+ * setup_mixer empties them (they become free) once their end time has passed.
+ * Slots faded to 0 by the setters are never emptied automatically.
  *
  * A play list is a plain struct (no allocation; init it in place); the
  * manager allocates its pair array when pairs are added. Not thread-safe:
  * a play list and its mixer belong to one thread at a time; different pairs
- * may run on different threads. */
+ * may run on different threads. Functions given a NULL play list, mixer or
+ * manager return AMX_ERR_INVALID_ARGUMENT (the float queries return 0). */
 #ifndef AMX_PLAYLIST_H
 #define AMX_PLAYLIST_H
 
@@ -67,27 +87,34 @@ typedef struct amx_playlist_slot {
     double start_time;
     float end_weight;      /* default 1 */
     double end_time;
-    float smoothness;      /* 0 linear .. 1 smoothstep */
+    float smoothness;      /* 0 linear .. 1 smoothstep, default 0 */
     amx_wrap_mode wrap;    /* default CLAMP */
     int32_t sync_group;    /* -1 = none */
+    bool release;          /* emptied by setup_mixer once end_time has passed; set by
+                              amx_playlist_transition on the slots it fades out, cleared
+                              by set_animation, set_end_weight and set_weight */
 } amx_playlist_slot;
 
 typedef struct amx_playlist {
     const amx_animation_set *set;
     amx_playlist_slot slots[AMX_MIXER_SLOT_COUNT];
-    double group_phase[AMX_MIXER_SLOT_COUNT]; /* per sync group (group ids < slot count) */
+    double group_phase[AMX_MIXER_SLOT_COUNT]; /* per sync group (ids < slot count), -1 = stopped */
     double last_global_time;
     bool has_last_time;
 } amx_playlist;
 
 /* Initialises every slot empty with the defaults above. set may be NULL. */
 void amx_playlist_init(amx_playlist *pl, const amx_animation_set *set);
-/* Empties every slot (wrap modes and sync groups are reset too). */
+/* Empties every slot and resets all its fields to the defaults above (wrap
+ * modes and sync groups too); stops every sync group. */
 void amx_playlist_clear(amx_playlist *pl);
 
 /* Setters: AMX_ERR_INDEX_RANGE for a bad slot (or a bad animation/template index,
- * -1 meaning none), AMX_ERR_NON_FINITE for NaN/inf numbers, AMX_ERR_INVALID_ARGUMENT
- * for a bad wrap mode or sync group (>= AMX_MIXER_SLOT_COUNT). */
+ * -1 meaning none; without a set only -1 is valid), AMX_ERR_NON_FINITE for NaN/inf
+ * numbers, AMX_ERR_VALUE_RANGE for a smoothness outside [0, 1],
+ * AMX_ERR_INVALID_ARGUMENT for a bad wrap mode or sync group (< -1 or
+ * >= AMX_MIXER_SLOT_COUNT). A failing setter changes nothing. Speeds and
+ * weights may be any finite number (a weight <= 0 makes the mixer slot inactive). */
 amx_result amx_playlist_set_animation(amx_playlist *pl, uint32_t slot, int32_t animation);
 amx_result amx_playlist_set_template(amx_playlist *pl, uint32_t slot, int32_t weight_template, bool invert);
 amx_result amx_playlist_set_time_origin(amx_playlist *pl, uint32_t slot, double origin);
@@ -101,20 +128,36 @@ amx_result amx_playlist_set_wrap_mode(amx_playlist *pl, uint32_t slot, amx_wrap_
 amx_result amx_playlist_set_sync_group(amx_playlist *pl, uint32_t slot, int32_t group);
 
 /* Local time of a slot's animation at a global time (unsynchronised formula,
- * before DISABLE's emptying). 0 for an empty slot. */
+ * before DISABLE's emptying; DISABLE returns t unwrapped). 0 for an empty slot
+ * or an animation index outside the set. */
 float amx_playlist_local_time(const amx_playlist *pl, uint32_t slot, double global_time);
-/* The slot's weight at a global time. */
+/* The slot's weight at a global time (the formula above; 0 for a bad slot). */
 float amx_playlist_weight(const amx_playlist *pl, uint32_t slot, double global_time);
 
-/* Sets the mixer's slots (animation or empty, template or reset, time,
- * weight) for the global time, advancing sync-group phases. The mixer must use
- * the play list's set (AMX_ERR_INVALID_ARGUMENT otherwise). */
+/* Sets the mixer's slots for the global time, every slot every frame, in the
+ * original's order: time, animation (or empty), template (apply, or reset when
+ * none), weight; DISABLE slots outside their range are emptied instead. First
+ * empties the released slots whose end time has passed, and advances the sync
+ * groups. The mixer must use the play list's set (AMX_ERR_INVALID_ARGUMENT
+ * otherwise; AMX_ERR_NO_ANIMATION_SET when the play list has none),
+ * AMX_ERR_NON_FINITE for a NaN/inf global time (nothing changed). A slot whose
+ * animation or template index is outside the set is emptied in the mixer and
+ * gives AMX_ERR_INDEX_RANGE; the other slots are still set up (the first error
+ * is returned). */
 amx_result amx_playlist_setup_mixer(amx_playlist *pl, amx_mixer *mixer, double global_time);
 
 /* Cross-fades from whatever is playing to `animation` over `duration` seconds
- * starting at global_time (duration 0 = cut). The new slot starts the animation
- * at its begin (time origin = global_time), with the given wrap mode.
- * *out_slot (may be NULL) receives its slot. */
+ * starting at global_time (duration 0 = cut: the new slot has weight 1 and the
+ * others 0 at once). The new slot is reset to the defaults (no template, speed
+ * 1, no sync group) and starts the animation at its begin (time origin =
+ * global_time) with the given wrap mode: weight 0 at global_time, 1 at
+ * global_time + duration. Every other non-empty slot: its current weight at
+ * global_time, 0 at global_time + duration, smoothness 0, released. Set a
+ * template, speed or sync group on *out_slot afterwards if needed.
+ * *out_slot (may be NULL) receives the slot. AMX_ERR_NO_ANIMATION_SET (no
+ * set), AMX_ERR_INDEX_RANGE (animation outside the set), AMX_ERR_NON_FINITE,
+ * AMX_ERR_VALUE_RANGE (negative duration), AMX_ERR_INVALID_ARGUMENT (bad wrap
+ * mode); nothing changes on failure. */
 amx_result amx_playlist_transition(amx_playlist *pl, uint32_t animation, double global_time, float duration,
                                    amx_wrap_mode wrap, uint32_t *out_slot);
 
@@ -123,15 +166,20 @@ typedef struct amx_playlist_manager amx_playlist_manager;
 
 amx_result amx_playlist_manager_create(const amx_allocator *allocator, amx_playlist_manager **out);
 void amx_playlist_manager_free(amx_playlist_manager *mgr);
-/* Adds (or, for a play list already added, rebinds) a pair. Both are borrowed. */
+/* Adds (or, for a play list already added, rebinds to `mixer`) a pair. Both are
+ * borrowed: remove the pair before freeing either. Allocates when the pair
+ * array grows (AMX_ERR_OUT_OF_MEMORY leaves the manager unchanged). */
 amx_result amx_playlist_manager_add(amx_playlist_manager *mgr, amx_playlist *pl, amx_mixer *mixer);
 /* AMX_ERR_NOT_FOUND when the play list was not added. */
 amx_result amx_playlist_manager_remove(amx_playlist_manager *mgr, const amx_playlist *pl);
 size_t amx_playlist_manager_count(const amx_playlist_manager *mgr);
 /* setup_mixer + amx_mixer_eval(lists) for every pair, in the order added.
- * Returns the first error (the other pairs are still animated). */
+ * Returns the first error; a pair whose setup fails is not evaluated, the
+ * other pairs are still animated. AMX_ERR_INVALID_ARGUMENT for lists outside
+ * AMX_EVAL_ALL, AMX_ERR_NON_FINITE for a NaN/inf time (nothing done). Never
+ * allocates. */
 amx_result amx_playlist_manager_animate(amx_playlist_manager *mgr, double global_time, uint32_t lists);
-/* setup_mixer only. */
+/* setup_mixer only, for every pair (same errors as animate). */
 amx_result amx_playlist_manager_setup(amx_playlist_manager *mgr, double global_time);
 
 #ifdef __cplusplus

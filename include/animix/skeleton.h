@@ -56,12 +56,14 @@ typedef struct amx_skeleton amx_skeleton;
 typedef struct amx_skeleton_instance amx_skeleton_instance;
 
 #define AMX_SKELETON_MAX_BONES 65535u
+/* Longest registration prefix, in bytes (amx_skeleton_instance_register). */
+#define AMX_SKELETON_MAX_PREFIX 255u
 
 typedef struct amx_bone_desc {
     const char *name;   /* unique, non-empty; copied */
     int32_t parent;     /* -1 for a root, else an index lower than this bone's */
     amx_vec3 pos;       /* rest local translation */
-    amx_quat rot;       /* rest local rotation (normalised; all zero = identity) */
+    amx_quat rot;       /* rest local rotation (normalised when stored; all zero = identity) */
     amx_vec3 scale;     /* rest local scale; all three zero = (1, 1, 1) */
     amx_vec3 pivot;     /* rest pivot */
     const amx_mat34 *inverse_bind; /* NULL: the inverse of the rest model matrix */
@@ -70,11 +72,14 @@ typedef struct amx_bone_desc {
 } amx_bone_desc;
 
 /* Builds a skeleton from bones[count] (1 <= count <= AMX_SKELETON_MAX_BONES).
- * AMX_ERR_PARENT_ORDER (parent >= own index or < -1), AMX_ERR_CYCLE (a bone
+ * AMX_ERR_PARENT_ORDER (parent > own index or < -1), AMX_ERR_CYCLE (a bone
  * its own parent), AMX_ERR_DUPLICATE_NAME, AMX_ERR_INVALID_ARGUMENT (missing or
- * empty name), AMX_ERR_NON_FINITE (any non-finite number), AMX_ERR_VALUE_RANGE
- * (negative LOD distance, singular rest matrix when inverse_bind is NULL).
- * err names the bone. *out untouched on failure. */
+ * empty name, NULL bones or out, count 0, half-set allocator), AMX_ERR_LIMIT
+ * (count too large), AMX_ERR_NON_FINITE (any non-finite number, LOD distance
+ * included), AMX_ERR_VALUE_RANGE (negative LOD distance, singular rest model
+ * matrix when inverse_bind is NULL), AMX_ERR_OUT_OF_MEMORY.
+ * err (may be NULL) names the bone, e.g. "bone 7 'LeftHand': parent 9 does not
+ * precede it". *out untouched on failure. */
 amx_result amx_skeleton_create(const amx_bone_desc *bones, uint32_t count, const amx_allocator *allocator,
                                amx_skeleton **out, amx_error *err);
 void amx_skeleton_free(amx_skeleton *skeleton);
@@ -128,10 +133,14 @@ amx_result amx_weight_template_invert(const amx_weight_template *tpl, const char
 /* ---- instances ---- */
 
 typedef struct amx_skeleton_instance_desc {
-    float lod_blend_distance; /* default 0.5 (units of distance); < 0 disables the blend */
+    float lod_blend_distance; /* 0 (or desc NULL): the default 0.5 (units of distance);
+                                 < 0 disables the blend; NaN or infinite: AMX_ERR_NON_FINITE */
 } amx_skeleton_instance_desc;
 
-/* desc may be NULL. Bones start at their rest pose. */
+/* desc may be NULL. Bones start at their rest pose, at distance 0, and the
+ * matrices are already computed (root_world identity), so a first compute
+ * without any change rebuilds nothing. AMX_ERR_INVALID_ARGUMENT (NULL skeleton
+ * or out, half-set allocator), AMX_ERR_OUT_OF_MEMORY. */
 amx_result amx_skeleton_instance_create(const amx_skeleton *skeleton, const amx_skeleton_instance_desc *desc,
                                         const amx_allocator *allocator, amx_skeleton_instance **out);
 void amx_skeleton_instance_free(amx_skeleton_instance *inst);
@@ -139,7 +148,10 @@ const amx_skeleton *amx_skeleton_instance_skeleton(const amx_skeleton_instance *
 
 /* Registers every bone's five values as detail channels "<prefix><bone>.<value>"
  * (prefix may be NULL). Values no animation animates are skipped. The instance
- * remembers the mixer for LOD. */
+ * remembers the mixer for LOD (channels of bones disabled at the current
+ * distance are LOD-disabled right away). AMX_ERR_INVALID_ARGUMENT (NULL),
+ * AMX_ERR_LIMIT (prefix longer than AMX_SKELETON_MAX_PREFIX), else the mixer's
+ * errors. Never allocates. */
 amx_result amx_skeleton_instance_register(amx_skeleton_instance *inst, amx_mixer *mixer, const char *prefix);
 /* Channel id of a bone value in the registered mixer, or -1. */
 int32_t amx_skeleton_instance_channel(const amx_skeleton_instance *inst, uint32_t bone, amx_transform_value v);
@@ -157,7 +169,10 @@ amx_result amx_skeleton_instance_set_distance(amx_skeleton_instance *inst, float
 bool amx_skeleton_instance_bone_computed(const amx_skeleton_instance *inst, uint32_t bone);
 
 /* Computes the matrices of the touched bones (root_world NULL = identity; a
- * changed root_world recomputes the world matrices of all bones). */
+ * changed root_world recomputes the world matrices of all bones). A LOD-disabled
+ * bone gets its nearest computed ancestor's model, world and skin matrices
+ * (its local matrix keeps its last value); a disabled root keeps its last model
+ * and skin matrices (world = root_world * model). Never allocates. */
 void amx_skeleton_instance_compute(amx_skeleton_instance *inst, const amx_mat34 *root_world);
 /* Arrays of bone_count matrices, valid after compute and until the next one. */
 const amx_mat34 *amx_skeleton_instance_local_matrices(const amx_skeleton_instance *inst);

@@ -22,8 +22,11 @@
  * [first key, last key] ("locked", the default) or an explicit [begin, end]
  * that contains the keys. Outside the keys the track holds the first / last
  * key's value. In loop mode the track repeats with period (range end - range
- * begin); between the last key and the first key of the next period it
- * interpolates from the last key to the first one (over the loop gap).
+ * begin) over [first key, first key + period) (anchored at the first key, as
+ * the original engine); between the last key and the first key of the next
+ * period (the loop gap, when the range is unlocked and longer than the keys)
+ * it interpolates from the last key to the first one. DEFAULT tracks have
+ * range (0, 0) and report loop mode true.
  *
  * Evaluation never allocates. A caller-owned amx_track_cursor makes evaluation
  * at increasing times O(1) amortised; without one (or at random times) a key
@@ -102,12 +105,21 @@ typedef struct amx_track_desc {
 /* Limits checked by amx_track_create. */
 #define AMX_TRACK_MAX_KEYS (1u << 24)
 
-/* Builds a track. Checks: kind/type supported, key_count >= 1 (0 for DEFAULT),
- * times and values finite, times strictly increasing, tangents and angle-axis
- * axes finite, TCB parameters finite, a non-empty explicit range containing the
- * keys, int keys within +-2^24 for interpolating kinds, strings non-NULL.
- * On failure returns the specific code, fills err (may be NULL) and leaves *out
- * untouched. On success *out owns a new track. */
+/* Builds a track. Checks, with their codes:
+ * - kind/type valid (INVALID_ARGUMENT) and supported together (UNSUPPORTED);
+ * - key_count >= 1 (NO_KEYS), <= AMX_TRACK_MAX_KEYS (LIMIT); DEFAULT: 0 keys
+ *   (INVALID_ARGUMENT) and default_value of the track's type (TYPE_MISMATCH);
+ * - times/values arrays non-NULL, strings non-NULL, BEZIER non-quat tangents
+ *   both present, quat tangents both or none (INVALID_ARGUMENT);
+ * - times, values, tangents, angle-axis keys, TCB parameters and explicit range
+ *   bounds finite (NON_FINITE); times strictly increasing (KEYS_NOT_INCREASING);
+ * - a non-empty explicit range containing the keys (INVALID_RANGE);
+ * - VALUE_RANGE: zero quaternions, zero axis with a nonzero angle, int keys
+ *   beyond +-2^24 for interpolating kinds, TCB ease outside [0, 1], Bezier
+ *   handles or TCB tangents that overflow a float.
+ * On failure returns the specific code, fills err (may be NULL; the message
+ * names the key) and leaves *out untouched, nothing left allocated. On success
+ * *out owns a new track (one allocation from allocator). */
 amx_result amx_track_create(const amx_track_desc *desc, const amx_allocator *allocator, amx_track **out,
                             amx_error *err);
 

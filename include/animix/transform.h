@@ -8,16 +8,31 @@
  *
  *     L = T(pos) * T(pivot) * R * S(scale) * T(-pivot)
  *
- * World matrix through the parent (the seed's two formulas):
+ * i.e. p -> pos + pivot + R * scale * (p - pivot). R is the matrix of rotquat
+ * (normalised) or of roteuler in the Euler order ("ABC" => R = R_A * R_B * R_C).
+ *
+ * World matrix through the parent (the seed's two formulas; a root's W is L):
  *     inherit_scale:     W = W_parent * L
  *     not inherit_scale: W = W_parent * T(pos) * S(parent scale)^-1 * T(pivot) * R * S * T(-pivot)
- * (a zero parent scale component inverts to 0). Matrices are rebuilt only when
- * a value was touched (by the mixer or a setter) or the parent changed.
+ * where "parent scale" is the parent's scale value (a zero component inverts
+ * to 0). Unlike NeL's bones, the inverse scale also applies to the pivot
+ * offset, not only to the 3x3 part.
+ *
+ * Lazy rebuilds: the local matrix is rebuilt only when a value was touched (by
+ * the mixer or a setter: the animatable's owner bit), which clears the flags
+ * and increments local_version; the world matrix only when local_version or
+ * the parent's world_version moved since it was built, or after set_parent.
+ * Do not clear the animatable's flags yourself: the rebuild would be missed.
+ * The transform hierarchy (set_parent) is separate from the animatable one:
+ * a transform has no child bits, and touches do not propagate between
+ * transforms (versions do the job).
  *
  * amx_transform is a transparent struct so it can be embedded without
  * allocation; treat its fields as private and use the functions. It points into
  * itself: initialise it in place and never copy or move it afterwards.
- * Not thread-safe: a transform belongs to one thread at a time. */
+ * A parent is borrowed: it must outlive its children (or be detached first).
+ * Not thread-safe: a transform belongs to one thread at a time, and so does
+ * its whole parent chain (querying a world matrix updates the ancestors). */
 #ifndef AMX_TRANSFORM_H
 #define AMX_TRANSFORM_H
 
@@ -77,18 +92,23 @@ typedef struct amx_transform_desc {
     bool no_inherit_scale;    /* default false: inherit the parent's scale */
 } amx_transform_desc;
 
-/* Initialises t in place with its values at their defaults. desc may be NULL.
+/* Initialises t in place with its values at their defaults, no parent, and
+ * builds the local matrix (local_version 1, flags clear). desc may be NULL.
  * AMX_ERR_TYPE_MISMATCH when a default track has the wrong type,
- * AMX_ERR_INVALID_ARGUMENT for a bad mode or order; t untouched on failure. */
+ * AMX_ERR_INVALID_ARGUMENT for a NULL t, a bad mode or order; t untouched on failure. */
 amx_result amx_transform_init(amx_transform *t, const amx_transform_desc *desc, amx_error *err);
 
-/* Changes the rotation mode and Euler order (components are kept; the matrix
- * is rebuilt). AMX_ERR_INVALID_ARGUMENT for bad values. */
+/* Changes the rotation mode and Euler order (components are kept; the
+ * rotation value the new mode uses is touched, so the matrix is rebuilt).
+ * AMX_ERR_INVALID_ARGUMENT for bad values or a NULL t (t unchanged). */
 amx_result amx_transform_set_mode(amx_transform *t, amx_rotation_mode mode, amx_euler_order order);
-/* Sets (or clears, with NULL) the parent. AMX_ERR_CYCLE if parent is t or below t. */
+/* Sets (or clears, with NULL) the parent; the world matrix is rebuilt at the
+ * next query. AMX_ERR_CYCLE (unchanged) if parent is t or below t. */
 amx_result amx_transform_set_parent(amx_transform *t, amx_transform *parent);
 
-/* Setters touch the value. Non-finite components: AMX_ERR_NON_FINITE, unchanged. */
+/* Setters store the value as given (a quaternion is normalised only when the
+ * matrix is built) and touch it. Non-finite components: AMX_ERR_NON_FINITE,
+ * unchanged and not touched. NULL t: AMX_ERR_INVALID_ARGUMENT. */
 amx_result amx_transform_set_pos(amx_transform *t, amx_vec3 pos);
 amx_result amx_transform_set_rot_euler(amx_transform *t, amx_vec3 angles);
 amx_result amx_transform_set_rot_quat(amx_transform *t, amx_quat q);
@@ -98,8 +118,9 @@ amx_result amx_transform_set_pivot(amx_transform *t, amx_vec3 pivot);
 /* The local matrix, rebuilt first if a value was touched since the last build
  * (the touch flags are then cleared). */
 const amx_mat34 *amx_transform_local_matrix(amx_transform *t);
-/* The world matrix, updating the parent chain first; rebuilt only when the
- * local matrix or the parent's world matrix changed. */
+/* The world matrix, updating the parent chain first (root to t, iteratively:
+ * any depth); rebuilt only when the local matrix or the parent's world matrix
+ * changed. The pointers stay valid as long as t. */
 const amx_mat34 *amx_transform_world_matrix(amx_transform *t);
 
 /* Registers the five values with the mixer as prefix + "pos", ... (global

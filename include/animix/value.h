@@ -6,12 +6,15 @@
  *     blend(dst, src, f):  dst = dst * f + src * (1 - f)
  *
  * f is the weight of the value already held, 1 - f that of the incoming one.
- * Per type (f is clamped to [0, 1] first; a NaN f is an error):
- * - float, vec3: dst + ... computed as src + (dst - src) * f per component.
+ * Per type (f is clamped to [0, 1] first, infinities included; a NaN f is an error):
+ * - float, vec3: src + (dst - src) * f per component (f = 1 keeps dst exactly).
  * - int:  src + (dst - src) * f in double, truncated toward zero (exact when dst == src).
- * - quat: slerp along the shortest arc from src to dst by f (unit result).
- * - rgba: c = floor(256 f); each channel, alpha included, (src * (256 - c) + dst * c) >> 8.
+ * - quat: amx_quat_slerp(src, dst, f): along the shortest arc, f = 0 gives src,
+ *         f = 1 gives dst or -dst (the same rotation); unit result.
+ * - rgba: c = floor(256 f) in [0, 256]; each channel, alpha included,
+ *         (src * (256 - c) + dst * c) >> 8.
  * - bool, string: not blendable: dst takes src when f < 0.5, else keeps its value.
+ * The type check is a runtime check in every build.
  *
  * Strings are not copied: as.s points at storage owned by whoever produced the
  * value (a track or the caller) and must outlive its use.
@@ -70,12 +73,14 @@ amx_value amx_value_rgba(amx_rgba c);
 amx_value amx_value_bool(bool b);
 amx_value amx_value_string(const char *s); /* NULL becomes "" */
 
-/* *dst = *src. AMX_ERR_TYPE_MISMATCH (dst untouched) when the types differ. */
+/* *dst = *src. AMX_ERR_TYPE_MISMATCH (dst untouched) when the types differ,
+ * AMX_ERR_INVALID_ARGUMENT for a NULL pointer. */
 amx_result amx_value_affect(amx_value *dst, const amx_value *src);
 
 /* dst = dst * f + src * (1 - f) with the per-type rules above.
- * AMX_ERR_TYPE_MISMATCH when the types differ, AMX_ERR_NON_FINITE when f is
- * NaN; dst is untouched on failure. */
+ * AMX_ERR_TYPE_MISMATCH when the types differ (checked first), AMX_ERR_NON_FINITE
+ * when f is NaN, AMX_ERR_INVALID_ARGUMENT for a NULL pointer or an invalid type;
+ * dst is untouched on failure. */
 amx_result amx_value_blend(amx_value *dst, const amx_value *src, float f);
 
 /* True when both have the same type and the same value (bitwise for floats,
