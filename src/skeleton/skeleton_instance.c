@@ -1,0 +1,369 @@
+/* Skeleton instances: one transform per bone in one block, mixer registration,
+ * and the incremental forward pass computing local, model, world and skin
+ * matrices (formulas in animix/skeleton.h). */
+#include <math.h>
+#include <string.h>
+
+#include "skeleton/skeleton_internal.h"
+
+#define DEFAULT_LOD_BLEND_DISTANCE 0.5f
+
+/* ---- layout ---- */
+
+typedef struct instance_layout {
+    size_t flags, bones, local, model, world, skin, channels, state, name_buffer, total;
+    size_t flag_words, name_capacity;
+} instance_layout;
+
+static bool carve_array(size_t *offset, size_t count, size_t elem, size_t align, size_t *start)
+{
+    size_t bytes;
+    return amx__size_mad(count, elem, 0, &bytes) && amx__size_carve(offset, bytes, align, start);
+}
+
+static bool compute_layout(const amx_skeleton *s, instance_layout *l)
+{
+    size_t n = s->bone_count, offset = sizeof(amx_skeleton_instance);
+    l->flag_words = AMX_ANIMATABLE_FLAG_WORDS(0u, s->bone_count);
+    l->name_capacity = (size_t)AMX_SKELETON_MAX_PREFIX + s->max_name_length + 2u; /* '.' and NUL */
+    bool ok = carve_array(&offset, l->flag_words, sizeof(uint32_t), _Alignof(uint32_t), &l->flags) &&
+              carve_array(&offset, n, sizeof(amx_transform), _Alignof(amx_transform), &l->bones) &&
+              carve_array(&offset, n, sizeof(amx_mat34), _Alignof(amx_mat34), &l->local) &&
+              carve_array(&offset, n, sizeof(amx_mat34), _Alignof(amx_mat34), &l->model) &&
+              carve_array(&offset, n, sizeof(amx_mat34), _Alignof(amx_mat34), &l->world) &&
+              carve_array(&offset, n, sizeof(amx_mat34), _Alignof(amx_mat34), &l->skin) &&
+              carve_array(&offset, n * AMX_TRANSFORM_VALUE_COUNT, sizeof(int32_t), _Alignof(int32_t),
+                          &l->channels) &&
+              carve_array(&offset, n, sizeof(uint8_t), 1, &l->state) &&
+              amx__size_carve(&offset, l->name_capacity, 1, &l->name_buffer);
+    l->total = offset;
+    return ok;
+}
+
+static amx_skeleton_instance *carve_instance(unsigned char *block, const instance_layout *l,
+                                             const amx_allocator *alloc, const amx_skeleton *s)
+{
+    amx_skeleton_instance *inst = (amx_skeleton_instance *)block;
+    memset(inst, 0, sizeof *inst);
+    inst->allocator = *alloc;
+    inst->block_size = l->total;
+    inst->skeleton = s;
+    inst->flags = (uint32_t *)(block + l->flags);
+    inst->bones = (amx_transform *)(block + l->bones);
+    inst->local = (amx_mat34 *)(block + l->local);
+    inst->model = (amx_mat34 *)(block + l->model);
+    inst->world = (amx_mat34 *)(block + l->world);
+    inst->skin = (amx_mat34 *)(block + l->skin);
+    inst->channels = (int32_t *)(block + l->channels);
+    inst->state = (uint8_t *)(block + l->state);
+    inst->name_buffer = (char *)(block + l->name_buffer);
+    inst->name_capacity = l->name_capacity;
+    inst->root_world = amx_mat34_identity();
+    return inst;
+}
+
+/* ---- initialisation ---- */
+
+static amx_result init_root_animatable(amx_skeleton_instance *inst, size_t flag_words)
+{
+    amx_animatable_desc d;
+    memset(&d, 0, sizeof d);
+    d.child_bit_count = inst->skeleton->bone_count;
+    d.flags = inst->flags;
+    d.flag_words = (uint32_t)flag_words;
+    return amx_animatable_init(&inst->animatable, &d, NULL);
+}
+
+/* Bone i's transform at its rest pose, its animatable a child of the instance's. */
+static amx_result init_bone(amx_skeleton_instance *inst, uint32_t i)
+{
+    const amx_skeleton *s = inst->skeleton;
+    amx_transform_desc d;
+    memset(&d, 0, sizeof d);
+    memcpy(d.default_tracks, amx__skeleton_bone_defaults(s, i), sizeof d.default_tracks);
+    d.mode = AMX_ROTATION_MODE_QUAT;
+    d.no_inherit_scale = s->bones[i].no_inherit_scale;
+    amx_result r = amx_transform_init(&inst->bones[i], &d, NULL);
+    if (r == AMX_OK)
+        r = amx_animatable_set_parent(&inst->bones[i].animatable, &inst->animatable, i);
+    for (unsigned v = 0; v < AMX_TRANSFORM_VALUE_COUNT; v++)
+        inst->channels[(size_t)i * AMX_TRANSFORM_VALUE_COUNT + v] = -1;
+    inst->state[i] = AMX__BONE_COMPUTED;
+    return r;
+}
+
+static amx_result init_instance(amx_skeleton_instance *inst, size_t flag_words)
+{
+    amx_result r = init_root_animatable(inst, flag_words);
+    for (uint32_t i = 0; r == AMX_OK && i < inst->skeleton->bone_count; i++)
+        r = init_bone(inst, i);
+    if (r != AMX_OK)
+        return r;
+    /* Level 0 has every bone active; an impossible current level forces the
+     * LOD bits to be set up for distance 0. */
+    inst->lod = UINT32_MAX;
+    amx__skeleton_instance_apply_distance(inst, 0.0f);
+    /* Every bone touched: the first pass builds every matrix (rest pose). */
+    for (uint32_t i = 0; i < inst->skeleton->bone_count; i++)
+        amx_animatable_touch_child(&inst->animatable, i);
+    amx_skeleton_instance_compute(inst, NULL);
+    return AMX_OK;
+}
+
+/* desc NULL or a zero blend distance: the default; NaN or infinite: error. */
+static amx_result blend_distance_of(const amx_skeleton_instance_desc *desc, float *out)
+{
+    float d = desc ? desc->lod_blend_distance : 0.0f;
+    if (!isfinite(d))
+        return AMX_ERR_NON_FINITE;
+    *out = d == 0.0f ? DEFAULT_LOD_BLEND_DISTANCE : d;
+    return AMX_OK;
+}
+
+amx_result amx_skeleton_instance_create(const amx_skeleton *skeleton, const amx_skeleton_instance_desc *desc,
+                                        const amx_allocator *allocator, amx_skeleton_instance **out)
+{
+    amx_allocator alloc;
+    float blend_distance = 0.0f;
+    if (!skeleton || !out || !amx__allocator_resolve(allocator, &alloc))
+        return AMX_ERR_INVALID_ARGUMENT;
+    amx_result r = blend_distance_of(desc, &blend_distance);
+    if (r != AMX_OK)
+        return r;
+    instance_layout layout;
+    if (!compute_layout(skeleton, &layout))
+        return AMX_ERR_OUT_OF_MEMORY;
+    unsigned char *block = (unsigned char *)amx__alloc(&alloc, layout.total, _Alignof(max_align_t));
+    if (!block)
+        return AMX_ERR_OUT_OF_MEMORY;
+    amx_skeleton_instance *inst = carve_instance(block, &layout, &alloc, skeleton);
+    inst->lod_blend_distance = blend_distance;
+    r = init_instance(inst, layout.flag_words);
+    if (r != AMX_OK) {
+        amx__free(&alloc, block, layout.total);
+        return r;
+    }
+    *out = inst;
+    return AMX_OK;
+}
+
+void amx_skeleton_instance_free(amx_skeleton_instance *inst)
+{
+    if (!inst)
+        return;
+    amx_allocator alloc = inst->allocator;
+    amx__free(&alloc, inst, inst->block_size);
+}
+
+const amx_skeleton *amx_skeleton_instance_skeleton(const amx_skeleton_instance *inst)
+{
+    return inst ? inst->skeleton : NULL;
+}
+
+/* ---- mixer ---- */
+
+static void forget_channels(amx_skeleton_instance *inst)
+{
+    size_t n = (size_t)inst->skeleton->bone_count * AMX_TRANSFORM_VALUE_COUNT;
+    for (size_t k = 0; k < n; k++)
+        inst->channels[k] = -1;
+}
+
+/* Registers bone i as "<prefix><bone>.<value>"; the prefix is already in the buffer. */
+static amx_result register_bone(amx_skeleton_instance *inst, uint32_t i, size_t prefix_len)
+{
+    const char *name = inst->skeleton->bones[i].name;
+    size_t len = strlen(name);
+    memcpy(inst->name_buffer + prefix_len, name, len);
+    inst->name_buffer[prefix_len + len] = '.';
+    inst->name_buffer[prefix_len + len + 1] = '\0';
+    int32_t *ids = &inst->channels[(size_t)i * AMX_TRANSFORM_VALUE_COUNT];
+    amx_result r = amx_transform_register(&inst->bones[i], inst->mixer, inst->name_buffer, true, ids);
+    if (r == AMX_OK && !(inst->state[i] & AMX__BONE_COMPUTED))
+        amx__skeleton_instance_lod_enable_bone(inst, i, false);
+    return r;
+}
+
+amx_result amx_skeleton_instance_register(amx_skeleton_instance *inst, amx_mixer *mixer, const char *prefix)
+{
+    if (!inst || !mixer)
+        return AMX_ERR_INVALID_ARGUMENT;
+    size_t prefix_len = prefix ? strlen(prefix) : 0u;
+    if (prefix_len > AMX_SKELETON_MAX_PREFIX)
+        return AMX_ERR_LIMIT;
+    if (prefix_len)
+        memcpy(inst->name_buffer, prefix, prefix_len);
+    forget_channels(inst);
+    inst->mixer = mixer;
+    for (uint32_t i = 0; i < inst->skeleton->bone_count; i++) {
+        amx_result r = register_bone(inst, i, prefix_len);
+        if (r != AMX_OK)
+            return r;
+    }
+    return AMX_OK;
+}
+
+int32_t amx_skeleton_instance_channel(const amx_skeleton_instance *inst, uint32_t bone, amx_transform_value v)
+{
+    if (!inst || bone >= inst->skeleton->bone_count || (unsigned)v >= (unsigned)AMX_TRANSFORM_VALUE_COUNT)
+        return -1;
+    return inst->channels[(size_t)bone * AMX_TRANSFORM_VALUE_COUNT + (size_t)v];
+}
+
+/* ---- pose ---- */
+
+amx_transform *amx_skeleton_instance_bone(amx_skeleton_instance *inst, uint32_t bone)
+{
+    return inst && bone < inst->skeleton->bone_count ? &inst->bones[bone] : NULL;
+}
+
+void amx_skeleton_instance_reset_pose(amx_skeleton_instance *inst)
+{
+    if (!inst)
+        return;
+    for (uint32_t i = 0; i < inst->skeleton->bone_count; i++) {
+        const amx_bone_desc *b = &inst->skeleton->bones[i];
+        amx_transform *t = &inst->bones[i];
+        (void)amx_transform_set_pos(t, b->pos);
+        (void)amx_transform_set_rot_euler(t, amx_vec3_make(0.0f, 0.0f, 0.0f));
+        (void)amx_transform_set_rot_quat(t, b->rot);
+        (void)amx_transform_set_scale(t, b->scale);
+        (void)amx_transform_set_pivot(t, b->pivot);
+    }
+}
+
+/* ---- compute ---- */
+
+/* Per element: a * (1 - k) + b * k (NeL's interpolateBoneSkinMatrix, not re-orthonormalised). */
+static amx_mat34 lerp_matrix(const amx_mat34 *a, const amx_mat34 *b, float k)
+{
+    amx_mat34 out;
+    for (int e = 0; e < 12; e++)
+        out.m[e] = a->m[e] * (1.0f - k) + b->m[e] * k;
+    return out;
+}
+
+static bool has_state(const amx_skeleton_instance *inst, uint32_t bone, unsigned bit)
+{
+    return (inst->state[bone] & bit) != 0;
+}
+
+static void set_state(amx_skeleton_instance *inst, uint32_t bone, unsigned bit, bool on)
+{
+    inst->state[bone] = (uint8_t)(on ? inst->state[bone] | bit : inst->state[bone] & ~bit);
+}
+
+/* M_i from the current local, the parent's model and, without scale inheritance, the parent's scale value. */
+static void rebuild_model(amx_skeleton_instance *inst, uint32_t i)
+{
+    const amx_bone_desc *b = &inst->skeleton->bones[i];
+    const amx_animatable *bone = &inst->bones[i].animatable;
+    const amx_mat34 *parent_model = b->parent >= 0 ? &inst->model[b->parent] : NULL;
+    const amx_vec3 *parent_scale = NULL;
+    if (b->parent >= 0 && b->no_inherit_scale)
+        parent_scale = &inst->bones[b->parent].animatable.values[AMX_TRANSFORM_SCALE].as.v3;
+    amx__bone_model(parent_model, parent_scale, &inst->local[i], bone->values[AMX_TRANSFORM_POS].as.v3,
+                    &inst->model[i]);
+}
+
+/* Skin of a computed bone: model * inverse bind, blended toward the parent's
+ * final skin while a LOD blend is active. Returns true when skin[i] changed. */
+static bool update_skin(amx_skeleton_instance *inst, uint32_t i, bool model_changed)
+{
+    bool blend = has_state(inst, i, AMX__BONE_INTERPOLATE) && inst->blend_k < 1.0f;
+    if (!blend && !model_changed && !has_state(inst, i, AMX__BONE_SKIN_BLENDED))
+        return false;
+    amx_mat34 own = amx_mat34_mul(&inst->model[i], &inst->skeleton->inverse_binds[i]);
+    if (blend)
+        inst->skin[i] = lerp_matrix(&inst->skin[inst->skeleton->bones[i].parent], &own, inst->blend_k);
+    else
+        inst->skin[i] = own;
+    set_state(inst, i, AMX__BONE_SKIN_BLENDED, blend);
+    return true;
+}
+
+/* A computed bone: local when touched, model when it or an ancestor changed,
+ * world when the model or root_world changed, then the skin. */
+static void compute_bone(amx_skeleton_instance *inst, uint32_t i, bool touched, bool root_changed)
+{
+    int32_t p = inst->skeleton->bones[i].parent;
+    bool model_changed = touched || (p >= 0 && has_state(inst, (uint32_t)p, AMX__BONE_MODEL_CHANGED));
+    if (touched)
+        inst->local[i] = *amx_transform_local_matrix(&inst->bones[i]);
+    if (model_changed) {
+        rebuild_model(inst, i);
+        inst->rebuilt_count++;
+    }
+    if (model_changed || root_changed)
+        inst->world[i] = amx_mat34_mul(&inst->root_world, &inst->model[i]);
+    bool skin_changed = update_skin(inst, i, model_changed);
+    set_state(inst, i, AMX__BONE_MODEL_CHANGED, model_changed);
+    set_state(inst, i, AMX__BONE_OUTPUT_CHANGED, model_changed || root_changed || skin_changed);
+}
+
+/* A LOD-disabled bone takes its parent's final matrices (hence its nearest
+ * computed ancestor's); a disabled root keeps its model and skin. */
+static void follow_ancestor(amx_skeleton_instance *inst, uint32_t i, bool touched, bool root_changed)
+{
+    int32_t p = inst->skeleton->bones[i].parent;
+    bool changed;
+    if (p < 0) {
+        changed = touched || root_changed;
+        if (changed)
+            inst->world[i] = amx_mat34_mul(&inst->root_world, &inst->model[i]);
+    } else {
+        changed = touched || has_state(inst, (uint32_t)p, AMX__BONE_OUTPUT_CHANGED);
+        if (changed) {
+            inst->model[i] = inst->model[p];
+            inst->world[i] = inst->world[p];
+            inst->skin[i] = inst->skin[p];
+        }
+    }
+    set_state(inst, i, AMX__BONE_SKIN_BLENDED, false);
+    set_state(inst, i, AMX__BONE_MODEL_CHANGED, changed);
+    set_state(inst, i, AMX__BONE_OUTPUT_CHANGED, changed);
+}
+
+void amx_skeleton_instance_compute(amx_skeleton_instance *inst, const amx_mat34 *root_world)
+{
+    if (!inst)
+        return;
+    amx_mat34 root = root_world ? *root_world : amx_mat34_identity();
+    bool root_changed = memcmp(&root, &inst->root_world, sizeof root) != 0;
+    inst->root_world = root;
+    inst->rebuilt_count = 0;
+    bool any_touched = amx_animatable_any_touched(&inst->animatable);
+    for (uint32_t i = 0; i < inst->skeleton->bone_count; i++) {
+        bool touched = any_touched && amx_animatable_is_child_touched(&inst->animatable, i);
+        if (has_state(inst, i, AMX__BONE_COMPUTED))
+            compute_bone(inst, i, touched, root_changed);
+        else
+            follow_ancestor(inst, i, touched, root_changed);
+    }
+    amx_animatable_clear_flags(&inst->animatable);
+}
+
+const amx_mat34 *amx_skeleton_instance_local_matrices(const amx_skeleton_instance *inst)
+{
+    return inst ? inst->local : NULL;
+}
+
+const amx_mat34 *amx_skeleton_instance_model_matrices(const amx_skeleton_instance *inst)
+{
+    return inst ? inst->model : NULL;
+}
+
+const amx_mat34 *amx_skeleton_instance_world_matrices(const amx_skeleton_instance *inst)
+{
+    return inst ? inst->world : NULL;
+}
+
+const amx_mat34 *amx_skeleton_instance_skin_matrices(const amx_skeleton_instance *inst)
+{
+    return inst ? inst->skin : NULL;
+}
+
+uint32_t amx_skeleton_instance_rebuilt_count(const amx_skeleton_instance *inst)
+{
+    return inst ? inst->rebuilt_count : 0u;
+}

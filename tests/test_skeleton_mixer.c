@@ -1,0 +1,541 @@
+/* Skeleton instances driven by a mixer: registration, the "upper body shoots,
+ * lower body runs" weight-template blend, bone LOD (channels, followed skin
+ * matrices, blend without pop) and allocation-free frames. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "test_skeleton_common.h"
+
+/* ---- fixture: humanoid + "run" / "shoot" animating every bone's rotquat ---- */
+
+static const float key_times[3] = {0.0f, 0.5f, 1.0f};
+
+/* run: about X by (10 + 3 i) * {-1, 1, -0.5} degrees (LINEAR);
+ * shoot: about Y by (5 + 2 i) * {0.5, -1, 1} degrees (LINEAR for even bones, CONSTANT for odd). */
+static amx_quat run_key(int bone, int k)
+{
+    static const double f[3] = {-1.0, 1.0, -0.5};
+    return axis_angle(1, 0, 0, (10.0 + 3.0 * bone) * f[k]);
+}
+
+static amx_quat shoot_key(int bone, int k)
+{
+    static const double f[3] = {0.5, -1.0, 1.0};
+    return axis_angle(0, 1, 0, (5.0 + 2.0 * bone) * f[k]);
+}
+
+static bool is_upper(int bone) { return bone >= SPINE && bone <= RHAND; }
+
+typedef struct fixture {
+    amx_skeleton *skeleton;
+    amx_animation_set *set;
+    amx_mixer *mixer;
+    amx_skeleton_instance *inst;
+    uint32_t run, shoot, upper, lower;
+} fixture;
+
+static amx_track *quat_track(amx_track_kind kind, const amx_quat *keys, const amx_allocator *a)
+{
+    amx_track_desc d;
+    memset(&d, 0, sizeof d);
+    d.kind = kind;
+    d.type = AMX_TYPE_QUAT;
+    d.key_count = 3;
+    d.times = key_times;
+    d.values.q = keys;
+    amx_track *t = NULL;
+    CHECK_RESULT(amx_track_create(&d, a, &t, NULL), AMX_OK);
+    return t;
+}
+
+static amx_animation *make_animation(const char *name, const char *prefix, bool shoot, const amx_allocator *a)
+{
+    char names[HUMANOID_BONES][64];
+    const char *name_ptrs[HUMANOID_BONES];
+    amx_track *tracks[HUMANOID_BONES];
+    for (int i = 0; i < HUMANOID_BONES; i++) {
+        amx_quat keys[3];
+        for (int k = 0; k < 3; k++)
+            keys[k] = shoot ? shoot_key(i, k) : run_key(i, k);
+        amx_track_kind kind = shoot && i % 2 ? AMX_TRACK_KIND_CONSTANT : AMX_TRACK_KIND_LINEAR;
+        tracks[i] = quat_track(kind, keys, a);
+        snprintf(names[i], sizeof names[i], "%s%s.rotquat", prefix, humanoid_names[i]);
+        name_ptrs[i] = names[i];
+    }
+    amx_animation_desc d;
+    memset(&d, 0, sizeof d);
+    d.name = name;
+    d.track_names = name_ptrs;
+    d.tracks = tracks;
+    d.track_count = HUMANOID_BONES;
+    amx_animation *anim = NULL;
+    amx_error err;
+    amx_result r = amx_animation_create(&d, a, &anim, &err);
+    CHECK_MSG(r == AMX_OK, "animation_create: %s", r == AMX_OK ? "" : err.message);
+    return anim;
+}
+
+/* bones NULL: the plain humanoid. lod_blend_distance 0: the default. */
+static void fixture_init(fixture *f, const char *prefix, const amx_bone_desc *bones, float lod_blend_distance,
+                         const amx_allocator *a)
+{
+    amx_bone_desc plain[HUMANOID_BONES];
+    humanoid(plain);
+    memset(f, 0, sizeof *f);
+    amx_error err;
+    CHECK_RESULT(amx_skeleton_create(bones ? bones : plain, HUMANOID_BONES, a, &f->skeleton, &err), AMX_OK);
+    amx_weight_template *templates[2] = {NULL, NULL};
+    CHECK_RESULT(amx_weight_template_from_subtree(f->skeleton, "upper_body", prefix, "Spine", 1.0f, 0.0f, 0, a,
+                                                  &templates[0], &err),
+                 AMX_OK);
+    CHECK_RESULT(amx_weight_template_invert(templates[0], "lower_body", a, &templates[1], &err), AMX_OK);
+    amx_animation *anims[2] = {make_animation("run", prefix, false, a), make_animation("shoot", prefix, true, a)};
+    amx_animation_set_desc sd = {anims, 2, templates, 2};
+    CHECK_RESULT(amx_animation_set_create(&sd, a, &f->set, &err), AMX_OK);
+    amx_mixer_desc md;
+    memset(&md, 0, sizeof md);
+    md.set = f->set;
+    CHECK_RESULT(amx_mixer_create(&md, a, &f->mixer), AMX_OK);
+    amx_skeleton_instance_desc id = {lod_blend_distance};
+    CHECK_RESULT(amx_skeleton_instance_create(f->skeleton, &id, a, &f->inst), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_register(f->inst, f->mixer, prefix), AMX_OK);
+    CHECK_RESULT(amx_animation_set_find_animation(f->set, "run", &f->run), AMX_OK);
+    CHECK_RESULT(amx_animation_set_find_animation(f->set, "shoot", &f->shoot), AMX_OK);
+    CHECK_RESULT(amx_animation_set_find_template(f->set, "upper_body", &f->upper), AMX_OK);
+    CHECK_RESULT(amx_animation_set_find_template(f->set, "lower_body", &f->lower), AMX_OK);
+}
+
+static void fixture_free(fixture *f)
+{
+    amx_mixer_free(f->mixer);
+    amx_skeleton_instance_free(f->inst);
+    amx_animation_set_free(f->set);
+    amx_skeleton_free(f->skeleton);
+}
+
+static amx_quat bone_rot(fixture *f, uint32_t bone)
+{
+    return amx_skeleton_instance_bone(f->inst, bone)->animatable.values[AMX_TRANSFORM_ROTQUAT].as.q;
+}
+
+/* Model matrices composed by hand from the transforms' current values (all bones inherit scale). */
+static void hand_models(amx_skeleton_instance *inst, hmat out[HUMANOID_BONES])
+{
+    const amx_skeleton *s = amx_skeleton_instance_skeleton(inst);
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++) {
+        const amx_value *v = amx_skeleton_instance_bone(inst, i)->animatable.values;
+        hmat local = h_local(v[AMX_TRANSFORM_POS].as.v3, v[AMX_TRANSFORM_ROTQUAT].as.q, v[AMX_TRANSFORM_SCALE].as.v3,
+                             v[AMX_TRANSFORM_PIVOT].as.v3);
+        int32_t p = amx_skeleton_bone_parent(s, i);
+        out[i] = p < 0 ? local : h_mul(out[p], local);
+    }
+}
+
+/* ---- registration ---- */
+
+TEST(register_channels)
+{
+    fixture f;
+    fixture_init(&f, "Hero:", NULL, 0.0f, NULL);
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++) {
+        char name[64];
+        uint32_t id = 0;
+        snprintf(name, sizeof name, "Hero:%s.rotquat", humanoid_names[i]);
+        CHECK_RESULT(amx_animation_set_find_channel(f.set, name, &id), AMX_OK);
+        CHECK_EQ_INT(amx_skeleton_instance_channel(f.inst, i, AMX_TRANSFORM_ROTQUAT), id);
+        CHECK(amx_mixer_has_channel(f.mixer, id));
+        /* Not animated by any animation: not added. */
+        CHECK_EQ_INT(amx_skeleton_instance_channel(f.inst, i, AMX_TRANSFORM_POS), -1);
+        CHECK_EQ_INT(amx_skeleton_instance_channel(f.inst, i, AMX_TRANSFORM_ROTEULER), -1);
+        CHECK_EQ_INT(amx_skeleton_instance_channel(f.inst, i, AMX_TRANSFORM_SCALE), -1);
+        CHECK_EQ_INT(amx_skeleton_instance_channel(f.inst, i, AMX_TRANSFORM_PIVOT), -1);
+        CHECK(amx_mixer_is_channel_lod_enabled(f.mixer, id));
+    }
+    CHECK_EQ_INT(amx_skeleton_instance_channel(f.inst, HUMANOID_BONES, AMX_TRANSFORM_ROTQUAT), -1);
+    CHECK_EQ_INT(amx_skeleton_instance_channel(f.inst, 0, AMX_TRANSFORM_VALUE_COUNT), -1);
+    /* Bones are detail channels. */
+    CHECK_RESULT(amx_mixer_set_slot_animation(f.mixer, 0, f.run), AMX_OK);
+    const uint32_t *ids = NULL;
+    size_t count = 0;
+    amx_mixer_used_channels(f.mixer, AMX_EVAL_DETAIL, &ids, &count);
+    CHECK_EQ_INT(count, HUMANOID_BONES);
+    amx_mixer_used_channels(f.mixer, AMX_EVAL_GLOBAL, &ids, &count);
+    CHECK_EQ_INT(count, 0);
+
+    char long_prefix[AMX_SKELETON_MAX_PREFIX + 2];
+    memset(long_prefix, 'p', sizeof long_prefix);
+    long_prefix[AMX_SKELETON_MAX_PREFIX + 1] = '\0';
+    int32_t hips_channel = amx_skeleton_instance_channel(f.inst, HIPS, AMX_TRANSFORM_ROTQUAT);
+    CHECK_RESULT(amx_skeleton_instance_register(f.inst, f.mixer, long_prefix), AMX_ERR_LIMIT);
+    CHECK_EQ_INT(amx_skeleton_instance_channel(f.inst, HIPS, AMX_TRANSFORM_ROTQUAT), hips_channel); /* unchanged */
+    CHECK(hips_channel >= 0);
+    long_prefix[AMX_SKELETON_MAX_PREFIX] = '\0'; /* exactly the limit: accepted, nothing matches */
+    CHECK_RESULT(amx_skeleton_instance_register(f.inst, f.mixer, long_prefix), AMX_OK);
+    CHECK_EQ_INT(amx_skeleton_instance_channel(f.inst, HIPS, AMX_TRANSFORM_ROTQUAT), -1);
+    CHECK_RESULT(amx_skeleton_instance_register(NULL, f.mixer, ""), AMX_ERR_INVALID_ARGUMENT);
+    CHECK_RESULT(amx_skeleton_instance_register(f.inst, NULL, ""), AMX_ERR_INVALID_ARGUMENT);
+    fixture_free(&f);
+}
+
+/* ---- the issue: upper body shoots, lower body runs ---- */
+
+static void check_upper_shoots_lower_runs(fixture *f)
+{
+    static const float times[] = {0.0f, 0.2f, 0.5f, 0.77f, 1.0f};
+    for (size_t n = 0; n < sizeof times / sizeof times[0]; n++) {
+        float t = times[n];
+        CHECK_RESULT(amx_mixer_set_slot_time(f->mixer, 0, t), AMX_OK);
+        CHECK_RESULT(amx_mixer_set_slot_time(f->mixer, 1, t), AMX_OK);
+        amx_mixer_eval(f->mixer, AMX_EVAL_ALL);
+        amx_skeleton_instance_compute(f->inst, NULL);
+        hmat expected_model[HUMANOID_BONES];
+        for (uint32_t i = 0; i < HUMANOID_BONES; i++) {
+            uint32_t channel = (uint32_t)amx_skeleton_instance_channel(f->inst, i, AMX_TRANSFORM_ROTQUAT);
+            uint32_t anim = is_upper((int)i) ? f->shoot : f->run;
+            amx_value v;
+            CHECK_RESULT(amx_track_eval(amx_animation_set_track(f->set, anim, channel), t, NULL, &v), AMX_OK);
+            amx_quat q = bone_rot(f, i);
+            CHECK_MSG(q.x == v.as.q.x && q.y == v.as.q.y && q.z == v.as.q.z && q.w == v.as.q.w,
+                      "t %g bone %s: (%g %g %g %g) != %s's (%g %g %g %g)", (double)t, humanoid_names[i],
+                      (double)q.x, (double)q.y, (double)q.z, (double)q.w, is_upper((int)i) ? "shoot" : "run",
+                      (double)v.as.q.x, (double)v.as.q.y, (double)v.as.q.z, (double)v.as.q.w);
+            int key = t == 0.0f ? 0 : t == 0.5f ? 1 : t == 1.0f ? 2 : -1;
+            if (key >= 0) {
+                amx_quat k = is_upper((int)i) ? shoot_key((int)i, key) : run_key((int)i, key);
+                CHECK_NEAR(q.x, k.x, 1e-6);
+                CHECK_NEAR(q.y, k.y, 1e-6);
+                CHECK_NEAR(q.z, k.z, 1e-6);
+                CHECK_NEAR(q.w, k.w, 1e-6);
+            }
+            /* The local matrix uses that rotation; the model composes the chain. */
+            amx_bone_desc b;
+            amx_skeleton_bone(f->skeleton, i, &b);
+            hmat local = h_local(b.pos, v.as.q, amx_vec3_make(1, 1, 1), amx_vec3_make(0, 0, 0));
+            int32_t p = b.parent;
+            expected_model[i] = p < 0 ? local : h_mul(expected_model[p], local);
+            CHECK_MAT(&amx_skeleton_instance_local_matrices(f->inst)[i], local, 1e-6);
+            CHECK_MAT(&amx_skeleton_instance_model_matrices(f->inst)[i], expected_model[i], 1e-5);
+        }
+    }
+}
+
+TEST(upper_body_shoots_lower_body_runs)
+{
+    fixture f;
+    fixture_init(&f, "", NULL, 0.0f, NULL);
+    CHECK_RESULT(amx_mixer_set_slot_animation(f.mixer, 0, f.run), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_animation(f.mixer, 1, f.shoot), AMX_OK);
+    CHECK_RESULT(amx_mixer_apply_template(f.mixer, 1, f.upper, false), AMX_OK);
+    CHECK_RESULT(amx_mixer_apply_template(f.mixer, 0, f.upper, true), AMX_OK); /* its inverse */
+    check_upper_shoots_lower_runs(&f);
+
+    /* Same with the inverted template object instead of the invert flag. */
+    CHECK_RESULT(amx_mixer_reset_template(f.mixer, 0), AMX_OK);
+    CHECK_RESULT(amx_mixer_apply_template(f.mixer, 0, f.lower, false), AMX_OK);
+    check_upper_shoots_lower_runs(&f);
+
+    /* Sanity: without templates both contribute, so the legs are not the run's. */
+    CHECK_RESULT(amx_mixer_reset_template(f.mixer, 0), AMX_OK);
+    CHECK_RESULT(amx_mixer_reset_template(f.mixer, 1), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_time(f.mixer, 0, 0.5f), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_time(f.mixer, 1, 0.5f), AMX_OK);
+    amx_mixer_eval(f.mixer, AMX_EVAL_ALL);
+    amx_quat q = bone_rot(&f, LLEG), run = run_key(LLEG, 1);
+    CHECK(fabs((double)q.x - (double)run.x) > 0.01);
+    fixture_free(&f);
+}
+
+/* ---- LOD ---- */
+
+static void lod_bones(amx_bone_desc b[HUMANOID_BONES])
+{
+    humanoid(b);
+    b[LARM].lod_distance = 15.0f; /* LeftHand -> 15 */
+    b[RARM].lod_distance = 12.0f;
+    b[RHAND].lod_distance = 30.0f; /* -> 12 */
+    b[HEAD].lod_distance = 20.0f;
+    b[RUPLEG].lod_distance = 9.0f;
+    b[RLEG].lod_distance = 3.0f;
+}
+
+static const float lod_expected[HUMANOID_BONES] = {0, 0, 0, 0, 20, 15, 15, 12, 12, 0, 0, 9, 3};
+
+static bool expected_computed(uint32_t bone, float distance)
+{
+    return lod_expected[bone] == 0.0f || distance < lod_expected[bone];
+}
+
+static uint32_t nearest_computed_ancestor(const amx_skeleton_instance *inst, uint32_t bone)
+{
+    int32_t b = (int32_t)bone;
+    while (!amx_skeleton_instance_bone_computed(inst, (uint32_t)b))
+        b = amx_skeleton_bone_parent(amx_skeleton_instance_skeleton(inst), (uint32_t)b);
+    return (uint32_t)b;
+}
+
+TEST(lod_disables_bones)
+{
+    amx_bone_desc b[HUMANOID_BONES];
+    lod_bones(b);
+    fixture f;
+    fixture_init(&f, "", b, -1.0f, NULL); /* no blend: disabled bones follow exactly */
+    CHECK_RESULT(amx_mixer_set_slot_animation(f.mixer, 0, f.run), AMX_OK);
+    static const float distances[] = {0.0f, 2.9f, 3.0f, 4.0f, 5.0f, 8.99f, 9.0f, 12.0f, 14.99f,
+                                      15.0f, 19.0f, 20.0f, 100.0f, 13.0f, 0.0f};
+    float t = 0.0f;
+    for (size_t n = 0; n < sizeof distances / sizeof distances[0]; n++) {
+        float d = distances[n];
+        CHECK_RESULT(amx_skeleton_instance_set_distance(f.inst, d), AMX_OK);
+        amx_quat before[HUMANOID_BONES];
+        for (uint32_t i = 0; i < HUMANOID_BONES; i++) {
+            bool computed = expected_computed(i, d);
+            uint32_t channel = (uint32_t)amx_skeleton_instance_channel(f.inst, i, AMX_TRANSFORM_ROTQUAT);
+            CHECK_MSG(amx_skeleton_instance_bone_computed(f.inst, i) == computed, "distance %g bone %s", (double)d,
+                      humanoid_names[i]);
+            CHECK_MSG(amx_mixer_is_channel_lod_enabled(f.mixer, channel) == computed, "distance %g bone %s",
+                      (double)d, humanoid_names[i]);
+            before[i] = bone_rot(&f, i);
+        }
+        t = 0.05f + 0.06f * (float)n; /* inside the keys, a new time every step */
+        CHECK_RESULT(amx_mixer_set_slot_time(f.mixer, 0, t), AMX_OK);
+        amx_mixer_eval(f.mixer, AMX_EVAL_ALL);
+        amx_skeleton_instance_compute(f.inst, NULL);
+        const amx_mat34 *M = amx_skeleton_instance_model_matrices(f.inst);
+        const amx_mat34 *W = amx_skeleton_instance_world_matrices(f.inst);
+        const amx_mat34 *K = amx_skeleton_instance_skin_matrices(f.inst);
+        for (uint32_t i = 0; i < HUMANOID_BONES; i++) {
+            amx_quat q = bone_rot(&f, i);
+            bool moved = memcmp(&q, &before[i], sizeof q) != 0;
+            if (expected_computed(i, d)) {
+                CHECK_MSG(moved, "distance %g: computed bone %s not evaluated", (double)d, humanoid_names[i]);
+                amx_bone_desc bd;
+                amx_skeleton_bone(f.skeleton, i, &bd);
+                CHECK_MAT(&K[i], h_mul(h_from(&M[i]), h_from(bd.inverse_bind)), 1e-6);
+                continue;
+            }
+            CHECK_MSG(!moved, "distance %g: disabled bone %s evaluated", (double)d, humanoid_names[i]);
+            uint32_t a = nearest_computed_ancestor(f.inst, i);
+            CHECK_MSG(mat_equal(&K[i], &K[a]) && mat_equal(&M[i], &M[a]) && mat_equal(&W[i], &W[a]),
+                      "distance %g: bone %s does not follow %s", (double)d, humanoid_names[i], humanoid_names[a]);
+        }
+    }
+    /* Back at distance 0 everything is re-enabled and rebuilt from the current values. */
+    hmat expected[HUMANOID_BONES];
+    hand_models(f.inst, expected);
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+        CHECK_MAT(&amx_skeleton_instance_model_matrices(f.inst)[i], expected[i], 1e-5);
+
+    CHECK_RESULT(amx_skeleton_instance_set_distance(f.inst, nanf("")), AMX_ERR_NON_FINITE);
+    CHECK_RESULT(amx_skeleton_instance_set_distance(f.inst, 100.0f), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_set_distance(f.inst, -5.0f), AMX_OK); /* counts as 0 */
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+        CHECK(amx_skeleton_instance_bone_computed(f.inst, i));
+    CHECK_RESULT(amx_skeleton_instance_set_distance(f.inst, INFINITY), AMX_OK);
+    CHECK(!amx_skeleton_instance_bone_computed(f.inst, HEAD) && amx_skeleton_instance_bone_computed(f.inst, NECK));
+    fixture_free(&f);
+}
+
+/* Registering after the distance is set LOD-disables the far bones' channels at once. */
+TEST(lod_before_register)
+{
+    amx_bone_desc b[HUMANOID_BONES];
+    lod_bones(b);
+    fixture f;
+    fixture_init(&f, "", b, 0.0f, NULL);
+    CHECK_RESULT(amx_skeleton_instance_set_distance(f.inst, 16.0f), AMX_OK);
+    amx_mixer_reset_channels(f.mixer);
+    CHECK_RESULT(amx_skeleton_instance_register(f.inst, f.mixer, ""), AMX_OK);
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++) {
+        uint32_t channel = (uint32_t)amx_skeleton_instance_channel(f.inst, i, AMX_TRANSFORM_ROTQUAT);
+        CHECK(amx_mixer_is_channel_lod_enabled(f.mixer, channel) == expected_computed(i, 16.0f));
+    }
+    fixture_free(&f);
+}
+
+/* Within the blend distance, K = lerp(K_parent, K_own, k), k = (d_switch - distance) / blend. */
+TEST(lod_blend_formula)
+{
+    amx_bone_desc b[HUMANOID_BONES];
+    lod_bones(b);
+    fixture f;
+    fixture_init(&f, "", b, 0.5f, NULL);
+    CHECK_RESULT(amx_mixer_set_slot_animation(f.mixer, 0, f.run), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_time(f.mixer, 0, 0.3f), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_set_distance(f.inst, 14.8f), AMX_OK);
+    amx_mixer_eval(f.mixer, AMX_EVAL_ALL);
+    amx_skeleton_instance_compute(f.inst, NULL);
+    const amx_mat34 *M = amx_skeleton_instance_model_matrices(f.inst);
+    const amx_mat34 *K = amx_skeleton_instance_skin_matrices(f.inst);
+    double k = (15.0 - (double)14.8f) / 0.5;
+    hmat own[HUMANOID_BONES];
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++) {
+        amx_bone_desc bd;
+        amx_skeleton_bone(f.skeleton, i, &bd);
+        own[i] = h_mul(h_from(&M[i]), h_from(bd.inverse_bind));
+    }
+    hmat arm, hand;
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 4; c++) {
+            arm.m[r][c] = own[CHEST].m[r][c] * (1 - k) + own[LARM].m[r][c] * k;
+            hand.m[r][c] = arm.m[r][c] * (1 - k) + own[LHAND].m[r][c] * k;
+        }
+    CHECK(h_max_diff(&K[LARM], own[LARM]) > 1e-3); /* really blended */
+    CHECK_MAT(&K[LARM], arm, 1e-5);
+    CHECK_MAT(&K[LHAND], hand, 1e-5);
+    CHECK_MAT(&K[HEAD], own[HEAD], 1e-6);   /* switches at 20: not blended yet */
+    CHECK(mat_equal(&K[RARM], &K[CHEST])); /* disabled since 12 */
+    CHECK(mat_equal(&K[RHAND], &K[CHEST]));
+    /* World matrices are not blended. */
+    CHECK(mat_equal(&amx_skeleton_instance_world_matrices(f.inst)[LARM], &M[LARM]));
+
+    /* Farther than the blend distance from the switch: no blend, own skin again. */
+    CHECK_RESULT(amx_skeleton_instance_set_distance(f.inst, 13.0f), AMX_OK);
+    amx_skeleton_instance_compute(f.inst, NULL);
+    CHECK_EQ_INT(amx_skeleton_instance_rebuilt_count(f.inst), 0);
+    CHECK_MAT(&K[LARM], own[LARM], 1e-6);
+    CHECK_MAT(&K[LHAND], own[LHAND], 1e-6);
+    fixture_free(&f);
+}
+
+/* A disabled root keeps its model and skin; its children follow it. */
+TEST(lod_disabled_root)
+{
+    amx_bone_desc b[2];
+    memset(b, 0, sizeof b);
+    b[0].name = "Root";
+    b[0].parent = -1;
+    b[0].lod_distance = 5.0f;
+    b[1].name = "Child";
+    b[1].parent = 0;
+    b[1].pos = amx_vec3_make(0, 1, 0);
+    amx_skeleton *s = NULL;
+    CHECK_RESULT(amx_skeleton_create(b, 2, NULL, &s, NULL), AMX_OK);
+    amx_skeleton_instance *inst = NULL;
+    CHECK_RESULT(amx_skeleton_instance_create(s, NULL, NULL, &inst), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_set_distance(inst, 6.0f), AMX_OK);
+    CHECK(!amx_skeleton_instance_bone_computed(inst, 0) && !amx_skeleton_instance_bone_computed(inst, 1));
+    amx_quat q = axis_angle(0, 0, 1, 90);
+    CHECK_RESULT(amx_transform_set_rot_quat(amx_skeleton_instance_bone(inst, 0), q), AMX_OK);
+    amx_mat34 rw = amx_mat34_translation(amx_vec3_make(0, 0, 7));
+    amx_skeleton_instance_compute(inst, &rw);
+    const amx_mat34 *M = amx_skeleton_instance_model_matrices(inst);
+    const amx_mat34 *W = amx_skeleton_instance_world_matrices(inst);
+    const amx_mat34 *K = amx_skeleton_instance_skin_matrices(inst);
+    CHECK_EQ_INT(amx_skeleton_instance_rebuilt_count(inst), 0);
+    CHECK_MAT(&M[0], h_identity(), 0);
+    CHECK_MAT(&K[0], h_identity(), 0);
+    CHECK_MAT(&W[0], h_translation(0, 0, 7), 0);
+    CHECK(mat_equal(&K[1], &K[0]) && mat_equal(&W[1], &W[0]));
+    /* Re-enabled: the rotation set while disabled is picked up. */
+    CHECK_RESULT(amx_skeleton_instance_set_distance(inst, 1.0f), AMX_OK);
+    amx_skeleton_instance_compute(inst, &rw);
+    CHECK_EQ_INT(amx_skeleton_instance_rebuilt_count(inst), 2);
+    CHECK_MAT(&M[0], h_rotation(q), 1e-6);
+    CHECK_MAT(&M[1], h_mul(h_rotation(q), h_translation(0, 1, 0)), 1e-6);
+    CHECK_MAT(&K[1], h_mul(h_mul(h_rotation(q), h_translation(0, 1, 0)), h_translation(0, -1, 0)), 1e-6);
+    amx_skeleton_instance_free(inst);
+    amx_skeleton_free(s);
+}
+
+/* Largest element change of any skin matrix over a distance sweep 0 -> 25. */
+static double sweep_max_jump(const amx_skeleton *s, float blend, const amx_quat *pose, float step)
+{
+    amx_skeleton_instance *inst = NULL;
+    amx_skeleton_instance_desc desc = {blend};
+    CHECK_RESULT(amx_skeleton_instance_create(s, &desc, NULL, &inst), AMX_OK);
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+        CHECK_RESULT(amx_transform_set_rot_quat(amx_skeleton_instance_bone(inst, i), pose[i]), AMX_OK);
+    amx_skeleton_instance_compute(inst, NULL);
+    amx_mat34 prev[HUMANOID_BONES];
+    memcpy(prev, amx_skeleton_instance_skin_matrices(inst), sizeof prev);
+    double worst = 0.0;
+    for (int n = 1; (float)n * step <= 25.0f; n++) {
+        CHECK_RESULT(amx_skeleton_instance_set_distance(inst, (float)n * step), AMX_OK);
+        amx_skeleton_instance_compute(inst, NULL);
+        const amx_mat34 *K = amx_skeleton_instance_skin_matrices(inst);
+        for (uint32_t i = 0; i < HUMANOID_BONES; i++) {
+            double jump = h_max_diff(&K[i], h_from(&prev[i]));
+            worst = jump > worst ? jump : worst;
+        }
+        memcpy(prev, K, sizeof prev);
+    }
+    amx_skeleton_instance_free(inst);
+    return worst;
+}
+
+TEST(lod_sweep_has_no_pop)
+{
+    amx_bone_desc b[HUMANOID_BONES];
+    lod_bones(b);
+    amx_skeleton *s = NULL;
+    CHECK_RESULT(amx_skeleton_create(b, HUMANOID_BONES, NULL, &s, NULL), AMX_OK);
+    uint64_t rng = amx_test_seed();
+    amx_quat pose[HUMANOID_BONES];
+    for (int i = 0; i < HUMANOID_BONES; i++)
+        pose[i] = amx_quat_normalize(amx_quat_make(amx_test_rand_float(&rng, -1, 1), amx_test_rand_float(&rng, -1, 1),
+                                                   amx_test_rand_float(&rng, -1, 1), amx_test_rand_float(&rng, -1, 1)));
+    /* Own skins K_own (everything computed, distance 0) and the largest
+     * difference D between a bone's and any ancestor's. */
+    amx_skeleton_instance *ref = NULL;
+    CHECK_RESULT(amx_skeleton_instance_create(s, NULL, NULL, &ref), AMX_OK);
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+        CHECK_RESULT(amx_transform_set_rot_quat(amx_skeleton_instance_bone(ref, i), pose[i]), AMX_OK);
+    amx_skeleton_instance_compute(ref, NULL);
+    const amx_mat34 *own = amx_skeleton_instance_skin_matrices(ref);
+    double d_max = 0.0;
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+        for (int32_t a = amx_skeleton_bone_parent(s, i); a >= 0; a = amx_skeleton_bone_parent(s, (uint32_t)a)) {
+            double d = h_max_diff(&own[i], h_from(&own[a]));
+            d_max = d > d_max ? d : d_max;
+        }
+    CHECK(d_max > 0.1);
+    /* S_i = (1-k) S_parent + k K_own with up to two blended levels (arm and
+     * hand switch together): |dS/dk| <= 3 D, and k moves by step / blend. */
+    const float step = 0.01f, blend = 0.5f;
+    double bound = (double)(step / blend) * 3.0 * d_max + 1e-5;
+    double blended = sweep_max_jump(s, blend, pose, step);
+    double popping = sweep_max_jump(s, -1.0f, pose, step);
+    CHECK_MSG(blended <= bound, "largest skin change per step %g > bound %g", blended, bound);
+    CHECK_MSG(popping > bound, "without the blend the switch pops: %g vs bound %g", popping, bound);
+    amx_skeleton_instance_free(ref);
+    amx_skeleton_free(s);
+}
+
+/* ---- per-frame evaluation allocates nothing ---- */
+
+TEST(frames_do_not_allocate)
+{
+    amx_test_allocator a;
+    amx_test_allocator_init(&a, 0);
+    amx_bone_desc b[HUMANOID_BONES];
+    lod_bones(b);
+    fixture f;
+    fixture_init(&f, "", b, 0.0f, &a.allocator);
+    CHECK_RESULT(amx_mixer_set_slot_animation(f.mixer, 0, f.run), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_animation(f.mixer, 1, f.shoot), AMX_OK);
+    CHECK_RESULT(amx_mixer_apply_template(f.mixer, 1, f.upper, false), AMX_OK);
+    CHECK_RESULT(amx_mixer_apply_template(f.mixer, 0, f.upper, true), AMX_OK);
+    long attempts = a.attempts, live = a.live_blocks;
+    CHECK_RESULT(amx_skeleton_instance_register(f.inst, f.mixer, ""), AMX_OK); /* registering: none either */
+    uint32_t rebuilt = 0;
+    for (int frame = 0; frame < 1000; frame++) {
+        float t = (float)frame / 60.0f;
+        CHECK_RESULT(amx_mixer_set_slot_time(f.mixer, 0, t), AMX_OK);
+        CHECK_RESULT(amx_mixer_set_slot_time(f.mixer, 1, t * 0.5f), AMX_OK);
+        CHECK_RESULT(amx_skeleton_instance_set_distance(f.inst, (float)(frame % 250) * 0.1f), AMX_OK);
+        amx_mixer_eval(f.mixer, AMX_EVAL_ALL);
+        amx_mat34 rw = amx_mat34_translation(amx_vec3_make(t, 0, 0));
+        amx_skeleton_instance_compute(f.inst, &rw);
+        rebuilt += amx_skeleton_instance_rebuilt_count(f.inst);
+    }
+    CHECK(rebuilt > 0);
+    CHECK_EQ_INT(a.attempts, attempts);
+    CHECK_EQ_INT(a.live_blocks, live);
+    fixture_free(&f);
+    CHECK_EQ_INT(a.live_blocks, 0);
+    CHECK_EQ_INT(a.live_bytes, 0);
+}
+
+TEST_MAIN(TEST_ENTRY(register_channels), TEST_ENTRY(upper_body_shoots_lower_body_runs), TEST_ENTRY(lod_disables_bones),
+          TEST_ENTRY(lod_before_register), TEST_ENTRY(lod_blend_formula), TEST_ENTRY(lod_disabled_root),
+          TEST_ENTRY(lod_sweep_has_no_pop), TEST_ENTRY(frames_do_not_allocate))
