@@ -113,7 +113,8 @@ typedef struct amx_track_desc {
  *   both present, quat tangents both or none (INVALID_ARGUMENT);
  * - times, values, tangents, angle-axis keys, TCB parameters and explicit range
  *   bounds finite (NON_FINITE); times strictly increasing (KEYS_NOT_INCREASING);
- * - a non-empty explicit range containing the keys (INVALID_RANGE);
+ * - a non-empty explicit range containing the keys, key span and range length
+ *   finite as floats (INVALID_RANGE);
  * - VALUE_RANGE: zero quaternions, zero axis with a nonzero angle, int keys
  *   beyond +-2^24 for interpolating kinds, TCB ease outside [0, 1], Bezier
  *   handles or TCB tangents that overflow a float.
