@@ -32,7 +32,7 @@ static amx_track *make_height_track(void)
 
 static amx_track *make_spin_track(void)
 {
-    /* Half a turn about Z in one second, linear (shortest-arc slerp). */
+    /* A quarter turn about Z in one second, linear (shortest-arc slerp). */
     static const float times[] = {0.0f, 1.0f};
     amx_quat keys[2];
     keys[0] = amx_quat_identity();
