@@ -452,6 +452,12 @@ TEST(setup_mixer_sets_every_slot)
     CHECK_RESULT(amx_playlist_set_template(&f.pl, 0, -1, false), AMX_OK);
     frame(&f, 1.5);
     CHECK_NEAR(amx_mixer_channel_weight(f.mixer, 0, f.channel), 1.0, 0);
+    /* like the original, a channel weight set by hand on a template-less slot stays */
+    CHECK_RESULT(amx_mixer_set_channel_weight(f.mixer, 0, f.channel, 0.5f), AMX_OK);
+    frame(&f, 1.5);
+    frame(&f, 1.6);
+    CHECK_NEAR(amx_mixer_channel_weight(f.mixer, 0, f.channel), 0.5, 0);
+    CHECK_RESULT(amx_mixer_set_channel_weight(f.mixer, 0, f.channel, 1.0f), AMX_OK);
     /* emptying a play list slot empties the mixer slot */
     CHECK_RESULT(amx_playlist_set_animation(&f.pl, 0, -1), AMX_OK);
     x = frame(&f, 1.75);

@@ -31,16 +31,18 @@ typedef struct amx_animation amx_animation;
 typedef struct amx_animation_desc {
     const char *name;                  /* copied; NULL or "" is an error */
     const char *const *track_names;    /* [track_count], copied, unique, non-empty */
-    amx_track *const *tracks;          /* [track_count], ownership taken on success */
+    amx_track *const *tracks;          /* [track_count], distinct, ownership taken on success */
     uint32_t track_count;
     bool has_min_end_time;             /* false: no minimum end time */
-    float min_end_time;                /* keeps the duration when tracks are shorter */
+    float min_end_time;                /* finite; keeps the duration when tracks are shorter */
 } amx_animation_desc;
 
 #define AMX_ANIMATION_MAX_TRACKS (1u << 20)
 
-/* AMX_ERR_INVALID_ARGUMENT for a missing name or NULL track, AMX_ERR_DUPLICATE_NAME
- * for two tracks of one name, AMX_ERR_NON_FINITE for a NaN min_end_time. */
+/* AMX_ERR_INVALID_ARGUMENT for a missing name or NULL track (or a bad allocator),
+ * AMX_ERR_DUPLICATE_NAME for two tracks of one name, AMX_ERR_NON_FINITE for a
+ * NaN or infinite min_end_time, AMX_ERR_LIMIT for more than
+ * AMX_ANIMATION_MAX_TRACKS tracks, AMX_ERR_OUT_OF_MEMORY. *out untouched on failure. */
 amx_result amx_animation_create(const amx_animation_desc *desc, const amx_allocator *allocator,
                                 amx_animation **out, amx_error *err);
 /* Frees the animation and its tracks; NULL is a no-op. Never free an animation
@@ -55,7 +57,8 @@ uint32_t amx_animation_track_count(const amx_animation *anim);
 /* Tracks are sorted by name (byte-wise). index < track_count. */
 const char *amx_animation_track_name(const amx_animation *anim, uint32_t index);
 const amx_track *amx_animation_track(const amx_animation *anim, uint32_t index);
-/* AMX_OK and *index, or AMX_ERR_NOT_FOUND (index untouched). O(log tracks). */
+/* AMX_OK and *index, or AMX_ERR_NOT_FOUND (index untouched). O(log tracks).
+ * AMX_ERR_INVALID_ARGUMENT for a NULL argument. */
 amx_result amx_animation_find_track(const amx_animation *anim, const char *name, uint32_t *index);
 
 #ifdef __cplusplus

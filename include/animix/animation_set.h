@@ -36,7 +36,10 @@ typedef struct amx_animation_set_desc {
 #define AMX_ANIMATION_SET_MAX_CHANNELS (1u << 20)
 
 /* AMX_ERR_INVALID_ARGUMENT (NULL entries), AMX_ERR_DUPLICATE_NAME (two animations
- * or two templates of one name), AMX_ERR_TYPE_MISMATCH (one channel, two types). */
+ * or two templates of one name, also one object given twice), AMX_ERR_TYPE_MISMATCH
+ * (one channel, two types), AMX_ERR_LIMIT (more than AMX_ANIMATION_SET_MAX_CHANNELS
+ * channels), AMX_ERR_OUT_OF_MEMORY. *out untouched on failure. Template entries
+ * that name no channel are kept and ignored by mixers. */
 amx_result amx_animation_set_create(const amx_animation_set_desc *desc, const amx_allocator *allocator,
                                     amx_animation_set **out, amx_error *err);
 /* Frees the set, its animations and templates; NULL is a no-op. */
@@ -52,9 +55,11 @@ const amx_weight_template *amx_animation_set_template(const amx_animation_set *s
 amx_result amx_animation_set_find_template(const amx_animation_set *set, const char *name, uint32_t *index);
 
 uint32_t amx_animation_set_channel_count(const amx_animation_set *set);
+/* NULL / AMX_TYPE_COUNT for channel >= channel_count. */
 const char *amx_animation_set_channel_name(const amx_animation_set *set, uint32_t channel);
 amx_type amx_animation_set_channel_type(const amx_animation_set *set, uint32_t channel);
-/* Channel id of name, or AMX_ERR_NOT_FOUND. O(log channels). */
+/* Channel id of name, or AMX_ERR_NOT_FOUND. O(log channels). The find functions
+ * return AMX_ERR_INVALID_ARGUMENT for a NULL set, name or output. */
 amx_result amx_animation_set_find_channel(const amx_animation_set *set, const char *name, uint32_t *channel);
 /* Same for the name prefix + suffix, without building the string (prefix may be NULL). */
 amx_result amx_animation_set_find_channel2(const amx_animation_set *set, const char *prefix, const char *suffix,

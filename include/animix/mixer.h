@@ -15,7 +15,7 @@
  * Evaluation of one channel with the active slots s (animation set, weight > 0),
  * in slot order, with contributions b_s = channel_weight[s] * slot_weight[s]:
  * - slots with b_s == 0 are skipped; a slot whose animation lacks the channel
- *   contributes the channel's default value;
+ *   contributes the channel's default value (its default track at t = 0);
  * - linear types: the seed's normalised formula, dst = v_0, then
  *   blend(dst, v_k, S/(S + b_k)), S += b_k - the weighted mean sum(b v)/sum(b);
  * - bool and string: the contributor whose weight exceeds the sum of all the
@@ -82,7 +82,9 @@ typedef struct amx_mixer_desc {
     uint32_t flags;               /* AMX_MIXER_* flags, default 0 */
 } amx_mixer_desc;
 
-/* desc may be NULL (all defaults). On success *out owns a new mixer. */
+/* desc may be NULL (all defaults). On success *out owns a new mixer.
+ * AMX_ERR_INVALID_ARGUMENT for an unknown quat_blend or flag; slots start empty
+ * with time 0 and weight 1. */
 amx_result amx_mixer_create(const amx_mixer_desc *desc, const amx_allocator *allocator, amx_mixer **out);
 void amx_mixer_free(amx_mixer *mixer);
 
@@ -101,7 +103,7 @@ typedef struct amx_channel_desc {
     bool detail;                    /* detail list (true) or global list (false) */
 } amx_channel_desc;
 
-/* Adds a channel: *out_id receives the set's channel id. The value is set to the
+/* Adds a channel: *out_id (may be NULL) receives the set's channel id. The value is set to the
  * default track's value and touched. A channel of the same id is replaced.
  * AMX_ERR_NO_ANIMATION_SET, AMX_ERR_NOT_FOUND (no animation of the set animates
  * the name: nothing added), AMX_ERR_TYPE_MISMATCH (value or default track type
@@ -144,8 +146,14 @@ float amx_mixer_channel_weight(const amx_mixer *mixer, uint32_t slot, uint32_t c
  * listed channel present in the mixer (1 - w when invert), 1 for the others.
  * AMX_ERR_INDEX_RANGE for a bad template index. */
 amx_result amx_mixer_apply_template(amx_mixer *mixer, uint32_t slot, uint32_t tpl, bool invert);
-/* Sets every channel weight of the slot back to 1. */
+/* Sets every channel weight of the slot back to 1 (and forgets the template). */
 amx_result amx_mixer_reset_template(amx_mixer *mixer, uint32_t slot);
+/* The template applied to the slot (-1: none; *invert receives its flag when
+ * invert is non-NULL). Applying the same template again, or resetting weights
+ * that are all 1, does nothing (a play list does both every frame); a channel
+ * added while a template is applied takes its template weight.
+ * amx_mixer_set_channel_weight makes the next apply or reset rewrite the weights. */
+int32_t amx_mixer_slot_template(const amx_mixer *mixer, uint32_t slot, bool *invert);
 
 /* Which channel lists amx_mixer_eval evaluates. */
 #define AMX_EVAL_GLOBAL 1u
@@ -157,7 +165,7 @@ amx_result amx_mixer_reset_template(amx_mixer *mixer, uint32_t slot);
 void amx_mixer_eval(amx_mixer *mixer, uint32_t lists);
 /* Evaluates the detail list once per frame: does nothing when frame equals the
  * frame of the previous call (so several objects sharing a mixer evaluate it
- * once). A negative frame always evaluates. */
+ * once). A negative frame always evaluates and forgets the previous frame. */
 void amx_mixer_eval_detail(amx_mixer *mixer, int64_t frame);
 /* Forces the blended evaluation of the given channels, ignoring enable flags
  * and lists. AMX_ERR_NOT_FOUND (nothing evaluated) if an id is absent. */
@@ -165,7 +173,8 @@ amx_result amx_mixer_eval_channels(amx_mixer *mixer, const uint32_t *channels, s
 
 /* The channels the current slots animate in one list (AMX_EVAL_GLOBAL or
  * AMX_EVAL_DETAIL), in channel-id order, enabled or not. The array belongs to
- * the mixer and changes with it. */
+ * the mixer and changes with it. Refreshes the lists first, as eval does (a
+ * channel leaving them is reset then); any other list value gives an empty list. */
 void amx_mixer_used_channels(amx_mixer *mixer, uint32_t list, const uint32_t **channels, size_t *count);
 
 #ifdef __cplusplus

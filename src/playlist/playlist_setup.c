@@ -22,10 +22,12 @@ static amx_result play_slot(amx_mixer *mixer, uint32_t s, const amx_playlist_slo
     amx_result r = amx_mixer_set_slot_time(mixer, s, time);
     if (r == AMX_OK)
         r = amx_mixer_set_slot_animation(mixer, s, (uint32_t)slot->animation);
-    if (r == AMX_OK)
-        r = slot->weight_template < 0 ? amx_mixer_reset_template(mixer, s)
-                                      : amx_mixer_apply_template(mixer, s, (uint32_t)slot->weight_template,
-                                                                 slot->invert_template);
+    /* Like the original, weights are reset only when the mixer slot has a
+     * template, so channel weights the user set on a template-less slot stay. */
+    if (r == AMX_OK && slot->weight_template >= 0)
+        r = amx_mixer_apply_template(mixer, s, (uint32_t)slot->weight_template, slot->invert_template);
+    else if (r == AMX_OK && amx_mixer_slot_template(mixer, s, NULL) >= 0)
+        r = amx_mixer_reset_template(mixer, s);
     if (r == AMX_OK)
         r = amx_mixer_set_slot_weight(mixer, s, weight);
     return r;

@@ -1,0 +1,185 @@
+/* Animations: named tracks sorted by name, with cached time range and loop flag.
+ *
+ * One allocation holds the object, the (name, track) entries and every string,
+ * so creation fails cleanly and freeing is a single call. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "animation/animation_internal.h"
+#include "internal.h"
+
+struct amx_animation {
+    amx_allocator allocator;
+    size_t block_size;          /* bytes of this block, for amx__free */
+    const char *name;
+    amx__named_track *entries;  /* [track_count], sorted by name (byte-wise) */
+    uint32_t track_count;
+    float begin, end;
+    bool loops;
+};
+
+/* Sizes of the single block: object, entries, then the strings. */
+typedef struct animation_layout {
+    size_t entries_at, strings_at, total;
+} animation_layout;
+
+static amx_result validate_desc(const amx_animation_desc *desc, amx_error *err)
+{
+    if (!desc->name || !desc->name[0])
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation: missing name");
+    if (desc->track_count > AMX_ANIMATION_MAX_TRACKS)
+        return amx__fail(err, AMX_ERR_LIMIT, "animation '%s': %u tracks, more than %u", desc->name,
+                         desc->track_count, AMX_ANIMATION_MAX_TRACKS);
+    if (desc->track_count > 0 && (!desc->track_names || !desc->tracks))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation '%s': missing track arrays", desc->name);
+    for (uint32_t i = 0; i < desc->track_count; i++) {
+        if (!desc->track_names[i] || !desc->track_names[i][0])
+            return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation '%s': track %u has no name", desc->name, i);
+        if (!desc->tracks[i])
+            return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation '%s': track '%s' is NULL", desc->name,
+                             desc->track_names[i]);
+    }
+    if (desc->has_min_end_time && !isfinite(desc->min_end_time))
+        return amx__fail(err, AMX_ERR_NON_FINITE, "animation '%s': min_end_time is not finite", desc->name);
+    return AMX_OK;
+}
+
+static bool compute_layout(const amx_animation_desc *desc, animation_layout *out)
+{
+    size_t offset = sizeof(amx_animation), strings;
+    if (!amx__strings_size(desc->name, desc->track_names, desc->track_count, &strings))
+        return false;
+    if (!amx__size_carve(&offset, (size_t)desc->track_count * sizeof(amx__named_track),
+                         _Alignof(amx__named_track), &out->entries_at))
+        return false;
+    if (!amx__size_carve(&offset, strings, 1, &out->strings_at))
+        return false;
+    out->total = offset;
+    return true;
+}
+
+static int compare_entries(const void *a, const void *b)
+{
+    return strcmp(((const amx__named_track *)a)->name, ((const amx__named_track *)b)->name);
+}
+
+/* begin/end over keyed (non-DEFAULT) tracks, then the minimum end time; loops
+ * when every track loops. */
+static void compute_range(amx_animation *anim, const amx_animation_desc *desc)
+{
+    bool any_keyed = false;
+    float begin = 0.0f, end = 0.0f;
+    anim->loops = true;
+    for (uint32_t i = 0; i < anim->track_count; i++) {
+        const amx_track *track = anim->entries[i].track;
+        if (!amx_track_loops(track))
+            anim->loops = false;
+        if (amx_track_get_kind(track) == AMX_TRACK_KIND_DEFAULT)
+            continue;
+        float b = amx_track_begin(track), e = amx_track_end(track);
+        begin = any_keyed ? fminf(begin, b) : b;
+        end = any_keyed ? fmaxf(end, e) : e;
+        any_keyed = true;
+    }
+    if (desc->has_min_end_time)
+        end = fmaxf(end, desc->min_end_time);
+    anim->begin = begin;
+    anim->end = end;
+}
+
+amx_result amx_animation_create(const amx_animation_desc *desc, const amx_allocator *allocator,
+                                amx_animation **out, amx_error *err)
+{
+    amx_allocator alloc;
+    animation_layout layout;
+    if (!desc || !out)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation: NULL desc or out");
+    if (!amx__allocator_resolve(allocator, &alloc))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation: allocator needs both alloc and free");
+    amx_result r = validate_desc(desc, err);
+    if (r != AMX_OK)
+        return r;
+    if (!compute_layout(desc, &layout))
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation '%s': size overflow", desc->name);
+    unsigned char *block = (unsigned char *)amx__alloc(&alloc, layout.total, _Alignof(max_align_t));
+    if (!block)
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation '%s': out of memory", desc->name);
+
+    amx_animation *anim = (amx_animation *)block;
+    char *strings = (char *)(block + layout.strings_at);
+    anim->allocator = alloc;
+    anim->block_size = layout.total;
+    anim->name = amx__string_append(&strings, desc->name);
+    anim->entries = (amx__named_track *)(block + layout.entries_at);
+    anim->track_count = desc->track_count;
+    for (uint32_t i = 0; i < desc->track_count; i++) {
+        anim->entries[i].name = amx__string_append(&strings, desc->track_names[i]);
+        anim->entries[i].track = desc->tracks[i];
+    }
+    if (anim->track_count > 1)
+        qsort(anim->entries, anim->track_count, sizeof *anim->entries, compare_entries);
+    for (uint32_t i = 1; i < anim->track_count; i++) {
+        if (strcmp(anim->entries[i - 1].name, anim->entries[i].name) == 0) {
+            r = amx__fail(err, AMX_ERR_DUPLICATE_NAME, "animation '%s': two tracks named '%s'", desc->name,
+                          anim->entries[i].name);
+            amx__free(&alloc, block, layout.total);
+            return r;
+        }
+    }
+    compute_range(anim, desc);
+    *out = anim;
+    return AMX_OK;
+}
+
+void amx_animation_free(amx_animation *anim)
+{
+    if (!anim)
+        return;
+    for (uint32_t i = 0; i < anim->track_count; i++)
+        amx_track_free(anim->entries[i].track);
+    amx_allocator alloc = anim->allocator;
+    amx__free(&alloc, anim, anim->block_size);
+}
+
+const char *amx_animation_name(const amx_animation *anim) { return anim ? anim->name : NULL; }
+
+float amx_animation_begin(const amx_animation *anim) { return anim ? anim->begin : 0.0f; }
+
+float amx_animation_end(const amx_animation *anim) { return anim ? anim->end : 0.0f; }
+
+bool amx_animation_loops(const amx_animation *anim) { return anim ? anim->loops : false; }
+
+uint32_t amx_animation_track_count(const amx_animation *anim) { return anim ? anim->track_count : 0u; }
+
+const char *amx_animation_track_name(const amx_animation *anim, uint32_t index)
+{
+    return anim && index < anim->track_count ? anim->entries[index].name : NULL;
+}
+
+const amx_track *amx_animation_track(const amx_animation *anim, uint32_t index)
+{
+    return anim && index < anim->track_count ? anim->entries[index].track : NULL;
+}
+
+amx_result amx_animation_find_track(const amx_animation *anim, const char *name, uint32_t *index)
+{
+    if (!anim || !name || !index)
+        return AMX_ERR_INVALID_ARGUMENT;
+    uint32_t lo = 0, hi = anim->track_count;
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2u;
+        int c = strcmp(anim->entries[mid].name, name);
+        if (c == 0) {
+            *index = mid;
+            return AMX_OK;
+        }
+        if (c < 0)
+            lo = mid + 1u;
+        else
+            hi = mid;
+    }
+    return AMX_ERR_NOT_FOUND;
+}
+
+const amx__named_track *amx__animation_entries(const amx_animation *anim) { return anim->entries; }

@@ -1,0 +1,306 @@
+/* Channel mixer evaluation: used-channel lists and the per-channel blend.
+ *
+ * Per channel, with the active slots in index order and b = channel weight *
+ * slot weight (b == 0 skipped, S = sum of the earlier b):
+ *   chain (all types but quaternions in weighted-sum mode):
+ *     acc = v_0;  acc = blend(acc, v_k, S / (S + b_k))   (= sum(b v) / sum(b) for linear types)
+ *   quaternion weighted sum:
+ *     acc = sum(b_k * align(q_k, acc)), result normalise(acc)
+ * A lone contributor is written unchanged; no contributor writes the rest value;
+ * AMX_MIXER_FILL_REST adds the rest value with weight 1 - S when S < 1.
+ * Weights are combined in double so that no product or sum of finite floats
+ * overflows. Nothing here allocates. */
+#include <math.h>
+
+#include "animation/animation_internal.h"
+#include "mixer/mixer_internal.h"
+
+/* The active slots of one evaluation (animation set, weight > 0), in index order. */
+typedef struct active_slots {
+    uint32_t count;
+    uint32_t slot[AMX_MIXER_SLOT_COUNT];
+    float time[AMX_MIXER_SLOT_COUNT];
+    double weight[AMX_MIXER_SLOT_COUNT];
+} active_slots;
+
+/* ---- used-channel lists ---- */
+
+/* Merge cursor over one slot's animation: its tracks' channel ids ascend. */
+typedef struct slot_tracks {
+    const uint32_t *channels;
+    const amx__named_track *entries;
+    uint32_t count, pos;
+} slot_tracks;
+
+static void open_slot_tracks(const amx_mixer *mixer, slot_tracks *slots)
+{
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+        slot_tracks *st = &slots[s];
+        int32_t anim = mixer->slot_animation[s];
+        st->pos = 0;
+        st->count = 0;
+        if (anim < 0)
+            continue;
+        const amx_animation *a = amx_animation_set_animation(mixer->set, (uint32_t)anim);
+        st->channels = amx__animation_set_track_channels(mixer->set, (uint32_t)anim);
+        st->entries = amx__animation_entries(a);
+        st->count = amx_animation_track_count(a);
+    }
+}
+
+/* Sets each slot's track for channel c (NULL when its animation lacks it; the
+ * cursor restarts when the track changes). True when some slot has a track.
+ * Channels must be visited in increasing id order. */
+static bool resolve_tracks(amx__mixer_channel *ch, uint32_t c, slot_tracks *slots)
+{
+    bool animated = false;
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+        slot_tracks *st = &slots[s];
+        const amx_track *track = NULL;
+        while (st->pos < st->count && st->channels[st->pos] < c)
+            st->pos++;
+        if (st->pos < st->count && st->channels[st->pos] == c) {
+            track = st->entries[st->pos].track;
+            animated = true;
+        }
+        if (track != ch->tracks[s]) {
+            ch->tracks[s] = track;
+            ch->cursors[s].key = 0;
+        }
+    }
+    return animated;
+}
+
+static uint32_t list_of(const amx__mixer_channel *ch) { return (ch->flags & AMX__CHANNEL_DETAIL) ? 1u : 0u; }
+
+/* Rebuilds the used lists; a channel leaving them is reset to its rest value. */
+static void refresh_used_lists(amx_mixer *mixer)
+{
+    slot_tracks slots[AMX_MIXER_SLOT_COUNT];
+    open_slot_tracks(mixer, slots);
+    mixer->used_count[0] = mixer->used_count[1] = 0;
+    for (uint32_t c = 0; c < mixer->channel_count; c++) {
+        amx__mixer_channel *ch = &mixer->channels[c];
+        if (!(ch->flags & AMX__CHANNEL_PRESENT))
+            continue;
+        if (resolve_tracks(ch, c, slots)) {
+            uint32_t list = list_of(ch);
+            ch->flags |= AMX__CHANNEL_LISTED;
+            mixer->used[list][mixer->used_count[list]++] = c;
+        } else if (ch->flags & AMX__CHANNEL_LISTED) {
+            ch->flags &= ~(uint32_t)AMX__CHANNEL_LISTED;
+            amx__mixer_write(ch, &ch->rest);
+        }
+    }
+    mixer->lists_dirty = false;
+    mixer->to_eval_dirty = true;
+}
+
+static void refresh_eval_lists(amx_mixer *mixer)
+{
+    const uint32_t enabled = AMX__CHANNEL_ENABLED | AMX__CHANNEL_LOD;
+    for (uint32_t list = 0; list < AMX__LIST_COUNT; list++) {
+        uint32_t n = 0;
+        for (uint32_t i = 0; i < mixer->used_count[list]; i++) {
+            uint32_t c = mixer->used[list][i];
+            if ((mixer->channels[c].flags & enabled) == enabled)
+                mixer->to_eval[list][n++] = c;
+        }
+        mixer->to_eval_count[list] = n;
+    }
+    mixer->to_eval_dirty = false;
+}
+
+void amx__mixer_refresh(amx_mixer *mixer)
+{
+    if (mixer->lists_dirty)
+        refresh_used_lists(mixer);
+    if (mixer->to_eval_dirty)
+        refresh_eval_lists(mixer);
+}
+
+/* ---- blending ---- */
+
+static uint32_t collect_active_slots(const amx_mixer *mixer, active_slots *act)
+{
+    act->count = 0;
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+        if (mixer->slot_animation[s] < 0 || !(mixer->slot_weight[s] > 0.0f))
+            continue;
+        act->slot[act->count] = s;
+        act->time[act->count] = mixer->slot_time[s];
+        act->weight[act->count] = (double)mixer->slot_weight[s];
+        act->count++;
+    }
+    return act->count;
+}
+
+/* Value of the channel's track for slot s at time t (the rest value without a track). */
+static void sample_slot(amx__mixer_channel *ch, uint32_t s, float t, amx_value *out)
+{
+    const amx_track *track = ch->tracks[s];
+    if (!track || amx_track_eval(track, t, &ch->cursors[s], out) != AMX_OK)
+        *out = ch->rest;
+}
+
+/* The seed's chained normalised blend through amx_value_blend. */
+static void blend_chain(amx__mixer_channel *ch, const active_slots *act, bool fill_rest)
+{
+    amx_value acc, sample;
+    double sum = 0.0;
+    for (uint32_t i = 0; i < act->count; i++) {
+        uint32_t s = act->slot[i];
+        double b = (double)ch->weights[s] * act->weight[i];
+        if (b == 0.0)
+            continue;
+        if (sum == 0.0) {
+            sample_slot(ch, s, act->time[i], &acc);
+        } else {
+            sample_slot(ch, s, act->time[i], &sample);
+            (void)amx_value_blend(&acc, &sample, (float)(sum / (sum + b)));
+        }
+        sum += b;
+    }
+    if (sum == 0.0)
+        acc = ch->rest;
+    else if (fill_rest && sum < 1.0)
+        (void)amx_value_blend(&acc, &ch->rest, (float)sum);
+    amx__mixer_write(ch, &acc);
+}
+
+/* Running weighted quaternion sum, in double. */
+typedef struct quat_sum {
+    double x, y, z, w, weight;
+    amx_quat first;
+    uint32_t count;
+} quat_sum;
+
+/* Adds b * q, q moved to the hemisphere of the sum so far (of the first
+ * contributor while the sum is ~zero). */
+static void quat_sum_add(quat_sum *acc, amx_quat q, double b)
+{
+    if (acc->count == 0)
+        acc->first = q;
+    double norm2 = acc->x * acc->x + acc->y * acc->y + acc->z * acc->z + acc->w * acc->w;
+    double dot = acc->x * (double)q.x + acc->y * (double)q.y + acc->z * (double)q.z + acc->w * (double)q.w;
+    if (!(norm2 > 1e-24 * acc->weight * acc->weight))
+        dot = (double)amx_quat_dot(acc->first, q);
+    if (dot < 0.0)
+        b = -b;
+    acc->x += b * (double)q.x;
+    acc->y += b * (double)q.y;
+    acc->z += b * (double)q.z;
+    acc->w += b * (double)q.w;
+    acc->weight += fabs(b);
+    acc->count++;
+}
+
+/* normalise(sum), in double; a zero sum (only zero quaternions) gives the identity. */
+static amx_quat quat_sum_result(const quat_sum *acc)
+{
+    double norm2 = acc->x * acc->x + acc->y * acc->y + acc->z * acc->z + acc->w * acc->w;
+    if (!(norm2 > 0.0) || !isfinite(norm2))
+        return amx_quat_identity();
+    double inv = 1.0 / sqrt(norm2);
+    amx_quat q = {(float)(acc->x * inv), (float)(acc->y * inv), (float)(acc->z * inv), (float)(acc->w * inv)};
+    return q;
+}
+
+/* Order-independent quaternion blend: normalised sum of hemisphere-aligned b * q. */
+static void blend_quat_sum(amx__mixer_channel *ch, const active_slots *act, bool fill_rest)
+{
+    quat_sum acc = {0.0, 0.0, 0.0, 0.0, 0.0, {0.0f, 0.0f, 0.0f, 1.0f}, 0u};
+    amx_value sample;
+    for (uint32_t i = 0; i < act->count; i++) {
+        uint32_t s = act->slot[i];
+        double b = (double)ch->weights[s] * act->weight[i];
+        if (b == 0.0)
+            continue;
+        sample_slot(ch, s, act->time[i], &sample);
+        quat_sum_add(&acc, sample.as.q, b);
+    }
+    if (acc.count == 0) {
+        amx__mixer_write(ch, &ch->rest);
+        return;
+    }
+    if (fill_rest && acc.weight < 1.0)
+        quat_sum_add(&acc, ch->rest.as.q, 1.0 - acc.weight);
+    amx_value out;
+    out.type = AMX_TYPE_QUAT;
+    out.as.q = acc.count == 1 ? acc.first : quat_sum_result(&acc);
+    amx__mixer_write(ch, &out);
+}
+
+static void blend_channel(amx__mixer_channel *ch, const active_slots *act, bool fill_rest)
+{
+    if (ch->flags & AMX__CHANNEL_QUAT_SUM)
+        blend_quat_sum(ch, act, fill_rest);
+    else
+        blend_chain(ch, act, fill_rest);
+}
+
+static void eval_ids(amx_mixer *mixer, const uint32_t *ids, size_t count, const active_slots *act)
+{
+    bool fill_rest = (mixer->flags & AMX_MIXER_FILL_REST) != 0;
+    for (size_t i = 0; i < count; i++)
+        blend_channel(&mixer->channels[ids[i]], act, fill_rest);
+}
+
+/* ---- public evaluation ---- */
+
+void amx_mixer_eval(amx_mixer *mixer, uint32_t lists)
+{
+    active_slots act;
+    if (!mixer || !mixer->set)
+        return;
+    amx__mixer_refresh(mixer);
+    if (collect_active_slots(mixer, &act) == 0)
+        return;
+    if (lists & AMX_EVAL_GLOBAL)
+        eval_ids(mixer, mixer->to_eval[0], mixer->to_eval_count[0], &act);
+    if (lists & AMX_EVAL_DETAIL)
+        eval_ids(mixer, mixer->to_eval[1], mixer->to_eval_count[1], &act);
+}
+
+void amx_mixer_eval_detail(amx_mixer *mixer, int64_t frame)
+{
+    if (!mixer)
+        return;
+    if (frame >= 0 && mixer->has_detail_frame && mixer->detail_frame == frame)
+        return;
+    mixer->has_detail_frame = frame >= 0;
+    mixer->detail_frame = frame;
+    amx_mixer_eval(mixer, AMX_EVAL_DETAIL);
+}
+
+amx_result amx_mixer_eval_channels(amx_mixer *mixer, const uint32_t *channels, size_t count)
+{
+    active_slots act;
+    if (!mixer || (count > 0 && !channels))
+        return AMX_ERR_INVALID_ARGUMENT;
+    for (size_t i = 0; i < count; i++)
+        if (!amx_mixer_has_channel(mixer, channels[i]))
+            return AMX_ERR_NOT_FOUND;
+    if (!mixer->set)
+        return AMX_OK;
+    amx__mixer_refresh(mixer);
+    if (collect_active_slots(mixer, &act) > 0)
+        eval_ids(mixer, channels, count, &act);
+    return AMX_OK;
+}
+
+void amx_mixer_used_channels(amx_mixer *mixer, uint32_t list, const uint32_t **channels, size_t *count)
+{
+    const uint32_t *ids = NULL;
+    size_t n = 0;
+    if (mixer && (list == AMX_EVAL_GLOBAL || list == AMX_EVAL_DETAIL)) {
+        amx__mixer_refresh(mixer);
+        uint32_t index = list == AMX_EVAL_DETAIL ? 1u : 0u;
+        ids = mixer->used[index];
+        n = mixer->used_count[index];
+    }
+    if (channels)
+        *channels = ids;
+    if (count)
+        *count = n;
+}

@@ -1,0 +1,86 @@
+/* Internal layout of the channel mixer, shared by mixer.c (setup, slots,
+ * channels) and mixer_eval.c (used-channel lists and blending). Not installed.
+ *
+ * Channels are a flat array indexed by the set's channel id, allocated once per
+ * animation set together with the four id lists (used / to-evaluate, global /
+ * detail) in a single block. Each channel keeps, per slot, the resolved track
+ * (NULL: the slot's animation lacks the channel, it contributes the rest
+ * value), a track cursor and the channel weight, so evaluation is a loop over
+ * flat data that never allocates. */
+#ifndef AMX_MIXER_INTERNAL_H
+#define AMX_MIXER_INTERNAL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "animix/mixer.h"
+#include "internal.h"
+
+enum {
+    AMX__CHANNEL_PRESENT = 1u << 0,  /* added to the mixer */
+    AMX__CHANNEL_DETAIL = 1u << 1,   /* detail list (else global) */
+    AMX__CHANNEL_ENABLED = 1u << 2,  /* user enable flag */
+    AMX__CHANNEL_LOD = 1u << 3,      /* LOD enable flag */
+    AMX__CHANNEL_LISTED = 1u << 4,   /* in a used-channel list */
+    AMX__CHANNEL_QUAT_SUM = 1u << 5  /* quaternion blended as a normalised weighted sum */
+};
+
+/* What a slot's channel weights hold, so that re-applying the same template or
+ * resetting untouched weights (a play list does both every frame) costs nothing. */
+enum {
+    AMX__WEIGHTS_DEFAULT = 0,  /* every weight is 1 */
+    AMX__WEIGHTS_TEMPLATE = 1, /* exactly slot_template (inverted or not) */
+    AMX__WEIGHTS_CUSTOM = 2    /* changed by amx_mixer_set_channel_weight */
+};
+
+/* List indices: 0 global, 1 detail (AMX_EVAL_GLOBAL / AMX_EVAL_DETAIL bits). */
+#define AMX__LIST_COUNT 2
+
+typedef struct amx__mixer_channel {
+    const amx_track *tracks[AMX_MIXER_SLOT_COUNT]; /* per slot; NULL: contributes rest */
+    amx_track_cursor cursors[AMX_MIXER_SLOT_COUNT];
+    float weights[AMX_MIXER_SLOT_COUNT];           /* per-slot channel weights, >= 0 */
+    amx_value *value;                              /* driven value */
+    amx_animatable *owner;                         /* may be NULL */
+    uint32_t value_index;
+    uint32_t flags;                                /* AMX__CHANNEL_* */
+    amx_value rest;                                /* default track evaluated at t = 0 */
+} amx__mixer_channel;
+
+struct amx_mixer {
+    amx_allocator allocator;
+    const amx_animation_set *set;
+    amx_quat_blend quat_blend;
+    uint32_t flags;                              /* AMX_MIXER_* */
+    uint32_t channel_count;                      /* the set's */
+    size_t block_size;
+    amx__mixer_channel *channels;                /* [channel_count]; start of the block */
+    uint32_t *used[AMX__LIST_COUNT];             /* [channel_count] each, channel-id order */
+    uint32_t *to_eval[AMX__LIST_COUNT];          /* listed and enabled subset of used */
+    uint32_t used_count[AMX__LIST_COUNT];
+    uint32_t to_eval_count[AMX__LIST_COUNT];
+    int32_t slot_animation[AMX_MIXER_SLOT_COUNT]; /* animation index, -1 when empty */
+    float slot_time[AMX_MIXER_SLOT_COUNT];
+    float slot_weight[AMX_MIXER_SLOT_COUNT];
+    int32_t slot_template[AMX_MIXER_SLOT_COUNT];  /* template applied last, -1 none */
+    bool slot_template_invert[AMX_MIXER_SLOT_COUNT];
+    uint8_t slot_weights_state[AMX_MIXER_SLOT_COUNT]; /* AMX__WEIGHTS_* */
+    bool lists_dirty;                            /* slot animations or channels changed */
+    bool to_eval_dirty;                          /* enable flags changed */
+    bool has_detail_frame;
+    int64_t detail_frame;
+};
+
+/* Writes v into the channel's value and touches it on its animatable. */
+static inline void amx__mixer_write(amx__mixer_channel *ch, const amx_value *v)
+{
+    *ch->value = *v;
+    if (ch->owner)
+        amx_animatable_touch(ch->owner, ch->value_index);
+}
+
+/* Rebuilds whatever is dirty: used-channel lists (resolving per-slot tracks and
+ * resetting channels that leave the lists), then the to-evaluate lists. */
+void amx__mixer_refresh(amx_mixer *mixer);
+
+#endif /* AMX_MIXER_INTERNAL_H */
