@@ -103,6 +103,9 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/animixConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/animixConfig.cmake ${PROJECT_BINARY_DIR}/animixConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animix)
+# The .pc file finds its prefix relative to itself, so the install is relocatable.
+file(RELATIVE_PATH AMX_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+string(REGEX REPLACE "/$" "" AMX_PC_TO_PREFIX "${AMX_PC_TO_PREFIX}")
 configure_file(cmake/animix.pc.in ${PROJECT_BINARY_DIR}/animix.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/animix.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

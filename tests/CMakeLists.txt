@@ -36,3 +36,8 @@ target_include_directories(header_check PRIVATE ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(header_check PRIVATE $<$<COMPILE_LANGUAGE:C>:${AMX_C_WARNINGS}>
   $<$<COMPILE_LANGUAGE:CXX>:${AMX_CXX_WARNINGS}>)
 add_test(NAME header_check COMMAND header_check)
+
+# The installed library works from an outside project (CMake package and pkg-config).
+add_test(NAME install_consumer
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER})
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
