@@ -9,63 +9,11 @@
 
 #include "animix/track.h"
 #include "harness.h"
+#include "track_helpers.h"
 
 #define PI_D 3.14159265358979323846
 
 /* ---- helpers ---- */
-
-static amx_track_desc keyed(amx_track_kind kind, amx_type type, uint32_t n, const float *times)
-{
-    amx_track_desc d;
-    memset(&d, 0, sizeof d);
-    d.kind = kind;
-    d.type = type;
-    d.key_count = n;
-    d.times = times;
-    return d;
-}
-
-static amx_track *make(const amx_track_desc *d)
-{
-    amx_track *t = NULL;
-    amx_error err;
-    memset(&err, 0, sizeof err);
-    amx_result r = amx_track_create(d, NULL, &t, &err);
-    CHECK_MSG(r == AMX_OK, "amx_track_create: %s (%s)", amx_result_name(r), err.message);
-    return t;
-}
-
-static amx_value eval_at(const amx_track *t, float time)
-{
-    amx_value v;
-    memset(&v, 0xAB, sizeof v);
-    CHECK_RESULT(amx_track_eval(t, time, NULL, &v), AMX_OK);
-    return v;
-}
-
-static float eval_f(const amx_track *t, float time) { return eval_at(t, time).as.f; }
-
-static amx_quat eval_q(const amx_track *t, float time)
-{
-    amx_value v = eval_at(t, time);
-    CHECK_EQ_INT(v.type, AMX_TYPE_QUAT);
-    return v.as.q;
-}
-
-static void expect_fail(const amx_track_desc *d, amx_result code, const char *needle)
-{
-    amx_test_allocator ta;
-    amx_test_allocator_init(&ta, 0);
-    amx_track *out = NULL;
-    amx_error err;
-    memset(&err, 0, sizeof err);
-    CHECK_RESULT(amx_track_create(d, &ta.allocator, &out, &err), code);
-    CHECK(out == NULL);
-    CHECK_EQ_INT(err.code, code);
-    if (needle)
-        CHECK_MSG(strstr(err.message, needle) != NULL, "message \"%s\" lacks \"%s\"", err.message, needle);
-    CHECK_EQ_INT(ta.live_blocks, 0);
-}
 
 /* Rotation angle about Z of q, from the image of (1, 0, 0), in (-pi, pi]. */
 static double z_angle(amx_quat q)
