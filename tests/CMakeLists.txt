@@ -38,6 +38,11 @@ target_compile_options(header_check PRIVATE $<$<COMPILE_LANGUAGE:C>:${AMX_C_WARN
 add_test(NAME header_check COMMAND header_check)
 
 # The installed library works from an outside project (CMake package and pkg-config).
+set(AMX_CONSUMER_FLAGS "")
+if(AMX_SANITIZE)
+  set(AMX_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
 add_test(NAME install_consumer
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER})
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER}
+    "${AMX_CONSUMER_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
