@@ -674,6 +674,19 @@ TEST(template_bookkeeping)
     CHECK_RESULT(amx_mixer_reset_template(mixer, 2), AMX_OK);
     CHECK_NEAR(amx_mixer_channel_weight(mixer, 2, gid), 1.0, 0.0);
     CHECK_EQ_INT(amx_mixer_slot_template(mixer, 8, NULL), -1);
+    /* a template outside the set, by channel name; unknown names ignored */
+    const char *ext_names[3] = {"f", "g", "nope"};
+    float ext_w[3] = {0.0f, 0.75f, 0.5f};
+    amx_weight_template *ext = fx_template("ext", 3, ext_names, ext_w);
+    CHECK_RESULT(amx_mixer_apply_weights(mixer, 3, ext, true), AMX_OK);
+    CHECK_NEAR(amx_mixer_channel_weight(mixer, 3, fid), 1.0, 0.0);
+    CHECK_NEAR(amx_mixer_channel_weight(mixer, 3, gid), 0.25, 0.0);
+    CHECK_EQ_INT(amx_mixer_slot_template(mixer, 3, NULL), -1);
+    CHECK_RESULT(amx_mixer_reset_template(mixer, 3), AMX_OK);
+    CHECK_NEAR(amx_mixer_channel_weight(mixer, 3, gid), 1.0, 0.0);
+    CHECK_RESULT(amx_mixer_apply_weights(mixer, 8, ext, false), AMX_ERR_INDEX_RANGE);
+    CHECK_RESULT(amx_mixer_apply_weights(mixer, 0, NULL, false), AMX_ERR_INVALID_ARGUMENT);
+    amx_weight_template_free(ext);
     amx_mixer_free(mixer);
     amx_animation_set_free(set);
 }

@@ -146,6 +146,11 @@ float amx_mixer_channel_weight(const amx_mixer *mixer, uint32_t slot, uint32_t c
  * listed channel present in the mixer (1 - w when invert), 1 for the others.
  * AMX_ERR_INDEX_RANGE for a bad template index. */
 amx_result amx_mixer_apply_template(amx_mixer *mixer, uint32_t slot, uint32_t tpl, bool invert);
+/* Same as apply_template for a template that is not in the mixer's set (one
+ * built at run time, e.g. with amx_weight_template_from_subtree): its channels
+ * are looked up by name (O(entries log channels); not for every frame). The
+ * template is only read during the call. */
+amx_result amx_mixer_apply_weights(amx_mixer *mixer, uint32_t slot, const amx_weight_template *tpl, bool invert);
 /* Sets every channel weight of the slot back to 1 (and forgets the template). */
 amx_result amx_mixer_reset_template(amx_mixer *mixer, uint32_t slot);
 /* The template applied to the slot (-1: none; *invert receives its flag when

@@ -364,6 +364,28 @@ amx_result amx_mixer_apply_template(amx_mixer *mixer, uint32_t slot, uint32_t tp
     return AMX_OK;
 }
 
+amx_result amx_mixer_apply_weights(amx_mixer *mixer, uint32_t slot, const amx_weight_template *tpl, bool invert)
+{
+    if (bad_slot(mixer, slot) || !tpl)
+        return mixer && tpl ? AMX_ERR_INDEX_RANGE : AMX_ERR_INVALID_ARGUMENT;
+    if (!mixer->set)
+        return AMX_ERR_NO_ANIMATION_SET;
+    reset_slot_weights(mixer, slot);
+    for (uint32_t e = 0, n = amx_weight_template_count(tpl); e < n; e++) {
+        uint32_t channel;
+        if (amx_animation_set_find_channel(mixer->set, amx_weight_template_channel(tpl, e), &channel) != AMX_OK)
+            continue;
+        amx__mixer_channel *ch = find_channel(mixer, channel);
+        float w = amx_weight_template_weight(tpl, e);
+        if (ch)
+            ch->weights[slot] = invert ? 1.0f - w : w;
+    }
+    mixer->slot_template[slot] = -1;
+    mixer->slot_template_invert[slot] = false;
+    mixer->slot_weights_state[slot] = AMX__WEIGHTS_CUSTOM; /* not a template of the set */
+    return AMX_OK;
+}
+
 amx_result amx_mixer_reset_template(amx_mixer *mixer, uint32_t slot)
 {
     if (bad_slot(mixer, slot))

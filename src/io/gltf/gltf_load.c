@@ -1,0 +1,268 @@
+/* glTF entry points: container detection, JSON parsing, the asset check,
+ * then nodes, animations and skins into one amx_asset. Any failure frees
+ * everything built so far (no partial asset, *out untouched). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gltf_internal.h"
+
+static void resolve_options(const amx_gltf_options *in, amx_gltf_options *out)
+{
+    memset(out, 0, sizeof *out);
+    if (in)
+        *out = *in;
+    if (out->max_nodes == 0)
+        out->max_nodes = AMX_GLTF_DEFAULT_MAX_NODES;
+    if (out->max_keys == 0)
+        out->max_keys = AMX_GLTF_DEFAULT_MAX_KEYS;
+    if (out->max_file_size == 0)
+        out->max_file_size = AMX_GLTF_DEFAULT_MAX_FILE_SIZE;
+}
+
+/* Offset of the first byte after a UTF-8 byte order mark and blanks. */
+static size_t text_start(const unsigned char *p, size_t size)
+{
+    size_t i = size >= 3 && p[0] == 0xEF && p[1] == 0xBB && p[2] == 0xBF ? 3 : 0;
+    while (i < size && (p[i] == ' ' || p[i] == '\t' || p[i] == '\r' || p[i] == '\n'))
+        i++;
+    return i;
+}
+
+static amx_result parse_json(amx_gltf_doc *d, const unsigned char *text, size_t size)
+{
+    size_t start = text_start(text, size);
+    const char *json = (const char *)text + start, *end = NULL;
+    d->root = cJSON_ParseWithLengthOpts(json, size - start, &end, 0);
+    if (!d->root) {
+        size_t at = end && end >= json ? (size_t)(end - json) + start : start;
+        return amx__fail(d->err, AMX_ERR_PARSE, "JSON syntax error at byte %zu", at);
+    }
+    if (!cJSON_IsObject(d->root))
+        return amx__fail(d->err, AMX_ERR_INVALID_DATA, "document: the JSON root is not an object");
+    return AMX_OK;
+}
+
+/* "major.minor" -> major * 1000 + minor; false when malformed. */
+static bool parse_version(const char *s, long *out)
+{
+    char *end;
+    long major = strtol(s, &end, 10);
+    if (end == s || *end != '.' || major < 0 || major > 1000)
+        return false;
+    const char *minor_at = end + 1;
+    long minor = strtol(minor_at, &end, 10);
+    if (end == minor_at || *end != 0 || minor < 0 || minor > 999)
+        return false;
+    *out = major * 1000 + minor;
+    return true;
+}
+
+/* asset.version must be 2.x and asset.minVersion (if any) at most 2.0. */
+static amx_result check_asset(amx_gltf_doc *d)
+{
+    const cJSON *asset = cJSON_GetObjectItemCaseSensitive(d->root, "asset");
+    if (!cJSON_IsObject(asset))
+        return amx__fail(d->err, AMX_ERR_INVALID_DATA, "document: no 'asset' object");
+    const char *version = NULL, *min_version = NULL;
+    amx_result r = amx__gltf_string(d, asset, "version", &version, "asset");
+    if (r == AMX_OK)
+        r = amx__gltf_string(d, asset, "minVersion", &min_version, "asset");
+    if (r != AMX_OK)
+        return r;
+    long v = 0, mv = 0;
+    if (!version || !parse_version(version, &v))
+        return amx__fail(d->err, AMX_ERR_INVALID_DATA, "asset: missing or malformed 'version'");
+    if (min_version && !parse_version(min_version, &mv))
+        return amx__fail(d->err, AMX_ERR_INVALID_DATA, "asset: malformed 'minVersion'");
+    if (v / 1000 != 2 || (min_version && mv > 2000))
+        return amx__fail(d->err, AMX_ERR_BAD_VERSION, "asset: glTF version %.16s%s%.16s, only 2.0 is supported",
+                         version, min_version ? ", minVersion " : "", min_version ? min_version : "");
+    return AMX_OK;
+}
+
+static amx_result open_container(amx_gltf_doc *d, const unsigned char *data, size_t size)
+{
+    if (size == 0)
+        return amx__fail(d->err, AMX_ERR_TRUNCATED, "document: no data");
+    if (amx__gltf_looks_glb(data, size)) {
+        amx_gltf_glb glb;
+        amx_result r = amx__gltf_glb_parse(data, size, &glb, d->err);
+        if (r != AMX_OK)
+            return r;
+        d->is_glb = true;
+        d->bin = glb.bin;
+        d->bin_size = glb.bin_size;
+        return parse_json(d, glb.json, glb.json_size);
+    }
+    size_t start = text_start(data, size);
+    if (start < size && data[start] != '{')
+        return amx__fail(d->err, AMX_ERR_BAD_MAGIC, "document: neither glTF JSON nor a GLB container");
+    return parse_json(d, data, size);
+}
+
+static amx_result open_document(amx_gltf_doc *d, const unsigned char *data, size_t size)
+{
+    amx_result r = open_container(d, data, size);
+    if (r == AMX_OK)
+        r = check_asset(d);
+    if (r == AMX_OK)
+        r = amx__gltf_table(d, "accessors", &d->accessors, &d->accessor_count);
+    if (r == AMX_OK)
+        r = amx__gltf_table(d, "bufferViews", &d->views, &d->view_count);
+    if (r == AMX_OK)
+        r = amx__gltf_table(d, "meshes", &d->meshes, &d->mesh_count);
+    if (r == AMX_OK)
+        r = amx__gltf_buffers_init(d);
+    if (r == AMX_OK)
+        r = amx__gltf_nodes_load(d);
+    return r;
+}
+
+static void close_document(amx_gltf_doc *d)
+{
+    amx__gltf_nodes_free(d);
+    amx__gltf_buffers_free(d);
+    amx__gltf_free_array(d, (void *)d->accessors, d->accessor_count, sizeof *d->accessors);
+    amx__gltf_free_array(d, (void *)d->views, d->view_count, sizeof *d->views);
+    amx__gltf_free_array(d, (void *)d->meshes, d->mesh_count, sizeof *d->meshes);
+    cJSON_Delete(d->root);
+    d->root = NULL;
+}
+
+/* What the asset is made of, owned until amx_asset_create succeeds. */
+typedef struct asset_parts {
+    amx_animation **animations;
+    uint32_t animation_count;
+    amx_animation_set *set;
+    amx_skeleton **skeletons;
+    char **skeleton_names;
+    size_t *skeleton_name_sizes;
+    uint32_t skeleton_count;
+} asset_parts;
+
+static void parts_free(amx_gltf_doc *d, asset_parts *p, bool free_objects)
+{
+    if (free_objects) {
+        if (p->set)
+            amx_animation_set_free(p->set);
+        else
+            for (uint32_t i = 0; i < p->animation_count; i++)
+                amx_animation_free(p->animations[i]);
+        for (uint32_t i = 0; i < p->skeleton_count; i++)
+            amx_skeleton_free(p->skeletons[i]);
+    }
+    amx__gltf_free_array(d, p->animations, p->animation_count, sizeof *p->animations);
+    amx__gltf_free_array(d, p->skeletons, p->skeleton_count, sizeof *p->skeletons);
+    amx__gltf_free_names(d, p->skeleton_names, p->skeleton_name_sizes, p->skeleton_count);
+}
+
+static amx_result make_set(amx_gltf_doc *d, asset_parts *p)
+{
+    amx_animation_set_desc desc;
+    memset(&desc, 0, sizeof desc);
+    desc.animations = p->animations;
+    desc.animation_count = p->animation_count;
+    amx_error inner = {AMX_OK, ""};
+    amx_result r = amx_animation_set_create(&desc, &d->alloc, &p->set, &inner);
+    return r == AMX_OK ? AMX_OK : amx__gltf_wrap(d, r, &inner, "animation set");
+}
+
+static amx_result make_asset(amx_gltf_doc *d, asset_parts *p, amx_asset **out)
+{
+    amx_asset_desc desc;
+    memset(&desc, 0, sizeof desc);
+    desc.set = p->set;
+    desc.skeletons = p->skeletons;
+    desc.skeleton_names = (const char *const *)p->skeleton_names;
+    desc.skeleton_count = p->skeleton_count;
+    amx_error inner = {AMX_OK, ""};
+    amx_result r = amx_asset_create(&desc, &d->alloc, out, &inner);
+    return r == AMX_OK ? AMX_OK : amx__gltf_wrap(d, r, &inner, "asset");
+}
+
+static amx_result build_asset(amx_gltf_doc *d, amx_asset **out)
+{
+    asset_parts p;
+    memset(&p, 0, sizeof p);
+    amx_result r = amx__gltf_animations_build(d, &p.animations, &p.animation_count);
+    if (r == AMX_OK)
+        r = amx__gltf_skins_build(d, &p.skeletons, &p.skeleton_names, &p.skeleton_name_sizes, &p.skeleton_count);
+    if (r == AMX_OK)
+        r = make_set(d, &p);
+    if (r == AMX_OK)
+        r = make_asset(d, &p, out);
+    parts_free(d, &p, r != AMX_OK);
+    return r;
+}
+
+amx_result amx_gltf_load(const void *data, size_t size, const amx_gltf_options *options,
+                         const amx_allocator *allocator, amx_asset **out, amx_error *err)
+{
+    amx_gltf_doc d;
+    memset(&d, 0, sizeof d);
+    d.err = err;
+    if (!out || (!data && size > 0))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF: NULL data or out");
+    if (!amx__allocator_resolve(allocator, &d.alloc))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF: allocator needs both alloc and free");
+    resolve_options(options, &d.opt);
+    if (size > d.opt.max_file_size)
+        return amx__fail(err, AMX_ERR_LIMIT, "glTF: %zu bytes, more than max_file_size %zu", size,
+                         d.opt.max_file_size);
+    amx_asset *asset = NULL;
+    amx_result r = open_document(&d, (const unsigned char *)data, size);
+    if (r == AMX_OK)
+        r = build_asset(&d, &asset);
+    close_document(&d);
+    if (r == AMX_OK)
+        *out = asset;
+    return r;
+}
+
+/* The directory part of path ("." when there is none), allocated. */
+static char *directory_of(const amx_allocator *a, const char *path, size_t *size)
+{
+    const char *slash = strrchr(path, '/');
+    size_t len = !slash ? 0 : slash == path ? 1 : (size_t)(slash - path);
+    *size = len ? len + 1 : 2;
+    char *dir = (char *)amx__alloc(a, *size, 1);
+    if (!dir)
+        return NULL;
+    if (len)
+        memcpy(dir, path, len);
+    else
+        dir[len++] = '.';
+    dir[len] = 0;
+    return dir;
+}
+
+amx_result amx_gltf_load_file(const char *path, const amx_gltf_options *options, const amx_allocator *allocator,
+                              amx_asset **out, amx_error *err)
+{
+    amx_allocator a;
+    if (!path || !out)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF: NULL path or out");
+    if (!amx__allocator_resolve(allocator, &a))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF: allocator needs both alloc and free");
+    amx_gltf_options opt;
+    resolve_options(options, &opt);
+    amx_buffer file = {0};
+    amx_result r = amx_read_file(path, opt.max_file_size, &a, &file, err);
+    if (r != AMX_OK)
+        return r;
+    size_t dir_size = 0;
+    char *dir = directory_of(&a, path, &dir_size);
+    amx_error inner = {AMX_OK, ""};
+    if (!dir) {
+        r = amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
+    } else {
+        opt.base_dir = dir;
+        r = amx_gltf_load(file.data, file.size, &opt, &a, out, &inner);
+        if (r != AMX_OK)
+            amx__fail(err, r, "%s: %s", path, inner.message);
+    }
+    amx__free(&a, dir, dir_size);
+    amx_buffer_free(&file);
+    return r;
+}

@@ -1,0 +1,300 @@
+/* Skins -> skeletons. The parent of a joint is its nearest ancestor node that
+ * is a joint of the same skin (-1 when there is none). Joints are emitted in
+ * their skin order, except that a joint's parent chain is emitted before it,
+ * so parents precede children and an already ordered skin keeps its order.
+ * Rest pose: the node's TRS; inverse bind matrices: the skin's MAT4 accessor
+ * (column-major, last row dropped), identity when absent. */
+#include <stdio.h>
+#include <string.h>
+
+#include "gltf_internal.h"
+
+#define GLTF_UNKNOWN (AMX_GLTF_NONE - 1u)
+
+/* Per-document scratch, indexed by node. */
+typedef struct skin_scratch {
+    uint32_t *joint_of; /* joint index in the current skin, or AMX_GLTF_NONE */
+    uint32_t *nearest;  /* nearest joint ancestor (memo), GLTF_UNKNOWN before computed */
+    uint32_t *stack;
+} skin_scratch;
+
+/* Per-skin arrays, indexed by joint. */
+typedef struct skin_joints {
+    uint32_t count;
+    uint32_t *node;     /* glTF node of each joint */
+    uint32_t *parent;   /* parent joint or AMX_GLTF_NONE */
+    uint32_t *order;    /* joints in emission order */
+    uint32_t *position; /* emission position of each joint */
+    amx_mat34 *inverse_bind;
+    amx_bone_desc *bones;
+} skin_joints;
+
+static amx_result scratch_init(amx_gltf_doc *d, skin_scratch *s)
+{
+    size_t n = d->node_count;
+    s->joint_of = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
+    s->nearest = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
+    s->stack = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
+    if (!s->joint_of || !s->nearest || !s->stack)
+        return amx__gltf_oom(d, "skins");
+    for (size_t i = 0; i < n; i++)
+        s->joint_of[i] = AMX_GLTF_NONE;
+    return AMX_OK;
+}
+
+static void scratch_free(amx_gltf_doc *d, skin_scratch *s)
+{
+    amx__gltf_free_array(d, s->joint_of, d->node_count, sizeof(uint32_t));
+    amx__gltf_free_array(d, s->nearest, d->node_count, sizeof(uint32_t));
+    amx__gltf_free_array(d, s->stack, d->node_count, sizeof(uint32_t));
+}
+
+static amx_result joints_alloc(amx_gltf_doc *d, skin_joints *j, uint32_t count)
+{
+    j->count = count;
+    j->node = (uint32_t *)amx__gltf_alloc_array(d, count, sizeof(uint32_t));
+    j->parent = (uint32_t *)amx__gltf_alloc_array(d, count, sizeof(uint32_t));
+    j->order = (uint32_t *)amx__gltf_alloc_array(d, count, sizeof(uint32_t));
+    j->position = (uint32_t *)amx__gltf_alloc_array(d, count, sizeof(uint32_t));
+    j->inverse_bind = (amx_mat34 *)amx__gltf_alloc_array(d, count, sizeof(amx_mat34));
+    j->bones = (amx_bone_desc *)amx__gltf_alloc_array(d, count, sizeof(amx_bone_desc));
+    if (!j->node || !j->parent || !j->order || !j->position || !j->inverse_bind || !j->bones) {
+        amx__gltf_free_array(d, j->node, count, sizeof(uint32_t));
+        j->node = NULL;
+        return amx__gltf_oom(d, "skin joints");
+    }
+    for (uint32_t k = 0; k < count; k++)
+        j->node[k] = AMX_GLTF_NONE;
+    return AMX_OK;
+}
+
+static void joints_free(amx_gltf_doc *d, skin_joints *j)
+{
+    amx__gltf_free_array(d, j->node, j->count, sizeof(uint32_t));
+    amx__gltf_free_array(d, j->parent, j->count, sizeof(uint32_t));
+    amx__gltf_free_array(d, j->order, j->count, sizeof(uint32_t));
+    amx__gltf_free_array(d, j->position, j->count, sizeof(uint32_t));
+    amx__gltf_free_array(d, j->inverse_bind, j->count, sizeof(amx_mat34));
+    amx__gltf_free_array(d, j->bones, j->count, sizeof(amx_bone_desc));
+    memset(j, 0, sizeof *j);
+}
+
+/* Reads the joint list into j->node and marks scratch->joint_of. */
+static amx_result read_joints(amx_gltf_doc *d, const cJSON *array, skin_joints *j, skin_scratch *s,
+                              const char *what)
+{
+    uint32_t k = 0;
+    amx_result r = AMX_OK;
+    for (const cJSON *e = array->child; e && k < j->count; e = e->next, k++) {
+        char joint_what[AMX_GLTF_WHAT_SIZE + 24];
+        snprintf(joint_what, sizeof joint_what, "%s joints[%u]", what, k);
+        r = amx__gltf_index_item(d, e, d->node_count, &j->node[k], joint_what);
+        if (r != AMX_OK)
+            break;
+        if (s->joint_of[j->node[k]] != AMX_GLTF_NONE) {
+            r = amx__fail(d->err, AMX_ERR_INVALID_DATA, "%s: node %u is listed twice (joints %u and %u)", what,
+                          j->node[k], s->joint_of[j->node[k]], k);
+            break;
+        }
+        s->joint_of[j->node[k]] = k;
+    }
+    return r;
+}
+
+/* Nearest ancestor of node n that is a joint (joint index), memoised. O(1) amortised. */
+static uint32_t nearest_joint(const amx_gltf_doc *d, skin_scratch *s, uint32_t n)
+{
+    uint32_t top = 0, p = d->nodes[n].parent;
+    while (p != AMX_GLTF_NONE && s->joint_of[p] == AMX_GLTF_NONE && s->nearest[p] == GLTF_UNKNOWN) {
+        s->stack[top++] = p;
+        p = d->nodes[p].parent;
+    }
+    uint32_t result = p == AMX_GLTF_NONE               ? AMX_GLTF_NONE
+                      : s->joint_of[p] != AMX_GLTF_NONE ? s->joint_of[p]
+                                                        : s->nearest[p];
+    while (top > 0)
+        s->nearest[s->stack[--top]] = result;
+    return result;
+}
+
+/* Emission order: each joint after its parent chain. */
+static void order_joints(skin_joints *j, uint32_t *chain)
+{
+    uint32_t emitted = 0;
+    for (uint32_t k = 0; k < j->count; k++)
+        j->position[k] = AMX_GLTF_NONE;
+    for (uint32_t k = 0; k < j->count; k++) {
+        uint32_t len = 0;
+        for (uint32_t c = k; c != AMX_GLTF_NONE && j->position[c] == AMX_GLTF_NONE; c = j->parent[c]) {
+            chain[len++] = c;
+            j->position[c] = GLTF_UNKNOWN; /* on the chain */
+        }
+        while (len > 0) {
+            uint32_t c = chain[--len];
+            j->position[c] = emitted;
+            j->order[emitted++] = c;
+        }
+    }
+}
+
+static amx_result read_inverse_binds(amx_gltf_doc *d, const cJSON *skin, skin_joints *j, const char *what)
+{
+    uint32_t index;
+    amx_result r = amx__gltf_index(d, skin, "inverseBindMatrices", d->accessor_count, false, &index, what);
+    if (r != AMX_OK)
+        return r;
+    for (uint32_t k = 0; k < j->count; k++)
+        j->inverse_bind[k] = amx_mat34_identity();
+    if (index == AMX_GLTF_NONE)
+        return AMX_OK;
+    char acc_what[AMX_GLTF_WHAT_SIZE + 24];
+    snprintf(acc_what, sizeof acc_what, "%s inverseBindMatrices", what);
+    amx_gltf_accessor_rule rule = {AMX_GLTF_MAT4, false, false, 0};
+    amx_gltf_floats m = {0};
+    r = amx__gltf_accessor_read(d, index, &rule, &m, acc_what);
+    if (r == AMX_OK && m.count < j->count)
+        r = amx__fail(d->err, AMX_ERR_INVALID_DATA, "%s: %u matrices for %u joints", acc_what, m.count, j->count);
+    for (uint32_t k = 0; r == AMX_OK && k < j->count; k++) {
+        const float *src = m.v + (size_t)k * 16;
+        if (!amx__all_finite(src, 16)) {
+            r = amx__fail(d->err, AMX_ERR_NON_FINITE, "%s: matrix %u is not finite", acc_what, k);
+            break;
+        }
+        j->inverse_bind[k] = amx__gltf_mat34(src);
+    }
+    amx__gltf_floats_free(d, &m);
+    return r;
+}
+
+static void fill_bones(const amx_gltf_doc *d, skin_joints *j)
+{
+    for (uint32_t e = 0; e < j->count; e++) {
+        uint32_t k = j->order[e];
+        const amx_gltf_node *node = &d->nodes[j->node[k]];
+        amx_bone_desc *b = &j->bones[e];
+        memset(b, 0, sizeof *b);
+        b->name = d->node_names[j->node[k]];
+        b->parent = j->parent[k] == AMX_GLTF_NONE ? -1 : (int32_t)j->position[j->parent[k]];
+        b->pos = node->translation;
+        b->rot = node->rotation;
+        b->scale = node->scale;
+        b->inverse_bind = &j->inverse_bind[k];
+    }
+}
+
+static amx_result joint_list(amx_gltf_doc *d, const cJSON *skin, const cJSON **array, uint32_t *count,
+                             const char *what)
+{
+    amx_result r = amx__gltf_array(d, skin, "joints", array, count, what);
+    if (r == AMX_OK && *count == 0)
+        r = amx__fail(d->err, AMX_ERR_INVALID_DATA, "%s: no joints", what);
+    if (r == AMX_OK && *count > AMX_SKELETON_MAX_BONES)
+        r = amx__fail(d->err, AMX_ERR_LIMIT, "%s: %u joints, more than %u", what, *count, AMX_SKELETON_MAX_BONES);
+    return r;
+}
+
+static amx_result build_skin(amx_gltf_doc *d, const cJSON *skin, uint32_t index, skin_scratch *s,
+                             amx_skeleton **out)
+{
+    char what[AMX_GLTF_WHAT_SIZE];
+    snprintf(what, sizeof what, "skin %u", index);
+    const cJSON *array;
+    uint32_t count;
+    skin_joints j;
+    memset(&j, 0, sizeof j);
+    amx_result r = joint_list(d, skin, &array, &count, what);
+    if (r == AMX_OK)
+        r = joints_alloc(d, &j, count);
+    if (r == AMX_OK)
+        r = read_joints(d, array, &j, s, what);
+    if (r == AMX_OK)
+        r = read_inverse_binds(d, skin, &j, what);
+    if (r == AMX_OK) {
+        for (uint32_t n = 0; n < d->node_count; n++)
+            s->nearest[n] = GLTF_UNKNOWN;
+        for (uint32_t k = 0; k < count; k++)
+            j.parent[k] = nearest_joint(d, s, j.node[k]);
+        order_joints(&j, s->stack);
+        fill_bones(d, &j);
+        amx_error inner = {AMX_OK, ""};
+        r = amx_skeleton_create(j.bones, count, &d->alloc, out, &inner);
+        if (r != AMX_OK)
+            r = amx__gltf_wrap(d, r, &inner, what);
+    }
+    for (uint32_t k = 0; j.node && k < count; k++) /* unmark this skin's joints */
+        if (j.node[k] < d->node_count && s->joint_of[j.node[k]] == k)
+            s->joint_of[j.node[k]] = AMX_GLTF_NONE;
+    joints_free(d, &j);
+    return r;
+}
+
+/* Skeleton names: the skin's name or "skin<i>", deduplicated. */
+static amx_result skin_names(amx_gltf_doc *d, const cJSON **table, uint32_t count, char **names, size_t *sizes)
+{
+    amx_result r = AMX_OK;
+    for (uint32_t i = 0; i < count && r == AMX_OK; i++) {
+        char what[AMX_GLTF_WHAT_SIZE];
+        const char *name = NULL;
+        snprintf(what, sizeof what, "skin %u", i);
+        r = amx__gltf_string(d, table[i], "name", &name, what);
+        if (r == AMX_OK)
+            r = amx__gltf_base_name(d, name, "skin", i, &names[i], &sizes[i]);
+    }
+    return r == AMX_OK ? amx__gltf_dedupe_names(d, names, sizes, count, "skin") : r;
+}
+
+static amx_result build_all(amx_gltf_doc *d, const cJSON **table, uint32_t count, amx_skeleton **skeletons)
+{
+    skin_scratch s;
+    memset(&s, 0, sizeof s);
+    amx_result r = scratch_init(d, &s);
+    uint32_t built = 0;
+    while (r == AMX_OK && built < count) {
+        r = build_skin(d, table[built], built, &s, &skeletons[built]);
+        if (r == AMX_OK)
+            built++;
+    }
+    if (r != AMX_OK)
+        for (uint32_t i = 0; i < built; i++)
+            amx_skeleton_free(skeletons[i]);
+    scratch_free(d, &s);
+    return r;
+}
+
+amx_result amx__gltf_skins_build(amx_gltf_doc *d, amx_skeleton ***out, char ***names, size_t **name_sizes,
+                                 uint32_t *count)
+{
+    const cJSON **table = NULL;
+    uint32_t n = 0;
+    amx_result r = amx__gltf_table(d, "skins", &table, &n);
+    *out = NULL;
+    *names = NULL;
+    *name_sizes = NULL;
+    *count = 0;
+    if (r != AMX_OK || n == 0)
+        return r;
+    amx_skeleton **skeletons = (amx_skeleton **)amx__gltf_alloc_array(d, n, sizeof *skeletons);
+    char **skin_name = (char **)amx__gltf_alloc_array(d, n, sizeof *skin_name);
+    size_t *sizes = (size_t *)amx__gltf_alloc_array(d, n, sizeof *sizes);
+    if (skin_name)
+        memset(skin_name, 0, n * sizeof *skin_name);
+    if (sizes)
+        memset(sizes, 0, n * sizeof *sizes);
+    if (!skeletons || !skin_name || !sizes)
+        r = amx__gltf_oom(d, "skins");
+    if (r == AMX_OK)
+        r = skin_names(d, table, n, skin_name, sizes);
+    if (r == AMX_OK)
+        r = build_all(d, table, n, skeletons);
+    amx__gltf_free_array(d, (void *)table, n, sizeof *table);
+    if (r != AMX_OK) {
+        amx__gltf_free_names(d, skin_name, sizes, n);
+        amx__gltf_free_array(d, skeletons, n, sizeof *skeletons);
+        return r;
+    }
+    *out = skeletons;
+    *names = skin_name;
+    *name_sizes = sizes;
+    *count = n;
+    return AMX_OK;
+}
