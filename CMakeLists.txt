@@ -115,3 +115,6 @@ if(AMX_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(examples)
 endif()
+
+# ---- benchmarks (built, not run by ctest) -------------------------------------
+add_subdirectory(bench)

@@ -53,6 +53,9 @@ const char *amx_animation_name(const amx_animation *anim);
 float amx_animation_begin(const amx_animation *anim);
 float amx_animation_end(const amx_animation *anim);
 bool amx_animation_loops(const amx_animation *anim);
+/* True when the animation was created with a minimum end time, then stored in
+ * *min_end_time (may be NULL); false (and *min_end_time untouched) otherwise. */
+bool amx_animation_min_end_time(const amx_animation *anim, float *min_end_time);
 uint32_t amx_animation_track_count(const amx_animation *anim);
 /* Tracks are sorted by name (byte-wise). index < track_count. */
 const char *amx_animation_track_name(const amx_animation *anim, uint32_t index);

@@ -7,7 +7,8 @@
  * channel mixer that layers up to 8 animations (mixer.h). Maths in math.h,
  * errors in result.h, allocators in alloc.h, version in version.h, file
  * contents in asset.h, skeletons in skeleton.h, play lists in playlist.h.
- * The importers (gltf.h, bvh.h, assimp.h) are in the animix_io library. */
+ * The binary .amx format is in amx_format.h; the importers (gltf.h, bvh.h,
+ * assimp.h) and the JSON format (json_format.h) are in the animix_io library. */
 #ifndef AMX_ANIMIX_H
 #define AMX_ANIMIX_H
 
@@ -15,6 +16,7 @@
 #include "animatable.h"
 #include "animation.h"
 #include "animation_set.h"
+#include "amx_format.h"
 #include "asset.h"
 #include "formats.h"
 #include "math.h"

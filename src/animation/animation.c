@@ -1,7 +1,8 @@
 /* Animations: named tracks sorted by name, with cached time range and loop flag.
  *
  * One allocation holds the object, the (name, track) entries and every string,
- * so creation fails cleanly and freeing is a single call. */
+ * so creation fails cleanly and freeing is a single call. The binary loader
+ * builds animations with the same code inside its own block (block_size 0). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,20 +12,17 @@
 
 struct amx_animation {
     amx_allocator allocator;
-    size_t block_size;          /* bytes of this block, for amx__free */
+    size_t block_size;          /* bytes of this block, for amx__free; 0 inside a bigger block */
     const char *name;
     amx__named_track *entries;  /* [track_count], sorted by name (byte-wise) */
     uint32_t track_count;
     float begin, end;
     bool loops;
+    bool has_min_end_time;
+    float min_end_time;         /* as given (0 without one) */
 };
 
-/* Sizes of the single block: object, entries, then the strings. */
-typedef struct animation_layout {
-    size_t entries_at, strings_at, total;
-} animation_layout;
-
-static amx_result validate_desc(const amx_animation_desc *desc, amx_error *err)
+amx_result amx__animation_validate(const amx_animation_desc *desc, amx_error *err)
 {
     if (!desc->name || !desc->name[0])
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation: missing name");
@@ -45,18 +43,10 @@ static amx_result validate_desc(const amx_animation_desc *desc, amx_error *err)
     return AMX_OK;
 }
 
-static bool compute_layout(const amx_animation_desc *desc, animation_layout *out)
+bool amx__animation_layout_compute(uint32_t track_count, size_t string_bytes, amx__entries_layout *out)
 {
-    size_t offset = sizeof(amx_animation), strings;
-    if (!amx__strings_size(desc->name, desc->track_names, desc->track_count, &strings))
-        return false;
-    if (!amx__size_carve(&offset, (size_t)desc->track_count * sizeof(amx__named_track),
-                         _Alignof(amx__named_track), &out->entries_at))
-        return false;
-    if (!amx__size_carve(&offset, strings, 1, &out->strings_at))
-        return false;
-    out->total = offset;
-    return true;
+    return amx__entries_layout_compute(sizeof(amx_animation), track_count, sizeof(amx__named_track),
+                                       _Alignof(amx__named_track), string_bytes, out);
 }
 
 static int compare_entries(const void *a, const void *b)
@@ -88,53 +78,74 @@ static void compute_range(amx_animation *anim, const amx_animation_desc *desc)
     anim->end = end;
 }
 
-amx_result amx_animation_create(const amx_animation_desc *desc, const amx_allocator *allocator,
-                                amx_animation **out, amx_error *err)
+/* Sorts the entries by name; AMX_ERR_DUPLICATE_NAME when two are equal. */
+static amx_result sort_entries(amx_animation *anim, amx_error *err)
 {
-    amx_allocator alloc;
-    animation_layout layout;
-    if (!desc || !out)
-        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation: NULL desc or out");
-    if (!amx__allocator_resolve(allocator, &alloc))
-        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation: allocator needs both alloc and free");
-    amx_result r = validate_desc(desc, err);
-    if (r != AMX_OK)
-        return r;
-    if (!compute_layout(desc, &layout))
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation '%s': size overflow", desc->name);
-    unsigned char *block = (unsigned char *)amx__alloc(&alloc, layout.total, _Alignof(max_align_t));
-    if (!block)
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation '%s': out of memory", desc->name);
+    if (anim->track_count > 1)
+        qsort(anim->entries, anim->track_count, sizeof *anim->entries, compare_entries);
+    for (uint32_t i = 1; i < anim->track_count; i++)
+        if (strcmp(anim->entries[i - 1].name, anim->entries[i].name) == 0)
+            return amx__fail(err, AMX_ERR_DUPLICATE_NAME, "animation '%s': two tracks named '%s'", anim->name,
+                             anim->entries[i].name);
+    return AMX_OK;
+}
 
+amx_result amx__animation_build_at(void *mem, const amx_animation_desc *desc, const amx__entries_layout *l,
+                                   const amx_allocator *alloc, amx_animation **out, amx_error *err)
+{
+    unsigned char *block = (unsigned char *)mem;
     amx_animation *anim = (amx_animation *)block;
-    char *strings = (char *)(block + layout.strings_at);
-    anim->allocator = alloc;
-    anim->block_size = layout.total;
+    char *strings = (char *)(block + l->strings_at);
+    memset(anim, 0, sizeof *anim);
+    if (alloc) {
+        anim->allocator = *alloc;
+        anim->block_size = l->size;
+    }
     anim->name = amx__string_append(&strings, desc->name);
-    anim->entries = (amx__named_track *)(block + layout.entries_at);
+    anim->entries = (amx__named_track *)(void *)(block + l->entries_at);
     anim->track_count = desc->track_count;
     for (uint32_t i = 0; i < desc->track_count; i++) {
         anim->entries[i].name = amx__string_append(&strings, desc->track_names[i]);
         anim->entries[i].track = desc->tracks[i];
     }
-    if (anim->track_count > 1)
-        qsort(anim->entries, anim->track_count, sizeof *anim->entries, compare_entries);
-    for (uint32_t i = 1; i < anim->track_count; i++) {
-        if (strcmp(anim->entries[i - 1].name, anim->entries[i].name) == 0) {
-            r = amx__fail(err, AMX_ERR_DUPLICATE_NAME, "animation '%s': two tracks named '%s'", desc->name,
-                          anim->entries[i].name);
-            amx__free(&alloc, block, layout.total);
-            return r;
-        }
-    }
+    amx_result r = sort_entries(anim, err);
+    if (r != AMX_OK)
+        return r;
+    anim->has_min_end_time = desc->has_min_end_time;
+    anim->min_end_time = desc->has_min_end_time ? desc->min_end_time : 0.0f;
     compute_range(anim, desc);
     *out = anim;
     return AMX_OK;
 }
 
+amx_result amx_animation_create(const amx_animation_desc *desc, const amx_allocator *allocator,
+                                amx_animation **out, amx_error *err)
+{
+    amx_allocator alloc;
+    amx__entries_layout layout;
+    size_t strings;
+    if (!desc || !out)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation: NULL desc or out");
+    if (!amx__allocator_resolve(allocator, &alloc))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation: allocator needs both alloc and free");
+    amx_result r = amx__animation_validate(desc, err);
+    if (r != AMX_OK)
+        return r;
+    if (!amx__strings_size(desc->name, desc->track_names, desc->track_count, &strings) ||
+        !amx__animation_layout_compute(desc->track_count, strings, &layout))
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation '%s': size overflow", desc->name);
+    void *block = amx__alloc(&alloc, layout.size, _Alignof(max_align_t));
+    if (!block)
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation '%s': out of memory", desc->name);
+    r = amx__animation_build_at(block, desc, &layout, &alloc, out, err);
+    if (r != AMX_OK)
+        amx__free(&alloc, block, layout.size);
+    return r;
+}
+
 void amx_animation_free(amx_animation *anim)
 {
-    if (!anim)
+    if (!anim || anim->block_size == 0) /* 0: freed with the block it lives in */
         return;
     for (uint32_t i = 0; i < anim->track_count; i++)
         amx_track_free(anim->entries[i].track);
@@ -149,6 +160,15 @@ float amx_animation_begin(const amx_animation *anim) { return anim ? anim->begin
 float amx_animation_end(const amx_animation *anim) { return anim ? anim->end : 0.0f; }
 
 bool amx_animation_loops(const amx_animation *anim) { return anim ? anim->loops : false; }
+
+bool amx_animation_min_end_time(const amx_animation *anim, float *min_end_time)
+{
+    if (!anim || !anim->has_min_end_time)
+        return false;
+    if (min_end_time)
+        *min_end_time = anim->min_end_time;
+    return true;
+}
 
 uint32_t amx_animation_track_count(const amx_animation *anim) { return anim ? anim->track_count : 0u; }
 

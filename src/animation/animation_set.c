@@ -4,7 +4,9 @@
  * Creation sorts every (track name, animation, track) triple once in a scratch
  * array: equal names are adjacent, so one walk numbers the channels, checks
  * their types and gives each track its channel id. Everything kept lives in one
- * block; channel names point into the animations (owned by the set). */
+ * block; channel names point into the animations (owned by the set). The
+ * binary loader runs the same steps in its own block (block_size 0), with the
+ * scratch array carved from that block too. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -13,7 +15,7 @@
 
 struct amx_animation_set {
     amx_allocator allocator;
-    size_t block_size;
+    size_t block_size;                /* 0 inside a bigger block */
     amx_animation **animations;       /* [animation_count], creation order */
     uint32_t *animation_order;        /* [animation_count], indices sorted by name */
     amx_weight_template **templates;  /* [template_count], creation order */
@@ -33,17 +35,6 @@ typedef struct named_ref {
     uint32_t object, item;
 } named_ref;
 
-/* Sizes gathered before allocating the block. */
-typedef struct set_counts {
-    size_t tracks, template_entries, scratch;
-    uint32_t channels;
-} set_counts;
-
-typedef struct set_layout {
-    size_t animations, animation_order, templates, template_order, channel_names, channel_types;
-    size_t track_channels_at, track_channels, template_channels_at, template_channels, total;
-} set_layout;
-
 static int compare_refs(const void *a, const void *b)
 {
     const named_ref *x = (const named_ref *)a, *y = (const named_ref *)b;
@@ -53,7 +44,7 @@ static int compare_refs(const void *a, const void *b)
     return x->object < y->object ? -1 : x->object > y->object ? 1 : 0;
 }
 
-static amx_result validate_desc(const amx_animation_set_desc *desc, amx_error *err)
+amx_result amx__animation_set_validate(const amx_animation_set_desc *desc, amx_error *err)
 {
     if ((desc->animation_count > 0 && !desc->animations) || (desc->template_count > 0 && !desc->templates))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation set: missing arrays");
@@ -66,8 +57,7 @@ static amx_result validate_desc(const amx_animation_set_desc *desc, amx_error *e
     return AMX_OK;
 }
 
-/* Totals of tracks and template entries, and the scratch size; false on overflow. */
-static bool count_items(const amx_animation_set_desc *desc, set_counts *counts)
+bool amx__animation_set_count(const amx_animation_set_desc *desc, amx__set_counts *counts)
 {
     size_t tracks = 0, entries = 0;
     for (uint32_t a = 0; a < desc->animation_count; a++) {
@@ -82,14 +72,22 @@ static bool count_items(const amx_animation_set_desc *desc, set_counts *counts)
             return false;
         entries += n;
     }
+    counts->animations = desc->animation_count;
+    counts->templates = desc->template_count;
+    counts->channels = 0;
     counts->tracks = tracks;
     counts->template_entries = entries;
-    counts->scratch = tracks;
-    if (counts->scratch < desc->animation_count)
-        counts->scratch = desc->animation_count;
-    if (counts->scratch < desc->template_count)
-        counts->scratch = desc->template_count;
     return true;
+}
+
+bool amx__animation_set_scratch_size(const amx__set_counts *counts, size_t *out)
+{
+    size_t n = counts->tracks;
+    if (n < counts->animations)
+        n = counts->animations;
+    if (n < counts->templates)
+        n = counts->templates;
+    return amx__size_mad(n, sizeof(named_ref), 0, out);
 }
 
 /* Fills refs with every (track name, animation, track) and sorts them by name. */
@@ -149,36 +147,33 @@ static bool carve_array(size_t *offset, size_t count, size_t elem, size_t align,
 
 #define CARVE(field, count, type) carve_array(&off, (count), sizeof(type), _Alignof(type), &l->field)
 
-static bool compute_layout(const amx_animation_set_desc *desc, const set_counts *c, set_layout *l)
+bool amx__animation_set_layout_compute(const amx__set_counts *c, amx__set_layout *l)
 {
     size_t off = sizeof(amx_animation_set);
-    bool ok = CARVE(animations, desc->animation_count, amx_animation *) &&
-              CARVE(animation_order, desc->animation_count, uint32_t) &&
-              CARVE(templates, desc->template_count, amx_weight_template *) &&
-              CARVE(template_order, desc->template_count, uint32_t) &&
-              CARVE(channel_names, c->channels, const char *) && CARVE(channel_types, c->channels, amx_type) &&
-              CARVE(track_channels_at, desc->animation_count, size_t) &&
-              CARVE(track_channels, c->tracks, uint32_t) &&
-              CARVE(template_channels_at, desc->template_count, size_t) &&
+    bool ok = CARVE(animations, c->animations, amx_animation *) && CARVE(animation_order, c->animations, uint32_t) &&
+              CARVE(templates, c->templates, amx_weight_template *) &&
+              CARVE(template_order, c->templates, uint32_t) && CARVE(channel_names, c->channels, const char *) &&
+              CARVE(channel_types, c->channels, amx_type) && CARVE(track_channels_at, c->animations, size_t) &&
+              CARVE(track_channels, c->tracks, uint32_t) && CARVE(template_channels_at, c->templates, size_t) &&
               CARVE(template_channels, c->template_entries, uint32_t);
-    l->total = off;
+    l->size = off;
     return ok;
 }
 
 #undef CARVE
 
-static void place_arrays(amx_animation_set *set, unsigned char *block, const set_layout *l)
+static void place_arrays(amx_animation_set *set, unsigned char *block, const amx__set_layout *l)
 {
-    set->animations = (amx_animation **)(block + l->animations);
-    set->animation_order = (uint32_t *)(block + l->animation_order);
-    set->templates = (amx_weight_template **)(block + l->templates);
-    set->template_order = (uint32_t *)(block + l->template_order);
-    set->channel_names = (const char **)(block + l->channel_names);
-    set->channel_types = (amx_type *)(block + l->channel_types);
-    set->track_channels_at = (size_t *)(block + l->track_channels_at);
-    set->track_channels = (uint32_t *)(block + l->track_channels);
-    set->template_channels_at = (size_t *)(block + l->template_channels_at);
-    set->template_channels = (uint32_t *)(block + l->template_channels);
+    set->animations = (amx_animation **)(void *)(block + l->animations);
+    set->animation_order = (uint32_t *)(void *)(block + l->animation_order);
+    set->templates = (amx_weight_template **)(void *)(block + l->templates);
+    set->template_order = (uint32_t *)(void *)(block + l->template_order);
+    set->channel_names = (const char **)(void *)(block + l->channel_names);
+    set->channel_types = (amx_type *)(void *)(block + l->channel_types);
+    set->track_channels_at = (size_t *)(void *)(block + l->track_channels_at);
+    set->track_channels = (uint32_t *)(void *)(block + l->track_channels);
+    set->template_channels_at = (size_t *)(void *)(block + l->template_channels_at);
+    set->template_channels = (uint32_t *)(void *)(block + l->template_channels);
 }
 
 /* Numbers the channels in sorted order and records each track's channel id. */
@@ -244,30 +239,27 @@ static void resolve_templates(amx_animation_set *set)
     }
 }
 
-/* Sorts the tracks in scratch, counts the channels, then lays out the block. */
-static amx_result plan_set(const amx_animation_set_desc *desc, named_ref *scratch, set_counts *counts,
-                           set_layout *layout, amx_error *err)
+amx_result amx__animation_set_plan(const amx_animation_set_desc *desc, const amx__set_counts *counts,
+                                   void *scratch, uint32_t *channels, amx_error *err)
 {
-    sort_track_refs(desc, scratch, counts->tracks);
-    amx_result r = count_channels(desc, scratch, counts->tracks, &counts->channels, err);
-    if (r != AMX_OK)
-        return r;
-    if (!compute_layout(desc, counts, layout))
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation set: size overflow");
-    return AMX_OK;
+    named_ref *refs = (named_ref *)scratch;
+    sort_track_refs(desc, refs, counts->tracks);
+    return count_channels(desc, refs, counts->tracks, channels, err);
 }
 
-/* Builds the set in a block of layout->total bytes; frees it on failure. */
-static amx_result build_set(const amx_animation_set_desc *desc, const amx_allocator *alloc, named_ref *scratch,
-                            const set_counts *counts, const set_layout *layout, amx_animation_set **out,
-                            amx_error *err)
+amx_result amx__animation_set_build_at(void *mem, const amx_animation_set_desc *desc,
+                                       const amx__set_counts *counts, const amx__set_layout *layout,
+                                       void *scratch, const amx_allocator *alloc, amx_animation_set **out,
+                                       amx_error *err)
 {
-    unsigned char *block = (unsigned char *)amx__alloc(alloc, layout->total, _Alignof(max_align_t));
-    if (!block)
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation set: out of memory");
+    unsigned char *block = (unsigned char *)mem;
+    named_ref *refs = (named_ref *)scratch;
     amx_animation_set *set = (amx_animation_set *)block;
-    set->allocator = *alloc;
-    set->block_size = layout->total;
+    memset(set, 0, sizeof *set);
+    if (alloc) {
+        set->allocator = *alloc;
+        set->block_size = layout->size;
+    }
     set->animation_count = desc->animation_count;
     set->template_count = desc->template_count;
     set->channel_count = counts->channels;
@@ -276,49 +268,64 @@ static amx_result build_set(const amx_animation_set_desc *desc, const amx_alloca
         set->animations[i] = desc->animations[i];
     for (uint32_t i = 0; i < desc->template_count; i++)
         set->templates[i] = desc->templates[i];
-    assign_channels(set, scratch, counts->tracks);
-    amx_result r = order_objects(set, scratch, err);
-    if (r != AMX_OK) {
-        amx__free(alloc, block, layout->total);
+    assign_channels(set, refs, counts->tracks);
+    amx_result r = order_objects(set, refs, err);
+    if (r != AMX_OK)
         return r;
-    }
     resolve_templates(set);
     *out = set;
     return AMX_OK;
+}
+
+/* Plans the set in scratch, then allocates and builds it. */
+static amx_result create_with_scratch(const amx_animation_set_desc *desc, const amx_allocator *alloc,
+                                      amx__set_counts *counts, void *scratch, amx_animation_set **out,
+                                      amx_error *err)
+{
+    amx__set_layout layout;
+    amx_result r = amx__animation_set_plan(desc, counts, scratch, &counts->channels, err);
+    if (r != AMX_OK)
+        return r;
+    if (!amx__animation_set_layout_compute(counts, &layout))
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation set: size overflow");
+    void *block = amx__alloc(alloc, layout.size, _Alignof(max_align_t));
+    if (!block)
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation set: out of memory");
+    r = amx__animation_set_build_at(block, desc, counts, &layout, scratch, alloc, out, err);
+    if (r != AMX_OK)
+        amx__free(alloc, block, layout.size);
+    return r;
 }
 
 amx_result amx_animation_set_create(const amx_animation_set_desc *desc, const amx_allocator *allocator,
                                     amx_animation_set **out, amx_error *err)
 {
     amx_allocator alloc;
-    set_counts counts = {0, 0, 0, 0};
-    set_layout layout;
+    amx__set_counts counts;
     if (!desc || !out)
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation set: NULL desc or out");
     if (!amx__allocator_resolve(allocator, &alloc))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation set: allocator needs both alloc and free");
-    amx_result r = validate_desc(desc, err);
+    amx_result r = amx__animation_set_validate(desc, err);
     if (r != AMX_OK)
         return r;
     size_t scratch_size;
-    if (!count_items(desc, &counts) || !amx__size_mad(counts.scratch, sizeof(named_ref), 0, &scratch_size))
+    if (!amx__animation_set_count(desc, &counts) || !amx__animation_set_scratch_size(&counts, &scratch_size))
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation set: size overflow");
-    named_ref *scratch = NULL;
+    void *scratch = NULL;
     if (scratch_size > 0) {
-        scratch = (named_ref *)amx__alloc(&alloc, scratch_size, _Alignof(named_ref));
+        scratch = amx__alloc(&alloc, scratch_size, _Alignof(max_align_t));
         if (!scratch)
             return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation set: out of memory");
     }
-    r = plan_set(desc, scratch, &counts, &layout, err);
-    if (r == AMX_OK)
-        r = build_set(desc, &alloc, scratch, &counts, &layout, out, err);
+    r = create_with_scratch(desc, &alloc, &counts, scratch, out, err);
     amx__free(&alloc, scratch, scratch_size);
     return r;
 }
 
 void amx_animation_set_free(amx_animation_set *set)
 {
-    if (!set)
+    if (!set || set->block_size == 0) /* 0: freed with the block it lives in */
         return;
     for (uint32_t i = 0; i < set->animation_count; i++)
         amx_animation_free(set->animations[i]);

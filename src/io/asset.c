@@ -1,4 +1,6 @@
-/* amx_asset: an animation set plus named skeletons; file and buffer helpers. */
+/* amx_asset: an animation set plus named skeletons; file and buffer helpers.
+ * An asset is one block (the struct, the skeleton arrays, the names), or the
+ * last object of a loaded .amx file's block, which it then frees. */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -6,9 +8,11 @@
 
 #include "animix/asset.h"
 #include "internal.h"
+#include "io/asset_internal.h"
 
 struct amx_asset {
     amx_allocator allocator;
+    void *block;               /* what amx_asset_free releases: the asset itself, or a loaded file's block */
     size_t block_size;
     amx_animation_set *set;
     amx_skeleton **skeletons;  /* [skeleton_count] */
@@ -16,7 +20,7 @@ struct amx_asset {
     uint32_t skeleton_count;
 };
 
-static amx_result check_asset_desc(const amx_asset_desc *desc, amx_error *err)
+amx_result amx__asset_validate(const amx_asset_desc *desc, amx_error *err)
 {
     if (!desc || !desc->set)
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "asset: no animation set");
@@ -33,17 +37,52 @@ static amx_result check_asset_desc(const amx_asset_desc *desc, amx_error *err)
     return AMX_OK;
 }
 
-/* Size of the block: the struct, the two pointer arrays, the name strings. */
-static bool asset_block_size(const amx_asset_desc *desc, size_t *size)
+bool amx__asset_layout_compute(uint32_t skeleton_count, size_t name_bytes, amx__asset_layout *l)
 {
-    size_t total = sizeof(amx_asset), at;
-    for (uint32_t k = 0; k < 2; k++)
-        if (!amx__size_carve(&total, (size_t)desc->skeleton_count * sizeof(void *), sizeof(void *), &at))
+    size_t offset = sizeof(amx_asset), pointers;
+    if (!amx__size_mad(skeleton_count, sizeof(void *), 0, &pointers) ||
+        !amx__size_carve(&offset, pointers, _Alignof(void *), &l->skeletons) ||
+        !amx__size_carve(&offset, pointers, _Alignof(void *), &l->names) ||
+        !amx__size_carve(&offset, name_bytes, 1, &l->strings))
+        return false;
+    l->size = offset;
+    return true;
+}
+
+amx_asset *amx__asset_build_at(void *mem, const amx_asset_desc *desc, const amx__asset_layout *l,
+                               const amx_allocator *allocator, void *block, size_t block_size)
+{
+    unsigned char *at = (unsigned char *)mem;
+    amx_asset *asset = (amx_asset *)mem;
+    char *strings = (char *)(at + l->strings);
+    asset->allocator = *allocator;
+    asset->block = block;
+    asset->block_size = block_size;
+    asset->set = desc->set;
+    asset->skeleton_count = desc->skeleton_count;
+    asset->skeletons = (amx_skeleton **)(void *)(at + l->skeletons);
+    asset->skeleton_names = (char **)(void *)(at + l->names);
+    for (uint32_t i = 0; i < desc->skeleton_count; i++) {
+        size_t len = strlen(desc->skeleton_names[i]) + 1;
+        memcpy(strings, desc->skeleton_names[i], len);
+        asset->skeleton_names[i] = strings;
+        asset->skeletons[i] = desc->skeletons[i];
+        strings += len;
+    }
+    return asset;
+}
+
+/* Bytes of every skeleton name with its NUL; false on overflow. */
+static bool name_bytes(const amx_asset_desc *desc, size_t *out)
+{
+    size_t total = 0;
+    for (uint32_t i = 0; i < desc->skeleton_count; i++) {
+        size_t len = strlen(desc->skeleton_names[i]) + 1;
+        if (len > SIZE_MAX - total)
             return false;
-    for (uint32_t i = 0; i < desc->skeleton_count; i++)
-        if (!amx__size_carve(&total, strlen(desc->skeleton_names[i]) + 1, 1, &at))
-            return false;
-    *size = total;
+        total += len;
+    }
+    *out = total;
     return true;
 }
 
@@ -51,37 +90,19 @@ amx_result amx_asset_create(const amx_asset_desc *desc, const amx_allocator *all
                             amx_error *err)
 {
     amx_allocator a;
+    amx__asset_layout layout;
     if (!amx__allocator_resolve(allocator, &a))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "asset: allocator needs both alloc and free");
-    amx_result r = check_asset_desc(desc, err);
+    amx_result r = amx__asset_validate(desc, err);
     if (r != AMX_OK)
         return r;
-    size_t size;
-    if (!asset_block_size(desc, &size))
+    size_t names;
+    if (!name_bytes(desc, &names) || !amx__asset_layout_compute(desc->skeleton_count, names, &layout))
         return amx__fail(err, AMX_ERR_LIMIT, "asset: size overflow");
-    unsigned char *block = (unsigned char *)amx__calloc(&a, size, 16);
+    void *block = amx__alloc(&a, layout.size, _Alignof(max_align_t));
     if (!block)
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "asset: out of memory (%zu bytes)", size);
-
-    amx_asset *asset = (amx_asset *)block;
-    size_t offset = sizeof(amx_asset), at = 0;
-    size_t n = (size_t)desc->skeleton_count * sizeof(void *);
-    amx__size_carve(&offset, n, sizeof(void *), &at);
-    asset->skeletons = (amx_skeleton **)(void *)(block + at);
-    amx__size_carve(&offset, n, sizeof(void *), &at);
-    asset->skeleton_names = (char **)(void *)(block + at);
-    for (uint32_t i = 0; i < desc->skeleton_count; i++) {
-        size_t len = strlen(desc->skeleton_names[i]) + 1;
-        amx__size_carve(&offset, len, 1, &at);
-        asset->skeleton_names[i] = (char *)(block + at);
-        memcpy(asset->skeleton_names[i], desc->skeleton_names[i], len);
-        asset->skeletons[i] = desc->skeletons[i];
-    }
-    asset->allocator = a;
-    asset->block_size = size;
-    asset->set = desc->set;
-    asset->skeleton_count = desc->skeleton_count;
-    *out = asset;
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "asset: out of memory (%zu bytes)", layout.size);
+    *out = amx__asset_build_at(block, desc, &layout, &a, block, layout.size);
     return AMX_OK;
 }
 
@@ -93,7 +114,7 @@ void amx_asset_free(amx_asset *asset)
         amx_skeleton_free(asset->skeletons[i]);
     amx_animation_set_free(asset->set);
     amx_allocator a = asset->allocator;
-    amx__free(&a, asset, asset->block_size);
+    amx__free(&a, asset->block, asset->block_size);
 }
 
 const amx_animation_set *amx_asset_animation_set(const amx_asset *asset) { return asset->set; }

@@ -1,5 +1,6 @@
 /* Skeleton assets: validation, one-block layout, clamped LOD distances and the
- * LOD table, rest DEFAULT tracks, inverse bind matrices, lookups. */
+ * LOD table, rest DEFAULT tracks, inverse bind matrices, lookups. The binary
+ * loader builds skeletons with the same code inside its own block. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -67,8 +68,15 @@ static amx_result validate_bone(const amx_bone_desc *b, uint32_t i, amx_error *e
     return AMX_OK;
 }
 
-static amx_result validate_bones(const amx_bone_desc *bones, uint32_t count, amx_error *err)
+amx_result amx__skeleton_validate(const amx_bone_desc *bones, uint32_t count, amx_error *err)
 {
+    if (count == 0)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "skeleton: no bones");
+    if (!bones)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "skeleton: NULL bones");
+    if (count > AMX_SKELETON_MAX_BONES)
+        return amx__fail(err, AMX_ERR_LIMIT, "skeleton: %u bones exceed the limit of %u", (unsigned)count,
+                         (unsigned)AMX_SKELETON_MAX_BONES);
     for (uint32_t i = 0; i < count; i++) {
         amx_result r = validate_bone(&bones[i], i, err);
         if (r != AMX_OK)
@@ -79,25 +87,28 @@ static amx_result validate_bones(const amx_bone_desc *bones, uint32_t count, amx
 
 /* ---- layout ---- */
 
-typedef struct skeleton_layout {
-    size_t bones, inverse_binds, tracks, defaults, by_name, lod_distances, names, total;
-} skeleton_layout;
-
 static bool carve_array(size_t *offset, size_t count, size_t elem, size_t align, size_t *start)
 {
     size_t bytes;
     return amx__size_mad(count, elem, 0, &bytes) && amx__size_carve(offset, bytes, align, start);
 }
 
-static bool compute_layout(const amx_bone_desc *bones, uint32_t count, skeleton_layout *l)
+bool amx__skeleton_name_bytes(const amx_bone_desc *bones, uint32_t count, size_t *out)
 {
-    size_t n = count, names = 0, offset = sizeof(amx_skeleton);
+    size_t names = 0;
     for (uint32_t i = 0; i < count; i++) {
         size_t len = strlen(bones[i].name) + 1;
         if (len > SIZE_MAX - names)
             return false;
         names += len;
     }
+    *out = names;
+    return true;
+}
+
+bool amx__skeleton_layout_compute(uint32_t count, size_t name_bytes, amx__skeleton_layout *l)
+{
+    size_t n = count, offset = sizeof(amx_skeleton);
     bool ok = carve_array(&offset, n, sizeof(amx_bone_desc), _Alignof(amx_bone_desc), &l->bones) &&
               carve_array(&offset, n, sizeof(amx_mat34), _Alignof(amx_mat34), &l->inverse_binds) &&
               carve_array(&offset, n * AMX__BONE_OWN_TRACKS, sizeof(amx_track), _Alignof(amx_track), &l->tracks) &&
@@ -105,26 +116,29 @@ static bool compute_layout(const amx_bone_desc *bones, uint32_t count, skeleton_
                           _Alignof(const amx_track *), &l->defaults) &&
               carve_array(&offset, n, sizeof(amx__bone_name), _Alignof(amx__bone_name), &l->by_name) &&
               carve_array(&offset, n + 1, sizeof(float), _Alignof(float), &l->lod_distances) &&
-              amx__size_carve(&offset, names, 1, &l->names);
-    l->total = offset;
+              amx__size_carve(&offset, name_bytes, 1, &l->names);
+    l->size = offset;
     return ok;
 }
 
-static amx_skeleton *carve_skeleton(unsigned char *block, const skeleton_layout *l, const amx_allocator *alloc,
-                                    uint32_t count)
+static amx_skeleton *carve_skeleton(unsigned char *block, const amx__skeleton_layout *l,
+                                    const amx_allocator *alloc, uint32_t count)
 {
     amx_skeleton *s = (amx_skeleton *)block;
-    s->allocator = *alloc;
-    s->block_size = l->total;
+    memset(s, 0, sizeof *s);
+    if (alloc) {
+        s->allocator = *alloc;
+        s->block_size = l->size;
+    }
     s->bone_count = count;
     s->lod_count = 1;
     s->max_name_length = 0;
-    s->bones = (amx_bone_desc *)(block + l->bones);
-    s->inverse_binds = (amx_mat34 *)(block + l->inverse_binds);
-    s->tracks = (amx_track *)(block + l->tracks);
-    s->defaults = (const amx_track **)(block + l->defaults);
-    s->by_name = (amx__bone_name *)(block + l->by_name);
-    s->lod_distances = (float *)(block + l->lod_distances);
+    s->bones = (amx_bone_desc *)(void *)(block + l->bones);
+    s->inverse_binds = (amx_mat34 *)(void *)(block + l->inverse_binds);
+    s->tracks = (amx_track *)(void *)(block + l->tracks);
+    s->defaults = (const amx_track **)(void *)(block + l->defaults);
+    s->by_name = (amx__bone_name *)(void *)(block + l->by_name);
+    s->lod_distances = (float *)(void *)(block + l->lod_distances);
     return s;
 }
 
@@ -158,7 +172,7 @@ static void store_bone(amx_skeleton *s, const amx_bone_desc *src, uint32_t i, ch
     *names += len + 1;
     if (len > s->max_name_length)
         s->max_name_length = (uint32_t)len;
-    b->rot = amx_quat_normalize(src->rot);
+    b->rot = amx__quat_canonical(src->rot);
     b->scale = defaulted_scale(src->scale);
     b->inverse_bind = &s->inverse_binds[i];
     s->by_name[i].name = b->name;
@@ -319,21 +333,6 @@ static amx_result build_inverse_binds(amx_skeleton *s, const amx_bone_desc *src,
 
 /* ---- create / free ---- */
 
-static amx_result check_arguments(const amx_bone_desc *bones, uint32_t count, const amx_allocator *allocator,
-                                  amx_skeleton **out, amx_allocator *alloc, amx_error *err)
-{
-    if (!out || !bones)
-        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "skeleton: NULL bones or out");
-    if (count == 0)
-        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "skeleton: no bones");
-    if (count > AMX_SKELETON_MAX_BONES)
-        return amx__fail(err, AMX_ERR_LIMIT, "skeleton: %u bones exceed the limit of %u", (unsigned)count,
-                         (unsigned)AMX_SKELETON_MAX_BONES);
-    if (!amx__allocator_resolve(allocator, alloc))
-        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "skeleton: allocator needs both alloc and free");
-    return AMX_OK;
-}
-
 static amx_result fill_skeleton(amx_skeleton *s, const amx_bone_desc *bones, char *names, amx_error *err)
 {
     for (uint32_t i = 0; i < s->bone_count; i++)
@@ -346,34 +345,45 @@ static amx_result fill_skeleton(amx_skeleton *s, const amx_bone_desc *bones, cha
     return build_inverse_binds(s, bones, err);
 }
 
+amx_result amx__skeleton_build_at(void *mem, const amx_bone_desc *bones, uint32_t count,
+                                  const amx__skeleton_layout *layout, const amx_allocator *alloc,
+                                  amx_skeleton **out, amx_error *err)
+{
+    unsigned char *block = (unsigned char *)mem;
+    amx_skeleton *s = carve_skeleton(block, layout, alloc, count);
+    amx_result r = fill_skeleton(s, bones, (char *)(block + layout->names), err);
+    if (r == AMX_OK)
+        *out = s;
+    return r;
+}
+
 amx_result amx_skeleton_create(const amx_bone_desc *bones, uint32_t count, const amx_allocator *allocator,
                                amx_skeleton **out, amx_error *err)
 {
     amx_allocator alloc;
-    amx_result r = check_arguments(bones, count, allocator, out, &alloc, err);
-    if (r == AMX_OK)
-        r = validate_bones(bones, count, err);
+    amx__skeleton_layout layout;
+    size_t names;
+    if (!out)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "skeleton: NULL bones or out");
+    if (!amx__allocator_resolve(allocator, &alloc))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "skeleton: allocator needs both alloc and free");
+    amx_result r = amx__skeleton_validate(bones, count, err);
     if (r != AMX_OK)
         return r;
-    skeleton_layout layout;
-    if (!compute_layout(bones, count, &layout))
+    if (!amx__skeleton_name_bytes(bones, count, &names) || !amx__skeleton_layout_compute(count, names, &layout))
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "skeleton: size overflow");
-    unsigned char *block = (unsigned char *)amx__alloc(&alloc, layout.total, _Alignof(max_align_t));
+    void *block = amx__alloc(&alloc, layout.size, _Alignof(max_align_t));
     if (!block)
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "skeleton: out of memory (%zu bytes)", layout.total);
-    amx_skeleton *s = carve_skeleton(block, &layout, &alloc, count);
-    r = fill_skeleton(s, bones, (char *)(block + layout.names), err);
-    if (r != AMX_OK) {
-        amx__free(&alloc, block, layout.total);
-        return r;
-    }
-    *out = s;
-    return AMX_OK;
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "skeleton: out of memory (%zu bytes)", layout.size);
+    r = amx__skeleton_build_at(block, bones, count, &layout, &alloc, out, err);
+    if (r != AMX_OK)
+        amx__free(&alloc, block, layout.size);
+    return r;
 }
 
 void amx_skeleton_free(amx_skeleton *skeleton)
 {
-    if (!skeleton)
+    if (!skeleton || skeleton->block_size == 0) /* 0: freed with the block it lives in */
         return;
     amx_allocator alloc = skeleton->allocator;
     amx__free(&alloc, skeleton, skeleton->block_size);

@@ -25,7 +25,7 @@ typedef struct amx__bone_name {
 
 struct amx_skeleton {
     amx_allocator allocator;
-    size_t block_size;
+    size_t block_size;            /* 0 inside a bigger block */
     uint32_t bone_count;
     uint32_t lod_count;           /* 1 + number of distinct non-zero LOD distances */
     uint32_t max_name_length;     /* longest bone name, bytes without the NUL */
@@ -36,6 +36,25 @@ struct amx_skeleton {
     amx__bone_name *by_name;      /* [bone_count], sorted by name */
     float *lod_distances;         /* [lod_count] ascending, [0] = 0 */
 };
+
+/* Offsets of the skeleton's arrays in its block, and the block size. */
+typedef struct amx__skeleton_layout {
+    size_t bones, inverse_binds, tracks, defaults, by_name, lod_distances, names, size;
+} amx__skeleton_layout;
+
+/* amx_skeleton_create = validate + layout + allocate + build_at, shared with the
+ * binary loader. validate: every check on bones[count] (NULL, count, limit,
+ * names, parents, finite numbers, LOD distances). */
+amx_result amx__skeleton_validate(const amx_bone_desc *bones, uint32_t count, amx_error *err);
+/* Bytes of every bone name with its NUL; false on overflow. */
+bool amx__skeleton_name_bytes(const amx_bone_desc *bones, uint32_t count, size_t *out);
+bool amx__skeleton_layout_compute(uint32_t count, size_t name_bytes, amx__skeleton_layout *out);
+/* Builds the skeleton in mem (layout->size bytes aligned to max_align_t) from
+ * validated bones; allocator NULL: block_size 0. AMX_ERR_DUPLICATE_NAME,
+ * AMX_ERR_VALUE_RANGE (singular rest matrix); *out set on success only. */
+amx_result amx__skeleton_build_at(void *mem, const amx_bone_desc *bones, uint32_t count,
+                                  const amx__skeleton_layout *layout, const amx_allocator *allocator,
+                                  amx_skeleton **out, amx_error *err);
 
 /* Bone `bone`'s five default tracks, indexed by amx_transform_value. */
 static inline const amx_track *const *amx__skeleton_bone_defaults(const amx_skeleton *s, uint32_t bone)

@@ -1,21 +1,36 @@
-/* Track creation (one block per track), freeing, accessors, static default
- * tracks and key lookup. */
+/* Track creation (one block per track, or a place in a loaded file's block),
+ * freeing, accessors, static default tracks and key lookup. */
 #include <stdalign.h>
 #include <string.h>
 
 #include "track_internal.h"
 
+/* ---- stored quaternions ---- */
+
+/* |q|^2 of a unit float quaternion rounded component-wise is within ~2^-23 of
+ * 1; the tolerance is four times that, so canonical(canonical(q)) == canonical(q). */
+#define AMX__QUAT_UNIT_TOLERANCE 0x1p-21
+
+bool amx__quat_is_unit(amx_quat q)
+{
+    double n2 = (double)q.x * (double)q.x + (double)q.y * (double)q.y + (double)q.z * (double)q.z +
+                (double)q.w * (double)q.w;
+    return fabs(n2 - 1.0) <= AMX__QUAT_UNIT_TOLERANCE;
+}
+
+amx_quat amx__quat_canonical(amx_quat q) { return amx__quat_is_unit(q) ? q : amx_quat_normalize(q); }
+
 /* ---- layout of the block ---- */
 
-static size_t key_size(const amx_track_desc *d)
+size_t amx__track_key_size(amx_track_kind kind, amx_type type)
 {
-    switch (d->type) {
+    switch (type) {
     case AMX_TYPE_FLOAT:
         return sizeof(float);
     case AMX_TYPE_VEC3:
         return sizeof(amx_vec3);
     case AMX_TYPE_QUAT:
-        return d->kind == AMX_TRACK_KIND_TCB ? sizeof(amx_angle_axis) : sizeof(amx_quat);
+        return kind == AMX_TRACK_KIND_TCB ? sizeof(amx_angle_axis) : sizeof(amx_quat);
     case AMX_TYPE_INT:
         return sizeof(int32_t);
     case AMX_TYPE_RGBA:
@@ -53,13 +68,25 @@ static bool total_string_bytes(const amx_track_desc *d, size_t *out)
     return true;
 }
 
-static bool layout_precomputed(const amx_track_desc *d, size_t *at, amx__track_layout *l)
+bool amx__track_shape_of(const amx_track_desc *d, amx__track_shape *out)
 {
-    size_t n = d->key_count, dim = amx__track_type_dim(d->type);
+    memset(out, 0, sizeof *out);
+    out->kind = d->kind;
+    out->type = d->type;
+    out->key_count = d->kind == AMX_TRACK_KIND_DEFAULT ? 0 : d->key_count;
+    out->tangents = d->kind == AMX_TRACK_KIND_BEZIER && d->in_tangents != NULL;
+    out->step = d->kind == AMX_TRACK_KIND_BEZIER && d->step != NULL;
+    out->tcb = d->kind == AMX_TRACK_KIND_TCB && d->tcb != NULL;
+    return d->type != AMX_TYPE_STRING || total_string_bytes(d, &out->string_bytes);
+}
+
+static bool layout_precomputed(const amx__track_shape *s, size_t *at, amx__track_layout *l)
+{
+    size_t n = s->key_count, dim = amx__track_type_dim(s->type);
     bool ok = true;
-    if (d->kind == AMX_TRACK_KIND_TCB) {
+    if (s->kind == AMX_TRACK_KIND_TCB) {
         ok = ok && carve(at, n, sizeof(amx__tcb_ease), alignof(amx__tcb_ease), &l->ease);
-        if (d->type == AMX_TYPE_QUAT) {
+        if (s->type == AMX_TYPE_QUAT) {
             ok = ok && carve(at, n, sizeof(amx_quat), alignof(amx_quat), &l->quats);
             ok = ok && carve(at, n, sizeof(amx_quat), alignof(amx_quat), &l->quat_a);
             ok = ok && carve(at, n, sizeof(amx_quat), alignof(amx_quat), &l->quat_b);
@@ -69,54 +96,62 @@ static bool layout_precomputed(const amx_track_desc *d, size_t *at, amx__track_l
             ok = ok && carve(at, n * dim, sizeof(float), alignof(float), &l->tan_out);
         }
     }
-    if (d->kind == AMX_TRACK_KIND_BEZIER && d->type == AMX_TYPE_QUAT && !d->in_tangents) {
+    if (s->kind == AMX_TRACK_KIND_BEZIER && s->type == AMX_TYPE_QUAT && !s->tangents) {
         ok = ok && carve(at, n, sizeof(amx_quat), alignof(amx_quat), &l->quats);
         ok = ok && carve(at, n, sizeof(amx_quat), alignof(amx_quat), &l->quat_a);
     }
     return ok;
 }
 
-static bool layout_keyed(const amx_track_desc *d, size_t *at, amx__track_layout *l)
+static bool layout_keyed(const amx__track_shape *s, size_t *at, amx__track_layout *l)
 {
-    size_t n = d->key_count, dim = amx__track_type_dim(d->type), strings = 0;
+    size_t n = s->key_count, dim = amx__track_type_dim(s->type);
     bool ok = carve(at, n, sizeof(float), alignof(float), &l->times);
-    ok = ok && carve(at, n, key_size(d), alignof(void *), &l->keys);
-    if (ok && d->type == AMX_TYPE_STRING)
-        ok = total_string_bytes(d, &strings) && carve(at, strings, 1, 1, &l->string_bytes);
-    if (d->kind == AMX_TRACK_KIND_BEZIER && d->in_tangents) {
+    ok = ok && carve(at, n, amx__track_key_size(s->kind, s->type), alignof(void *), &l->keys);
+    if (s->type == AMX_TYPE_STRING)
+        ok = ok && carve(at, s->string_bytes, 1, 1, &l->string_bytes);
+    if (s->tangents) {
         ok = ok && carve(at, n * dim, sizeof(float), alignof(float), &l->in_tangents);
         ok = ok && carve(at, n * dim, sizeof(float), alignof(float), &l->out_tangents);
     }
-    if (d->kind == AMX_TRACK_KIND_BEZIER && d->step)
+    if (s->step)
         ok = ok && carve(at, n, sizeof(bool), alignof(bool), &l->step);
-    if (d->kind == AMX_TRACK_KIND_TCB && d->tcb)
+    if (s->tcb)
         ok = ok && carve(at, n, sizeof(amx_tcb), alignof(amx_tcb), &l->tcb);
-    return ok && layout_precomputed(d, at, l);
+    return ok && layout_precomputed(s, at, l);
 }
 
-/* Offsets of every array and the block size; false when the size overflows. */
-static bool layout_compute(const amx_track_desc *d, amx__track_layout *l)
+bool amx__track_layout_compute(const amx__track_shape *s, amx__track_layout *l)
 {
-    size_t at = sizeof(amx_track), strings = 0;
+    size_t at = sizeof(amx_track);
     memset(l, 0, sizeof *l);
     bool ok = true;
-    if (d->kind != AMX_TRACK_KIND_DEFAULT)
-        ok = layout_keyed(d, &at, l);
-    else if (d->type == AMX_TYPE_STRING)
-        ok = total_string_bytes(d, &strings) && carve(&at, strings, 1, 1, &l->string_bytes);
+    if (s->kind != AMX_TRACK_KIND_DEFAULT)
+        ok = layout_keyed(s, &at, l);
+    else if (s->type == AMX_TYPE_STRING)
+        ok = carve(&at, s->string_bytes, 1, 1, &l->string_bytes);
     l->size = at;
     return ok;
 }
 
 /* ---- filling the block ---- */
 
+/* memcpy, except when the source already is the destination (the loader
+ * decodes a file's arrays straight into the block). */
+static void copy_into(void *dst, const void *src, size_t bytes)
+{
+    if (dst != src && bytes > 0)
+        memcpy(dst, src, bytes);
+}
+
 static void copy_strings(const amx_track_desc *d, unsigned char *block, const amx__track_layout *l)
 {
     const char **ptrs = (const char **)(void *)(block + l->keys);
     char *bytes = (char *)(block + l->string_bytes);
     for (uint32_t k = 0; k < d->key_count; k++) {
-        size_t n = strlen(d->values.s[k]) + 1;
-        memcpy(bytes, d->values.s[k], n);
+        const char *s = d->values.s[k];
+        size_t n = strlen(s) + 1;
+        copy_into(bytes, s, n);
         ptrs[k] = bytes;
         bytes += n;
     }
@@ -125,7 +160,7 @@ static void copy_strings(const amx_track_desc *d, unsigned char *block, const am
 static void copy_keys(amx_track *t, const amx_track_desc *d, unsigned char *block, const amx__track_layout *l)
 {
     size_t n = d->key_count, dim = t->dim;
-    memcpy(block + l->times, d->times, n * sizeof(float));
+    copy_into(block + l->times, d->times, n * sizeof(float));
     t->times = (const float *)(void *)(block + l->times);
     t->keys.any = block + l->keys;
     if (d->type == AMX_TYPE_STRING) {
@@ -133,22 +168,22 @@ static void copy_keys(amx_track *t, const amx_track_desc *d, unsigned char *bloc
     } else if (d->type == AMX_TYPE_QUAT && d->kind != AMX_TRACK_KIND_TCB) {
         amx_quat *q = (amx_quat *)(void *)(block + l->keys);
         for (size_t k = 0; k < n; k++)
-            q[k] = amx_quat_normalize(d->values.q[k]);
+            q[k] = amx__quat_canonical(d->values.q[k]);
     } else {
-        memcpy(block + l->keys, d->values.f, n * key_size(d));
+        copy_into(block + l->keys, d->values.f, n * amx__track_key_size(d->kind, d->type));
     }
     if (l->in_tangents) {
-        memcpy(block + l->in_tangents, d->in_tangents, n * dim * sizeof(float));
-        memcpy(block + l->out_tangents, d->out_tangents, n * dim * sizeof(float));
+        copy_into(block + l->in_tangents, d->in_tangents, n * dim * sizeof(float));
+        copy_into(block + l->out_tangents, d->out_tangents, n * dim * sizeof(float));
         t->in_tangents = (const float *)(void *)(block + l->in_tangents);
         t->out_tangents = (const float *)(void *)(block + l->out_tangents);
     }
     if (l->step) {
-        memcpy(block + l->step, d->step, n * sizeof(bool));
+        copy_into(block + l->step, d->step, n * sizeof(bool));
         t->step = (const bool *)(void *)(block + l->step);
     }
     if (l->tcb) {
-        memcpy(block + l->tcb, d->tcb, n * sizeof(amx_tcb));
+        copy_into(block + l->tcb, d->tcb, n * sizeof(amx_tcb));
         t->tcb = (const amx_tcb *)(void *)(block + l->tcb);
     }
 }
@@ -171,10 +206,10 @@ static void fill_default(amx_track *t, const amx_track_desc *d, unsigned char *b
     t->loop = true;
     t->default_value = d->default_value;
     if (d->type == AMX_TYPE_QUAT)
-        t->default_value.as.q = amx_quat_normalize(d->default_value.as.q);
+        t->default_value.as.q = amx__quat_canonical(d->default_value.as.q);
     if (d->type == AMX_TYPE_STRING) {
         char *copy = (char *)(block + l->string_bytes);
-        memcpy(copy, d->default_value.as.s, strlen(d->default_value.as.s) + 1);
+        copy_into(copy, d->default_value.as.s, strlen(d->default_value.as.s) + 1);
         t->default_value.as.s = copy;
     }
 }
@@ -186,8 +221,10 @@ static void fill_track(amx_track *t, const amx_track_desc *d, const amx_allocato
     t->type = d->type;
     t->key_count = d->kind == AMX_TRACK_KIND_DEFAULT ? 0 : d->key_count;
     t->dim = amx__track_type_dim(d->type);
-    t->allocator = *a;
-    t->block_size = l->size;
+    if (a) {
+        t->allocator = *a;
+        t->block_size = l->size;
+    }
     if (d->kind == AMX_TRACK_KIND_DEFAULT) {
         fill_default(t, d, block, l);
         return;
@@ -243,10 +280,23 @@ static amx_result compile_track(amx_track *t, const amx__track_layout *l, amx_er
     return AMX_OK;
 }
 
+amx_result amx__track_build_at(void *mem, const amx_track_desc *d, const amx__track_layout *l,
+                               const amx_allocator *a, amx_track **out, amx_error *err)
+{
+    amx_track *t = (amx_track *)mem;
+    memset(t, 0, sizeof *t);
+    fill_track(t, d, a, l);
+    amx_result r = compile_track(t, l, err);
+    if (r == AMX_OK)
+        *out = t;
+    return r;
+}
+
 amx_result amx_track_create(const amx_track_desc *desc, const amx_allocator *allocator, amx_track **out,
                             amx_error *err)
 {
     amx_allocator a;
+    amx__track_shape shape;
     amx__track_layout layout;
     if (!desc || !out)
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "NULL track description or output");
@@ -255,19 +305,15 @@ amx_result amx_track_create(const amx_track_desc *desc, const amx_allocator *all
     amx_result r = amx__track_validate(desc, err);
     if (r != AMX_OK)
         return r;
-    if (!layout_compute(desc, &layout))
+    if (!amx__track_shape_of(desc, &shape) || !amx__track_layout_compute(&shape, &layout))
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "track size overflows");
-    amx_track *t = (amx_track *)amx__calloc(&a, layout.size, alignof(max_align_t));
-    if (!t)
+    void *block = amx__alloc(&a, layout.size, alignof(max_align_t));
+    if (!block)
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "out of memory for a track of %zu bytes", layout.size);
-    fill_track(t, desc, &a, &layout);
-    r = compile_track(t, &layout, err);
-    if (r != AMX_OK) {
-        amx__free(&a, t, layout.size);
-        return r;
-    }
-    *out = t;
-    return AMX_OK;
+    r = amx__track_build_at(block, desc, &layout, &a, out, err);
+    if (r != AMX_OK)
+        amx__free(&a, block, layout.size);
+    return r;
 }
 
 amx_result amx_track_create_default(const amx_value *value, const amx_allocator *allocator, amx_track **out)

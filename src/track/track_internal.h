@@ -18,8 +18,13 @@
  *                                          quat_b = B_i, rel = rotation from key i-1 in
  *                                          key i-1's frame, ease
  *
- * Library-owned static tracks (DEFAULT only) have block_size 0 and are never
- * freed. */
+ * Library-owned static tracks (DEFAULT only) and tracks built inside another
+ * object's block (skeleton rest tracks, tracks of a loaded .amx file) have
+ * block_size 0 and are never freed individually.
+ *
+ * Creation = validate + layout + allocate + build; the binary loader shares
+ * the layout and the build (amx__track_layout_compute, amx__track_build_at) and
+ * places the track in the file's one block instead of allocating it. */
 #ifndef AMX_TRACK_INTERNAL_H
 #define AMX_TRACK_INTERNAL_H
 
@@ -88,6 +93,17 @@ struct amx_track {
     const amx_angle_axis *rel; /* TCB quat: unit local axis, angle >= 0 from key k-1 (k = 0: from identity) */
 };
 
+/* What decides the layout of a track's block (from a desc or from a file). */
+typedef struct amx__track_shape {
+    amx_track_kind kind;
+    amx_type type;
+    uint32_t key_count;  /* 0 for DEFAULT */
+    bool tangents;       /* BEZIER: in/out tangent arrays */
+    bool step;           /* BEZIER: step flags */
+    bool tcb;            /* TCB: per-key parameters */
+    size_t string_bytes; /* STRING: bytes of every string with its NUL (DEFAULT: of the value) */
+} amx__track_shape;
+
 /* Byte offsets of the arrays inside the block (0 = absent; the struct is at 0). */
 typedef struct amx__track_layout {
     size_t size;
@@ -127,6 +143,26 @@ typedef struct amx__neighbours {
 } amx__neighbours;
 
 /* ---- track.c ---- */
+/* Shape of a validated desc; false when its string bytes overflow a size_t. */
+bool amx__track_shape_of(const amx_track_desc *d, amx__track_shape *out);
+/* Offsets of every array and the block size (out->size); false on overflow. */
+bool amx__track_layout_compute(const amx__track_shape *s, amx__track_layout *out);
+/* Builds a track from a validated desc in mem (l->size bytes laid out by l
+ * from the desc's shape, aligned to max_align_t): copies the keys (arrays the
+ * desc takes from the block itself, as the loader fills them, are left in
+ * place), sets the range and precomputes the evaluation data. allocator NULL:
+ * block_size 0 (the track is part of a bigger block). May fail with
+ * AMX_ERR_VALUE_RANGE (overflowing tangents); *out is set on success only. */
+amx_result amx__track_build_at(void *mem, const amx_track_desc *d, const amx__track_layout *l,
+                               const amx_allocator *allocator, amx_track **out, amx_error *err);
+/* Bytes of one key value in the keys array (TCB quat: an amx_angle_axis). */
+size_t amx__track_key_size(amx_track_kind kind, amx_type type);
+/* True when |q|^2 is within 2^-21 of 1: such a quaternion is stored as given. */
+bool amx__quat_is_unit(amx_quat q);
+/* q when amx__quat_is_unit(q), else amx_quat_normalize(q): the stored form of
+ * a quaternion, idempotent (a stored quaternion stays bit-identical when it is
+ * built again, so files and copies round-trip exactly). */
+amx_quat amx__quat_canonical(amx_quat q);
 void amx__track_neighbours(const amx_track *t, uint32_t k, amx__neighbours *out);
 /* Index of the key segment containing w: t_k <= w < t_(k+1), for
  * times[0] <= w < times[n-1], n >= 2. Uses and updates cursor (may be NULL). */
