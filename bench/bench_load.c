@@ -7,7 +7,11 @@
  * same bytes, the CRC-32 alone, and the bytes per key in the file and in
  * memory.
  *
+ * With --file, the asset is instead imported from a real file (glTF, GLB,
+ * BVH, JSON, .amx, or what Assimp reads) and converted to .amx first.
+ *
  *   bench_load [--bones 67] [--fps 30] [--seconds 60] [--runs 21] [--kind linear|tcb|both] [--out file.amx]
+ *   bench_load --file walk.glb [--runs 21]
  */
 #include <math.h>
 #include <stdio.h>
@@ -17,11 +21,15 @@
 
 #include "animix/amx_format.h"
 #include "animix/animix.h"
+#include "animix/assimp.h"
+#include "animix/bvh.h"
+#include "animix/gltf.h"
+#include "animix/json_format.h"
 #include "io/binary_internal.h"
 
 typedef struct options {
     unsigned bones, fps, seconds, runs;
-    const char *kind, *out;
+    const char *kind, *out, *file;
 } options;
 
 /* ---- timing ---- */
@@ -210,9 +218,21 @@ static double create_time(const amx_asset *asset)
     return now_seconds() - t0;
 }
 
-static void run(bool tcb, const options *o)
+/* Keys of every track of every animation. */
+static double count_keys(const amx_asset *asset)
 {
-    amx_asset *asset = make_asset(tcb, o);
+    const amx_animation_set *set = amx_asset_animation_set(asset);
+    double keys = 0.0;
+    for (uint32_t a = 0; a < amx_animation_set_animation_count(set); a++) {
+        const amx_animation *anim = amx_animation_set_animation(set, a);
+        for (uint32_t i = 0; i < amx_animation_track_count(anim); i++)
+            keys += (double)amx_track_key_count(amx_animation_track(anim, i));
+    }
+    return keys;
+}
+
+static void run(amx_asset *asset, const char *label, const options *o)
+{
     amx_buffer file;
     amx_error e;
     double t0 = now_seconds();
@@ -255,11 +275,10 @@ static void run(bool tcb, const options *o)
         crcs[r] = now_seconds() - t0;
         creates[r] = create_time(asset);
     }
-    double keys = (double)o->bones * 3.0 * (double)(o->fps * o->seconds), mb = (double)file.size / 1e6;
+    double keys = count_keys(asset), mb = (double)file.size / 1e6;
     double load = median(loads, o->runs), mem = median(copies, o->runs), crc = median(crcs, o->runs);
     double create = median(creates, o->runs), load_warm = median(warm, o->runs);
-    printf("%s: %u bones x 3 tracks x %u keys = %.0f keys\n", tcb ? "TCB" : "LINEAR", o->bones, o->fps * o->seconds,
-           keys);
+    printf("%s: %.0f keys\n", label, keys);
     printf("  file            %zu bytes (%.2f MB), %.2f bytes/key; saved in %.2f ms\n", file.size, mb,
            (double)file.size / keys, save_time * 1e3);
     printf("  in memory       %zu bytes in %zu allocation(s) per load, %.2f bytes/key\n", in_memory,
@@ -274,8 +293,51 @@ static void run(bool tcb, const options *o)
            create * 1e3);
     free(loads), free(copies), free(crcs), free(creates), free(warm), free(copy), free(reused.base);
     amx_buffer_free(&file);
-    amx_asset_free(asset);
     (void)sink;
+}
+
+static void run_synthetic(bool tcb, const options *o)
+{
+    char label[128];
+    amx_asset *asset = make_asset(tcb, o);
+    snprintf(label, sizeof label, "%s: %u bones x 3 tracks x %u keys", tcb ? "TCB" : "LINEAR", o->bones,
+             o->fps * o->seconds);
+    run(asset, label, o);
+    amx_asset_free(asset);
+}
+
+/* Imports path with the reader its content or name calls for. */
+static amx_asset *import_file(const char *path)
+{
+    amx_buffer data;
+    amx_error e;
+    amx_asset *asset = NULL;
+    must(amx_read_file(path, 0, NULL, &data, &e), &e, path);
+    amx_result r;
+    switch (amx_format_detect(data.data, data.size, path)) {
+    case AMX_FORMAT_BINARY:
+        r = amx_asset_load_binary(data.data, data.size, NULL, &asset, &e);
+        break;
+    case AMX_FORMAT_JSON:
+        r = amx_asset_load_json((const char *)data.data, data.size, NULL, &asset, &e);
+        break;
+    case AMX_FORMAT_GLTF:
+    case AMX_FORMAT_GLB:
+        r = amx_gltf_load_file(path, NULL, NULL, &asset, &e);
+        break;
+    case AMX_FORMAT_BVH:
+        r = amx_bvh_load_file(path, NULL, NULL, &asset, &e);
+        break;
+    case AMX_FORMAT_ASSIMP:
+    case AMX_FORMAT_UNKNOWN:
+    case AMX_FORMAT_COUNT:
+    default:
+        r = amx_assimp_load_file(path, NULL, &asset, &e);
+        break;
+    }
+    amx_buffer_free(&data);
+    must(r, &e, path);
+    return asset;
 }
 
 static unsigned parse_unsigned(const char *s, const char *what)
@@ -291,7 +353,7 @@ static unsigned parse_unsigned(const char *s, const char *what)
 
 static options parse(int argc, char **argv)
 {
-    options o = {67, 30, 60, 21, "both", NULL};
+    options o = {67, 30, 60, 21, "both", NULL, NULL};
     for (int i = 1; i + 1 < argc; i += 2) {
         if (strcmp(argv[i], "--bones") == 0)
             o.bones = parse_unsigned(argv[i + 1], "bone count");
@@ -305,9 +367,11 @@ static options parse(int argc, char **argv)
             o.kind = argv[i + 1];
         else if (strcmp(argv[i], "--out") == 0)
             o.out = argv[i + 1];
+        else if (strcmp(argv[i], "--file") == 0)
+            o.file = argv[i + 1];
         else {
             fprintf(stderr, "usage: %s [--bones N] [--fps N] [--seconds N] [--runs N] [--kind linear|tcb|both] "
-                            "[--out file.amx]\n",
+                            "[--out file.amx] [--file any-animation-file]\n",
                     argv[0]);
             exit(2);
         }
@@ -323,9 +387,15 @@ int main(int argc, char **argv)
         printf(" %s", argv[i]);
     printf("\nanimix %s, .amx format version %u, %u runs per measurement\n", amx_version_string(),
            AMX_BINARY_FORMAT_VERSION, o.runs);
+    if (o.file) {
+        amx_asset *asset = import_file(o.file);
+        run(asset, o.file, &o);
+        amx_asset_free(asset);
+        return 0;
+    }
     if (strcmp(o.kind, "tcb") != 0)
-        run(false, &o);
+        run_synthetic(false, &o);
     if (strcmp(o.kind, "linear") != 0)
-        run(true, &o);
+        run_synthetic(true, &o);
     return 0;
 }

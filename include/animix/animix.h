@@ -6,7 +6,8 @@
  * animation_set.h), skeleton weight templates (weight_template.h) and the
  * channel mixer that layers up to 8 animations (mixer.h). Maths in math.h,
  * errors in result.h, allocators in alloc.h, version in version.h, file
- * contents in asset.h, skeletons in skeleton.h, play lists in playlist.h.
+ * contents in asset.h, skeletons in skeleton.h, play lists in playlist.h,
+ * inverse kinematics in ik.h, retargeting in retarget.h.
  * The binary .amx format is in amx_format.h; the importers (gltf.h, bvh.h,
  * assimp.h) and the JSON format (json_format.h) are in the animix_io library. */
 #ifndef AMX_ANIMIX_H
@@ -29,5 +30,7 @@
 #include "weight_template.h"
 #include "skeleton.h"
 #include "playlist.h"
+#include "ik.h"
+#include "retarget.h"
 
 #endif /* AMX_ANIMIX_H */

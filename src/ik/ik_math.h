@@ -1,0 +1,82 @@
+/* Float vector and quaternion helpers for the IK solvers, inlined: the
+ * public math.h functions are robust to any input (double intermediates,
+ * normalisation everywhere) and cost a call each; the solvers use these on
+ * unit quaternions and finite vectors instead. Not installed. */
+#ifndef AMX_IK_MATH_H
+#define AMX_IK_MATH_H
+
+#include <math.h>
+
+#include "animix/math.h"
+
+static inline amx_vec3 ik_v(float x, float y, float z)
+{
+    amx_vec3 r = {x, y, z};
+    return r;
+}
+static inline amx_vec3 ik_add(amx_vec3 a, amx_vec3 b) { return ik_v(a.x + b.x, a.y + b.y, a.z + b.z); }
+static inline amx_vec3 ik_sub(amx_vec3 a, amx_vec3 b) { return ik_v(a.x - b.x, a.y - b.y, a.z - b.z); }
+static inline amx_vec3 ik_scale(amx_vec3 a, float s) { return ik_v(a.x * s, a.y * s, a.z * s); }
+static inline float ik_dot(amx_vec3 a, amx_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline amx_vec3 ik_cross(amx_vec3 a, amx_vec3 b)
+{
+    return ik_v(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+static inline float ik_length(amx_vec3 a) { return sqrtf(ik_dot(a, a)); }
+/* a / |a|; zero (or a denormal length) stays zero. */
+static inline amx_vec3 ik_normalize(amx_vec3 a)
+{
+    float l2 = ik_dot(a, a);
+    return l2 > 1e-30f ? ik_scale(a, 1.0f / sqrtf(l2)) : ik_v(0.0f, 0.0f, 0.0f);
+}
+
+static inline amx_quat ik_q(float x, float y, float z, float w)
+{
+    amx_quat r = {x, y, z, w};
+    return r;
+}
+static inline amx_quat ik_qidentity(void) { return ik_q(0.0f, 0.0f, 0.0f, 1.0f); }
+static inline amx_quat ik_qmul(amx_quat a, amx_quat b)
+{
+    return ik_q(a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y, a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+                a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w, a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z);
+}
+static inline amx_quat ik_qconj(amx_quat q) { return ik_q(-q.x, -q.y, -q.z, q.w); }
+/* q / |q|; zero or non-finite gives the identity. */
+static inline amx_quat ik_qnormalize(amx_quat q)
+{
+    float n2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+    if (!(n2 > 1e-30f) || !isfinite(n2))
+        return ik_q(0.0f, 0.0f, 0.0f, 1.0f);
+    float s = 1.0f / sqrtf(n2);
+    return ik_q(q.x * s, q.y * s, q.z * s, q.w * s);
+}
+/* v rotated by the unit q: v + 2w (u x v) + 2 u x (u x v). */
+static inline amx_vec3 ik_rotate(amx_quat q, amx_vec3 v)
+{
+    amx_vec3 u = ik_v(q.x, q.y, q.z), uv = ik_cross(u, v), uuv = ik_cross(u, uv);
+    return ik_add(v, ik_add(ik_scale(uv, 2.0f * q.w), ik_scale(uuv, 2.0f)));
+}
+/* Rotation of `angle` radians about the unit axis. */
+static inline amx_quat ik_axis_angle(amx_vec3 unit_axis, float angle)
+{
+    float s = sinf(0.5f * angle);
+    return ik_q(unit_axis.x * s, unit_axis.y * s, unit_axis.z * s, cosf(0.5f * angle));
+}
+/* P^-1 d P: the model-space rotation d seen in the frame of P. */
+static inline amx_quat ik_in_frame(amx_quat frame, amx_quat d) { return ik_qmul(ik_qconj(frame), ik_qmul(d, frame)); }
+
+static inline amx_vec3 ik_transform_point(const amx_mat34 *m, amx_vec3 p)
+{
+    const float *e = m->m;
+    return ik_v(e[0] * p.x + e[3] * p.y + e[6] * p.z + e[9], e[1] * p.x + e[4] * p.y + e[7] * p.z + e[10],
+                e[2] * p.x + e[5] * p.y + e[8] * p.z + e[11]);
+}
+static inline amx_vec3 ik_transform_vector(const amx_mat34 *m, amx_vec3 v)
+{
+    const float *e = m->m;
+    return ik_v(e[0] * v.x + e[3] * v.y + e[6] * v.z, e[1] * v.x + e[4] * v.y + e[7] * v.z,
+                e[2] * v.x + e[5] * v.y + e[8] * v.z);
+}
+
+#endif /* AMX_IK_MATH_H */
