@@ -37,11 +37,9 @@ static amx_result read_animation_tracks(amx__bin_loader *ld, uint32_t index, amx
     bool ok = true;
     for (uint32_t i = 0; i < count; i++) {
         amx__bin_string_ref name = {NULL, 0};
-        amx__bin_where(ld, "animation %u '%.*s', track %u", index, amx__bin_shown(anim_name), amx__bin_text(anim_name),
-                       i);
+        amx__bin_at_track(ld, i, (amx__bin_string_ref){NULL, 0});
         AMX__TRY(amx__bin_string(ld, &name, "track name"));
-        amx__bin_where(ld, "animation %u '%.*s', track '%.*s'", index, amx__bin_shown(anim_name),
-                       amx__bin_text(anim_name), amx__bin_shown(name), amx__bin_text(name));
+        amx__bin_at_track(ld, i, name);
         if (i > 0)
             AMX__TRY(amx__bin_check_order(ld, prev, name, "tracks"));
         amx_track *track = NULL;
@@ -55,7 +53,7 @@ static amx_result read_animation_tracks(amx__bin_loader *ld, uint32_t index, amx
         }
         prev = name;
     }
-    amx__bin_where(ld, "animation %u '%.*s'", index, amx__bin_shown(anim_name), amx__bin_text(anim_name));
+    amx__bin_at(ld, "animation", index, anim_name);
     return AMX_OK;
 }
 
@@ -67,9 +65,9 @@ static amx_result read_animation(amx__bin_loader *ld, uint32_t index, amx_animat
     bool ok = true;
     memset(&d, 0, sizeof d);
     ld->transient_used = 0;
-    amx__bin_where(ld, "animation %u", index);
+    amx__bin_at(ld, "animation", index, (amx__bin_string_ref){NULL, 0});
     AMX__TRY(amx__bin_string(ld, &name, "animation name"));
-    amx__bin_where(ld, "animation %u '%.*s'", index, amx__bin_shown(name), amx__bin_text(name));
+    amx__bin_at(ld, "animation", index, name);
     AMX__TRY(amx__bin_u8(ld, &flags, "animation flags"));
     if (flags & ~(unsigned)AMX__ANIMATION_FLAGS_ALL)
         return amx__bin_fail(ld, AMX_ERR_INVALID_DATA, "unknown animation flags 0x%02x", (unsigned)flags);
@@ -139,9 +137,9 @@ static amx_result read_template(amx__bin_loader *ld, uint32_t index, amx_weight_
     bool ok = true;
     memset(&d, 0, sizeof d);
     ld->transient_used = 0;
-    amx__bin_where(ld, "template %u", index);
+    amx__bin_at(ld, "template", index, (amx__bin_string_ref){NULL, 0});
     AMX__TRY(amx__bin_string(ld, &name, "template name"));
-    amx__bin_where(ld, "template %u '%.*s'", index, amx__bin_shown(name), amx__bin_text(name));
+    amx__bin_at(ld, "template", index, name);
     AMX__TRY(amx__bin_u32(ld, &d.count, "entry count"));
     AMX__TRY(amx__bin_fits(ld, d.count, 8, "template entries"));
     const char **names = (const char **)amx__bin_take_transient(ld, d.count, sizeof(char *), alignof(char *), &ok);
@@ -176,7 +174,7 @@ static amx_result read_set(amx__bin_loader *ld, amx_animation_set **out)
     unsigned char *mem = NULL;
     size_t scratch_size;
     bool ok = true;
-    amx__bin_where(ld, "animation set");
+    amx__bin_at(ld, "animation set", AMX__BIN_NO_INDEX, (amx__bin_string_ref){NULL, 0});
     c.animations = ld->plan.animations;
     c.templates = ld->plan.templates;
     c.channels = ld->plan.channels;
@@ -278,9 +276,9 @@ static amx_result read_skeleton(amx__bin_loader *ld, uint32_t index, amx_skeleto
     uint32_t count = 0;
     bool ok = true;
     ld->transient_used = 0;
-    amx__bin_where(ld, "skeleton %u", index);
+    amx__bin_at(ld, "skeleton", index, (amx__bin_string_ref){NULL, 0});
     AMX__TRY(amx__bin_string(ld, &name, "skeleton name"));
-    amx__bin_where(ld, "skeleton %u '%.*s'", index, amx__bin_shown(name), amx__bin_text(name));
+    amx__bin_at(ld, "skeleton", index, name);
     keep_skeleton_name(ld, index, name);
     AMX__TRY(amx__bin_u32(ld, &count, "bone count"));
     if (count > AMX_SKELETON_MAX_BONES)
@@ -314,7 +312,7 @@ static amx_result read_asset(amx__bin_loader *ld, amx_animation_set *set, amx_as
 {
     amx__asset_layout l;
     unsigned char *mem = NULL;
-    amx__bin_where(ld, "asset");
+    amx__bin_at(ld, "asset", AMX__BIN_NO_INDEX, (amx__bin_string_ref){NULL, 0});
     if (!amx__asset_layout_compute(ld->plan.skeletons, ld->skeleton_name_used, &l))
         return amx__bin_fail(ld, AMX_ERR_LIMIT, "asset too large");
     AMX__TRY(amx__bin_take_object(ld, l.size, &mem));
@@ -329,7 +327,7 @@ static amx_result read_asset(amx__bin_loader *ld, amx_animation_set *set, amx_as
 
 static amx_result read_counts(amx__bin_loader *ld)
 {
-    amx__bin_where(ld, "header");
+    amx__bin_at(ld, "header", AMX__BIN_NO_INDEX, (amx__bin_string_ref){NULL, 0});
     AMX__TRY(amx__bin_u32(ld, &ld->plan.animations, "animation count"));
     AMX__TRY(amx__bin_u32(ld, &ld->plan.templates, "template count"));
     AMX__TRY(amx__bin_u32(ld, &ld->plan.skeletons, "skeleton count"));
@@ -366,7 +364,7 @@ static amx_result read_body(amx__bin_loader *ld, amx_asset **out)
         if (ld->building)
             ld->skeletons[i] = skeleton;
     }
-    amx__bin_where(ld, "file");
+    amx__bin_at(ld, "file", AMX__BIN_NO_INDEX, (amx__bin_string_ref){NULL, 0});
     if (ld->cur.left > 0)
         return amx__bin_fail(ld, AMX_ERR_INVALID_DATA, "%zu bytes after the last object", ld->cur.left);
     AMX__TRY(read_asset(ld, set, out));

@@ -8,22 +8,47 @@
 
 /* ---- messages ---- */
 
+/* "animation 2 'run', track 'Hips.pos'" from ld->where. */
+static void format_where(const amx__bin_where *w, char *out, size_t size)
+{
+    int n = snprintf(out, size, "%s", w->what ? w->what : "file");
+    if (w->index != AMX__BIN_NO_INDEX && n >= 0 && (size_t)n < size)
+        n += snprintf(out + n, size - (size_t)n, " %u", w->index);
+    if (w->name.len && n >= 0 && (size_t)n < size)
+        n += snprintf(out + n, size - (size_t)n, " '%.*s'", amx__bin_shown(w->name), amx__bin_text(w->name));
+    if (w->in_track && n >= 0 && (size_t)n < size) {
+        if (w->track_name.len)
+            snprintf(out + n, size - (size_t)n, ", track '%.*s'", amx__bin_shown(w->track_name),
+                     amx__bin_text(w->track_name));
+        else
+            snprintf(out + n, size - (size_t)n, ", track %u", w->track);
+    }
+}
+
 amx_result amx__bin_fail(amx__bin_loader *ld, amx_result code, const char *fmt, ...)
 {
-    char text[AMX_ERROR_MESSAGE_SIZE];
+    char text[AMX_ERROR_MESSAGE_SIZE], where[160];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
-    return amx__fail(ld->err, code, "%s: %s", ld->where, text);
+    format_where(&ld->where, where, sizeof where);
+    return amx__fail(ld->err, code, "%s: %s", where, text);
 }
 
-void amx__bin_where(amx__bin_loader *ld, const char *fmt, ...)
+void amx__bin_at(amx__bin_loader *ld, const char *what, uint32_t index, amx__bin_string_ref name)
 {
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(ld->where, sizeof ld->where, fmt, ap);
-    va_end(ap);
+    ld->where.what = what;
+    ld->where.index = index;
+    ld->where.name = name;
+    ld->where.in_track = false;
+}
+
+void amx__bin_at_track(amx__bin_loader *ld, uint32_t track, amx__bin_string_ref name)
+{
+    ld->where.in_track = true;
+    ld->where.track = track;
+    ld->where.track_name = name;
 }
 
 amx_result amx__bin_truncated(amx__bin_loader *ld, const char *what)

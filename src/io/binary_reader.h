@@ -34,6 +34,18 @@ typedef struct amx__bin_plan {
 } amx__bin_plan;
 
 /* State of one load, in either pass (building false: the plan pass). */
+#define AMX__BIN_NO_INDEX UINT32_MAX
+
+/* The object being read, for messages. */
+typedef struct amx__bin_where {
+    const char *what;
+    uint32_t index;
+    amx__bin_string_ref name;
+    bool in_track;
+    uint32_t track;
+    amx__bin_string_ref track_name;
+} amx__bin_where;
+
 typedef struct amx__bin_loader {
     amx__cursor cur;
     const unsigned char *file;
@@ -54,15 +66,19 @@ typedef struct amx__bin_loader {
     const char **skeleton_names;
     char *skeleton_name_bytes;
     unsigned char *transient;
-    char where[128]; /* the object being read, prefixed to messages */
+    amx__bin_where where; /* the object being read, formatted into messages only on failure */
 } amx__bin_loader;
 
 /* ---- messages (binary_read_util.c) ---- */
 
 /* Fails with code and a message prefixed with ld->where. */
 amx_result amx__bin_fail(amx__bin_loader *ld, amx_result code, const char *fmt, ...) AMX_PRINTF_LIKE(3, 4);
-/* Names the object being read in later messages. */
-void amx__bin_where(amx__bin_loader *ld, const char *fmt, ...) AMX_PRINTF_LIKE(2, 3);
+/* Names the object being read in later messages: what ("animation", "asset",
+ * ...), its index (AMX__BIN_NO_INDEX: none) and its name (len 0: none). Only
+ * stored; the text is built when a message is. */
+void amx__bin_at(amx__bin_loader *ld, const char *what, uint32_t index, amx__bin_string_ref name);
+/* Narrows the object to track `track` of the current animation (name len 0: unknown yet). */
+void amx__bin_at_track(amx__bin_loader *ld, uint32_t track, amx__bin_string_ref name);
 /* AMX_ERR_TRUNCATED naming what and the byte offset. */
 amx_result amx__bin_truncated(amx__bin_loader *ld, const char *what);
 /* The error a validator or builder left in inner, prefixed with ld->where (AMX_OK passes). */
