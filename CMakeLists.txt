@@ -116,5 +116,8 @@ if(AMX_BUILD_TESTS)
   add_subdirectory(examples)
 endif()
 
+# ---- the animix command-line tool ------------------------------------------------
+add_subdirectory(tools)
+
 # ---- benchmarks (built, not run by ctest) -------------------------------------
 add_subdirectory(bench)

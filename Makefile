@@ -28,7 +28,7 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 demo: build
-	@$(BUILD)/examples/example_mix_two_animations
+	@$(BUILD)/tools/animix demo
 
 sanitize: deps
 	@cmake -S . -B $(ASAN) -DCMAKE_BUILD_TYPE=Debug -DAMX_WERROR=ON -DAMX_SANITIZE=ON $(CMAKE_FLAGS) >/dev/null

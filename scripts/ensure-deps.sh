@@ -13,7 +13,7 @@ for pair in $need; do
     command -v "$cmd" >/dev/null 2>&1 || missing="$missing $pkg"
 done
 # Debian packages (libraries) the build needs, plus those given as arguments.
-packages="libcjson-dev $*"
+packages="libcjson-dev libstb-dev fonts-dejavu-core $*"
 for pkg in $packages; do
     dpkg -s "$pkg" >/dev/null 2>&1 || missing="$missing $pkg"
 done

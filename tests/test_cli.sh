@@ -1,0 +1,532 @@
+#!/bin/sh
+# Tests of the animix command-line tool: every subcommand, exit codes (0 ok,
+# 1 data or I/O error, 2 usage error), the one-line error messages, the exact
+# CSV format, --help. Part one uses files made here (a hand-written JSON
+# asset and the embedded character); part two the shared test files, skipped
+# with a message when the folder is absent.
+# usage: test_cli.sh ANIMIX [SHARED_DATA_DIR]
+set -u
+
+ANIMIX=$1
+DATA=${2:-}
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/animix-cli.XXXXXX") || exit 1
+trap 'rm -rf "$TMP"' EXIT INT TERM
+OUT=$TMP/out
+ERR=$TMP/err
+passed=0
+failed=0
+export ANIMIX_PROGRESS=never
+
+fail() {
+    failed=$((failed + 1))
+    echo "FAIL: $*"
+    if [ -s "$ERR" ]; then sed 's/^/    stderr: /' "$ERR" | head -5; fi
+}
+pass() { passed=$((passed + 1)); }
+
+# run ARGS...: runs animix, keeps its exit status in $rc, output in $OUT / $ERR.
+run() {
+    "$ANIMIX" "$@" >"$OUT" 2>"$ERR"
+    rc=$?
+}
+
+# check_rc CODE WHAT
+check_rc() {
+    if [ "$rc" -eq "$1" ]; then pass; else fail "$2: exit status $rc, expected $1"; fi
+}
+
+# check_error CODE REGEX WHAT: the status, and exactly one stderr line matching REGEX.
+check_error() {
+    check_rc "$1" "$3"
+    lines=$(wc -l <"$ERR")
+    if [ "$lines" -eq 1 ] && grep -Eq -- "$2" "$ERR"; then pass; else fail "$3: stderr is not one line matching /$2/"; fi
+}
+
+# check_ok WHAT: status 0 and nothing on stderr.
+check_ok() {
+    check_rc 0 "$1"
+    if [ -s "$ERR" ]; then fail "$1: unexpected stderr"; else pass; fi
+}
+
+# check_contains REGEX WHAT: stdout matches.
+check_contains() {
+    if grep -Eq -- "$1" "$OUT"; then pass; else fail "$2: stdout has no /$1/"; fi
+}
+
+# check_same FILE WHAT: stdout is exactly FILE.
+check_same() {
+    if cmp -s "$1" "$OUT"; then pass; else
+        fail "$2: output differs"
+        diff "$1" "$OUT" | head -10 | sed 's/^/    /'
+    fi
+}
+
+# check_png FILE WHAT
+check_png() {
+    if [ -s "$1" ] && [ "$(head -c 4 "$1" | tail -c 3)" = "PNG" ]; then pass; else fail "$2: $1 is not a PNG"; fi
+}
+
+# A JSON document is valid (when python3 is around to tell).
+check_json() {
+    if command -v python3 >/dev/null 2>&1; then
+        if python3 -m json.tool "$OUT" >/dev/null 2>&1; then pass; else fail "$1: invalid JSON"; fi
+    fi
+}
+
+# ---------------------------------------------------------------------------
+# Part one: files made here.
+
+cat >"$TMP/box.json" <<'EOF'
+{
+  "format": "animix", "version": 1,
+  "animations": [
+    {"name": "slide", "tracks": {
+      "Box.weight": {"kind": "linear", "type": "float", "keys": [{"t": 0, "v": 0}, {"t": 1, "v": 10}]},
+      "Box.pos": {"kind": "linear", "type": "vec3", "keys": [{"t": 0, "v": [0, 0, 0]}, {"t": 1, "v": [1, 2, -4]}]},
+      "Box.rotquat": {"kind": "constant", "type": "quat", "keys": [{"t": 0, "v": [0, 0, 0, 1]}, {"t": 0.5, "v": [0, 1, 0, 0]}]},
+      "Box.count": {"kind": "linear", "type": "int", "keys": [{"t": 0, "v": 0}, {"t": 1, "v": 100}]},
+      "Box.color": {"kind": "linear", "type": "rgba", "keys": [{"t": 0, "v": [0, 0, 0, 255]}, {"t": 1, "v": [255, 128, 0, 255]}]},
+      "Box.visible": {"kind": "constant", "type": "bool", "keys": [{"t": 0, "v": true}, {"t": 0.5, "v": false}]},
+      "Box.label": {"kind": "constant", "type": "string", "keys": [{"t": 0, "v": "start"}, {"t": 0.5, "v": "a \"quoted\", text"}]}
+    }},
+    {"name": "hold", "tracks": {"Box.weight": {"kind": "constant", "type": "float", "keys": [{"t": 0, "v": 20}, {"t": 2, "v": 20}]}}}
+  ]
+}
+EOF
+BOX=$TMP/box.json
+
+# ---- top level ----
+run
+check_error 2 "^animix: missing command \(see 'animix --help'\)$" "no command"
+run --help
+check_ok "animix --help"
+check_contains "^usage: animix <command>" "animix --help"
+run --version
+check_ok "animix --version"
+check_contains "^animix [0-9]+\.[0-9]+" "animix --version"
+run frobnicate
+check_error 2 "^animix: unknown command 'frobnicate'" "unknown command"
+
+# ---- --help on every command ----
+for cmd in info sample mix convert plot render bench demo; do
+    run "$cmd" --help
+    check_ok "$cmd --help"
+    check_contains "^usage: animix $cmd" "$cmd --help"
+    run help "$cmd"
+    check_ok "help $cmd"
+    run "$cmd" --no-such-option
+    check_error 2 "^animix: $cmd: unknown option '--no-such-option' \(see 'animix $cmd --help'\)$" \
+        "$cmd: unknown option"
+done
+
+# ---- sample: the exact CSV format, every value type ----
+cat >"$TMP/expected.csv" <<'EOF'
+time,channel,type,value
+0,Box.color,rgba,0 0 0 255
+0,Box.count,int,0
+0,Box.label,string,start
+0,Box.pos,vec3,0 0 0
+0,Box.rotquat,quat,0 0 0 1
+0,Box.visible,bool,true
+0,Box.weight,float,0
+0.5,Box.color,rgba,128 64 0 255
+0.5,Box.count,int,50
+0.5,Box.label,string,"a ""quoted"", text"
+0.5,Box.pos,vec3,0.5 1 -2
+0.5,Box.rotquat,quat,0 1 0 0
+0.5,Box.visible,bool,false
+0.5,Box.weight,float,5
+1,Box.color,rgba,255 128 0 255
+1,Box.count,int,100
+1,Box.label,string,"a ""quoted"", text"
+1,Box.pos,vec3,1 2 -4
+1,Box.rotquat,quat,0 1 0 0
+1,Box.visible,bool,false
+1,Box.weight,float,10
+EOF
+run sample "$BOX" --at 1,0.5,0,0.5
+check_ok "sample --at (unsorted, repeated)"
+check_same "$TMP/expected.csv" "sample CSV, sorted by time then channel"
+
+run sample "$BOX" --at 0,0.5,1 -o "$TMP/written.csv"
+check_ok "sample -o"
+if cmp -s "$TMP/expected.csv" "$TMP/written.csv"; then pass; else fail "sample -o: file differs"; fi
+
+# Time selection: T0, T0+DT, ... while <= T1, then T1.
+run sample "$BOX" --from 0 --to 1 --step 0.3 --channel Box.weight
+check_ok "sample --from --to --step"
+printf 'time,channel,type,value\n0,Box.weight,float,0\n0.3,Box.weight,float,3\n0.6,Box.weight,float,6\n0.9,Box.weight,float,9\n1,Box.weight,float,10\n' >"$TMP/steps.csv"
+check_same "$TMP/steps.csv" "time selection rule"
+run sample "$BOX" --channel 'Box.w*'
+check_ok "sample default times"
+if [ "$(wc -l <"$OUT")" -eq 32 ]; then pass; else fail "default times: begin to end by 1/30 s is 31 rows"; fi
+run sample "$BOX" --from 0.25 --to 0.25 --channel Box.weight
+check_contains "^0.25,Box.weight,float,2.5$" "--from = --to"
+run sample "$BOX" --at 2 --channel Box.weight
+check_contains "^2,Box.weight,float,10$" "default wrap clamp"
+run sample "$BOX" --at 1.5 --wrap repeat --channel Box.weight
+check_contains "^1.5,Box.weight,float,5$" "--wrap repeat"
+run sample "$BOX" --anim hold --at 1
+check_contains "^1,Box.weight,float,20$" "--anim"
+run sample "$BOX" --at 0.5 --format json
+check_ok "sample --format json"
+check_json "sample JSON"
+check_contains '"Box.label": "a \\"quoted\\", text"' "sample JSON strings"
+check_contains '"Box.pos": \[0.5, 1, -2\]' "sample JSON vectors"
+
+# ---- sample: errors ----
+run sample "$TMP/missing.json"
+check_error 1 "^animix: $TMP/missing.json: cannot read: " "missing file"
+run sample "$BOX" --anim Jump
+check_error 1 "^animix: $BOX: animation 'Jump' not found$" "unknown animation"
+run sample "$BOX" --channel 'Nothing*'
+check_error 1 "no animated channel matches 'Nothing\*'" "no matching channel"
+run sample
+check_error 2 "^animix: sample: missing FILE" "sample without FILE"
+run sample "$BOX" "$BOX"
+check_error 2 "unexpected argument" "sample with two files"
+run sample "$BOX" --format xml
+check_error 2 "--format: 'xml' is not one of csv, json" "bad --format"
+run sample "$BOX" --wrap sideways
+check_error 2 "--wrap: 'sideways' is not one of clamp, repeat" "bad --wrap"
+run sample "$BOX" --at 0,x
+check_error 2 "--at: 'x' is not a finite number" "bad --at"
+run sample "$BOX" --step 0
+check_error 2 "--step: must be greater than 0" "zero --step"
+run sample "$BOX" --from 2 --to 1
+check_error 2 "--from 2 is after --to 1" "--from after --to"
+run sample "$BOX" --at 1 --from 0
+check_error 2 "--at cannot be combined" "--at with --from"
+run sample "$BOX" --anim slide --anim hold
+check_error 2 "--anim given twice" "repeated option"
+run sample "$BOX" --from
+check_error 2 "--from needs a value" "missing value"
+run sample "$BOX" --at nan
+check_error 2 "not a finite number" "NaN time"
+
+# ---- mix ----
+run mix "$BOX" --slot slide:0.25 --slot hold:0.75 --at 0.5 --channel Box.weight --channel Box.pos
+check_ok "mix two slots"
+printf 'time,channel,type,value\n0.5,Box.pos,vec3,0.125 0.25 -0.5\n0.5,Box.weight,float,16.25\n' >"$TMP/mix.csv"
+check_same "$TMP/mix.csv" "mix weighted mean (a missing track counts as the rest value)"
+run mix "$BOX" --slot slide:1:0.25 --at 0.5 --channel Box.weight
+check_contains "^0.5,Box.weight,float,2.5$" "mix offset: begin + (t - OFFSET)"
+run mix "$BOX" --slot slide --at 1.5 --channel Box.weight
+check_contains "^1.5,Box.weight,float,5$" "mix default wrap repeat"
+run mix "$BOX" --slot slide --at 1.5 --wrap clamp --channel Box.weight
+check_contains "^1.5,Box.weight,float,10$" "mix --wrap clamp"
+run mix "$BOX" --slot slide:0.5 --slot hold:0.5 --sync --at 0,0.5 --format json
+check_ok "mix --sync --format json"
+check_json "mix JSON"
+check_contains '"sync": true' "mix JSON header"
+run mix "$BOX"
+check_error 2 "at least one --slot" "mix without --slot"
+run mix "$BOX" --slot slide --slot hold --slot slide --slot hold --slot slide --slot hold --slot slide --slot hold --slot slide
+check_error 2 "at most 8 --slot" "mix with 9 slots"
+run mix "$BOX" --slot Jump:0.5
+check_error 1 "^animix: $BOX: animation 'Jump' not found$" "mix unknown animation"
+run mix "$BOX" --slot slide --template upper@0
+check_error 1 "template 'upper' not found" "mix unknown template"
+run mix "$BOX" --slot slide --template upper@1
+check_error 2 "there is no slot 1" "mix template on a missing slot"
+run mix "$BOX" --slot slide --mask Spine@9
+check_error 2 "--mask: '9' is not a whole number from 0 to 7" "mix bad slot number"
+run mix "$BOX" --slot slide --mask Spine
+check_error 2 "expected NAME@SLOT" "mix mask without slot"
+run mix "$BOX" --slot slide --mask Spine@0
+check_error 1 "bone 'Spine': the file has no skeleton" "mix mask without skeleton"
+
+# ---- the embedded character ----
+run demo --save "$TMP/char.amx"
+check_ok "demo --save .amx"
+run demo --save "$TMP/char.json"
+check_ok "demo --save .json"
+run demo --save "$TMP/char.txt"
+check_error 2 "OUT must end in .amx or .json" "demo --save bad extension"
+CHAR=$TMP/char.amx
+
+run info "$CHAR"
+check_ok "info .amx"
+check_contains "^format: amx$" "info format"
+check_contains "^animations: 3$" "info animations"
+check_contains "^  walk +0 +1 +13 " "info walk row"
+check_contains "^  character: 28 bones$" "info skeleton"
+check_contains "^  upper_body: " "info template"
+check_contains "LeftUpLeg.rotquat +quat +bezier,tcb$" "info track kinds"
+check_contains "RightForeArm.rotquat +quat +constant,linear$" "info constant keys"
+run info "$CHAR" --format json
+check_ok "info --format json"
+check_json "info JSON"
+run info "$CHAR" -o "$TMP/info.txt"
+check_ok "info -o"
+run info "$CHAR" --format yaml
+check_error 2 "not one of text, json" "info bad format"
+
+# Per-bone mix: the masked slots give each animation's own values on its part.
+run mix "$CHAR" --slot run --slot shoot --mask-invert Spine@0 --mask Spine@1 --at 0.3 \
+    --channel LeftUpLeg.rotquat --channel RightArm.rotquat
+check_ok "mix --mask / --mask-invert"
+cp "$OUT" "$TMP/masked.csv"
+run sample "$CHAR" --anim run --at 0.3 --channel LeftUpLeg.rotquat
+lower=$(tail -n 1 "$OUT")
+run sample "$CHAR" --anim shoot --at 0.3 --channel RightArm.rotquat
+upper=$(tail -n 1 "$OUT")
+if grep -qxF -- "$lower" "$TMP/masked.csv" && grep -qxF -- "$upper" "$TMP/masked.csv"; then pass; else
+    fail "per-bone mix differs from the animations alone"
+fi
+run mix "$CHAR" --slot run --slot shoot --template upper_body@1 --at 0.3 --channel RightArm.rotquat
+check_ok "mix --template"
+run mix "$CHAR" --slot run --template upper_body@0 --mask Spine@0
+check_error 2 "not both" "mix template and mask on one slot"
+run mix "$CHAR" --slot run --mask NoSuchBone@0
+check_error 1 "bone 'NoSuchBone' not found" "mix unknown bone"
+
+# ---- convert: lossless between .amx and .json ----
+run convert "$CHAR" "$TMP/c.json"
+check_ok "convert amx -> json"
+run convert "$TMP/c.json" "$TMP/c.amx"
+check_ok "convert json -> amx"
+if cmp -s "$CHAR" "$TMP/c.amx"; then pass; else fail "amx -> json -> amx changed the bytes"; fi
+run convert "$TMP/c.amx" "$TMP/c2.json"
+if cmp -s "$TMP/c.json" "$TMP/c2.json"; then pass; else fail "json -> amx -> json changed the text"; fi
+run convert "$BOX" "$TMP/box.amx"
+check_ok "convert hand-written json"
+run sample "$TMP/box.amx" --at 0,0.5,1
+check_same "$TMP/expected.csv" "converted file samples the same"
+run convert "$CHAR" "$TMP/c.bin"
+check_error 2 "OUT must end in .amx or .json" "convert bad extension"
+run convert "$CHAR"
+check_error 2 "missing IN and OUT" "convert one argument"
+run convert "$TMP/missing.amx" "$TMP/x.amx"
+check_error 1 "missing.amx: cannot read" "convert missing input"
+run convert "$CHAR" "$TMP/no/such/dir/x.amx"
+check_error 1 "x.amx: cannot write" "convert unwritable output"
+
+# ---- plot, render ----
+run plot "$CHAR" --anim walk --channel 'LeftUpLeg.*' --channel Hips.pos -o "$TMP/plot.png"
+check_ok "plot"
+check_png "$TMP/plot.png" "plot"
+run plot "$BOX" -o "$TMP/box.png" --from 0 --to 2
+check_ok "plot every channel"
+check_png "$TMP/box.png" "plot every channel"
+run plot "$CHAR" --anim walk
+check_error 2 "missing -o OUT.png" "plot without -o"
+run plot "$CHAR" --anim Jump -o "$TMP/x.png"
+check_error 1 "animation 'Jump' not found" "plot unknown animation"
+run render "$CHAR" --anim run -o "$TMP/render.png" --frames 4
+check_ok "render --anim"
+check_png "$TMP/render.png" "render"
+run render "$CHAR" --slot run --slot shoot --mask-invert Spine@0 --mask Spine@1 -o "$TMP/render2.png"
+check_ok "render --slot with masks"
+check_png "$TMP/render2.png" "render mix"
+run render "$CHAR" --anim run --slot walk -o "$TMP/x.png"
+check_error 2 "--anim or --slot, not both" "render --anim and --slot"
+run render "$BOX" -o "$TMP/x.png"
+check_error 1 "no skeleton to render" "render without skeleton"
+run render "$CHAR" --frames 0 -o "$TMP/x.png"
+check_error 2 "--frames: '0' is not a whole number" "render --frames 0"
+run render "$CHAR" --anim walk -o "$TMP/no/such/dir/x.png"
+check_error 1 "x.png: cannot write the PNG" "render unwritable output"
+
+# ---- bench ----
+run bench "$CHAR" --slot walk:0.25 --slot run:0.75 --sync --frames 30 --repeat 3 --format json
+check_ok "bench --format json"
+check_json "bench JSON"
+for field in frames channels bones slots ns_per_frame_mix ns_per_frame_total; do
+    check_contains "\"$field\": [0-9]" "bench field $field"
+done
+check_contains '"bones": 28,' "bench bones"
+check_contains '"slots": 2,' "bench slots"
+check_contains '"frames": 30,' "bench frames"
+run bench "$CHAR" --frames 10 --repeat 1 --characters 4 --threads 2
+check_ok "bench text, threads"
+check_contains "ns/frame" "bench text"
+run bench "$CHAR" --characters 1 --threads 2
+check_error 2 "--threads 2 is more than --characters 1" "bench more threads than characters"
+run bench "$BOX" --frames 10 --repeat 1 --format json
+check_contains '"bones": 0,' "bench without skeleton"
+ANIMIX_PROGRESS=always "$ANIMIX" bench "$CHAR" --frames 10 --repeat 2 >"$OUT" 2>"$ERR"
+if grep -q "benchmarking" "$ERR"; then pass; else fail "progress bar on a terminal"; fi
+ANIMIX_PROGRESS= "$ANIMIX" bench "$CHAR" --frames 10 --repeat 2 >"$OUT" 2>"$ERR"
+if [ -s "$ERR" ]; then fail "progress bar when stderr is not a terminal"; else pass; fi
+
+# ---- demo ----
+mkdir "$TMP/demo"
+(cd "$TMP/demo" && "$ANIMIX" demo >"$OUT" 2>"$ERR")
+rc=$?
+check_ok "demo"
+check_png "$TMP/demo/animix-demo.png" "demo picture"
+size=$(wc -c <"$TMP/demo/animix-demo.png")
+if [ "$size" -le 204800 ]; then pass; else fail "demo picture is $size bytes (> 200 KB)"; fi
+check_contains "^temporal blend: walk -> run " "demo table: temporal"
+check_contains "^layer blend: walk 25% \+ run 75% \(phase-synchronised\)" "demo table: layer"
+check_contains "^per-bone blend: upper body shoots, lower body runs .*max 0 deg.*max 0 deg" "demo table: per-bone"
+run demo "$CHAR" -o "$TMP/demo-file.png"
+check_ok "demo FILE"
+check_png "$TMP/demo-file.png" "demo FILE picture"
+run demo "$BOX" -o "$TMP/x.png"
+check_error 1 "no skeleton to show" "demo FILE without skeleton"
+run demo "$CHAR" --upper Nope -o "$TMP/x.png"
+check_error 1 "bone 'Nope' not found" "demo unknown --upper"
+
+# ---- corrupted and odd inputs: exit 1, one line naming the file, no crash ----
+: >"$TMP/empty.amx"
+run info "$TMP/empty.amx"
+check_error 1 "^animix: $TMP/empty.amx: empty file$" "empty file"
+head -c 100 "$CHAR" >"$TMP/cut.amx"
+run info "$TMP/cut.amx"
+check_error 1 "^animix: $TMP/cut.amx: " "truncated .amx"
+# one byte changed in the middle: the checksum no longer matches
+size=$(wc -c <"$CHAR")
+half=$((size / 2))
+{ head -c "$half" "$CHAR"; printf 'Z'; tail -c +"$((half + 2))" "$CHAR"; } >"$TMP/flip.amx"
+run sample "$TMP/flip.amx"
+check_error 1 "^animix: $TMP/flip.amx: " "corrupted .amx"
+head -c 2000 "$TMP/char.json" >"$TMP/cut.json"
+run info "$TMP/cut.json"
+check_error 1 "^animix: $TMP/cut.json: " "truncated .json"
+printf '{"format": "animix", "version": 7}' >"$TMP/v7.json"
+run info "$TMP/v7.json"
+check_error 1 "^animix: $TMP/v7.json: " "JSON of another version"
+printf 'glTF\002\000\000\000\377\377\000\000' >"$TMP/bad.glb"
+run info "$TMP/bad.glb"
+check_error 1 "^animix: $TMP/bad.glb: " "corrupted .glb"
+printf '{"asset": {"version": "2.0"}, "nodes": [{"children": [0]}]}' >"$TMP/cycle.gltf"
+run info "$TMP/cycle.gltf"
+check_error 1 "^animix: $TMP/cycle.gltf: " "invalid .gltf"
+printf 'HIERARCHY\nROOT Hips\n{\n OFFSET 0 0\n' >"$TMP/bad.bvh"
+run info "$TMP/bad.bvh"
+check_error 1 "^animix: $TMP/bad.bvh: " "corrupted .bvh"
+printf '\000\001\002garbage' >"$TMP/noise.bin"
+run info "$TMP/noise.bin"
+check_error 1 "^animix: $TMP/noise.bin: " "unknown format"
+mkdir "$TMP/folder.amx"
+run info "$TMP/folder.amx"
+check_error 1 "^animix: $TMP/folder.amx: cannot read: is a directory$" "a directory"
+# Every prefix of a valid file: never a crash (status 0 or 1, never a signal).
+step=$((size / 40 + 1))
+n=1
+crashes=0
+while [ "$n" -lt "$size" ]; do
+    head -c "$n" "$CHAR" >"$TMP/prefix.amx"
+    "$ANIMIX" info "$TMP/prefix.amx" >/dev/null 2>&1
+    s=$?
+    [ "$s" -le 1 ] || crashes=$((crashes + 1))
+    head -c "$n" "$TMP/char.json" >"$TMP/prefix.json"
+    "$ANIMIX" info "$TMP/prefix.json" >/dev/null 2>&1
+    s=$?
+    [ "$s" -le 1 ] || crashes=$((crashes + 1))
+    n=$((n + step))
+done
+if [ "$crashes" -eq 0 ]; then pass; else fail "$crashes truncated inputs crashed"; fi
+
+# ---------------------------------------------------------------------------
+# Part two: the shared test files.
+
+if [ -z "$DATA" ] || [ ! -d "$DATA" ]; then
+    echo "test_cli: shared data folder '${DATA}' absent: skipping the tests on real files"
+    echo "test_cli: $passed passed, $failed failed"
+    [ "$failed" -eq 0 ]
+    exit $?
+fi
+
+assimp=no
+"$ANIMIX" --help | grep -q "Assimp" && assimp=yes
+
+for f in "$DATA"/gltf/*.gltf "$DATA"/gltf/*.glb "$DATA"/bvh/*.bvh "$DATA"/fbx/*.fbx "$DATA"/collada/*.dae; do
+    [ -f "$f" ] || continue
+    case $f in *.fbx | *.dae) [ "$assimp" = yes ] || continue ;; esac
+    run info "$f"
+    check_ok "info $(basename "$f")"
+    run info "$f" --format json
+    check_json "info --format json $(basename "$f")"
+done
+
+LIN=$DATA/gltf/animation_interpolation_linear.gltf
+if [ -f "$LIN" ]; then
+    run sample "$LIN" --at 0,0.25,1
+    printf 'time,channel,type,value\n0,Mover.pos,vec3,0 0 0\n0.25,Mover.pos,vec3,0.25 0 0\n1,Mover.pos,vec3,1 0 0\n' >"$TMP/lin.csv"
+    check_same "$TMP/lin.csv" "glTF LINEAR sample"
+fi
+STEP=$DATA/gltf/animation_interpolation_step.gltf
+if [ -f "$STEP" ]; then
+    run sample "$STEP" --at 0.5
+    check_contains "^0.5,Mover.pos,vec3,0 0 0$" "glTF STEP sample"
+fi
+CUBIC=$DATA/gltf/animation_interpolation_cubic.gltf
+if [ -f "$CUBIC" ]; then
+    run sample "$CUBIC" --at 0.5
+    check_contains "^0.5,Mover.pos,vec3,0.5 0 0$" "glTF CUBICSPLINE sample (3t^2 - 2t^3)"
+fi
+
+FOX=$DATA/gltf/Fox.glb
+if [ -f "$FOX" ]; then
+    run sample "$FOX" --anim Jump
+    check_error 1 "^animix: $FOX: animation 'Jump' not found$" "Fox unknown animation"
+    run sample "$FOX" --anim Walk --channel 'b_Hip_01.*' --format json
+    check_ok "Fox sample JSON"
+    check_json "Fox sample JSON"
+    run mix "$FOX" --slot Walk:0.5 --slot Run:0.3 --slot Survey:0.2 --sync --from 0 --to 1 --step 0.25
+    check_ok "Fox mix three slots"
+    run mix "$FOX" --slot Run --slot Survey --mask-invert b_Spine01_02@0 --mask b_Spine01_02@1 --at 0.5
+    check_ok "Fox mix masks"
+    run convert "$FOX" "$TMP/fox.amx"
+    check_ok "convert glb -> amx"
+    run convert "$TMP/fox.amx" "$TMP/fox.json"
+    run convert "$TMP/fox.json" "$TMP/fox2.amx"
+    if cmp -s "$TMP/fox.amx" "$TMP/fox2.amx"; then pass; else fail "Fox amx -> json -> amx changed the bytes"; fi
+    run sample "$FOX" --anim Run --from 0 --to 1 --step 0.1
+    cp "$OUT" "$TMP/fox-glb.csv"
+    run sample "$TMP/fox.json" --anim Run --from 0 --to 1 --step 0.1
+    check_same "$TMP/fox-glb.csv" "converted Fox samples the same"
+    run plot "$FOX" --anim Walk --channel 'b_Hip_01.*' -o "$TMP/fox-plot.png"
+    check_ok "plot Fox"
+    run render "$FOX" --anim Walk -o "$TMP/fox-render.png"
+    check_ok "render Fox"
+    run bench "$FOX" --slot Walk --slot Run --sync --frames 30 --repeat 2 --format json
+    check_ok "bench Fox"
+    run demo "$FOX" -o "$TMP/fox-demo.png"
+    check_ok "demo Fox"
+    check_png "$TMP/fox-demo.png" "demo Fox"
+    head -c 3000 "$FOX" >"$TMP/fox-cut.glb"
+    run info "$TMP/fox-cut.glb"
+    check_error 1 "^animix: $TMP/fox-cut.glb: " "truncated Fox.glb"
+fi
+
+BVH=$DATA/bvh/01_01.bvh
+if [ -f "$BVH" ]; then
+    run sample "$BVH" --at 0,1 --channel 'Hips.*'
+    check_ok "sample BVH"
+    run render "$BVH" -o "$TMP/bvh.png" --frames 6
+    check_ok "render BVH"
+    head -c 5000 "$BVH" >"$TMP/bvh-cut.bvh"
+    run info "$TMP/bvh-cut.bvh"
+    check_error 1 "^animix: $TMP/bvh-cut.bvh: " "truncated BVH"
+fi
+
+WALK=$DATA/fbx/walk.fbx
+if [ -f "$WALK" ] && [ "$assimp" = yes ]; then
+    run render "$WALK" -o "$TMP/fbx.png" --frames 4
+    check_ok "render FBX"
+    run convert "$WALK" "$TMP/walk.amx"
+    check_ok "convert FBX -> amx"
+fi
+
+# Truncated real files: never a crash.
+crashes=0
+for f in "$FOX" "$DATA/gltf/cesium_man.gltf" "$BVH"; do
+    [ -f "$f" ] || continue
+    size=$(wc -c <"$f")
+    for cut in 1 12 20 100 1000 $((size / 3)) $((size / 2)) $((size - 1)); do
+        [ "$cut" -lt "$size" ] || continue
+        name=$TMP/prefix-$(basename "$f")
+        head -c "$cut" "$f" >"$name"
+        "$ANIMIX" info "$name" >/dev/null 2>&1
+        s=$?
+        [ "$s" -le 1 ] || crashes=$((crashes + 1))
+    done
+done
+if [ "$crashes" -eq 0 ]; then pass; else fail "$crashes truncated real files crashed"; fi
+
+echo "test_cli: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,83 @@
+/* animix mix: up to 8 animations through the channel mixer. */
+#include "args.h"
+#include "cli.h"
+#include "load.h"
+#include "mixspec.h"
+#include "output.h"
+#include "sampling.h"
+
+static const char usage[] =
+    "usage: animix mix FILE --slot ANIM[:WEIGHT[:OFFSET]] [--slot ...] (up to 8)\n"
+    "                 [--template NAME@SLOT] [--mask BONE@SLOT] [--mask-invert BONE@SLOT]\n"
+    "                 [--sync] [--wrap repeat|clamp] [--at T1,... | --from T0 --to T1 --step DT]\n"
+    "                 [--channel GLOB]... [--format csv|json] [-o OUT]\n"
+    "\n"
+    "Mixes animations with the channel mixer. Slot i plays its animation at local time\n"
+    "begin + (t - OFFSET), wrapped; WEIGHT defaults to 1, OFFSET to 0.\n"
+    "\n"
+    "  --slot ANIM[:WEIGHT[:OFFSET]]  add a slot (slots are numbered from 0)\n"
+    "  --template NAME@SLOT   apply the file's weight template NAME to slot SLOT\n"
+    "  --mask BONE@SLOT       slot SLOT drives only BONE's subtree (weight 1 there, 0 elsewhere)\n"
+    "  --mask-invert BONE@SLOT  slot SLOT drives everything but BONE's subtree\n"
+    "                         (several masks on one slot multiply)\n"
+    "  --sync                 play every slot at one phase (a play list sync group)\n"
+    "  --wrap repeat|clamp    local times outside an animation: repeat (default) or clamp\n"
+    "  --at, --from, --to, --step  the times (default: 0 to the longest slot's length, 1/30 s)\n"
+    "  --channel GLOB         only channels whose name matches; repeatable\n"
+    "  --format csv|json      output format (default csv: time,channel,type,value)\n"
+    "  -o, --output OUT       write to OUT instead of stdout\n"
+    "  -h, --help             show this help\n"
+    "\n"
+    "Example, the upper body shoots while the lower body runs:\n"
+    "  animix mix char.glb --slot Run --slot Shoot --mask-invert Spine@0 --mask Spine@1\n";
+
+/* Longest length (end - begin) among the slots' animations. */
+static double longest_slot(const amx_asset *asset, const cli_mix *mix)
+{
+    double longest = 0.0;
+    for (uint32_t s = 0; s < mix->slot_count; s++) {
+        const amx_animation *a = amx_animation_set_animation(amx_asset_animation_set(asset), mix->slots[s].animation);
+        double length = (double)amx_animation_end(a) - (double)amx_animation_begin(a);
+        if (length > longest)
+            longest = length;
+    }
+    return longest;
+}
+
+int cmd_mix(int argc, char **argv)
+{
+    static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_SLOT, CLI_OPT_TEMPLATE, CLI_OPT_MASK,
+                                          CLI_OPT_MASK_INVERT, CLI_OPT_SYNC, CLI_OPT_WRAP, CLI_OPT_AT,
+                                          CLI_OPT_FROM, CLI_OPT_TO, CLI_OPT_STEP, CLI_OPT_CHANNEL,
+                                          CLI_OPT_FORMAT, CLI_OPT_OUTPUT};
+    const char *command = argv[0];
+    cli_opts opts;
+    int status = cli_parse_command(argc, argv, usage, accepted, sizeof accepted / sizeof accepted[0], &opts);
+    if (status != CLI_EXIT_OK || opts.seen[CLI_OPT_HELP]) {
+        cli_opts_free(&opts);
+        return status;
+    }
+    cli_table_format format;
+    amx_wrap_mode wrap;
+    status = cli_expect_positional(command, &opts, 1, 1, "FILE");
+    if (status == CLI_EXIT_OK && opts.slot_count == 0)
+        status = cli_usage_error(command, "at least one --slot ANIM[:WEIGHT[:OFFSET]] is needed");
+    if (status == CLI_EXIT_OK)
+        status = cli_parse_table_format(command, opts.format, &format);
+    if (status == CLI_EXIT_OK)
+        status = cli_parse_wrap(command, opts.wrap, AMX_WRAP_MODE_REPEAT, &wrap);
+    const char *path = opts.positional[0];
+    amx_asset *asset = NULL;
+    if (status == CLI_EXIT_OK)
+        status = cli_load_asset(path, &asset, NULL);
+    cli_mix mix;
+    cli_mix_masks masks = {0};
+    if (status == CLI_EXIT_OK)
+        status = cli_mix_from_opts(command, path, asset, &opts, &mix, &masks);
+    if (status == CLI_EXIT_OK)
+        status = cli_write_samples(command, path, asset, &opts, &mix, 0.0, longest_slot(asset, &mix));
+    cli_mix_masks_free(&masks);
+    amx_asset_free(asset);
+    cli_opts_free(&opts);
+    return status;
+}

@@ -1,0 +1,316 @@
+/* The three blends of the demo: set-up, sampling, checks. */
+#include "demo.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const cli_color anim_colors[3] = {{31, 119, 180}, {240, 120, 20}, {40, 150, 60}};
+static const cli_color undriven = {150, 150, 150};
+
+double demo_length(const demo_scene *scene, uint32_t anim)
+{
+    const amx_animation *a = amx_animation_set_animation(amx_asset_animation_set(scene->asset), anim);
+    double length = (double)amx_animation_end(a) - (double)amx_animation_begin(a);
+    return length > 1e-6 ? length : 1.0;
+}
+
+static const char *anim_name(const demo_scene *scene, uint32_t anim)
+{
+    return amx_animation_name(amx_animation_set_animation(amx_asset_animation_set(scene->asset), anim));
+}
+
+/* ---- what each panel shows ---- */
+
+static double transition_duration(const demo_scene *s)
+{
+    double d = fmax(demo_length(s, s->a), demo_length(s, s->b));
+    return d < 0.25 ? 0.25 : d > 2.0 ? 2.0 : d;
+}
+
+static void describe_temporal(const demo_scene *s, demo_panel *p)
+{
+    double start = demo_length(s, s->a), dur = transition_duration(s);
+    p->t1 = start + dur + demo_length(s, s->b);
+    p->band_t0 = start;
+    p->band_t1 = start + dur;
+    snprintf(p->title, sizeof p->title, "temporal blend: %s \xe2\x86\x92 %s", anim_name(s, s->a), anim_name(s, s->b));
+    snprintf(p->subtitle, sizeof p->subtitle,
+             "amx_playlist_transition at %.3g s over %.3g s: %s fades out while %s fades in; both slots share a "
+             "sync group, so the steps stay in phase",
+             start, dur, anim_name(s, s->a), anim_name(s, s->b));
+}
+
+static void describe_layer(const demo_scene *s, demo_panel *p)
+{
+    double la = demo_length(s, s->a), lb = demo_length(s, s->b), cycle = 0.25 * la + 0.75 * lb;
+    p->t1 = 2.0 * cycle;
+    snprintf(p->title, sizeof p->title, "layer blend: %s 25%% + %s 75%% (phase-synchronised)", anim_name(s, s->a),
+             anim_name(s, s->b));
+    snprintf(p->subtitle, sizeof p->subtitle,
+             "one play-list sync group: both play at one phase over a cycle of 0.25 \xc3\x97 %.3g s + 0.75 \xc3\x97 "
+             "%.3g s = %.3g s (dashed: the shared phase)",
+             la, lb, cycle);
+}
+
+static void describe_per_bone(const demo_scene *s, demo_panel *p, bool embedded)
+{
+    const char *upper = amx_skeleton_bone_name(s->skel, s->upper_bone);
+    p->t1 = fmax(2.0 * demo_length(s, s->b), demo_length(s, s->c));
+    if (embedded)
+        snprintf(p->title, sizeof p->title, "per-bone blend: upper body shoots, lower body runs");
+    else
+        snprintf(p->title, sizeof p->title, "per-bone blend: upper body plays %s, lower body plays %s",
+                 anim_name(s, s->c), anim_name(s, s->b));
+    snprintf(p->subtitle, sizeof p->subtitle,
+             "a skeleton weight template (the subtree of %s at 1, the rest at 0) on %s's slot, inverted on %s's",
+             upper, anim_name(s, s->c), anim_name(s, s->b));
+}
+
+static void describe_panel(const demo_scene *s, demo_panel *p, demo_kind kind, bool embedded)
+{
+    p->kind = kind;
+    p->t0 = 0.0;
+    p->anims[0] = kind == DEMO_PER_BONE ? s->b : s->a;
+    p->anims[1] = kind == DEMO_PER_BONE ? s->c : s->b;
+    for (int i = 0; i < DEMO_ANIMS; i++) {
+        p->colors[i] = anim_colors[kind == DEMO_PER_BONE ? i + 1 : i];
+        snprintf(p->labels[i], sizeof p->labels[i], "%s", anim_name(s, p->anims[i]));
+    }
+    if (kind == DEMO_TEMPORAL)
+        describe_temporal(s, p);
+    else if (kind == DEMO_LAYER)
+        describe_layer(s, p);
+    else
+        describe_per_bone(s, p, embedded);
+    if (kind == DEMO_PER_BONE) {
+        snprintf(p->labels[0], sizeof p->labels[0], "%s (lower body)", anim_name(s, p->anims[0]));
+        snprintf(p->labels[1], sizeof p->labels[1], "%s (upper body)", anim_name(s, p->anims[1]));
+    }
+}
+
+/* ---- the mixes ---- */
+
+static cli_slot slot_of(uint32_t anim, float weight)
+{
+    return (cli_slot){anim, weight, 0.0, -1, false, NULL};
+}
+
+static amx_result setup_panel(const demo_scene *s, const demo_panel *p, cli_rig *rig)
+{
+    cli_mix mix;
+    memset(&mix, 0, sizeof mix);
+    mix.wrap = AMX_WRAP_MODE_REPEAT;
+    if (p->kind == DEMO_TEMPORAL) {
+        mix.slot_count = 1;
+        mix.slots[0] = slot_of(s->a, 1.0f);
+        mix.sync = true;
+    } else if (p->kind == DEMO_LAYER) {
+        mix.slot_count = 2;
+        mix.slots[0] = slot_of(s->a, 0.25f);
+        mix.slots[1] = slot_of(s->b, 0.75f);
+        mix.sync = true;
+    } else {
+        mix.slot_count = 2;
+        mix.slots[0] = slot_of(s->b, 1.0f);
+        mix.slots[1] = slot_of(s->c, 1.0f);
+        mix.slots[0].template_index = mix.slots[1].template_index = s->upper_template;
+        mix.slots[0].template_invert = true;
+        mix.slots[0].mask = s->lower_mask;
+        mix.slots[1].mask = s->upper_mask;
+    }
+    return cli_rig_set_mix(rig, &mix);
+}
+
+/* Starts the temporal panel's transition once its time has come. */
+static amx_result maybe_transition(const demo_scene *s, const demo_panel *p, cli_rig *rig, double t, bool *started)
+{
+    if (p->kind != DEMO_TEMPORAL || *started || t < p->band_t0)
+        return AMX_OK;
+    *started = true;
+    uint32_t slot = 0;
+    amx_result r = amx_playlist_transition(&rig->playlist, s->b, p->band_t0, (float)(p->band_t1 - p->band_t0),
+                                           AMX_WRAP_MODE_REPEAT, &slot);
+    return r == AMX_OK ? amx_playlist_set_sync_group(&rig->playlist, slot, 0) : r;
+}
+
+/* ---- recording ---- */
+
+static void record_weights(const demo_scene *s, demo_panel *p, const cli_rig *rig, int k)
+{
+    for (int i = 0; i < DEMO_ANIMS; i++)
+        p->weights[i][k] = p->phases[i][k] = 0.0;
+    for (uint32_t slot = 0; slot < AMX_MIXER_SLOT_COUNT; slot++) {
+        int32_t anim = amx_mixer_slot_animation(rig->mixer, slot);
+        float w = amx_mixer_slot_weight(rig->mixer, slot);
+        for (int i = 0; anim >= 0 && i < DEMO_ANIMS; i++) {
+            if ((uint32_t)anim != p->anims[i])
+                continue;
+            const amx_animation *a = amx_animation_set_animation(rig->set, (uint32_t)anim);
+            p->weights[i][k] += w > 0.0f ? (double)w : 0.0;
+            p->phases[i][k] =
+                ((double)amx_mixer_slot_time(rig->mixer, slot) - (double)amx_animation_begin(a)) / demo_length(s, (uint32_t)anim);
+        }
+    }
+}
+
+/* The mixer channel that best tells who drives a bone (rotation, else position), or -1. */
+static int32_t bone_channel(const cli_rig *rig, uint32_t bone)
+{
+    int32_t ch = amx_skeleton_instance_channel(rig->instance, bone, AMX_TRANSFORM_ROTQUAT);
+    return ch >= 0 ? ch : amx_skeleton_instance_channel(rig->instance, bone, AMX_TRANSFORM_POS);
+}
+
+/* Each bone's colour: its driving animations' colours mixed by their contributions. */
+static void record_colors(const demo_scene *s, const demo_panel *p, const cli_rig *rig, cli_color *out)
+{
+    for (uint32_t b = 0; b < s->bone_count; b++) {
+        int32_t parent = amx_skeleton_bone_parent(s->skel, b), ch = bone_channel(rig, b);
+        double sum = 0.0, rgb[3] = {0.0, 0.0, 0.0};
+        for (uint32_t slot = 0; ch >= 0 && slot < AMX_MIXER_SLOT_COUNT; slot++) {
+            int32_t anim = amx_mixer_slot_animation(rig->mixer, slot);
+            double c = (double)cli_rig_contribution(rig, slot, (uint32_t)ch);
+            for (int i = 0; anim >= 0 && c > 0.0 && i < DEMO_ANIMS; i++)
+                if ((uint32_t)anim == p->anims[i]) {
+                    rgb[0] += c * p->colors[i].r;
+                    rgb[1] += c * p->colors[i].g;
+                    rgb[2] += c * p->colors[i].b;
+                    sum += c;
+                }
+        }
+        if (sum > 0.0)
+            out[b] = cli_rgb((uint8_t)(rgb[0] / sum + 0.5), (uint8_t)(rgb[1] / sum + 0.5), (uint8_t)(rgb[2] / sum + 0.5));
+        else
+            out[b] = ch < 0 && parent >= 0 ? out[parent] : undriven;
+    }
+}
+
+/* ---- the per-bone check: the mix equals each animation alone on its part ---- */
+
+typedef struct solo_rigs {
+    cli_rig *lower, *upper; /* B alone, C alone */
+} solo_rigs;
+
+static amx_result create_solo(const demo_scene *s, uint32_t anim, cli_rig **out)
+{
+    amx_result r = cli_rig_create(s->asset, s->skel, out);
+    cli_mix mix;
+    memset(&mix, 0, sizeof mix);
+    mix.wrap = AMX_WRAP_MODE_REPEAT;
+    mix.slot_count = 1;
+    mix.slots[0] = slot_of(anim, 1.0f);
+    return r == AMX_OK ? cli_rig_set_mix(*out, &mix) : r;
+}
+
+/* The angle of the rotation between two unit quaternions, in degrees:
+ * 4 atan2(|a - b|, |a + b|) with b in a's hemisphere (exact for a == b). */
+static double rotation_difference_degrees(amx_quat qa, amx_quat qb)
+{
+    double a[4] = {(double)qa.x, (double)qa.y, (double)qa.z, (double)qa.w};
+    double b[4] = {(double)qb.x, (double)qb.y, (double)qb.z, (double)qb.w};
+    double dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3], sign = dot < 0.0 ? -1.0 : 1.0;
+    double minus = 0.0, plus = 0.0;
+    for (int i = 0; i < 4; i++) {
+        minus += (a[i] - sign * b[i]) * (a[i] - sign * b[i]);
+        plus += (a[i] + sign * b[i]) * (a[i] + sign * b[i]);
+    }
+    return 4.0 * atan2(sqrt(minus), sqrt(plus)) * 180.0 / 3.14159265358979323846;
+}
+
+static void compare_with_solos(const demo_scene *s, demo_panel *p, cli_rig *mix, solo_rigs *solo, double t)
+{
+    if (cli_rig_eval(solo->lower, t) != AMX_OK || cli_rig_eval(solo->upper, t) != AMX_OK)
+        return;
+    for (uint32_t b = 0; b < s->bone_count; b++) {
+        bool upper = amx_skeleton_is_descendant(s->skel, b, s->upper_bone);
+        cli_rig *ref = upper ? solo->upper : solo->lower;
+        amx_quat q = amx_skeleton_instance_bone(mix->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        amx_quat r = amx_skeleton_instance_bone(ref->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        double diff = rotation_difference_degrees(q, r);
+        double *worst = upper ? &p->max_upper_error : &p->max_lower_error;
+        if (diff > *worst)
+            *worst = diff;
+    }
+}
+
+/* ---- sampling a panel ---- */
+
+static amx_result sample_panel(demo_scene *s, demo_panel *p, cli_rig *rig, solo_rigs *solo)
+{
+    amx_result r = setup_panel(s, p, rig);
+    bool started = false;
+    for (int k = 0; k < DEMO_SAMPLES && r == AMX_OK; k++) {
+        double t = p->t0 + (p->t1 - p->t0) * k / (DEMO_SAMPLES - 1);
+        p->times[k] = t;
+        r = maybe_transition(s, p, rig, t, &started);
+        if (r == AMX_OK)
+            r = cli_rig_eval(rig, t);
+        if (r != AMX_OK)
+            break;
+        record_weights(s, p, rig, k);
+        if (p->kind == DEMO_PER_BONE)
+            compare_with_solos(s, p, rig, solo, t);
+        if (k % DEMO_POSE_EVERY)
+            continue;
+        size_t pose = (size_t)(k / DEMO_POSE_EVERY) * s->bone_count;
+        cli_pose_joints(rig, s->up, p->joints + pose);
+        record_colors(s, p, rig, p->bone_colors + pose);
+    }
+    return r;
+}
+
+static int allocate_panels(demo_scene *s)
+{
+    for (int i = 0; i < DEMO_PANELS; i++) {
+        demo_panel *p = &s->panels[i];
+        p->joints = malloc((size_t)DEMO_POSES * s->bone_count * sizeof *p->joints);
+        p->bone_colors = malloc((size_t)DEMO_POSES * s->bone_count * sizeof *p->bone_colors);
+        if (!p->joints || !p->bone_colors)
+            return CLI_EXIT_DATA;
+    }
+    s->drawn = malloc(s->bone_count * sizeof *s->drawn);
+    if (!s->drawn)
+        return CLI_EXIT_DATA;
+    cli_pose_drawn_bones(s->skel, s->drawn);
+    return CLI_EXIT_OK;
+}
+
+int demo_compute(demo_scene *s)
+{
+    s->bone_count = amx_skeleton_bone_count(s->skel);
+    if (allocate_panels(s) != CLI_EXIT_OK)
+        return cli_data_error(s->source, "out of memory");
+    bool embedded = strcmp(s->source, "embedded character") == 0;
+    cli_rig *rig = NULL;
+    solo_rigs solo = {NULL, NULL};
+    amx_result r = cli_rig_create(s->asset, s->skel, &rig);
+    if (r == AMX_OK)
+        r = create_solo(s, s->b, &solo.lower);
+    if (r == AMX_OK)
+        r = create_solo(s, s->c, &solo.upper);
+    for (int i = 0; i < DEMO_PANELS && r == AMX_OK; i++) {
+        describe_panel(s, &s->panels[i], (demo_kind)i, embedded);
+        amx_playlist_clear(&rig->playlist);
+        amx_skeleton_instance_reset_pose(rig->instance);
+        r = sample_panel(s, &s->panels[i], rig, &solo);
+    }
+    cli_rig_free(rig);
+    cli_rig_free(solo.lower);
+    cli_rig_free(solo.upper);
+    return r == AMX_OK ? CLI_EXIT_OK : cli_library_error(s->source, "demo", r, NULL);
+}
+
+void demo_scene_free(demo_scene *scene)
+{
+    for (int i = 0; i < DEMO_PANELS; i++) {
+        free(scene->panels[i].joints);
+        free(scene->panels[i].bone_colors);
+    }
+    free(scene->drawn);
+    amx_weight_template_free(scene->upper_mask);
+    amx_weight_template_free(scene->lower_mask);
+    memset(scene, 0, sizeof *scene);
+}

@@ -1,0 +1,147 @@
+/* Input files: read, detect the format, call the matching reader. */
+#include "load.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "animix/amx_format.h"
+#include "animix/assimp.h"
+#include "animix/bvh.h"
+#include "animix/gltf.h"
+#include "animix/json_format.h"
+#include "cli.h"
+
+/* The directory part of path ("." when it has none), in a malloc'd string. */
+static char *directory_of(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    size_t len = slash ? (size_t)(slash - path) : 1;
+    if (slash == path)
+        len = 1; /* "/file" lives in "/" */
+    char *dir = malloc(len + 1);
+    if (!dir)
+        return NULL;
+    memcpy(dir, slash ? path : ".", len);
+    dir[len] = '\0';
+    return dir;
+}
+
+/* The file name without its directory and last extension, e.g. "01_01". */
+static void stem_of(const char *path, char *out, size_t size)
+{
+    const char *base = cli_basename(path);
+    const char *dot = strrchr(base, '.');
+    size_t len = dot && dot != base ? (size_t)(dot - base) : strlen(base);
+    if (len >= size)
+        len = size - 1;
+    memcpy(out, base, len);
+    out[len] = '\0';
+    if (out[0] == '\0')
+        snprintf(out, size, "animation");
+}
+
+static amx_result load_gltf(const char *path, const amx_buffer *file, amx_asset **out, amx_error *err)
+{
+    char *dir = directory_of(path);
+    if (!dir)
+        return AMX_ERR_OUT_OF_MEMORY;
+    amx_gltf_options options = {0};
+    options.base_dir = dir;
+    amx_result r = amx_gltf_load(file->data, file->size, &options, NULL, out, err);
+    free(dir);
+    return r;
+}
+
+/* True when the text has an "asset" key, which every glTF document has. */
+static bool mentions_gltf_asset(const amx_buffer *file)
+{
+    static const char key[] = "\"asset\"";
+    const char *text = (const char *)file->data;
+    size_t n = sizeof key - 1;
+    for (size_t i = 0; i + n <= file->size; i++)
+        if (memcmp(text + i, key, n) == 0)
+            return true;
+    return false;
+}
+
+/* A .json file is either the native JSON format or a glTF document. */
+static amx_result load_json(const char *path, const amx_buffer *file, amx_asset **out, amx_error *err)
+{
+    amx_result r = amx_asset_load_json((const char *)file->data, file->size, NULL, out, err);
+    if (r != AMX_ERR_BAD_MAGIC || !mentions_gltf_asset(file))
+        return r;
+    memset(err, 0, sizeof *err);
+    return load_gltf(path, file, out, err);
+}
+
+static amx_result load_by_format(const char *path, amx_format format, const amx_buffer *file,
+                                 amx_asset **out, amx_error *err)
+{
+    char stem[256];
+    switch (format) {
+    case AMX_FORMAT_BINARY:
+        return amx_asset_load_binary(file->data, file->size, NULL, out, err);
+    case AMX_FORMAT_JSON:
+        return load_json(path, file, out, err);
+    case AMX_FORMAT_GLTF:
+    case AMX_FORMAT_GLB:
+        return load_gltf(path, file, out, err);
+    case AMX_FORMAT_BVH:
+        stem_of(path, stem, sizeof stem);
+        return amx_bvh_load(file->data, file->size, stem, NULL, NULL, out, err);
+    case AMX_FORMAT_ASSIMP:
+        return amx_assimp_load(file->data, file->size, cli_basename(path), NULL, out, err);
+    case AMX_FORMAT_UNKNOWN:
+    case AMX_FORMAT_COUNT:
+        break;
+    }
+    return AMX_ERR_UNSUPPORTED;
+}
+
+/* The library's message without a leading "<path>: " or "<file name>: ",
+ * since the tool names the file itself. */
+static const char *without_path(const char *message, const char *path)
+{
+    const char *names[] = {path, cli_basename(path)};
+    for (int i = 0; i < 2; i++) {
+        size_t n = strlen(names[i]);
+        if (n && strncmp(message, names[i], n) == 0 && message[n] == ':' && message[n + 1] == ' ')
+            return message + n + 2;
+    }
+    return message;
+}
+
+int cli_load_asset(const char *path, amx_asset **out, amx_format *format)
+{
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        return cli_data_error(path, "cannot read: is a directory");
+    amx_buffer file = {0};
+    amx_error err = {0};
+    amx_result r = amx_read_file(path, CLI_MAX_INPUT_SIZE, NULL, &file, &err);
+    if (r == AMX_ERR_LIMIT)
+        return cli_data_error(path, "file larger than %zu bytes", CLI_MAX_INPUT_SIZE);
+    if (r != AMX_OK)
+        return cli_data_error(path, "cannot read: %s", without_path(cli_error_text(r, &err), path));
+    if (file.size == 0) {
+        amx_buffer_free(&file);
+        return cli_data_error(path, "empty file");
+    }
+    amx_format detected = amx_format_detect(file.data, file.size, path);
+    if (detected == AMX_FORMAT_UNKNOWN && amx_assimp_available())
+        detected = AMX_FORMAT_ASSIMP;
+    if (detected == AMX_FORMAT_UNKNOWN) {
+        amx_buffer_free(&file);
+        return cli_data_error(path, "unknown file format (animix reads .amx, .json, .gltf, .glb and .bvh%s)",
+                              amx_assimp_available() ? ", and Assimp's formats" : "");
+    }
+    r = load_by_format(path, detected, &file, out, &err);
+    amx_buffer_free(&file);
+    if (r != AMX_OK)
+        return cli_data_error(path, "%s", without_path(cli_error_text(r, &err), path));
+    if (format)
+        *format = detected;
+    return CLI_EXIT_OK;
+}

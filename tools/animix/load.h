@@ -1,0 +1,16 @@
+/* load.h - reading an input file of any supported format into an asset. */
+#ifndef ANIMIX_LOAD_H
+#define ANIMIX_LOAD_H
+
+#include "animix/animix.h"
+
+/* Largest input file read, in bytes. */
+#define CLI_MAX_INPUT_SIZE ((size_t)1 << 30)
+
+/* Loads path, choosing the reader by content and extension (.amx, .json,
+ * .gltf, .glb, .bvh, else Assimp when available). On success *out owns the
+ * asset (amx_asset_free) and *format (may be NULL) tells the format read.
+ * Returns CLI_EXIT_OK, or CLI_EXIT_DATA after printing "animix: path: ...". */
+int cli_load_asset(const char *path, amx_asset **out, amx_format *format);
+
+#endif /* ANIMIX_LOAD_H */

@@ -1,0 +1,186 @@
+/* Slots, templates and bone masks from the command line. */
+#include "mixspec.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+int cli_find_animation(const char *path, const amx_animation_set *set, const char *name, uint32_t *index)
+{
+    if (amx_animation_set_find_animation(set, name, index) == AMX_OK)
+        return CLI_EXIT_OK;
+    return cli_data_error(path, "animation '%s' not found", name);
+}
+
+int cli_anim_or_first(const char *path, const amx_animation_set *set, const char *name, uint32_t *index)
+{
+    if (name)
+        return cli_find_animation(path, set, name, index);
+    if (amx_animation_set_animation_count(set) == 0)
+        return cli_data_error(path, "the file has no animation");
+    *index = 0;
+    return CLI_EXIT_OK;
+}
+
+int cli_parse_wrap(const char *command, const char *text, amx_wrap_mode fallback, amx_wrap_mode *out)
+{
+    static const char *const names[] = {"clamp", "repeat"};
+    int choice = 0;
+    if (!text) {
+        *out = fallback;
+        return CLI_EXIT_OK;
+    }
+    int status = cli_parse_choice(command, "wrap", text, names, 2, &choice);
+    *out = choice == 0 ? AMX_WRAP_MODE_CLAMP : AMX_WRAP_MODE_REPEAT;
+    return status;
+}
+
+static bool parse_number(const char *text, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v))
+        return false;
+    *out = v;
+    return true;
+}
+
+/* "ANIM[:WEIGHT[:OFFSET]]": the longest prefix that names an animation wins,
+ * so animation names may contain ':'. */
+static int resolve_slot_text(const char *path, const amx_animation_set *set, const char *text, cli_slot *out)
+{
+    size_t len = strlen(text);
+    char *name = malloc(len + 1);
+    if (!name)
+        return cli_data_error(path, "out of memory");
+    memcpy(name, text, len + 1);
+    double numbers[2];
+    int stripped = 0, status = CLI_EXIT_DATA;
+    for (;;) {
+        if (amx_animation_set_find_animation(set, name, &out->animation) == AMX_OK) {
+            status = CLI_EXIT_OK;
+            break;
+        }
+        char *colon = strrchr(name, ':');
+        if (stripped == 2 || !colon || !parse_number(colon + 1, &numbers[stripped]))
+            break;
+        *colon = '\0';
+        stripped++;
+    }
+    out->weight = stripped == 0 ? 1.0f : (float)numbers[stripped - 1];
+    out->origin = stripped == 2 ? numbers[0] : 0.0;
+    if (status != CLI_EXIT_OK)
+        cli_data_error(path, "animation '%s' not found", name);
+    free(name);
+    return status;
+}
+
+static int find_bone_skeleton(const char *path, const amx_asset *asset, const char *bone,
+                              const amx_skeleton **out)
+{
+    uint32_t n = amx_asset_skeleton_count(asset), index;
+    if (n == 0)
+        return cli_data_error(path, "bone '%s': the file has no skeleton", bone);
+    for (uint32_t s = 0; s < n; s++)
+        if (amx_skeleton_find_bone(amx_asset_skeleton(asset, s), bone, &index) == AMX_OK) {
+            *out = amx_asset_skeleton(asset, s);
+            return CLI_EXIT_OK;
+        }
+    return cli_data_error(path, "bone '%s' not found", bone);
+}
+
+int cli_add_bone_mask(const char *path, const amx_asset *asset, const char *bone, bool invert,
+                      amx_weight_template **mask)
+{
+    const amx_skeleton *skel = NULL;
+    int status = find_bone_skeleton(path, asset, bone, &skel);
+    if (status != CLI_EXIT_OK)
+        return status;
+    amx_weight_template *subtree = NULL, *combined = NULL;
+    amx_error err = {0};
+    amx_result r = amx_weight_template_from_subtree(skel, "mask", "", bone, invert ? 0.0f : 1.0f,
+                                                    invert ? 1.0f : 0.0f, 0, NULL, &subtree, &err);
+    if (r != AMX_OK)
+        return cli_library_error(path, "mask", r, &err);
+    if (!*mask) {
+        *mask = subtree;
+        return CLI_EXIT_OK;
+    }
+    r = amx_weight_template_combine(*mask, subtree, AMX_TEMPLATE_OP_MULTIPLY, "mask", NULL, &combined, &err);
+    amx_weight_template_free(subtree);
+    if (r != AMX_OK)
+        return cli_library_error(path, "mask", r, &err);
+    amx_weight_template_free(*mask);
+    *mask = combined;
+    return CLI_EXIT_OK;
+}
+
+/* Checks a --template/--mask target's slot and that a slot gets templates or masks, not both. */
+static int check_target(const char *command, const cli_opts *opts, uint32_t i, const cli_mix *mix,
+                        const cli_mix_masks *masks)
+{
+    const cli_slot_target *t = &opts->targets[i];
+    const char *option = t->option == CLI_OPT_TEMPLATE ? "template"
+                         : t->option == CLI_OPT_MASK   ? "mask"
+                                                       : "mask-invert";
+    if (t->slot >= mix->slot_count)
+        return cli_usage_error(command, "--%s %s@%u: there is no slot %u (%u --slot given)", option, t->name,
+                               t->slot, t->slot, mix->slot_count);
+    const cli_slot *slot = &mix->slots[t->slot];
+    bool has_template = slot->template_index >= 0, has_mask = masks->slot[t->slot] != NULL;
+    if ((t->option == CLI_OPT_TEMPLATE && (has_template || has_mask)) ||
+        (t->option != CLI_OPT_TEMPLATE && has_template))
+        return cli_usage_error(command, "slot %u: one --template, or --mask/--mask-invert options, not both",
+                               t->slot);
+    return CLI_EXIT_OK;
+}
+
+static int apply_target(const char *command, const char *path, const amx_asset *asset, const cli_opts *opts,
+                        uint32_t i, cli_mix *mix, cli_mix_masks *masks)
+{
+    const cli_slot_target *t = &opts->targets[i];
+    int status = check_target(command, opts, i, mix, masks);
+    if (status != CLI_EXIT_OK)
+        return status;
+    if (t->option != CLI_OPT_TEMPLATE)
+        return cli_add_bone_mask(path, asset, t->name, t->option == CLI_OPT_MASK_INVERT, &masks->slot[t->slot]);
+    uint32_t index;
+    if (amx_animation_set_find_template(amx_asset_animation_set(asset), t->name, &index) != AMX_OK)
+        return cli_data_error(path, "template '%s' not found", t->name);
+    mix->slots[t->slot].template_index = (int32_t)index;
+    return CLI_EXIT_OK;
+}
+
+int cli_mix_from_opts(const char *command, const char *path, const amx_asset *asset, const cli_opts *opts,
+                      cli_mix *mix, cli_mix_masks *masks)
+{
+    memset(mix, 0, sizeof *mix);
+    memset(masks, 0, sizeof *masks);
+    if (opts->slot_count == 0)
+        return cli_usage_error(command, "at least one --slot ANIM[:WEIGHT[:OFFSET]] is needed");
+    int status = cli_parse_wrap(command, opts->wrap, AMX_WRAP_MODE_REPEAT, &mix->wrap);
+    const amx_animation_set *set = amx_asset_animation_set(asset);
+    for (uint32_t s = 0; s < opts->slot_count && status == CLI_EXIT_OK; s++) {
+        mix->slots[s].template_index = -1;
+        status = resolve_slot_text(path, set, opts->slots[s], &mix->slots[s]);
+        mix->slot_count = s + 1;
+    }
+    for (uint32_t i = 0; i < opts->target_count && status == CLI_EXIT_OK; i++)
+        status = apply_target(command, path, asset, opts, i, mix, masks);
+    for (uint32_t s = 0; s < mix->slot_count; s++)
+        mix->slots[s].mask = masks->slot[s];
+    mix->sync = opts->seen[CLI_OPT_SYNC];
+    return status;
+}
+
+void cli_mix_masks_free(cli_mix_masks *masks)
+{
+    for (int s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+        amx_weight_template_free(masks->slot[s]);
+        masks->slot[s] = NULL;
+    }
+}

@@ -1,0 +1,67 @@
+/* output.h - the text outputs of sample and mix (CSV, JSON) and output files.
+ *
+ * CSV, exactly: the header "time,channel,type,value", then one row per time
+ * and channel (in the order given: sorted by time, then channel name); type is
+ * amx_type_name(); value holds the components separated by single spaces
+ * ("x y z w" for quaternions, "r g b a" for colours), numbers printed with
+ * %.9g, bools as true/false; a field containing a comma, a quote or a line
+ * break is quoted, with quotes doubled (RFC 4180).
+ * JSON: {"file", "slots": [{"animation", "weight", "offset"}], "wrap",
+ * "channels": [{"name", "type"}], "samples": [{"time", "values": {name: value}}]}
+ * with numbers as %.9g (null when not finite), vectors as arrays. */
+#ifndef ANIMIX_OUTPUT_H
+#define ANIMIX_OUTPUT_H
+
+#include <stdbool.h>
+#include <stdio.h>
+
+#include "animix/animix.h"
+#include "rig.h"
+
+/* An output file: stdout when the path is NULL or "-". */
+typedef struct cli_output {
+    FILE *file;
+    const char *path; /* for messages: "stdout" or the path */
+    bool is_stdout;
+} cli_output;
+
+/* CLI_EXIT_OK, or CLI_EXIT_DATA after "animix: path: cannot write: ...". */
+int cli_output_open(cli_output *out, const char *path);
+/* Flushes and closes; reports write errors the same way. */
+int cli_output_close(cli_output *out);
+
+typedef enum cli_table_format {
+    CLI_TABLE_CSV,
+    CLI_TABLE_JSON,
+    CLI_TABLE_FORMAT_COUNT
+} cli_table_format;
+
+/* --format csv|json (NULL: csv); CLI_EXIT_USAGE after a message otherwise. */
+int cli_parse_table_format(const char *command, const char *text, cli_table_format *out);
+
+/* What the table describes (the JSON header). */
+typedef struct cli_table_info {
+    const char *file;
+    const amx_animation_set *set;
+    const cli_mix *mix;
+    const uint32_t *channels; /* [channel_count], the columns, in name order */
+    size_t channel_count;
+} cli_table_info;
+
+typedef struct cli_table_writer {
+    FILE *file;
+    cli_table_format format;
+    cli_table_info info;
+    size_t rows;
+} cli_table_writer;
+
+void cli_table_begin(cli_table_writer *w, FILE *file, cli_table_format format, const cli_table_info *info);
+/* One time: values[i] is the value of info->channels[i]. */
+void cli_table_write_time(cli_table_writer *w, double time, const amx_value *const *values);
+void cli_table_end(cli_table_writer *w);
+
+/* Shared text helpers (also used by info). */
+void cli_write_json_string(FILE *f, const char *s);
+void cli_write_json_number(FILE *f, double v);
+
+#endif /* ANIMIX_OUTPUT_H */

@@ -1,0 +1,85 @@
+/* rig.h - the runtime objects behind every command: a mixer driven by a
+ * play list, with either one value per channel of the animation set (sample,
+ * mix, plot) or a skeleton instance (render, bench, demo).
+ *
+ * Each frame, cli_rig_eval sets the mixer up from the play list at a global
+ * time (slot i plays begin_i + (t - origin_i), wrapped; synchronised slots
+ * share one phase), applies the bone masks, evaluates every channel and, with
+ * a skeleton, computes its matrices. So what the tool shows is what the
+ * runtime computes. */
+#ifndef ANIMIX_RIG_H
+#define ANIMIX_RIG_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "animix/animix.h"
+
+/* One mixer slot: an animation of the set and how it plays. */
+typedef struct cli_slot {
+    uint32_t animation;
+    float weight;                     /* constant slot weight */
+    double origin;                    /* global time at which the animation's begin plays */
+    int32_t template_index;           /* template of the set applied to the slot, -1: none */
+    bool template_invert;
+    const amx_weight_template *mask;  /* channel weights from a template outside the set; borrowed */
+} cli_slot;
+
+typedef struct cli_mix {
+    cli_slot slots[AMX_MIXER_SLOT_COUNT];
+    uint32_t slot_count;
+    amx_wrap_mode wrap;
+    bool sync; /* every slot in sync group 0 */
+} cli_mix;
+
+/* Channel weights of one slot taken from a mask, resolved to channel ids. */
+typedef struct cli_slot_mask {
+    uint32_t *channels;
+    float *weights;
+    size_t count;
+} cli_slot_mask;
+
+typedef struct cli_rig {
+    const amx_animation_set *set;
+    amx_mixer *mixer;
+    amx_playlist playlist;
+    amx_value *values;        /* [channel count] without a skeleton, else NULL */
+    amx_track **owned_tracks; /* default tracks made here, [channel count] (entries may be NULL) */
+    amx_skeleton_instance *instance; /* with a skeleton, else NULL */
+    cli_slot_mask masks[AMX_MIXER_SLOT_COUNT];
+} cli_rig;
+
+/* A rig for asset's set. skeleton NULL: every channel of the set gets a value
+ * (rest values from a bone of one of the asset's skeletons when the channel is
+ * "<bone>.<pos|rotquat|...>", else zero / identity / one for scales); else the
+ * skeleton's bones are the channels. Returns AMX_OK or an error code. */
+amx_result cli_rig_create(const amx_asset *asset, const amx_skeleton *skeleton, cli_rig **out);
+void cli_rig_free(cli_rig *rig);
+
+/* Puts the mix into the play list (and resolves the masks). */
+amx_result cli_rig_set_mix(cli_rig *rig, const cli_mix *mix);
+/* Sets the mixer up for global time t, evaluates it and computes the skeleton.
+ * Times must not decrease between calls when slots are synchronised. */
+amx_result cli_rig_eval(cli_rig *rig, double t);
+/* The same without computing the skeleton's matrices (sampling and blending only). */
+amx_result cli_rig_mix(cli_rig *rig, double t);
+/* Computes the skeleton's matrices (nothing without a skeleton). */
+void cli_rig_compute(cli_rig *rig);
+
+/* The value of a channel after cli_rig_eval (rigs without a skeleton). */
+const amx_value *cli_rig_value(const cli_rig *rig, uint32_t channel);
+/* Channels the current slots animate, in id (= name) order. */
+void cli_rig_used_channels(cli_rig *rig, const uint32_t **channels, size_t *count);
+/* Weight with which slot contributes to channel after the last eval:
+ * slot weight * channel weight (0 for an empty or inactive slot). */
+float cli_rig_contribution(const cli_rig *rig, uint32_t slot, uint32_t channel);
+
+/* The skeleton of the asset that the set animates best: named `name` when
+ * given (NULL if absent), else the one with the most animated bones (ties:
+ * the first), NULL when the asset has none. */
+const amx_skeleton *cli_pick_skeleton(const amx_asset *asset, const char *name);
+/* Number of bones of skeleton with a channel in set. */
+uint32_t cli_animated_bone_count(const amx_skeleton *skeleton, const amx_animation_set *set);
+
+#endif /* ANIMIX_RIG_H */
