@@ -178,6 +178,8 @@ TEST(read_file_reads_and_reports)
     CHECK_RESULT(amx_read_file(path, 0, &ta.allocator, &buf, &err), AMX_ERR_IO);
     CHECK(strstr(err.message, path) != NULL);
     CHECK(buf.data == NULL);
+    CHECK_RESULT(amx_read_file("/tmp", 0, &ta.allocator, &buf, &err), AMX_ERR_IO);
+    CHECK(strstr(err.message, "directory") != NULL);
     CHECK_EQ_INT(ta.live_blocks, 0);
     amx_buffer_free(NULL);
 }

@@ -1,6 +1,11 @@
 /* amx_asset: an animation set plus named skeletons; file and buffer helpers.
  * An asset is one block (the struct, the skeleton arrays, the names), or the
  * last object of a loaded .amx file's block, which it then frees. */
+#if defined(__unix__) || defined(__APPLE__)
+#define _POSIX_C_SOURCE 200809L
+#include <sys/stat.h>
+#define AMX_HAVE_STAT 1
+#endif
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -159,6 +164,11 @@ amx_result amx_read_file(const char *path, size_t max_size, const amx_allocator 
     amx_allocator a;
     if (!amx__allocator_resolve(allocator, &a))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "%s: allocator needs both alloc and free", path);
+#ifdef AMX_HAVE_STAT
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        return amx__fail(err, AMX_ERR_IO, "%s: is a directory", path);
+#endif
     FILE *f = fopen(path, "rb");
     if (!f)
         return amx__fail(err, AMX_ERR_IO, "%s: %s", path, strerror(errno));
