@@ -7,7 +7,8 @@
  * channel mixer that layers up to 8 animations (mixer.h). Maths in math.h,
  * errors in result.h, allocators in alloc.h, version in version.h, file
  * contents in asset.h, skeletons in skeleton.h, play lists in playlist.h,
- * inverse kinematics in ik.h, retargeting in retarget.h.
+ * inverse kinematics in ik.h, retargeting in retarget.h, root motion in
+ * root_motion.h.
  * The binary .amx format is in amx_format.h; the importers (gltf.h, bvh.h,
  * assimp.h) and the JSON format (json_format.h) are in the animix_io library. */
 #ifndef AMX_ANIMIX_H
@@ -32,5 +33,6 @@
 #include "playlist.h"
 #include "ik.h"
 #include "retarget.h"
+#include "root_motion.h"
 
 #endif /* AMX_ANIMIX_H */
