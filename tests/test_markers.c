@@ -118,7 +118,7 @@ TEST(marker_errors)
     CHECK_RESULT(amx_track_create_default(&f, NULL, &not_markers), AMX_OK);
     CHECK_RESULT(amx_markers_crossed(not_markers, 0.0f, 1.0f, true, 0.0, 1.0, NULL, 0, &count),
                  AMX_ERR_TYPE_MISMATCH);
-    CHECK_RESULT(amx_markers_crossed(t, 0.0f, 1.0f, true, NAN, 1.0, NULL, 0, &count), AMX_ERR_NON_FINITE);
+    CHECK_RESULT(amx_markers_crossed(t, 0.0f, 1.0f, true, (double)NAN, 1.0, NULL, 0, &count), AMX_ERR_NON_FINITE);
     CHECK_RESULT(amx_markers_crossed(t, 1.0f, 0.0f, true, 0.0, 1.0, NULL, 0, &count), AMX_ERR_INVALID_RANGE);
     CHECK_RESULT(amx_markers_crossed(t, 0.0f, 1.0f, true, 0.0, 1e12, NULL, 0, &count), AMX_ERR_LIMIT);
     CHECK_RESULT(amx_markers_crossed(t, 0.0f, 1.0f, true, 0.0, 1.0, NULL, 4, &count), AMX_ERR_INVALID_ARGUMENT);

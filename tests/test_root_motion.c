@@ -195,9 +195,9 @@ TEST(yaw_is_extracted_and_deltas_are_in_the_character_frame)
 
 TEST(playlist_blends_slot_deltas_by_weight)
 {
-    amx_animation *anims[2] = {extract(walk("slow", 1.0f), AMX_ROOT_MOTION_Z, false), NULL};
-    amx_animation *fast_src = walk("fast", 3.0f);
-    anims[1] = extract(fast_src, AMX_ROOT_MOTION_Z, false);
+    amx_animation *slow_src = walk("slow", 1.0f), *fast_src = walk("fast", 3.0f);
+    amx_animation *anims[2] = {extract(slow_src, AMX_ROOT_MOTION_Z, false), extract(fast_src, AMX_ROOT_MOTION_Z, false)};
+    amx_animation_free(slow_src);
     amx_animation_free(fast_src);
     amx_animation_set_desc sd = {anims, 2, NULL, 0};
     amx_animation_set *set = NULL;
@@ -218,7 +218,7 @@ TEST(playlist_blends_slot_deltas_by_weight)
     amx_playlist_clear(&pl);
     CHECK_RESULT(amx_playlist_root_motion(&pl, "Hips", amx_vec3_make(0, 0, 0), 0.5, 2.5, &d, &yaw), AMX_OK);
     CHECK_NEAR(d.z, 0.0, 0.0);
-    CHECK_RESULT(amx_playlist_root_motion(&pl, "Hips", amx_vec3_make(0, 0, 0), NAN, 2.5, &d, &yaw),
+    CHECK_RESULT(amx_playlist_root_motion(&pl, "Hips", amx_vec3_make(0, 0, 0), (double)NAN, 2.5, &d, &yaw),
                  AMX_ERR_NON_FINITE);
     amx_animation_set_free(set);
 }
@@ -249,7 +249,7 @@ TEST(extraction_errors_and_allocation_failures)
     CHECK_RESULT(amx_root_motion_extract(&d, NULL, &out, &err), AMX_ERR_DUPLICATE_NAME);
     d.source = src;
     amx_vec3 delta;
-    CHECK_RESULT(amx_root_motion_delta(once, "Hips", amx_vec3_make(0, 0, 0), true, 0.0, INFINITY, &delta, NULL),
+    CHECK_RESULT(amx_root_motion_delta(once, "Hips", amx_vec3_make(0, 0, 0), true, 0.0, (double)INFINITY, &delta, NULL),
                  AMX_ERR_NON_FINITE);
     /* a missing motion track contributes zero */
     CHECK_RESULT(amx_root_motion_delta(src, "Hips", amx_vec3_make(0, 0, 0), true, 0.0, 0.5, &delta, NULL), AMX_OK);

@@ -94,7 +94,7 @@ static amx_result cross(const amx_track *track, float begin, float end, bool loo
         return AMX_OK;
     if (loop && period > 0.0)
         return cross_looping(&d, (double)begin, period, t0, t1, s);
-    double a = clamp_time(t0, begin, end), b = clamp_time(t1, begin, end);
+    double a = clamp_time(t0, (double)begin, (double)end), b = clamp_time(t1, (double)begin, (double)end);
     if (a != b)
         cross_period(&d, 0.0, a < b ? a : b, a < b ? b : a, a < b, s);
     return AMX_OK;
