@@ -34,7 +34,7 @@ if(AMX_SANITIZE)
 endif()
 
 # ---- the library: one folder per module ---------------------------------------
-set(AMX_MODULES base math value track animation mixer transform skeleton playlist io ik retarget motion)
+set(AMX_MODULES base math value track animation mixer transform skeleton playlist io ik retarget motion pose)
 set(AMX_SOURCES "")
 foreach(module IN LISTS AMX_MODULES)
   file(GLOB module_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${module}/*.c)

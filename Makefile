@@ -2,6 +2,7 @@
 #   make test      build everything with -Werror and run the whole test suite
 #   make demo      build and run the main job
 #   make sanitize  the test suite built with ASan + UBSan
+#   make bench     build the benchmarks in Release and run them (docs/performance.md)
 #   make install   install headers, libraries, CMake package and pkg-config file (PREFIX=/usr/local)
 #   make clean
 BUILD    ?= build
@@ -41,3 +42,17 @@ install: build
 
 clean:
 	@rm -rf $(BUILD) $(ASAN)
+
+# make bench: the benchmarks in a Release build (-O3, as CMake's Release type gives;
+# BENCH_FLAGS passes extra bench_anim options, e.g. BENCH_FLAGS="--only mix3_model").
+# Results and method: docs/performance.md.
+BENCH_BUILD ?= build-bench
+BENCH_FLAGS ?=
+.PHONY: bench
+bench: deps
+	@cmake -S . -B $(BENCH_BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BENCH_BUILD) -j $(JOBS) --target bench_anim bench_load bench_ik
+	@uptime
+	@$(BENCH_BUILD)/bench/bench_anim $(BENCH_FLAGS)
+	@$(BENCH_BUILD)/bench/bench_load --runs 11
+	@$(BENCH_BUILD)/bench/bench_ik

@@ -10,3 +10,12 @@ target_compile_options(bench_load PRIVATE ${AMX_C_WARNINGS})
 add_executable(bench_ik bench_ik.c)
 target_link_libraries(bench_ik PRIVATE animix m)
 target_compile_options(bench_ik PRIVATE ${AMX_C_WARNINGS})
+
+#   bench/bench_anim [--runs 21] [--frames 2000] [--characters 1000] [--threads 2] [--only WORKLOAD]
+#   (issue 6 workloads, generic mixer vs the pose path; results in docs/performance.md)
+find_package(Threads REQUIRED)
+add_executable(bench_anim bench_anim.c)
+target_link_libraries(bench_anim PRIVATE animix_io animix Threads::Threads m)
+target_include_directories(bench_anim PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/base)
+target_compile_definitions(bench_anim PRIVATE AMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bench_anim PRIVATE ${AMX_C_WARNINGS})

@@ -1,0 +1,852 @@
+/* bench_anim: the animation runtime workloads of issue 6, for the generic
+ * channel mixer ("mixer": amx_mixer + amx_skeleton_instance) and the fast
+ * skeleton path ("pose": pose.h).
+ *
+ * Workloads (stable names): sample_forward, sample_random (also on a 10x
+ * longer clip), mix3_model, mix8_perbone_model, model_only (20..1000 bones),
+ * crowd (1000 characters x mix3_model on 1 and 2 threads), size.
+ * Rigs: "pab" = ProAnimationBank walk/jog/run (FBX through Assimp, the Hips
+ * subtree) or "synthetic" (67 bones, 30 fps keys) when the data or Assimp is
+ * absent; "robot" (robot.glb) and "fox" (Fox.glb).
+ *
+ * Method: warm-up, then --runs repetitions of --frames frames; prints the
+ * median, min and max time per frame, ns per joint and a checksum of every
+ * output (so nothing is optimised away). Per-frame work allocates nothing.
+ *
+ *   bench_anim [--runs 21] [--frames 2000] [--characters 1000] [--threads 2]
+ *              [--only WORKLOAD] [--path mixer|pose] [--data DIR]
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "animix/animix.h"
+#include "animix/assimp.h"
+#include "animix/gltf.h"
+#include "animix/pose.h"
+#include "track/track_internal.h"
+
+#ifndef AMX_SOURCE_DIR
+#define AMX_SOURCE_DIR "."
+#endif
+
+typedef struct options {
+    unsigned runs, frames, characters, threads;
+    const char *only, *data, *path;
+} options;
+
+static options g_opt = {21, 2000, 1000, 2, NULL, AMX_SOURCE_DIR "/../shared/data", NULL};
+
+/* ---- timing and statistics ---- */
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static int compare_doubles(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+typedef struct stats {
+    double median, min, max;
+} stats;
+
+static stats stats_of(double *v, unsigned n)
+{
+    qsort(v, n, sizeof *v, compare_doubles);
+    stats s = {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v[0], v[n - 1]};
+    return s;
+}
+
+static void must(amx_result r, const amx_error *e, const char *what)
+{
+    if (r != AMX_OK) {
+        fprintf(stderr, "bench_anim: %s: %s (%s)\n", what, amx_result_str(r), e ? e->message : "");
+        exit(1);
+    }
+}
+
+static bool wanted(const char *workload) { return !g_opt.only || strcmp(g_opt.only, workload) == 0; }
+static bool path_wanted(int p) { return !g_opt.path || strcmp(g_opt.path, p == 0 ? "mixer" : "pose") == 0; }
+
+/* ---- rigs: a skeleton, an animation set and three animations with weights ---- */
+
+typedef struct rig {
+    char name[32];
+    char source[160];
+    const amx_skeleton *skeleton;
+    const amx_animation_set *set;
+    uint32_t anims[3];
+    float weights[3];
+    float durations[3];
+    amx_skeleton *own_skeleton;
+    amx_animation_set *own_set;
+    amx_asset *asset;
+} rig;
+
+static float clip_duration(const amx_animation_set *set, uint32_t a)
+{
+    const amx_animation *anim = amx_animation_set_animation(set, a);
+    float d = amx_animation_end(anim) - amx_animation_begin(anim);
+    return d > 0.0f ? d : 1.0f;
+}
+
+static void finish_rig(rig *r)
+{
+    for (int i = 0; i < 3; i++)
+        r->durations[i] = clip_duration(r->set, r->anims[i]);
+}
+
+/* A LINEAR track of n keys at k / 30 s: channel 0 pos, 1 rotation, 2 scale. */
+static amx_track *synthetic_track(unsigned bone, int channel, unsigned n, float freq)
+{
+    float *times = (float *)malloc(n * sizeof *times);
+    amx_vec3 *v3 = (amx_vec3 *)malloc(n * sizeof *v3);
+    amx_quat *q = (amx_quat *)malloc(n * sizeof *q);
+    for (unsigned k = 0; k < n; k++) {
+        float t = (float)k / 30.0f, phase = (float)bone * 0.37f + t * 6.2831853f * freq;
+        times[k] = t;
+        v3[k] = amx_vec3_make(sinf(phase) * 0.1f, 1.0f + cosf(phase) * 0.05f, (float)bone * 0.01f);
+        if (channel == 2)
+            v3[k] = amx_vec3_make(1.0f, 1.0f + 0.01f * sinf(phase), 1.0f);
+        q[k] = amx_quat_from_angle_axis(amx_vec3_make(0.3f, 1.0f, 0.1f), 0.5f * sinf(phase));
+    }
+    amx_track_desc d;
+    memset(&d, 0, sizeof d);
+    d.kind = AMX_TRACK_KIND_LINEAR;
+    d.type = channel == 1 ? AMX_TYPE_QUAT : AMX_TYPE_VEC3;
+    d.key_count = n;
+    d.times = times;
+    if (channel == 1)
+        d.values.q = q;
+    else
+        d.values.v3 = v3;
+    amx_track *track = NULL;
+    amx_error e;
+    must(amx_track_create(&d, NULL, &track, &e), &e, "track");
+    free(times), free(v3), free(q);
+    return track;
+}
+
+static amx_animation *synthetic_animation(const char *name, unsigned bones, unsigned keys, float freq)
+{
+    static const char *const suffix[3] = {"pos", "rotquat", "scale"};
+    unsigned count = bones * 3;
+    char(*names)[32] = malloc(count * sizeof *names);
+    const char **ptrs = (const char **)malloc(count * sizeof *ptrs);
+    amx_track **tracks = (amx_track **)malloc(count * sizeof *tracks);
+    for (unsigned b = 0; b < bones; b++)
+        for (int c = 0; c < 3; c++) {
+            unsigned i = b * 3 + (unsigned)c;
+            snprintf(names[i], sizeof names[i], "Bone%03u.%s", b, suffix[c]);
+            ptrs[i] = names[i];
+            tracks[i] = synthetic_track(b, c, keys, freq);
+        }
+    amx_error e;
+    amx_animation_desc ad = {name, ptrs, tracks, count, false, 0.0f};
+    amx_animation *anim = NULL;
+    must(amx_animation_create(&ad, NULL, &anim, &e), &e, "animation");
+    free(names), free(ptrs), free(tracks);
+    return anim;
+}
+
+/* A humanoid-like tree of `bones` bones: a spine chain with limbs of 4 bones. */
+static amx_skeleton *synthetic_skeleton(unsigned bones)
+{
+    amx_bone_desc *desc = (amx_bone_desc *)calloc(bones, sizeof *desc);
+    char(*names)[32] = malloc(bones * sizeof *names);
+    for (unsigned b = 0; b < bones; b++) {
+        snprintf(names[b], sizeof names[b], "Bone%03u", b);
+        desc[b].name = names[b];
+        desc[b].parent = b == 0 ? -1 : (b % 4 == 1 ? (int32_t)(b / 8) * 4 : (int32_t)b - 1);
+        if (desc[b].parent >= (int32_t)b)
+            desc[b].parent = (int32_t)b - 1;
+        desc[b].pos = amx_vec3_make(0.0f, 0.1f, 0.02f);
+        desc[b].rot = amx_quat_identity();
+    }
+    amx_skeleton *s = NULL;
+    amx_error e;
+    must(amx_skeleton_create(desc, bones, NULL, &s, &e), &e, "skeleton");
+    free(desc), free(names);
+    return s;
+}
+
+/* Synthetic rig: 3 clips of `keys` keys at 30 fps (walk, jog, run frequencies). */
+static void synthetic_rig(rig *r, const char *name, unsigned bones, unsigned keys)
+{
+    memset(r, 0, sizeof *r);
+    snprintf(r->name, sizeof r->name, "%s", name);
+    snprintf(r->source, sizeof r->source, "synthetic %u bones, 3 clips x %u keys at 30 fps", bones, keys);
+    amx_animation *anims[3] = {synthetic_animation("walk", bones, keys, 0.75f),
+                               synthetic_animation("jog", bones, keys, 1.0f),
+                               synthetic_animation("run", bones, keys, 1.5f)};
+    amx_animation_set_desc sd = {anims, 3, NULL, 0};
+    amx_error e;
+    must(amx_animation_set_create(&sd, NULL, &r->own_set, &e), &e, "set");
+    r->own_skeleton = synthetic_skeleton(bones);
+    r->skeleton = r->own_skeleton;
+    r->set = r->own_set;
+    for (uint32_t i = 0; i < 3; i++)
+        r->anims[i] = i;
+    r->weights[0] = 0.5f, r->weights[1] = 0.3f, r->weights[2] = 0.2f;
+    finish_rig(r);
+}
+
+/* A copy of an animation under a new name (its tracks rebuilt). */
+static amx_animation *copy_animation(const amx_animation *src, const char *name)
+{
+    uint32_t n = amx_animation_track_count(src);
+    const char **names = (const char **)malloc(n * sizeof *names);
+    amx_track **tracks = (amx_track **)malloc(n * sizeof *tracks);
+    amx_error e;
+    for (uint32_t i = 0; i < n; i++) {
+        amx_track_desc d;
+        names[i] = amx_animation_track_name(src, i);
+        amx_track_get_desc(amx_animation_track(src, i), &d);
+        must(amx_track_create(&d, NULL, &tracks[i], &e), &e, "track copy");
+    }
+    amx_animation_desc ad = {name, names, tracks, n, false, 0.0f};
+    amx_animation *out = NULL;
+    must(amx_animation_create(&ad, NULL, &out, &e), &e, "animation copy");
+    free(names), free(tracks);
+    return out;
+}
+
+/* The subtree of `root` as a skeleton of its own (parents remapped). */
+static amx_skeleton *subtree_skeleton(const amx_skeleton *s, const char *root)
+{
+    uint32_t r, n = amx_skeleton_bone_count(s), count = 0;
+    amx_error e;
+    must(amx_skeleton_find_bone(s, root, &r), NULL, "subtree root");
+    amx_bone_desc *desc = (amx_bone_desc *)calloc(n, sizeof *desc);
+    int32_t *map = (int32_t *)malloc(n * sizeof *map);
+    for (uint32_t i = 0; i < n; i++) {
+        map[i] = -1;
+        if (!amx_skeleton_is_descendant(s, i, r))
+            continue;
+        amx_skeleton_bone(s, i, &desc[count]);
+        desc[count].parent = i == r ? -1 : map[amx_skeleton_bone_parent(s, i)];
+        desc[count].inverse_bind = NULL;
+        map[i] = (int32_t)count++;
+    }
+    amx_skeleton *out = NULL;
+    must(amx_skeleton_create(desc, count, NULL, &out, &e), &e, "subtree skeleton");
+    free(desc), free(map);
+    return out;
+}
+
+/* ProAnimationBank walk / jog / run through Assimp, the Hips subtree. */
+static bool pab_rig(rig *r)
+{
+    static const char *const clips[3] = {"walk", "jog", "run"};
+    memset(r, 0, sizeof *r);
+    if (!amx_assimp_available())
+        return false;
+    amx_animation *anims[3];
+    amx_asset *assets[3];
+    for (int i = 0; i < 3; i++) {
+        char path[512];
+        amx_error e;
+        snprintf(path, sizeof path, "%s/fbx/%s.fbx", g_opt.data, clips[i]);
+        if (amx_assimp_load_file(path, NULL, &assets[i], &e) != AMX_OK) {
+            for (int j = 0; j < i; j++)
+                amx_asset_free(assets[j]), amx_animation_free(anims[j]);
+            return false;
+        }
+        const amx_animation_set *set = amx_asset_animation_set(assets[i]);
+        anims[i] = copy_animation(amx_animation_set_animation(set, 0), clips[i]);
+    }
+    amx_error e;
+    amx_animation_set_desc sd = {anims, 3, NULL, 0};
+    must(amx_animation_set_create(&sd, NULL, &r->own_set, &e), &e, "pab set");
+    r->own_skeleton = subtree_skeleton(amx_asset_skeleton(assets[0], 0), "Hips");
+    for (int i = 0; i < 3; i++)
+        amx_asset_free(assets[i]);
+    snprintf(r->name, sizeof r->name, "pab");
+    snprintf(r->source, sizeof r->source, "fbx/{walk,jog,run}.fbx via Assimp, Hips subtree");
+    r->skeleton = r->own_skeleton;
+    r->set = r->own_set;
+    for (uint32_t i = 0; i < 3; i++)
+        r->anims[i] = i;
+    r->weights[0] = 0.5f, r->weights[1] = 0.3f, r->weights[2] = 0.2f;
+    finish_rig(r);
+    return true;
+}
+
+static bool gltf_rig(rig *r, const char *name, const char *file, const char *const clips[3], const float w[3])
+{
+    char path[512];
+    amx_error e;
+    memset(r, 0, sizeof *r);
+    snprintf(path, sizeof path, "%s/gltf/%s", g_opt.data, file);
+    if (amx_gltf_load_file(path, NULL, NULL, &r->asset, &e) != AMX_OK) {
+        fprintf(stderr, "bench_anim: %s: %s (skipped)\n", path, e.message);
+        return false;
+    }
+    r->set = amx_asset_animation_set(r->asset);
+    r->skeleton = amx_asset_skeleton(r->asset, 0);
+    for (int i = 0; i < 3; i++) {
+        must(amx_animation_set_find_animation(r->set, clips[i], &r->anims[i]), NULL, clips[i]);
+        r->weights[i] = w[i];
+    }
+    snprintf(r->name, sizeof r->name, "%s", name);
+    snprintf(r->source, sizeof r->source, "gltf/%s: %s/%s/%s at %.1f/%.1f/%.1f", file, clips[0], clips[1],
+             clips[2], (double)w[0], (double)w[1], (double)w[2]);
+    finish_rig(r);
+    return true;
+}
+
+static void free_rig(rig *r)
+{
+    amx_asset_free(r->asset);
+    amx_animation_set_free(r->own_set);
+    amx_skeleton_free(r->own_skeleton);
+}
+
+/* ---- characters: one per path ---- */
+
+/* Generic path: a mixer over the set driving a skeleton instance. */
+typedef struct mixer_character {
+    amx_mixer *mixer;
+    amx_skeleton_instance *inst;
+} mixer_character;
+
+static void mixer_character_init(mixer_character *c, const rig *r, unsigned slots, bool per_bone)
+{
+    amx_mixer_desc md = {r->set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0u};
+    must(amx_mixer_create(&md, NULL, &c->mixer), NULL, "mixer");
+    must(amx_skeleton_instance_create(r->skeleton, NULL, NULL, &c->inst), NULL, "instance");
+    must(amx_skeleton_instance_register(c->inst, c->mixer, NULL), NULL, "register");
+    for (uint32_t s = 0; s < slots; s++) {
+        must(amx_mixer_set_slot_animation(c->mixer, s, r->anims[s % 3]), NULL, "slot");
+        if (!per_bone)
+            continue;
+        for (uint32_t b = 0; b < amx_skeleton_bone_count(r->skeleton); b++)
+            for (int v = 0; v < AMX_TRANSFORM_VALUE_COUNT; v++) {
+                int32_t ch = amx_skeleton_instance_channel(c->inst, b, (amx_transform_value)v);
+                if (ch >= 0)
+                    must(amx_mixer_set_channel_weight(c->mixer, s, (uint32_t)ch,
+                                                      0.5f + 0.5f * sinf((float)b * 0.3f + (float)s)),
+                         NULL, "channel weight");
+            }
+    }
+}
+
+static void mixer_character_free(mixer_character *c)
+{
+    amx_skeleton_instance_free(c->inst);
+    amx_mixer_free(c->mixer);
+}
+
+/* Fast path: one clip per animation, one pose per slot, cursors, the blend output and matrices. */
+typedef struct pose_character {
+    amx_pose *slot_pose[8], *rest, *out;
+    amx_track_cursor *cursors[8];
+    amx_mat34 *model;
+    float *bone_weights[8];
+} pose_character;
+
+typedef struct pose_rig {
+    amx_pose_clip *clips[3];
+} pose_rig;
+
+static void pose_rig_init(pose_rig *p, const rig *r)
+{
+    for (int i = 0; i < 3; i++) {
+        amx_error e;
+        must(amx_pose_clip_create(r->skeleton, amx_animation_set_animation(r->set, r->anims[i]), NULL, NULL,
+                                  &p->clips[i], &e),
+             &e, "pose clip");
+    }
+}
+
+static void pose_rig_free(pose_rig *p)
+{
+    for (int i = 0; i < 3; i++)
+        amx_pose_clip_free(p->clips[i]);
+}
+
+static void pose_character_init(pose_character *c, const rig *r, const pose_rig *p, unsigned slots, bool per_bone)
+{
+    uint32_t n = amx_skeleton_bone_count(r->skeleton);
+    memset(c, 0, sizeof *c);
+    must(amx_pose_create(n, r->skeleton, NULL, &c->rest), NULL, "pose");
+    must(amx_pose_create(n, r->skeleton, NULL, &c->out), NULL, "pose");
+    c->model = (amx_mat34 *)calloc(n, sizeof *c->model);
+    for (unsigned s = 0; s < slots; s++) {
+        must(amx_pose_create(n, r->skeleton, NULL, &c->slot_pose[s]), NULL, "pose");
+        c->cursors[s] = (amx_track_cursor *)calloc(amx_pose_clip_cursor_count(p->clips[s % 3]) + 1u,
+                                                   sizeof(amx_track_cursor));
+        if (per_bone) {
+            c->bone_weights[s] = (float *)malloc(n * sizeof(float));
+            for (uint32_t b = 0; b < n; b++)
+                c->bone_weights[s][b] = 0.5f + 0.5f * sinf((float)b * 0.3f + (float)s);
+        }
+    }
+}
+
+static void pose_character_free(pose_character *c)
+{
+    for (int s = 0; s < 8; s++) {
+        amx_pose_free(c->slot_pose[s]);
+        free(c->cursors[s]);
+        free(c->bone_weights[s]);
+    }
+    amx_pose_free(c->rest);
+    amx_pose_free(c->out);
+    free(c->model);
+}
+
+/* ---- one frame of each workload ---- */
+
+/* Slot times at frame f: each clip advances 1/60 s per frame, wrapped. */
+static float frame_time(const rig *r, unsigned slot, unsigned frame)
+{
+    float d = r->durations[slot % 3];
+    return fmodf((float)frame / 60.0f + 0.1f * (float)slot, d);
+}
+
+/* Slot weights change every frame (a slow oscillation around the rig's weights). */
+static float frame_weight(const rig *r, unsigned slot, unsigned frame)
+{
+    return r->weights[slot % 3] * (1.0f + 0.5f * sinf((float)frame * 0.01f + (float)slot));
+}
+
+static double model_checksum(const amx_mat34 *m, uint32_t n)
+{
+    double sum = 0.0;
+    for (uint32_t i = 0; i < n; i++)
+        sum += (double)m[i].m[9] + (double)m[i].m[0] * 0.5 + (double)m[i].m[10] * 0.25;
+    return sum;
+}
+
+static double pose_checksum(const amx_pose *p)
+{
+    double sum = 0.0;
+    for (uint32_t i = 0; i < p->bone_count; i++)
+        sum += (double)p->translations[i].x + (double)p->rotations[i].w + (double)p->scales[i].y;
+    return sum;
+}
+
+static double instance_pose_checksum(amx_skeleton_instance *inst, uint32_t n)
+{
+    double sum = 0.0;
+    for (uint32_t i = 0; i < n; i++) {
+        const amx_value *v = amx_skeleton_instance_bone(inst, i)->animatable.values;
+        sum += (double)v[AMX_TRANSFORM_POS].as.v3.x + (double)v[AMX_TRANSFORM_ROTQUAT].as.q.w +
+               (double)v[AMX_TRANSFORM_SCALE].as.v3.y;
+    }
+    return sum;
+}
+
+/* Times for sample_random: a fixed pseudo-random sequence (LCG) over the clip. */
+#define RANDOM_TIMES 4096
+static float g_random_u[RANDOM_TIMES];
+
+static void init_random_times(void)
+{
+    uint32_t x = 12345u;
+    for (unsigned i = 0; i < RANDOM_TIMES; i++) {
+        x = x * 1664525u + 1013904223u;
+        g_random_u[i] = (float)(x >> 8) / 16777216.0f;
+    }
+}
+
+typedef enum path { PATH_MIXER, PATH_POSE } path;
+
+typedef struct frame_ctx {
+    const rig *r;
+    path p;
+    unsigned slots;
+    bool random, model;
+    mixer_character mc;
+    pose_character pc;
+    const pose_rig *pr;
+    double checksum;
+} frame_ctx;
+
+static void mixer_frame(frame_ctx *c, unsigned f)
+{
+    uint32_t n = amx_skeleton_bone_count(c->r->skeleton);
+    for (unsigned s = 0; s < c->slots; s++) {
+        float t = c->random ? g_random_u[f % RANDOM_TIMES] * c->r->durations[s % 3] : frame_time(c->r, s, f);
+        (void)amx_mixer_set_slot_time(c->mc.mixer, s, t);
+        if (c->slots > 1)
+            (void)amx_mixer_set_slot_weight(c->mc.mixer, s, frame_weight(c->r, s, f));
+    }
+    amx_mixer_eval(c->mc.mixer, AMX_EVAL_DETAIL);
+    if (c->model) {
+        amx_skeleton_instance_compute(c->mc.inst, NULL);
+        c->checksum += model_checksum(amx_skeleton_instance_model_matrices(c->mc.inst), n);
+    } else {
+        c->checksum += instance_pose_checksum(c->mc.inst, n);
+    }
+}
+
+static void pose_frame(frame_ctx *c, unsigned f)
+{
+    pose_character *pc = &c->pc;
+    amx_pose_layer layers[8];
+    for (unsigned s = 0; s < c->slots; s++) {
+        float t = c->random ? g_random_u[f % RANDOM_TIMES] * c->r->durations[s % 3] : frame_time(c->r, s, f);
+        amx_pose_sample(c->pr->clips[s % 3], t, pc->cursors[s], pc->slot_pose[s]);
+        layers[s].pose = pc->slot_pose[s];
+        layers[s].weight = frame_weight(c->r, s, f);
+        layers[s].bone_weights = pc->bone_weights[s];
+    }
+    if (!c->model) {
+        c->checksum += pose_checksum(pc->slot_pose[0]);
+        return;
+    }
+    amx_pose_blend(layers, c->slots, pc->rest, pc->out);
+    amx_pose_to_model(c->r->skeleton, pc->out, pc->model);
+    c->checksum += model_checksum(pc->model, pc->out->bone_count);
+}
+
+static void run_frame(frame_ctx *c, unsigned f)
+{
+    if (c->p == PATH_MIXER)
+        mixer_frame(c, f);
+    else
+        pose_frame(c, f);
+}
+
+static const char *path_name(path p) { return p == PATH_MIXER ? "mixer" : "pose"; }
+
+static void print_header(void)
+{
+    printf("%-20s %-10s %-5s %6s %11s %11s %11s %9s  %s\n", "workload", "rig", "path", "joints", "median_ns",
+           "min_ns", "max_ns", "ns/joint", "checksum");
+}
+
+static void print_row(const char *workload, const char *rig_name, const char *p, uint32_t joints, stats s,
+                      double checksum)
+{
+    printf("%-20s %-10s %-5s %6u %11.1f %11.1f %11.1f %9.2f  %.6g\n", workload, rig_name, p, (unsigned)joints,
+           s.median, s.min, s.max, s.median / (double)joints, checksum);
+    fflush(stdout);
+}
+
+/* Warm-up (one run), then runs x frames; ns per frame. */
+static void measure_frames(const char *workload, frame_ctx *c)
+{
+    double *per = (double *)malloc(g_opt.runs * sizeof *per);
+    unsigned frame = 0;
+    for (unsigned f = 0; f < g_opt.frames; f++)
+        run_frame(c, frame++);
+    c->checksum = 0.0;
+    for (unsigned r = 0; r < g_opt.runs; r++) {
+        double t0 = now_seconds();
+        for (unsigned f = 0; f < g_opt.frames; f++)
+            run_frame(c, frame++);
+        per[r] = (now_seconds() - t0) * 1e9 / (double)g_opt.frames;
+    }
+    print_row(workload, c->r->name, path_name(c->p), amx_skeleton_bone_count(c->r->skeleton),
+              stats_of(per, g_opt.runs), c->checksum);
+    free(per);
+}
+
+static void frame_workload(const char *workload, const rig *r, const pose_rig *pr, unsigned slots, bool random,
+                           bool model, bool per_bone)
+{
+    for (int p = 0; p < 2; p++) {
+        if (!path_wanted(p))
+            continue;
+        frame_ctx c;
+        memset(&c, 0, sizeof c);
+        c.r = r, c.p = (path)p, c.slots = slots, c.random = random, c.model = model, c.pr = pr;
+        if (c.p == PATH_MIXER)
+            mixer_character_init(&c.mc, r, slots, per_bone);
+        else
+            pose_character_init(&c.pc, r, pr, slots, per_bone);
+        measure_frames(workload, &c);
+        if (c.p == PATH_MIXER)
+            mixer_character_free(&c.mc);
+        else
+            pose_character_free(&c.pc);
+    }
+}
+
+static void rig_workloads(const rig *r, bool all)
+{
+    pose_rig pr;
+    pose_rig_init(&pr, r);
+    printf("# rig %s: %s; %u joints; clips %.3f/%.3f/%.3f s; timelines per clip %u/%u/%u\n", r->name,
+           r->source, (unsigned)amx_skeleton_bone_count(r->skeleton), (double)r->durations[0],
+           (double)r->durations[1], (double)r->durations[2], (unsigned)amx_pose_clip_timeline_count(pr.clips[0]),
+           (unsigned)amx_pose_clip_timeline_count(pr.clips[1]), (unsigned)amx_pose_clip_timeline_count(pr.clips[2]));
+    if (all && wanted("sample_forward"))
+        frame_workload("sample_forward", r, &pr, 1, false, false, false);
+    if (all && wanted("sample_random"))
+        frame_workload("sample_random", r, &pr, 1, true, false, false);
+    if (wanted("mix3_model"))
+        frame_workload("mix3_model", r, &pr, 3, false, true, false);
+    if (all && wanted("mix8_perbone_model"))
+        frame_workload("mix8_perbone_model", r, &pr, 8, false, true, true);
+    pose_rig_free(&pr);
+}
+
+/* ---- model_only ---- */
+
+static void model_only(unsigned bones)
+{
+    amx_skeleton *s = synthetic_skeleton(bones);
+    amx_skeleton_instance *inst = NULL;
+    amx_pose *pose = NULL;
+    must(amx_skeleton_instance_create(s, NULL, NULL, &inst), NULL, "instance");
+    must(amx_pose_create(bones, s, NULL, &pose), NULL, "pose");
+    amx_mat34 *model = (amx_mat34 *)calloc(bones, sizeof *model);
+    char label[32];
+    snprintf(label, sizeof label, "model_only");
+    for (int p = 0; p < 2; p++) {
+        if (!path_wanted(p))
+            continue;
+        double *per = (double *)malloc(g_opt.runs * sizeof *per), checksum = 0.0;
+        unsigned frame = 0;
+        for (unsigned r = 0; r <= g_opt.runs; r++) {
+            double t0 = now_seconds();
+            for (unsigned f = 0; f < g_opt.frames; f++, frame++) {
+                amx_quat q = amx_quat_from_angle_axis(amx_vec3_make(0.0f, 1.0f, 0.0f), (float)(frame % 64) * 0.01f);
+                if (p == 0) {
+                    /* Generic: every bone's rotation value changes, then the instance recomputes. */
+                    for (unsigned b = 0; b < bones; b++)
+                        (void)amx_transform_set_rot_quat(amx_skeleton_instance_bone(inst, b), q);
+                    amx_skeleton_instance_compute(inst, NULL);
+                    checksum += model_checksum(amx_skeleton_instance_model_matrices(inst), bones);
+                } else {
+                    for (unsigned b = 0; b < bones; b++)
+                        pose->rotations[b] = q;
+                    amx_pose_to_model(s, pose, model);
+                    checksum += model_checksum(model, bones);
+                }
+            }
+            if (r > 0)
+                per[r - 1] = (now_seconds() - t0) * 1e9 / (double)g_opt.frames;
+        }
+        char rig_name[32];
+        snprintf(rig_name, sizeof rig_name, "tree%u", bones);
+        print_row(label, rig_name, p == 0 ? "mixer" : "pose", bones, stats_of(per, g_opt.runs), checksum);
+        free(per);
+    }
+    free(model);
+    amx_pose_free(pose);
+    amx_skeleton_instance_free(inst);
+    amx_skeleton_free(s);
+}
+
+/* ---- crowd ---- */
+
+typedef struct crowd_job {
+    frame_ctx *chars;
+    unsigned begin, end, frames, first_frame;
+} crowd_job;
+
+static void *crowd_thread(void *arg)
+{
+    crowd_job *j = (crowd_job *)arg;
+    for (unsigned f = 0; f < j->frames; f++)
+        for (unsigned i = j->begin; i < j->end; i++)
+            run_frame(&j->chars[i], j->first_frame + f + i);
+    return NULL;
+}
+
+/* Wall time of `frames` frames of every character split over `threads` threads. */
+static double crowd_run(frame_ctx *chars, unsigned count, unsigned threads, unsigned frames, unsigned first)
+{
+    pthread_t tid[16];
+    crowd_job jobs[16];
+    double t0 = now_seconds();
+    for (unsigned t = 0; t < threads; t++) {
+        jobs[t] = (crowd_job){chars, count * t / threads, count * (t + 1) / threads, frames, first};
+        if (pthread_create(&tid[t], NULL, crowd_thread, &jobs[t]) != 0) {
+            fprintf(stderr, "bench_anim: pthread_create failed\n");
+            exit(1);
+        }
+    }
+    for (unsigned t = 0; t < threads; t++)
+        pthread_join(tid[t], NULL);
+    return now_seconds() - t0;
+}
+
+static void crowd(const rig *r)
+{
+    pose_rig pr;
+    pose_rig_init(&pr, r);
+    unsigned count = g_opt.characters, frames = 20;
+    frame_ctx *chars = (frame_ctx *)calloc(count, sizeof *chars);
+    for (int p = 0; p < 2; p++) {
+        if (!path_wanted(p))
+            continue;
+        for (unsigned i = 0; i < count; i++) {
+            frame_ctx *c = &chars[i];
+            c->r = r, c->p = (path)p, c->slots = 3, c->model = true, c->pr = &pr, c->checksum = 0.0;
+            if (c->p == PATH_MIXER)
+                mixer_character_init(&c->mc, r, 3, false);
+            else
+                pose_character_init(&c->pc, r, &pr, 3, false);
+        }
+        double single = 0.0;
+        for (unsigned threads = 1; threads <= g_opt.threads; threads++) {
+            double *per = (double *)malloc(g_opt.runs * sizeof *per);
+            (void)crowd_run(chars, count, threads, 2, 0);
+            for (unsigned i = 0; i < count; i++)
+                chars[i].checksum = 0.0;
+            for (unsigned run = 0; run < g_opt.runs; run++)
+                per[run] = crowd_run(chars, count, threads, frames, 100 + run * frames) * 1e9 /
+                           ((double)frames * (double)count);
+            double checksum = 0.0;
+            for (unsigned i = 0; i < count; i++)
+                checksum += chars[i].checksum;
+            stats s = stats_of(per, g_opt.runs);
+            char label[48];
+            snprintf(label, sizeof label, "crowd_%ut", threads);
+            print_row(label, r->name, path_name((path)p), amx_skeleton_bone_count(r->skeleton), s, checksum);
+            if (threads == 1)
+                single = s.median;
+            else
+                printf("#   %s %u threads: %.2fx the 1-thread throughput (%u characters, ns per character-frame)\n",
+                       path_name((path)p), threads, single / s.median, count);
+            free(per);
+        }
+        for (unsigned i = 0; i < count; i++) {
+            if (chars[i].p == PATH_MIXER)
+                mixer_character_free(&chars[i].mc);
+            else
+                pose_character_free(&chars[i].pc);
+        }
+    }
+    free(chars);
+    pose_rig_free(&pr);
+}
+
+/* ---- size ---- */
+
+/* Bytes per key of every track representation of the rig's three clips (the
+ * track blocks as laid out in memory and in .amx files' track payloads). */
+static void size_report(const rig *r)
+{
+    double bytes[2][2] = {{0}}, keys[2][2] = {{0}}; /* [vec3, quat][linear, other] */
+    for (int i = 0; i < 3; i++) {
+        const amx_animation *a = amx_animation_set_animation(r->set, r->anims[i]);
+        for (uint32_t k = 0; k < amx_animation_track_count(a); k++) {
+            const amx_track *t = amx_animation_track(a, k);
+            amx_track_desc d;
+            amx__track_shape shape;
+            amx__track_layout layout;
+            amx_track_get_desc(t, &d);
+            if (!amx__track_shape_of(&d, &shape) || !amx__track_layout_compute(&shape, &layout))
+                continue;
+            int ty = t->type == AMX_TYPE_QUAT ? 1 : 0, kind = t->kind == AMX_TRACK_KIND_LINEAR ? 0 : 1;
+            bytes[ty][kind] += (double)layout.size;
+            keys[ty][kind] += (double)t->key_count;
+        }
+    }
+    static const char *const ty_name[2] = {"vec3", "quat"}, *const kind_name[2] = {"linear", "other"};
+    double all_b = 0.0, all_k = 0.0;
+    for (int ty = 0; ty < 2; ty++)
+        for (int k = 0; k < 2; k++) {
+            if (keys[ty][k] == 0.0)
+                continue;
+            printf("size                 %-10s %s %s: %.0f keys, %.2f bytes/key (track blocks, incl. headers)\n",
+                   r->name, kind_name[k], ty_name[ty], keys[ty][k], bytes[ty][k] / keys[ty][k]);
+            all_b += bytes[ty][k], all_k += keys[ty][k];
+        }
+    printf("size                 %-10s all tracks: %.2f bytes/key (time 4 + value 12 or 16, no compression)\n",
+           r->name, all_b / all_k);
+}
+
+/* ---- main ---- */
+
+static void parse(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!v) {
+            fprintf(stderr, "usage: bench_anim [--runs N] [--frames N] [--characters N] [--threads N] "
+                            "[--only WORKLOAD] [--path mixer|pose] [--data DIR]\n");
+            exit(2);
+        }
+        i++;
+        if (strcmp(a, "--runs") == 0)
+            g_opt.runs = (unsigned)strtoul(v, NULL, 10);
+        else if (strcmp(a, "--frames") == 0)
+            g_opt.frames = (unsigned)strtoul(v, NULL, 10);
+        else if (strcmp(a, "--characters") == 0)
+            g_opt.characters = (unsigned)strtoul(v, NULL, 10);
+        else if (strcmp(a, "--threads") == 0)
+            g_opt.threads = (unsigned)strtoul(v, NULL, 10);
+        else if (strcmp(a, "--only") == 0)
+            g_opt.only = v;
+        else if (strcmp(a, "--data") == 0)
+            g_opt.data = v;
+        else if (strcmp(a, "--path") == 0)
+            g_opt.path = v;
+    }
+    if (g_opt.runs == 0)
+        g_opt.runs = 1;
+    if (g_opt.frames == 0)
+        g_opt.frames = 1;
+    if (g_opt.threads == 0 || g_opt.threads > 16)
+        g_opt.threads = 2;
+}
+
+int main(int argc, char **argv)
+{
+    parse(argc, argv);
+    init_random_times();
+    printf("# bench_anim:");
+    for (int i = 0; i < argc; i++)
+        printf(" %s", argv[i]);
+    printf("\n# runs %u, frames per run %u (+1 warm-up run), characters %u, threads 1..%u, data %s\n",
+           g_opt.runs, g_opt.frames, g_opt.characters, g_opt.threads, g_opt.data);
+    printf("# times: per frame (median, min, max over runs); animix %s\n", amx_version_string());
+    print_header();
+    rig main_rig, long_rig, robot, fox;
+    if (!pab_rig(&main_rig))
+        synthetic_rig(&main_rig, "synthetic", 67, 40);
+    rig_workloads(&main_rig, true);
+    if (wanted("sample_forward") || wanted("sample_random") || wanted("mix3_model") || wanted("mix8_perbone_model")) {
+        rig short_synth;
+        synthetic_rig(&short_synth, "synth40", 67, 40);
+        rig_workloads(&short_synth, true);
+        free_rig(&short_synth);
+        synthetic_rig(&long_rig, "synth400", 67, 400);
+        rig_workloads(&long_rig, true);
+        free_rig(&long_rig);
+    }
+    static const char *const robot_clips[3] = {"Robot_Walking", "Robot_Running", "Robot_Idle"};
+    static const char *const fox_clips[3] = {"Walk", "Run", "Survey"};
+    static const float robot_w[3] = {0.5f, 0.3f, 0.2f}, fox_w[3] = {0.5f, 0.3f, 0.2f};
+    if (gltf_rig(&robot, "robot", "robot.glb", robot_clips, robot_w)) {
+        rig_workloads(&robot, false);
+        if (wanted("size"))
+            size_report(&robot);
+        free_rig(&robot);
+    }
+    if (gltf_rig(&fox, "fox", "Fox.glb", fox_clips, fox_w)) {
+        rig_workloads(&fox, false);
+        if (wanted("size"))
+            size_report(&fox);
+        free_rig(&fox);
+    }
+    if (wanted("model_only")) {
+        static const unsigned sizes[] = {20, 67, 200, 1000};
+        for (unsigned i = 0; i < sizeof sizes / sizeof sizes[0]; i++)
+            model_only(sizes[i]);
+    }
+    if (wanted("crowd"))
+        crowd(&main_rig);
+    if (wanted("size"))
+        size_report(&main_rig);
+    free_rig(&main_rig);
+    return 0;
+}

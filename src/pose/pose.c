@@ -1,0 +1,426 @@
+/* Pose buffers, per-bone weighted blending and TRS -> model matrices (pose.h). */
+#include <string.h>
+
+#include "pose/pose_internal.h"
+#include "skeleton/skeleton_internal.h"
+
+
+/* ---- poses ---- */
+
+/* A pose's one block: the public struct first (amx_pose_free casts back),
+ * then the allocator and size, then the arrays. */
+typedef struct pose_block {
+    amx_pose pose;
+    amx_allocator allocator;
+    size_t size;
+} pose_block;
+
+typedef struct pose_layout {
+    size_t translations, rotations, scales, work, total;
+} pose_layout;
+
+/* Bones rounded up to a multiple of 4 (the SoA blocks of the blend). */
+static size_t padded(size_t n) { return (n + 3u) / 4u * 4u; }
+
+static bool layout_of(uint32_t n, pose_layout *l)
+{
+    size_t off = sizeof(pose_block), bytes;
+    bool ok = amx__size_mad(n, sizeof(amx_vec3), 0, &bytes) &&
+              amx__size_carve(&off, bytes, _Alignof(amx_vec3), &l->translations) &&
+              amx__size_mad(n, sizeof(amx_quat), 0, &bytes) &&
+              amx__size_carve(&off, bytes, 16, &l->rotations) &&
+              amx__size_mad(n, sizeof(amx_vec3), 0, &bytes) &&
+              amx__size_carve(&off, bytes, _Alignof(amx_vec3), &l->scales) &&
+              amx__size_mad(padded(n), 5u * sizeof(float), 0, &bytes) &&
+              amx__size_carve(&off, bytes, 16, &l->work);
+    l->total = off;
+    return ok;
+}
+
+
+amx_result amx_pose_create(uint32_t bone_count, const amx_skeleton *skeleton, const amx_allocator *allocator,
+                           amx_pose **out)
+{
+    amx_allocator alloc;
+    pose_layout l;
+    if (bone_count == 0 || !out || !amx__allocator_resolve(allocator, &alloc) ||
+        (skeleton && skeleton->bone_count != bone_count))
+        return AMX_ERR_INVALID_ARGUMENT;
+    if (!layout_of(bone_count, &l))
+        return AMX_ERR_OUT_OF_MEMORY;
+    size_t total = l.total;
+    unsigned char *block = (unsigned char *)amx__alloc(&alloc, total, 16);
+    if (!block)
+        return AMX_ERR_OUT_OF_MEMORY;
+    pose_block *pb = (pose_block *)block;
+    memset(pb, 0, sizeof *pb);
+    pb->allocator = alloc;
+    pb->size = total;
+    unsigned char *base = block;
+    amx_pose *p = &pb->pose;
+    p->bone_count = bone_count;
+    p->translations = (amx_vec3 *)(base + l.translations);
+    p->rotations = (amx_quat *)(base + l.rotations);
+    p->scales = (amx_vec3 *)(base + l.scales);
+    p->work = (float *)(void *)(base + l.work);
+    if (skeleton) {
+        amx_pose_set_rest(p, skeleton);
+    } else {
+        for (uint32_t i = 0; i < bone_count; i++) {
+            p->translations[i] = amx_vec3_make(0.0f, 0.0f, 0.0f);
+            p->rotations[i] = amx_quat_identity();
+            p->scales[i] = amx_vec3_make(1.0f, 1.0f, 1.0f);
+        }
+    }
+    *out = p;
+    return AMX_OK;
+}
+
+void amx_pose_free(amx_pose *pose)
+{
+    if (!pose)
+        return;
+    pose_block *pb = (pose_block *)(void *)pose;
+    amx_allocator alloc = pb->allocator;
+    amx__free(&alloc, pb, pb->size);
+}
+
+void amx_pose_set_rest(amx_pose *pose, const amx_skeleton *skeleton)
+{
+    if (!pose || !skeleton || pose->bone_count != skeleton->bone_count)
+        return;
+    for (uint32_t i = 0; i < pose->bone_count; i++) {
+        pose->translations[i] = skeleton->bones[i].pos;
+        pose->rotations[i] = skeleton->bones[i].rot;
+        pose->scales[i] = skeleton->bones[i].scale;
+    }
+}
+
+/* ---- blending ---- */
+
+/* The blend's working memory in out->work, m = bones rounded up to 4:
+ * x, y, z, w of the rotation sums (SoA, m each) and the weight sums (m). */
+typedef struct blend_work {
+    float *x, *y, *z, *w, *sum;
+    size_t m;
+} blend_work;
+
+static blend_work work_of(amx_pose *out)
+{
+    size_t m = padded(out->bone_count);
+    blend_work bw = {out->work, out->work + m, out->work + 2 * m, out->work + 3 * m, out->work + 4 * m, m};
+    return bw;
+}
+
+/* Weight of bone i in a layer: weight * bone_weights[i] (weight alone when
+ * NULL), 0 when not > 0 (such a bone adds exactly zeros). */
+static inline float layer_bone_weight(float weight, const float *bone_weights, uint32_t i)
+{
+    float b = bone_weights ? weight * bone_weights[i] : weight;
+    return b > 0.0f ? b : 0.0f;
+}
+
+/* Translation and scale sums (in place in out, AoS) and the weight sums:
+ * element e of bone i gets += b_i * v. With simd, 4 bones (12 floats) at a
+ * time, the 4 weights spread as b0 b0 b0 b1 | b1 b1 b2 b2 | b2 b3 b3 b3. */
+static void accumulate_vectors(const amx_pose *src, float weight, const float *bone_weights, amx_pose *out,
+                               float *sums, bool simd)
+{
+    const float *tin = &src->translations[0].x, *sin_ = &src->scales[0].x;
+    float *tout = &out->translations[0].x, *sout = &out->scales[0].x;
+    uint32_t i = 0, n = out->bone_count;
+#if AMX__POSE_SSE2
+    for (; simd && i + 4 <= n; i += 4) {
+        __m128 b = _mm_set_ps(layer_bone_weight(weight, bone_weights, i + 3),
+                              layer_bone_weight(weight, bone_weights, i + 2),
+                              layer_bone_weight(weight, bone_weights, i + 1),
+                              layer_bone_weight(weight, bone_weights, i));
+        _mm_storeu_ps(sums + i, _mm_add_ps(_mm_loadu_ps(sums + i), b));
+        __m128 w[3] = {_mm_shuffle_ps(b, b, _MM_SHUFFLE(1, 0, 0, 0)), _mm_shuffle_ps(b, b, _MM_SHUFFLE(2, 2, 1, 1)),
+                       _mm_shuffle_ps(b, b, _MM_SHUFFLE(3, 3, 3, 2))};
+        for (uint32_t k = 0; k < 3; k++) {
+            size_t e = 3u * (size_t)i + 4u * k;
+            _mm_storeu_ps(tout + e, _mm_add_ps(_mm_loadu_ps(tout + e), _mm_mul_ps(w[k], _mm_loadu_ps(tin + e))));
+            _mm_storeu_ps(sout + e, _mm_add_ps(_mm_loadu_ps(sout + e), _mm_mul_ps(w[k], _mm_loadu_ps(sin_ + e))));
+        }
+    }
+#else
+    (void)simd;
+#endif
+    for (; i < n; i++) {
+        float b = layer_bone_weight(weight, bone_weights, i);
+        sums[i] += b;
+        for (uint32_t c = 0; c < 3; c++) {
+            tout[3 * i + c] += b * tin[3 * i + c];
+            sout[3 * i + c] += b * sin_[3 * i + c];
+        }
+    }
+}
+
+/* Rotation sums of bone i: acc += (dot(acc, q) < 0 ? -b : b) q, dot summed
+ * x, y, z, w in that order (the SSE2 lanes do exactly the same). */
+static inline void accumulate_rotation(const blend_work *bw, uint32_t i, amx_quat q, float b)
+{
+    float d = bw->x[i] * q.x + bw->y[i] * q.y + bw->z[i] * q.z + bw->w[i] * q.w;
+    float bq = d < 0.0f ? -b : b;
+    bw->x[i] += bq * q.x, bw->y[i] += bq * q.y, bw->z[i] += bq * q.z, bw->w[i] += bq * q.w;
+}
+
+#if AMX__POSE_SSE2
+/* Bones i..i+3: the 4 quaternions transposed to SoA, then accumulate_rotation per lane. */
+static void accumulate_rotations4_sse2(const blend_work *bw, uint32_t i, const amx_quat *q, __m128 b)
+{
+    __m128 qx = _mm_loadu_ps(&q[0].x), qy = _mm_loadu_ps(&q[1].x), qz = _mm_loadu_ps(&q[2].x),
+           qw = _mm_loadu_ps(&q[3].x);
+    _MM_TRANSPOSE4_PS(qx, qy, qz, qw);
+    __m128 ax = _mm_load_ps(bw->x + i), ay = _mm_load_ps(bw->y + i), az = _mm_load_ps(bw->z + i),
+           aw = _mm_load_ps(bw->w + i);
+    __m128 d = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, qx), _mm_mul_ps(ay, qy)), _mm_mul_ps(az, qz)),
+                          _mm_mul_ps(aw, qw));
+    __m128 flip = _mm_and_ps(_mm_cmplt_ps(d, _mm_setzero_ps()), _mm_set1_ps(-0.0f));
+    __m128 bq = _mm_xor_ps(b, flip);
+    _mm_store_ps(bw->x + i, _mm_add_ps(ax, _mm_mul_ps(bq, qx)));
+    _mm_store_ps(bw->y + i, _mm_add_ps(ay, _mm_mul_ps(bq, qy)));
+    _mm_store_ps(bw->z + i, _mm_add_ps(az, _mm_mul_ps(bq, qz)));
+    _mm_store_ps(bw->w + i, _mm_add_ps(aw, _mm_mul_ps(bq, qw)));
+}
+#endif
+
+static void accumulate_rotations(const amx_pose *src, float weight, const float *bone_weights, const blend_work *bw,
+                                 uint32_t n, bool simd)
+{
+    uint32_t i = 0;
+#if AMX__POSE_SSE2
+    if (simd) {
+        for (; i + 4 <= n; i += 4) {
+            __m128 b = _mm_set_ps(layer_bone_weight(weight, bone_weights, i + 3),
+                                  layer_bone_weight(weight, bone_weights, i + 2),
+                                  layer_bone_weight(weight, bone_weights, i + 1),
+                                  layer_bone_weight(weight, bone_weights, i));
+            accumulate_rotations4_sse2(bw, i, &src->rotations[i], b);
+        }
+    }
+#else
+    (void)simd;
+#endif
+    for (; i < n; i++)
+        accumulate_rotation(bw, i, src->rotations[i], layer_bone_weight(weight, bone_weights, i));
+}
+
+/* Bone i's final values: sums / weight, rotation normalised (amx__pose_normalize);
+ * rest when no layer contributed. */
+static void finish_bone(const amx_pose *rest, const blend_work *bw, amx_pose *out, uint32_t i)
+{
+    float sum = bw->sum[i];
+    if (!(sum > 0.0f)) {
+        out->translations[i] = rest->translations[i];
+        out->rotations[i] = rest->rotations[i];
+        out->scales[i] = rest->scales[i];
+        return;
+    }
+    float inv = 1.0f / sum;
+    amx_vec3 *t = &out->translations[i], *s = &out->scales[i];
+    t->x *= inv, t->y *= inv, t->z *= inv;
+    s->x *= inv, s->y *= inv, s->z *= inv;
+    amx_quat q = {bw->x[i], bw->y[i], bw->z[i], bw->w[i]};
+    out->rotations[i] = amx__pose_normalize(q);
+}
+
+#if AMX__POSE_SSE2
+/* Bones i..i+3 as finish_bone, the same operations per lane; returns a mask of
+ * the lanes finish_bone must redo (no weight, or a zero / non-finite sum). */
+static int finish4_sse2(const blend_work *bw, amx_pose *out, uint32_t i)
+{
+    __m128 sum = _mm_load_ps(bw->sum + i), one = _mm_set1_ps(1.0f);
+    __m128 inv = _mm_div_ps(one, sum);
+    __m128 w[3] = {_mm_shuffle_ps(inv, inv, _MM_SHUFFLE(1, 0, 0, 0)), _mm_shuffle_ps(inv, inv, _MM_SHUFFLE(2, 2, 1, 1)),
+                   _mm_shuffle_ps(inv, inv, _MM_SHUFFLE(3, 3, 3, 2))};
+    float *t = &out->translations[i].x, *s = &out->scales[i].x;
+    for (uint32_t k = 0; k < 3; k++) {
+        _mm_storeu_ps(t + 4 * k, _mm_mul_ps(_mm_loadu_ps(t + 4 * k), w[k]));
+        _mm_storeu_ps(s + 4 * k, _mm_mul_ps(_mm_loadu_ps(s + 4 * k), w[k]));
+    }
+    __m128 x = _mm_load_ps(bw->x + i), y = _mm_load_ps(bw->y + i), z = _mm_load_ps(bw->z + i),
+           ww = _mm_load_ps(bw->w + i);
+    __m128 n2 = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z)),
+                           _mm_mul_ps(ww, ww));
+    __m128 qinv = _mm_div_ps(one, _mm_sqrt_ps(n2));
+    x = _mm_mul_ps(x, qinv), y = _mm_mul_ps(y, qinv), z = _mm_mul_ps(z, qinv), ww = _mm_mul_ps(ww, qinv);
+    _MM_TRANSPOSE4_PS(x, y, z, ww);
+    _mm_storeu_ps(&out->rotations[i].x, x), _mm_storeu_ps(&out->rotations[i + 1].x, y);
+    _mm_storeu_ps(&out->rotations[i + 2].x, z), _mm_storeu_ps(&out->rotations[i + 3].x, ww);
+    __m128 good = _mm_and_ps(_mm_cmpgt_ps(sum, _mm_setzero_ps()),
+                             _mm_and_ps(_mm_cmpgt_ps(n2, _mm_setzero_ps()), _mm_cmplt_ps(n2, _mm_set1_ps(INFINITY))));
+    return _mm_movemask_ps(good) ^ 0xF;
+}
+#endif
+
+/* Divides the sums by the weights, normalises the rotations (rest where no
+ * layer contributed; identity for a zero rotation sum). */
+static void finish(const amx_pose *rest, const blend_work *bw, amx_pose *out, bool simd)
+{
+    uint32_t i = 0, n = out->bone_count;
+#if AMX__POSE_SSE2
+    for (; simd && i + 4 <= n; i += 4) {
+        int redo = finish4_sse2(bw, out, i);
+        for (uint32_t lane = 0; redo && lane < 4; lane++)
+            if (redo & (1 << lane)) {
+                /* finish_bone from the sums: undo nothing, the lane's values are rebuilt. */
+                uint32_t b = i + lane;
+                if (!(bw->sum[b] > 0.0f)) {
+                    out->translations[b] = rest->translations[b];
+                    out->rotations[b] = rest->rotations[b];
+                    out->scales[b] = rest->scales[b];
+                } else {
+                    amx_quat q = {bw->x[b], bw->y[b], bw->z[b], bw->w[b]};
+                    out->rotations[b] = amx__pose_normalize(q);
+                }
+            }
+    }
+#else
+    (void)simd;
+#endif
+    for (; i < n; i++)
+        finish_bone(rest, bw, out, i);
+}
+
+static void blend(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out, bool simd)
+{
+    if (!out || !rest || (count > 0 && !layers))
+        return;
+    size_t n = out->bone_count;
+    blend_work bw = work_of(out);
+    memset(out->translations, 0, n * sizeof *out->translations);
+    memset(out->scales, 0, n * sizeof *out->scales);
+    memset(out->work, 0, 5u * bw.m * sizeof(float));
+    for (uint32_t l = 0; l < count; l++) {
+        const amx_pose_layer *layer = &layers[l];
+        if (!(layer->weight > 0.0f) || !layer->pose || layer->pose->bone_count != out->bone_count)
+            continue;
+        accumulate_vectors(layer->pose, layer->weight, layer->bone_weights, out, bw.sum, simd);
+        accumulate_rotations(layer->pose, layer->weight, layer->bone_weights, &bw, out->bone_count, simd);
+    }
+    finish(rest, &bw, out, simd);
+}
+
+void amx_pose_blend(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out)
+{
+    blend(layers, count, rest, out, true);
+}
+
+void amx_pose_blend_scalar(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out)
+{
+    blend(layers, count, rest, out, false);
+}
+
+/* ---- model matrices ---- */
+
+/* L = T(pos) T(pivot) R S T(-pivot) of bone i; R from q scaled by 2 / |q|^2, so
+ * a non-unit q is normalised without a square root (zero q: identity). */
+static void local_matrix(const amx_pose *pose, const amx_bone_desc *bone, uint32_t i, amx_mat34 *out)
+{
+    amx_quat q = pose->rotations[i];
+    amx_vec3 s = pose->scales[i], t = pose->translations[i];
+    float n2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+    float k = n2 > 0.0f ? 2.0f / n2 : 0.0f;
+    float xx = k * q.x * q.x, yy = k * q.y * q.y, zz = k * q.z * q.z;
+    float xy = k * q.x * q.y, xz = k * q.x * q.z, yz = k * q.y * q.z;
+    float wx = k * q.w * q.x, wy = k * q.w * q.y, wz = k * q.w * q.z;
+    float *m = out->m;
+    m[0] = (1.0f - yy - zz) * s.x, m[1] = (xy + wz) * s.x, m[2] = (xz - wy) * s.x;
+    m[3] = (xy - wz) * s.y, m[4] = (1.0f - xx - zz) * s.y, m[5] = (yz + wx) * s.y;
+    m[6] = (xz + wy) * s.z, m[7] = (yz - wx) * s.z, m[8] = (1.0f - xx - yy) * s.z;
+    m[9] = t.x, m[10] = t.y, m[11] = t.z;
+    amx_vec3 p = bone->pivot;
+    if (p.x != 0.0f || p.y != 0.0f || p.z != 0.0f) {
+        m[9] += p.x - (m[0] * p.x + m[3] * p.y + m[6] * p.z);
+        m[10] += p.y - (m[1] * p.x + m[4] * p.y + m[7] * p.z);
+        m[11] += p.z - (m[2] * p.x + m[5] * p.y + m[8] * p.z);
+    }
+}
+
+/* out = a * b (scalar). */
+static void mul_scalar(const amx_mat34 *a, const amx_mat34 *b, amx_mat34 *out)
+{
+    for (int c = 0; c < 4; c++) {
+        const float *bc = &b->m[3 * c];
+        for (int r = 0; r < 3; r++) {
+            float v = a->m[r] * bc[0] + a->m[3 + r] * bc[1] + a->m[6 + r] * bc[2];
+            out->m[3 * c + r] = c == 3 ? v + a->m[9 + r] : v;
+        }
+    }
+}
+
+#if AMX__POSE_SSE2
+/* out = a * b with SSE2 (out distinct from a and b). Per element the same
+ * operations in the same order as mul_scalar, ((a0 b0 + a1 b1) + a2 b2) (+ a3),
+ * so bit-identical results (no FMA: -ffp-contract=off). */
+static void mul_sse2(const amx_mat34 *a, const amx_mat34 *b, amx_mat34 *out)
+{
+    __m128 a0 = _mm_loadu_ps(&a->m[0]), a1 = _mm_loadu_ps(&a->m[3]), a2 = _mm_loadu_ps(&a->m[6]);
+    __m128 a3 = _mm_set_ps(0.0f, a->m[11], a->m[10], a->m[9]);
+    float col3[4];
+    for (int c = 0; c < 4; c++) {
+        const float *bc = &b->m[3 * c];
+        __m128 v = _mm_add_ps(_mm_add_ps(_mm_mul_ps(a0, _mm_set1_ps(bc[0])), _mm_mul_ps(a1, _mm_set1_ps(bc[1]))),
+                              _mm_mul_ps(a2, _mm_set1_ps(bc[2])));
+        if (c < 3) {
+            _mm_storeu_ps(&out->m[3 * c], v); /* lane 3 spills into the next column, rewritten next */
+        } else {
+            _mm_storeu_ps(col3, _mm_add_ps(v, a3));
+            out->m[9] = col3[0], out->m[10] = col3[1], out->m[11] = col3[2];
+        }
+    }
+}
+
+static void to_model_sse2(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
+{
+    const amx_bone_desc *bones = skeleton->bones;
+    for (uint32_t i = 0; i < pose->bone_count; i++) {
+        amx_mat34 local;
+        local_matrix(pose, &bones[i], i, &local);
+        int32_t p = bones[i].parent;
+        if (p < 0)
+            model[i] = local;
+        else if (bones[i].no_inherit_scale)
+            amx__bone_model(&model[p], &pose->scales[p], &local, pose->translations[i], &model[i]);
+        else
+            mul_sse2(&model[p], &local, &model[i]);
+    }
+}
+#endif
+
+/* The scalar reference: M = L for roots, M_parent L, or skeleton.h's formula
+ * without scale inheritance. */
+static void to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
+{
+    const amx_bone_desc *bones = skeleton->bones;
+    for (uint32_t i = 0; i < pose->bone_count; i++) {
+        amx_mat34 local;
+        local_matrix(pose, &bones[i], i, &local);
+        int32_t p = bones[i].parent;
+        if (p < 0)
+            model[i] = local;
+        else if (bones[i].no_inherit_scale)
+            amx__bone_model(&model[p], &pose->scales[p], &local, pose->translations[i], &model[i]);
+        else
+            mul_scalar(&model[p], &local, &model[i]);
+    }
+}
+
+void amx_pose_to_model(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
+{
+    if (!skeleton || !pose || !model || pose->bone_count != skeleton->bone_count)
+        return;
+#if AMX__POSE_SSE2
+    to_model_sse2(skeleton, pose, model);
+#else
+    to_model_scalar(skeleton, pose, model);
+#endif
+}
+
+void amx_pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
+{
+    if (skeleton && pose && model && pose->bone_count == skeleton->bone_count)
+        to_model_scalar(skeleton, pose, model);
+}

@@ -1,0 +1,451 @@
+/* Clips bound to a skeleton and their batched sampling (pose.h).
+ *
+ * Sampling = one segment search per distinct timeline (forward cursor, else
+ * binary search), then a tight loop over the bones interpolating every LINEAR
+ * track on its timeline's segment; other tracks go through amx_track_eval.
+ * The segment and its parameter are computed exactly as track_eval.c does for
+ * a non-looping track (in double), so vectors are bit-identical to it. */
+#include <stdio.h>
+#include <string.h>
+
+#include "pose/pose_internal.h"
+#include "skeleton/skeleton_internal.h"
+#include "track/track_internal.h"
+
+#define NAME_CAPACITY 256
+
+static const char *const channel_suffix[3] = {"pos", "rotquat", "scale"};
+static const amx_type channel_type[3] = {AMX_TYPE_VEC3, AMX_TYPE_QUAT, AMX_TYPE_VEC3};
+
+/* The animation's track for bone b, channel c, or NULL. */
+static amx_result find_track(const amx_skeleton *s, const amx_animation *a, const char *prefix, uint32_t b,
+                             int c, const amx_track **out, amx_error *err)
+{
+    char name[NAME_CAPACITY];
+    int n = snprintf(name, sizeof name, "%s%s.%s", prefix ? prefix : "", s->bones[b].name, channel_suffix[c]);
+    if (n < 0 || (size_t)n >= sizeof name)
+        return amx__fail(err, AMX_ERR_LIMIT, "bone %u '%s': channel name too long", (unsigned)b,
+                         s->bones[b].name);
+    uint32_t index;
+    *out = NULL;
+    if (amx_animation_find_track(a, name, &index) != AMX_OK)
+        return AMX_OK;
+    const amx_track *t = amx_animation_track(a, index);
+    if (t->type != channel_type[c])
+        return amx__fail(err, AMX_ERR_TYPE_MISMATCH, "track '%s': type %s, expected %s", name,
+                         amx_type_name(t->type), amx_type_name(channel_type[c]));
+    *out = t;
+    return AMX_OK;
+}
+
+static bool is_fast(const amx_track *t)
+{
+    return t->kind == AMX_TRACK_KIND_LINEAR && !t->loop && t->key_count >= 1;
+}
+
+/* Index of the timeline with t's key times, added when new. */
+static uint32_t timeline_of(amx_pose_clip *clip, const amx_track *t)
+{
+    for (uint32_t i = 0; i < clip->timeline_count; i++) {
+        const amx__pose_timeline *tl = &clip->timelines[i];
+        if (tl->key_count == t->key_count &&
+            (tl->times == t->times || memcmp(tl->times, t->times, t->key_count * sizeof(float)) == 0))
+            return i;
+    }
+    amx__pose_timeline *tl = &clip->timelines[clip->timeline_count];
+    memset(tl, 0, sizeof *tl);
+    tl->track = t;
+    tl->times = t->times;
+    tl->key_count = t->key_count;
+    return clip->timeline_count++;
+}
+
+static void bind_channel(amx_pose_clip *clip, amx__pose_channel *ch, const amx_track *t, uint32_t *generic)
+{
+    ch->track = t;
+    if (!t) {
+        ch->mode = AMX__POSE_REST;
+        ch->index = 0;
+    } else if (is_fast(t)) {
+        ch->mode = AMX__POSE_LINEAR;
+        ch->index = timeline_of(clip, t);
+    } else {
+        ch->mode = AMX__POSE_GENERIC;
+        ch->index = (*generic)++;
+    }
+}
+
+/* Bytes of the rows block: per timeline its bone lists and rows, then the others list. */
+static bool rows_layout(const amx_pose_clip *clip, size_t *total)
+{
+    size_t off = 0, start, bytes;
+    for (uint32_t i = 0; i < clip->timeline_count; i++) {
+        const amx__pose_timeline *tl = &clip->timelines[i];
+        for (int c = 0; c < 3; c++)
+            if (!amx__size_mad(tl->counts[c], sizeof(uint32_t), 0, &bytes) ||
+                !amx__size_carve(&off, bytes, _Alignof(uint32_t), &start))
+                return false;
+        size_t row_bytes[3] = {sizeof(amx_vec3), sizeof(amx_quat), sizeof(amx_vec3)};
+        for (int c = 0; c < 3; c++)
+            if (!amx__size_mad((size_t)tl->key_count * tl->counts[c], row_bytes[c], 0, &bytes) ||
+                !amx__size_carve(&off, bytes, 16, &start))
+                return false;
+    }
+    if (!amx__size_mad(clip->other_count, sizeof(uint32_t), 0, &bytes) ||
+        !amx__size_carve(&off, bytes, _Alignof(uint32_t), &start))
+        return false;
+    *total = off > 0 ? off : 1;
+    return true;
+}
+
+/* Points the timelines' arrays into the rows block (same walk as rows_layout). */
+static void carve_rows(amx_pose_clip *clip, unsigned char *block)
+{
+    size_t off = 0, start;
+    for (uint32_t i = 0; i < clip->timeline_count; i++) {
+        amx__pose_timeline *tl = &clip->timelines[i];
+        for (int c = 0; c < 3; c++) {
+            (void)amx__size_carve(&off, tl->counts[c] * sizeof(uint32_t), _Alignof(uint32_t), &start);
+            tl->bones[c] = (uint32_t *)(void *)(block + start);
+        }
+        (void)amx__size_carve(&off, (size_t)tl->key_count * tl->counts[0] * sizeof(amx_vec3), 16, &start);
+        tl->pos_rows = (amx_vec3 *)(void *)(block + start);
+        (void)amx__size_carve(&off, (size_t)tl->key_count * tl->counts[1] * sizeof(amx_quat), 16, &start);
+        tl->rot_rows = (amx_quat *)(void *)(block + start);
+        (void)amx__size_carve(&off, (size_t)tl->key_count * tl->counts[2] * sizeof(amx_vec3), 16, &start);
+        tl->scale_rows = (amx_vec3 *)(void *)(block + start);
+    }
+    (void)amx__size_carve(&off, clip->other_count * sizeof(uint32_t), _Alignof(uint32_t), &start);
+    clip->others = (uint32_t *)(void *)(block + start);
+}
+
+/* Copies every LINEAR channel's keys into its timeline's rows (channels in
+ * bone order) and lists the other channels. counts[] are rebuilt here. */
+static void fill_rows(amx_pose_clip *clip)
+{
+    uint32_t others = 0;
+    for (uint32_t i = 0; i < clip->timeline_count; i++)
+        clip->timelines[i].counts[0] = clip->timelines[i].counts[1] = clip->timelines[i].counts[2] = 0;
+    for (uint32_t ci = 0; ci < 3u * clip->bone_count; ci++) {
+        const amx__pose_channel *ch = &clip->channels[ci];
+        if (ch->mode != AMX__POSE_LINEAR) {
+            clip->others[others++] = ci;
+            continue;
+        }
+        amx__pose_timeline *tl = &clip->timelines[ch->index];
+        uint32_t kind = ci % 3u, j = tl->counts[kind]++;
+        tl->bones[kind][j] = ci / 3u;
+    }
+    for (uint32_t i = 0; i < clip->timeline_count; i++)
+        for (int c = 0; c < 3; c++) {
+            amx__pose_timeline *tl = &clip->timelines[i];
+            bool dense = true;
+            for (uint32_t j = 0; j < tl->counts[c] && dense; j++)
+                dense = tl->bones[c][j] == j;
+            tl->dense[c] = dense;
+        }
+    for (uint32_t ci = 0; ci < 3u * clip->bone_count; ci++) {
+        const amx__pose_channel *ch = &clip->channels[ci];
+        if (ch->mode != AMX__POSE_LINEAR)
+            continue;
+        amx__pose_timeline *tl = &clip->timelines[ch->index];
+        uint32_t kind = ci % 3u, stride = tl->counts[kind], j = 0;
+        while (tl->bones[kind][j] != ci / 3u) /* build time only */
+            j++;
+        for (uint32_t k = 0; k < tl->key_count; k++) {
+            size_t at = (size_t)k * stride + j;
+            if (kind == AMX__POSE_ROT)
+                tl->rot_rows[at] = ch->track->keys.q[k];
+            else if (kind == AMX__POSE_POS)
+                tl->pos_rows[at] = ch->track->keys.v3[k];
+            else
+                tl->scale_rows[at] = ch->track->keys.v3[k];
+        }
+    }
+}
+
+/* Counts per timeline and kind, the others, then the rows block. */
+static amx_result bake_rows(amx_pose_clip *clip, amx_error *err)
+{
+    clip->other_count = 0;
+    for (uint32_t ci = 0; ci < 3u * clip->bone_count; ci++) {
+        const amx__pose_channel *ch = &clip->channels[ci];
+        if (ch->mode == AMX__POSE_LINEAR)
+            clip->timelines[ch->index].counts[ci % 3u]++;
+        else
+            clip->other_count++;
+    }
+    size_t size;
+    if (!rows_layout(clip, &size))
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "amx_pose_clip_create: size overflow");
+    unsigned char *block = (unsigned char *)amx__alloc(&clip->allocator, size, 16);
+    if (!block)
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "amx_pose_clip_create: out of memory");
+    clip->rows_block = block;
+    clip->rows_size = size;
+    carve_rows(clip, block);
+    fill_rows(clip);
+    return AMX_OK;
+}
+
+amx_result amx_pose_clip_create(const amx_skeleton *skeleton, const amx_animation *animation, const char *prefix,
+                                const amx_allocator *allocator, amx_pose_clip **out, amx_error *err)
+{
+    amx_allocator alloc;
+    if (!skeleton || !animation || !out || !amx__allocator_resolve(allocator, &alloc))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "amx_pose_clip_create: NULL argument");
+    size_t n = (size_t)skeleton->bone_count * 3u, offset = sizeof(amx_pose_clip), tl_off, ch_off, bytes;
+    if (!amx__size_mad(n, sizeof(amx__pose_timeline), 0, &bytes) ||
+        !amx__size_carve(&offset, bytes, _Alignof(amx__pose_timeline), &tl_off) ||
+        !amx__size_mad(n, sizeof(amx__pose_channel), 0, &bytes) ||
+        !amx__size_carve(&offset, bytes, _Alignof(amx__pose_channel), &ch_off))
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "amx_pose_clip_create: size overflow");
+    unsigned char *block = (unsigned char *)amx__alloc(&alloc, offset, _Alignof(max_align_t));
+    if (!block)
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "amx_pose_clip_create: out of memory");
+    amx_pose_clip *clip = (amx_pose_clip *)block;
+    memset(clip, 0, sizeof *clip);
+    clip->allocator = alloc;
+    clip->block_size = offset;
+    clip->skeleton = skeleton;
+    clip->bone_count = skeleton->bone_count;
+    clip->timelines = (amx__pose_timeline *)(block + tl_off);
+    clip->channels = (amx__pose_channel *)(block + ch_off);
+    uint32_t generic = 0;
+    for (uint32_t b = 0; b < skeleton->bone_count; b++) {
+        for (int c = 0; c < 3; c++) {
+            const amx_track *t = NULL;
+            amx_result r = find_track(skeleton, animation, prefix, b, c, &t, err);
+            if (r != AMX_OK) {
+                amx__free(&alloc, block, offset);
+                return r;
+            }
+            bind_channel(clip, &clip->channels[3u * b + (uint32_t)c], t, &generic);
+        }
+    }
+    /* Generic cursors follow the timeline cursors. */
+    for (size_t i = 0; i < n; i++)
+        if (clip->channels[i].mode == AMX__POSE_GENERIC)
+            clip->channels[i].index += clip->timeline_count;
+    clip->cursor_count = clip->timeline_count + generic;
+    amx_result r = bake_rows(clip, err);
+    if (r != AMX_OK) {
+        amx__free(&alloc, block, offset);
+        return r;
+    }
+    *out = clip;
+    return AMX_OK;
+}
+
+void amx_pose_clip_free(amx_pose_clip *clip)
+{
+    if (!clip)
+        return;
+    amx_allocator alloc = clip->allocator;
+    amx__free(&alloc, clip->rows_block, clip->rows_size);
+    amx__free(&alloc, clip, clip->block_size);
+}
+
+uint32_t amx_pose_clip_bone_count(const amx_pose_clip *clip) { return clip ? clip->bone_count : 0u; }
+uint32_t amx_pose_clip_cursor_count(const amx_pose_clip *clip) { return clip ? clip->cursor_count : 0u; }
+uint32_t amx_pose_clip_timeline_count(const amx_pose_clip *clip) { return clip ? clip->timeline_count : 0u; }
+
+/* ---- sampling ---- */
+
+/* Segment of a non-looping track at w (track_eval.c's locate): keys a, b and
+ * parameter s; a hold of key k is a = b = k, s = 0. */
+static void locate(const amx__pose_timeline *tl, double w, amx_track_cursor *cursor, uint32_t *a, float *s)
+{
+    uint32_t last = tl->key_count - 1;
+    *s = 0.0f;
+    if (last == 0 || w < (double)tl->times[0]) {
+        *a = 0;
+        return;
+    }
+    if (w >= (double)tl->times[last]) {
+        *a = last;
+        return;
+    }
+    uint32_t k = amx__track_find_segment(tl->track, w, cursor);
+    double ta = (double)tl->times[k], d = (double)tl->times[k + 1] - ta, r = (w - ta) / d;
+    *a = k;
+    *s = r <= 0.0 ? 0.0f : r >= 1.0 ? 1.0f : (float)r;
+}
+
+/* dst[bones[j]] = lerp(row_a[j], row_b[j], s) for every channel of a kind
+ * (row_b NULL: a hold, dst = row_a). Formula of track_eval.c: a + (b - a) s.
+ * Dense rows are one flat float loop (vectorised by the compiler). */
+static void lerp_rows(const amx_vec3 *row_a, const amx_vec3 *row_b, float s, const uint32_t *bones, uint32_t n,
+                      bool dense, amx_vec3 *dst)
+{
+    if (!row_b) {
+        if (dense)
+            memcpy(dst, row_a, n * sizeof *dst);
+        else
+            for (uint32_t j = 0; j < n; j++)
+                dst[bones[j]] = row_a[j];
+        return;
+    }
+    if (dense) {
+        const float *a = &row_a[0].x, *b = &row_b[0].x;
+        float *o = &dst[0].x;
+        for (size_t i = 0; i < 3u * (size_t)n; i++)
+            o[i] = a[i] + (b[i] - a[i]) * s;
+        return;
+    }
+    for (uint32_t j = 0; j < n; j++)
+        dst[bones[j]] = amx__pose_lerp3(row_a[j], row_b[j], s);
+}
+
+#if AMX__POSE_SSE2
+/* Four nlerps at once, SoA inside registers; the same operations as
+ * amx__pose_nlerp lane by lane. Returns a 4-bit mask of the lanes whose
+ * |dot| is below the nlerp threshold (the caller redoes them exactly). */
+static int nlerp4_sse2(const amx_quat *a, const amx_quat *b, float t, float c, amx_quat *out)
+{
+    __m128 ax = _mm_loadu_ps(&a[0].x), ay = _mm_loadu_ps(&a[1].x), az = _mm_loadu_ps(&a[2].x),
+           aw = _mm_loadu_ps(&a[3].x);
+    __m128 bx = _mm_loadu_ps(&b[0].x), by = _mm_loadu_ps(&b[1].x), bz = _mm_loadu_ps(&b[2].x),
+           bw = _mm_loadu_ps(&b[3].x);
+    _MM_TRANSPOSE4_PS(ax, ay, az, aw);
+    _MM_TRANSPOSE4_PS(bx, by, bz, bw);
+    __m128 d = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz)),
+                          _mm_mul_ps(aw, bw));
+    __m128 sign_bit = _mm_set1_ps(-0.0f);
+    __m128 negative = _mm_cmplt_ps(d, _mm_setzero_ps());
+    __m128 abs_d = _mm_andnot_ps(sign_bit, d); /* fabsf */
+    __m128 e = _mm_sub_ps(_mm_set1_ps(1.0f), abs_d);
+    __m128 k = _mm_mul_ps(e, _mm_add_ps(_mm_set1_ps(0.6666667f), _mm_mul_ps(_mm_set1_ps(0.19f), e)));
+    __m128 tc = _mm_add_ps(_mm_set1_ps(t), _mm_mul_ps(_mm_set1_ps(c), k));
+    __m128 kb = _mm_xor_ps(tc, _mm_and_ps(negative, sign_bit)); /* d < 0 ? -tc : tc */
+    __m128 ka = _mm_sub_ps(_mm_set1_ps(1.0f), tc);
+    __m128 rx = _mm_add_ps(_mm_mul_ps(ka, ax), _mm_mul_ps(kb, bx));
+    __m128 ry = _mm_add_ps(_mm_mul_ps(ka, ay), _mm_mul_ps(kb, by));
+    __m128 rz = _mm_add_ps(_mm_mul_ps(ka, az), _mm_mul_ps(kb, bz));
+    __m128 rw = _mm_add_ps(_mm_mul_ps(ka, aw), _mm_mul_ps(kb, bw));
+    __m128 n2 = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(rx, rx), _mm_mul_ps(ry, ry)), _mm_mul_ps(rz, rz)),
+                           _mm_mul_ps(rw, rw));
+    __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(n2));
+    rx = _mm_mul_ps(rx, inv), ry = _mm_mul_ps(ry, inv), rz = _mm_mul_ps(rz, inv), rw = _mm_mul_ps(rw, inv);
+    _MM_TRANSPOSE4_PS(rx, ry, rz, rw);
+    _mm_storeu_ps(&out[0].x, rx), _mm_storeu_ps(&out[1].x, ry), _mm_storeu_ps(&out[2].x, rz);
+    _mm_storeu_ps(&out[3].x, rw);
+    return _mm_movemask_ps(_mm_cmplt_ps(abs_d, _mm_set1_ps(AMX__POSE_NLERP_DOT)));
+}
+#endif
+
+/* dst[bones[j]] = amx__pose_slerp(row_a[j], row_b[j], s); with simd, four
+ * channels at a time through the SSE2 nlerp (identical results), written in
+ * place for dense rows, else through a 4-entry buffer. */
+static void slerp_rows(const amx_quat *row_a, const amx_quat *row_b, float s, const uint32_t *bones, uint32_t n,
+                       bool dense, bool simd, amx_quat *dst)
+{
+    uint32_t j = 0;
+    if (!row_b) {
+        if (dense)
+            memcpy(dst, row_a, n * sizeof *dst);
+        else
+            for (; j < n; j++)
+                dst[bones[j]] = row_a[j];
+        return;
+    }
+#if AMX__POSE_SSE2
+    float c = amx__pose_nlerp_shape(s);
+    for (; simd && j + 4 <= n; j += 4) {
+        amx_quat four[4];
+        amx_quat *out = dense ? &dst[j] : four;
+        int slow = nlerp4_sse2(&row_a[j], &row_b[j], s, c, out);
+        for (uint32_t lane = 0; slow && lane < 4; lane++)
+            if (slow & (1 << lane))
+                out[lane] = amx__pose_slerp(row_a[j + lane], row_b[j + lane], s);
+        if (!dense)
+            for (uint32_t lane = 0; lane < 4; lane++)
+                dst[bones[j + lane]] = four[lane];
+    }
+#else
+    (void)simd;
+#endif
+    for (; j < n; j++)
+        dst[bones[j]] = amx__pose_slerp(row_a[j], row_b[j], s);
+}
+
+/* Every channel of one timeline at w. */
+static void sample_timeline(const amx__pose_timeline *tl, double w, amx_track_cursor *cursor, bool simd,
+                            amx_pose *pose)
+{
+    uint32_t k;
+    float s;
+    locate(tl, w, cursor, &k, &s);
+    bool hold = s == 0.0f || k + 1 >= tl->key_count;
+    const uint32_t *n = tl->counts;
+    lerp_rows(tl->pos_rows + (size_t)k * n[0], hold ? NULL : tl->pos_rows + (size_t)(k + 1) * n[0], s,
+              tl->bones[0], n[0], tl->dense[0], pose->translations);
+    slerp_rows(tl->rot_rows + (size_t)k * n[1], hold ? NULL : tl->rot_rows + (size_t)(k + 1) * n[1], s,
+               tl->bones[1], n[1], tl->dense[1], simd, pose->rotations);
+    lerp_rows(tl->scale_rows + (size_t)k * n[2], hold ? NULL : tl->scale_rows + (size_t)(k + 1) * n[2], s,
+              tl->bones[2], n[2], tl->dense[2], pose->scales);
+}
+
+/* A REST or GENERIC channel (amx_track_eval; the rest value when absent or failing). */
+static void sample_other(const amx_pose_clip *clip, uint32_t ci, float time, amx_track_cursor *cursors,
+                         amx_pose *pose)
+{
+    const amx__pose_channel *ch = &clip->channels[ci];
+    const amx_bone_desc *bone = &clip->skeleton->bones[ci / 3u];
+    amx_value v;
+    bool ok = ch->mode == AMX__POSE_GENERIC &&
+              amx_track_eval(ch->track, time, cursors ? &cursors[ch->index] : NULL, &v) == AMX_OK;
+    switch (ci % 3u) {
+    case AMX__POSE_POS:
+        pose->translations[ci / 3u] = ok ? v.as.v3 : bone->pos;
+        break;
+    case AMX__POSE_ROT:
+        pose->rotations[ci / 3u] = ok ? v.as.q : bone->rot;
+        break;
+    default:
+        pose->scales[ci / 3u] = ok ? v.as.v3 : bone->scale;
+        break;
+    }
+}
+
+static void sample(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, bool simd, amx_pose *pose)
+{
+    if (!clip || !pose || pose->bone_count != clip->bone_count || !isfinite(time))
+        return;
+    for (uint32_t i = 0; i < clip->timeline_count; i++)
+        sample_timeline(&clip->timelines[i], (double)time, cursors ? &cursors[i] : NULL, simd, pose);
+    for (uint32_t i = 0; i < clip->other_count; i++)
+        sample_other(clip, clip->others[i], time, cursors, pose);
+}
+
+void amx_pose_sample(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose)
+{
+    sample(clip, time, cursors, true, pose);
+}
+
+void amx_pose_sample_scalar(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose)
+{
+    sample(clip, time, cursors, false, pose);
+}
+
+void amx_pose_sample_reference(const amx_pose_clip *clip, float time, amx_pose *pose)
+{
+    if (!clip || !pose || pose->bone_count != clip->bone_count)
+        return;
+    const amx_bone_desc *bones = clip->skeleton->bones;
+    for (uint32_t b = 0; b < clip->bone_count; b++) {
+        const amx__pose_channel *ch = &clip->channels[3u * b];
+        amx_value v;
+        pose->translations[b] = bones[b].pos;
+        pose->rotations[b] = bones[b].rot;
+        pose->scales[b] = bones[b].scale;
+        if (ch[0].track && amx_track_eval(ch[0].track, time, NULL, &v) == AMX_OK)
+            pose->translations[b] = v.as.v3;
+        if (ch[1].track && amx_track_eval(ch[1].track, time, NULL, &v) == AMX_OK)
+            pose->rotations[b] = v.as.q;
+        if (ch[2].track && amx_track_eval(ch[2].track, time, NULL, &v) == AMX_OK)
+            pose->scales[b] = v.as.v3;
+    }
+}
+
+amx_quat amx_pose_slerp(amx_quat a, amx_quat b, float t) { return amx__pose_slerp(a, b, t); }

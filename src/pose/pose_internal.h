@@ -1,0 +1,137 @@
+/* Internal layout of the fast skeleton path (pose.h). Not installed.
+ *
+ * A clip is two allocations: the struct with its timelines and channels
+ * (sized for the worst case, 3 per bone), then the rows block (per timeline
+ * its bone lists and frame-major key rows, and the list of other channels).
+ * Channel 3 i + c is bone i's position (c = 0), rotation (1) or scale (2). */
+#ifndef AMX_POSE_INTERNAL_H
+#define AMX_POSE_INTERNAL_H
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "animix/pose.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#define AMX__POSE_SSE2 1
+#else
+#define AMX__POSE_SSE2 0
+#endif
+#include "internal.h"
+
+/* How a channel is sampled. */
+enum {
+    AMX__POSE_REST = 0,   /* no track: the bone's rest value */
+    AMX__POSE_LINEAR = 1, /* non-looping LINEAR track: interpolated here on its timeline */
+    AMX__POSE_GENERIC = 2 /* any other track: amx_track_eval with its own cursor */
+};
+
+/* Channel kinds of a bone. */
+enum { AMX__POSE_POS = 0, AMX__POSE_ROT = 1, AMX__POSE_SCALE = 2 };
+
+/* Distinct key times shared by one or more LINEAR tracks, with their keys
+ * copied frame-major: row k holds key k of every channel of a kind, so a sample
+ * reads two contiguous rows per kind (the tracks stay the reference). */
+typedef struct amx__pose_timeline {
+    const amx_track *track; /* a track with these times (for the segment search) */
+    const float *times;
+    uint32_t key_count;
+    uint32_t counts[3];     /* channels of each kind on this timeline */
+    uint32_t *bones[3];     /* [counts[c]] destination bone of each channel */
+    bool dense[3];          /* bones[c][j] == j for every j: rows map onto the pose arrays */
+    amx_vec3 *pos_rows;     /* [key_count][counts[POS]] */
+    amx_quat *rot_rows;     /* [key_count][counts[ROT]] */
+    amx_vec3 *scale_rows;   /* [key_count][counts[SCALE]] */
+} amx__pose_timeline;
+
+typedef struct amx__pose_channel {
+    const amx_track *track; /* NULL for REST */
+    uint32_t mode;          /* AMX__POSE_* */
+    uint32_t index;         /* LINEAR: timeline; GENERIC: cursor index */
+} amx__pose_channel;
+
+struct amx_pose_clip {
+    amx_allocator allocator;
+    size_t block_size;
+    const amx_skeleton *skeleton;
+    uint32_t bone_count;
+    uint32_t timeline_count;
+    uint32_t cursor_count;           /* timeline_count + generic channels */
+    amx__pose_timeline *timelines;   /* [timeline_count] */
+    amx__pose_channel *channels;     /* [3 * bone_count] */
+    uint32_t other_count;            /* REST and GENERIC channels */
+    uint32_t *others;                /* [other_count] their channel indices */
+    void *rows_block;                /* second allocation: the rows, bones and others */
+    size_t rows_size;
+};
+
+/* a * (1 - ...) written as the generic path does: a + (b - a) s, per component. */
+static inline amx_vec3 amx__pose_lerp3(amx_vec3 a, amx_vec3 b, float s)
+{
+    amx_vec3 r = {a.x + (b.x - a.x) * s, a.y + (b.y - a.y) * s, a.z + (b.z - a.z) * s};
+    return r;
+}
+
+/* q / |q| in float; a zero or non-finite length gives the identity. */
+static inline amx_quat amx__pose_normalize(amx_quat q)
+{
+    float n2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+    if (!(n2 > 0.0f) || !(n2 < INFINITY)) {
+        amx_quat identity = {0.0f, 0.0f, 0.0f, 1.0f};
+        return identity;
+    }
+    float inv = 1.0f / sqrtf(n2);
+    amx_quat r = {q.x * inv, q.y * inv, q.z * inv, q.w * inv};
+    return r;
+}
+
+/* Corrected nlerp ("onlerp"): for unit a, b' (b in a's hemisphere) with
+ * d = dot(a, b') = cos(theta), the normalised lerp at a reparameterised time
+ *   t' = t + t (t - 1/2) (t - 1) k(d),   k(d) = e (2/3 + 0.19 e),  e = 1 - d
+ * follows the slerp angle t theta within 1.2e-6 rad for d >= 0.95 (rotations
+ * up to 36 degrees apart; derivation: 2/3 e is the small-angle limit of the
+ * best k, 0.19 fitted by minimax in double over d in [0.95, 1]), plus float
+ * rounding (measured total <= 2e-6 rad in tests/test_pose.c). Below 0.95
+ * amx__pose_slerp uses a float slerp (acosf, sinf). */
+#define AMX__POSE_NLERP_DOT 0.95f
+
+/* t (t - 1/2) (t - 1), the shape of the time correction (one per sample). */
+static inline float amx__pose_nlerp_shape(float t) { return t * (t - 0.5f) * (t - 1.0f); }
+
+/* The corrected nlerp of a, b at t with shape c = amx__pose_nlerp_shape(t).
+ * The SSE2 rows path performs the same operations in the same order
+ * (bit-identical). |r|^2 >= 0.97 for d >= 0.95: no zero check needed. */
+static inline amx_quat amx__pose_nlerp(amx_quat a, amx_quat b, float t, float c)
+{
+    float d = a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
+    float ad = fabsf(d), e = 1.0f - ad;
+    float tc = t + c * (e * (0.6666667f + 0.19f * e));
+    float ka = 1.0f - tc, kb = d < 0.0f ? -tc : tc;
+    amx_quat r = {ka * a.x + kb * b.x, ka * a.y + kb * b.y, ka * a.z + kb * b.z, ka * a.w + kb * b.w};
+    float n2 = r.x * r.x + r.y * r.y + r.z * r.z + r.w * r.w;
+    float inv = 1.0f / sqrtf(n2);
+    amx_quat u = {r.x * inv, r.y * inv, r.z * inv, r.w * inv};
+    return u;
+}
+
+/* Shortest-arc slerp of unit a, b (see amx_pose_slerp in pose.h). */
+static inline amx_quat amx__pose_slerp(amx_quat a, amx_quat b, float t)
+{
+    float d = a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
+    float ad = fabsf(d);
+    if (ad >= AMX__POSE_NLERP_DOT)
+        return amx__pose_nlerp(a, b, t, amx__pose_nlerp_shape(t));
+    /* sin((1-t) theta) / sin theta and sin(t theta) / sin theta, theta in (0.31, pi/2]. */
+    float theta = acosf(ad);
+    float inv = 1.0f / sinf(theta);
+    float ka = sinf((1.0f - t) * theta) * inv;
+    float kb = sinf(t * theta) * inv;
+    if (d < 0.0f)
+        kb = -kb;
+    amx_quat r = {ka * a.x + kb * b.x, ka * a.y + kb * b.y, ka * a.z + kb * b.z, ka * a.w + kb * b.w};
+    return amx__pose_normalize(r);
+}
+
+#endif /* AMX_POSE_INTERNAL_H */
