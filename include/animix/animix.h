@@ -8,7 +8,8 @@
  * errors in result.h, allocators in alloc.h, version in version.h, file
  * contents in asset.h, skeletons in skeleton.h, play lists in playlist.h,
  * inverse kinematics in ik.h, retargeting in retarget.h, root motion in
- * root_motion.h, events and markers in markers.h.
+ * root_motion.h, events and markers in markers.h, the fast skeleton pose
+ * path in pose.h.
  * The binary .amx format is in amx_format.h; the importers (gltf.h, bvh.h,
  * assimp.h) and the JSON format (json_format.h) are in the animix_io library. */
 #ifndef AMX_ANIMIX_H
@@ -35,5 +36,6 @@
 #include "retarget.h"
 #include "root_motion.h"
 #include "markers.h"
+#include "pose.h"
 
 #endif /* AMX_ANIMIX_H */

@@ -225,10 +225,10 @@ static void draw_panel(cli_image *img, const plot_job *job, const plot_panel *p,
     if (markers)
         draw_key_markers(img, &chart, p, first, keys);
     cli_legend_entry legend[4];
-    for (int c = 0; c < p->components; c++)
+    int entries = p->components < 4 ? p->components : 4; /* at most x y z w */
+    for (int c = 0; c < entries; c++)
         legend[c] = (cli_legend_entry){component_name(p->type, c), component_color(p->type, c), false};
-    cli_draw_legend(img, chart.left + chart.width - 230.0f, top + 4.0f, 230.0f, legend, (size_t)p->components,
-                    12.0f);
+    cli_draw_legend(img, chart.left + chart.width - 230.0f, top + 4.0f, 230.0f, legend, (size_t)entries, 12.0f);
 }
 
 static int draw_plot(const plot_job *job, const char *out_path)

@@ -247,7 +247,7 @@ static amx_result read_dense(amx_gltf_doc *d, const cJSON *acc, const gltf_layou
         return amx__fail(d->err, AMX_ERR_INVALID_DATA,
                          "%s: byteStride %zu of buffer view %u is below the %zu-byte element", what, stride,
                          view_index, l->element_size);
-    const unsigned char *p;
+    const unsigned char *p = NULL;
     r = span_in_view(d, &bytes, offset, stride, count, l->element_size, &p, what);
     if (r != AMX_OK)
         return r;
