@@ -32,9 +32,20 @@ if(AMX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
+# Fuzzing build (clang): libFuzzer coverage plus ASan + UBSan everywhere; fuzz/ then
+# also builds the libFuzzer targets (see fuzz/CMakeLists.txt, make fuzz).
+option(AMX_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(AMX_FUZZ AND NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(WARNING "AMX_FUZZ needs clang (CC=clang): libFuzzer targets not built")
+  set(AMX_FUZZ OFF)
+endif()
+if(AMX_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
 
 # ---- the library: one folder per module ---------------------------------------
-set(AMX_MODULES base math value track animation mixer transform skeleton playlist io ik retarget motion pose)
+set(AMX_MODULES base math value track animation mixer transform skeleton playlist io ik retarget pose motion)
 set(AMX_SOURCES "")
 foreach(module IN LISTS AMX_MODULES)
   file(GLOB module_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${module}/*.c)
@@ -114,6 +125,7 @@ if(AMX_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
   add_subdirectory(examples)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- the animix command-line tool ------------------------------------------------

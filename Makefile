@@ -2,16 +2,20 @@
 #   make test      build everything with -Werror and run the whole test suite
 #   make demo      build and run the main job
 #   make sanitize  the test suite built with ASan + UBSan
-#   make bench     build the benchmarks in Release and run them (docs/performance.md)
 #   make install   install headers, libraries, CMake package and pkg-config file (PREFIX=/usr/local)
+#   make bench     build the benchmarks in Release and run them (docs/performance.md)
+#   make fuzz      build the libFuzzer targets with clang and run each for FUZZ_SECONDS (default 60)
+#   make fuzz-corpus  regenerate the seed corpus fuzz/corpus/ (regression inputs are kept)
 #   make clean
 BUILD    ?= build
 ASAN     ?= build-asan
 PREFIX   ?= /usr/local
 JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build test demo sanitize install clean
+.PHONY: all deps configure build test demo sanitize install clean fuzz fuzz-corpus
 
 all: build
 
@@ -37,11 +41,22 @@ sanitize: deps
 	@cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	    ctest --output-on-failure -j $(JOBS)
 
+fuzz: deps
+	@FUZZ_BUILD=$(FUZZ_BUILD) sh scripts/ci-fuzz-smoke.sh $(FUZZ_SECONDS)
+
+# Seeds are regenerated; files named regress-* (inputs that found bugs) stay.
+fuzz-corpus: build
+	@rm -rf $(BUILD)/fuzz/corpus-fresh
+	@$(BUILD)/fuzz/fuzz_gen_corpus $(BUILD)/fuzz/corpus-fresh
+	@for d in $(BUILD)/fuzz/corpus-fresh/*; do \
+	    t=$$(basename $$d); mkdir -p fuzz/corpus/$$t; \
+	    find fuzz/corpus/$$t -type f ! -name 'regress-*' -delete; cp $$d/* fuzz/corpus/$$t/; done
+
 install: build
 	@cmake --install $(BUILD)
 
 clean:
-	@rm -rf $(BUILD) $(ASAN)
+	@rm -rf $(BUILD) $(ASAN) $(FUZZ_BUILD)
 
 # make bench: the benchmarks in a Release build (-O3, as CMake's Release type gives;
 # BENCH_FLAGS passes extra bench_anim options, e.g. BENCH_FLAGS="--only mix3_model").

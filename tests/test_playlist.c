@@ -83,6 +83,7 @@ static amx_mixer *make_mixer(const amx_animation_set *set, uint32_t flags, const
 
 static void fixture_init(fixture *f, uint32_t mixer_flags)
 {
+    memset(f, 0, sizeof *f); /* defined padding: tests memcmp play lists */
     f->set = make_set();
     f->mixer = make_mixer(f->set, mixer_flags, NULL, &f->x, &f->channel);
     amx_playlist_init(&f->pl, f->set);

@@ -352,7 +352,7 @@ static void slerp_rows(const amx_quat *row_a, const amx_quat *row_b, float s, co
 #if AMX__POSE_SSE2
     float c = amx__pose_nlerp_shape(s);
     for (; simd && j + 4 <= n; j += 4) {
-        amx_quat four[4];
+        amx_quat four[4] = {{0.0f, 0.0f, 0.0f, 1.0f}}; /* written by nlerp4_sse2; initialised for the analyzer */
         amx_quat *out = dense ? &dst[j] : four;
         int slow = nlerp4_sse2(&row_a[j], &row_b[j], s, c, out);
         for (uint32_t lane = 0; slow && lane < 4; lane++)
