@@ -13,8 +13,9 @@
  * hash of this program with the one of the same program built at -O0
  * (fuzz/CMakeLists.txt, determinism_O0_vs_O2). gcc vs clang: run
  * `test_threads --hash` from both builds (make test, BUILD=build-clang).
- * The scalar vs SIMD comparison belongs to the performance work, once SIMD
- * paths exist: it should hash the same scenarios with both paths. */
+ * The scalar vs SIMD comparison belongs to the performance work: the pose
+ * path's SSE2 code is checked bit for bit against its scalar reference in
+ * tests/test_pose.c (simd_matches_scalar). */
 #define _POSIX_C_SOURCE 200809L
 #include <pthread.h>
 #include <stdio.h>
