@@ -126,7 +126,8 @@ static void add_plain_channels(fz_mix *m)
         const amx_track *def = some_track(m->set, c);
         FZ_CHECK(def != NULL, "channel %u: no animation animates it", c);
         m->values[c].type = amx_animation_set_channel_type(m->set, c);
-        amx_channel_desc d = {NULL, amx_animation_set_channel_name(m->set, c), &m->values[c], def, NULL, 0, false};
+        amx_channel_desc d = {NULL, amx_animation_set_channel_name(m->set, c), &m->values[c], def, NULL, 0, false,
+                              AMX_DELTA_OP_AUTO};
         uint32_t id = 0;
         amx_result r = amx_mixer_add_channel(m->mixer, &d, &id);
         FZ_CHECK(r == AMX_OK && id == c, "channel %u: add_channel gives %s", c, amx_result_name(r));

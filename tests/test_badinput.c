@@ -323,6 +323,87 @@ static void anim_zero_length(bad_ctx *c)
     amx_animation_set_free(set);
 }
 
+/* ---- additive animations ---- */
+
+/* An animation of one CONSTANT track holding v. */
+static amx_animation *additive_source(bad_ctx *c, const char *name, const char *track_name, amx_value v)
+{
+    amx_track *t = NULL;
+    amx_track_desc d;
+    float time = 0.0f;
+    memset(&d, 0, sizeof d);
+    d.kind = AMX_TRACK_KIND_CONSTANT;
+    d.type = v.type;
+    d.key_count = 1;
+    d.times = &time;
+    d.values.v3 = &v.as.v3;
+    if (v.type == AMX_TYPE_INT)
+        d.values.i = &v.as.i;
+    else if (v.type == AMX_TYPE_RGBA)
+        d.values.c = &v.as.c;
+    else if (v.type == AMX_TYPE_FLOAT)
+        d.values.f = &v.as.f;
+    CHECK_RESULT(amx_track_create(&d, A(c), &t, NULL), AMX_OK);
+    amx_animation_desc ad = {name, &track_name, &t, 1, false, 0};
+    amx_animation *a = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, A(c), &a, NULL), AMX_OK);
+    return a;
+}
+
+/* amx_additive_animation of src against ref (NULL: src); frees both. */
+static void try_additive(bad_ctx *c, amx_animation *src, amx_animation *ref, bool has_time, float time)
+{
+    amx_additive_desc d;
+    memset(&d, 0, sizeof d);
+    d.source = src;
+    d.reference = ref;
+    d.has_reference_time = has_time;
+    d.reference_time = time;
+    amx_animation *out = (amx_animation *)SENTINEL;
+    c->takes_err = true;
+    c->result = amx_additive_animation(&d, A(c), &out, &c->err);
+    c->untouched = out == (amx_animation *)SENTINEL;
+    if (c->result == AMX_OK)
+        amx_animation_free(out);
+    amx_animation_free(src);
+    amx_animation_free(ref);
+}
+
+static void additive_nan_time(bad_ctx *c)
+{
+    try_additive(c, additive_source(c, "a", "b.pos", amx_value_vec3(amx_vec3_make(1, 2, 3))), NULL, true, NAN);
+}
+
+static void additive_zero_scale(bad_ctx *c)
+{
+    try_additive(c, additive_source(c, "a", "b.scale", amx_value_vec3(amx_vec3_make(1, 0, 1))), NULL, false, 0);
+}
+
+static void additive_missing_reference_track(bad_ctx *c)
+{
+    try_additive(c, additive_source(c, "a", "b.pos", amx_value_vec3(amx_vec3_make(1, 2, 3))),
+                 additive_source(c, "ref", "c.pos", amx_value_vec3(amx_vec3_make(1, 2, 3))), false, 0);
+}
+
+static void additive_reference_type_mismatch(bad_ctx *c)
+{
+    try_additive(c, additive_source(c, "a", "b.pos", amx_value_vec3(amx_vec3_make(1, 2, 3))),
+                 additive_source(c, "ref", "b.pos", amx_value_float(1.0f)), false, 0);
+}
+
+static void additive_rgba_range(bad_ctx *c)
+{
+    amx_rgba opaque = {0, 0, 0, 255}, clear = {0, 0, 0, 0};
+    try_additive(c, additive_source(c, "a", "fx.color", amx_value_rgba(opaque)),
+                 additive_source(c, "ref", "fx.color", amx_value_rgba(clear)), false, 0);
+}
+
+static void additive_int_range(bad_ctx *c)
+{
+    try_additive(c, additive_source(c, "a", "fx.count", amx_value_int(INT32_MAX)),
+                 additive_source(c, "ref", "fx.count", amx_value_int(-2)), false, 0);
+}
+
 /* ---- templates ---- */
 
 static void try_template(bad_ctx *c, const char *const *names, const float *weights, uint32_t count)
@@ -507,7 +588,8 @@ static void mix_open(bad_ctx *c, mix_fixture *m)
     amx_mixer_desc d = {m->set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0};
     CHECK_RESULT(amx_mixer_create(&d, A(c), &m->mixer), AMX_OK);
     m->value.type = AMX_TYPE_FLOAT;
-    amx_channel_desc cd = {NULL, "fx.alpha", &m->value, amx_track_default_zero_float(), NULL, 0, false};
+    amx_channel_desc cd = {NULL, "fx.alpha", &m->value, amx_track_default_zero_float(), NULL, 0, false,
+                           AMX_DELTA_OP_AUTO};
     CHECK_RESULT(amx_mixer_add_channel(m->mixer, &cd, &m->channel), AMX_OK);
     CHECK_RESULT(amx_mixer_set_slot_animation(m->mixer, 0, 0), AMX_OK);
     CHECK_RESULT(amx_mixer_set_slot_time(m->mixer, 0, 0.25f), AMX_OK);
@@ -555,6 +637,7 @@ MIX_CASE(mixer_channel_weight_bad_slot, amx_mixer_set_channel_weight(m.mixer, 8,
 MIX_CASE(mixer_template_out_of_range, amx_mixer_apply_template(m.mixer, 0, 1, false))
 MIX_CASE(mixer_remove_absent_channel, amx_mixer_remove_channel(m.mixer, m.channel + 1))
 MIX_CASE(mixer_channel_id_out_of_range, amx_mixer_enable_channel(m.mixer, 1u << 30, false))
+MIX_CASE(mixer_additive_slot_out_of_range, amx_mixer_set_slot_additive(m.mixer, AMX_MIXER_SLOT_COUNT, true))
 MIX_CASE(mixer_eval_absent_channel,
          amx_mixer_eval_channels(m.mixer, (const uint32_t[2]){m.channel, m.channel + 2}, 2))
 
@@ -565,7 +648,7 @@ static void try_add_channel(bad_ctx *c, const char *name, amx_type type, const a
     amx_value v = amx_value_int(5);
     v.type = type;
     uint32_t id = 12345;
-    amx_channel_desc cd = {"", name, &v, def, NULL, 0, true};
+    amx_channel_desc cd = {"", name, &v, def, NULL, 0, true, AMX_DELTA_OP_AUTO};
     c->result = amx_mixer_add_channel(m.mixer, &cd, &id);
     c->untouched = mix_unchanged(&m) && id == 12345 && v.as.i == 5;
     mix_close(&m);
@@ -579,6 +662,20 @@ static void mixer_value_type_mismatch(bad_ctx *c)
 static void mixer_default_type_mismatch(bad_ctx *c)
 {
     try_add_channel(c, "hips.pos", AMX_TYPE_VEC3, amx_track_default_identity_quat());
+}
+
+static void mixer_multiply_float_channel(bad_ctx *c)
+{
+    mix_fixture m;
+    mix_open(c, &m);
+    amx_value v = amx_value_int(5);
+    v.type = AMX_TYPE_FLOAT;
+    uint32_t id = 12345;
+    amx_channel_desc cd = {NULL, "fx.alpha", &v, amx_track_default_zero_float(), NULL, 0, false,
+                           AMX_DELTA_OP_MULTIPLY};
+    c->result = amx_mixer_add_channel(m.mixer, &cd, &id);
+    c->untouched = mix_unchanged(&m) && id == 12345 && v.as.i == 5;
+    mix_close(&m);
 }
 
 static void mixer_no_set(bad_ctx *c)
@@ -646,6 +743,7 @@ PL_CASE(playlist_nan_weight_time, amx_playlist_set_end_weight(&p.pl, 0, 1.0f, (d
 PL_CASE(playlist_smoothness_range, amx_playlist_set_smoothness(&p.pl, 0, 1.5f))
 PL_CASE(playlist_bad_wrap_mode, amx_playlist_set_wrap_mode(&p.pl, 0, AMX_WRAP_MODE_COUNT))
 PL_CASE(playlist_bad_sync_group, amx_playlist_set_sync_group(&p.pl, 0, AMX_MIXER_SLOT_COUNT))
+PL_CASE(playlist_additive_out_of_range, amx_playlist_set_additive(&p.pl, AMX_MIXER_SLOT_COUNT, true))
 PL_CASE(playlist_transition_negative, amx_playlist_transition(&p.pl, 0, 1.0, -0.5f, AMX_WRAP_MODE_CLAMP, NULL))
 PL_CASE(playlist_transition_nan_time, amx_playlist_transition(&p.pl, 0, (double)NAN, 0.5f, AMX_WRAP_MODE_CLAMP, NULL))
 PL_CASE(playlist_transition_unknown_animation,
@@ -1256,6 +1354,15 @@ static const bad_case catalogue[] = {
     E("binary", "skeleton count 2^30", TRUNCATED, binary_huge_skeleton_count),
     E("binary", "channel count 2^32 - 1", LIMIT, binary_channels_over_limit),
     E("binary", "channel count not the set's", INVALID_DATA, binary_wrong_channel_count),
+    E("additive", "NaN reference time", NON_FINITE, additive_nan_time),
+    E("additive", "reference scale with a zero component", VALUE_RANGE, additive_zero_scale),
+    E("additive", "reference animation without a source track", NOT_FOUND, additive_missing_reference_track),
+    E("additive", "reference track of another type", TYPE_MISMATCH, additive_reference_type_mismatch),
+    E("additive", "rgba delta outside [-128, 127] (alpha 0 -> 255)", VALUE_RANGE, additive_rgba_range),
+    E("additive", "int delta beyond int32", VALUE_RANGE, additive_int_range),
+    E("additive", "mixer: additive flag of slot 8", INDEX_RANGE, mixer_additive_slot_out_of_range),
+    E("additive", "mixer: multiplicative delta on a float channel", TYPE_MISMATCH, mixer_multiply_float_channel),
+    E("additive", "playlist: additive flag of slot 8", INDEX_RANGE, playlist_additive_out_of_range),
 };
 #define CATALOGUE_SIZE (sizeof catalogue / sizeof catalogue[0])
 

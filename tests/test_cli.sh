@@ -108,7 +108,7 @@ run frobnicate
 check_error 2 "^animix: unknown command 'frobnicate'" "unknown command"
 
 # ---- --help on every command ----
-for cmd in info sample mix convert plot render bench demo; do
+for cmd in info sample mix convert additive plot render bench demo; do
     run "$cmd" --help
     check_ok "$cmd --help"
     check_contains "^usage: animix $cmd" "$cmd --help"
@@ -301,6 +301,63 @@ run convert "$TMP/missing.amx" "$TMP/x.amx"
 check_error 1 "missing.amx: cannot read" "convert missing input"
 run convert "$CHAR" "$TMP/no/such/dir/x.amx"
 check_error 1 "x.amx: cannot write" "convert unwritable output"
+
+# ---- additive: deltas from a reference pose, worked out by hand ----
+# slide against itself at 0.5 (weight 5, pos (0.5, 1, -2), rotation (0, 1, 0, 0),
+# count 50, colour (128, 64, 0, 255)): values minus the reference, rotations
+# conj(ref) q, colours biased by 128; bool and string tracks copied.
+cat >"$TMP/expected.csv" <<'EOF'
+time,channel,type,value
+0,Box.color,rgba,0 64 128 128
+0,Box.count,int,-50
+0,Box.label,string,start
+0,Box.pos,vec3,-0.5 -1 2
+0,Box.rotquat,quat,0 -1 0 0
+0,Box.visible,bool,true
+0,Box.weight,float,-5
+0.5,Box.color,rgba,128 128 128 128
+0.5,Box.count,int,0
+0.5,Box.label,string,"a ""quoted"", text"
+0.5,Box.pos,vec3,0 0 0
+0.5,Box.rotquat,quat,0 0 0 1
+0.5,Box.visible,bool,false
+0.5,Box.weight,float,0
+1,Box.color,rgba,255 192 128 128
+1,Box.count,int,50
+1,Box.label,string,"a ""quoted"", text"
+1,Box.pos,vec3,0.5 1 -2
+1,Box.rotquat,quat,0 0 0 1
+1,Box.visible,bool,false
+1,Box.weight,float,5
+EOF
+run additive "$BOX" -o "$TMP/add.json" --anim slide --reference-time 0.5
+check_ok "additive --reference-time"
+run sample "$TMP/add.json" --anim slide_additive --at 0,0.5,1
+check_same "$TMP/expected.csv" "additive deltas"
+# hold (weight 20) against another animation of the file, then of another file: 20 - 5, 20 - 10
+run additive "$BOX" -o "$TMP/add.amx" --anim hold --reference-anim slide --reference-time 0.5
+check_ok "additive --reference-anim"
+run sample "$TMP/add.amx" --anim hold_additive --at 0
+check_contains "^0,Box.weight,float,15$" "additive against another animation"
+run additive "$BOX" --output "$TMP/add2.json" --anim hold --reference "$BOX" --reference-anim slide \
+    --reference-time 1
+check_ok "additive --reference"
+run sample "$TMP/add2.json" --anim hold_additive --at 0
+check_contains "^0,Box.weight,float,10$" "additive against another file"
+run additive "$BOX" -o "$TMP/add3.json"
+check_error 1 "box.json: animation 'slide': track 'Box.color': key 1: rgba delta 255 outside \[-128, 127\]" \
+    "additive rgba delta out of range"
+run additive "$BOX" -o "$TMP/add3.json" --reference-anim hold
+check_error 1 "track 'Box.color': the reference animation 'hold' has no such track" "additive missing reference track"
+run additive "$BOX" -o "$TMP/add3.json" --anim nope
+check_error 1 "box.json: no animation named 'nope'" "additive unknown animation"
+run additive "$BOX"
+check_error 2 "missing -o OUT" "additive without -o"
+run additive "$BOX" -o "$TMP/add3.txt"
+check_error 2 "OUT must end in .amx or .json" "additive bad extension"
+run additive "$BOX" -o "$TMP/add3.json" --reference-time nan
+check_error 2 "--reference-time: 'nan' is not a finite number" "additive NaN reference time"
+if [ -e "$TMP/add3.json" ]; then fail "additive: output written on failure"; else pass; fi
 
 # ---- plot, render ----
 run plot "$CHAR" --anim walk --channel 'LeftUpLeg.*' --channel Hips.pos -o "$TMP/plot.png"

@@ -282,6 +282,18 @@ static amx_result run_template_invert(fault_env *env)
 
 static void setup_anims(fault_env *env) { make_anims(env); }
 
+static amx_result run_additive(fault_env *env)
+{
+    amx_additive_desc d;
+    memset(&d, 0, sizeof d);
+    d.source = env->anims[env->index];
+    d.reference = env->anims[1];
+    d.has_reference_time = true;
+    d.reference_time = 0.4f;
+    env->takes_err = true;
+    return amx_additive_animation(&d, A(env), (amx_animation **)&env->out, &env->err);
+}
+
 static amx_result run_set(fault_env *env)
 {
     amx_animation_set_desc d = {env->anims, 2, env->tpls, 1};
@@ -309,6 +321,7 @@ TEST(faults_animations_templates_sets)
         {"weight_template_combine", setup_two_templates, run_template_combine, NULL, release_template, free_all, 0},
         {"weight_template_invert", setup_two_templates, run_template_invert, NULL, release_template, free_all, 0},
         {"animation_set_create", setup_anims, run_set, NULL, release_set, free_all, 0},
+        {"additive_animation", setup_anims, run_additive, NULL, release_animation, free_all, 1},
         {"set builder (tracks, animations, template, set)", NULL, run_set_builder, NULL, release_set, NULL, 0},
     };
     run_cases(cases, sizeof cases / sizeof cases[0], true);
@@ -349,7 +362,7 @@ static void setup_mixer_sets(fault_env *env)
     CHECK_RESULT(amx_mixer_create(NULL, A(env), &env->mixer), AMX_OK);
     CHECK_RESULT(amx_mixer_set_animation_set(env->mixer, env->sets[0]), AMX_OK);
     value.type = AMX_TYPE_FLOAT;
-    amx_channel_desc c = {NULL, "fx.alpha", &value, amx_track_default_zero_float(), NULL, 0, false};
+    amx_channel_desc c = {NULL, "fx.alpha", &value, amx_track_default_zero_float(), NULL, 0, false, AMX_DELTA_OP_AUTO};
     CHECK_RESULT(amx_mixer_add_channel(env->mixer, &c, &env->index), AMX_OK);
 }
 

@@ -19,7 +19,7 @@ static amx_mixer *make_mixer(const amx_animation_set *set, amx_quat_blend mode, 
 /* Adds a global channel without owner; returns its id (aborts on failure). */
 static uint32_t add_value(amx_mixer *mixer, const char *name, amx_value *value, const amx_track *rest)
 {
-    amx_channel_desc d = {NULL, name, value, rest, NULL, 0, false};
+    amx_channel_desc d = {NULL, name, value, rest, NULL, 0, false, AMX_DELTA_OP_AUTO};
     uint32_t id = 0;
     fixture_must(amx_mixer_add_channel(mixer, &d, &id), name);
     return id;
@@ -48,7 +48,7 @@ static void toy_init(toy *t, uint32_t count, const char *const *names, const amx
 /* Adds value i of the toy as a channel. */
 static uint32_t add_toy_value(amx_mixer *mixer, toy *t, uint32_t i, bool detail)
 {
-    amx_channel_desc d = {NULL, t->names[i], &t->values[i], t->defaults[i], &t->a, i, detail};
+    amx_channel_desc d = {NULL, t->names[i], &t->values[i], t->defaults[i], &t->a, i, detail, AMX_DELTA_OP_AUTO};
     uint32_t id = 0;
     fixture_must(amx_mixer_add_channel(mixer, &d, &id), t->names[i]);
     return id;
@@ -121,7 +121,7 @@ TEST(add_channel_unknown_name_adds_nothing)
     amx_mixer *mixer = make_mixer(set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0);
     amx_value v = amx_value_float(99.0f), wrong = amx_value_vec3(amx_vec3_make(0.0f, 0.0f, 0.0f));
     uint32_t id = 1234;
-    amx_channel_desc d = {NULL, "g", &v, amx_track_default_zero_float(), NULL, 0, false};
+    amx_channel_desc d = {NULL, "g", &v, amx_track_default_zero_float(), NULL, 0, false, AMX_DELTA_OP_AUTO};
     CHECK_RESULT(amx_mixer_add_channel(mixer, &d, &id), AMX_ERR_NOT_FOUND);
     d.prefix = "x";
     d.name = "f";

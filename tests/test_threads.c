@@ -102,7 +102,7 @@ static bool scene_open(scene *s, const amx_asset *asset, int variant)
             continue;
         s->values[c].type = amx_animation_set_channel_type(s->set, c);
         amx_channel_desc cd = {NULL, amx_animation_set_channel_name(s->set, c), &s->values[c], any_track(s->set, c),
-                               NULL, 0, false};
+                               NULL, 0, false, AMX_DELTA_OP_AUTO};
         if (amx_mixer_add_channel(s->mixer, &cd, NULL) != AMX_OK)
             return false;
     }

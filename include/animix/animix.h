@@ -37,5 +37,6 @@
 #include "root_motion.h"
 #include "markers.h"
 #include "pose.h"
+#include "additive.h"
 
 #endif /* AMX_ANIMIX_H */

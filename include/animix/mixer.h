@@ -28,8 +28,21 @@
  * - when every b_s is 0 the channel takes its default value;
  * - with AMX_MIXER_FILL_REST and sum(b) < 1, the default (rest) value is
  *   blended in with weight 1 - sum(b), so a lone slot fading out goes to rest.
- * Written values are touched on their animatable. No active slot: nothing is
- * written (values keep their last state).
+ * Additive slots (amx_mixer_set_slot_additive; their animations hold deltas,
+ * additive.h) take no part in the above: they never count in sum(b) or in
+ * AMX_MIXER_FILL_REST. After the normal blend of the other slots (so a channel
+ * that only additive slots animate starts from its default value), each active
+ * additive slot, in slot order, with b_s = channel_weight[s] * slot_weight[s]
+ * (b_s == 0 skipped, any b_s > 0 allowed: above 1 extrapolates) applies its
+ * delta d at its time: float/vec3 v += b d; multiplicative vec3 (scale) v *=
+ * 1 + b (d - 1) per axis; quaternion q = normalise(q slerp(identity, d, b));
+ * int and rgba rounded and clamped (additive.h). A slot whose animation lacks
+ * the channel adds nothing; bool and string channels ignore additive slots.
+ * Which vec3 channels multiply: amx_channel_desc.delta (default: the channel
+ * name rule of amx_delta_op_of, so transform and bone "scale" values do).
+ * Written values are touched on their animatable (once per evaluation). No
+ * active slot (normal or additive): nothing is written (values keep their
+ * last state).
  *
  * Weights: slot weights must be finite (negative or 0 means inactive); channel
  * weights must be finite and >= 0. Other values are rejected with an error and
@@ -52,6 +65,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "additive.h"
 #include "alloc.h"
 #include "animatable.h"
 #include "animation_set.h"
@@ -101,13 +115,15 @@ typedef struct amx_channel_desc {
     amx_animatable *owner;          /* may be NULL; touched as owner[value_index] */
     uint32_t value_index;
     bool detail;                    /* detail list (true) or global list (false) */
+    amx_delta_op delta;             /* additive slots: default AUTO, the rule of amx_delta_op_of */
 } amx_channel_desc;
 
 /* Adds a channel: *out_id (may be NULL) receives the set's channel id. The value is set to the
  * default track's value and touched. A channel of the same id is replaced.
  * AMX_ERR_NO_ANIMATION_SET, AMX_ERR_NOT_FOUND (no animation of the set animates
  * the name: nothing added), AMX_ERR_TYPE_MISMATCH (value or default track type
- * differs from the channel's), AMX_ERR_INVALID_ARGUMENT (NULL value/track/name). */
+ * differs from the channel's, or delta MULTIPLY on a channel that is not vec3),
+ * AMX_ERR_INVALID_ARGUMENT (NULL value/track/name, unknown delta). */
 amx_result amx_mixer_add_channel(amx_mixer *mixer, const amx_channel_desc *desc, uint32_t *out_id);
 /* Removes a channel (its value keeps its last state). AMX_ERR_NOT_FOUND if absent. */
 amx_result amx_mixer_remove_channel(amx_mixer *mixer, uint32_t channel);
@@ -120,6 +136,9 @@ amx_result amx_mixer_enable_channel(amx_mixer *mixer, uint32_t channel, bool ena
 amx_result amx_mixer_lod_enable_channel(amx_mixer *mixer, uint32_t channel, bool enable);
 bool amx_mixer_is_channel_enabled(const amx_mixer *mixer, uint32_t channel);
 bool amx_mixer_is_channel_lod_enabled(const amx_mixer *mixer, uint32_t channel);
+/* How additive slots apply to the channel: AMX_DELTA_OP_ADD or
+ * AMX_DELTA_OP_MULTIPLY (resolved), AMX_DELTA_OP_AUTO for an absent channel. */
+amx_delta_op amx_mixer_channel_delta_op(const amx_mixer *mixer, uint32_t channel);
 
 /* Slots. Every function returns AMX_ERR_INDEX_RANGE for slot >= AMX_MIXER_SLOT_COUNT. */
 /* animation: an index in the set (AMX_ERR_INDEX_RANGE otherwise, AMX_ERR_NO_ANIMATION_SET). */
@@ -134,6 +153,12 @@ int32_t amx_mixer_slot_animation(const amx_mixer *mixer, uint32_t slot);
 amx_result amx_mixer_set_slot_time(amx_mixer *mixer, uint32_t slot, float time);
 /* AMX_ERR_NON_FINITE for NaN/inf; <= 0 makes the slot inactive. Default 1. */
 amx_result amx_mixer_set_slot_weight(amx_mixer *mixer, uint32_t slot, float weight);
+/* Makes the slot additive (its animation's tracks are deltas, applied after
+ * the normal blend; semantics above) or normal again. Default false; kept
+ * when the slot is emptied or the set changes, like its time and weight. */
+amx_result amx_mixer_set_slot_additive(amx_mixer *mixer, uint32_t slot, bool additive);
+/* False for a bad slot. */
+bool amx_mixer_slot_additive(const amx_mixer *mixer, uint32_t slot);
 float amx_mixer_slot_time(const amx_mixer *mixer, uint32_t slot);
 float amx_mixer_slot_weight(const amx_mixer *mixer, uint32_t slot);
 

@@ -40,12 +40,17 @@
  * when the group starts. A group without a non-empty slot stops (restarts
  * from its first slot's time when it gets one again).
  *
+ * Additive slots (amx_playlist_set_additive) drive additive mixer slots: their
+ * animations' deltas go on top of the other slots' blend (mixer.h), faded by
+ * their weight.
+ *
  * Transitions: amx_playlist_transition() starts an animation in a free slot
- * (or the one of lowest current weight, whose animation is then cut) fading in
- * linearly from 0 to 1 over `duration` while every other playing slot fades
- * linearly from its current weight to 0; a new transition during one starts
- * from the weights of that moment, so nothing pops, and weights that summed to
- * 1 keep summing to 1. The slots a transition fades out are marked `release`:
+ * (or the normal one of lowest current weight, whose animation is then cut)
+ * fading in linearly from 0 to 1 over `duration` while every other playing
+ * normal (not additive) slot fades linearly from its current weight to 0; a
+ * new transition during one starts from the weights of that moment, so
+ * nothing pops, and weights that summed to 1 keep summing to 1. The slots a
+ * transition fades out are marked `release`:
  * setup_mixer empties them (they become free) once their end time has passed.
  * Slots faded to 0 by the setters are never emptied automatically.
  *
@@ -93,6 +98,7 @@ typedef struct amx_playlist_slot {
     bool release;          /* emptied by setup_mixer once end_time has passed; set by
                               amx_playlist_transition on the slots it fades out, cleared
                               by set_animation, set_end_weight and set_weight */
+    bool additive;         /* default false: the mixer slot is made additive (additive.h) */
 } amx_playlist_slot;
 
 typedef struct amx_playlist {
@@ -126,6 +132,12 @@ amx_result amx_playlist_set_weight(amx_playlist *pl, uint32_t slot, float weight
 amx_result amx_playlist_set_smoothness(amx_playlist *pl, uint32_t slot, float smoothness);
 amx_result amx_playlist_set_wrap_mode(amx_playlist *pl, uint32_t slot, amx_wrap_mode mode);
 amx_result amx_playlist_set_sync_group(amx_playlist *pl, uint32_t slot, int32_t group);
+/* Marks the slot additive: setup_mixer makes the mixer slot additive
+ * (amx_mixer_set_slot_additive), so its animation's deltas are applied on top
+ * of the other slots' blend, faded by the slot's weight like any slot.
+ * Transitions leave additive slots alone: they neither fade them out nor take
+ * their slot while a normal one (or a free one) is left. */
+amx_result amx_playlist_set_additive(amx_playlist *pl, uint32_t slot, bool additive);
 
 /* Local time of a slot's animation at a global time (unsynchronised formula,
  * before DISABLE's emptying; DISABLE returns t unwrapped). 0 for an empty slot
@@ -149,9 +161,11 @@ amx_result amx_playlist_setup_mixer(amx_playlist *pl, amx_mixer *mixer, double g
 /* Cross-fades from whatever is playing to `animation` over `duration` seconds
  * starting at global_time (duration 0 = cut: the new slot has weight 1 and the
  * others 0 at once). The new slot is reset to the defaults (no template, speed
- * 1, no sync group) and starts the animation at its begin (time origin =
- * global_time) with the given wrap mode: weight 0 at global_time, 1 at
- * global_time + duration. Every other non-empty slot: its current weight at
+ * 1, no sync group, not additive) and starts the animation at its begin (time
+ * origin = global_time) with the given wrap mode: weight 0 at global_time, 1 at
+ * global_time + duration. The slot is a free one, else the normal slot of
+ * lowest current weight (an additive one only when all 8 are additive). Every
+ * other non-empty normal slot (additive slots keep playing): its current weight at
  * global_time, 0 at global_time + duration, smoothness 0, released. Set a
  * template, speed or sync group on *out_slot afterwards if needed.
  * *out_slot (may be NULL) receives the slot. AMX_ERR_NO_ANIMATION_SET (no

@@ -127,6 +127,27 @@ void amx_pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose
  * tests/test_pose.c, docs/performance.md). Unit result. */
 amx_quat amx_pose_slerp(amx_quat a, amx_quat b, float t);
 
+/* ---- additive layers (additive.h) ----
+ * An additive animation (amx_additive_animation) bound with
+ * amx_pose_clip_create gives a delta pose: translations dt, rotations dq,
+ * scales ds (every pose scale is a scale ratio: bone channels "<bone>.scale").
+ * Typical frame: amx_pose_blend the normal layers into pose, then
+ * amx_pose_add each delta layer in order. */
+
+/* amx_pose_sample into delta, except that a bone value without a track is
+ * the identity delta (translation 0, rotation identity, scale 1), not the
+ * rest value. Same arguments as amx_pose_sample. */
+void amx_pose_sample_additive(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *delta);
+
+/* Adds delta on top of pose, per bone with b = weight * bone weight
+ * (bone_weights NULL: 1 for every bone; else bone_count finite values >= 0;
+ * weight finite; weight <= 0 or b == 0 leaves the bone unchanged):
+ *   t = t + b dt,  r = normalise(r slerp(identity, dq, b)),  s = s (1 + b (ds - 1)) per axis,
+ * in double, with the floating-point operations of the mixer's additive slots
+ * (bit-identical to amx_mixer_eval on the same base and delta values). Both
+ * poses have the same bone count. Never allocates. */
+void amx_pose_add(amx_pose *pose, const amx_pose *delta, float weight, const float *bone_weights);
+
 #ifdef __cplusplus
 }
 #endif

@@ -124,14 +124,15 @@ static amx__mixer_channel *find_channel(const amx_mixer *mixer, uint32_t channel
 static amx_result check_channel(const amx_mixer *mixer, const amx_channel_desc *desc, uint32_t *id,
                                 amx_value *rest)
 {
-    if (!desc->name || !desc->value || !desc->default_track)
+    if (!desc->name || !desc->value || !desc->default_track || (unsigned)desc->delta >= (unsigned)AMX_DELTA_OP_COUNT)
         return AMX_ERR_INVALID_ARGUMENT;
     if (!mixer->set)
         return AMX_ERR_NO_ANIMATION_SET;
     if (amx_animation_set_find_channel2(mixer->set, desc->prefix, desc->name, id) != AMX_OK)
         return AMX_ERR_NOT_FOUND;
     amx_type type = amx_animation_set_channel_type(mixer->set, *id);
-    if (desc->value->type != type || amx_track_get_type(desc->default_track) != type)
+    if (desc->value->type != type || amx_track_get_type(desc->default_track) != type ||
+        (desc->delta == AMX_DELTA_OP_MULTIPLY && type != AMX_TYPE_VEC3))
         return AMX_ERR_TYPE_MISMATCH;
     return amx_track_eval(desc->default_track, 0.0f, NULL, rest);
 }
@@ -152,6 +153,16 @@ static float template_weight_of(const amx_mixer *mixer, uint32_t slot, uint32_t 
         }
     }
     return 1.0f;
+}
+
+/* The channel's additive operation: the desc's, or the rule of additive.h on
+ * its full name (prefix + name, as the set spells it). */
+static amx_delta_op delta_op_of(const amx_mixer *mixer, const amx_channel_desc *desc, uint32_t id)
+{
+    if (desc->delta != AMX_DELTA_OP_AUTO)
+        return desc->delta;
+    return amx_delta_op_of(amx_animation_set_channel_name(mixer->set, id),
+                           amx_animation_set_channel_type(mixer->set, id));
 }
 
 amx_result amx_mixer_add_channel(amx_mixer *mixer, const amx_channel_desc *desc, uint32_t *out_id)
@@ -176,6 +187,8 @@ amx_result amx_mixer_add_channel(amx_mixer *mixer, const amx_channel_desc *desc,
         ch->flags |= AMX__CHANNEL_DETAIL;
     if (rest.type == AMX_TYPE_QUAT && mixer->quat_blend == AMX_QUAT_BLEND_WEIGHTED_SUM)
         ch->flags |= AMX__CHANNEL_QUAT_SUM;
+    if (delta_op_of(mixer, desc, id) == AMX_DELTA_OP_MULTIPLY)
+        ch->flags |= AMX__CHANNEL_MULTIPLY;
     mixer->lists_dirty = true;
     amx__mixer_write(ch, &rest);
     if (out_id)
@@ -234,6 +247,14 @@ bool amx_mixer_is_channel_lod_enabled(const amx_mixer *mixer, uint32_t channel)
 {
     const amx__mixer_channel *ch = find_channel(mixer, channel);
     return ch && (ch->flags & AMX__CHANNEL_LOD);
+}
+
+amx_delta_op amx_mixer_channel_delta_op(const amx_mixer *mixer, uint32_t channel)
+{
+    const amx__mixer_channel *ch = find_channel(mixer, channel);
+    if (!ch)
+        return AMX_DELTA_OP_AUTO;
+    return (ch->flags & AMX__CHANNEL_MULTIPLY) ? AMX_DELTA_OP_MULTIPLY : AMX_DELTA_OP_ADD;
 }
 
 /* ---- slots ---- */
@@ -297,6 +318,19 @@ amx_result amx_mixer_set_slot_weight(amx_mixer *mixer, uint32_t slot, float weig
         return AMX_ERR_NON_FINITE;
     mixer->slot_weight[slot] = weight;
     return AMX_OK;
+}
+
+amx_result amx_mixer_set_slot_additive(amx_mixer *mixer, uint32_t slot, bool additive)
+{
+    if (bad_slot(mixer, slot))
+        return mixer ? AMX_ERR_INDEX_RANGE : AMX_ERR_INVALID_ARGUMENT;
+    mixer->slot_additive[slot] = additive;
+    return AMX_OK;
+}
+
+bool amx_mixer_slot_additive(const amx_mixer *mixer, uint32_t slot)
+{
+    return !bad_slot(mixer, slot) && mixer->slot_additive[slot];
 }
 
 float amx_mixer_slot_time(const amx_mixer *mixer, uint32_t slot)

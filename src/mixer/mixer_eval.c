@@ -8,19 +8,27 @@
  *     acc = sum(b_k * align(q_k, acc)), result normalise(acc)
  * A lone contributor is written unchanged; no contributor writes the rest value;
  * AMX_MIXER_FILL_REST adds the rest value with weight 1 - S when S < 1.
+ * Additive slots are not in the above: their deltas are applied to its result,
+ * in slot order (additive_internal.h), before the one write.
  * Weights are combined in double so that no product or sum of finite floats
  * overflows. Nothing here allocates. */
 #include <math.h>
 
+#include "animation/additive_internal.h"
 #include "animation/animation_internal.h"
 #include "mixer/mixer_internal.h"
 
-/* The active slots of one evaluation (animation set, weight > 0), in index order. */
-typedef struct active_slots {
+/* Active slots of one kind (animation set, weight > 0), in index order. */
+typedef struct slot_list {
     uint32_t count;
     uint32_t slot[AMX_MIXER_SLOT_COUNT];
     float time[AMX_MIXER_SLOT_COUNT];
     double weight[AMX_MIXER_SLOT_COUNT];
+} slot_list;
+
+/* The active slots of one evaluation: normal ones (blended), additive ones (applied after). */
+typedef struct active_slots {
+    slot_list normal, additive;
 } active_slots;
 
 /* ---- used-channel lists ---- */
@@ -121,18 +129,24 @@ void amx__mixer_refresh(amx_mixer *mixer)
 
 /* ---- blending ---- */
 
+static void add_slot(slot_list *list, const amx_mixer *mixer, uint32_t s)
+{
+    list->slot[list->count] = s;
+    list->time[list->count] = mixer->slot_time[s];
+    list->weight[list->count] = (double)mixer->slot_weight[s];
+    list->count++;
+}
+
+/* Fills act; returns the number of active slots of both kinds. */
 static uint32_t collect_active_slots(const amx_mixer *mixer, active_slots *act)
 {
-    act->count = 0;
+    act->normal.count = act->additive.count = 0;
     for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
         if (mixer->slot_animation[s] < 0 || !(mixer->slot_weight[s] > 0.0f))
             continue;
-        act->slot[act->count] = s;
-        act->time[act->count] = mixer->slot_time[s];
-        act->weight[act->count] = (double)mixer->slot_weight[s];
-        act->count++;
+        add_slot(mixer->slot_additive[s] ? &act->additive : &act->normal, mixer, s);
     }
-    return act->count;
+    return act->normal.count + act->additive.count;
 }
 
 /* Value of the channel's track for slot s at time t (the rest value without a track). */
@@ -143,8 +157,8 @@ static void sample_slot(amx__mixer_channel *ch, uint32_t s, float t, amx_value *
         *out = ch->rest;
 }
 
-/* The seed's chained normalised blend through amx_value_blend. */
-static void blend_chain(amx__mixer_channel *ch, const active_slots *act, bool fill_rest)
+/* The seed's chained normalised blend through amx_value_blend, into *out. */
+static void blend_chain(amx__mixer_channel *ch, const slot_list *act, bool fill_rest, amx_value *out)
 {
     amx_value acc, sample;
     double sum = 0.0;
@@ -165,7 +179,7 @@ static void blend_chain(amx__mixer_channel *ch, const active_slots *act, bool fi
         acc = ch->rest;
     else if (fill_rest && sum < 1.0)
         (void)amx_value_blend(&acc, &ch->rest, (float)sum);
-    amx__mixer_write(ch, &acc);
+    *out = acc;
 }
 
 /* Running weighted quaternion sum, in double. */
@@ -206,8 +220,8 @@ static amx_quat quat_sum_result(const quat_sum *acc)
     return q;
 }
 
-/* Order-independent quaternion blend: normalised sum of hemisphere-aligned b * q. */
-static void blend_quat_sum(amx__mixer_channel *ch, const active_slots *act, bool fill_rest)
+/* Order-independent quaternion blend: normalised sum of hemisphere-aligned b * q, into *out. */
+static void blend_quat_sum(amx__mixer_channel *ch, const slot_list *act, bool fill_rest, amx_value *out)
 {
     quat_sum acc = {0.0, 0.0, 0.0, 0.0, 0.0, {0.0f, 0.0f, 0.0f, 1.0f}, 0u};
     amx_value sample;
@@ -220,23 +234,43 @@ static void blend_quat_sum(amx__mixer_channel *ch, const active_slots *act, bool
         quat_sum_add(&acc, sample.as.q, b);
     }
     if (acc.count == 0) {
-        amx__mixer_write(ch, &ch->rest);
+        *out = ch->rest;
         return;
     }
     if (fill_rest && acc.weight < 1.0)
         quat_sum_add(&acc, ch->rest.as.q, 1.0 - acc.weight);
-    amx_value out;
-    out.type = AMX_TYPE_QUAT;
-    out.as.q = acc.count == 1 ? acc.first : quat_sum_result(&acc);
-    amx__mixer_write(ch, &out);
+    out->type = AMX_TYPE_QUAT;
+    out->as.q = acc.count == 1 ? acc.first : quat_sum_result(&acc);
+}
+
+/* Applies the deltas of the additive slots to v, in slot order (additive.h):
+ * a slot without the channel's track, or with b == 0, adds nothing. */
+static void add_deltas(amx__mixer_channel *ch, const slot_list *act, amx_value *v)
+{
+    if (v->type == AMX_TYPE_BOOL || v->type == AMX_TYPE_STRING)
+        return;
+    amx_delta_op op = (ch->flags & AMX__CHANNEL_MULTIPLY) ? AMX_DELTA_OP_MULTIPLY : AMX_DELTA_OP_ADD;
+    for (uint32_t i = 0; i < act->count; i++) {
+        uint32_t s = act->slot[i];
+        double b = (double)ch->weights[s] * act->weight[i];
+        amx_value delta;
+        if (b == 0.0 || !ch->tracks[s] ||
+            amx_track_eval(ch->tracks[s], act->time[i], &ch->cursors[s], &delta) != AMX_OK)
+            continue;
+        amx__additive_apply(v, &delta, op, b);
+    }
 }
 
 static void blend_channel(amx__mixer_channel *ch, const active_slots *act, bool fill_rest)
 {
+    amx_value v;
     if (ch->flags & AMX__CHANNEL_QUAT_SUM)
-        blend_quat_sum(ch, act, fill_rest);
+        blend_quat_sum(ch, &act->normal, fill_rest, &v);
     else
-        blend_chain(ch, act, fill_rest);
+        blend_chain(ch, &act->normal, fill_rest, &v);
+    if (act->additive.count > 0)
+        add_deltas(ch, &act->additive, &v);
+    amx__mixer_write(ch, &v);
 }
 
 static void eval_ids(amx_mixer *mixer, const uint32_t *ids, size_t count, const active_slots *act)

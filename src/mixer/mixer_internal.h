@@ -22,7 +22,8 @@ enum {
     AMX__CHANNEL_ENABLED = 1u << 2,  /* user enable flag */
     AMX__CHANNEL_LOD = 1u << 3,      /* LOD enable flag */
     AMX__CHANNEL_LISTED = 1u << 4,   /* in a used-channel list */
-    AMX__CHANNEL_QUAT_SUM = 1u << 5  /* quaternion blended as a normalised weighted sum */
+    AMX__CHANNEL_QUAT_SUM = 1u << 5, /* quaternion blended as a normalised weighted sum */
+    AMX__CHANNEL_MULTIPLY = 1u << 6  /* additive slots multiply (scale ratios); else they add */
 };
 
 /* What a slot's channel weights hold, so that re-applying the same template or
@@ -65,6 +66,7 @@ struct amx_mixer {
     int32_t slot_template[AMX_MIXER_SLOT_COUNT];  /* template applied last, -1 none */
     bool slot_template_invert[AMX_MIXER_SLOT_COUNT];
     uint8_t slot_weights_state[AMX_MIXER_SLOT_COUNT]; /* AMX__WEIGHTS_* */
+    bool slot_additive[AMX_MIXER_SLOT_COUNT];    /* applied after the normal blend (additive.h) */
     bool lists_dirty;                            /* slot animations or channels changed */
     bool to_eval_dirty;                          /* enable flags changed */
     bool has_detail_frame;

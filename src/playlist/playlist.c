@@ -23,6 +23,7 @@ void amx__playlist_slot_reset(amx_playlist_slot *slot)
     slot->wrap = AMX_WRAP_MODE_CLAMP;
     slot->sync_group = -1;
     slot->release = false;
+    slot->additive = false;
 }
 
 void amx_playlist_clear(amx_playlist *pl)
@@ -201,6 +202,16 @@ amx_result amx_playlist_set_sync_group(amx_playlist *pl, uint32_t slot, int32_t 
     if (group < -1 || group >= (int32_t)AMX_MIXER_SLOT_COUNT)
         return AMX_ERR_INVALID_ARGUMENT;
     s->sync_group = group;
+    return AMX_OK;
+}
+
+amx_result amx_playlist_set_additive(amx_playlist *pl, uint32_t slot, bool additive)
+{
+    amx_result r;
+    amx_playlist_slot *s = slot_at(pl, slot, &r);
+    if (!s)
+        return r;
+    s->additive = additive;
     return AMX_OK;
 }
 

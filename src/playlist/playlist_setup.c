@@ -43,12 +43,14 @@ static bool disabled_now(const amx_playlist_slot *slot, float begin, float end, 
 }
 
 /* synced_time: the slot's sync-group time, or NULL when it is in no group. A
- * slot that cannot be set up (index outside the set) is emptied. */
+ * slot that cannot be set up (index outside the set) is emptied. The additive
+ * flag is copied whatever the slot holds. */
 static amx_result setup_slot(const amx_playlist *pl, amx_mixer *mixer, uint32_t s, double global_time,
                              const float *synced_time, float weight)
 {
     const amx_playlist_slot *slot = &pl->slots[s];
     float begin, end;
+    (void)amx_mixer_set_slot_additive(mixer, s, slot->additive);
     if (slot->animation < 0)
         return amx_mixer_empty_slot(mixer, s);
     if (!amx__playlist_anim_range(pl, slot->animation, &begin, &end)) {

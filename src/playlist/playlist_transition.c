@@ -1,23 +1,28 @@
 /* Transitions (temporal blend): one slot fades in from 0 to 1 while every
- * other playing slot fades linearly from its current weight to 0. Weights at
+ * other playing normal slot fades linearly from its current weight to 0
+ * (additive slots are layers on top: they keep playing). Weights at
  * the start are those of that moment, so a transition started during another
  * one is continuous. */
 #include <math.h>
 
 #include "playlist/playlist_internal.h"
 
-/* The first free slot, else the one of lowest current weight (first on ties). */
+/* The first free slot, else the one of lowest current weight (first on
+ * ties), preferring normal slots to additive ones (layers stay playing). */
 static uint32_t choose_slot(const amx_playlist *pl, double global_time)
 {
     uint32_t best = 0;
     float best_weight = INFINITY;
+    bool best_additive = true;
     for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
         if (pl->slots[s].animation < 0)
             return s;
+        bool additive = pl->slots[s].additive;
         float w = amx_playlist_weight(pl, s, global_time);
-        if (w < best_weight) {
+        if ((best_additive && !additive) || (additive == best_additive && w < best_weight)) {
             best = s;
             best_weight = w;
+            best_additive = additive;
         }
     }
     return best;
@@ -76,7 +81,7 @@ amx_result amx_playlist_transition(amx_playlist *pl, uint32_t animation, double 
     double end_time = global_time + (double)duration;
     bool cut = duration == 0.0f;
     for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
-        if (s != target && pl->slots[s].animation >= 0)
+        if (s != target && pl->slots[s].animation >= 0 && !pl->slots[s].additive)
             fade_out(&pl->slots[s], amx_playlist_weight(pl, s, global_time), global_time, end_time, cut);
     }
     fade_in(&pl->slots[target], animation, global_time, end_time, cut, wrap);

@@ -202,6 +202,7 @@ amx_result amx_animatable_register(amx_animatable *a, amx_mixer *mixer, const ch
         channel.owner = a;
         channel.value_index = i;
         channel.detail = detail;
+        channel.delta = AMX_DELTA_OP_AUTO; /* additive slots: "<prefix>scale" multiplies (additive.h) */
         uint32_t id = 0;
         amx_result r = amx_mixer_add_channel(mixer, &channel, &id);
         if (r == AMX_ERR_NOT_FOUND)

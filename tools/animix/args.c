@@ -40,6 +40,9 @@ static const option_info option_table[CLI_OPT_COUNT] = {
     [CLI_OPT_UPPER] = {"upper", 0, true, false},
     [CLI_OPT_SAVE] = {"save", 0, true, false},
     [CLI_OPT_REPEAT] = {"repeat", 0, true, false},
+    [CLI_OPT_REFERENCE] = {"reference", 0, true, false},
+    [CLI_OPT_REFERENCE_TIME] = {"reference-time", 0, true, false},
+    [CLI_OPT_REFERENCE_ANIM] = {"reference-anim", 0, true, false},
 };
 
 /* ---- numbers ---- */
@@ -211,6 +214,9 @@ static int store_option(const char *command, cli_opt_id id, const char *value, c
     case CLI_OPT_UP: o->up = value; return CLI_EXIT_OK;
     case CLI_OPT_UPPER: o->upper = value; return CLI_EXIT_OK;
     case CLI_OPT_SAVE: o->save = value; return CLI_EXIT_OK;
+    case CLI_OPT_REFERENCE: o->reference = value; return CLI_EXIT_OK;
+    case CLI_OPT_REFERENCE_ANIM: o->reference_anim = value; return CLI_EXIT_OK;
+    case CLI_OPT_REFERENCE_TIME: return parse_double(command, "reference-time", value, &o->reference_time);
     case CLI_OPT_AT: return parse_time_list(command, value, &o->times);
     case CLI_OPT_CHANNEL:
     case CLI_OPT_SLOT:

@@ -39,6 +39,9 @@ typedef enum cli_opt_id {
     CLI_OPT_UPPER,
     CLI_OPT_SAVE,
     CLI_OPT_REPEAT,
+    CLI_OPT_REFERENCE,
+    CLI_OPT_REFERENCE_TIME,
+    CLI_OPT_REFERENCE_ANIM,
     CLI_OPT_COUNT
 } cli_opt_id;
 
@@ -75,6 +78,8 @@ typedef struct cli_opts {
     uint32_t target_count;
     char *target_text[CLI_MAX_MASKS];       /* owned copies behind targets[].name */
     uint32_t frames, characters, threads, repeat;
+    const char *reference, *reference_anim; /* animix additive: --reference FILE, --reference-anim NAME */
+    double reference_time;                  /* --reference-time (seen[CLI_OPT_REFERENCE_TIME]) */
     const char *positional[CLI_MAX_POSITIONAL];
     uint32_t positional_count;
 } cli_opts;
