@@ -66,8 +66,9 @@ BENCH_FLAGS ?=
 .PHONY: bench
 bench: deps
 	@cmake -S . -B $(BENCH_BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
-	@cmake --build $(BENCH_BUILD) -j $(JOBS) --target bench_anim bench_load bench_ik
+	@cmake --build $(BENCH_BUILD) -j $(JOBS) --target bench_anim bench_load bench_ik bench_compress
 	@uptime
 	@$(BENCH_BUILD)/bench/bench_anim $(BENCH_FLAGS)
 	@$(BENCH_BUILD)/bench/bench_load --runs 11
 	@$(BENCH_BUILD)/bench/bench_ik
+	@$(BENCH_BUILD)/bench/bench_compress

@@ -19,3 +19,11 @@ target_link_libraries(bench_anim PRIVATE animix_io animix Threads::Threads m)
 target_include_directories(bench_anim PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/base)
 target_compile_definitions(bench_anim PRIVATE AMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(bench_anim PRIVATE ${AMX_C_WARNINGS})
+
+#   bench/bench_compress [--runs 11] [--frames 2000] [--only SUBSTRING] [--rate HZ] [--mm 0.1] [--deg 0.01]
+#   (compressed clips on ../shared/data and the size workload; results in docs/performance.md)
+add_executable(bench_compress bench_compress.c)
+target_link_libraries(bench_compress PRIVATE animix_io animix m)
+target_include_directories(bench_compress PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/base)
+target_compile_definitions(bench_compress PRIVATE AMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bench_compress PRIVATE ${AMX_C_WARNINGS})

@@ -657,6 +657,92 @@ TEST(faults_total)
     CHECK(total_points > 0);
 }
 
+/* ---- compressed clips (compress.h) ---- */
+
+static amx_compressed_clip *fault_clip; /* the clip a context is created for */
+
+static void setup_skeleton_anims(fault_env *env)
+{
+    make_skeleton(env);
+    make_anims(env);
+}
+
+static amx_result run_compress(fault_env *env)
+{
+    amx_compress_report report;
+    env->takes_err = true;
+    return amx_compressed_clip_create(env->skeleton, env->anims[env->index], NULL, NULL, A(env),
+                                      (amx_compressed_clip **)&env->out, &report, &env->err);
+}
+
+static void release_compressed(fault_env *env) { amx_compressed_clip_free((amx_compressed_clip *)env->out); }
+
+static void setup_compressed(fault_env *env)
+{
+    setup_skeleton_anims(env);
+    CHECK_RESULT(amx_compressed_clip_create(env->skeleton, env->anims[0], NULL, NULL, A(env), &fault_clip, NULL,
+                                            NULL),
+                 AMX_OK);
+}
+
+static amx_result run_context(fault_env *env)
+{
+    return amx_compressed_context_create(fault_clip, A(env), (amx_compressed_context **)&env->out);
+}
+
+static void release_context(fault_env *env) { amx_compressed_context_free((amx_compressed_context *)env->out); }
+
+static void free_compressed(fault_env *env)
+{
+    amx_compressed_clip_free(fault_clip);
+    fault_clip = NULL;
+    free_all(env);
+}
+
+static amx_result run_compressed_save(fault_env *env)
+{
+    env->takes_err = true;
+    return amx_compressed_clip_save(fault_clip, A(env), &env->buffer, &env->err);
+}
+
+/* The bytes of a saved clip (setup: the clip saved with the C library's allocator). */
+static amx_buffer fault_clip_bytes;
+
+static void setup_compressed_bytes(fault_env *env)
+{
+    setup_compressed(env);
+    CHECK_RESULT(amx_compressed_clip_save(fault_clip, NULL, &fault_clip_bytes, NULL), AMX_OK);
+}
+
+static amx_result run_compressed_load(fault_env *env)
+{
+    env->takes_err = true;
+    return amx_compressed_clip_load(fault_clip_bytes.data, fault_clip_bytes.size, env->skeleton, A(env),
+                                    (amx_compressed_clip **)&env->out, &env->err);
+}
+
+static void free_compressed_bytes(fault_env *env)
+{
+    amx_buffer_free(&fault_clip_bytes);
+    free_compressed(env);
+}
+
+TEST(faults_compress)
+{
+    static const fault_case cases[] = {
+        {"compressed_clip_save", setup_compressed, run_compressed_save, buffer_untouched, release_buffer,
+         free_compressed, 0},
+        {"compressed_clip_load", setup_compressed_bytes, run_compressed_load, NULL, release_compressed,
+         free_compressed_bytes, 0},
+        {"compressed_clip_create walk (curves, report)", setup_skeleton_anims, run_compress, NULL,
+         release_compressed, free_all, 0},
+        {"compressed_clip_create run (loops)", setup_skeleton_anims, run_compress, NULL, release_compressed,
+         free_all, 1},
+        {"compressed_context_create", setup_compressed, run_context, NULL, release_context, free_compressed, 0},
+    };
+    run_cases(cases, sizeof cases / sizeof cases[0], true);
+}
+
 TEST_MAIN(TEST_ENTRY(faults_track_create), TEST_ENTRY(faults_animations_templates_sets),
           TEST_ENTRY(faults_skeletons_mixers_assets), TEST_ENTRY(faults_writers), TEST_ENTRY(faults_loaders),
-          TEST_ENTRY(faults_total))
+          TEST_ENTRY(faults_compress), TEST_ENTRY(faults_total))

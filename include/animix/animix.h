@@ -38,5 +38,6 @@
 #include "markers.h"
 #include "pose.h"
 #include "additive.h"
+#include "compress.h"
 
 #endif /* AMX_ANIMIX_H */

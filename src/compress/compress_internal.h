@@ -1,0 +1,300 @@
+/* Internal layout of compressed clips (compress.h), shared by the builder,
+ * the sampler and the error measure. Not installed.
+ *
+ * A clip is one block carved in this order: the struct, the animated channel
+ * descriptors (rotations first), the reference rotations (one per rotation
+ * channel), the constant channels, the time table (irregular grids only), the
+ * rest list, the key frame numbers, the bit stream (+ 8 bytes of padding, so
+ * a field is read with one unaligned 64-bit load). Channel index 3 b + c is
+ * bone b's position (c = 0), rotation (1) or scale (2). */
+#ifndef AMX_COMPRESS_INTERNAL_H
+#define AMX_COMPRESS_INTERNAL_H
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "animix/compress.h"
+#include "internal.h"
+
+enum { AMX__CC_POS = 0, AMX__CC_ROT = 1, AMX__CC_SCALE = 2 };
+/* Encoding of an animated channel. */
+enum {
+    AMX__CM_QUANT = 0, /* vectors: 3 quantised components; rotations: relative x, y, z quantised */
+    AMX__CM_RAW = 1    /* float bits (vectors 3, rotations 4 absolute components) */
+};
+#define AMX__C_MAX_BITS 24u /* widest quantised component (codes exact in float) */
+#define AMX__C_RAW_BITS 32u
+#define AMX__C_PADDING 8u
+
+/* An animated channel: key_count >= 2 keys at frames key_frames[first_key ..]
+ * (dense: key k at frame k, every frame kept), the first at frame 0 and the
+ * last at frame F - 1. */
+typedef struct amx__cchannel {
+    float min[3];        /* component minimum (QUANT) */
+    float step[3];       /* extent / (2^bits - 1), 0 for 0 bits */
+    uint32_t bit_offset; /* of key 0 in the stream */
+    uint32_t first_key;  /* in key_frames */
+    uint32_t key_count;
+    uint16_t bone;
+    uint8_t channel;     /* AMX__CC_* */
+    uint8_t mode;        /* AMX__CM_* */
+    uint8_t bits[4];     /* per component */
+    uint8_t key_bits;    /* sum of bits */
+    uint8_t components;  /* 3, or 4 for raw rotations */
+    uint8_t dense;       /* 1: every frame is a key (no frame numbers) */
+    uint8_t pad_;
+} amx__cchannel;
+
+typedef struct amx__cconst {
+    float v[4];          /* vec3 in v[0..2], quat x y z w */
+    uint32_t channel;    /* 3 b + c */
+} amx__cconst;
+
+struct amx_compressed_clip {
+    amx_allocator allocator;
+    size_t size;                 /* the block */
+    const amx_skeleton *skeleton;
+    uint32_t bone_count;
+    uint32_t frame_count;
+    float begin, end;
+    double delta;                /* seconds per frame (uniform grid), 0 with a time table */
+    bool loops;
+    uint32_t channel_count, rot_count; /* animated; rotations are [0, rot_count) */
+    uint32_t const_count, rest_count, raw_count;
+    uint64_t source_keys, stored_keys;
+    const amx__cchannel *channels;
+    const amx_quat *refs;        /* [rot_count] */
+    const amx__cconst *consts;
+    const float *times;          /* [frame_count] or NULL (uniform) */
+    uint32_t rest_counts[3];     /* REST channels of each kind */
+    const uint16_t *rests;       /* [rest_count] bones: positions, then rotations, then scales */
+    const uint16_t *key_frames;
+    const unsigned char *stream;
+    size_t stream_bytes;         /* padding included */
+};
+
+/* Decoded segment of one channel (a context entry). */
+typedef struct amx__cslot {
+    float ta, tb;   /* key times; tb = INFINITY after the last key (hold) */
+    float inv;      /* 1 / (tb - ta), 0 for a hold */
+    uint32_t key;   /* index of key a; UINT32_MAX: empty */
+    float a[4], b[4]; /* decoded keys (rotations absolute, b in a's hemisphere) */
+} amx__cslot;
+
+struct amx_compressed_context {
+    amx_allocator allocator;
+    size_t size;
+    const amx_compressed_clip *clip;
+    amx__cslot *slots; /* [clip->channel_count] */
+};
+
+/* Time of frame f (the builder and the sampler use this one formula). */
+static inline float amx__cframe_time(const amx_compressed_clip *c, uint32_t f)
+{
+    return c->times ? c->times[f] : (float)((double)c->begin + (double)f * c->delta);
+}
+
+/* Frame of key k of channel ch. */
+static inline uint32_t amx__ckey_frame(const amx_compressed_clip *c, const amx__cchannel *ch, uint32_t k)
+{
+    return ch->dense ? k : c->key_frames[ch->first_key + k];
+}
+
+/* Little-endian 64-bit load of 8 bytes. */
+static inline uint64_t amx__cload64(const unsigned char *p)
+{
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    uint64_t v;
+    memcpy(&v, p, sizeof v);
+    return v;
+#else
+    uint64_t v = 0;
+    for (int i = 7; i >= 0; i--)
+        v = (v << 8) | p[i];
+    return v;
+#endif
+}
+
+/* width (<= 32) bits at bit position pos of the stream. */
+static inline uint32_t amx__cread_bits(const unsigned char *stream, uint64_t pos, unsigned width)
+{
+    uint64_t w = amx__cload64(stream + (pos >> 3)) >> (pos & 7u);
+    return (uint32_t)(w & ((UINT64_C(1) << width) - 1u));
+}
+
+/* r = a b (Hamilton product, float). */
+static inline amx_quat amx__cquat_mul(amx_quat a, amx_quat b)
+{
+    amx_quat r = {a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y, a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+                  a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w, a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z};
+    return r;
+}
+
+/* The value of a key from its component codes (rotations: ref is the
+ * channel's reference rotation): v[4], vectors with v[3] = 0. */
+static inline void amx__cdecode_codes(const amx__cchannel *ch, amx_quat ref, const uint32_t *codes, float *v)
+{
+    float comp[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    if (ch->mode == AMX__CM_RAW)
+        memcpy(comp, codes, ch->components * sizeof comp[0]);
+    else
+        for (unsigned j = 0; j < 3; j++)
+            comp[j] = ch->min[j] + (float)codes[j] * ch->step[j];
+    if (ch->channel == AMX__CC_ROT && ch->mode == AMX__CM_QUANT) {
+        float n2 = comp[0] * comp[0] + comp[1] * comp[1] + comp[2] * comp[2];
+        amx_quat r = {comp[0], comp[1], comp[2], n2 < 1.0f ? sqrtf(1.0f - n2) : 0.0f};
+        amx_quat q = amx__cquat_mul(ref, r);
+        float len2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+        float inv = len2 > 0.0f ? 1.0f / sqrtf(len2) : 0.0f;
+        comp[0] = q.x * inv, comp[1] = q.y * inv, comp[2] = q.z * inv, comp[3] = q.w * inv;
+    }
+    memcpy(v, comp, sizeof comp);
+}
+
+/* Key k of animated channel i, read from the stream and decoded into v[4]. */
+static inline void amx__cdecode(const amx_compressed_clip *c, uint32_t i, uint32_t k, float *v)
+{
+    const amx__cchannel *ch = &c->channels[i];
+    uint64_t pos = (uint64_t)ch->bit_offset + (uint64_t)k * ch->key_bits;
+    uint32_t codes[4] = {0, 0, 0, 0};
+    for (unsigned j = 0; j < ch->components; j++) {
+        codes[j] = amx__cread_bits(c->stream, pos, ch->bits[j]);
+        pos += ch->bits[j];
+    }
+    amx_quat identity = {0.0f, 0.0f, 0.0f, 1.0f};
+    amx__cdecode_codes(ch, i < c->rot_count ? c->refs[i] : identity, codes, v);
+}
+
+/* Interpolation parameter of t in a segment starting at ta with inv = 1 / (tb - ta). */
+static inline float amx__cparam(float t, float ta, float inv)
+{
+    float s = (t - ta) * inv;
+    return s <= 0.0f ? 0.0f : s >= 1.0f ? 1.0f : s;
+}
+
+/* Rotation interpolation of compressed clips: amx_pose_slerp's formula
+ * (src/pose/pose_internal.h), inline. For unit a, b with d = dot(a, b),
+ * e = 1 - |d|: when |d| >= AMX__C_NLERP_DOT (keys up to 36 degrees apart)
+ *   t' = t + t (t - 1/2) (t - 1) e (2/3 + 0.19 e),
+ *   q = normalise((1 - t') a + sign(d) t' b)     (within 2e-6 rad of slerp),
+ * else a float slerp. The builder never joins two rotation keys farther
+ * apart than that, so only source keys that far apart take the slow path. */
+#define AMX__C_NLERP_DOT 0.95f
+static inline amx_quat amx__cslerp(const float *a, const float *b, float t)
+{
+    float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3], ad = fabsf(d), ka, kb;
+    if (ad >= AMX__C_NLERP_DOT) {
+        float e = 1.0f - ad, c = t * (t - 0.5f) * (t - 1.0f);
+        float tc = t + c * (e * (0.6666667f + 0.19f * e));
+        ka = 1.0f - tc, kb = tc;
+    } else {
+        float theta = acosf(ad), inv = 1.0f / sinf(theta);
+        ka = sinf((1.0f - t) * theta) * inv, kb = sinf(t * theta) * inv;
+    }
+    if (d < 0.0f)
+        kb = -kb;
+    float x = ka * a[0] + kb * b[0], y = ka * a[1] + kb * b[1], z = ka * a[2] + kb * b[2], w = ka * a[3] + kb * b[3];
+    float n2 = x * x + y * y + z * z + w * w;
+    float inv = n2 > 0.0f ? 1.0f / sqrtf(n2) : 0.0f;
+    amx_quat q = {x * inv, y * inv, z * inv, w * inv};
+    return q;
+}
+
+/* The interpolation of the sampler between decoded keys a and b at s in
+ * [0, 1] (rotations: amx__cslerp, a itself at s = 0; vectors: a + (b - a) s). */
+static inline void amx__cinterp(uint8_t channel, const float *a, const float *b, float s, float *out)
+{
+    if (channel == AMX__CC_ROT) {
+        amx_quat q = {a[0], a[1], a[2], a[3]};
+        if (s != 0.0f)
+            q = amx__cslerp(a, b, s);
+        out[0] = q.x, out[1] = q.y, out[2] = q.z, out[3] = q.w;
+        return;
+    }
+    for (int j = 0; j < 3; j++)
+        out[j] = a[j] + (b[j] - a[j]) * s;
+    out[3] = 0.0f;
+}
+
+/* ---- the block ---- */
+
+/* Offsets of a clip's arrays in its block (after the struct) and its size. */
+typedef struct amx__clayout {
+    size_t channels, refs, consts, times, rests, frames, stream, size;
+} amx__clayout;
+
+/* Layout for the given counts (times: frames of a time table, 0 for a
+ * uniform grid; listed: keys with a frame number); false on overflow. */
+bool amx__clayout_compute(uint32_t channels, uint32_t rots, uint32_t consts, uint32_t times, uint32_t rests,
+                          uint64_t listed, size_t stream_bytes, amx__clayout *out);
+/* Writable views of a block's arrays (for the builder and the loader). */
+typedef struct amx__cblock {
+    amx__cchannel *channels;
+    amx_quat *refs;
+    amx__cconst *consts;
+    float *times;          /* NULL for a uniform grid */
+    uint16_t *rests, *frames;
+    unsigned char *stream;
+} amx__cblock;
+
+/* Points the clip's arrays (and *out) into its block, which starts with the
+ * clip; table: the clip has a time table. */
+void amx__clayout_apply(amx_compressed_clip *clip, const amx__clayout *l, bool table, amx__cblock *out);
+
+/* CRC-32 of the skeleton's bone names and parents (a clip's binding). */
+uint32_t amx__cskeleton_fingerprint(const amx_skeleton *s);
+
+/* ---- double-precision model space (compress_error.c), for the build and the report ---- */
+
+/* Model-space frame of a joint: 3x4 matrix (column-major, as amx_mat34) and
+ * the product of local rotations. */
+typedef struct amx__cmodel {
+    double m[12];
+    double q[4]; /* x y z w */
+} amx__cmodel;
+
+/* Local values of one bone. */
+typedef struct amx__clocal {
+    amx_vec3 pos;
+    amx_quat rot;
+    amx_vec3 scale;
+} amx__clocal;
+
+/* Bone b's model frame from its local values, its parent's model frame
+ * (NULL for a root) and its parent's local scale (used when the bone does
+ * not inherit scale). skeleton.h's formulas in double. */
+void amx__cmodel_compute(const amx_bone_desc *bone, const amx__clocal *local, const amx__cmodel *parent,
+                         const amx_vec3 *parent_scale, amx__cmodel *out);
+
+/* Errors of a model frame against the reference: origin distance, largest tip
+ * distance (tips at d along the normalised axes) and rotation angle (rad). */
+typedef struct amx__cerror {
+    double origin, tip, angle;
+} amx__cerror;
+void amx__cmodel_error(const amx__cmodel *ref, const amx__cmodel *got, double tip_distance, amx__cerror *out);
+
+/* Angle (radians) between two unit quaternions as rotations. */
+double amx__cquat_angle(const double *a, const double *b);
+
+/* Resolved options: defaults applied, lengths in model units, angles in radians. */
+typedef struct amx__coptions {
+    double units_per_mm;
+    double tol_pos, tol_rot, tip;
+    double sample_rate; /* 0: automatic */
+    bool no_reduction;
+} amx__coptions;
+
+/* Checks and resolves options (NULL = defaults). */
+amx_result amx__coptions_resolve(const amx_compress_options *o, amx__coptions *out, amx_error *err);
+
+/* Bone b, channel c's track of the animation (NULL when absent). AMX_ERR_LIMIT
+ * (name too long), AMX_ERR_TYPE_MISMATCH. */
+amx_result amx__cfind_track(const amx_skeleton *s, const amx_animation *a, const char *prefix, uint32_t b, int c,
+                            const amx_track **out, amx_error *err);
+
+/* Source value of a bound channel at time t (rest when track is NULL or fails). */
+void amx__csource_value(const amx_bone_desc *bone, int c, const amx_track *track, float t, float *v);
+
+#endif /* AMX_COMPRESS_INTERNAL_H */

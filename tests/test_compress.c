@@ -1,0 +1,970 @@
+/* Compressed clips (compress.h): the stated quantisation bounds, the
+ * tolerances on synthetic and real data measured independently (float pose
+ * path: amx_pose_sample_reference and amx_pose_to_model_scalar, not the
+ * builder's double code), exact constant and rest channels, the chain
+ * criterion of keyframe reduction, forward / backward / random sampling
+ * giving identical poses, loops, grids, bad options and allocation failures. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "animix/animix.h"
+#include "animix/assimp.h"
+#include "animix/bvh.h"
+#include "animix/compress.h"
+#include "animix/gltf.h"
+#include "compress/compress_internal.h"
+#include "harness.h"
+#include "io/binary_internal.h"
+
+#define PI_F 3.14159265f
+#define DEG_PER_RAD 57.29577951308232
+/* Slack of the float measure (float model matrices) against the builder's double one. */
+#define SLACK_MM 0.003
+#define SLACK_DEG 1e-4
+
+/* ---- an independent measure ---- */
+
+typedef struct measured {
+    double mm, deg;
+} measured;
+
+/* q / |q| in double. */
+static void unit_d(amx_quat q, double *out)
+{
+    double v[4] = {(double)q.x, (double)q.y, (double)q.z, (double)q.w};
+    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
+    for (int k = 0; k < 4; k++)
+        out[k] = v[k] / n;
+}
+
+static void model_rotations(const amx_skeleton *s, const amx_pose *p, double (*q)[4])
+{
+    for (uint32_t b = 0; b < p->bone_count; b++) {
+        double l[4];
+        unit_d(p->rotations[b], l);
+        int32_t parent = amx_skeleton_bone_parent(s, b);
+        if (parent < 0) {
+            memcpy(q[b], l, sizeof l);
+            continue;
+        }
+        const double *a = q[parent];
+        q[b][0] = a[3] * l[0] + a[0] * l[3] + a[1] * l[2] - a[2] * l[1];
+        q[b][1] = a[3] * l[1] - a[0] * l[2] + a[1] * l[3] + a[2] * l[0];
+        q[b][2] = a[3] * l[2] + a[0] * l[1] - a[1] * l[0] + a[2] * l[3];
+        q[b][3] = a[3] * l[3] - a[0] * l[0] - a[1] * l[1] - a[2] * l[2];
+    }
+}
+
+/* Rotation angle between unit quaternions a and b: 2 atan2(|v|, |w|) of conj(a) b
+ * (well conditioned at small angles, unlike acos of the dot product). */
+static double angle_between(const double *a, const double *b)
+{
+    double x = a[3] * b[0] - a[0] * b[3] - a[1] * b[2] + a[2] * b[1];
+    double y = a[3] * b[1] + a[0] * b[2] - a[1] * b[3] - a[2] * b[0];
+    double z = a[3] * b[2] - a[0] * b[1] + a[1] * b[0] - a[2] * b[3];
+    double w = a[3] * b[3] + a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    return 2.0 * atan2(sqrt(x * x + y * y + z * z), fabs(w));
+}
+
+static double quat_angle(amx_quat a, amx_quat b)
+{
+    double da[4], db[4];
+    unit_d(a, da), unit_d(b, db);
+    return angle_between(da, db);
+}
+
+/* Largest error (mm at origins and at tips tip_units away along the
+ * normalised model axes, degrees of model rotation) at `count` times. */
+static measured measure(const amx_skeleton *s, const amx_animation *a, const amx_compressed_clip *c,
+                        double units_per_mm, double tip_units, const float *times, uint32_t count)
+{
+    measured m = {0.0, 0.0};
+    uint32_t n = amx_skeleton_bone_count(s);
+    amx_pose_clip *pc = NULL;
+    amx_pose *ref = NULL, *got = NULL;
+    CHECK_RESULT(amx_pose_clip_create(s, a, NULL, NULL, &pc, NULL), AMX_OK);
+    CHECK_RESULT(amx_pose_create(n, s, NULL, &ref), AMX_OK);
+    CHECK_RESULT(amx_pose_create(n, s, NULL, &got), AMX_OK);
+    amx_mat34 *mr = (amx_mat34 *)calloc(2u * n, sizeof *mr), *mg = mr + n;
+    double(*qr)[4] = (double(*)[4])calloc(2u * n, sizeof *qr), (*qg)[4] = qr + n;
+    for (uint32_t i = 0; i < count; i++) {
+        amx_pose_sample_reference(pc, times[i], ref);
+        amx_compressed_clip_sample(c, times[i], NULL, got);
+        amx_pose_to_model_scalar(s, ref, mr);
+        amx_pose_to_model_scalar(s, got, mg);
+        model_rotations(s, ref, qr);
+        model_rotations(s, got, qg);
+        for (uint32_t b = 0; b < n; b++) {
+            double worst = 0.0;
+            for (int k = -1; k < 3; k++) {
+                double e2 = 0.0;
+                for (int r = 0; r < 3; r++) {
+                    double pr = (double)mr[b].m[9 + r], pg = (double)mg[b].m[9 + r];
+                    if (k >= 0) {
+                        const float *cr = &mr[b].m[3 * k], *cg = &mg[b].m[3 * k];
+                        double nr = sqrt((double)(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]));
+                        double ng = sqrt((double)(cg[0] * cg[0] + cg[1] * cg[1] + cg[2] * cg[2]));
+                        pr += tip_units * (double)cr[r] / nr, pg += tip_units * (double)cg[r] / ng;
+                    }
+                    e2 += (pr - pg) * (pr - pg);
+                }
+                worst = sqrt(e2) > worst ? sqrt(e2) : worst;
+            }
+            double mm = worst / units_per_mm, deg = angle_between(qr[b], qg[b]) * DEG_PER_RAD;
+            m.mm = mm > m.mm ? mm : m.mm;
+            m.deg = deg > m.deg ? deg : m.deg;
+        }
+    }
+    free(mr), free(qr);
+    amx_pose_free(ref), amx_pose_free(got);
+    amx_pose_clip_free(pc);
+    return m;
+}
+
+/* Every frame time of the clip and `between` points between consecutive frames. */
+static float *clip_times(const amx_compressed_clip *c, uint32_t between, uint32_t *count)
+{
+    uint32_t last = c->frame_count - 1u, n = 0;
+    float *t = (float *)malloc(((size_t)last * (between + 1u) + 1u) * sizeof *t);
+    for (uint32_t f = 0; f <= last; f++) {
+        float t0 = amx__cframe_time(c, f), t1 = f < last ? amx__cframe_time(c, f + 1u) : t0;
+        for (uint32_t i = 0; i <= (f < last ? between : 0u); i++)
+            t[n++] = (float)((double)t0 + ((double)t1 - (double)t0) * (double)i / (double)(between + 1u));
+    }
+    *count = n;
+    return t;
+}
+
+/* ---- a synthetic rig: a 6-bone chain plus a branch, metres ---- */
+
+enum { RIG_BONES = 8, RIG_KEYS = 61 };
+
+static amx_skeleton *rig_skeleton(void)
+{
+    amx_bone_desc bones[RIG_BONES];
+    char names[RIG_BONES][8];
+    memset(bones, 0, sizeof bones);
+    for (unsigned b = 0; b < RIG_BONES; b++) {
+        snprintf(names[b], sizeof names[b], "b%u", b);
+        bones[b].name = names[b];
+        bones[b].parent = b == 0 ? -1 : b == 6 ? 2 : (int32_t)b - 1;
+        bones[b].pos = b == 0 ? amx_vec3_make(0.0f, 1.0f, 0.0f) : amx_vec3_make(0.0f, 0.3f, 0.02f);
+        bones[b].rot = amx_quat_from_angle_axis(amx_vec3_make(1, 0, 0), 0.05f * (float)b);
+    }
+    bones[4].pivot = amx_vec3_make(0.02f, 0.01f, 0.0f);
+    bones[5].no_inherit_scale = true;
+    amx_skeleton *s = NULL;
+    CHECK_RESULT(amx_skeleton_create(bones, RIG_BONES, NULL, &s, NULL), AMX_OK);
+    return s;
+}
+
+typedef enum rig_shape { SHAPE_SMOOTH, SHAPE_CONSTANT, SHAPE_REST } rig_shape;
+
+/* A LINEAR track of n keys at 30 Hz (times * scale), smooth values of phase `bone`. */
+static amx_track *rig_track(amx_type type, unsigned bone, rig_shape shape, unsigned n, bool loop,
+                            const amx_skeleton *s)
+{
+    float times[RIG_KEYS];
+    amx_vec3 v[RIG_KEYS];
+    amx_quat q[RIG_KEYS];
+    amx_bone_desc rest;
+    amx_skeleton_bone(s, bone, &rest);
+    for (unsigned k = 0; k < n; k++) {
+        float t = (float)k / 30.0f, ph = 2.0f * PI_F * t / ((float)(n - 1u) / 30.0f) + (float)bone;
+        times[k] = t;
+        v[k] = amx_vec3_make(0.1f * sinf(ph), 1.0f + 0.05f * cosf(ph), 0.02f * sinf(2.0f * ph));
+        q[k] = amx_quat_normalize(amx_quat_mul(rest.rot, amx_quat_from_angle_axis(amx_vec3_make(0.3f, 1.0f, 0.2f),
+                                                                                 0.6f * sinf(ph))));
+        if (shape == SHAPE_CONSTANT)
+            v[k] = amx_vec3_make(1.0f, 2.0f, 3.0f), q[k] = amx_quat_from_angle_axis(amx_vec3_make(0, 0, 1), 1.0f);
+        if (shape == SHAPE_REST)
+            v[k] = rest.pos, q[k] = rest.rot;
+    }
+    amx_track_desc d;
+    memset(&d, 0, sizeof d);
+    d.kind = AMX_TRACK_KIND_LINEAR;
+    d.type = type;
+    d.key_count = n;
+    d.times = times;
+    d.loop = loop;
+    if (type == AMX_TYPE_QUAT)
+        d.values.q = q;
+    else
+        d.values.v3 = v;
+    amx_track *t = NULL;
+    CHECK_RESULT(amx_track_create(&d, NULL, &t, NULL), AMX_OK);
+    return t;
+}
+
+/* Rotations of every bone, root and b3 positions, b2 scale; b6 constant
+ * position, b7 rotation equal to its rest value. */
+static amx_animation *rig_animation(const amx_skeleton *s, bool loop)
+{
+    char names[RIG_BONES + 4][24];
+    const char *ptrs[RIG_BONES + 4];
+    amx_track *tracks[RIG_BONES + 4];
+    uint32_t n = 0;
+    for (unsigned b = 0; b < RIG_BONES; b++, n++) {
+        snprintf(names[n], sizeof names[n], "b%u.rotquat", b);
+        tracks[n] = rig_track(AMX_TYPE_QUAT, b, b == 7 ? SHAPE_REST : SHAPE_SMOOTH, RIG_KEYS, loop, s);
+    }
+    snprintf(names[n], sizeof names[n], "b0.pos");
+    tracks[n++] = rig_track(AMX_TYPE_VEC3, 0, SHAPE_SMOOTH, RIG_KEYS, loop, s);
+    snprintf(names[n], sizeof names[n], "b3.pos");
+    tracks[n++] = rig_track(AMX_TYPE_VEC3, 3, SHAPE_SMOOTH, RIG_KEYS, loop, s);
+    snprintf(names[n], sizeof names[n], "b2.scale");
+    tracks[n++] = rig_track(AMX_TYPE_VEC3, 2, SHAPE_SMOOTH, RIG_KEYS, loop, s);
+    snprintf(names[n], sizeof names[n], "b6.pos");
+    tracks[n++] = rig_track(AMX_TYPE_VEC3, 6, SHAPE_CONSTANT, RIG_KEYS, loop, s);
+    for (uint32_t i = 0; i < n; i++)
+        ptrs[i] = names[i];
+    amx_animation_desc ad = {"clip", ptrs, tracks, n, false, 0.0f};
+    amx_animation *a = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, NULL, &a, NULL), AMX_OK);
+    return a;
+}
+
+static uint64_t source_keys(const amx_animation *a)
+{
+    uint64_t k = 0;
+    for (uint32_t i = 0; i < amx_animation_track_count(a); i++)
+        k += amx_track_key_count(amx_animation_track(a, i));
+    return k;
+}
+
+/* ---- tests ---- */
+
+static void no_free(void *user, void *ptr, size_t size) { (void)user, (void)ptr, (void)size; }
+
+TEST(defaults_and_bad_options)
+{
+    amx_skeleton *s = rig_skeleton();
+    amx_animation *a = rig_animation(s, false);
+    amx_compressed_clip *sentinel = (amx_compressed_clip *)(uintptr_t)0x5EED, *clip = sentinel;
+    amx_compress_report rep, fresh;
+    memset(&rep, 0xAB, sizeof rep);
+    memcpy(&fresh, &rep, sizeof rep);
+    amx_error e;
+    struct {
+        amx_compress_options o;
+        amx_result code;
+        const char *field;
+    } cases[] = {
+        {{0.0f, -0.1f, 0.0f, 0.0f, 0.0f, false}, AMX_ERR_VALUE_RANGE, "max_position_error_mm"},
+        {{0.0f, NAN, 0.0f, 0.0f, 0.0f, false}, AMX_ERR_NON_FINITE, "max_position_error_mm"},
+        {{0.0f, 0.0f, -1.0f, 0.0f, 0.0f, false}, AMX_ERR_VALUE_RANGE, "max_rotation_error_deg"},
+        {{0.0f, 0.0f, INFINITY, 0.0f, 0.0f, false}, AMX_ERR_NON_FINITE, "max_rotation_error_deg"},
+        {{-100.0f, 0.0f, 0.0f, 0.0f, 0.0f, false}, AMX_ERR_VALUE_RANGE, "units_per_meter"},
+        {{NAN, 0.0f, 0.0f, 0.0f, 0.0f, false}, AMX_ERR_NON_FINITE, "units_per_meter"},
+        {{0.0f, 0.0f, 0.0f, -5.0f, 0.0f, false}, AMX_ERR_VALUE_RANGE, "tip_distance_mm"},
+        {{0.0f, 0.0f, 0.0f, 0.0f, -30.0f, false}, AMX_ERR_VALUE_RANGE, "sample_rate"},
+        {{0.0f, 0.0f, 0.0f, 0.0f, NAN, false}, AMX_ERR_NON_FINITE, "sample_rate"},
+        {{0.0f, 0.0f, 0.0f, 0.0f, 1e6f, false}, AMX_ERR_VALUE_RANGE, "sample_rate"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        e.code = AMX_OK;
+        CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, &cases[i].o, NULL, &clip, &rep, &e), cases[i].code);
+        CHECK(e.code == cases[i].code && strstr(e.message, cases[i].field) != NULL);
+        CHECK(clip == sentinel && memcmp(&rep, &fresh, sizeof rep) == 0);
+    }
+    CHECK_RESULT(amx_compressed_clip_create(NULL, a, NULL, NULL, NULL, &clip, NULL, &e), AMX_ERR_INVALID_ARGUMENT);
+    CHECK_RESULT(amx_compressed_clip_create(s, NULL, NULL, NULL, NULL, &clip, NULL, &e), AMX_ERR_INVALID_ARGUMENT);
+    CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, NULL, NULL, NULL, NULL, &e), AMX_ERR_INVALID_ARGUMENT);
+    amx_allocator half = {NULL, no_free, NULL}; /* only one of the two set */
+    CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, NULL, &half, &clip, NULL, &e), AMX_ERR_INVALID_ARGUMENT);
+    CHECK(clip == sentinel);
+    /* Zero-initialised options (and NULL) are the defaults: identical clips. */
+    amx_compress_options zero;
+    memset(&zero, 0, sizeof zero);
+    amx_compressed_clip *c1 = NULL, *c2 = NULL;
+    CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, &zero, NULL, &c1, NULL, NULL), AMX_OK);
+    CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, NULL, NULL, &c2, NULL, NULL), AMX_OK);
+    CHECK(c1 && c2 && amx_compressed_clip_size(c1) == amx_compressed_clip_size(c2));
+    CHECK(memcmp(c1->stream, c2->stream, c1->stream_bytes) == 0);
+    CHECK_NEAR(amx_compressed_clip_sample_rate(c1), 30.0, 1e-3); /* the source's key rate */
+    amx_compressed_clip_free(c1), amx_compressed_clip_free(c2);
+    /* A track of the wrong type, a prefix making names too long. */
+    amx_track *wrong = rig_track(AMX_TYPE_QUAT, 0, SHAPE_SMOOTH, 5, false, s);
+    const char *wrong_name = "b1.pos";
+    amx_animation_desc ad = {"wrong", &wrong_name, &wrong, 1, false, 0.0f};
+    amx_animation *bad = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, NULL, &bad, NULL), AMX_OK);
+    CHECK_RESULT(amx_compressed_clip_create(s, bad, NULL, NULL, NULL, &clip, &rep, &e), AMX_ERR_TYPE_MISMATCH);
+    CHECK(strstr(e.message, "b1.pos") != NULL);
+    char prefix[300];
+    memset(prefix, 'p', sizeof prefix - 1);
+    prefix[sizeof prefix - 1] = '\0';
+    CHECK_RESULT(amx_compressed_clip_create(s, a, prefix, NULL, NULL, &clip, &rep, &e), AMX_ERR_LIMIT);
+    /* Too many frames: 2 s at 40 kHz is refused by the rate limit, at 10 kHz by the frame limit. */
+    amx_compress_options fast = {0.0f, 0.0f, 0.0f, 0.0f, AMX_COMPRESS_MAX_SAMPLE_RATE, false};
+    amx_track *long_track = rig_track(AMX_TYPE_QUAT, 0, SHAPE_SMOOTH, RIG_KEYS, false, s);
+    const char *long_name = "b0.rotquat";
+    amx_animation_desc ld = {"long", &long_name, &long_track, 1, true, 30.0f};
+    amx_animation *longer = NULL;
+    CHECK_RESULT(amx_animation_create(&ld, NULL, &longer, NULL), AMX_OK);
+    CHECK_RESULT(amx_compressed_clip_create(s, longer, NULL, &fast, NULL, &clip, &rep, &e), AMX_ERR_LIMIT);
+    CHECK(strstr(e.message, "sample_rate") != NULL);
+    CHECK(clip == sentinel && memcmp(&rep, &fresh, sizeof rep) == 0);
+    amx_animation_free(longer);
+    amx_animation_free(bad);
+    amx_compressed_clip_free(NULL);
+    amx_compressed_context_free(NULL);
+    amx_compressed_context_reset(NULL);
+    amx_animation_free(a);
+    amx_skeleton_free(s);
+}
+
+TEST(constant_and_rest_channels_exact)
+{
+    amx_skeleton *s = rig_skeleton();
+    amx_animation *a = rig_animation(s, false);
+    amx_compressed_clip *c = NULL;
+    CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, NULL, NULL, &c, NULL, NULL), AMX_OK);
+    amx_pose *p = NULL;
+    CHECK_RESULT(amx_pose_create(RIG_BONES, s, NULL, &p), AMX_OK);
+    amx_bone_desc b7;
+    amx_skeleton_bone(s, 7, &b7);
+    for (unsigned k = 0; k < RIG_KEYS; k++) {
+        memset(p->translations, 0xFF, RIG_BONES * sizeof *p->translations);
+        memset(p->rotations, 0xFF, RIG_BONES * sizeof *p->rotations);
+        amx_compressed_clip_sample(c, (float)k / 30.0f, NULL, p);
+        /* b6.pos constant (1, 2, 3), exact; b7's rotation track equals its rest value, exact. */
+        CHECK(p->translations[6].x == 1.0f && p->translations[6].y == 2.0f && p->translations[6].z == 3.0f);
+        CHECK(memcmp(&p->rotations[7], &b7.rot, sizeof b7.rot) == 0);
+        /* b1 has no position track: its rest value. */
+        amx_bone_desc b1;
+        amx_skeleton_bone(s, 1, &b1);
+        CHECK(memcmp(&p->translations[1], &b1.pos, sizeof b1.pos) == 0);
+    }
+    amx_compressed_stats st;
+    amx_compressed_clip_stats(c, &st);
+    CHECK(st.constant_channels >= 1);
+    CHECK(st.rest_channels >= 3u * RIG_BONES - 12u);
+    CHECK(st.animated_channels + st.constant_channels + st.rest_channels == 3u * RIG_BONES);
+    amx_pose_free(p);
+    amx_compressed_clip_free(c);
+    amx_animation_free(a);
+    amx_skeleton_free(s);
+}
+
+/* Half steps of channel ch: sqrt(sum_c (s_c / 2)^2). */
+static double half_step_norm(const amx__cchannel *ch)
+{
+    double h = 0.0;
+    for (int k = 0; k < 3; k++)
+        h += 0.25 * (double)ch->step[k] * (double)ch->step[k];
+    return sqrt(h);
+}
+
+TEST(stated_quantisation_bounds)
+{
+    /* Without reduction every frame is a key: sampling at frame f gives the
+     * decoded key, whose error must satisfy compress.h's formulas. */
+    amx_skeleton *s = rig_skeleton();
+    amx_animation *a = rig_animation(s, false);
+    const float tolerances[3][2] = {{0.1f, 0.01f}, {1.0f, 0.1f}, {0.01f, 0.001f}};
+    for (int ti = 0; ti < 3; ti++) {
+        amx_compress_options o = {0.0f, tolerances[ti][0], tolerances[ti][1], 0.0f, 0.0f, true};
+        amx_compressed_clip *c = NULL;
+        CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, &o, NULL, &c, NULL, NULL), AMX_OK);
+        amx_pose *p = NULL;
+        CHECK_RESULT(amx_pose_create(RIG_BONES, s, NULL, &p), AMX_OK);
+        double worst_ratio = 0.0;
+        for (uint32_t f = 0; f < c->frame_count; f++) {
+            float t = amx__cframe_time(c, f);
+            amx_compressed_clip_sample(c, t, NULL, p);
+            for (uint32_t i = 0; i < c->channel_count; i++) {
+                const amx__cchannel *ch = &c->channels[i];
+                CHECK(ch->key_count == c->frame_count);
+                if (ch->mode != AMX__CM_QUANT)
+                    continue;
+                char name[32];
+                static const char *const suffix[3] = {"pos", "rotquat", "scale"};
+                snprintf(name, sizeof name, "b%u.%s", (unsigned)ch->bone, suffix[ch->channel]);
+                uint32_t idx;
+                CHECK_RESULT(amx_animation_find_track(a, name, &idx), AMX_OK);
+                amx_value src;
+                CHECK_RESULT(amx_track_eval(amx_animation_track(a, idx), t, NULL, &src), AMX_OK);
+                double bound, err;
+                if (ch->channel == AMX__CC_ROT) {
+                    /* w_min over the frames of r = conj(ref) q, computed here. */
+                    double w_min = 1.0;
+                    for (uint32_t g = 0; g < c->frame_count; g++) {
+                        amx_value v;
+                        amx_track_eval(amx_animation_track(a, idx), amx__cframe_time(c, g), NULL, &v);
+                        double w = fabs((double)amx_quat_dot(c->refs[i], v.as.q));
+                        w_min = w < w_min ? w : w_min;
+                    }
+                    bound = 2.0 * half_step_norm(ch) / w_min * 1.05 + 2e-6;
+                    err = quat_angle(p->rotations[ch->bone], src.as.q);
+                } else {
+                    amx_vec3 v = ch->channel == AMX__CC_POS ? p->translations[ch->bone] : p->scales[ch->bone];
+                    double dx = (double)v.x - (double)src.as.v3.x, dy = (double)v.y - (double)src.as.v3.y,
+                           dz = (double)v.z - (double)src.as.v3.z;
+                    bound = half_step_norm(ch) * (1.0 + 1e-5) + 1e-6 * (1.0 + (double)amx_vec3_length(src.as.v3));
+                    err = sqrt(dx * dx + dy * dy + dz * dz);
+                }
+                CHECK_MSG(err <= bound, "tolerance %g mm: channel %u frame %u: error %.3g above bound %.3g",
+                          (double)tolerances[ti][0], (unsigned)i, (unsigned)f, err, bound);
+                worst_ratio = err / bound > worst_ratio ? err / bound : worst_ratio;
+            }
+        }
+        printf("tolerance %g mm / %g deg: worst error / stated bound %.3f over %u frames\n",
+               (double)tolerances[ti][0], (double)tolerances[ti][1], worst_ratio, c->frame_count);
+        amx_pose_free(p);
+        amx_compressed_clip_free(c);
+    }
+    amx_animation_free(a);
+    amx_skeleton_free(s);
+}
+
+TEST(synthetic_within_tolerance)
+{
+    amx_skeleton *s = rig_skeleton();
+    amx_animation *a = rig_animation(s, false);
+    const float tolerances[3][2] = {{0.1f, 0.01f}, {1.0f, 0.1f}, {0.02f, 0.002f}};
+    size_t previous = 0;
+    for (int ti = 0; ti < 3; ti++) {
+        amx_compress_options o = {0.0f, tolerances[ti][0], tolerances[ti][1], 0.0f, 0.0f, false};
+        amx_compressed_clip *c = NULL;
+        amx_compress_report rep;
+        CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, &o, NULL, &c, &rep, NULL), AMX_OK);
+        uint32_t count;
+        float *times = clip_times(c, 3, &count);
+        measured m = measure(s, a, c, 1e-3, 0.1, times, count);
+        printf("tolerance %g mm / %g deg: measured %.4f mm %.5f deg, report %.4f mm %.5f deg, %zu bytes\n",
+               (double)tolerances[ti][0], (double)tolerances[ti][1], m.mm, m.deg, rep.max_position_error_mm,
+               rep.max_rotation_error_deg, amx_compressed_clip_size(c));
+        CHECK(m.mm <= (double)tolerances[ti][0] + SLACK_MM);
+        CHECK(m.deg <= (double)tolerances[ti][1] + SLACK_DEG);
+        CHECK_NEAR(m.mm, rep.max_position_error_mm, SLACK_MM);
+        CHECK_NEAR(m.deg, rep.max_rotation_error_deg, SLACK_DEG);
+        CHECK_EQ_INT(rep.samples, count);
+        /* Bytes: the whole block, per source key and per stored key. */
+        amx_compressed_stats st;
+        amx_compressed_clip_stats(c, &st);
+        CHECK_EQ_INT(st.bytes, amx_compressed_clip_size(c));
+        CHECK_EQ_INT(st.source_keys, source_keys(a));
+        CHECK_NEAR(st.bytes_per_source_key, (double)st.bytes / (double)source_keys(a), 1e-12);
+        CHECK(st.stored_keys > 0 && st.stored_keys < st.source_keys);
+        if (ti == 1)
+            CHECK(st.bytes < previous); /* a looser tolerance gives a smaller clip */
+        previous = st.bytes;
+        free(times);
+        amx_compressed_clip_free(c);
+    }
+    amx_animation_free(a);
+    amx_skeleton_free(s);
+}
+
+/* A root rotating a child at distance `arm` (metres): the root's track is
+ * identity except key 15, rotated by 0.005 degree about z. */
+static void bump_rig(float arm, amx_skeleton **s, amx_animation **a)
+{
+    amx_bone_desc bones[2];
+    memset(bones, 0, sizeof bones);
+    bones[0].name = "root", bones[0].parent = -1;
+    bones[1].name = "hand", bones[1].parent = 0, bones[1].pos = amx_vec3_make(arm, 0.0f, 0.0f);
+    CHECK_RESULT(amx_skeleton_create(bones, 2, NULL, s, NULL), AMX_OK);
+    float times[31];
+    amx_quat q[31];
+    for (int k = 0; k < 31; k++) {
+        times[k] = (float)k / 30.0f;
+        q[k] = k == 15 ? amx_quat_from_angle_axis(amx_vec3_make(0, 0, 1), 0.005f / 57.29578f) : amx_quat_identity();
+    }
+    amx_track_desc d;
+    memset(&d, 0, sizeof d);
+    d.kind = AMX_TRACK_KIND_LINEAR, d.type = AMX_TYPE_QUAT, d.key_count = 31, d.times = times, d.values.q = q;
+    amx_track *t = NULL;
+    CHECK_RESULT(amx_track_create(&d, NULL, &t, NULL), AMX_OK);
+    const char *name = "root.rotquat";
+    amx_animation_desc ad = {"bump", &name, &t, 1, false, 0.0f};
+    CHECK_RESULT(amx_animation_create(&ad, NULL, a, NULL), AMX_OK);
+}
+
+TEST(chain_error_rejects_removal)
+{
+    /* Removing key 15 changes the root by 0.005 degree: within the 0.01 degree
+     * tolerance, and the root's own tips (100 mm) move 0.0087 mm, within
+     * 0.1 mm - a per-joint criterion accepts it. With the hand 10 m away the
+     * hand moves 2 * 10 m * sin(0.0025 deg) = 0.87 mm: the chain criterion
+     * must keep the key. With the hand 5 cm away, the key may go. */
+    double theta = 0.005 / DEG_PER_RAD;
+    CHECK(theta * DEG_PER_RAD < 0.01 && 0.1 * theta * 1e3 < 0.1); /* per joint: accepted */
+    CHECK(2.0 * 10.0 * sin(theta / 2.0) * 1e3 > 0.8);             /* the far child: 0.87 mm */
+    const float arms[2] = {10.0f, 0.05f};
+    for (int i = 0; i < 2; i++) {
+        amx_skeleton *s = NULL;
+        amx_animation *a = NULL;
+        bump_rig(arms[i], &s, &a);
+        amx_compressed_clip *c = NULL;
+        amx_compress_report rep;
+        CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, NULL, NULL, &c, &rep, NULL), AMX_OK);
+        amx_compressed_stats st;
+        amx_compressed_clip_stats(c, &st);
+        uint32_t count;
+        float *times = clip_times(c, 3, &count);
+        measured m = measure(s, a, c, 1e-3, 0.1, times, count);
+        amx_pose *p = NULL;
+        CHECK_RESULT(amx_pose_create(2, s, NULL, &p), AMX_OK);
+        amx_compressed_clip_sample(c, 0.5f, NULL, p);
+        double kept_angle = quat_angle(amx_quat_identity(), p->rotations[0]) * DEG_PER_RAD;
+        printf("hand at %g m: %llu stored keys, root at the bump %.5f deg, max error %.4f mm %.5f deg\n",
+               (double)arms[i], (unsigned long long)st.stored_keys, kept_angle, m.mm, m.deg);
+        CHECK(m.mm <= 0.1 + SLACK_MM && m.deg <= 0.01 + SLACK_DEG);
+        if (i == 0) {
+            CHECK(st.stored_keys >= 3);           /* the bump is kept */
+            CHECK_NEAR(kept_angle, 0.005, 0.0006); /* at its value, within the quantisation share */
+        } else {
+            CHECK_EQ_INT(st.stored_keys, 0); /* held at the rest value */
+        }
+        free(times);
+        amx_pose_free(p);
+        amx_compressed_clip_free(c);
+        amx_animation_free(a);
+        amx_skeleton_free(s);
+    }
+}
+
+static bool poses_equal(const amx_pose *a, const amx_pose *b)
+{
+    size_t n = a->bone_count;
+    return memcmp(a->translations, b->translations, n * sizeof(amx_vec3)) == 0 &&
+           memcmp(a->rotations, b->rotations, n * sizeof(amx_quat)) == 0 &&
+           memcmp(a->scales, b->scales, n * sizeof(amx_vec3)) == 0;
+}
+
+TEST(forward_backward_random_identical)
+{
+    amx_skeleton *s = rig_skeleton();
+    for (int loop = 0; loop < 2; loop++) {
+        amx_animation *a = rig_animation(s, loop != 0);
+        amx_compressed_clip *c = NULL;
+        amx_compressed_context *ctx = NULL, *other = NULL;
+        CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, NULL, NULL, &c, NULL, NULL), AMX_OK);
+        CHECK_RESULT(amx_compressed_context_create(c, NULL, &ctx), AMX_OK);
+        CHECK_RESULT(amx_compressed_context_create(c, NULL, &other), AMX_OK);
+        amx_pose *p = NULL, *q = NULL;
+        CHECK_RESULT(amx_pose_create(RIG_BONES, s, NULL, &p), AMX_OK);
+        CHECK_RESULT(amx_pose_create(RIG_BONES, s, NULL, &q), AMX_OK);
+        enum { N = 700 };
+        float times[N];
+        uint64_t rng = amx_test_seed();
+        for (int i = 0; i < N; i++) /* forward at 60 Hz from before the start to past two periods */
+            times[i] = -0.2f + (float)i / 60.0f;
+        int mismatches = 0;
+        for (int pass = 0; pass < 3; pass++) { /* forward, backward, random */
+            for (int i = 0; i < N; i++) {
+                int j = pass == 0 ? i : pass == 1 ? N - 1 - i : (int)(amx_test_rand_u32(&rng) % N);
+                amx_compressed_clip_sample(c, times[j], ctx, p);
+                amx_compressed_clip_sample(c, times[j], NULL, q);
+                mismatches += !poses_equal(p, q);
+                amx_compressed_clip_sample(c, times[j], other, q); /* a second user, random order */
+                mismatches += !poses_equal(p, q);
+            }
+            amx_compressed_context_reset(other);
+        }
+        CHECK_EQ_INT(mismatches, 0);
+        /* Non-finite time or a pose of another size: nothing written. */
+        amx_pose *small = NULL;
+        CHECK_RESULT(amx_pose_create(2, NULL, NULL, &small), AMX_OK);
+        amx_pose_set_rest(q, s);
+        memcpy(p->translations, q->translations, RIG_BONES * sizeof(amx_vec3));
+        memcpy(p->rotations, q->rotations, RIG_BONES * sizeof(amx_quat));
+        memcpy(p->scales, q->scales, RIG_BONES * sizeof(amx_vec3));
+        amx_compressed_clip_sample(c, NAN, ctx, p);
+        amx_compressed_clip_sample(c, INFINITY, NULL, p);
+        CHECK(poses_equal(p, q));
+        amx_compressed_clip_sample(c, 0.5f, NULL, small);
+        CHECK(small->translations[0].x == 0.0f);
+        amx_pose_free(small);
+        amx_pose_free(p), amx_pose_free(q);
+        amx_compressed_context_free(ctx), amx_compressed_context_free(other);
+        amx_compressed_clip_free(c);
+        amx_animation_free(a);
+    }
+    amx_skeleton_free(s);
+}
+
+TEST(loop_clip)
+{
+    amx_skeleton *s = rig_skeleton();
+    amx_animation *a = rig_animation(s, true);
+    amx_compressed_clip *c = NULL;
+    CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, NULL, NULL, &c, NULL, NULL), AMX_OK);
+    CHECK(amx_compressed_clip_loops(c));
+    float period = amx_compressed_clip_end(c) - amx_compressed_clip_begin(c);
+    CHECK_NEAR(period, 2.0, 1e-6);
+    /* Times over three periods and before the start, against the looping source. */
+    enum { N = 400 };
+    float times[N];
+    for (int i = 0; i < N; i++)
+        times[i] = -1.0f + (float)i * 7.0f / (float)N;
+    measured m = measure(s, a, c, 1e-3, 0.1, times, N);
+    printf("loop clip over [-1, 6] s: max %.4f mm %.5f deg\n", m.mm, m.deg);
+    CHECK(m.mm <= 0.1 + SLACK_MM && m.deg <= 0.01 + SLACK_DEG);
+    amx_pose *p = NULL, *q = NULL;
+    CHECK_RESULT(amx_pose_create(RIG_BONES, s, NULL, &p), AMX_OK);
+    CHECK_RESULT(amx_pose_create(RIG_BONES, s, NULL, &q), AMX_OK);
+    amx_compressed_clip_sample(c, 0.0f, NULL, p); /* the end wraps to the start */
+    amx_compressed_clip_sample(c, 2.0f, NULL, q);
+    CHECK(poses_equal(p, q));
+    amx_compressed_clip_sample(c, 0.25f, NULL, p);
+    amx_compressed_clip_sample(c, 4.25f, NULL, q);
+    CHECK(poses_equal(p, q));
+    amx_pose_free(p), amx_pose_free(q);
+    amx_compressed_clip_free(c);
+    amx_animation_free(a);
+    amx_skeleton_free(s);
+}
+
+/* One-track animation of b0's rotation at the given key times (kind LINEAR or BEZIER). */
+static amx_animation *times_animation(const float *times, uint32_t n, amx_track_kind kind)
+{
+    amx_quat q[8];
+    for (uint32_t k = 0; k < n; k++)
+        q[k] = amx_quat_from_angle_axis(amx_vec3_make(0, 1, 0), 0.3f * (float)k);
+    amx_track_desc d;
+    memset(&d, 0, sizeof d);
+    d.kind = kind, d.type = AMX_TYPE_QUAT, d.key_count = n, d.times = times, d.values.q = q;
+    amx_track *t = NULL;
+    CHECK_RESULT(amx_track_create(&d, NULL, &t, NULL), AMX_OK);
+    const char *name = "b0.rotquat";
+    amx_animation_desc ad = {"t", &name, &t, 1, false, 0.0f};
+    amx_animation *a = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, NULL, &a, NULL), AMX_OK);
+    return a;
+}
+
+TEST(frame_grids)
+{
+    amx_skeleton *s = rig_skeleton();
+    static const float uniform[5] = {0.0f, 0.04f, 0.08f, 0.12f, 0.16f};   /* 25 Hz */
+    static const float irregular[5] = {0.0f, 0.1f, 0.25f, 0.7f, 1.0f};    /* a time table */
+    struct {
+        const float *times;
+        amx_track_kind kind;
+        float option;
+        double rate;
+        uint32_t frames;
+    } cases[] = {
+        {uniform, AMX_TRACK_KIND_LINEAR, 0.0f, 25.0, 5},
+        {irregular, AMX_TRACK_KIND_LINEAR, 0.0f, 0.0, 5},
+        {irregular, AMX_TRACK_KIND_BEZIER, 0.0f, 60.0, 61},
+        {irregular, AMX_TRACK_KIND_LINEAR, 50.0f, 50.0, 51},
+        {irregular, AMX_TRACK_KIND_LINEAR, 33.0f, 33.0, 34},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        amx_animation *a = times_animation(cases[i].times, 5, cases[i].kind);
+        amx_compress_options o = {0.0f, 0.0f, 0.0f, 0.0f, cases[i].option, false};
+        amx_compressed_clip *c = NULL;
+        CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, &o, NULL, &c, NULL, NULL), AMX_OK);
+        amx_compressed_stats st;
+        amx_compressed_clip_stats(c, &st);
+        CHECK_NEAR(amx_compressed_clip_sample_rate(c), cases[i].rate, 1e-3);
+        CHECK_EQ_INT(st.frame_count, cases[i].frames);
+        /* The time table reproduces the keys: exact at every key. */
+        if (cases[i].rate == 0.0)
+            for (uint32_t k = 0; k < 5; k++)
+                CHECK(amx__cframe_time(c, k) == cases[i].times[k]);
+        amx_compressed_clip_free(c);
+        amx_animation_free(a);
+    }
+    /* An animation without any bound track: one frame, every channel at rest. */
+    amx_animation_desc ad = {"empty", NULL, NULL, 0, true, 1.0f};
+    amx_animation *empty = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, NULL, &empty, NULL), AMX_OK);
+    amx_compressed_clip *c = NULL;
+    CHECK_RESULT(amx_compressed_clip_create(s, empty, NULL, NULL, NULL, &c, NULL, NULL), AMX_OK);
+    amx_compressed_stats st;
+    amx_compressed_clip_stats(c, &st);
+    CHECK(st.rest_channels == 3u * RIG_BONES && st.frame_count == 1 && st.bytes_per_source_key == 0.0);
+    amx_compressed_clip_free(c);
+    amx_animation_free(empty);
+    amx_skeleton_free(s);
+}
+
+TEST(allocation_failures)
+{
+    amx_skeleton *s = rig_skeleton();
+    amx_animation *a = rig_animation(s, false);
+    long points = 0;
+    for (int persistent = 0; persistent < 2; persistent++)
+        for (long fail = 1;; fail++) {
+            amx_test_allocator ta;
+            amx_test_allocator_init(&ta, fail);
+            ta.persistent = persistent;
+            amx_compressed_clip *sentinel = (amx_compressed_clip *)(uintptr_t)0x5EED, *c = sentinel;
+            amx_compress_report rep, fresh;
+            memset(&rep, 0xAB, sizeof rep);
+            memcpy(&fresh, &rep, sizeof rep);
+            amx_error e;
+            amx_result r = amx_compressed_clip_create(s, a, NULL, NULL, &ta.allocator, &c, &rep, &e);
+            if (r == AMX_OK) {
+                amx_compressed_context *ctx = NULL;
+                amx_test_allocator tb;
+                amx_test_allocator_init(&tb, 1);
+                CHECK_RESULT(amx_compressed_context_create(c, &tb.allocator, &ctx), AMX_ERR_OUT_OF_MEMORY);
+                CHECK(ctx == NULL && tb.live_blocks == 0);
+                amx_compressed_clip_free(c);
+                CHECK_EQ_INT(ta.live_blocks, 0);
+                break;
+            }
+            points++;
+            CHECK_RESULT(r, AMX_ERR_OUT_OF_MEMORY);
+            CHECK(e.code == AMX_ERR_OUT_OF_MEMORY && e.message[0]);
+            CHECK(c == sentinel && memcmp(&rep, &fresh, sizeof rep) == 0);
+            CHECK_EQ_INT(ta.live_blocks, 0);
+        }
+    printf("%ld allocation failure points\n", points);
+    CHECK(points >= 8);
+    amx_animation_free(a);
+    amx_skeleton_free(s);
+}
+
+/* ---- serialised clips ---- */
+
+static void check_same_samples(const amx_compressed_clip *a, const amx_compressed_clip *b, const amx_skeleton *s)
+{
+    uint32_t n = amx_skeleton_bone_count(s);
+    amx_pose *p = NULL, *q = NULL;
+    CHECK_RESULT(amx_pose_create(n, s, NULL, &p), AMX_OK);
+    CHECK_RESULT(amx_pose_create(n, s, NULL, &q), AMX_OK);
+    float begin = amx_compressed_clip_begin(a), span = amx_compressed_clip_end(a) - begin;
+    int mismatches = 0;
+    for (int i = -5; i < 305; i++) {
+        float t = begin + span * (float)i / 300.0f;
+        amx_compressed_clip_sample(a, t, NULL, p);
+        amx_compressed_clip_sample(b, t, NULL, q);
+        mismatches += !poses_equal(p, q);
+    }
+    CHECK_EQ_INT(mismatches, 0);
+    amx_pose_free(p), amx_pose_free(q);
+}
+
+/* Saves c, loads it back, checks the copy, and returns the bytes (caller frees). */
+static amx_buffer round_trip(const amx_compressed_clip *c, const amx_skeleton *s)
+{
+    amx_buffer bytes, again;
+    amx_compressed_clip *loaded = NULL;
+    amx_error e;
+    CHECK_RESULT(amx_compressed_clip_save(c, NULL, &bytes, &e), AMX_OK);
+    CHECK_RESULT(amx_compressed_clip_load(bytes.data, bytes.size, s, NULL, &loaded, &e), AMX_OK);
+    if (!loaded)
+        return bytes;
+    amx_compressed_stats x, y;
+    amx_compressed_clip_stats(c, &x);
+    amx_compressed_clip_stats(loaded, &y);
+    CHECK(memcmp(&x, &y, sizeof x) == 0);
+    CHECK(amx_compressed_clip_loops(c) == amx_compressed_clip_loops(loaded));
+    check_same_samples(c, loaded, s);
+    CHECK_RESULT(amx_compressed_clip_save(loaded, NULL, &again, &e), AMX_OK);
+    CHECK(again.size == bytes.size && memcmp(again.data, bytes.data, bytes.size) == 0); /* deterministic */
+    amx_buffer_free(&again);
+    amx_compressed_clip_free(loaded);
+    return bytes;
+}
+
+static void reseal(unsigned char *p, size_t size)
+{
+    uint32_t crc = amx__crc32(0, p + 20, size - 20);
+    for (int k = 0; k < 4; k++)
+        p[16 + k] = (unsigned char)(crc >> (8 * k));
+}
+
+TEST(save_load)
+{
+    amx_skeleton *s = rig_skeleton();
+    amx_animation *looped = rig_animation(s, true);
+    static const float irregular[5] = {0.0f, 0.1f, 0.25f, 0.7f, 1.0f};
+    amx_animation *table = times_animation(irregular, 5, AMX_TRACK_KIND_LINEAR);
+    amx_compress_options dense = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, true};
+    amx_compressed_clip *clips[3] = {NULL, NULL, NULL};
+    CHECK_RESULT(amx_compressed_clip_create(s, looped, NULL, NULL, NULL, &clips[0], NULL, NULL), AMX_OK);
+    CHECK_RESULT(amx_compressed_clip_create(s, table, NULL, NULL, NULL, &clips[1], NULL, NULL), AMX_OK);
+    CHECK_RESULT(amx_compressed_clip_create(s, looped, NULL, &dense, NULL, &clips[2], NULL, NULL), AMX_OK);
+    for (int i = 0; i < 3; i++) {
+        amx_buffer b = round_trip(clips[i], s);
+        amx_buffer_free(&b);
+    }
+    amx_buffer bytes = round_trip(clips[0], s);
+    unsigned char *p = (unsigned char *)bytes.data, *copy = (unsigned char *)malloc(bytes.size + 1);
+    amx_compressed_clip *sentinel = (amx_compressed_clip *)(uintptr_t)0x5EED, *out = sentinel;
+    amx_error e;
+    /* Every truncation, a byte too many, magic, version, checksum. */
+    int wrong = 0;
+    for (size_t n = 0; n < bytes.size; n++) {
+        amx_result r = amx_compressed_clip_load(p, n, s, NULL, &out, &e);
+        wrong += r != AMX_ERR_TRUNCATED && !(n == 0 && r == AMX_ERR_TRUNCATED);
+    }
+    CHECK_EQ_INT(wrong, 0);
+    memcpy(copy, p, bytes.size);
+    copy[bytes.size] = 0;
+    CHECK_RESULT(amx_compressed_clip_load(copy, bytes.size + 1, s, NULL, &out, &e), AMX_ERR_INVALID_DATA);
+    copy[0] = 'X';
+    CHECK_RESULT(amx_compressed_clip_load(copy, bytes.size, s, NULL, &out, &e), AMX_ERR_BAD_MAGIC);
+    memcpy(copy, p, bytes.size);
+    copy[4] = 2;
+    CHECK_RESULT(amx_compressed_clip_load(copy, bytes.size, s, NULL, &out, &e), AMX_ERR_BAD_VERSION);
+    memcpy(copy, p, bytes.size);
+    copy[bytes.size / 2] ^= 0x10;
+    CHECK_RESULT(amx_compressed_clip_load(copy, bytes.size, s, NULL, &out, &e), AMX_ERR_CHECKSUM);
+    CHECK(out == sentinel);
+    /* Another skeleton (same bone count, other names). */
+    amx_bone_desc bones[RIG_BONES];
+    memset(bones, 0, sizeof bones);
+    char names[RIG_BONES][8];
+    for (unsigned b = 0; b < RIG_BONES; b++) {
+        snprintf(names[b], sizeof names[b], "x%u", b);
+        bones[b].name = names[b], bones[b].parent = (int32_t)b - 1;
+    }
+    amx_skeleton *other = NULL;
+    CHECK_RESULT(amx_skeleton_create(bones, RIG_BONES, NULL, &other, NULL), AMX_OK);
+    CHECK_RESULT(amx_compressed_clip_load(p, bytes.size, other, NULL, &out, &e), AMX_ERR_INVALID_DATA);
+    CHECK(strstr(e.message, "another skeleton") != NULL && out == sentinel);
+    /* Random changes behind a valid checksum: rejected with INVALID_DATA or
+     * LIMIT, or a valid clip that samples safely (ASan and UBSan watch). */
+    uint64_t rng = amx_test_seed();
+    size_t structured = bytes.size - clips[0]->stream_bytes;
+    int rejected = 0, accepted = 0, other_codes = 0;
+    amx_pose *pose = NULL;
+    CHECK_RESULT(amx_pose_create(RIG_BONES, s, NULL, &pose), AMX_OK);
+    for (int i = 0; i < 3000; i++) {
+        memcpy(copy, p, bytes.size);
+        int changes = 1 + (int)(amx_test_rand_u32(&rng) % 4u);
+        for (int k = 0; k < changes; k++) { /* in the fields before the bit stream (any stream bits are valid) */
+            size_t at = 20u + amx_test_rand_u32(&rng) % (uint32_t)(structured - 20u);
+            unsigned value = k % 2 ? amx_test_rand_u32(&rng) : (unsigned)copy[at] ^ (1u << (k % 8));
+            copy[at] = (unsigned char)(value & 0xFFu);
+        }
+        reseal(copy, bytes.size);
+        amx_compressed_clip *c = NULL;
+        amx_result r = amx_compressed_clip_load(copy, bytes.size, s, NULL, &c, &e);
+        if (r == AMX_OK) {
+            for (int k = -2; k < 40; k++)
+                amx_compressed_clip_sample(c, (float)k * 0.06f, NULL, pose);
+            amx_compressed_clip_free(c);
+            accepted++;
+        } else {
+            rejected++;
+            other_codes += r != AMX_ERR_INVALID_DATA && r != AMX_ERR_LIMIT;
+        }
+    }
+    printf("3000 resealed mutations: %d rejected, %d accepted (sampled safely)\n", rejected, accepted);
+    CHECK_EQ_INT(other_codes, 0);
+    CHECK(rejected > 1000);
+    /* Allocation failures of save and load. */
+    for (long fail = 1; fail <= 3; fail++) {
+        amx_test_allocator ta;
+        amx_test_allocator_init(&ta, fail);
+        amx_buffer b;
+        amx_result r = amx_compressed_clip_save(clips[0], &ta.allocator, &b, &e);
+        if (r == AMX_OK)
+            amx_buffer_free(&b);
+        else
+            CHECK_RESULT(r, AMX_ERR_OUT_OF_MEMORY);
+        amx_compressed_clip *c = NULL;
+        r = amx_compressed_clip_load(p, bytes.size, s, &ta.allocator, &c, &e);
+        if (r == AMX_OK)
+            amx_compressed_clip_free(c);
+        else
+            CHECK_RESULT(r, AMX_ERR_OUT_OF_MEMORY);
+        CHECK_EQ_INT(ta.live_blocks, 0);
+    }
+    CHECK_RESULT(amx_compressed_clip_load(NULL, 10, s, NULL, &out, &e), AMX_ERR_INVALID_ARGUMENT);
+    CHECK_RESULT(amx_compressed_clip_save(NULL, NULL, &bytes, &e), AMX_ERR_INVALID_ARGUMENT);
+    amx_pose_free(pose);
+    amx_skeleton_free(other);
+    free(copy);
+    amx_buffer_free(&bytes);
+    for (int i = 0; i < 3; i++)
+        amx_compressed_clip_free(clips[i]);
+    amx_animation_free(table);
+    amx_animation_free(looped);
+    amx_skeleton_free(s);
+}
+
+/* ---- the files of ../shared/data ---- */
+
+typedef struct real_file {
+    const char *path;
+    float units_per_meter;
+    int animation; /* -1: every animation */
+} real_file;
+
+static void check_file(const char *dir, const real_file *rf)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, rf->path);
+    size_t n = strlen(path);
+    amx_asset *asset = NULL;
+    amx_error e;
+    amx_result r;
+    if (strcmp(path + n - 4, ".bvh") == 0)
+        r = amx_bvh_load_file(path, NULL, NULL, &asset, &e);
+    else if (strcmp(path + n - 4, ".glb") == 0 || strcmp(path + n - 5, ".gltf") == 0)
+        r = amx_gltf_load_file(path, NULL, NULL, &asset, &e);
+    else if (!amx_assimp_available()) {
+        printf("%s: skipped (no Assimp)\n", rf->path);
+        return;
+    } else
+        r = amx_assimp_load_file(path, NULL, &asset, &e);
+    CHECK_MSG(r == AMX_OK, "%s: %s", rf->path, e.message);
+    if (r != AMX_OK)
+        return;
+    const amx_skeleton *s = amx_asset_skeleton(asset, 0);
+    const amx_animation_set *set = amx_asset_animation_set(asset);
+    double units_per_mm = (double)rf->units_per_meter / 1000.0;
+    for (uint32_t i = 0; i < amx_animation_set_animation_count(set); i++) {
+        if (rf->animation >= 0 && (uint32_t)rf->animation != i)
+            continue;
+        const amx_animation *a = amx_animation_set_animation(set, i);
+        amx_compress_options o = {rf->units_per_meter, 0.0f, 0.0f, 0.0f, 0.0f, false};
+        amx_compressed_clip *c = NULL;
+        amx_compress_report rep;
+        CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, &o, NULL, &c, &rep, &e), AMX_OK);
+        if (!c)
+            continue;
+        uint32_t count;
+        float *times = clip_times(c, 1, &count);
+        measured m = measure(s, a, c, units_per_mm, 100.0 * units_per_mm, times, count);
+        amx_compressed_stats st;
+        amx_compressed_clip_stats(c, &st);
+        printf("%s %s: %.2f bytes/source key, %.2f bytes/stored key, measured %.4f mm %.5f deg (report %.4f mm "
+               "%.5f deg)\n",
+               rf->path, amx_animation_name(a), st.bytes_per_source_key, st.bytes_per_stored_key, m.mm, m.deg,
+               rep.max_position_error_mm, rep.max_rotation_error_deg);
+        CHECK_MSG(m.mm <= 0.1 + SLACK_MM && m.deg <= 0.01 + SLACK_DEG, "%s %s: %.4f mm %.5f deg", rf->path,
+                  amx_animation_name(a), m.mm, m.deg);
+        CHECK(rep.max_position_error_mm <= 0.1 && rep.max_rotation_error_deg <= 0.01);
+        CHECK(st.bytes_per_source_key <= 8.0);
+        amx_buffer bytes = round_trip(c, s);
+        CHECK(bytes.size < st.bytes); /* the serialised form is smaller than the clip in memory */
+        amx_buffer_free(&bytes);
+        free(times);
+        amx_compressed_clip_free(c);
+    }
+    amx_asset_free(asset);
+}
+
+TEST(real_files_within_tolerance)
+{
+    const char *dir = amx_test_shared_data();
+    if (!dir) {
+        printf("../shared/data absent: skipped\n");
+        return;
+    }
+    static const real_file files[] = {
+        {"gltf/Fox.glb", 100.0f, -1},   {"gltf/robot.glb", 1.0f, 10},     {"gltf/cesium_man.gltf", 1.0f, -1},
+        {"bvh/01_01.bvh", 17.7165f, -1}, {"fbx/walk.fbx", 100.0f, -1},     {"fbx/jog.fbx", 100.0f, -1},
+        {"collada/astro_max.dae", 1.0f, -1},
+    };
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++)
+        check_file(dir, &files[i]);
+}
+
+TEST_MAIN(TEST_ENTRY(defaults_and_bad_options), TEST_ENTRY(constant_and_rest_channels_exact),
+          TEST_ENTRY(stated_quantisation_bounds), TEST_ENTRY(synthetic_within_tolerance),
+          TEST_ENTRY(chain_error_rejects_removal), TEST_ENTRY(forward_backward_random_identical),
+          TEST_ENTRY(loop_clip), TEST_ENTRY(frame_grids), TEST_ENTRY(allocation_failures), TEST_ENTRY(save_load),
+          TEST_ENTRY(real_files_within_tolerance))
