@@ -12,9 +12,15 @@
  * Method: warm-up, then --runs repetitions of --frames frames; prints the
  * median, min and max time per frame, ns per joint and a checksum of every
  * output (so nothing is optimised away). Per-frame work allocates nothing.
+ * The harness keeps its own per-frame cost small: slot times and weights
+ * (and model_only's rotations) come from tables made beforehand
+ * (FRAME_TABLE); model_only also prints the harness alone (its loop without
+ * the call). crowd uses the library's hook (pose_character.h) on 1 to
+ * --threads pthreads.
  *
  *   bench_anim [--runs 21] [--frames 2000] [--characters 1000] [--threads 2]
- *              [--only WORKLOAD] [--path mixer|pose] [--data DIR]
+ *              [--only WORKLOAD] [--path mixer|pose] [--rig pab|synth40|synth400|robot|fox]
+ *              [--data DIR]
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -28,6 +34,7 @@
 #include "animix/assimp.h"
 #include "animix/gltf.h"
 #include "animix/pose.h"
+#include "animix/pose_character.h"
 #include "track/track_internal.h"
 
 #ifndef AMX_SOURCE_DIR
@@ -36,10 +43,10 @@
 
 typedef struct options {
     unsigned runs, frames, characters, threads;
-    const char *only, *data, *path;
+    const char *only, *data, *path, *rig;
 } options;
 
-static options g_opt = {21, 2000, 1000, 2, NULL, AMX_SOURCE_DIR "/../shared/data", NULL};
+static options g_opt = {21, 2000, 1000, 2, NULL, AMX_SOURCE_DIR "/../shared/data", NULL, NULL};
 
 /* ---- timing and statistics ---- */
 
@@ -77,8 +84,13 @@ static void must(amx_result r, const amx_error *e, const char *what)
 
 static bool wanted(const char *workload) { return !g_opt.only || strcmp(g_opt.only, workload) == 0; }
 static bool path_wanted(int p) { return !g_opt.path || strcmp(g_opt.path, p == 0 ? "mixer" : "pose") == 0; }
+static bool rig_wanted(const char *name) { return !g_opt.rig || strcmp(g_opt.rig, name) == 0; }
 
 /* ---- rigs: a skeleton, an animation set and three animations with weights ---- */
+
+/* Per-frame inputs are tabulated for FRAME_TABLE frames (they repeat after
+ * 68 s of 60 Hz frames), so the timed loop does no fmodf / sinf of its own. */
+#define FRAME_TABLE 4096u
 
 typedef struct rig {
     char name[32];
@@ -88,6 +100,7 @@ typedef struct rig {
     uint32_t anims[3];
     float weights[3];
     float durations[3];
+    float (*inputs)[2][FRAME_TABLE]; /* [8 slots][time, weight][frame % FRAME_TABLE] (frame_time, frame_weight) */
     amx_skeleton *own_skeleton;
     amx_animation_set *own_set;
     amx_asset *asset;
@@ -100,10 +113,18 @@ static float clip_duration(const amx_animation_set *set, uint32_t a)
     return d > 0.0f ? d : 1.0f;
 }
 
+/* Slot times at frame f: each clip advances 1/60 s per frame, wrapped; slot
+ * weights change every frame (a slow oscillation around the rig's weights). */
 static void finish_rig(rig *r)
 {
     for (int i = 0; i < 3; i++)
         r->durations[i] = clip_duration(r->set, r->anims[i]);
+    r->inputs = (float(*)[2][FRAME_TABLE])malloc(8 * sizeof *r->inputs);
+    for (unsigned s = 0; s < 8; s++)
+        for (unsigned f = 0; f < FRAME_TABLE; f++) {
+            r->inputs[s][0][f] = fmodf((float)f / 60.0f + 0.1f * (float)s, r->durations[s % 3]);
+            r->inputs[s][1][f] = r->weights[s % 3] * (1.0f + 0.5f * sinf((float)f * 0.01f + (float)s));
+        }
 }
 
 /* A LINEAR track of n keys at k / 30 s: channel 0 pos, 1 rotation, 2 scale. */
@@ -307,6 +328,7 @@ static bool gltf_rig(rig *r, const char *name, const char *file, const char *con
 
 static void free_rig(rig *r)
 {
+    free(r->inputs);
     amx_asset_free(r->asset);
     amx_animation_set_free(r->own_set);
     amx_skeleton_free(r->own_skeleton);
@@ -408,17 +430,11 @@ static void pose_character_free(pose_character *c)
 
 /* ---- one frame of each workload ---- */
 
-/* Slot times at frame f: each clip advances 1/60 s per frame, wrapped. */
-static float frame_time(const rig *r, unsigned slot, unsigned frame)
-{
-    float d = r->durations[slot % 3];
-    return fmodf((float)frame / 60.0f + 0.1f * (float)slot, d);
-}
-
-/* Slot weights change every frame (a slow oscillation around the rig's weights). */
+/* The inputs of slot `slot` at frame `frame` (finish_rig). */
+static float frame_time(const rig *r, unsigned slot, unsigned frame) { return r->inputs[slot][0][frame % FRAME_TABLE]; }
 static float frame_weight(const rig *r, unsigned slot, unsigned frame)
 {
-    return r->weights[slot % 3] * (1.0f + 0.5f * sinf((float)frame * 0.01f + (float)slot));
+    return r->inputs[slot][1][frame % FRAME_TABLE];
 }
 
 static double model_checksum(const amx_mat34 *m, uint32_t n)
@@ -578,12 +594,30 @@ static void frame_workload(const char *workload, const rig *r, const pose_rig *p
 
 static void rig_workloads(const rig *r, bool all)
 {
+    if (!rig_wanted(r->name))
+        return;
     pose_rig pr;
     pose_rig_init(&pr, r);
-    printf("# rig %s: %s; %u joints; clips %.3f/%.3f/%.3f s; timelines per clip %u/%u/%u\n", r->name,
-           r->source, (unsigned)amx_skeleton_bone_count(r->skeleton), (double)r->durations[0],
+    unsigned separate[3];
+    size_t separate_bytes[3];
+    for (int i = 0; i < 3; i++) {
+        amx_pose_clip_options o = {NULL, AMX_POSE_CLIP_SEPARATE_TIMELINES, 0};
+        amx_pose_clip *c = NULL;
+        amx_error e;
+        must(amx_pose_clip_create_with_options(r->skeleton, amx_animation_set_animation(r->set, r->anims[i]), &o,
+                                               NULL, &c, &e),
+             &e, "pose clip");
+        separate[i] = amx_pose_clip_timeline_count(c);
+        separate_bytes[i] = amx_pose_clip_size(c);
+        amx_pose_clip_free(c);
+    }
+    printf("# rig %s: %s; %u joints; clips %.3f/%.3f/%.3f s; key timelines per clip %u/%u/%u (merged from "
+           "%u/%u/%u); pose clip bytes %zu/%zu/%zu (separate timelines %zu/%zu/%zu)\n",
+           r->name, r->source, (unsigned)amx_skeleton_bone_count(r->skeleton), (double)r->durations[0],
            (double)r->durations[1], (double)r->durations[2], (unsigned)amx_pose_clip_timeline_count(pr.clips[0]),
-           (unsigned)amx_pose_clip_timeline_count(pr.clips[1]), (unsigned)amx_pose_clip_timeline_count(pr.clips[2]));
+           (unsigned)amx_pose_clip_timeline_count(pr.clips[1]), (unsigned)amx_pose_clip_timeline_count(pr.clips[2]),
+           separate[0], separate[1], separate[2], amx_pose_clip_size(pr.clips[0]), amx_pose_clip_size(pr.clips[1]),
+           amx_pose_clip_size(pr.clips[2]), separate_bytes[0], separate_bytes[1], separate_bytes[2]);
     if (all && wanted("sample_forward"))
         frame_workload("sample_forward", r, &pr, 1, false, false, false);
     if (all && wanted("sample_random"))
@@ -605,17 +639,22 @@ static void model_only(unsigned bones)
     must(amx_skeleton_instance_create(s, NULL, NULL, &inst), NULL, "instance");
     must(amx_pose_create(bones, s, NULL, &pose), NULL, "pose");
     amx_mat34 *model = (amx_mat34 *)calloc(bones, sizeof *model);
+    amx_quat turns[64]; /* the per-frame rotation of every bone, tabulated */
+    for (unsigned k = 0; k < 64; k++)
+        turns[k] = amx_quat_from_angle_axis(amx_vec3_make(0.0f, 1.0f, 0.0f), (float)k * 0.01f);
     char label[32];
     snprintf(label, sizeof label, "model_only");
-    for (int p = 0; p < 2; p++) {
-        if (!path_wanted(p))
+    double pose_median = 0.0;
+    /* p = 2: the pose loop without the amx_pose_to_model call (the harness's own cost). */
+    for (int p = 0; p < 3; p++) {
+        if (!path_wanted(p < 2 ? p : 1))
             continue;
         double *per = (double *)malloc(g_opt.runs * sizeof *per), checksum = 0.0;
         unsigned frame = 0;
         for (unsigned r = 0; r <= g_opt.runs; r++) {
             double t0 = now_seconds();
             for (unsigned f = 0; f < g_opt.frames; f++, frame++) {
-                amx_quat q = amx_quat_from_angle_axis(amx_vec3_make(0.0f, 1.0f, 0.0f), (float)(frame % 64) * 0.01f);
+                amx_quat q = turns[frame % 64];
                 if (p == 0) {
                     /* Generic: every bone's rotation value changes, then the instance recomputes. */
                     for (unsigned b = 0; b < bones; b++)
@@ -625,7 +664,8 @@ static void model_only(unsigned bones)
                 } else {
                     for (unsigned b = 0; b < bones; b++)
                         pose->rotations[b] = q;
-                    amx_pose_to_model(s, pose, model);
+                    if (p == 1)
+                        amx_pose_to_model(s, pose, model);
                     checksum += model_checksum(model, bones);
                 }
             }
@@ -634,7 +674,15 @@ static void model_only(unsigned bones)
         }
         char rig_name[32];
         snprintf(rig_name, sizeof rig_name, "tree%u", bones);
-        print_row(label, rig_name, p == 0 ? "mixer" : "pose", bones, stats_of(per, g_opt.runs), checksum);
+        stats st = stats_of(per, g_opt.runs);
+        if (p < 2)
+            print_row(label, rig_name, p == 0 ? "mixer" : "pose", bones, st, checksum);
+        if (p == 1)
+            pose_median = st.median;
+        else if (p == 2)
+            printf("#   %s pose: harness alone (rotation writes + checksum) %.1f ns per frame, so the "
+                   "amx_pose_to_model call takes about %.1f ns = %.2f ns/joint\n",
+                   rig_name, st.median, pose_median - st.median, (pose_median - st.median) / (double)bones);
         free(per);
     }
     free(model);
@@ -643,14 +691,24 @@ static void model_only(unsigned bones)
     amx_skeleton_free(s);
 }
 
-/* ---- crowd ---- */
+/* ---- crowd ----
+ * mixer: one frame_ctx per character, threads over ranges of them.
+ * pose: amx_pose_character (pose_character.h), the library's crowd hook: each
+ * thread sets its range's layer inputs, then amx_pose_character_evaluate_range
+ * on the range from amx_pose_range_split. Per-thread results on their own
+ * cache lines. */
 
 typedef struct crowd_job {
-    frame_ctx *chars;
+    frame_ctx *chars;                /* mixer path */
+    amx_pose_character **characters; /* pose path */
+    amx_pose_workspace *workspace;   /* pose path: this thread's */
+    const rig *r;
     unsigned begin, end, frames, first_frame;
+    _Alignas(64) double checksum;    /* written by this thread only, its own line */
+    char pad[56];
 } crowd_job;
 
-static void *crowd_thread(void *arg)
+static void *crowd_mixer_thread(void *arg)
 {
     crowd_job *j = (crowd_job *)arg;
     for (unsigned f = 0; f < j->frames; f++)
@@ -659,22 +717,48 @@ static void *crowd_thread(void *arg)
     return NULL;
 }
 
-/* Wall time of `frames` frames of every character split over `threads` threads. */
-static double crowd_run(frame_ctx *chars, unsigned count, unsigned threads, unsigned frames, unsigned first)
+static void *crowd_pose_thread(void *arg)
+{
+    crowd_job *j = (crowd_job *)arg;
+    uint32_t n = amx_skeleton_bone_count(j->r->skeleton);
+    for (unsigned f = 0; f < j->frames; f++) {
+        for (unsigned i = j->begin; i < j->end; i++) {
+            unsigned frame = j->first_frame + f + i;
+            for (uint32_t s = 0; s < 3; s++)
+                (void)amx_pose_character_set_layer(j->characters[i], s, frame_time(j->r, s, frame),
+                                                   frame_weight(j->r, s, frame), NULL);
+        }
+        amx_pose_character_evaluate_range(j->characters, j->begin, j->end, j->workspace);
+        for (unsigned i = j->begin; i < j->end; i++)
+            j->checksum += model_checksum(amx_pose_character_model(j->characters[i]), n);
+    }
+    return NULL;
+}
+
+/* Wall time of `frames` frames of every character split over `threads`
+ * threads; adds the threads' checksums to *checksum. */
+static double crowd_run(const crowd_job *proto, unsigned count, unsigned threads, void *(*fn)(void *),
+                        amx_pose_workspace *const *workspaces, double *checksum)
 {
     pthread_t tid[16];
     crowd_job jobs[16];
     double t0 = now_seconds();
     for (unsigned t = 0; t < threads; t++) {
-        jobs[t] = (crowd_job){chars, count * t / threads, count * (t + 1) / threads, frames, first};
-        if (pthread_create(&tid[t], NULL, crowd_thread, &jobs[t]) != 0) {
+        uint32_t b, e;
+        amx_pose_range_split(count, threads, t, &b, &e);
+        jobs[t] = *proto;
+        jobs[t].begin = b, jobs[t].end = e, jobs[t].checksum = 0.0, jobs[t].workspace = workspaces[t];
+        if (pthread_create(&tid[t], NULL, fn, &jobs[t]) != 0) {
             fprintf(stderr, "bench_anim: pthread_create failed\n");
             exit(1);
         }
     }
     for (unsigned t = 0; t < threads; t++)
         pthread_join(tid[t], NULL);
-    return now_seconds() - t0;
+    double elapsed = now_seconds() - t0;
+    for (unsigned t = 0; t < threads; t++)
+        *checksum += jobs[t].checksum;
+    return elapsed;
 }
 
 static void crowd(const rig *r)
@@ -682,49 +766,71 @@ static void crowd(const rig *r)
     pose_rig pr;
     pose_rig_init(&pr, r);
     unsigned count = g_opt.characters, frames = 20;
+    uint32_t n = amx_skeleton_bone_count(r->skeleton);
     frame_ctx *chars = (frame_ctx *)calloc(count, sizeof *chars);
+    amx_pose_character **characters = (amx_pose_character **)calloc(count, sizeof *characters);
+    amx_pose_workspace *workspaces[16] = {NULL};
+    for (unsigned t = 0; t < g_opt.threads; t++)
+        must(amx_pose_workspace_create(n, NULL, &workspaces[t]), NULL, "pose workspace");
     for (int p = 0; p < 2; p++) {
         if (!path_wanted(p))
             continue;
+        size_t bytes = 0;
         for (unsigned i = 0; i < count; i++) {
-            frame_ctx *c = &chars[i];
-            c->r = r, c->p = (path)p, c->slots = 3, c->model = true, c->pr = &pr, c->checksum = 0.0;
-            if (c->p == PATH_MIXER)
+            if (p == PATH_MIXER) {
+                frame_ctx *c = &chars[i];
+                c->r = r, c->p = PATH_MIXER, c->slots = 3, c->model = true, c->pr = &pr, c->checksum = 0.0;
                 mixer_character_init(&c->mc, r, 3, false);
-            else
-                pose_character_init(&c->pc, r, &pr, 3, false);
+            } else {
+                const amx_pose_clip *clips[3] = {pr.clips[0], pr.clips[1], pr.clips[2]};
+                amx_pose_character_desc d = {r->skeleton, 3, clips};
+                must(amx_pose_character_create(&d, NULL, &characters[i]), NULL, "pose character");
+                bytes += amx_pose_character_size(characters[i]);
+            }
         }
+        if (p == PATH_POSE)
+            printf("# crowd pose: %u amx_pose_character of %zu bytes (64-byte aligned blocks)\n", count,
+                   bytes / count);
+        void *(*fn)(void *) = p == PATH_MIXER ? crowd_mixer_thread : crowd_pose_thread;
         double single = 0.0;
         for (unsigned threads = 1; threads <= g_opt.threads; threads++) {
-            double *per = (double *)malloc(g_opt.runs * sizeof *per);
-            (void)crowd_run(chars, count, threads, 2, 0);
+            double *per = (double *)malloc(g_opt.runs * sizeof *per), checksum = 0.0, warm = 0.0;
+            crowd_job proto;
+            memset(&proto, 0, sizeof proto);
+            proto.chars = chars, proto.characters = characters, proto.r = r, proto.frames = 2;
+            (void)crowd_run(&proto, count, threads, fn, workspaces, &warm);
             for (unsigned i = 0; i < count; i++)
                 chars[i].checksum = 0.0;
-            for (unsigned run = 0; run < g_opt.runs; run++)
-                per[run] = crowd_run(chars, count, threads, frames, 100 + run * frames) * 1e9 /
+            proto.frames = frames;
+            for (unsigned run = 0; run < g_opt.runs; run++) {
+                proto.first_frame = 100 + run * frames;
+                per[run] = crowd_run(&proto, count, threads, fn, workspaces, &checksum) * 1e9 /
                            ((double)frames * (double)count);
-            double checksum = 0.0;
-            for (unsigned i = 0; i < count; i++)
+            }
+            for (unsigned i = 0; p == PATH_MIXER && i < count; i++)
                 checksum += chars[i].checksum;
-            stats s = stats_of(per, g_opt.runs);
+            stats st = stats_of(per, g_opt.runs);
             char label[48];
             snprintf(label, sizeof label, "crowd_%ut", threads);
-            print_row(label, r->name, path_name((path)p), amx_skeleton_bone_count(r->skeleton), s, checksum);
+            print_row(label, r->name, path_name((path)p), n, st, checksum);
             if (threads == 1)
-                single = s.median;
+                single = st.median;
             else
                 printf("#   %s %u threads: %.2fx the 1-thread throughput (%u characters, ns per character-frame)\n",
-                       path_name((path)p), threads, single / s.median, count);
+                       path_name((path)p), threads, single / st.median, count);
             free(per);
         }
         for (unsigned i = 0; i < count; i++) {
-            if (chars[i].p == PATH_MIXER)
+            if (p == PATH_MIXER)
                 mixer_character_free(&chars[i].mc);
             else
-                pose_character_free(&chars[i].pc);
+                amx_pose_character_free(characters[i]);
         }
     }
+    for (unsigned t = 0; t < g_opt.threads; t++)
+        amx_pose_workspace_free(workspaces[t]);
     free(chars);
+    free(characters);
     pose_rig_free(&pr);
 }
 
@@ -772,7 +878,7 @@ static void parse(int argc, char **argv)
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!v) {
             fprintf(stderr, "usage: bench_anim [--runs N] [--frames N] [--characters N] [--threads N] "
-                            "[--only WORKLOAD] [--path mixer|pose] [--data DIR]\n");
+                            "[--only WORKLOAD] [--path mixer|pose] [--rig NAME] [--data DIR]\n");
             exit(2);
         }
         i++;
@@ -790,6 +896,8 @@ static void parse(int argc, char **argv)
             g_opt.data = v;
         else if (strcmp(a, "--path") == 0)
             g_opt.path = v;
+        else if (strcmp(a, "--rig") == 0)
+            g_opt.rig = v;
     }
     if (g_opt.runs == 0)
         g_opt.runs = 1;
@@ -828,13 +936,13 @@ int main(int argc, char **argv)
     static const float robot_w[3] = {0.5f, 0.3f, 0.2f}, fox_w[3] = {0.5f, 0.3f, 0.2f};
     if (gltf_rig(&robot, "robot", "robot.glb", robot_clips, robot_w)) {
         rig_workloads(&robot, false);
-        if (wanted("size"))
+        if (wanted("size") && rig_wanted(robot.name))
             size_report(&robot);
         free_rig(&robot);
     }
     if (gltf_rig(&fox, "fox", "Fox.glb", fox_clips, fox_w)) {
         rig_workloads(&fox, false);
-        if (wanted("size"))
+        if (wanted("size") && rig_wanted(fox.name))
             size_report(&fox);
         free_rig(&fox);
     }
@@ -845,7 +953,7 @@ int main(int argc, char **argv)
     }
     if (wanted("crowd"))
         crowd(&main_rig);
-    if (wanted("size"))
+    if (wanted("size") && rig_wanted(main_rig.name))
         size_report(&main_rig);
     free_rig(&main_rig);
     return 0;

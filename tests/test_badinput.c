@@ -3,7 +3,8 @@
  * duplicate key times; empty tracks; zero-length animations; counts that
  * would overflow size computations; node and bone cycles; type mismatches;
  * out-of-range slot, channel and other indices; unknown names; malformed
- * documents of every reader - each with the specific code it gets. Every
+ * documents of every reader; IK jobs (validate and run), retargeting, root
+ * motion, markers and the fast pose path - each with the specific code it gets. Every
  * case also checks that the amx_error (where the function takes one) has that
  * code and a non-empty message, that the outputs are untouched and that
  * nothing stays allocated. A few degenerate inputs that are valid (a
@@ -900,6 +901,770 @@ static void lookup_unknown_names(bad_ctx *c)
     amx_asset_free(asset);
 }
 
+/* ---- IK (ik.h): each case runs validate, then run (same code; run changes
+ * neither the pose nor the job's outputs) ---- */
+
+typedef struct ik_fixture {
+    amx_skeleton *skeleton;
+    amx_skeleton_instance *inst;
+    amx_quat rot[SD_BONES];
+} ik_fixture;
+
+/* root > hips > spine > head, hips > arm; matrices computed. */
+static void ik_open(bad_ctx *c, ik_fixture *f)
+{
+    memset(f, 0, sizeof *f);
+    CHECK_RESULT(sd_skeleton(A(c), &f->skeleton, NULL), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_create(f->skeleton, NULL, A(c), &f->inst), AMX_OK);
+    amx_skeleton_instance_compute(f->inst, NULL);
+    for (uint32_t b = 0; b < SD_BONES; b++)
+        f->rot[b] = amx_skeleton_instance_bone(f->inst, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+}
+
+static bool ik_pose_unchanged(ik_fixture *f)
+{
+    for (uint32_t b = 0; b < SD_BONES; b++) {
+        amx_quat q = amx_skeleton_instance_bone(f->inst, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        if (memcmp(&q, &f->rot[b], sizeof q) != 0)
+            return false;
+    }
+    return true;
+}
+
+static void ik_close(ik_fixture *f)
+{
+    amx_skeleton_instance_free(f->inst);
+    amx_skeleton_free(f->skeleton);
+}
+
+static void ik_euler(ik_fixture *f, uint32_t bone)
+{
+    CHECK_RESULT(amx_transform_set_mode(amx_skeleton_instance_bone(f->inst, bone), AMX_ROTATION_MODE_EULER,
+                                        AMX_EULER_ORDER_XYZ),
+                 AMX_OK);
+}
+
+/* Two-bone job hips -> spine -> head, one field changed by `edit`. */
+#define IK_TWO_BONE_CASE(fn, edit)                                                                  \
+    static void fn(bad_ctx *c)                                                                      \
+    {                                                                                               \
+        ik_fixture f;                                                                               \
+        ik_open(c, &f);                                                                             \
+        amx_ik_two_bone_job job;                                                                    \
+        memset(&job, 0, sizeof job);                                                                \
+        job.instance = f.inst, job.start_bone = 1, job.mid_bone = 2, job.end_bone = 3;              \
+        job.target = amx_vec3_make(0.3f, 1.2f, 0.2f), job.weight = 1.0f, job.reached = true;       \
+        amx_ik_two_bone_job *j = &job;                                                              \
+        edit;                                                                                       \
+        c->result = amx_ik_two_bone_validate(j);                                                    \
+        amx_result run = amx_ik_two_bone_run(j);                                                    \
+        c->untouched = run == c->result && ik_pose_unchanged(&f) && (c->result == AMX_OK || job.reached); \
+        ik_close(&f);                                                                               \
+    }
+
+IK_TWO_BONE_CASE(ik2_null_job, j = NULL)
+IK_TWO_BONE_CASE(ik2_null_instance, job.instance = NULL)
+IK_TWO_BONE_CASE(ik2_start_out_of_range, job.start_bone = SD_BONES)
+IK_TWO_BONE_CASE(ik2_end_out_of_range, job.end_bone = UINT32_MAX)
+IK_TWO_BONE_CASE(ik2_mid_above_start, (job.start_bone = 2, job.mid_bone = 1))
+IK_TWO_BONE_CASE(ik2_mid_is_start, job.mid_bone = 1)
+IK_TWO_BONE_CASE(ik2_end_not_below_mid, (job.mid_bone = 4, job.end_bone = 3))
+IK_TWO_BONE_CASE(ik2_start_euler, ik_euler(&f, 1))
+IK_TWO_BONE_CASE(ik2_mid_euler, ik_euler(&f, 2))
+IK_TWO_BONE_CASE(ik2_end_euler, (ik_euler(&f, 3), job.weight = 0.0f))
+IK_TWO_BONE_CASE(ik2_nan_target, job.target.y = NAN)
+IK_TWO_BONE_CASE(ik2_inf_pole, job.pole.x = INFINITY)
+IK_TWO_BONE_CASE(ik2_nan_mid_axis, job.mid_axis.z = NAN)
+IK_TWO_BONE_CASE(ik2_inf_twist, job.twist = -INFINITY)
+IK_TWO_BONE_CASE(ik2_nan_softness, job.softness = NAN)
+IK_TWO_BONE_CASE(ik2_nan_weight, job.weight = NAN)
+IK_TWO_BONE_CASE(ik2_softness_above_one, job.softness = 1.5f)
+IK_TWO_BONE_CASE(ik2_negative_softness, job.softness = -0.25f)
+IK_TWO_BONE_CASE(ik2_weight_above_one, job.weight = 1.01f)
+IK_TWO_BONE_CASE(ik2_negative_weight, job.weight = -0.5f)
+IK_TWO_BONE_CASE(ik2_order_bones_before_numbers, (job.end_bone = 9, job.target.x = NAN))
+IK_TWO_BONE_CASE(ik2_order_finite_before_range, (job.softness = 2.0f, job.weight = INFINITY))
+
+/* Aim job on head, one field changed by `edit`. */
+#define IK_AIM_CASE(fn, edit)                                                                       \
+    static void fn(bad_ctx *c)                                                                      \
+    {                                                                                               \
+        ik_fixture f;                                                                               \
+        ik_open(c, &f);                                                                             \
+        amx_ik_aim_job job;                                                                         \
+        memset(&job, 0, sizeof job);                                                                \
+        job.instance = f.inst, job.bone = 3, job.target = amx_vec3_make(0.0f, 2.0f, 1.0f);         \
+        job.forward = amx_vec3_make(0.0f, 0.0f, 1.0f), job.weight = 1.0f, job.reached = true;      \
+        amx_ik_aim_job *j = &job;                                                                   \
+        edit;                                                                                       \
+        c->result = amx_ik_aim_validate(j);                                                         \
+        amx_result run = amx_ik_aim_run(j);                                                         \
+        c->untouched = run == c->result && ik_pose_unchanged(&f) && job.reached;                    \
+        ik_close(&f);                                                                               \
+    }
+
+IK_AIM_CASE(aim_null_job, j = NULL)
+IK_AIM_CASE(aim_null_instance, job.instance = NULL)
+IK_AIM_CASE(aim_bone_out_of_range, job.bone = SD_BONES)
+IK_AIM_CASE(aim_euler, ik_euler(&f, 3))
+IK_AIM_CASE(aim_nan_target, job.target.z = NAN)
+IK_AIM_CASE(aim_inf_forward, job.forward.x = INFINITY)
+IK_AIM_CASE(aim_nan_up, job.up.y = NAN)
+IK_AIM_CASE(aim_inf_pole, job.pole.y = -INFINITY)
+IK_AIM_CASE(aim_nan_offset, job.offset.x = NAN)
+IK_AIM_CASE(aim_nan_twist, job.twist = NAN)
+IK_AIM_CASE(aim_inf_weight, job.weight = INFINITY)
+IK_AIM_CASE(aim_zero_forward, job.forward = amx_vec3_make(0.0f, 0.0f, 0.0f))
+IK_AIM_CASE(aim_weight_above_one, job.weight = 2.0f)
+IK_AIM_CASE(aim_negative_weight, job.weight = -0.01f)
+
+/* Chain job root -> hips -> spine -> head (limits[3] when `limited`), one field changed by `edit`. */
+#define IK_CHAIN_CASE(fn, limited, edit)                                                            \
+    static void fn(bad_ctx *c)                                                                      \
+    {                                                                                               \
+        ik_fixture f;                                                                               \
+        ik_open(c, &f);                                                                             \
+        uint32_t bones[AMX_IK_CHAIN_MAX_BONES + 8] = {0, 1, 2, 3};                                  \
+        amx_ik_joint_limit limits[AMX_IK_CHAIN_MAX_BONES + 8];                                      \
+        memset(limits, 0, sizeof limits);                                                           \
+        limits[0].type = AMX_IK_LIMIT_CONE, limits[0].max_angle = 1.0f;                            \
+        limits[1].type = AMX_IK_LIMIT_HINGE, limits[1].axis = amx_vec3_make(1.0f, 0.0f, 0.0f);     \
+        limits[1].min_angle = -1.0f, limits[1].max_angle = 1.0f;                                   \
+        amx_ik_chain_job job;                                                                       \
+        memset(&job, 0, sizeof job);                                                                \
+        job.instance = f.inst, job.bones = bones, job.bone_count = 4;                               \
+        job.limits = (limited) ? limits : NULL;                                                     \
+        job.target = amx_vec3_make(0.2f, 1.0f, 0.3f), job.weight = 1.0f;                           \
+        job.reached = true, job.distance = -7.0f, job.iterations_used = 77;                         \
+        amx_ik_chain_job *j = &job;                                                                 \
+        edit;                                                                                       \
+        c->result = amx_ik_chain_validate(j);                                                       \
+        amx_result run = amx_ik_chain_run(j);                                                       \
+        c->untouched = run == c->result && ik_pose_unchanged(&f) &&                                 \
+                       (c->result == AMX_OK || (job.reached && job.distance == -7.0f &&             \
+                                                job.iterations_used == 77));                        \
+        ik_close(&f);                                                                               \
+    }
+
+IK_CHAIN_CASE(chain_null_job, false, j = NULL)
+IK_CHAIN_CASE(chain_null_instance, false, job.instance = NULL)
+IK_CHAIN_CASE(chain_null_bones, false, job.bones = NULL)
+IK_CHAIN_CASE(chain_one_bone, false, job.bone_count = 1)
+IK_CHAIN_CASE(chain_unknown_limit_type, true, limits[2].type = AMX_IK_LIMIT_TYPE_COUNT)
+IK_CHAIN_CASE(chain_over_limit, false, job.bone_count = AMX_IK_CHAIN_MAX_BONES + 1u)
+IK_CHAIN_CASE(chain_bone_out_of_range, false, bones[2] = 99)
+IK_CHAIN_CASE(chain_bone_not_below, false, (bones[2] = 4))
+IK_CHAIN_CASE(chain_reversed, false, (bones[0] = 3, bones[3] = 0))
+IK_CHAIN_CASE(chain_repeated_bone, false, bones[2] = 1)
+IK_CHAIN_CASE(chain_joint_euler, false, ik_euler(&f, 2))
+IK_CHAIN_CASE(chain_tip_euler, false, (ik_euler(&f, 3), job.weight = 0.0f))
+IK_CHAIN_CASE(chain_nan_target, false, job.target.x = NAN)
+IK_CHAIN_CASE(chain_inf_effector_offset, false, job.effector_offset.z = INFINITY)
+IK_CHAIN_CASE(chain_nan_tolerance, false, job.tolerance = NAN)
+IK_CHAIN_CASE(chain_nan_weight, false, job.weight = NAN)
+IK_CHAIN_CASE(chain_nan_cone_angle, true, limits[0].max_angle = NAN)
+IK_CHAIN_CASE(chain_inf_hinge_axis, true, limits[1].axis.y = INFINITY)
+IK_CHAIN_CASE(chain_nan_hinge_min, true, limits[1].min_angle = NAN)
+IK_CHAIN_CASE(chain_negative_tolerance, false, job.tolerance = -1e-3f)
+IK_CHAIN_CASE(chain_cone_above_pi, true, limits[0].max_angle = 3.2f)
+IK_CHAIN_CASE(chain_negative_cone, true, limits[0].max_angle = -0.1f)
+IK_CHAIN_CASE(chain_hinge_zero_axis, true, limits[1].axis = amx_vec3_make(0.0f, 0.0f, 0.0f))
+IK_CHAIN_CASE(chain_hinge_min_above_max, true, (limits[1].min_angle = 0.5f, limits[1].max_angle = 0.25f))
+IK_CHAIN_CASE(chain_hinge_below_minus_pi, true, limits[1].min_angle = -3.2f)
+IK_CHAIN_CASE(chain_weight_above_one, false, job.weight = 1.5f)
+IK_CHAIN_CASE(chain_negative_weight, false, job.weight = -1.0f)
+IK_CHAIN_CASE(chain_order_limit_type_first, true,
+              (limits[0].max_angle = NAN, limits[2].type = AMX_IK_LIMIT_TYPE_COUNT, job.bone_count = 40))
+IK_CHAIN_CASE(chain_order_finite_before_range, true, (limits[0].max_angle = 9.0f, limits[1].min_angle = NAN))
+
+/* ---- retargeting (retarget.h) ---- */
+
+/* An animation "clip" of one CONSTANT track `name` of `type` (base_track keys). */
+static amx_animation *retarget_clip(bad_ctx *c, const char *name, amx_type type)
+{
+    return one_track_animation(c, "clip", name, type);
+}
+
+typedef struct rt_fixture {
+    amx_skeleton *source, *target;
+    amx_animation *anim;
+    amx_retarget_desc desc;
+    amx_retarget_bone_pair pairs[4];
+    amx_allocator half;
+} rt_fixture;
+
+static void rt_open(bad_ctx *c, rt_fixture *f, const char *track, amx_type type)
+{
+    memset(f, 0, sizeof *f);
+    CHECK_RESULT(sd_skeleton(A(c), &f->source, NULL), AMX_OK);
+    CHECK_RESULT(sd_skeleton(A(c), &f->target, NULL), AMX_OK);
+    f->anim = retarget_clip(c, track, type);
+    f->desc.source = f->source;
+    f->desc.target = f->target;
+    f->desc.animation = f->anim;
+    f->desc.bone_map = f->pairs;
+    f->half = *A(c);
+    f->half.free = NULL;
+}
+
+static void try_retarget(bad_ctx *c, rt_fixture *f, const amx_retarget_desc *d, const amx_allocator *a,
+                         bool null_out)
+{
+    amx_animation *out = (amx_animation *)SENTINEL;
+    c->takes_err = true;
+    c->result = amx_retarget_animation(d, a, null_out ? NULL : &out, &c->err);
+    c->untouched = c->result == AMX_OK ? out != (amx_animation *)SENTINEL : out == (amx_animation *)SENTINEL;
+    if (c->result == AMX_OK && !null_out)
+        amx_animation_free(out);
+    amx_animation_free(f->anim);
+    amx_skeleton_free(f->source);
+    amx_skeleton_free(f->target);
+}
+
+/* Retargets a "hips.pos" (or `track` of `type`) clip with `edit` applied to f.desc / f.pairs. */
+#define RETARGET_CASE(fn, track, type, edit)                                                        \
+    static void fn(bad_ctx *c)                                                                      \
+    {                                                                                               \
+        rt_fixture f;                                                                               \
+        rt_open(c, &f, track, type);                                                                \
+        const amx_retarget_desc *d = &f.desc;                                                       \
+        const amx_allocator *alloc = A(c);                                                          \
+        bool null_out = false;                                                                      \
+        edit;                                                                                       \
+        (void)alloc, (void)d, (void)null_out;                                                       \
+        try_retarget(c, &f, d, alloc, null_out);                                                    \
+    }
+
+RETARGET_CASE(rt_valid, "hips.pos", AMX_TYPE_VEC3, (void)0)
+RETARGET_CASE(rt_null_desc, "hips.pos", AMX_TYPE_VEC3, d = NULL)
+RETARGET_CASE(rt_null_source, "hips.pos", AMX_TYPE_VEC3, f.desc.source = NULL)
+RETARGET_CASE(rt_null_target, "hips.pos", AMX_TYPE_VEC3, f.desc.target = NULL)
+RETARGET_CASE(rt_null_animation, "hips.pos", AMX_TYPE_VEC3, f.desc.animation = NULL)
+RETARGET_CASE(rt_null_out, "hips.pos", AMX_TYPE_VEC3, null_out = true)
+RETARGET_CASE(rt_null_bone_map, "hips.pos", AMX_TYPE_VEC3, (f.desc.bone_map = NULL, f.desc.bone_map_count = 1))
+RETARGET_CASE(rt_pair_null_name, "hips.pos", AMX_TYPE_VEC3,
+              (f.pairs[0] = (amx_retarget_bone_pair){"hips", NULL}, f.desc.bone_map_count = 1))
+RETARGET_CASE(rt_pair_empty_name, "hips.pos", AMX_TYPE_VEC3,
+              (f.pairs[0] = (amx_retarget_bone_pair){"", "hips"}, f.desc.bone_map_count = 1))
+RETARGET_CASE(rt_bad_rotation_mode, "hips.pos", AMX_TYPE_VEC3, f.desc.rotation = AMX_RETARGET_ROTATION_COUNT)
+RETARGET_CASE(rt_half_allocator, "hips.pos", AMX_TYPE_VEC3, alloc = &f.half)
+RETARGET_CASE(rt_nan_scale, "hips.pos", AMX_TYPE_VEC3, f.desc.translation_scale = NAN)
+RETARGET_CASE(rt_inf_scale, "hips.pos", AMX_TYPE_VEC3, f.desc.translation_scale = INFINITY)
+RETARGET_CASE(rt_negative_scale, "hips.pos", AMX_TYPE_VEC3, f.desc.translation_scale = -1.0f)
+RETARGET_CASE(rt_unknown_source_bone, "hips.pos", AMX_TYPE_VEC3,
+              (f.pairs[0] = (amx_retarget_bone_pair){"pelvis", "hips"}, f.desc.bone_map_count = 1))
+RETARGET_CASE(rt_unknown_target_bone, "hips.pos", AMX_TYPE_VEC3,
+              (f.pairs[0] = (amx_retarget_bone_pair){"hips", "Hips"}, f.desc.bone_map_count = 1))
+RETARGET_CASE(rt_source_in_two_pairs, "hips.pos", AMX_TYPE_VEC3,
+              (f.pairs[0] = (amx_retarget_bone_pair){"hips", "hips"},
+               f.pairs[1] = (amx_retarget_bone_pair){"hips", "spine"}, f.desc.bone_map_count = 2))
+RETARGET_CASE(rt_target_in_two_pairs, "hips.pos", AMX_TYPE_VEC3,
+              (f.pairs[0] = (amx_retarget_bone_pair){"spine", "spine"},
+               f.pairs[1] = (amx_retarget_bone_pair){"head", "spine"}, f.desc.bone_map_count = 2))
+RETARGET_CASE(rt_topology, "hips.pos", AMX_TYPE_VEC3,
+              (f.pairs[0] = (amx_retarget_bone_pair){"hips", "spine"},
+               f.pairs[1] = (amx_retarget_bone_pair){"spine", "hips"}, f.desc.bone_map_count = 2,
+               f.desc.map_only = true))
+RETARGET_CASE(rt_float_pos, "hips.pos", AMX_TYPE_FLOAT, (void)0)
+RETARGET_CASE(rt_vec3_rotquat, "spine.rotquat", AMX_TYPE_VEC3, (void)0)
+/* pos keys up to (3, 0, 0) scaled by 3e38: an infinite key. */
+RETARGET_CASE(rt_key_overflow, "hips.pos", AMX_TYPE_VEC3, f.desc.translation_scale = 3e38f)
+
+/* ---- root motion (root_motion.h) ---- */
+
+/* Animation "walk": hips.pos (LINEAR vec3), hips.rotquat of `rot_kind`, plus `extra` (a float track) when non-NULL. */
+static amx_animation *motion_clip(bad_ctx *c, amx_track_kind rot_kind, const char *extra)
+{
+    amx_track_desc d;
+    amx_track *t[3] = {NULL, NULL, NULL};
+    const char *names[3] = {"hips.pos", "hips.rotquat", extra};
+    base_track(&d, AMX_TRACK_KIND_LINEAR, AMX_TYPE_VEC3);
+    CHECK_RESULT(amx_track_create(&d, A(c), &t[0], NULL), AMX_OK);
+    base_track(&d, rot_kind, AMX_TYPE_QUAT);
+    CHECK_RESULT(amx_track_create(&d, A(c), &t[1], NULL), AMX_OK);
+    if (extra) {
+        base_track(&d, AMX_TRACK_KIND_LINEAR, AMX_TYPE_FLOAT);
+        CHECK_RESULT(amx_track_create(&d, A(c), &t[2], NULL), AMX_OK);
+    }
+    amx_animation_desc ad = {"walk", names, t, extra ? 3u : 2u, false, 0};
+    amx_animation *a = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, A(c), &a, NULL), AMX_OK);
+    return a;
+}
+
+static void try_extract(bad_ctx *c, amx_root_motion_desc *d, amx_animation *src, const amx_allocator *a)
+{
+    amx_animation *out = (amx_animation *)SENTINEL;
+    c->takes_err = true;
+    c->result = amx_root_motion_extract(d, a, &out, &c->err);
+    c->untouched = out == (amx_animation *)SENTINEL;
+    if (c->result == AMX_OK)
+        amx_animation_free(out);
+    amx_animation_free(src);
+}
+
+/* Extracts X|Z and yaw of "hips" from motion_clip(rot_kind, extra) with `edit` applied to d. */
+#define EXTRACT_CASE(fn, rot_kind, extra, edit)                                                     \
+    static void fn(bad_ctx *c)                                                                      \
+    {                                                                                               \
+        amx_animation *src = motion_clip(c, rot_kind, extra);                                      \
+        amx_root_motion_desc desc = {src, "hips", NULL, AMX_ROOT_MOTION_X | AMX_ROOT_MOTION_Z, true, \
+                                     {0, 0, 0}};                                                    \
+        amx_root_motion_desc *d = &desc;                                                            \
+        amx_allocator half = *A(c);                                                                 \
+        const amx_allocator *alloc = A(c);                                                          \
+        half.alloc = NULL;                                                                          \
+        edit;                                                                                       \
+        (void)half;                                                                                 \
+        try_extract(c, d, src, alloc);                                                              \
+    }
+
+static char long_root[600];
+
+static const char *make_long_root(void)
+{
+    memset(long_root, 'r', sizeof long_root - 1);
+    long_root[sizeof long_root - 1] = 0;
+    return long_root;
+}
+
+EXTRACT_CASE(rm_null_desc, AMX_TRACK_KIND_LINEAR, NULL, d = NULL)
+EXTRACT_CASE(rm_null_source, AMX_TRACK_KIND_LINEAR, NULL, desc.source = NULL)
+EXTRACT_CASE(rm_null_root, AMX_TRACK_KIND_LINEAR, NULL, desc.root = NULL)
+EXTRACT_CASE(rm_empty_root, AMX_TRACK_KIND_LINEAR, NULL, desc.root = "")
+EXTRACT_CASE(rm_unknown_axis, AMX_TRACK_KIND_LINEAR, NULL, desc.axes = 8u)
+EXTRACT_CASE(rm_nothing, AMX_TRACK_KIND_LINEAR, NULL, (desc.axes = 0, desc.yaw = false))
+EXTRACT_CASE(rm_half_allocator, AMX_TRACK_KIND_LINEAR, NULL, alloc = &half)
+EXTRACT_CASE(rm_nan_up, AMX_TRACK_KIND_LINEAR, NULL, desc.up.y = NAN)
+EXTRACT_CASE(rm_long_root, AMX_TRACK_KIND_LINEAR, NULL, desc.root = make_long_root())
+EXTRACT_CASE(rm_no_pos, AMX_TRACK_KIND_LINEAR, NULL, desc.root = "spine")
+EXTRACT_CASE(rm_no_rotquat, AMX_TRACK_KIND_LINEAR, NULL, (desc.root = "spine", desc.axes = 0))
+EXTRACT_CASE(rm_motion_exists, AMX_TRACK_KIND_LINEAR, "hips.motion_yaw", (void)0)
+EXTRACT_CASE(rm_yaw_bezier, AMX_TRACK_KIND_BEZIER, NULL, (void)0)
+EXTRACT_CASE(rm_yaw_tcb, AMX_TRACK_KIND_TCB, NULL, (void)0)
+
+/* A pos track from -3e38 to 3e38: the displacement from the first key overflows. */
+static void rm_motion_overflow(bad_ctx *c)
+{
+    amx_track_desc d;
+    amx_track *t = NULL;
+    amx_vec3 v[4] = {{-3e38f, 0, 0}, {0, 0, 0}, {1, 0, 0}, {3e38f, 0, 0}};
+    base_track(&d, AMX_TRACK_KIND_LINEAR, AMX_TYPE_VEC3);
+    d.values.v3 = v;
+    CHECK_RESULT(amx_track_create(&d, A(c), &t, NULL), AMX_OK);
+    const char *name = "hips.pos";
+    amx_animation_desc ad = {"walk", &name, &t, 1, false, 0};
+    amx_animation *src = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, A(c), &src, NULL), AMX_OK);
+    amx_root_motion_desc desc = {src, "hips", NULL, AMX_ROOT_MOTION_X, false, {0, 0, 0}};
+    try_extract(c, &desc, src, A(c));
+}
+
+/* amx_root_motion_delta on an extracted walk. */
+static void try_delta(bad_ctx *c, amx_vec3 up, double t0, double t1)
+{
+    amx_animation *src = motion_clip(c, AMX_TRACK_KIND_LINEAR, NULL), *anim = NULL;
+    amx_root_motion_desc desc = {src, "hips", NULL, AMX_ROOT_MOTION_X, true, {0, 0, 0}};
+    CHECK_RESULT(amx_root_motion_extract(&desc, A(c), &anim, NULL), AMX_OK);
+    amx_vec3 pos = amx_vec3_make(7.0f, 7.0f, 7.0f);
+    float yaw = 7.0f;
+    c->result = amx_root_motion_delta(anim, "hips", up, true, t0, t1, &pos, &yaw);
+    c->untouched = pos.x == 7.0f && pos.y == 7.0f && pos.z == 7.0f && yaw == 7.0f;
+    amx_animation_free(anim);
+    amx_animation_free(src);
+}
+
+static void rm_delta_nan_t0(bad_ctx *c) { try_delta(c, amx_vec3_make(0, 1, 0), (double)NAN, 1.0); }
+static void rm_delta_inf_t1(bad_ctx *c) { try_delta(c, amx_vec3_make(0, 1, 0), 0.0, (double)INFINITY); }
+static void rm_delta_nan_up(bad_ctx *c) { try_delta(c, amx_vec3_make(0, NAN, 0), 0.0, 1.0); }
+
+/* amx_playlist_root_motion: slot 0 plays the extracted walk (`with_set`: else no set). */
+static void try_playlist_motion(bad_ctx *c, bool with_set, bool slot_playing, amx_vec3 up, double g0, double g1)
+{
+    amx_animation *src = motion_clip(c, AMX_TRACK_KIND_LINEAR, NULL), *anims[1] = {NULL};
+    amx_root_motion_desc desc = {src, "hips", NULL, AMX_ROOT_MOTION_X, true, {0, 0, 0}};
+    CHECK_RESULT(amx_root_motion_extract(&desc, A(c), &anims[0], NULL), AMX_OK);
+    amx_animation_free(src);
+    amx_animation_set *set = NULL;
+    amx_animation_set_desc sd = {anims, 1, NULL, 0};
+    CHECK_RESULT(amx_animation_set_create(&sd, A(c), &set, NULL), AMX_OK);
+    amx_playlist pl;
+    amx_playlist_init(&pl, with_set ? set : NULL);
+    if (with_set && slot_playing)
+        CHECK_RESULT(amx_playlist_set_animation(&pl, 0, 0), AMX_OK);
+    amx_vec3 pos = amx_vec3_make(7.0f, 7.0f, 7.0f);
+    float yaw = 7.0f;
+    c->result = amx_playlist_root_motion(&pl, "hips", up, g0, g1, &pos, &yaw);
+    c->untouched = pos.x == 7.0f && pos.y == 7.0f && pos.z == 7.0f && yaw == 7.0f;
+    amx_animation_set_free(set);
+}
+
+static void rm_playlist_no_set(bad_ctx *c) { try_playlist_motion(c, false, false, amx_vec3_make(0, 1, 0), 0.0, 1.0); }
+static void rm_playlist_nan_time(bad_ctx *c)
+{
+    try_playlist_motion(c, true, true, amx_vec3_make(0, 1, 0), 0.0, (double)NAN);
+}
+static void rm_playlist_nan_up(bad_ctx *c)
+{
+    try_playlist_motion(c, true, true, amx_vec3_make(NAN, 0, 0), 0.0, 1.0);
+}
+static void rm_playlist_nan_up_no_slot(bad_ctx *c)
+{
+    try_playlist_motion(c, true, false, amx_vec3_make(NAN, 0, 0), 0.0, 1.0);
+}
+
+/* ---- markers (markers.h) ---- */
+
+static void try_markers(bad_ctx *c, amx_type type, float begin, float end, bool loop, double t0, double t1)
+{
+    amx_track_desc d;
+    amx_track *track = NULL;
+    base_track(&d, AMX_TRACK_KIND_CONSTANT, type);
+    CHECK_RESULT(amx_track_create(&d, A(c), &track, NULL), AMX_OK);
+    amx_marker out[4];
+    size_t count = 77;
+    c->result = amx_markers_crossed(track, begin, end, loop, t0, t1, out, 4, &count);
+    c->untouched = count == 77;
+    amx_track_free(track);
+}
+
+static void markers_float_track(bad_ctx *c) { try_markers(c, AMX_TYPE_FLOAT, 0.0f, 1.5f, false, 0.0, 1.0); }
+static void markers_nan_t0(bad_ctx *c) { try_markers(c, AMX_TYPE_STRING, 0.0f, 1.5f, false, (double)NAN, 1.0); }
+static void markers_inf_t1(bad_ctx *c) { try_markers(c, AMX_TYPE_STRING, 0.0f, 1.5f, true, 0.0, -(double)INFINITY); }
+static void markers_nan_begin(bad_ctx *c) { try_markers(c, AMX_TYPE_STRING, NAN, 1.5f, false, 0.0, 1.0); }
+static void markers_end_before_begin(bad_ctx *c) { try_markers(c, AMX_TYPE_STRING, 1.5f, 0.0f, false, 0.0, 1.0); }
+static void markers_too_many_periods(bad_ctx *c) { try_markers(c, AMX_TYPE_STRING, 0.0f, 1.5f, true, 0.0, 2e6); }
+/* 1e17 .. 1e17 + 16 looping over a period of 1.5: beyond 2^53 periods (k + 1 == k): returns. */
+static void markers_huge_times(bad_ctx *c)
+{
+    try_markers(c, AMX_TYPE_STRING, 0.0f, 1.5f, true, 1e17, 1e17 + 16.0);
+    c->untouched = !c->untouched; /* valid: the count is written */
+}
+
+/* amx_playlist_markers: slot 0 plays an animation with track "events" of `type` (`with_set`: else no set). */
+static void try_playlist_markers(bad_ctx *c, bool with_set, amx_type type, amx_wrap_mode wrap, double g0, double g1)
+{
+    amx_animation *anims[1] = {one_track_animation(c, "a", "events", type)};
+    amx_animation_set *set = NULL;
+    amx_animation_set_desc sd = {anims, 1, NULL, 0};
+    CHECK_RESULT(amx_animation_set_create(&sd, A(c), &set, NULL), AMX_OK);
+    amx_playlist pl;
+    amx_playlist_init(&pl, with_set ? set : NULL);
+    if (with_set) {
+        CHECK_RESULT(amx_playlist_set_animation(&pl, 0, 0), AMX_OK);
+        CHECK_RESULT(amx_playlist_set_wrap_mode(&pl, 0, wrap), AMX_OK);
+    }
+    amx_playlist_marker out[4];
+    size_t count = 77;
+    c->result = amx_playlist_markers(&pl, "events", g0, g1, out, 4, &count);
+    c->untouched = count == 77;
+    amx_animation_set_free(set);
+}
+
+static void pl_markers_no_set(bad_ctx *c)
+{
+    try_playlist_markers(c, false, AMX_TYPE_STRING, AMX_WRAP_MODE_CLAMP, 0.0, 1.0);
+}
+static void pl_markers_nan_time(bad_ctx *c)
+{
+    try_playlist_markers(c, true, AMX_TYPE_STRING, AMX_WRAP_MODE_CLAMP, (double)NAN, 1.0);
+}
+static void pl_markers_float_track(bad_ctx *c)
+{
+    try_playlist_markers(c, true, AMX_TYPE_FLOAT, AMX_WRAP_MODE_CLAMP, 0.0, 1.0);
+}
+static void pl_markers_too_many_periods(bad_ctx *c)
+{
+    try_playlist_markers(c, true, AMX_TYPE_STRING, AMX_WRAP_MODE_REPEAT, 0.0, 1e7);
+}
+
+/* ---- the fast pose path (pose.h, pose_character.h) ---- */
+
+static void try_pose(bad_ctx *c, uint32_t count, bool skeleton, bool null_out, bool half_allocator)
+{
+    amx_skeleton *s = NULL;
+    if (skeleton)
+        CHECK_RESULT(sd_skeleton(A(c), &s, NULL), AMX_OK);
+    amx_allocator half = *A(c);
+    half.free = NULL;
+    amx_pose *out = (amx_pose *)SENTINEL;
+    c->result = amx_pose_create(count, s, half_allocator ? &half : A(c), null_out ? NULL : &out);
+    c->untouched = out == (amx_pose *)SENTINEL;
+    if (c->result == AMX_OK && !null_out)
+        amx_pose_free(out);
+    amx_skeleton_free(s);
+}
+
+static void pose_zero_bones(bad_ctx *c) { try_pose(c, 0, false, false, false); }
+static void pose_null_out(bad_ctx *c) { try_pose(c, 3, false, true, false); }
+static void pose_other_count(bad_ctx *c) { try_pose(c, SD_BONES + 1, true, false, false); }
+static void pose_half_allocator(bad_ctx *c) { try_pose(c, 3, false, false, true); }
+
+/* amx_pose_clip_create_with_options of animation `anim` (freed) on the seed skeleton. */
+static void try_clip(bad_ctx *c, amx_animation *anim, bool skeleton, const amx_pose_clip_options *o)
+{
+    amx_skeleton *s = NULL;
+    CHECK_RESULT(sd_skeleton(A(c), &s, NULL), AMX_OK);
+    amx_pose_clip *out = (amx_pose_clip *)SENTINEL;
+    c->takes_err = true;
+    c->result = amx_pose_clip_create_with_options(skeleton ? s : NULL, anim, o, A(c), &out, &c->err);
+    c->untouched = out == (amx_pose_clip *)SENTINEL;
+    if (c->result == AMX_OK)
+        amx_pose_clip_free(out);
+    amx_animation_free(anim);
+    amx_skeleton_free(s);
+}
+
+static void clip_null_skeleton(bad_ctx *c)
+{
+    try_clip(c, one_track_animation(c, "a", "hips.pos", AMX_TYPE_VEC3), false, NULL);
+}
+static void clip_null_animation(bad_ctx *c) { try_clip(c, NULL, true, NULL); }
+static void clip_float_pos(bad_ctx *c) { try_clip(c, one_track_animation(c, "a", "hips.pos", AMX_TYPE_FLOAT), true, NULL); }
+static void clip_vec3_rotquat(bad_ctx *c)
+{
+    try_clip(c, one_track_animation(c, "a", "head.rotquat", AMX_TYPE_VEC3), true, NULL);
+}
+static void clip_quat_scale(bad_ctx *c) { try_clip(c, one_track_animation(c, "a", "arm.scale", AMX_TYPE_QUAT), true, NULL); }
+static void clip_long_prefix(bad_ctx *c)
+{
+    static char prefix[300];
+    memset(prefix, 'p', sizeof prefix - 1);
+    amx_pose_clip_options o = {prefix, 0, 0};
+    try_clip(c, one_track_animation(c, "a", "hips.pos", AMX_TYPE_VEC3), true, &o);
+}
+static void clip_unknown_flag(bad_ctx *c)
+{
+    amx_pose_clip_options o = {NULL, 0x10u, 0};
+    try_clip(c, one_track_animation(c, "a", "hips.pos", AMX_TYPE_VEC3), true, &o);
+}
+
+static void try_workspace(bad_ctx *c, uint32_t bones, bool null_out)
+{
+    amx_pose_workspace *out = (amx_pose_workspace *)SENTINEL;
+    c->result = amx_pose_workspace_create(bones, A(c), null_out ? NULL : &out);
+    c->untouched = out == (amx_pose_workspace *)SENTINEL;
+    if (c->result == AMX_OK && !null_out)
+        amx_pose_workspace_free(out);
+}
+
+static void workspace_zero_bones(bad_ctx *c) { try_workspace(c, 0, false); }
+static void workspace_null_out(bad_ctx *c) { try_workspace(c, 8, true); }
+
+/* A character of the seed skeleton with clips of a "hips.pos" LINEAR walk. */
+typedef struct char_fixture {
+    amx_skeleton *skeleton, *small;
+    amx_animation *anim;
+    amx_pose_clip *clip, *small_clip;
+    const amx_pose_clip *clips[AMX_POSE_CHARACTER_MAX_LAYERS + 1];
+    amx_pose_character_desc desc;
+} char_fixture;
+
+static void char_open(bad_ctx *c, char_fixture *f)
+{
+    amx_track_desc d;
+    amx_track *t = NULL;
+    const char *name = "hips.pos";
+    memset(f, 0, sizeof *f);
+    CHECK_RESULT(sd_skeleton(A(c), &f->skeleton, NULL), AMX_OK);
+    amx_bone_desc one = {"hips", -1, {0, 0, 0}, {0, 0, 0, 1}, {1, 1, 1}, {0, 0, 0}, NULL, false, 0.0f};
+    CHECK_RESULT(amx_skeleton_create(&one, 1, A(c), &f->small, NULL), AMX_OK);
+    base_track(&d, AMX_TRACK_KIND_LINEAR, AMX_TYPE_VEC3);
+    CHECK_RESULT(amx_track_create(&d, A(c), &t, NULL), AMX_OK);
+    amx_animation_desc ad = {"walk", &name, &t, 1, false, 0};
+    CHECK_RESULT(amx_animation_create(&ad, A(c), &f->anim, NULL), AMX_OK);
+    CHECK_RESULT(amx_pose_clip_create(f->skeleton, f->anim, NULL, A(c), &f->clip, NULL), AMX_OK);
+    CHECK_RESULT(amx_pose_clip_create(f->small, f->anim, NULL, A(c), &f->small_clip, NULL), AMX_OK);
+    for (uint32_t i = 0; i <= AMX_POSE_CHARACTER_MAX_LAYERS; i++)
+        f->clips[i] = f->clip;
+    f->desc.skeleton = f->skeleton;
+    f->desc.layer_count = 2;
+    f->desc.clips = f->clips;
+}
+
+static void char_close(char_fixture *f)
+{
+    amx_pose_clip_free(f->clip);
+    amx_pose_clip_free(f->small_clip);
+    amx_animation_free(f->anim);
+    amx_skeleton_free(f->skeleton);
+    amx_skeleton_free(f->small);
+}
+
+#define CHARACTER_CASE(fn, edit)                                                                    \
+    static void fn(bad_ctx *c)                                                                      \
+    {                                                                                               \
+        char_fixture f;                                                                             \
+        char_open(c, &f);                                                                           \
+        const amx_pose_character_desc *d = &f.desc;                                                 \
+        edit;                                                                                       \
+        amx_pose_character *out = (amx_pose_character *)SENTINEL;                                   \
+        c->result = amx_pose_character_create(d, A(c), &out);                                       \
+        c->untouched = out == (amx_pose_character *)SENTINEL;                                       \
+        if (c->result == AMX_OK)                                                                    \
+            amx_pose_character_free(out);                                                           \
+        char_close(&f);                                                                             \
+    }
+
+CHARACTER_CASE(character_null_desc, d = NULL)
+CHARACTER_CASE(character_null_skeleton, f.desc.skeleton = NULL)
+CHARACTER_CASE(character_no_layer, f.desc.layer_count = 0)
+CHARACTER_CASE(character_too_many_layers, f.desc.layer_count = AMX_POSE_CHARACTER_MAX_LAYERS + 1u)
+CHARACTER_CASE(character_null_clips, f.desc.clips = NULL)
+CHARACTER_CASE(character_null_clip, f.clips[1] = NULL)
+CHARACTER_CASE(character_clip_other_count, f.clips[1] = f.small_clip)
+
+/* set_layer on a character whose layer 0 plays at 0.5 with weight 1: the
+ * failing call must leave the layer (so the evaluated matrices) as they were. */
+static void try_set_layer(bad_ctx *c, bool null_character, uint32_t layer, float time, float weight)
+{
+    char_fixture f;
+    char_open(c, &f);
+    amx_pose_character *ch = NULL, *ref = NULL;
+    amx_pose_workspace *w = NULL;
+    CHECK_RESULT(amx_pose_character_create(&f.desc, A(c), &ch), AMX_OK);
+    CHECK_RESULT(amx_pose_character_create(&f.desc, A(c), &ref), AMX_OK);
+    CHECK_RESULT(amx_pose_workspace_create(SD_BONES, A(c), &w), AMX_OK);
+    CHECK_RESULT(amx_pose_character_set_layer(ch, 0, 0.5f, 1.0f, NULL), AMX_OK);
+    CHECK_RESULT(amx_pose_character_set_layer(ref, 0, 0.5f, 1.0f, NULL), AMX_OK);
+    c->result = amx_pose_character_set_layer(null_character ? NULL : ch, layer, time, weight, NULL);
+    amx_pose_character_evaluate(ch, w);
+    amx_pose_character_evaluate(ref, w);
+    c->untouched = memcmp(amx_pose_character_model(ch), amx_pose_character_model(ref),
+                          SD_BONES * sizeof(amx_mat34)) == 0;
+    amx_pose_workspace_free(w);
+    amx_pose_character_free(ch);
+    amx_pose_character_free(ref);
+    char_close(&f);
+}
+
+static void layer_null_character(bad_ctx *c) { try_set_layer(c, true, 0, 0.0f, 1.0f); }
+static void layer_out_of_range(bad_ctx *c) { try_set_layer(c, false, 2, 0.0f, 1.0f); }
+static void layer_nan_time(bad_ctx *c) { try_set_layer(c, false, 0, NAN, 1.0f); }
+static void layer_inf_time(bad_ctx *c) { try_set_layer(c, false, 0, INFINITY, 1.0f); }
+static void layer_nan_weight(bad_ctx *c) { try_set_layer(c, false, 0, 1.0f, NAN); }
+static void layer_inf_weight(bad_ctx *c) { try_set_layer(c, false, 0, 1.0f, -INFINITY); }
+
+/* ---- other public entry points ---- */
+
+static void track_half_allocator(bad_ctx *c)
+{
+    amx_track_desc d;
+    amx_allocator half = *A(c);
+    half.free = NULL;
+    base_track(&d, AMX_TRACK_KIND_LINEAR, AMX_TYPE_FLOAT);
+    amx_track *out = (amx_track *)SENTINEL;
+    c->takes_err = true;
+    c->result = amx_track_create(&d, &half, &out, &c->err);
+    c->untouched = out == (amx_track *)SENTINEL;
+}
+
+static void template_no_name(bad_ctx *c)
+{
+    const float weights[2] = {0.5f, 1.0f};
+    amx_weight_template_desc d = {NULL, two_channels, weights, 2};
+    amx_weight_template *out = (amx_weight_template *)SENTINEL;
+    c->takes_err = true;
+    c->result = amx_weight_template_create(&d, A(c), &out, &c->err);
+    c->untouched = out == (amx_weight_template *)SENTINEL;
+}
+
+static void instance_long_prefix(bad_ctx *c)
+{
+    static char prefix[AMX_SKELETON_MAX_PREFIX + 2];
+    amx_skeleton *skeleton = NULL;
+    amx_skeleton_instance *inst = NULL;
+    mix_fixture m;
+    mix_open(c, &m);
+    memset(prefix, 'p', sizeof prefix - 1);
+    CHECK_RESULT(sd_skeleton(A(c), &skeleton, NULL), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_create(skeleton, NULL, A(c), &inst), AMX_OK);
+    c->result = amx_skeleton_instance_register(inst, m.mixer, prefix);
+    c->untouched = mix_unchanged(&m) && amx_skeleton_instance_channel(inst, 1, AMX_TRANSFORM_POS) == -1;
+    amx_skeleton_instance_free(inst);
+    amx_skeleton_free(skeleton);
+    mix_close(&m);
+}
+
+static void transform_bad_mode(bad_ctx *c)
+{
+    amx_transform t;
+    CHECK_RESULT(amx_transform_init(&t, NULL, NULL), AMX_OK);
+    c->result = amx_transform_set_mode(&t, AMX_ROTATION_MODE_COUNT, AMX_EULER_ORDER_XYZ);
+    c->untouched = t.mode == AMX_ROTATION_MODE_QUAT;
+}
+
+static void animatable_default_type_mismatch(bad_ctx *c)
+{
+    amx_animatable a;
+    amx_value v[1] = {amx_value_int(5)};
+    v[0].type = AMX_TYPE_VEC3;
+    const char *const names[1] = {"pos"};
+    const amx_track *const defaults[1] = {amx_track_default_zero_float()};
+    uint32_t flags[1];
+    amx_animatable_desc d = {v, names, defaults, 1, 0, flags, 1};
+    memset(&a, 0x5A, sizeof a);
+    amx_animatable before;
+    memcpy(&before, &a, sizeof a);
+    c->takes_err = true;
+    c->result = amx_animatable_init(&a, &d, &c->err);
+    c->untouched = memcmp(&a, &before, sizeof a) == 0 && v[0].type == AMX_TYPE_VEC3 && v[0].as.i == 5;
+}
+
+static void mixer_bad_delta_op(bad_ctx *c)
+{
+    mix_fixture m;
+    mix_open(c, &m);
+    amx_value v = amx_value_int(5);
+    v.type = AMX_TYPE_FLOAT;
+    uint32_t id = 12345;
+    amx_channel_desc cd = {NULL, "fx.alpha", &v, amx_track_default_zero_float(), NULL, 0, false, AMX_DELTA_OP_COUNT};
+    c->result = amx_mixer_add_channel(m.mixer, &cd, &id);
+    c->untouched = mix_unchanged(&m) && id == 12345 && v.as.i == 5;
+    mix_close(&m);
+}
+
+static void try_manager(bad_ctx *c, double time, uint32_t lists)
+{
+    pl_fixture p;
+    amx_mixer *mixer = NULL;
+    amx_playlist_manager *mgr = NULL;
+    pl_open(c, &p);
+    amx_mixer_desc d = {p.set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0};
+    CHECK_RESULT(amx_mixer_create(&d, A(c), &mixer), AMX_OK);
+    CHECK_RESULT(amx_playlist_manager_create(A(c), &mgr), AMX_OK);
+    CHECK_RESULT(amx_playlist_manager_add(mgr, &p.pl, mixer), AMX_OK);
+    c->result = amx_playlist_manager_animate(mgr, time, lists);
+    c->untouched = pl_unchanged(&p) && amx_mixer_slot_animation(mixer, 0) == -1;
+    amx_playlist_manager_free(mgr);
+    amx_mixer_free(mixer);
+    amx_animation_set_free(p.set);
+}
+
+static void manager_bad_lists(bad_ctx *c) { try_manager(c, 1.0, AMX_EVAL_ALL + 1u); }
+static void manager_nan_time(bad_ctx *c) { try_manager(c, (double)NAN, AMX_EVAL_ALL); }
+
+static void try_read_file(bad_ctx *c, const char *path, size_t max_size)
+{
+    amx_buffer b;
+    memset(&b, 0xAB, sizeof b);
+    amx_buffer fresh;
+    memcpy(&fresh, &b, sizeof b);
+    c->takes_err = true;
+    c->result = amx_read_file(path, max_size, A(c), &b, &c->err);
+    c->untouched = memcmp(&b, &fresh, sizeof b) == 0;
+    if (c->result == AMX_OK)
+        amx_buffer_free(&b);
+}
+
+static void read_file_missing(bad_ctx *c) { try_read_file(c, "/nonexistent/animix/badinput.amx", 0); }
+static void read_file_over_max(bad_ctx *c)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/docs/errors.md", AMX_SOURCE_DIR);
+    try_read_file(c, path, 16);
+}
+
 /* ---- documents ---- */
 
 typedef enum reader { READER_GLTF, READER_BVH, READER_BINARY, READER_JSON, READER_COUNT } reader;
@@ -1363,6 +2128,162 @@ static const bad_case catalogue[] = {
     E("additive", "mixer: additive flag of slot 8", INDEX_RANGE, mixer_additive_slot_out_of_range),
     E("additive", "mixer: multiplicative delta on a float channel", TYPE_MISMATCH, mixer_multiply_float_channel),
     E("additive", "playlist: additive flag of slot 8", INDEX_RANGE, playlist_additive_out_of_range),
+    E("ik two-bone", "NULL job", INVALID_ARGUMENT, ik2_null_job),
+    E("ik two-bone", "NULL instance", INVALID_ARGUMENT, ik2_null_instance),
+    E("ik two-bone", "start bone = bone count", INDEX_RANGE, ik2_start_out_of_range),
+    E("ik two-bone", "end bone 2^32 - 1", INDEX_RANGE, ik2_end_out_of_range),
+    E("ik two-bone", "mid bone above the start bone", PARENT_ORDER, ik2_mid_above_start),
+    E("ik two-bone", "mid bone = start bone", PARENT_ORDER, ik2_mid_is_start),
+    E("ik two-bone", "end bone not below the mid bone", PARENT_ORDER, ik2_end_not_below_mid),
+    E("ik two-bone", "start bone in Euler mode", UNSUPPORTED, ik2_start_euler),
+    E("ik two-bone", "mid bone in Euler mode", UNSUPPORTED, ik2_mid_euler),
+    {"ik two-bone", "end bone in Euler mode (valid: not rotated; weight 0 keeps the pose)", AMX_OK, ik2_end_euler},
+    E("ik two-bone", "NaN target", NON_FINITE, ik2_nan_target),
+    E("ik two-bone", "infinite pole", NON_FINITE, ik2_inf_pole),
+    E("ik two-bone", "NaN mid_axis", NON_FINITE, ik2_nan_mid_axis),
+    E("ik two-bone", "-inf twist", NON_FINITE, ik2_inf_twist),
+    E("ik two-bone", "NaN softness", NON_FINITE, ik2_nan_softness),
+    E("ik two-bone", "NaN weight", NON_FINITE, ik2_nan_weight),
+    E("ik two-bone", "softness 1.5", VALUE_RANGE, ik2_softness_above_one),
+    E("ik two-bone", "softness -0.25", VALUE_RANGE, ik2_negative_softness),
+    E("ik two-bone", "weight 1.01", INVALID_WEIGHT, ik2_weight_above_one),
+    E("ik two-bone", "weight -0.5", INVALID_WEIGHT, ik2_negative_weight),
+    E("ik two-bone", "order: bad end bone and NaN target", INDEX_RANGE, ik2_order_bones_before_numbers),
+    E("ik two-bone", "order: softness 2 and infinite weight", NON_FINITE, ik2_order_finite_before_range),
+    E("ik aim", "NULL job", INVALID_ARGUMENT, aim_null_job),
+    E("ik aim", "NULL instance", INVALID_ARGUMENT, aim_null_instance),
+    E("ik aim", "bone = bone count", INDEX_RANGE, aim_bone_out_of_range),
+    E("ik aim", "bone in Euler mode", UNSUPPORTED, aim_euler),
+    E("ik aim", "NaN target", NON_FINITE, aim_nan_target),
+    E("ik aim", "infinite forward axis", NON_FINITE, aim_inf_forward),
+    E("ik aim", "NaN up axis", NON_FINITE, aim_nan_up),
+    E("ik aim", "-inf pole", NON_FINITE, aim_inf_pole),
+    E("ik aim", "NaN offset", NON_FINITE, aim_nan_offset),
+    E("ik aim", "NaN twist", NON_FINITE, aim_nan_twist),
+    E("ik aim", "infinite weight", NON_FINITE, aim_inf_weight),
+    E("ik aim", "zero forward axis", VALUE_RANGE, aim_zero_forward),
+    E("ik aim", "weight 2", INVALID_WEIGHT, aim_weight_above_one),
+    E("ik aim", "weight -0.01", INVALID_WEIGHT, aim_negative_weight),
+    E("ik chain", "NULL job", INVALID_ARGUMENT, chain_null_job),
+    E("ik chain", "NULL instance", INVALID_ARGUMENT, chain_null_instance),
+    E("ik chain", "NULL bones", INVALID_ARGUMENT, chain_null_bones),
+    E("ik chain", "bone count 1", INVALID_ARGUMENT, chain_one_bone),
+    E("ik chain", "unknown limit type", INVALID_ARGUMENT, chain_unknown_limit_type),
+    E("ik chain", "bone count AMX_IK_CHAIN_MAX_BONES + 1", LIMIT, chain_over_limit),
+    E("ik chain", "bone index 99", INDEX_RANGE, chain_bone_out_of_range),
+    E("ik chain", "bone not below the previous one (a sibling branch)", PARENT_ORDER, chain_bone_not_below),
+    E("ik chain", "bones tip to root", PARENT_ORDER, chain_reversed),
+    E("ik chain", "one bone twice", PARENT_ORDER, chain_repeated_bone),
+    E("ik chain", "rotating joint in Euler mode", UNSUPPORTED, chain_joint_euler),
+    {"ik chain", "tip bone in Euler mode (valid: not rotated; weight 0 keeps the pose)", AMX_OK, chain_tip_euler},
+    E("ik chain", "NaN target", NON_FINITE, chain_nan_target),
+    E("ik chain", "infinite effector offset", NON_FINITE, chain_inf_effector_offset),
+    E("ik chain", "NaN tolerance", NON_FINITE, chain_nan_tolerance),
+    E("ik chain", "NaN weight", NON_FINITE, chain_nan_weight),
+    E("ik chain", "NaN cone angle", NON_FINITE, chain_nan_cone_angle),
+    E("ik chain", "infinite hinge axis", NON_FINITE, chain_inf_hinge_axis),
+    E("ik chain", "NaN hinge min_angle", NON_FINITE, chain_nan_hinge_min),
+    E("ik chain", "negative tolerance", VALUE_RANGE, chain_negative_tolerance),
+    E("ik chain", "cone angle 3.2 (above pi)", VALUE_RANGE, chain_cone_above_pi),
+    E("ik chain", "cone angle -0.1", VALUE_RANGE, chain_negative_cone),
+    E("ik chain", "hinge with a zero axis", VALUE_RANGE, chain_hinge_zero_axis),
+    E("ik chain", "hinge min_angle above max_angle", VALUE_RANGE, chain_hinge_min_above_max),
+    E("ik chain", "hinge min_angle -3.2 (below -pi)", VALUE_RANGE, chain_hinge_below_minus_pi),
+    E("ik chain", "weight 1.5", INVALID_WEIGHT, chain_weight_above_one),
+    E("ik chain", "weight -1", INVALID_WEIGHT, chain_negative_weight),
+    E("ik chain", "order: unknown limit type, NaN cone and 40 bones", INVALID_ARGUMENT, chain_order_limit_type_first),
+    E("ik chain", "order: cone angle 9 and NaN hinge angle", NON_FINITE, chain_order_finite_before_range),
+    {"retarget", "baseline of the cases below: a skeleton onto itself (valid)", AMX_OK, rt_valid},
+    E("retarget", "NULL desc", INVALID_ARGUMENT, rt_null_desc),
+    E("retarget", "NULL source skeleton", INVALID_ARGUMENT, rt_null_source),
+    E("retarget", "NULL target skeleton", INVALID_ARGUMENT, rt_null_target),
+    E("retarget", "NULL animation", INVALID_ARGUMENT, rt_null_animation),
+    E("retarget", "NULL out", INVALID_ARGUMENT, rt_null_out),
+    E("retarget", "NULL bone map with count 1", INVALID_ARGUMENT, rt_null_bone_map),
+    E("retarget", "bone pair with a NULL name", INVALID_ARGUMENT, rt_pair_null_name),
+    E("retarget", "bone pair with an empty name", INVALID_ARGUMENT, rt_pair_empty_name),
+    E("retarget", "unknown rotation mode", INVALID_ARGUMENT, rt_bad_rotation_mode),
+    E("retarget", "allocator without free", INVALID_ARGUMENT, rt_half_allocator),
+    E("retarget", "NaN translation_scale", NON_FINITE, rt_nan_scale),
+    E("retarget", "infinite translation_scale", NON_FINITE, rt_inf_scale),
+    E("retarget", "translation_scale -1", VALUE_RANGE, rt_negative_scale),
+    E("retarget", "pair naming an unknown source bone", NOT_FOUND, rt_unknown_source_bone),
+    E("retarget", "pair naming an unknown target bone (case differs)", NOT_FOUND, rt_unknown_target_bone),
+    E("retarget", "source bone in two pairs", DUPLICATE_NAME, rt_source_in_two_pairs),
+    E("retarget", "target bone in two pairs", DUPLICATE_NAME, rt_target_in_two_pairs),
+    E("retarget", "pairs swapping parent and child (different topology)", INVALID_DATA, rt_topology),
+    E("retarget", "float \"hips.pos\" track", TYPE_MISMATCH, rt_float_pos),
+    E("retarget", "vec3 \"spine.rotquat\" track", TYPE_MISMATCH, rt_vec3_rotquat),
+    E("retarget", "converted key overflowing a float (translation_scale 3e38)", NON_FINITE, rt_key_overflow),
+    E("root motion", "extract: NULL desc", INVALID_ARGUMENT, rm_null_desc),
+    E("root motion", "extract: NULL source", INVALID_ARGUMENT, rm_null_source),
+    E("root motion", "extract: NULL root", INVALID_ARGUMENT, rm_null_root),
+    E("root motion", "extract: empty root", INVALID_ARGUMENT, rm_empty_root),
+    E("root motion", "extract: unknown axis bit", INVALID_ARGUMENT, rm_unknown_axis),
+    E("root motion", "extract: no axis and no yaw", INVALID_ARGUMENT, rm_nothing),
+    E("root motion", "extract: allocator without alloc", INVALID_ARGUMENT, rm_half_allocator),
+    E("root motion", "extract: NaN up axis", NON_FINITE, rm_nan_up),
+    E("root motion", "extract: 599-byte root name", LIMIT, rm_long_root),
+    E("root motion", "extract: axes without a \"<root>.pos\" track", NOT_FOUND, rm_no_pos),
+    E("root motion", "extract: yaw without a \"<root>.rotquat\" track", NOT_FOUND, rm_no_rotquat),
+    E("root motion", "extract: motion track already there", DUPLICATE_NAME, rm_motion_exists),
+    E("root motion", "extract: yaw of a Bezier rotation", UNSUPPORTED, rm_yaw_bezier),
+    E("root motion", "extract: yaw of a TCB rotation", UNSUPPORTED, rm_yaw_tcb),
+    E("root motion", "extract: displacement overflowing a float (-3e38 .. 3e38)", NON_FINITE, rm_motion_overflow),
+    E("root motion", "delta: NaN t0", NON_FINITE, rm_delta_nan_t0),
+    E("root motion", "delta: infinite t1", NON_FINITE, rm_delta_inf_t1),
+    E("root motion", "delta: NaN up axis", NON_FINITE, rm_delta_nan_up),
+    E("root motion", "playlist: no animation set", NO_ANIMATION_SET, rm_playlist_no_set),
+    E("root motion", "playlist: NaN global time", NON_FINITE, rm_playlist_nan_time),
+    E("root motion", "playlist: NaN up axis", NON_FINITE, rm_playlist_nan_up),
+    E("root motion", "playlist: NaN up axis, no slot playing", NON_FINITE, rm_playlist_nan_up_no_slot),
+    E("markers", "float track", TYPE_MISMATCH, markers_float_track),
+    E("markers", "NaN t0", NON_FINITE, markers_nan_t0),
+    E("markers", "-inf t1 (looping)", NON_FINITE, markers_inf_t1),
+    E("markers", "NaN begin", NON_FINITE, markers_nan_begin),
+    E("markers", "end before begin", INVALID_RANGE, markers_end_before_begin),
+    E("markers", "interval of 1.3 million periods", LIMIT, markers_too_many_periods),
+    {"markers", "looping at 1e17 (valid: beyond 2^53 periods, returns)", AMX_OK, markers_huge_times},
+    E("markers", "playlist: no animation set", NO_ANIMATION_SET, pl_markers_no_set),
+    E("markers", "playlist: NaN global time", NON_FINITE, pl_markers_nan_time),
+    E("markers", "playlist: marker track of type float", TYPE_MISMATCH, pl_markers_float_track),
+    E("markers", "playlist: REPEAT slot over 6.7 million periods", LIMIT, pl_markers_too_many_periods),
+    E("pose", "pose of 0 bones", INVALID_ARGUMENT, pose_zero_bones),
+    E("pose", "pose with NULL out", INVALID_ARGUMENT, pose_null_out),
+    E("pose", "pose count not the skeleton's", INVALID_ARGUMENT, pose_other_count),
+    E("pose", "pose allocator without free", INVALID_ARGUMENT, pose_half_allocator),
+    E("pose", "clip of a NULL skeleton", INVALID_ARGUMENT, clip_null_skeleton),
+    E("pose", "clip of a NULL animation", INVALID_ARGUMENT, clip_null_animation),
+    E("pose", "clip: float \"hips.pos\" track", TYPE_MISMATCH, clip_float_pos),
+    E("pose", "clip: vec3 \"head.rotquat\" track", TYPE_MISMATCH, clip_vec3_rotquat),
+    E("pose", "clip: quat \"arm.scale\" track", TYPE_MISMATCH, clip_quat_scale),
+    E("pose", "clip: prefix + bone name above 255 bytes", LIMIT, clip_long_prefix),
+    E("pose", "clip: unknown option flag", INVALID_ARGUMENT, clip_unknown_flag),
+    E("pose", "workspace of 0 bones", INVALID_ARGUMENT, workspace_zero_bones),
+    E("pose", "workspace with NULL out", INVALID_ARGUMENT, workspace_null_out),
+    E("pose", "character: NULL desc", INVALID_ARGUMENT, character_null_desc),
+    E("pose", "character: NULL skeleton", INVALID_ARGUMENT, character_null_skeleton),
+    E("pose", "character: 0 layers", INVALID_ARGUMENT, character_no_layer),
+    E("pose", "character: AMX_POSE_CHARACTER_MAX_LAYERS + 1 layers", INVALID_ARGUMENT, character_too_many_layers),
+    E("pose", "character: NULL clip array", INVALID_ARGUMENT, character_null_clips),
+    E("pose", "character: NULL clip", INVALID_ARGUMENT, character_null_clip),
+    E("pose", "character: clip of another bone count", INVALID_ARGUMENT, character_clip_other_count),
+    E("pose", "set_layer of a NULL character", INVALID_ARGUMENT, layer_null_character),
+    E("pose", "set_layer: layer = layer count", INVALID_ARGUMENT, layer_out_of_range),
+    E("pose", "set_layer: NaN time", NON_FINITE, layer_nan_time),
+    E("pose", "set_layer: infinite time", NON_FINITE, layer_inf_time),
+    E("pose", "set_layer: NaN weight", NON_FINITE, layer_nan_weight),
+    E("pose", "set_layer: -inf weight", NON_FINITE, layer_inf_weight),
+    E("track", "allocator with alloc but no free", INVALID_ARGUMENT, track_half_allocator),
+    E("template", "no template name", INVALID_ARGUMENT, template_no_name),
+    E("skeleton", "instance registered with a 256-byte prefix", LIMIT, instance_long_prefix),
+    E("transform", "unknown rotation mode", INVALID_ARGUMENT, transform_bad_mode),
+    E("animatable", "default track of another type", TYPE_MISMATCH, animatable_default_type_mismatch),
+    E("mixer", "add a channel with an unknown delta op", INVALID_ARGUMENT, mixer_bad_delta_op),
+    E("playlist", "manager: lists outside AMX_EVAL_ALL", INVALID_ARGUMENT, manager_bad_lists),
+    E("playlist", "manager: NaN time", NON_FINITE, manager_nan_time),
+    E("file", "read_file of a missing path", IO, read_file_missing),
+    E("file", "read_file of a file above max_size", LIMIT, read_file_over_max),
 };
 #define CATALOGUE_SIZE (sizeof catalogue / sizeof catalogue[0])
 

@@ -650,13 +650,6 @@ TEST(faults_loaders)
         free(inputs[i].data);
 }
 
-TEST(faults_total)
-{
-    /* Runs last: the figure the reliability report quotes. */
-    printf("allocation-failure points tested: %ld\n", total_points);
-    CHECK(total_points > 0);
-}
-
 /* ---- compressed clips (compress.h) ---- */
 
 static amx_compressed_clip *fault_clip; /* the clip a context is created for */
@@ -743,6 +736,143 @@ TEST(faults_compress)
     run_cases(cases, sizeof cases / sizeof cases[0], true);
 }
 
+/* ---- retargeting, root motion, the fast pose path ---- */
+
+static amx_skeleton *fault_target;     /* a second skeleton (retarget target) */
+static amx_pose_clip *fault_clips[2];  /* clips of walk for the character cases */
+
+/* The seed skeleton and walk, run. */
+static void setup_skeleton_walk(fault_env *env)
+{
+    make_skeleton(env);
+    make_anims(env);
+}
+
+static void setup_retarget(fault_env *env)
+{
+    setup_skeleton_walk(env);
+    CHECK_RESULT(sd_skeleton(A(env), &fault_target, NULL), AMX_OK);
+}
+
+static void free_retarget(fault_env *env)
+{
+    amx_skeleton_free(fault_target);
+    fault_target = NULL;
+    free_all(env);
+}
+
+/* walk (every track kind) from the seed skeleton onto a copy, with a bone map (index 1: LOCAL, scaled). */
+static amx_result run_retarget(fault_env *env)
+{
+    static const amx_retarget_bone_pair pairs[2] = {{"hips", "hips"}, {"spine", "spine"}};
+    amx_retarget_desc d;
+    memset(&d, 0, sizeof d);
+    d.source = env->skeleton;
+    d.target = fault_target;
+    d.animation = env->anims[0];
+    d.bone_map = pairs;
+    d.bone_map_count = 2;
+    d.name = "walk retargeted";
+    if (env->index == 1)
+        d.rotation = AMX_RETARGET_ROTATION_LOCAL, d.translation_scale = 2.0f;
+    env->takes_err = true;
+    return amx_retarget_animation(&d, A(env), (amx_animation **)&env->out, &env->err);
+}
+
+/* walk's hips motion: index 0 X|Z and yaw, 1 Y only. */
+static amx_result run_root_motion(fault_env *env)
+{
+    amx_root_motion_desc d;
+    memset(&d, 0, sizeof d);
+    d.source = env->anims[0];
+    d.root = "hips";
+    d.axes = env->index == 0 ? AMX_ROOT_MOTION_X | AMX_ROOT_MOTION_Z : AMX_ROOT_MOTION_Y;
+    d.yaw = env->index == 0;
+    env->takes_err = true;
+    return amx_root_motion_extract(&d, A(env), (amx_animation **)&env->out, &env->err);
+}
+
+static amx_result run_pose(fault_env *env)
+{
+    return amx_pose_create(SD_BONES, env->index ? env->skeleton : NULL, A(env), (amx_pose **)&env->out);
+}
+
+static void release_pose(fault_env *env) { amx_pose_free((amx_pose *)env->out); }
+
+/* walk bound to the seed skeleton: index 0 merged timelines, 1 separate, 2 with a prefix (no track found). */
+static amx_result run_pose_clip(fault_env *env)
+{
+    amx_pose_clip_options o = {env->index == 2 ? "char." : NULL,
+                               env->index == 1 ? AMX_POSE_CLIP_SEPARATE_TIMELINES : 0u, 0};
+    env->takes_err = true;
+    return amx_pose_clip_create_with_options(env->skeleton, env->anims[0], &o, A(env), (amx_pose_clip **)&env->out,
+                                             &env->err);
+}
+
+static void release_pose_clip(fault_env *env) { amx_pose_clip_free((amx_pose_clip *)env->out); }
+
+static amx_result run_workspace(fault_env *env)
+{
+    return amx_pose_workspace_create(SD_BONES, A(env), (amx_pose_workspace **)&env->out);
+}
+
+static void release_workspace(fault_env *env) { amx_pose_workspace_free((amx_pose_workspace *)env->out); }
+
+static void setup_pose_clips(fault_env *env)
+{
+    setup_skeleton_walk(env);
+    CHECK_RESULT(amx_pose_clip_create(env->skeleton, env->anims[0], NULL, A(env), &fault_clips[0], NULL), AMX_OK);
+    CHECK_RESULT(amx_pose_clip_create(env->skeleton, env->anims[1], NULL, A(env), &fault_clips[1], NULL), AMX_OK);
+}
+
+static void free_pose_clips(fault_env *env)
+{
+    for (int i = 0; i < 2; i++)
+        amx_pose_clip_free(fault_clips[i]), fault_clips[i] = NULL;
+    free_all(env);
+}
+
+static amx_result run_character(fault_env *env)
+{
+    const amx_pose_clip *clips[3] = {fault_clips[0], fault_clips[1], fault_clips[0]};
+    amx_pose_character_desc d = {env->skeleton, 3, clips};
+    return amx_pose_character_create(&d, A(env), (amx_pose_character **)&env->out);
+}
+
+static void release_character(fault_env *env) { amx_pose_character_free((amx_pose_character *)env->out); }
+
+TEST(faults_retarget_motion_pose)
+{
+    static const fault_case cases[] = {
+        {"retarget_animation (model rotations, bone map)", setup_retarget, run_retarget, NULL, release_animation,
+         free_retarget, 0},
+        {"retarget_animation (local rotations, scaled)", setup_retarget, run_retarget, NULL, release_animation,
+         free_retarget, 1},
+        {"root_motion_extract (X, Z, yaw)", setup_anims, run_root_motion, NULL, release_animation, free_all, 0},
+        {"root_motion_extract (Y)", setup_anims, run_root_motion, NULL, release_animation, free_all, 1},
+        {"pose_create (identity)", NULL, run_pose, NULL, release_pose, NULL, 0},
+        {"pose_create (rest pose)", make_skeleton, run_pose, NULL, release_pose, free_all, 1},
+        {"pose_clip_create (merged timelines)", setup_skeleton_walk, run_pose_clip, NULL, release_pose_clip,
+         free_all, 0},
+        {"pose_clip_create (separate timelines)", setup_skeleton_walk, run_pose_clip, NULL, release_pose_clip,
+         free_all, 1},
+        {"pose_clip_create (prefix, rest values only)", setup_skeleton_walk, run_pose_clip, NULL,
+         release_pose_clip, free_all, 2},
+        {"pose_workspace_create", NULL, run_workspace, NULL, release_workspace, NULL, 0},
+        {"pose_character_create (3 layers)", setup_pose_clips, run_character, NULL, release_character,
+         free_pose_clips, 0},
+    };
+    run_cases(cases, sizeof cases / sizeof cases[0], true);
+}
+
+TEST(faults_total)
+{
+    /* Runs last: the figure the reliability report quotes. */
+    printf("allocation-failure points tested: %ld\n", total_points);
+    CHECK(total_points > 0);
+}
+
 TEST_MAIN(TEST_ENTRY(faults_track_create), TEST_ENTRY(faults_animations_templates_sets),
           TEST_ENTRY(faults_skeletons_mixers_assets), TEST_ENTRY(faults_writers), TEST_ENTRY(faults_loaders),
-          TEST_ENTRY(faults_compress), TEST_ENTRY(faults_total))
+          TEST_ENTRY(faults_compress), TEST_ENTRY(faults_retarget_motion_pose),
+          TEST_ENTRY(faults_total))

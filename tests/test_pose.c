@@ -2,10 +2,13 @@
  * amx_quat_slerp, sampling against amx_track_eval, the SSE2 path against the
  * scalar reference (bit-identical), blending and model matrices against the
  * generic mixer + skeleton instance, errors and allocation failures. */
+#include <float.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "animix/animix.h"
 #include "animix/pose.h"
+#include "animix/pose_character.h"
 #include "harness.h"
 
 /* Stated bound of amx_pose_slerp (pose.h): arc angle on the unit 4-sphere
@@ -181,7 +184,11 @@ TEST(sample_matches_track_eval)
     amx_animation_set *set = rig_set();
     amx_pose_clip *clip = NULL;
     amx_pose *fast = NULL, *ref = NULL;
-    CHECK_RESULT(amx_pose_clip_create(s, amx_animation_set_animation(set, 2), NULL, NULL, &clip, NULL), AMX_OK);
+    /* Separate timelines: vectors bit-identical at every time. */
+    amx_pose_clip_options separate = {NULL, AMX_POSE_CLIP_SEPARATE_TIMELINES, 0};
+    CHECK_RESULT(amx_pose_clip_create_with_options(s, amx_animation_set_animation(set, 2), &separate, NULL, &clip,
+                                                   NULL),
+                 AMX_OK);
     CHECK_EQ_INT(amx_pose_clip_timeline_count(clip), 2);
     CHECK_EQ_INT(amx_pose_clip_cursor_count(clip), 3); /* 2 timelines + the TCB track */
     CHECK_RESULT(amx_pose_create(BONES, s, NULL, &fast), AMX_OK);
@@ -375,5 +382,594 @@ TEST(errors_and_allocation_failures)
     amx_skeleton_free(s);
 }
 
+
+/* ---- merged timelines: keyframe-reduced tracks, each on its own key times ---- */
+
+enum { REDUCED_BONES = 11 };
+
+/* Largest |component| of every track's keys, per bone and channel (the scale
+ * of the rounding bound of merged vectors). */
+static double g_reduced_magnitude[REDUCED_BONES][3];
+
+/* A LINEAR track on key times from frame `first` to about `last` (60 fps) in
+ * random steps of 1/4 to 4 frames (fractional frames, as a keyframe reducer
+ * leaves them); vectors a random walk of size `size`, rotations turning up to
+ * max_turn rad between keys, with random sign flips (other hemisphere). */
+static amx_track *reduced_track(int c, float first, float last, float size, float max_turn, uint64_t *rng,
+                                double *magnitude)
+{
+    static const float steps[6] = {0.25f, 0.5f, 1.0f, 2.0f, 3.0f, 4.0f};
+    float times[256];
+    amx_vec3 v[256];
+    amx_quat q[256];
+    unsigned n = 0;
+    amx_vec3 p = {amx_test_rand_float(rng, -size, size), amx_test_rand_float(rng, -size, size),
+                  amx_test_rand_float(rng, -size, size)};
+    amx_quat r = random_unit(rng);
+    *magnitude = 0.0;
+    for (float f = first; n < 256; f += steps[amx_test_rand_u32(rng) % 6]) {
+        times[n] = f / 60.0f;
+        p.x += amx_test_rand_float(rng, -0.2f, 0.2f) * size, p.y += amx_test_rand_float(rng, -0.2f, 0.2f) * size;
+        p.z += amx_test_rand_float(rng, -0.2f, 0.2f) * size;
+        v[n] = c == 2 ? amx_vec3_make(1.0f + 0.1f * p.x / size, 1.0f, 1.0f - 0.1f * p.z / size) : p;
+        r = rotated_from(r, 0.5f * amx_test_rand_float(rng, 0.0f, max_turn), rng);
+        q[n] = amx_test_rand_u32(rng) % 4 == 0 ? amx_quat_make(-r.x, -r.y, -r.z, -r.w) : r;
+        *magnitude = fmax(*magnitude, fmax(fabs((double)v[n].x), fmax(fabs((double)v[n].y), fabs((double)v[n].z))));
+        n++;
+        if (f >= last)
+            break;
+    }
+    amx_track_desc d;
+    memset(&d, 0, sizeof d);
+    d.kind = AMX_TRACK_KIND_LINEAR;
+    d.type = c == 1 ? AMX_TYPE_QUAT : AMX_TYPE_VEC3;
+    d.key_count = n;
+    d.times = times;
+    if (c == 1)
+        d.values.q = q;
+    else
+        d.values.v3 = v;
+    amx_track *t = NULL;
+    CHECK_RESULT(amx_track_create(&d, NULL, &t, NULL), AMX_OK);
+    return t;
+}
+
+/* Bones 0..9 animated on their own timelines (bone 10 at rest): bone 3's
+ * position has one key, bone 4's rotation ends early, bone 5's scale starts
+ * late, bone 6's position is TCB (a generic track); odd bones turn up to
+ * 1.4 rad between keys (the slerp branch), the others 0.3 rad. */
+static amx_animation *reduced_animation(uint64_t *rng)
+{
+    static const char *const suffix[3] = {"pos", "rotquat", "scale"};
+    char names[REDUCED_BONES * 3][24];
+    const char *ptrs[REDUCED_BONES * 3];
+    amx_track *tracks[REDUCED_BONES * 3];
+    uint32_t n = 0;
+    memset(g_reduced_magnitude, 0, sizeof g_reduced_magnitude);
+    for (unsigned b = 0; b + 1 < REDUCED_BONES; b++)
+        for (int c = 0; c < 3; c++) {
+            snprintf(names[n], sizeof names[n], "r%u.%s", b, suffix[c]);
+            ptrs[n] = names[n];
+            float first = b == 5 && c == 2 ? 12.0f : 0.0f, last = b == 4 && c == 1 ? 30.0f : 48.0f;
+            if (b == 3 && c == 0)
+                last = first;
+            if (b == 6 && c == 0)
+                tracks[n] = tcb_vec3_track();
+            else
+                tracks[n] = reduced_track(c, first, last, b % 3 == 0 ? 100.0f : 1.0f, b % 2 ? 1.4f : 0.3f, rng,
+                                          &g_reduced_magnitude[b][c]);
+            n++;
+        }
+    amx_animation_desc ad = {"reduced", ptrs, tracks, n, false, 0.0f};
+    amx_animation *a = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, NULL, &a, NULL), AMX_OK);
+    return a;
+}
+
+static amx_skeleton *reduced_skeleton(void)
+{
+    amx_bone_desc bones[REDUCED_BONES];
+    char names[REDUCED_BONES][8];
+    memset(bones, 0, sizeof bones);
+    for (unsigned b = 0; b < REDUCED_BONES; b++) {
+        snprintf(names[b], sizeof names[b], "r%u", b);
+        bones[b].name = names[b];
+        bones[b].parent = (int32_t)b - 1;
+        bones[b].pos = amx_vec3_make(0.0f, 0.2f, 0.0f);
+        bones[b].rot = amx_quat_identity();
+    }
+    amx_skeleton *s = NULL;
+    CHECK_RESULT(amx_skeleton_create(bones, REDUCED_BONES, NULL, &s, NULL), AMX_OK);
+    return s;
+}
+
+/* Worst vector error (in FLT_EPSILON * the track's magnitude) and rotation arc
+ * of pose `fast` against `ref`; counts vectors not bit-identical. */
+static void compare_reduced(const amx_pose *fast, const amx_pose *ref, double *vec_ulps, double *arc, int *differ)
+{
+    for (unsigned b = 0; b < REDUCED_BONES; b++) {
+        const amx_vec3 *fv[2] = {&fast->translations[b], &fast->scales[b]};
+        const amx_vec3 *rv[2] = {&ref->translations[b], &ref->scales[b]};
+        for (int k = 0; k < 2; k++) {
+            double m = g_reduced_magnitude[b][k == 0 ? 0 : 2];
+            double e = fmax(fabs((double)fv[k]->x - (double)rv[k]->x),
+                            fmax(fabs((double)fv[k]->y - (double)rv[k]->y), fabs((double)fv[k]->z - (double)rv[k]->z)));
+            *differ += !vec3_equal(*fv[k], *rv[k]);
+            if (m > 0.0)
+                *vec_ulps = fmax(*vec_ulps, e / (m * (double)FLT_EPSILON));
+        }
+        *arc = fmax(*arc, arc_between(fast->rotations[b], ref->rotations[b]));
+    }
+}
+
+TEST(merged_timelines_match_track_eval)
+{
+    uint64_t rng = amx_test_seed();
+    amx_skeleton *s = reduced_skeleton();
+    amx_animation *anim = reduced_animation(&rng);
+    amx_pose_clip *merged = NULL, *separate = NULL;
+    amx_pose_clip_options keep = {NULL, AMX_POSE_CLIP_SEPARATE_TIMELINES, 0};
+    CHECK_RESULT(amx_pose_clip_create(s, anim, NULL, NULL, &merged, NULL), AMX_OK);
+    CHECK_RESULT(amx_pose_clip_create_with_options(s, anim, &keep, NULL, &separate, NULL), AMX_OK);
+    CHECK_EQ_INT(amx_pose_clip_timeline_count(merged), 1);
+    CHECK_EQ_INT(amx_pose_clip_cursor_count(merged), 2); /* the timeline + the TCB track */
+    CHECK(amx_pose_clip_timeline_count(separate) >= 25); /* 29 tracks on random times */
+    amx_pose *fast = NULL, *scalar = NULL, *ref = NULL;
+    CHECK_RESULT(amx_pose_create(REDUCED_BONES, s, NULL, &fast), AMX_OK);
+    CHECK_RESULT(amx_pose_create(REDUCED_BONES, s, NULL, &scalar), AMX_OK);
+    CHECK_RESULT(amx_pose_create(REDUCED_BONES, s, NULL, &ref), AMX_OK);
+    /* 1. At every key time of every track: vectors bit-identical, rotations within the bound. */
+    int at_keys_differ = 0, simd_differ = 0, between_differ = 0;
+    double at_keys_arc = 0.0, at_keys_ulps = 0.0;
+    for (uint32_t i = 0; i < amx_animation_track_count(anim); i++) {
+        amx_track_desc d;
+        amx_track_get_desc(amx_animation_track(anim, i), &d);
+        for (uint32_t k = 0; k < d.key_count; k++) {
+            amx_pose_sample(merged, d.times[k], NULL, fast);
+            amx_pose_sample_reference(merged, d.times[k], ref);
+            compare_reduced(fast, ref, &at_keys_ulps, &at_keys_arc, &at_keys_differ);
+        }
+    }
+    CHECK_EQ_INT(at_keys_differ, 0);
+    CHECK(at_keys_arc <= SLERP_BOUND);
+    /* 2. Forward (cursors), random (cursors kept), random without cursors; SSE2 == scalar. */
+    amx_track_cursor cursors[2] = {{0}, {0}}, scalar_cursors[2] = {{0}, {0}};
+    double ulps = 0.0, arc = 0.0;
+    for (int i = 0; i < 9000; i++) {
+        float t = i < 3000 ? -0.05f + (float)i * 0.0003f : amx_test_rand_float(&rng, -0.1f, 0.9f);
+        bool no_cursor = i >= 6000;
+        amx_pose_sample(merged, t, no_cursor ? NULL : cursors, fast);
+        amx_pose_sample_scalar(merged, t, no_cursor ? NULL : scalar_cursors, scalar);
+        simd_differ += memcmp(fast->rotations, scalar->rotations, REDUCED_BONES * sizeof(amx_quat)) != 0;
+        simd_differ += memcmp(fast->translations, scalar->translations, REDUCED_BONES * sizeof(amx_vec3)) != 0;
+        simd_differ += memcmp(fast->scales, scalar->scales, REDUCED_BONES * sizeof(amx_vec3)) != 0;
+        amx_pose_sample_reference(merged, t, ref);
+        compare_reduced(fast, ref, &ulps, &arc, &between_differ);
+    }
+    printf("merged timelines (from %u) vs amx_track_eval: vectors max %.2f FLT_EPSILON x |track| (%d of %d vectors "
+           "not bit-identical), rotations max arc %.3g rad\n",
+           (unsigned)amx_pose_clip_timeline_count(separate), ulps, between_differ, 9000 * REDUCED_BONES * 2, arc);
+    CHECK_EQ_INT(simd_differ, 0);
+    CHECK(ulps <= 8.0);
+    CHECK(arc <= SLERP_BOUND);
+    amx_pose_free(fast);
+    amx_pose_free(scalar);
+    amx_pose_free(ref);
+    amx_pose_clip_free(merged);
+    amx_pose_clip_free(separate);
+    amx_animation_free(anim);
+    amx_skeleton_free(s);
+}
+
+/* Two bones on disjoint key times: merging doubles the rows (growth 2). */
+TEST(merge_growth_cap_and_options)
+{
+    amx_skeleton *s = reduced_skeleton();
+    float ta[50], tb[50];
+    amx_vec3 v[50];
+    for (int k = 0; k < 50; k++) {
+        ta[k] = (float)k * 0.02f, tb[k] = (float)k * 0.02f + 0.01f;
+        v[k] = amx_vec3_make((float)k, 0.0f, 0.0f);
+    }
+    amx_track *tracks[2] = {NULL, NULL};
+    const float *times[2] = {ta, tb};
+    for (int i = 0; i < 2; i++) {
+        amx_track_desc d;
+        memset(&d, 0, sizeof d);
+        d.kind = AMX_TRACK_KIND_LINEAR;
+        d.type = AMX_TYPE_VEC3;
+        d.key_count = 50;
+        d.times = times[i];
+        d.values.v3 = v;
+        CHECK_RESULT(amx_track_create(&d, NULL, &tracks[i], NULL), AMX_OK);
+    }
+    const char *names[2] = {"r0.pos", "r1.pos"};
+    amx_animation_desc ad = {"disjoint", names, tracks, 2, false, 0.0f};
+    amx_animation *anim = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, NULL, &anim, NULL), AMX_OK);
+    const uint32_t growth[4] = {1, 2, 0, 0};
+    const uint32_t flags[4] = {0, 0, 0, AMX_POSE_CLIP_SEPARATE_TIMELINES};
+    const uint32_t expected[4] = {2, 1, 1, 2};
+    for (int i = 0; i < 4; i++) {
+        amx_pose_clip_options o = {NULL, flags[i], growth[i]};
+        amx_pose_clip *clip = NULL;
+        CHECK_RESULT(amx_pose_clip_create_with_options(s, anim, &o, NULL, &clip, NULL), AMX_OK);
+        CHECK_EQ_INT(amx_pose_clip_timeline_count(clip), expected[i]);
+        amx_pose *p = NULL;
+        CHECK_RESULT(amx_pose_create(REDUCED_BONES, s, NULL, &p), AMX_OK);
+        amx_pose_sample(clip, 0.515f, NULL, p); /* r0: key 25.75, r1: 25.25 */
+        CHECK_NEAR(p->translations[0].x, 25.75f, 1e-4);
+        CHECK_NEAR(p->translations[1].x, 25.25f, 1e-4);
+        amx_pose_free(p);
+        amx_pose_clip_free(clip);
+    }
+    amx_pose_clip *clip = NULL;
+    amx_pose_clip_options bad = {NULL, 0x80u, 0};
+    amx_error e;
+    CHECK_RESULT(amx_pose_clip_create_with_options(s, anim, &bad, NULL, &clip, &e), AMX_ERR_INVALID_ARGUMENT);
+    CHECK(clip == NULL);
+    CHECK_RESULT(amx_pose_clip_create_with_options(s, anim, NULL, NULL, &clip, NULL), AMX_OK);
+    CHECK_EQ_INT(amx_pose_clip_timeline_count(clip), 1);
+    amx_pose_clip_free(clip);
+    amx_animation_free(anim);
+    amx_skeleton_free(s);
+}
+
+/* ---- model matrices on a large tree: SSE2 (4-bone blocks) == scalar ---- */
+
+TEST(model_simd_matches_scalar_large)
+{
+    enum { N = 103 }; /* not a multiple of 4: a partial last block */
+    uint64_t rng = amx_test_seed();
+    amx_bone_desc bones[N];
+    char names[N][8];
+    memset(bones, 0, sizeof bones);
+    for (unsigned b = 0; b < N; b++) {
+        snprintf(names[b], sizeof names[b], "m%u", b);
+        bones[b].name = names[b];
+        /* chains mostly, branches to random earlier bones, a second root */
+        bones[b].parent = b == 0 || b == 50 ? -1
+                          : amx_test_rand_u32(&rng) % 3 ? (int32_t)b - 1
+                                                        : (int32_t)(amx_test_rand_u32(&rng) % b);
+        bones[b].pos = amx_vec3_make(0.0f, 0.1f, 0.0f);
+        bones[b].rot = amx_quat_identity();
+    }
+    bones[17].pivot = amx_vec3_make(0.1f, -0.2f, 0.05f);
+    bones[42].pivot = amx_vec3_make(0.0f, 0.0f, 0.3f);
+    bones[33].no_inherit_scale = true;
+    bones[70].no_inherit_scale = true;
+    amx_skeleton *s = NULL;
+    CHECK_RESULT(amx_skeleton_create(bones, N, NULL, &s, NULL), AMX_OK);
+    amx_pose *pose = NULL;
+    CHECK_RESULT(amx_pose_create(N, s, NULL, &pose), AMX_OK);
+    amx_mat34 simd[N], scalar[N];
+    int differ = 0;
+    double worst = 0.0;
+    for (int round = 0; round < 200; round++) {
+        for (unsigned b = 0; b < N; b++) {
+            /* non-unit rotations (normalised by the matrix), negative scales, a zero rotation */
+            amx_quat q = random_unit(&rng);
+            float len = amx_test_rand_float(&rng, 0.5f, 2.0f);
+            pose->rotations[b] = b == 9 ? amx_quat_make(0, 0, 0, 0)
+                                        : amx_quat_make(q.x * len, q.y * len, q.z * len, q.w * len);
+            float sx = amx_test_rand_float(&rng, 0.5f, 1.5f), sy = amx_test_rand_float(&rng, 0.5f, 1.5f);
+            pose->scales[b] = amx_vec3_make(sx, sy, round % 2 ? -1.0f : amx_test_rand_float(&rng, 0.5f, 1.5f));
+            pose->translations[b] = amx_vec3_make(amx_test_rand_float(&rng, -1, 1), amx_test_rand_float(&rng, -1, 1),
+                                                  amx_test_rand_float(&rng, -1, 1));
+        }
+        memset(simd, 0xff, sizeof simd); /* NaN patterns: every element must be written */
+        amx_pose_to_model(s, pose, simd);
+        amx_pose_to_model_scalar(s, pose, scalar);
+        differ += memcmp(simd, scalar, sizeof simd) != 0;
+        /* Independent check of ordinary bones: M_parent * TRS with amx_mat34_from_trs / amx_mat34_mul. */
+        for (unsigned b = 1; b < N; b++) {
+            if (bones[b].parent < 0 || b == 9 || b == 17 || b == 42 || b == 33 || b == 70)
+                continue;
+            amx_mat34 local = amx_mat34_from_trs(pose->translations[b], amx_quat_normalize(pose->rotations[b]),
+                                                 pose->scales[b]);
+            amx_mat34 expect = amx_mat34_mul(&scalar[bones[b].parent], &local);
+            for (int e = 0; e < 12; e++) {
+                double m = fmax(1.0, fabs((double)expect.m[e]));
+                worst = fmax(worst, fabs((double)simd[b].m[e] - (double)expect.m[e]) / m);
+            }
+        }
+    }
+    CHECK_EQ_INT(differ, 0);
+    CHECK(worst <= 1e-5);
+    amx_pose_free(pose);
+    amx_skeleton_free(s);
+}
+
+
+/* ---- quaternion blending: chained slerp (the mixer's AMX_QUAT_BLEND_CHAINED_SLERP)
+ * against the weighted normalised sum (amx_pose_blend, the mixer's default) ---- */
+
+typedef struct dquat {
+    double w, x, y, z;
+} dquat;
+
+static dquat dq_of(amx_quat q)
+{
+    dquat r = {(double)q.w, (double)q.x, (double)q.y, (double)q.z};
+    return r;
+}
+
+static dquat dq_mul(dquat a, dquat b)
+{
+    dquat r = {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+               a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+    return r;
+}
+
+/* The weighted geodesic (Karcher) mean of unit q[n] in double, by Newton
+ * steps m <- m exp(sum w log(m^-1 q) / sum w) from the first quaternion. */
+static dquat karcher_mean(const amx_quat *q, const float *w, int n)
+{
+    dquat m = dq_of(q[0]);
+    for (int iter = 0; iter < 100; iter++) {
+        double sx = 0.0, sy = 0.0, sz = 0.0, sw = 0.0;
+        for (int k = 0; k < n; k++) {
+            dquat c = {m.w, -m.x, -m.y, -m.z}, d = dq_mul(c, dq_of(q[k]));
+            if (d.w < 0.0)
+                d.w = -d.w, d.x = -d.x, d.y = -d.y, d.z = -d.z;
+            double v = sqrt(d.x * d.x + d.y * d.y + d.z * d.z), a = atan2(v, d.w), f = v > 1e-300 ? a / v : 1.0;
+            sx += (double)w[k] * d.x * f, sy += (double)w[k] * d.y * f, sz += (double)w[k] * d.z * f;
+            sw += (double)w[k];
+        }
+        sx /= sw, sy /= sw, sz /= sw;
+        double a = sqrt(sx * sx + sy * sy + sz * sz), f = a > 1e-300 ? sin(a) / a : 1.0;
+        dquat e = {cos(a), sx * f, sy * f, sz * f};
+        m = dq_mul(m, e);
+        double len = sqrt(m.w * m.w + m.x * m.x + m.y * m.y + m.z * m.z);
+        m.w /= len, m.x /= len, m.y /= len, m.z /= len;
+        if (a < 1e-15)
+            break;
+    }
+    return m;
+}
+
+/* Rotation angle between p and +-q in degrees (twice the arc on the 4-sphere). */
+static double rotation_degrees(amx_quat p, dquat q)
+{
+    amx_quat qf = {(float)q.x, (float)q.y, (float)q.z, (float)q.w};
+    return 2.0 * arc_between(p, qf) * 57.29577951308232;
+}
+
+static int compare_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+TEST(quat_blend_error_table)
+{
+    enum { TRIALS = 20000 };
+    static const int layer_counts[3] = {2, 3, 8};
+    static const float spreads[4] = {10.0f, 30.0f, 60.0f, 90.0f};
+    uint64_t rng = amx_test_seed();
+    static double e_cs[TRIALS], e_ck[TRIALS], e_sk[TRIALS]; /* 480 KB: not on the stack */
+    amx_pose *poses[8], *rest = NULL, *out = NULL;
+    for (int k = 0; k < 8; k++)
+        CHECK_RESULT(amx_pose_create(1, NULL, NULL, &poses[k]), AMX_OK);
+    CHECK_RESULT(amx_pose_create(1, NULL, NULL, &rest), AMX_OK);
+    CHECK_RESULT(amx_pose_create(1, NULL, NULL, &out), AMX_OK);
+    printf("quaternion blend, rotation angle differences in degrees over %d random trials (median / max):\n"
+           "layers spread | chained vs sum | chained vs mean | sum vs mean\n",
+           TRIALS);
+    for (int li = 0; li < 3; li++)
+        for (int si = 0; si < 4; si++) {
+            int n = layer_counts[li];
+            for (int trial = 0; trial < TRIALS; trial++) {
+                amx_quat q[8];
+                float w[8];
+                amx_pose_layer layers[8];
+                q[0] = random_unit(&rng);
+                for (int k = 0; k < n; k++) {
+                    /* each layer within `spread` degrees of rotation of the first, either sign */
+                    float angle = amx_test_rand_float(&rng, 0.0f, spreads[si]) * 0.017453292f;
+                    if (k > 0)
+                        q[k] = rotated_from(q[0], 0.5f * angle, &rng);
+                    if (amx_test_rand_u32(&rng) % 2)
+                        q[k] = amx_quat_make(-q[k].x, -q[k].y, -q[k].z, -q[k].w);
+                    w[k] = amx_test_rand_float(&rng, 0.05f, 1.0f);
+                    poses[k]->rotations[0] = q[k];
+                    layers[k] = (amx_pose_layer){poses[k], w[k], NULL};
+                }
+                /* The mixer's blend_chain: acc = slerp(q_k, acc, S / (S + b_k)) (amx_value_blend). */
+                amx_quat chained = q[0];
+                double sum = (double)w[0];
+                for (int k = 1; k < n; k++) {
+                    chained = amx_quat_slerp(q[k], chained, (float)(sum / (sum + (double)w[k])));
+                    sum += (double)w[k];
+                }
+                amx_pose_blend(layers, (uint32_t)n, rest, out);
+                amx_quat weighted = out->rotations[0];
+                dquat mean = karcher_mean(q, w, n);
+                e_cs[trial] = rotation_degrees(chained, dq_of(weighted));
+                e_ck[trial] = rotation_degrees(chained, mean);
+                e_sk[trial] = rotation_degrees(weighted, mean);
+            }
+            qsort(e_cs, TRIALS, sizeof(double), compare_double);
+            qsort(e_ck, TRIALS, sizeof(double), compare_double);
+            qsort(e_sk, TRIALS, sizeof(double), compare_double);
+            printf("%6d %5.0f  | %6.4f / %6.4f | %6.4f / %6.4f | %6.4f / %6.4f\n", n, (double)spreads[si],
+                   e_cs[TRIALS / 2], e_cs[TRIALS - 1], e_ck[TRIALS / 2], e_ck[TRIALS - 1], e_sk[TRIALS / 2],
+                   e_sk[TRIALS - 1]);
+            /* Two layers: the chained slerp is the exact weighted geodesic mean. */
+            if (n == 2)
+                CHECK(e_ck[TRIALS - 1] < 1e-3);
+            /* The sum stays within a few degrees of the mean at 90 degrees of spread. */
+            CHECK(e_sk[TRIALS - 1] < 5.0);
+        }
+    for (int k = 0; k < 8; k++)
+        amx_pose_free(poses[k]);
+    amx_pose_free(rest);
+    amx_pose_free(out);
+}
+
+
+/* ---- characters and the crowd hook (pose_character.h) ---- */
+
+TEST(character_matches_pipeline_and_ranges)
+{
+    enum { CROWD = 10 };
+    amx_skeleton *s = rig_skeleton();
+    amx_animation_set *set = rig_set();
+    amx_pose_clip *clips[3];
+    for (uint32_t k = 0; k < 3; k++)
+        CHECK_RESULT(amx_pose_clip_create(s, amx_animation_set_animation(set, k), NULL, NULL, &clips[k], NULL), AMX_OK);
+    const amx_pose_clip *const list[3] = {clips[0], clips[1], clips[2]};
+    amx_pose_character_desc desc = {s, 3, list};
+    amx_pose_character *crowd[CROWD], *twin[CROWD];
+    for (int i = 0; i < CROWD; i++) {
+        CHECK_RESULT(amx_pose_character_create(&desc, NULL, &crowd[i]), AMX_OK);
+        CHECK_RESULT(amx_pose_character_create(&desc, NULL, &twin[i]), AMX_OK);
+        CHECK(((uintptr_t)(void *)crowd[i] & 63u) == 0); /* own cache lines */
+        CHECK(amx_pose_character_size(crowd[i]) % 64u == 0);
+    }
+    amx_pose_workspace *ws[2] = {NULL, NULL};
+    CHECK_RESULT(amx_pose_workspace_create(BONES, NULL, &ws[0]), AMX_OK);
+    CHECK_RESULT(amx_pose_workspace_create(BONES + 5, NULL, &ws[1]), AMX_OK);
+    /* The manual pipeline with poses and cursors of its own. */
+    amx_pose *poses[3], *rest = NULL, *out = NULL;
+    amx_track_cursor cursors[3][8];
+    memset(cursors, 0, sizeof cursors);
+    for (int k = 0; k < 3; k++)
+        CHECK_RESULT(amx_pose_create(BONES, s, NULL, &poses[k]), AMX_OK);
+    CHECK_RESULT(amx_pose_create(BONES, s, NULL, &rest), AMX_OK);
+    CHECK_RESULT(amx_pose_create(BONES, s, NULL, &out), AMX_OK);
+    amx_mat34 model[BONES];
+    float weights[BONES];
+    for (uint32_t b = 0; b < BONES; b++)
+        weights[b] = bone_weight(1, b);
+    int differ = 0;
+    for (int frame = 0; frame < 120; frame++) {
+        for (int i = 0; i < CROWD; i++)
+            for (uint32_t k = 0; k < 3; k++) {
+                float t = (float)(frame + i) / 60.0f + 0.1f * (float)k;
+                float w = k == 2 && frame % 7 == 0 ? 0.0f : 0.2f + 0.1f * (float)k;
+                CHECK_RESULT(amx_pose_character_set_layer(crowd[i], k, t, w, k == 1 ? weights : NULL), AMX_OK);
+                CHECK_RESULT(amx_pose_character_set_layer(twin[i], k, t, w, k == 1 ? weights : NULL), AMX_OK);
+            }
+        /* crowd: two ranges, two workspaces; twins: one range, one workspace */
+        uint32_t b0, e0, b1, e1;
+        amx_pose_range_split(CROWD, 2, 0, &b0, &e0);
+        amx_pose_range_split(CROWD, 2, 1, &b1, &e1);
+        amx_pose_character_evaluate_range(crowd, b1, e1, ws[1]);
+        amx_pose_character_evaluate_range(crowd, b0, e0, ws[0]);
+        amx_pose_character_evaluate_range(twin, 0, CROWD, ws[0]);
+        for (int i = 0; i < CROWD; i++)
+            differ += memcmp(amx_pose_character_model(crowd[i]), amx_pose_character_model(twin[i]), sizeof model) != 0;
+        /* character 3 against the pipeline */
+        amx_pose_layer layers[3];
+        uint32_t n = 0;
+        for (uint32_t k = 0; k < 3; k++) {
+            float t = (float)(frame + 3) / 60.0f + 0.1f * (float)k;
+            float w = k == 2 && frame % 7 == 0 ? 0.0f : 0.2f + 0.1f * (float)k;
+            if (w > 0.0f) {
+                amx_pose_sample(clips[k], t, cursors[k], poses[k]);
+                layers[n++] = (amx_pose_layer){poses[k], w, k == 1 ? weights : NULL};
+            }
+        }
+        amx_pose_blend(layers, n, rest, out);
+        amx_pose_to_model(s, out, model);
+        differ += memcmp(model, amx_pose_character_model(crowd[3]), sizeof model) != 0;
+        /* The workspace's pose is the blended pose of the last character it served. */
+        amx_pose_character_evaluate(crowd[3], ws[1]);
+        differ += memcmp(out->rotations, amx_pose_workspace_pose(ws[1])->rotations, BONES * sizeof(amx_quat)) != 0;
+    }
+    CHECK_EQ_INT(differ, 0);
+    CHECK_EQ_INT(amx_pose_workspace_pose(ws[1])->bone_count, BONES);
+    /* Errors. */
+    amx_pose_character *c = NULL;
+    amx_pose_character_desc bad = desc;
+    bad.layer_count = 0;
+    CHECK_RESULT(amx_pose_character_create(&bad, NULL, &c), AMX_ERR_INVALID_ARGUMENT);
+    bad.layer_count = AMX_POSE_CHARACTER_MAX_LAYERS + 1;
+    CHECK_RESULT(amx_pose_character_create(&bad, NULL, &c), AMX_ERR_INVALID_ARGUMENT);
+    CHECK_RESULT(amx_pose_character_create(NULL, NULL, &c), AMX_ERR_INVALID_ARGUMENT);
+    const amx_pose_clip *holes[3] = {clips[0], NULL, clips[2]};
+    bad.layer_count = 3;
+    bad.clips = holes;
+    CHECK_RESULT(amx_pose_character_create(&bad, NULL, &c), AMX_ERR_INVALID_ARGUMENT);
+    CHECK(c == NULL);
+    CHECK_RESULT(amx_pose_character_set_layer(crowd[0], 3, 0.0f, 1.0f, NULL), AMX_ERR_INVALID_ARGUMENT);
+    CHECK_RESULT(amx_pose_character_set_layer(crowd[0], 0, NAN, 1.0f, NULL), AMX_ERR_NON_FINITE);
+    amx_pose_workspace *none = NULL;
+    CHECK_RESULT(amx_pose_workspace_create(0, NULL, &none), AMX_ERR_INVALID_ARGUMENT);
+    CHECK(none == NULL);
+    /* A workspace too small: nothing is evaluated (the matrices stay the identities of creation). */
+    amx_pose_workspace *small = NULL;
+    CHECK_RESULT(amx_pose_workspace_create(BONES - 1, NULL, &small), AMX_OK);
+    CHECK_RESULT(amx_pose_character_create(&desc, NULL, &c), AMX_OK);
+    CHECK_RESULT(amx_pose_character_set_layer(c, 0, 0.3f, 1.0f, NULL), AMX_OK);
+    amx_pose_character_evaluate(c, small);
+    amx_mat34 identity = amx_mat34_identity();
+    CHECK(memcmp(&amx_pose_character_model(c)[4], &identity, sizeof identity) == 0);
+    amx_pose_character_free(c);
+    amx_pose_workspace_free(small);
+    /* Allocation failures: every one reported, nothing leaked. */
+    for (long fail = 1; fail <= 2; fail++) {
+        amx_test_allocator ta;
+        amx_test_allocator_init(&ta, fail);
+        amx_result r = amx_pose_character_create(&desc, &ta.allocator, &c);
+        if (r == AMX_OK)
+            amx_pose_character_free(c);
+        else
+            CHECK_RESULT(r, AMX_ERR_OUT_OF_MEMORY);
+        amx_pose_workspace *w = NULL;
+        r = amx_pose_workspace_create(BONES, &ta.allocator, &w);
+        if (r == AMX_OK)
+            amx_pose_workspace_free(w);
+        CHECK_EQ_INT(ta.live_blocks, 0);
+    }
+    for (int i = 0; i < CROWD; i++) {
+        amx_pose_character_free(crowd[i]);
+        amx_pose_character_free(twin[i]);
+    }
+    amx_pose_character_free(NULL);
+    amx_pose_workspace_free(NULL);
+    amx_pose_workspace_free(ws[0]);
+    amx_pose_workspace_free(ws[1]);
+    for (int k = 0; k < 3; k++) {
+        amx_pose_free(poses[k]);
+        amx_pose_clip_free(clips[k]);
+    }
+    amx_pose_free(rest);
+    amx_pose_free(out);
+    amx_animation_set_free(set);
+    amx_skeleton_free(s);
+}
+
+TEST(range_split_covers_evenly)
+{
+    const uint32_t counts[5] = {0, 1, 7, 1000, 4294967295u};
+    const uint32_t parts[5] = {1, 2, 3, 8, 64};
+    for (int ci = 0; ci < 5; ci++)
+        for (int pi = 0; pi < 5; pi++) {
+            uint32_t expect = 0, smallest = UINT32_MAX, largest = 0;
+            int gaps = 0;
+            for (uint32_t p = 0; p < parts[pi]; p++) {
+                uint32_t b, e;
+                amx_pose_range_split(counts[ci], parts[pi], p, &b, &e);
+                gaps += b != expect || e < b;
+                expect = e;
+                smallest = e - b < smallest ? e - b : smallest;
+                largest = e - b > largest ? e - b : largest;
+            }
+            CHECK_EQ_INT(gaps, 0);
+            CHECK(expect == counts[ci]);
+            CHECK(largest - smallest <= 1);
+        }
+    uint32_t b = 5, e = 5;
+    amx_pose_range_split(10, 0, 0, &b, &e);
+    CHECK(b == 0 && e == 0);
+    amx_pose_range_split(10, 2, 2, &b, &e);
+    CHECK(b == 0 && e == 0);
+}
+
 TEST_MAIN(TEST_ENTRY(slerp_within_bound), TEST_ENTRY(sample_matches_track_eval), TEST_ENTRY(simd_matches_scalar),
-          TEST_ENTRY(blend_and_model_match_mixer), TEST_ENTRY(errors_and_allocation_failures))
+          TEST_ENTRY(blend_and_model_match_mixer), TEST_ENTRY(errors_and_allocation_failures),
+          TEST_ENTRY(merged_timelines_match_track_eval), TEST_ENTRY(merge_growth_cap_and_options),
+          TEST_ENTRY(model_simd_matches_scalar_large), TEST_ENTRY(quat_blend_error_table),
+          TEST_ENTRY(character_matches_pipeline_and_ranges), TEST_ENTRY(range_split_covers_evenly))

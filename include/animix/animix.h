@@ -9,7 +9,7 @@
  * contents in asset.h, skeletons in skeleton.h, play lists in playlist.h,
  * inverse kinematics in ik.h, retargeting in retarget.h, root motion in
  * root_motion.h, events and markers in markers.h, the fast skeleton pose
- * path in pose.h.
+ * path in pose.h (characters and the crowd hook in pose_character.h).
  * The binary .amx format is in amx_format.h; the importers (gltf.h, bvh.h,
  * assimp.h) and the JSON format (json_format.h) are in the animix_io library. */
 #ifndef AMX_ANIMIX_H
@@ -37,6 +37,7 @@
 #include "root_motion.h"
 #include "markers.h"
 #include "pose.h"
+#include "pose_character.h"
 #include "additive.h"
 #include "compress.h"
 

@@ -10,7 +10,9 @@
  *                   Tracks with identical key times share one "timeline", so a
  *                   sample locates each distinct timeline once (forward cursor,
  *                   else binary search: O(log keys) at any time, whatever the
- *                   clip length) and then interpolates all its tracks.
+ *                   clip length) and then interpolates all its tracks; by
+ *                   default the timelines of a clip are merged into one (see
+ *                   "Key timelines" below).
  *   amx_pose        bone_count translations, rotations, scales (contiguous).
  *   amx_pose_blend  layers with a weight and optional per-bone weights.
  *   amx_pose_to_model  3x4 model matrices, parents first.
@@ -18,7 +20,8 @@
  * Semantics, compared with the generic path (mixer.h, skeleton.h):
  * - sampling equals amx_track_eval on each track, except that LINEAR rotation
  *   tracks are interpolated with amx_pose_slerp (below) instead of the double
- *   precision amx_quat_slerp; vectors are bit-identical. Tracks of other kinds
+ *   precision amx_quat_slerp; vectors are bit-identical (on merged timelines:
+ *   at every key, and within rounding between keys, see "Key timelines"). Tracks of other kinds
  *   (BEZIER, TCB, CONSTANT, looping tracks) go through amx_track_eval.
  *   amx_pose_sample_reference evaluates every track with amx_track_eval.
  * - blending is the mixer's AMX_QUAT_BLEND_WEIGHTED_SUM: per bone, with
@@ -31,8 +34,9 @@
  *   follow skeleton.h. The float operations differ (within 1e-6 relative).
  *
  * Memory: a pose is one allocation, a clip two (its bindings, and a
- * frame-major copy of its LINEAR keys: 12 or 16 bytes per key), both made at
- * creation; sampling, blending and matrices never allocate. Threading: a clip is immutable after creation and
+ * frame-major copy of its LINEAR keys: 12 or 16 bytes per key and track, on
+ * the merged timeline when merged), both made at creation; sampling, blending
+ * and matrices never allocate. Threading: a clip is immutable after creation and
  * may be shared by any number of threads; a pose and a cursor array belong to
  * one thread at a time. The clip borrows the skeleton and the animation. */
 #ifndef AMX_POSE_H
@@ -77,16 +81,55 @@ typedef struct amx_pose_clip amx_pose_clip;
  * ".rotquat" and ".scale" (prefix may be NULL); a missing track gives the bone's
  * rest value. AMX_ERR_TYPE_MISMATCH (a track of the wrong type, err names it),
  * AMX_ERR_INVALID_ARGUMENT, AMX_ERR_LIMIT (prefix + name longer than 255
- * bytes), AMX_ERR_OUT_OF_MEMORY. */
+ * bytes), AMX_ERR_OUT_OF_MEMORY; *out untouched on failure. */
 amx_result amx_pose_clip_create(const amx_skeleton *skeleton, const amx_animation *animation, const char *prefix,
                                 const amx_allocator *allocator, amx_pose_clip **out, amx_error *err);
+
+/* Key timelines. Keyframe-reduced clips give their tracks different key times;
+ * sampling then locates every distinct timeline and scatters short rows. By
+ * default the clip merges them at creation into one timeline, the union of
+ * all key times, storing every LINEAR track at every union time: its own key
+ * where it has one, else amx_track_eval's value there (a point of the original
+ * segment). This is exact up to float rounding:
+ * - vectors: at every union time (so at every original key) bit-identical to
+ *   amx_track_eval; between, the lerp of two points of the same segment, which
+ *   differs from amx_track_eval by rounding only (measured <= 1.0 FLT_EPSILON
+ *   times the track's largest |component|, tested bound 8 FLT_EPSILON);
+ * - rotations: the inserted keys are the double-precision slerp of the
+ *   original keys, so the sample is amx_pose_slerp on a piece of the original
+ *   arc: within the amx_pose_slerp bound (2e-6 rad) of amx_track_eval, as for
+ *   unmerged clips (tests/test_pose.c, docs/performance.md).
+ * The cost is memory: every track gets a key at every union time. Merging is
+ * skipped when the merged rows would take more than max_merge_growth times
+ * the bytes of the separate rows (default 16; the keyframe-reduced
+ * ProAnimationBank jog and run need about 9 and 10: their reducer left keys at
+ * fractional frames, 155 and 163 distinct times). AMX_POSE_CLIP_SEPARATE_TIMELINES
+ * keeps every timeline (vectors then bit-identical to amx_track_eval at every
+ * time; slower sampling when there are many timelines). */
+#define AMX_POSE_CLIP_SEPARATE_TIMELINES 1u
+#define AMX_POSE_CLIP_DEFAULT_MERGE_GROWTH 16u
+
+typedef struct amx_pose_clip_options {
+    const char *prefix;        /* track name prefix, as amx_pose_clip_create's (NULL: none) */
+    uint32_t flags;            /* AMX_POSE_CLIP_* (0: merge timelines) */
+    uint32_t max_merge_growth; /* 0: AMX_POSE_CLIP_DEFAULT_MERGE_GROWTH */
+} amx_pose_clip_options;
+
+/* amx_pose_clip_create with options (NULL: the defaults, as
+ * amx_pose_clip_create with a NULL prefix); AMX_ERR_INVALID_ARGUMENT also for
+ * unknown flags. */
+amx_result amx_pose_clip_create_with_options(const amx_skeleton *skeleton, const amx_animation *animation,
+                                             const amx_pose_clip_options *options, const amx_allocator *allocator,
+                                             amx_pose_clip **out, amx_error *err);
 void amx_pose_clip_free(amx_pose_clip *clip);
 uint32_t amx_pose_clip_bone_count(const amx_pose_clip *clip);
 /* Number of amx_track_cursor a sampling user keeps for this clip (one per
  * distinct timeline plus one per generic track); any values are valid. */
 uint32_t amx_pose_clip_cursor_count(const amx_pose_clip *clip);
-/* Number of distinct key timelines (for profiling). */
+/* Number of key timelines: 1 when merged, else the distinct ones (profiling). */
 uint32_t amx_pose_clip_timeline_count(const amx_pose_clip *clip);
+/* Bytes of the clip's two allocations (profiling). */
+size_t amx_pose_clip_size(const amx_pose_clip *clip);
 
 /* Samples the clip at `time` (seconds, the tracks' own time; finite) into
  * pose (bone_count equal to the clip's). cursors: amx_pose_clip_cursor_count
@@ -122,8 +165,9 @@ void amx_pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose
 /* Shortest-arc interpolation of unit quaternions used by amx_pose_sample: a
  * normalised lerp at a corrected time when cos(half angle) = |dot(a, b)| >=
  * 0.95 (rotations up to 36 degrees apart: nearly every pair of adjacent keys),
- * else a float slerp. Angle error vs the exact amx_quat_slerp <= 2e-6 rad
- * (formula and bound in src/pose/pose_internal.h, measured in
+ * else the same after halving the arc 1 to 3 times (exact midpoints; no
+ * transcendental function). Angle error vs the exact amx_quat_slerp <= 2e-6
+ * rad (formula and bound in src/pose/pose_internal.h, measured in
  * tests/test_pose.c, docs/performance.md). Unit result. */
 amx_quat amx_pose_slerp(amx_quat a, amx_quat b, float t);
 

@@ -67,12 +67,17 @@ static amx_result cross_looping(const amx_track_desc *d, double begin, double pe
     double first = floor((lo - begin) / period) - 1.0, last = floor((hi - begin) / period) + 1.0;
     if (!(last - first <= MAX_PERIODS))
         return AMX_ERR_LIMIT;
-    if (forward)
-        for (double k = first; k <= last; k += 1.0)
-            cross_period(d, k * period, lo, hi, true, s);
-    else
-        for (double k = last; k >= first; k -= 1.0)
-            cross_period(d, k * period, lo, hi, false, s);
+    /* Counted steps: beyond 2^53 periods k + 1 == k, and a loop on k itself
+     * would never end; a period index that rounds to the previous one is
+     * skipped (its markers were reported). */
+    double steps = last - first, previous = 0.0;
+    for (double i = 0.0; i <= steps; i += 1.0) {
+        double k = forward ? first + i : last - i;
+        if (i > 0.0 && k == previous)
+            continue;
+        previous = k;
+        cross_period(d, k * period, lo, hi, forward, s);
+    }
     return AMX_OK;
 }
 

@@ -355,7 +355,7 @@ amx_result amx_playlist_root_motion(const amx_playlist *pl, const char *root, am
         return AMX_ERR_INVALID_ARGUMENT;
     if (!pl->set)
         return AMX_ERR_NO_ANIMATION_SET;
-    if (!isfinite(global_t0) || !isfinite(global_t1))
+    if (!isfinite(global_t0) || !isfinite(global_t1) || !isfinite(up.x) || !isfinite(up.y) || !isfinite(up.z))
         return AMX_ERR_NON_FINITE;
     double sum[4] = {0.0, 0.0, 0.0, 0.0}, weights = 0.0;
     for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {

@@ -120,43 +120,6 @@ static inline float layer_bone_weight(float weight, const float *bone_weights, u
     return b > 0.0f ? b : 0.0f;
 }
 
-/* Translation and scale sums (in place in out, AoS) and the weight sums:
- * element e of bone i gets += b_i * v. With simd, 4 bones (12 floats) at a
- * time, the 4 weights spread as b0 b0 b0 b1 | b1 b1 b2 b2 | b2 b3 b3 b3. */
-static void accumulate_vectors(const amx_pose *src, float weight, const float *bone_weights, amx_pose *out,
-                               float *sums, bool simd)
-{
-    const float *tin = &src->translations[0].x, *sin_ = &src->scales[0].x;
-    float *tout = &out->translations[0].x, *sout = &out->scales[0].x;
-    uint32_t i = 0, n = out->bone_count;
-#if AMX__POSE_SSE2
-    for (; simd && i + 4 <= n; i += 4) {
-        __m128 b = _mm_set_ps(layer_bone_weight(weight, bone_weights, i + 3),
-                              layer_bone_weight(weight, bone_weights, i + 2),
-                              layer_bone_weight(weight, bone_weights, i + 1),
-                              layer_bone_weight(weight, bone_weights, i));
-        _mm_storeu_ps(sums + i, _mm_add_ps(_mm_loadu_ps(sums + i), b));
-        __m128 w[3] = {_mm_shuffle_ps(b, b, _MM_SHUFFLE(1, 0, 0, 0)), _mm_shuffle_ps(b, b, _MM_SHUFFLE(2, 2, 1, 1)),
-                       _mm_shuffle_ps(b, b, _MM_SHUFFLE(3, 3, 3, 2))};
-        for (uint32_t k = 0; k < 3; k++) {
-            size_t e = 3u * (size_t)i + 4u * k;
-            _mm_storeu_ps(tout + e, _mm_add_ps(_mm_loadu_ps(tout + e), _mm_mul_ps(w[k], _mm_loadu_ps(tin + e))));
-            _mm_storeu_ps(sout + e, _mm_add_ps(_mm_loadu_ps(sout + e), _mm_mul_ps(w[k], _mm_loadu_ps(sin_ + e))));
-        }
-    }
-#else
-    (void)simd;
-#endif
-    for (; i < n; i++) {
-        float b = layer_bone_weight(weight, bone_weights, i);
-        sums[i] += b;
-        for (uint32_t c = 0; c < 3; c++) {
-            tout[3 * i + c] += b * tin[3 * i + c];
-            sout[3 * i + c] += b * sin_[3 * i + c];
-        }
-    }
-}
-
 /* Rotation sums of bone i: acc += (dot(acc, q) < 0 ? -b : b) q, dot summed
  * x, y, z, w in that order (the SSE2 lanes do exactly the same). */
 static inline void accumulate_rotation(const blend_work *bw, uint32_t i, amx_quat q, float b)
@@ -166,9 +129,27 @@ static inline void accumulate_rotation(const blend_work *bw, uint32_t i, amx_qua
     bw->x[i] += bq * q.x, bw->y[i] += bq * q.y, bw->z[i] += bq * q.z, bw->w[i] += bq * q.w;
 }
 
+/* One layer's bones [from, n): weight sums, translation and scale sums (in
+ * place in out, AoS: element e of bone i gets += b_i v) and rotation sums. */
+static void accumulate_scalar(const amx_pose *src, float weight, const float *bone_weights, amx_pose *out,
+                              const blend_work *bw, uint32_t from, uint32_t n)
+{
+    const float *tin = &src->translations[0].x, *sin_ = &src->scales[0].x;
+    float *tout = &out->translations[0].x, *sout = &out->scales[0].x;
+    for (uint32_t i = from; i < n; i++) {
+        float b = layer_bone_weight(weight, bone_weights, i);
+        bw->sum[i] += b;
+        for (uint32_t c = 0; c < 3; c++) {
+            tout[3 * i + c] += b * tin[3 * i + c];
+            sout[3 * i + c] += b * sin_[3 * i + c];
+        }
+        accumulate_rotation(bw, i, src->rotations[i], b);
+    }
+}
+
 #if AMX__POSE_SSE2
 /* Bones i..i+3: the 4 quaternions transposed to SoA, then accumulate_rotation per lane. */
-static void accumulate_rotations4_sse2(const blend_work *bw, uint32_t i, const amx_quat *q, __m128 b)
+static inline void accumulate_rotations4_sse2(const blend_work *bw, uint32_t i, const amx_quat *q, __m128 b)
 {
     __m128 qx = _mm_loadu_ps(&q[0].x), qy = _mm_loadu_ps(&q[1].x), qz = _mm_loadu_ps(&q[2].x),
            qw = _mm_loadu_ps(&q[3].x);
@@ -184,28 +165,33 @@ static void accumulate_rotations4_sse2(const blend_work *bw, uint32_t i, const a
     _mm_store_ps(bw->z + i, _mm_add_ps(az, _mm_mul_ps(bq, qz)));
     _mm_store_ps(bw->w + i, _mm_add_ps(aw, _mm_mul_ps(bq, qw)));
 }
-#endif
 
-static void accumulate_rotations(const amx_pose *src, float weight, const float *bone_weights, const blend_work *bw,
-                                 uint32_t n, bool simd)
+/* accumulate_scalar for bones [0, n4), n4 a multiple of 4, 4 bones at a time
+ * in one pass: b = max(weight * bone weight, 0) (layer_bone_weight's value:
+ * maxps gives 0 for NaN and -0), the vector sums with the 4 weights spread as
+ * b0 b0 b0 b1 | b1 b1 b2 b2 | b2 b3 b3 b3 over 12 floats, the rotation sums. */
+static void accumulate4_sse2(const amx_pose *src, float weight, const float *bone_weights, amx_pose *out,
+                             const blend_work *bw, uint32_t n4)
 {
-    uint32_t i = 0;
-#if AMX__POSE_SSE2
-    if (simd) {
-        for (; i + 4 <= n; i += 4) {
-            __m128 b = _mm_set_ps(layer_bone_weight(weight, bone_weights, i + 3),
-                                  layer_bone_weight(weight, bone_weights, i + 2),
-                                  layer_bone_weight(weight, bone_weights, i + 1),
-                                  layer_bone_weight(weight, bone_weights, i));
-            accumulate_rotations4_sse2(bw, i, &src->rotations[i], b);
+    const float *tin = &src->translations[0].x, *sin_ = &src->scales[0].x;
+    float *tout = &out->translations[0].x, *sout = &out->scales[0].x;
+    __m128 w = _mm_set1_ps(weight), zero = _mm_setzero_ps(), lone = _mm_max_ps(w, zero);
+    for (uint32_t i = 0; i < n4; i += 4) {
+        __m128 b = bone_weights ? _mm_max_ps(_mm_mul_ps(w, _mm_loadu_ps(bone_weights + i)), zero) : lone;
+        _mm_store_ps(bw->sum + i, _mm_add_ps(_mm_load_ps(bw->sum + i), b));
+        __m128 spread[3] = {_mm_shuffle_ps(b, b, _MM_SHUFFLE(1, 0, 0, 0)),
+                            _mm_shuffle_ps(b, b, _MM_SHUFFLE(2, 2, 1, 1)),
+                            _mm_shuffle_ps(b, b, _MM_SHUFFLE(3, 3, 3, 2))};
+        for (uint32_t k = 0; k < 3; k++) {
+            size_t e = 3u * (size_t)i + 4u * k;
+            _mm_storeu_ps(tout + e, _mm_add_ps(_mm_loadu_ps(tout + e), _mm_mul_ps(spread[k], _mm_loadu_ps(tin + e))));
+            _mm_storeu_ps(sout + e,
+                          _mm_add_ps(_mm_loadu_ps(sout + e), _mm_mul_ps(spread[k], _mm_loadu_ps(sin_ + e))));
         }
+        accumulate_rotations4_sse2(bw, i, &src->rotations[i], b);
     }
-#else
-    (void)simd;
-#endif
-    for (; i < n; i++)
-        accumulate_rotation(bw, i, src->rotations[i], layer_bone_weight(weight, bone_weights, i));
 }
+#endif
 
 /* Bone i's final values: sums / weight, rotation normalised (amx__pose_normalize);
  * rest when no layer contributed. */
@@ -297,8 +283,14 @@ static void blend(const amx_pose_layer *layers, uint32_t count, const amx_pose *
         const amx_pose_layer *layer = &layers[l];
         if (!(layer->weight > 0.0f) || !layer->pose || layer->pose->bone_count != out->bone_count)
             continue;
-        accumulate_vectors(layer->pose, layer->weight, layer->bone_weights, out, bw.sum, simd);
-        accumulate_rotations(layer->pose, layer->weight, layer->bone_weights, &bw, out->bone_count, simd);
+        uint32_t from = 0;
+#if AMX__POSE_SSE2
+        if (simd) {
+            from = out->bone_count & ~3u;
+            accumulate4_sse2(layer->pose, layer->weight, layer->bone_weights, out, &bw, from);
+        }
+#endif
+        accumulate_scalar(layer->pose, layer->weight, layer->bone_weights, out, &bw, from, out->bone_count);
     }
     finish(rest, &bw, out, simd);
 }
@@ -352,40 +344,181 @@ static void mul_scalar(const amx_mat34 *a, const amx_mat34 *b, amx_mat34 *out)
 }
 
 #if AMX__POSE_SSE2
-/* out = a * b with SSE2 (out distinct from a and b). Per element the same
- * operations in the same order as mul_scalar, ((a0 b0 + a1 b1) + a2 b2) (+ a3),
- * so bit-identical results (no FMA: -ffp-contract=off). */
-static void mul_sse2(const amx_mat34 *a, const amx_mat34 *b, amx_mat34 *out)
+/* The rotation-scale part of the local matrices of 4 bones (q, s: 4 entries
+ * each), structure of arrays: loc[4 e + lane] = local_matrix's m[e], e < 9, of
+ * that lane's bone, computed with the same operations in the same order. */
+static void local_rs4_sse2(const amx_quat *q, const amx_vec3 *s, float *loc)
 {
-    __m128 a0 = _mm_loadu_ps(&a->m[0]), a1 = _mm_loadu_ps(&a->m[3]), a2 = _mm_loadu_ps(&a->m[6]);
-    __m128 a3 = _mm_set_ps(0.0f, a->m[11], a->m[10], a->m[9]);
-    float col3[4];
-    for (int c = 0; c < 4; c++) {
-        const float *bc = &b->m[3 * c];
-        __m128 v = _mm_add_ps(_mm_add_ps(_mm_mul_ps(a0, _mm_set1_ps(bc[0])), _mm_mul_ps(a1, _mm_set1_ps(bc[1]))),
-                              _mm_mul_ps(a2, _mm_set1_ps(bc[2])));
-        if (c < 3) {
-            _mm_storeu_ps(&out->m[3 * c], v); /* lane 3 spills into the next column, rewritten next */
-        } else {
-            _mm_storeu_ps(col3, _mm_add_ps(v, a3));
-            out->m[9] = col3[0], out->m[10] = col3[1], out->m[11] = col3[2];
-        }
+    __m128 x = _mm_loadu_ps(&q[0].x), y = _mm_loadu_ps(&q[1].x), z = _mm_loadu_ps(&q[2].x),
+           w = _mm_loadu_ps(&q[3].x);
+    _MM_TRANSPOSE4_PS(x, y, z, w);
+    /* 4 vec3 (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3) to sx, sy, sz. */
+    const float *sf = &s[0].x;
+    __m128 v0 = _mm_loadu_ps(sf), v1 = _mm_loadu_ps(sf + 4), v2 = _mm_loadu_ps(sf + 8);
+    __m128 sx = _mm_shuffle_ps(v0, _mm_shuffle_ps(v1, v2, _MM_SHUFFLE(1, 0, 0, 2)), _MM_SHUFFLE(3, 0, 3, 0));
+    __m128 sy = _mm_shuffle_ps(_mm_shuffle_ps(v0, v1, _MM_SHUFFLE(0, 0, 1, 1)),
+                               _mm_shuffle_ps(v1, v2, _MM_SHUFFLE(2, 2, 3, 3)), _MM_SHUFFLE(2, 0, 2, 0));
+    __m128 sz = _mm_shuffle_ps(_mm_shuffle_ps(v0, v1, _MM_SHUFFLE(1, 1, 2, 2)), v2, _MM_SHUFFLE(3, 0, 2, 0));
+    __m128 n2 = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z)),
+                           _mm_mul_ps(w, w));
+    __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+    __m128 k = _mm_and_ps(_mm_div_ps(_mm_set1_ps(2.0f), n2), _mm_cmpgt_ps(n2, zero)); /* n2 > 0 ? 2 / n2 : 0 */
+    __m128 kx = _mm_mul_ps(k, x), ky = _mm_mul_ps(k, y), kz = _mm_mul_ps(k, z), kw = _mm_mul_ps(k, w);
+    __m128 xx = _mm_mul_ps(kx, x), yy = _mm_mul_ps(ky, y), zz = _mm_mul_ps(kz, z);
+    __m128 xy = _mm_mul_ps(kx, y), xz = _mm_mul_ps(kx, z), yz = _mm_mul_ps(ky, z);
+    __m128 wx = _mm_mul_ps(kw, x), wy = _mm_mul_ps(kw, y), wz = _mm_mul_ps(kw, z);
+    _mm_storeu_ps(loc + 0, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, yy), zz), sx));
+    _mm_storeu_ps(loc + 4, _mm_mul_ps(_mm_add_ps(xy, wz), sx));
+    _mm_storeu_ps(loc + 8, _mm_mul_ps(_mm_sub_ps(xz, wy), sx));
+    _mm_storeu_ps(loc + 12, _mm_mul_ps(_mm_sub_ps(xy, wz), sy));
+    _mm_storeu_ps(loc + 16, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, xx), zz), sy));
+    _mm_storeu_ps(loc + 20, _mm_mul_ps(_mm_add_ps(yz, wx), sy));
+    _mm_storeu_ps(loc + 24, _mm_mul_ps(_mm_add_ps(xz, wy), sz));
+    _mm_storeu_ps(loc + 28, _mm_mul_ps(_mm_sub_ps(yz, wx), sz));
+    _mm_storeu_ps(loc + 32, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, xx), yy), sz));
+}
+
+/* A non-zero pivot (any component not +-0), from the bits: one test. */
+static inline bool has_pivot(const amx_bone_desc *bone)
+{
+    uint32_t x, y, z;
+    memcpy(&x, &bone->pivot.x, 4), memcpy(&y, &bone->pivot.y, 4), memcpy(&z, &bone->pivot.z, 4);
+    return ((x | y | z) & 0x7fffffffu) != 0;
+}
+
+/* The product step of a bone: parent columns a0..a3 (lanes 0-2), the local's
+ * rotation-scale elements loc[4 e + lane] and translation t; c0..c3 = the
+ * model matrix's columns, each element ((a0 b0 + a1 b1) + a2 b2) (+ a3) as
+ * mul_scalar computes it (bit-identical; no FMA: -ffp-contract=off). */
+typedef struct cols4 {
+    __m128 c0, c1, c2, c3;
+} cols4;
+
+/* One model column: ((a0 b0 + a1 b1) + a2 b2), b0..b2 broadcast from memory. */
+static inline __m128 column_sse2(cols4 a, const float *b0, const float *b1, const float *b2)
+{
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(a.c0, _mm_load1_ps(b0)), _mm_mul_ps(a.c1, _mm_load1_ps(b1))),
+                      _mm_mul_ps(a.c2, _mm_load1_ps(b2)));
+}
+
+static inline cols4 product_sse2(cols4 a, const float *loc, uint32_t lane, const float *t)
+{
+    const float *m = loc + lane;
+    cols4 r;
+    r.c0 = column_sse2(a, m, m + 4, m + 8);
+    r.c1 = column_sse2(a, m + 12, m + 16, m + 20);
+    r.c2 = column_sse2(a, m + 24, m + 28, m + 32);
+    r.c3 = _mm_add_ps(column_sse2(a, t, t + 1, t + 2), a.c3);
+    return r;
+}
+
+/* Bone i's model matrix columns: from the registers when its parent is the
+ * previous bone (chains), else loaded. The 4th float of each load is the next
+ * column (for c3 the next bone's matrix, which exists: parent < i < n); it is
+ * never used. */
+static inline cols4 parent_cols(const amx_mat34 *model, uint32_t parent, uint32_t prev, cols4 last)
+{
+    if (parent == prev)
+        return last;
+    const float *m = model[parent].m;
+    cols4 a = {_mm_loadu_ps(m), _mm_loadu_ps(m + 3), _mm_loadu_ps(m + 6), _mm_loadu_ps(m + 9)};
+    return a;
+}
+
+/* Stores columns with overlapping 4-float stores, each spilling one float into
+ * the next column, the last into the next bone's matrix (written later); the
+ * last matrix of the array gets (c2.z, c3.x, c3.y, c3.z) at m + 8 instead. */
+static inline void store_cols(float *m, cols4 c, bool last)
+{
+    _mm_storeu_ps(m, c.c0);
+    _mm_storeu_ps(m + 3, c.c1);
+    _mm_storeu_ps(m + 6, c.c2);
+    if (!last) {
+        _mm_storeu_ps(m + 9, c.c3);
+    } else {
+        __m128 z3 = _mm_shuffle_ps(c.c2, c.c3, _MM_SHUFFLE(0, 0, 2, 2));
+        _mm_storeu_ps(m + 8, _mm_shuffle_ps(z3, c.c3, _MM_SHUFFLE(2, 1, 2, 0)));
     }
 }
 
+/* Mask of the bones of i..i+count-1 needing the general path: a root, no
+ * scale inheritance or a pivot. */
+static unsigned special_lanes(const amx_bone_desc *bones, uint32_t i, uint32_t count)
+{
+    unsigned mask = 0;
+    for (uint32_t j = 0; j < count; j++)
+        if (bones[i + j].parent < 0 || bones[i + j].no_inherit_scale || has_pivot(&bones[i + j]))
+            mask |= 1u << j;
+    return mask;
+}
+
+/* A bone of the general path (lane of loc): local_matrix's pivot terms, then
+ * M = L for a root, skeleton.h's formula without scale inheritance, else the
+ * product. Returns bone i's columns when it went through the product. */
+static bool special_bone(const amx_skeleton *skeleton, const amx_pose *pose, const float *loc, uint32_t i,
+                         uint32_t lane, uint32_t prev, cols4 *cols, amx_mat34 *model)
+{
+    const amx_bone_desc *bone = &skeleton->bones[i];
+    amx_vec3 p = bone->pivot;
+    float t[3] = {pose->translations[i].x, pose->translations[i].y, pose->translations[i].z};
+    if (has_pivot(bone)) {
+        const float *m = loc + lane;
+        t[0] += p.x - (m[0] * p.x + m[12] * p.y + m[24] * p.z);
+        t[1] += p.y - (m[4] * p.x + m[16] * p.y + m[28] * p.z);
+        t[2] += p.z - (m[8] * p.x + m[20] * p.y + m[32] * p.z);
+    }
+    int32_t parent = bone->parent;
+    if (parent >= 0 && !bone->no_inherit_scale) {
+        *cols = product_sse2(parent_cols(model, (uint32_t)parent, prev, *cols), loc, lane, t);
+        store_cols(model[i].m, *cols, i + 1 == pose->bone_count);
+        return true;
+    }
+    amx_mat34 local;
+    for (int e = 0; e < 9; e++)
+        local.m[e] = loc[4 * e + (int)lane];
+    local.m[9] = t[0], local.m[10] = t[1], local.m[11] = t[2];
+    if (parent < 0)
+        model[i] = local;
+    else
+        amx__bone_model(&model[parent], &pose->scales[parent], &local, pose->translations[i], &model[i]);
+    return false;
+}
+
+/* Local matrices 4 bones at a time (local_rs4_sse2; a last partial block
+ * padded with identities), then per bone M = M_parent L (product_sse2, the
+ * parent's columns from the registers along chains). Ordinary bones (a
+ * parent, scale inherited, no pivot) take the straight path; the others go
+ * through special_bone, the same operations. */
 static void to_model_sse2(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
 {
     const amx_bone_desc *bones = skeleton->bones;
-    for (uint32_t i = 0; i < pose->bone_count; i++) {
-        amx_mat34 local;
-        local_matrix(pose, &bones[i], i, &local);
-        int32_t p = bones[i].parent;
-        if (p < 0)
-            model[i] = local;
-        else if (bones[i].no_inherit_scale)
-            amx__bone_model(&model[p], &pose->scales[p], &local, pose->translations[i], &model[i]);
-        else
-            mul_sse2(&model[p], &local, &model[i]);
+    uint32_t n = pose->bone_count, prev = UINT32_MAX;
+    float loc[36];
+    cols4 cols = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+    for (uint32_t i = 0; i < n; i += 4) {
+        uint32_t count = n - i < 4 ? n - i : 4;
+        if (count == 4) {
+            local_rs4_sse2(&pose->rotations[i], &pose->scales[i], loc);
+        } else {
+            amx_quat q[4] = {{0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f},
+                             {0.0f, 0.0f, 0.0f, 1.0f}};
+            amx_vec3 s[4] = {{1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}};
+            for (uint32_t j = 0; j < count; j++)
+                q[j] = pose->rotations[i + j], s[j] = pose->scales[i + j];
+            local_rs4_sse2(q, s, loc);
+        }
+        unsigned special = special_lanes(bones, i, count);
+        for (uint32_t lane = 0; lane < count; lane++) {
+            uint32_t b = i + lane;
+            if (special & (1u << lane)) {
+                prev = special_bone(skeleton, pose, loc, b, lane, prev, &cols, model) ? b : UINT32_MAX;
+                continue;
+            }
+            cols = product_sse2(parent_cols(model, (uint32_t)bones[b].parent, prev, cols), loc, lane,
+                                &pose->translations[b].x);
+            store_cols(model[b].m, cols, b + 1 == n);
+            prev = b;
+        }
     }
 }
 #endif

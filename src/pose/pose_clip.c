@@ -4,7 +4,14 @@
  * binary search), then a tight loop over the bones interpolating every LINEAR
  * track on its timeline's segment; other tracks go through amx_track_eval.
  * The segment and its parameter are computed exactly as track_eval.c does for
- * a non-looping track (in double), so vectors are bit-identical to it. */
+ * a non-looping track (in double), so vectors on their own timeline are
+ * bit-identical to it.
+ *
+ * Merged timelines (the default, pose.h): when the LINEAR tracks have several
+ * distinct key timelines, the clip keeps one timeline, the union of their key
+ * times, and stores every track at every union time: its own key where it has
+ * one, else amx_track_eval there (a point of the original segment: exact for
+ * vectors up to rounding, the double-precision slerp for rotations). */
 #include <stdio.h>
 #include <string.h>
 
@@ -54,7 +61,6 @@ static uint32_t timeline_of(amx_pose_clip *clip, const amx_track *t)
     }
     amx__pose_timeline *tl = &clip->timelines[clip->timeline_count];
     memset(tl, 0, sizeof *tl);
-    tl->track = t;
     tl->times = t->times;
     tl->key_count = t->key_count;
     return clip->timeline_count++;
@@ -75,17 +81,22 @@ static void bind_channel(amx_pose_clip *clip, amx__pose_channel *ch, const amx_t
     }
 }
 
-/* Bytes of the rows block: per timeline its bone lists and rows, then the others list. */
-static bool rows_layout(const amx_pose_clip *clip, size_t *total)
+/* Bytes of the rows block: the merged key times (merged_keys floats, 0 when
+ * not merged), per timeline its bone lists and rows, the GENERIC list, then per
+ * kind the REST bones and values (counts from the clip). */
+static bool rows_layout(const amx_pose_clip *clip, const amx__pose_timeline *timelines, uint32_t timeline_count,
+                        uint32_t merged_keys, size_t *total)
 {
+    static const size_t row_bytes[3] = {sizeof(amx_vec3), sizeof(amx_quat), sizeof(amx_vec3)};
     size_t off = 0, start, bytes;
-    for (uint32_t i = 0; i < clip->timeline_count; i++) {
-        const amx__pose_timeline *tl = &clip->timelines[i];
+    if (!amx__size_carve(&off, (size_t)merged_keys * sizeof(float), _Alignof(float), &start))
+        return false;
+    for (uint32_t i = 0; i < timeline_count; i++) {
+        const amx__pose_timeline *tl = &timelines[i];
         for (int c = 0; c < 3; c++)
             if (!amx__size_mad(tl->counts[c], sizeof(uint32_t), 0, &bytes) ||
                 !amx__size_carve(&off, bytes, _Alignof(uint32_t), &start))
                 return false;
-        size_t row_bytes[3] = {sizeof(amx_vec3), sizeof(amx_quat), sizeof(amx_vec3)};
         for (int c = 0; c < 3; c++)
             if (!amx__size_mad((size_t)tl->key_count * tl->counts[c], row_bytes[c], 0, &bytes) ||
                 !amx__size_carve(&off, bytes, 16, &start))
@@ -94,14 +105,20 @@ static bool rows_layout(const amx_pose_clip *clip, size_t *total)
     if (!amx__size_mad(clip->other_count, sizeof(uint32_t), 0, &bytes) ||
         !amx__size_carve(&off, bytes, _Alignof(uint32_t), &start))
         return false;
+    for (int c = 0; c < 3; c++)
+        if (!amx__size_carve(&off, (size_t)clip->rest_counts[c] * sizeof(uint32_t), _Alignof(uint32_t), &start) ||
+            !amx__size_carve(&off, (size_t)clip->rest_counts[c] * row_bytes[c], 16, &start))
+            return false;
     *total = off > 0 ? off : 1;
     return true;
 }
 
 /* Points the timelines' arrays into the rows block (same walk as rows_layout). */
-static void carve_rows(amx_pose_clip *clip, unsigned char *block)
+static void carve_rows(amx_pose_clip *clip, uint32_t merged_keys, unsigned char *block)
 {
+    static const size_t row_bytes[3] = {sizeof(amx_vec3), sizeof(amx_quat), sizeof(amx_vec3)};
     size_t off = 0, start;
+    (void)amx__size_carve(&off, (size_t)merged_keys * sizeof(float), _Alignof(float), &start);
     for (uint32_t i = 0; i < clip->timeline_count; i++) {
         amx__pose_timeline *tl = &clip->timelines[i];
         for (int c = 0; c < 3; c++) {
@@ -117,23 +134,46 @@ static void carve_rows(amx_pose_clip *clip, unsigned char *block)
     }
     (void)amx__size_carve(&off, clip->other_count * sizeof(uint32_t), _Alignof(uint32_t), &start);
     clip->others = (uint32_t *)(void *)(block + start);
+    void *values[3];
+    for (int c = 0; c < 3; c++) {
+        (void)amx__size_carve(&off, clip->rest_counts[c] * sizeof(uint32_t), _Alignof(uint32_t), &start);
+        clip->rest_bones[c] = (uint32_t *)(void *)(block + start);
+        (void)amx__size_carve(&off, clip->rest_counts[c] * row_bytes[c], 16, &start);
+        values[c] = block + start;
+    }
+    clip->rest_pos = (amx_vec3 *)values[0];
+    clip->rest_rot = (amx_quat *)values[1];
+    clip->rest_scale = (amx_vec3 *)values[2];
 }
 
 /* Copies every LINEAR channel's keys into its timeline's rows (channels in
  * bone order) and lists the other channels. counts[] are rebuilt here. */
 static void fill_rows(amx_pose_clip *clip)
 {
-    uint32_t others = 0;
+    uint32_t others = 0, rests[3] = {0, 0, 0};
     for (uint32_t i = 0; i < clip->timeline_count; i++)
         clip->timelines[i].counts[0] = clip->timelines[i].counts[1] = clip->timelines[i].counts[2] = 0;
     for (uint32_t ci = 0; ci < 3u * clip->bone_count; ci++) {
         const amx__pose_channel *ch = &clip->channels[ci];
-        if (ch->mode != AMX__POSE_LINEAR) {
+        const amx_bone_desc *bone = &clip->skeleton->bones[ci / 3u];
+        uint32_t kind = ci % 3u;
+        if (ch->mode == AMX__POSE_GENERIC) {
             clip->others[others++] = ci;
             continue;
         }
+        if (ch->mode == AMX__POSE_REST) {
+            uint32_t j = rests[kind]++;
+            clip->rest_bones[kind][j] = ci / 3u;
+            if (kind == AMX__POSE_POS)
+                clip->rest_pos[j] = bone->pos;
+            else if (kind == AMX__POSE_ROT)
+                clip->rest_rot[j] = bone->rot;
+            else
+                clip->rest_scale[j] = bone->scale;
+            continue;
+        }
         amx__pose_timeline *tl = &clip->timelines[ch->index];
-        uint32_t kind = ci % 3u, j = tl->counts[kind]++;
+        uint32_t j = tl->counts[kind]++;
         tl->bones[kind][j] = ci / 3u;
     }
     for (uint32_t i = 0; i < clip->timeline_count; i++)
@@ -149,41 +189,130 @@ static void fill_rows(amx_pose_clip *clip)
         if (ch->mode != AMX__POSE_LINEAR)
             continue;
         amx__pose_timeline *tl = &clip->timelines[ch->index];
-        uint32_t kind = ci % 3u, stride = tl->counts[kind], j = 0;
+        uint32_t kind = ci % 3u, stride = tl->counts[kind], j = 0, own = 0;
         while (tl->bones[kind][j] != ci / 3u) /* build time only */
             j++;
+        const amx_track *t = ch->track;
         for (uint32_t k = 0; k < tl->key_count; k++) {
+            /* The track's own key at this time, else its value there (merged timelines only). */
+            while (own < t->key_count && t->times[own] < tl->times[k])
+                own++;
+            amx_value v;
+            memset(&v, 0, sizeof v);
+            bool key = own < t->key_count && t->times[own] == tl->times[k];
+            if (!key && amx_track_eval(t, tl->times[k], NULL, &v) != AMX_OK) {
+                key = true; /* not reached: key times are finite */
+                own = own < t->key_count ? own : t->key_count - 1;
+            }
             size_t at = (size_t)k * stride + j;
             if (kind == AMX__POSE_ROT)
-                tl->rot_rows[at] = ch->track->keys.q[k];
+                tl->rot_rows[at] = key ? t->keys.q[own] : v.as.q;
             else if (kind == AMX__POSE_POS)
-                tl->pos_rows[at] = ch->track->keys.v3[k];
+                tl->pos_rows[at] = key ? t->keys.v3[own] : v.as.v3;
             else
-                tl->scale_rows[at] = ch->track->keys.v3[k];
+                tl->scale_rows[at] = key ? t->keys.v3[own] : v.as.v3;
         }
     }
 }
 
-/* Counts per timeline and kind, the others, then the rows block. */
-static amx_result bake_rows(amx_pose_clip *clip, amx_error *err)
+/* The union of the timelines' key times in increasing order into out (NULL:
+ * only counted); UINT32_MAX when it has more than cap times. A k-way merge of
+ * the sorted time arrays, O(union * timelines), bounded by the cap. */
+static uint32_t union_times(amx_pose_clip *clip, uint32_t cap, float *out)
+{
+    uint32_t count = 0;
+    for (uint32_t i = 0; i < clip->timeline_count; i++)
+        clip->timelines[i].walk = 0;
+    for (;;) {
+        bool any = false;
+        float m = 0.0f;
+        for (uint32_t i = 0; i < clip->timeline_count; i++) {
+            const amx__pose_timeline *tl = &clip->timelines[i];
+            if (tl->walk < tl->key_count && (!any || tl->times[tl->walk] < m))
+                m = tl->times[tl->walk], any = true;
+        }
+        if (!any)
+            return count;
+        if (count == cap)
+            return UINT32_MAX;
+        if (out)
+            out[count] = m;
+        count++;
+        for (uint32_t i = 0; i < clip->timeline_count; i++) { /* strictly increasing times: one step at most */
+            amx__pose_timeline *tl = &clip->timelines[i];
+            if (tl->walk < tl->key_count && tl->times[tl->walk] == m)
+                tl->walk++;
+        }
+    }
+}
+
+/* Keys of the merged timeline (0: keep the timelines): the union's size when
+ * its rows take at most `growth` times the bytes of the separate rows. */
+static uint32_t merged_key_count(amx_pose_clip *clip, uint32_t growth)
+{
+    static const double row_bytes[3] = {sizeof(amx_vec3), sizeof(amx_quat), sizeof(amx_vec3)};
+    if (growth == 0 || clip->timeline_count < 2)
+        return 0;
+    double separate = 0.0, per_key = 0.0;
+    for (uint32_t i = 0; i < clip->timeline_count; i++)
+        for (int c = 0; c < 3; c++) {
+            separate += (double)clip->timelines[i].key_count * (double)clip->timelines[i].counts[c] * row_bytes[c];
+            per_key += (double)clip->timelines[i].counts[c] * row_bytes[c];
+        }
+    double cap = floor((double)growth * separate / per_key);
+    uint32_t n = union_times(clip, cap < 4294967294.0 ? (uint32_t)cap : 4294967294u, NULL);
+    return n == UINT32_MAX ? 0 : n;
+}
+
+/* Counts per timeline and kind, the others, the merge decision, then the rows
+ * block. Merging replaces the timelines by one (index 0) whose times are the
+ * union, stored at the front of the rows block. */
+static amx_result bake_rows(amx_pose_clip *clip, uint32_t growth, amx_error *err)
 {
     clip->other_count = 0;
     for (uint32_t ci = 0; ci < 3u * clip->bone_count; ci++) {
         const amx__pose_channel *ch = &clip->channels[ci];
         if (ch->mode == AMX__POSE_LINEAR)
             clip->timelines[ch->index].counts[ci % 3u]++;
+        else if (ch->mode == AMX__POSE_REST)
+            clip->rest_counts[ci % 3u]++;
         else
             clip->other_count++;
     }
+    uint32_t merged = merged_key_count(clip, growth);
+    amx__pose_timeline one;
+    memset(&one, 0, sizeof one);
+    one.key_count = merged;
+    for (uint32_t i = 0; merged && i < clip->timeline_count; i++)
+        for (int c = 0; c < 3; c++)
+            one.counts[c] += clip->timelines[i].counts[c];
     size_t size;
-    if (!rows_layout(clip, &size))
+    bool sized = merged ? rows_layout(clip, &one, 1, merged, &size)
+                        : rows_layout(clip, clip->timelines, clip->timeline_count, 0, &size);
+    if (!sized)
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "amx_pose_clip_create: size overflow");
     unsigned char *block = (unsigned char *)amx__alloc(&clip->allocator, size, 16);
     if (!block)
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "amx_pose_clip_create: out of memory");
     clip->rows_block = block;
     clip->rows_size = size;
-    carve_rows(clip, block);
+    if (merged) {
+        float *times = (float *)(void *)block;
+        (void)union_times(clip, merged, times);
+        uint32_t dropped = clip->timeline_count - 1;
+        one.times = times;
+        clip->timelines[0] = one;
+        clip->timeline_count = 1;
+        clip->cursor_count -= dropped;
+        for (uint32_t ci = 0; ci < 3u * clip->bone_count; ci++) {
+            amx__pose_channel *ch = &clip->channels[ci];
+            if (ch->mode == AMX__POSE_LINEAR)
+                ch->index = 0;
+            else if (ch->mode == AMX__POSE_GENERIC)
+                ch->index -= dropped;
+        }
+    }
+    carve_rows(clip, merged, block);
     fill_rows(clip);
     return AMX_OK;
 }
@@ -191,9 +320,26 @@ static amx_result bake_rows(amx_pose_clip *clip, amx_error *err)
 amx_result amx_pose_clip_create(const amx_skeleton *skeleton, const amx_animation *animation, const char *prefix,
                                 const amx_allocator *allocator, amx_pose_clip **out, amx_error *err)
 {
+    amx_pose_clip_options options;
+    memset(&options, 0, sizeof options);
+    options.prefix = prefix;
+    return amx_pose_clip_create_with_options(skeleton, animation, &options, allocator, out, err);
+}
+
+amx_result amx_pose_clip_create_with_options(const amx_skeleton *skeleton, const amx_animation *animation,
+                                             const amx_pose_clip_options *options, const amx_allocator *allocator,
+                                             amx_pose_clip **out, amx_error *err)
+{
     amx_allocator alloc;
     if (!skeleton || !animation || !out || !amx__allocator_resolve(allocator, &alloc))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "amx_pose_clip_create: NULL argument");
+    if (options && (options->flags & ~AMX_POSE_CLIP_SEPARATE_TIMELINES) != 0)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "amx_pose_clip_create: unknown flags 0x%x",
+                         (unsigned)options->flags);
+    const char *prefix = options ? options->prefix : NULL;
+    uint32_t growth = options && (options->flags & AMX_POSE_CLIP_SEPARATE_TIMELINES) ? 0u
+                      : options && options->max_merge_growth > 0 ? options->max_merge_growth
+                                                                  : AMX_POSE_CLIP_DEFAULT_MERGE_GROWTH;
     size_t n = (size_t)skeleton->bone_count * 3u, offset = sizeof(amx_pose_clip), tl_off, ch_off, bytes;
     if (!amx__size_mad(n, sizeof(amx__pose_timeline), 0, &bytes) ||
         !amx__size_carve(&offset, bytes, _Alignof(amx__pose_timeline), &tl_off) ||
@@ -228,7 +374,7 @@ amx_result amx_pose_clip_create(const amx_skeleton *skeleton, const amx_animatio
         if (clip->channels[i].mode == AMX__POSE_GENERIC)
             clip->channels[i].index += clip->timeline_count;
     clip->cursor_count = clip->timeline_count + generic;
-    amx_result r = bake_rows(clip, err);
+    amx_result r = bake_rows(clip, growth, err);
     if (r != AMX_OK) {
         amx__free(&alloc, block, offset);
         return r;
@@ -249,8 +395,39 @@ void amx_pose_clip_free(amx_pose_clip *clip)
 uint32_t amx_pose_clip_bone_count(const amx_pose_clip *clip) { return clip ? clip->bone_count : 0u; }
 uint32_t amx_pose_clip_cursor_count(const amx_pose_clip *clip) { return clip ? clip->cursor_count : 0u; }
 uint32_t amx_pose_clip_timeline_count(const amx_pose_clip *clip) { return clip ? clip->timeline_count : 0u; }
+size_t amx_pose_clip_size(const amx_pose_clip *clip) { return clip ? clip->block_size + clip->rows_size : 0u; }
 
 /* ---- sampling ---- */
+
+/* Segment k of the timeline with times[k] <= w < times[k + 1], for times[0] <=
+ * w < times[last]: the cursor's segment or the next one, else a binary search
+ * (as amx__track_find_segment, on the timeline's own times). */
+static uint32_t find_segment(const amx__pose_timeline *tl, double w, amx_track_cursor *cursor)
+{
+    const float *tm = tl->times;
+    uint32_t last_segment = tl->key_count - 2, k;
+    if (cursor && cursor->key <= last_segment && (double)tm[cursor->key] <= w) {
+        k = cursor->key;
+        if (w < (double)tm[k + 1])
+            return k;
+        if (k < last_segment && w < (double)tm[k + 2]) {
+            cursor->key = k + 1;
+            return k + 1;
+        }
+    }
+    uint32_t lo = 0, hi = tl->key_count;
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2;
+        if ((double)tm[mid] <= w)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    k = lo - 1; /* the bound is in [1, last] */
+    if (cursor)
+        cursor->key = k;
+    return k;
+}
 
 /* Segment of a non-looping track at w (track_eval.c's locate): keys a, b and
  * parameter s; a hold of key k is a = b = k, s = 0. */
@@ -266,7 +443,7 @@ static void locate(const amx__pose_timeline *tl, double w, amx_track_cursor *cur
         *a = last;
         return;
     }
-    uint32_t k = amx__track_find_segment(tl->track, w, cursor);
+    uint32_t k = find_segment(tl, w, cursor);
     double ta = (double)tl->times[k], d = (double)tl->times[k + 1] - ta, r = (w - ta) / d;
     *a = k;
     *s = r <= 0.0 ? 0.0f : r >= 1.0 ? 1.0f : (float)r;
@@ -386,7 +563,7 @@ static void sample_timeline(const amx__pose_timeline *tl, double w, amx_track_cu
               tl->bones[2], n[2], tl->dense[2], pose->scales);
 }
 
-/* A REST or GENERIC channel (amx_track_eval; the rest value when absent or failing). */
+/* A GENERIC channel (amx_track_eval; the rest value when failing). */
 static void sample_other(const amx_pose_clip *clip, uint32_t ci, float time, amx_track_cursor *cursors,
                          amx_pose *pose)
 {
@@ -414,6 +591,12 @@ static void sample(const amx_pose_clip *clip, float time, amx_track_cursor *curs
         return;
     for (uint32_t i = 0; i < clip->timeline_count; i++)
         sample_timeline(&clip->timelines[i], (double)time, cursors ? &cursors[i] : NULL, simd, pose);
+    for (uint32_t j = 0; j < clip->rest_counts[AMX__POSE_POS]; j++)
+        pose->translations[clip->rest_bones[AMX__POSE_POS][j]] = clip->rest_pos[j];
+    for (uint32_t j = 0; j < clip->rest_counts[AMX__POSE_ROT]; j++)
+        pose->rotations[clip->rest_bones[AMX__POSE_ROT][j]] = clip->rest_rot[j];
+    for (uint32_t j = 0; j < clip->rest_counts[AMX__POSE_SCALE]; j++)
+        pose->scales[clip->rest_bones[AMX__POSE_SCALE][j]] = clip->rest_scale[j];
     for (uint32_t i = 0; i < clip->other_count; i++)
         sample_other(clip, clip->others[i], time, cursors, pose);
 }

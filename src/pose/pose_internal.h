@@ -1,8 +1,10 @@
 /* Internal layout of the fast skeleton path (pose.h). Not installed.
  *
  * A clip is two allocations: the struct with its timelines and channels
- * (sized for the worst case, 3 per bone), then the rows block (per timeline
- * its bone lists and frame-major key rows, and the list of other channels).
+ * (sized for the worst case, 3 per bone), then the rows block (the merged key
+ * times when the timelines were merged, per timeline its bone lists and
+ * frame-major key rows, the list of GENERIC channels, and the REST channels'
+ * bones and values per kind).
  * Channel 3 i + c is bone i's position (c = 0), rotation (1) or scale (2). */
 #ifndef AMX_POSE_INTERNAL_H
 #define AMX_POSE_INTERNAL_H
@@ -33,11 +35,13 @@ enum { AMX__POSE_POS = 0, AMX__POSE_ROT = 1, AMX__POSE_SCALE = 2 };
 
 /* Distinct key times shared by one or more LINEAR tracks, with their keys
  * copied frame-major: row k holds key k of every channel of a kind, so a sample
- * reads two contiguous rows per kind (the tracks stay the reference). */
+ * reads two contiguous rows per kind (the tracks stay the reference). A merged
+ * timeline (the union of the clip's key times, pose_clip.c) holds every LINEAR
+ * channel, its rows the tracks' values at the union times. */
 typedef struct amx__pose_timeline {
-    const amx_track *track; /* a track with these times (for the segment search) */
-    const float *times;
+    const float *times;     /* a track's times, or the merged times in the rows block */
     uint32_t key_count;
+    uint32_t walk;          /* build time only: position in the union of the times */
     uint32_t counts[3];     /* channels of each kind on this timeline */
     uint32_t *bones[3];     /* [counts[c]] destination bone of each channel */
     bool dense[3];          /* bones[c][j] == j for every j: rows map onto the pose arrays */
@@ -61,8 +65,13 @@ struct amx_pose_clip {
     uint32_t cursor_count;           /* timeline_count + generic channels */
     amx__pose_timeline *timelines;   /* [timeline_count] */
     amx__pose_channel *channels;     /* [3 * bone_count] */
-    uint32_t other_count;            /* REST and GENERIC channels */
+    uint32_t other_count;            /* GENERIC channels */
     uint32_t *others;                /* [other_count] their channel indices */
+    uint32_t rest_counts[3];         /* REST channels of each kind */
+    uint32_t *rest_bones[3];         /* [rest_counts[c]] their bones */
+    amx_vec3 *rest_pos;              /* [rest_counts[POS]] the skeleton's rest values */
+    amx_quat *rest_rot;              /* [rest_counts[ROT]] */
+    amx_vec3 *rest_scale;            /* [rest_counts[SCALE]] */
     void *rows_block;                /* second allocation: the rows, bones and others */
     size_t rows_size;
 };
@@ -94,7 +103,7 @@ static inline amx_quat amx__pose_normalize(amx_quat q)
  * up to 36 degrees apart; derivation: 2/3 e is the small-angle limit of the
  * best k, 0.19 fitted by minimax in double over d in [0.95, 1]), plus float
  * rounding (measured total <= 2e-6 rad in tests/test_pose.c). Below 0.95
- * amx__pose_slerp uses a float slerp (acosf, sinf). */
+ * amx__pose_slerp first halves the arc (no transcendental function). */
 #define AMX__POSE_NLERP_DOT 0.95f
 
 /* t (t - 1/2) (t - 1), the shape of the time correction (one per sample). */
@@ -116,22 +125,37 @@ static inline amx_quat amx__pose_nlerp(amx_quat a, amx_quat b, float t, float c)
     return u;
 }
 
-/* Shortest-arc slerp of unit a, b (see amx_pose_slerp in pose.h). */
+/* Shortest-arc slerp of unit a, b (see amx_pose_slerp in pose.h). Below the
+ * nlerp threshold the arc is halved until it is short enough: m = (a + b') /
+ * |a + b'| is the arc's midpoint (exact up to rounding), t selects the half
+ * ([a, m] at 2t or [m, b'] at 2t - 1, both exact in float) and the new
+ * cos = (1 + d) / |a + b'|; arcs of 90 degrees (d = 0) take 3 halvings to reach
+ * d >= 0.95, then amx__pose_nlerp. Each halving adds a rounding error of about
+ * 1e-7 rad; the total stays within the 2e-6 bound (tests/test_pose.c). */
 static inline amx_quat amx__pose_slerp(amx_quat a, amx_quat b, float t)
 {
     float d = a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
-    float ad = fabsf(d);
-    if (ad >= AMX__POSE_NLERP_DOT)
-        return amx__pose_nlerp(a, b, t, amx__pose_nlerp_shape(t));
-    /* sin((1-t) theta) / sin theta and sin(t theta) / sin theta, theta in (0.31, pi/2]. */
-    float theta = acosf(ad);
-    float inv = 1.0f / sinf(theta);
-    float ka = sinf((1.0f - t) * theta) * inv;
-    float kb = sinf(t * theta) * inv;
-    if (d < 0.0f)
-        kb = -kb;
-    amx_quat r = {ka * a.x + kb * b.x, ka * a.y + kb * b.y, ka * a.z + kb * b.z, ka * a.w + kb * b.w};
-    return amx__pose_normalize(r);
+    if (d < 0.0f) {
+        b.x = -b.x, b.y = -b.y, b.z = -b.z, b.w = -b.w;
+        d = -d;
+    }
+    for (int halvings = 0; !(d >= AMX__POSE_NLERP_DOT) && halvings < 8; halvings++) {
+        amx_quat m = {a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w};
+        float len = sqrtf(m.x * m.x + m.y * m.y + m.z * m.z + m.w * m.w);
+        if (!(len > 1e-6f)) /* opposite or non-finite: no defined arc */
+            break;
+        float inv = 1.0f / len;
+        m.x *= inv, m.y *= inv, m.z *= inv, m.w *= inv;
+        d = (1.0f + d) * inv;
+        if (t < 0.5f) {
+            b = m;
+            t = 2.0f * t;
+        } else {
+            a = m;
+            t = 2.0f * t - 1.0f;
+        }
+    }
+    return amx__pose_nlerp(a, b, t, amx__pose_nlerp_shape(t));
 }
 
 #endif /* AMX_POSE_INTERNAL_H */
