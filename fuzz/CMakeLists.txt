@@ -1,4 +1,4 @@
-# Fuzz targets, one per reader. Each one is built
+# Fuzz targets, one per reader (compressed: AMXC clips). Each one is built
 #  - always as fuzz_<target>_replay (the target + replay_main.c): CTest
 #    replays the committed seed corpus fuzz/corpus/<target>/ and a freshly
 #    generated one (gen_corpus) through it;
@@ -6,7 +6,7 @@
 #    (the whole build then has -fsanitize=fuzzer-no-link,address,undefined).
 # `make fuzz FUZZ_SECONDS=N` runs every libFuzzer target (scripts/ci-fuzz-smoke.sh).
 
-set(AMX_FUZZ_TARGETS gltf glb bvh binary)
+set(AMX_FUZZ_TARGETS gltf glb bvh binary compressed)
 
 # The JSON target exists once the JSON reader does.
 set(AMX_FUZZ_HAVE_JSON OFF)

@@ -5,9 +5,12 @@
  * the native formats, the glTF and BVH seed documents, and the native files
  * of what the importers make of them. Deterministic: running it twice gives
  * the same bytes. fuzz/corpus/ holds its output (regenerate it with
- * `make fuzz-corpus`) plus the regression inputs found by fuzzing. */
+ * `make fuzz-corpus`) plus the regression inputs found by fuzzing.
+ * The compressed clips (compressed/<shape>.amxc) are built for sd_skeleton, the
+ * skeleton fuzz_compressed binds them to. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +20,7 @@
 #include "animix/amx_format.h"
 #include "animix/animix.h"
 #include "animix/bvh.h"
+#include "animix/compress.h"
 #include "animix/gltf.h"
 #ifdef AMX_FUZZ_HAVE_JSON
 #include "animix/json_format.h"
@@ -167,6 +171,121 @@ static void bvh_documents(void)
     bvh_seed("minimal.bvh", sd_bvh_minimal);
 }
 
+/* ---- compressed clips of sd_skeleton (fuzz_compressed) ---- */
+
+/* How the LINEAR tracks of a seed clip move. */
+typedef enum clip_shape {
+    CLIP_CONSTANT, /* equal keys (CONSTANT channels), rest values (REST) */
+    CLIP_SMOOTH,   /* every channel moving on a 30 Hz grid */
+    CLIP_RAMPS,    /* straight ramps and one slow wave: reduced to few keys */
+    CLIP_TABLE,    /* irregular key times: a time table */
+    CLIP_ONE_KEY   /* one key per track: one frame */
+} clip_shape;
+
+#define CLIP_KEYS 31
+
+static amx_track *clip_track(amx_type type, uint32_t bone, clip_shape shape, bool loop)
+{
+    static const float irregular[5] = {0.0f, 0.1f, 0.25f, 0.7f, 1.0f};
+    float times[CLIP_KEYS];
+    amx_vec3 v[CLIP_KEYS];
+    amx_quat q[CLIP_KEYS];
+    amx_bone_desc rest[SD_BONES];
+    amx_mat34 bind;
+    sd_bones(rest, &bind);
+    uint32_t n = shape == CLIP_TABLE ? 5u : shape == CLIP_ONE_KEY ? 1u : CLIP_KEYS;
+    for (uint32_t k = 0; k < n; k++) {
+        float t = shape == CLIP_TABLE ? irregular[k] : shape == CLIP_ONE_KEY ? 0.5f : (float)k / 30.0f;
+        float ph = 6.2831853f * t + (float)bone, u = shape == CLIP_RAMPS ? t : sinf(ph);
+        times[k] = t;
+        v[k] = amx_vec3_make(0.1f * u, 1.0f + 0.05f * cosf(ph), 0.02f * (float)bone * u);
+        q[k] = amx_quat_normalize(
+            amx_quat_mul(rest[bone].rot, amx_quat_from_angle_axis(amx_vec3_make(0.3f, 1.0f, 0.2f), 0.5f * u)));
+        if (shape == CLIP_CONSTANT && bone % 2u == 0u)
+            v[k] = amx_vec3_make(1.0f, 2.0f, 3.0f), q[k] = amx_quat_from_angle_axis(amx_vec3_make(0, 0, 1), 1.0f);
+        else if (shape == CLIP_CONSTANT)
+            v[k] = rest[bone].pos, q[k] = rest[bone].rot;
+    }
+    amx_track_desc d;
+    memset(&d, 0, sizeof d);
+    d.kind = AMX_TRACK_KIND_LINEAR;
+    d.type = type;
+    d.key_count = n;
+    d.times = times;
+    d.loop = loop;
+    if (type == AMX_TYPE_QUAT)
+        d.values.q = q;
+    else
+        d.values.v3 = v;
+    amx_track *track = NULL;
+    amx_error err;
+    must(amx_track_create(&d, NULL, &track, &err), &err, "compressed clip track");
+    return track;
+}
+
+/* Rotations of every bone, positions of root and head, scale of arm. */
+static amx_animation *clip_animation(clip_shape shape, bool loop)
+{
+    static const char *const names[SD_BONES + 3] = {"root.rotquat", "hips.rotquat", "spine.rotquat",
+                                                    "head.rotquat", "arm.rotquat",  "root.pos",
+                                                    "head.pos",     "arm.scale"};
+    static const uint32_t bones[SD_BONES + 3] = {0, 1, 2, 3, 4, 0, 3, 4};
+    amx_track *tracks[SD_BONES + 3];
+    for (uint32_t i = 0; i < SD_BONES + 3; i++)
+        tracks[i] = clip_track(i < SD_BONES ? AMX_TYPE_QUAT : AMX_TYPE_VEC3, bones[i], shape, loop);
+    amx_animation_desc ad = {"clip", names, tracks, SD_BONES + 3, false, 0.0f};
+    amx_animation *anim = NULL;
+    amx_error err;
+    must(amx_animation_create(&ad, NULL, &anim, &err), &err, "compressed clip animation");
+    return anim;
+}
+
+static void clip_seed(const amx_skeleton *skeleton, const amx_animation *anim, const amx_compress_options *options,
+                      const char *name)
+{
+    amx_compressed_clip *clip = NULL;
+    amx_buffer bytes;
+    amx_error err;
+    must(amx_compressed_clip_create(skeleton, anim, NULL, options, NULL, &clip, NULL, &err), &err, name);
+    must(amx_compressed_clip_save(clip, NULL, &bytes, &err), &err, name);
+    write_seed("compressed", name, bytes.data, bytes.size);
+    amx_buffer_free(&bytes);
+    amx_compressed_clip_free(clip);
+}
+
+static void compressed_clips(void)
+{
+    amx_skeleton *skeleton = NULL;
+    amx_animation_set *set = NULL;
+    amx_error err;
+    must(sd_skeleton(NULL, &skeleton, &err), &err, "skeleton");
+    const amx_compress_options dense = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, true};
+    const amx_compress_options raw = {0.0f, 1e-6f, 1e-6f, 0.0f, 0.0f, true};
+    static const struct {
+        clip_shape shape;
+        bool loop;
+        const char *name;
+    } clips[] = {
+        {CLIP_CONSTANT, false, "constant.amxc"}, {CLIP_RAMPS, false, "reduced.amxc"},
+        {CLIP_TABLE, false, "time_table.amxc"},  {CLIP_RAMPS, true, "loop.amxc"},
+        {CLIP_ONE_KEY, false, "one_frame.amxc"},
+    };
+    for (size_t i = 0; i < sizeof clips / sizeof clips[0]; i++) {
+        amx_animation *anim = clip_animation(clips[i].shape, clips[i].loop);
+        clip_seed(skeleton, anim, NULL, clips[i].name);
+        amx_animation_free(anim);
+    }
+    amx_animation *smooth = clip_animation(CLIP_SMOOTH, false);
+    clip_seed(skeleton, smooth, &dense, "dense.amxc");
+    clip_seed(skeleton, smooth, &raw, "raw.amxc");
+    amx_animation_free(smooth);
+    /* Bezier and TCB tracks: sampled at 60 Hz. */
+    must(sd_set(NULL, &set, &err), &err, "set");
+    clip_seed(skeleton, amx_animation_set_animation(set, 0), NULL, "curves.amxc");
+    amx_animation_set_free(set);
+    amx_skeleton_free(skeleton);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -178,6 +297,7 @@ int main(int argc, char **argv)
     hand_built_assets();
     gltf_documents();
     bvh_documents();
+    compressed_clips();
     printf("gen_corpus: %d seeds written to %s\n", written, out_root);
     return 0;
 }

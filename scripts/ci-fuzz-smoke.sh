@@ -35,7 +35,7 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/animix-fuzz.XXXXXX")
 "$build/fuzz/fuzz_gen_corpus" "$work/seeds" >/dev/null
 mkdir -p fuzz/crashes
 status=0
-printf '%-8s %10s %8s %8s %7s %9s  %s\n' target execs exec/s cov ft corpus result
+printf '%-10s %10s %8s %8s %7s %9s  %s\n' target execs exec/s cov ft corpus result
 for t in $targets; do
     mkdir -p "$work/new/$t"
     seeds="$work/seeds/$t"
@@ -55,7 +55,7 @@ for t in $targets; do
     cov=$(echo "$done_line" | sed -n 's/.*cov: \([0-9]*\).*/\1/p')
     ft=$(echo "$done_line" | sed -n 's/.*ft: \([0-9]*\).*/\1/p')
     corp=$(echo "$done_line" | sed -n 's/.*corp: \([0-9]*\/[0-9a-zA-Z]*\).*/\1/p')
-    printf '%-8s %10s %8s %8s %7s %9s  %s\n' "$t" "${execs:-?}" "${speed:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$result"
+    printf '%-10s %10s %8s %8s %7s %9s  %s\n' "$t" "${execs:-?}" "${speed:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$result"
     if [ "$result" != ok ]; then
         status=1
         grep -E 'ERROR|invariant|SUMMARY|Test unit written' "$log" | head -20 || true

@@ -108,7 +108,7 @@ run frobnicate
 check_error 2 "^animix: unknown command 'frobnicate'" "unknown command"
 
 # ---- --help on every command ----
-for cmd in info sample mix convert additive plot render bench demo; do
+for cmd in info sample mix convert additive compress plot render bench demo; do
     run "$cmd" --help
     check_ok "$cmd --help"
     check_contains "^usage: animix $cmd" "$cmd --help"
@@ -359,6 +359,120 @@ run additive "$BOX" -o "$TMP/add3.json" --reference-time nan
 check_error 2 "--reference-time: 'nan' is not a finite number" "additive NaN reference time"
 if [ -e "$TMP/add3.json" ]; then fail "additive: output written on failure"; else pass; fi
 
+# ---- compress: figures worked out by hand, the error within the tolerances ----
+# field NAME: the number after "NAME: " in stdout.
+field() { sed -n "s/^$1: \([0-9.]*\).*/\1/p" "$OUT"; }
+# check_at_most VALUE LIMIT WHAT
+check_at_most() {
+    if [ -n "$1" ] && awk -v v="$1" -v l="$2" 'BEGIN { exit !(v + 0 <= l + 0) }'; then pass; else
+        fail "$3: '$1' is not <= $2"
+    fi
+}
+# check_clip_file FILE WHAT: AMXC, version 1, the header's size = the file's = the printed one.
+check_clip_file() {
+    size=$(wc -c <"$1")
+    magic=$(head -c 4 "$1")
+    header=$(od -An -t u4 -j 4 -N 12 "$1" | tr -s ' ')
+    if [ "$magic" = AMXC ] && [ "$header" = " 1 $size 0" ]; then pass; else
+        fail "$2: header '$magic$header', $size bytes"
+    fi
+    check_contains "^bytes: [0-9]+ \(file $size\)$" "$2: printed file size"
+    check_contains "^wrote $1 \($size bytes\)$" "$2: wrote line"
+}
+# A rig: Root.pos on a straight line, 11 keys at 10 Hz: 2 kept keys, exact.
+cat >"$TMP/rig.json" <<'EOF'
+{
+  "format": "animix", "version": 1,
+  "animations": [
+    {"name": "slide", "tracks": {"Root.pos": {"kind": "linear", "type": "vec3", "keys": [
+      {"t": 0, "v": [0, 0, 0]}, {"t": 0.1, "v": [0.1, 0, 0]}, {"t": 0.2, "v": [0.2, 0, 0]}, {"t": 0.3, "v": [0.3, 0, 0]},
+      {"t": 0.4, "v": [0.4, 0, 0]}, {"t": 0.5, "v": [0.5, 0, 0]}, {"t": 0.6, "v": [0.6, 0, 0]}, {"t": 0.7, "v": [0.7, 0, 0]},
+      {"t": 0.8, "v": [0.8, 0, 0]}, {"t": 0.9, "v": [0.9, 0, 0]}, {"t": 1, "v": [1, 0, 0]}]}}},
+    {"name": "typo", "tracks": {"Arm.pos": {"kind": "linear", "type": "float", "keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1}]}}},
+    {"name": "elsewhere", "tracks": {"Box.weight": {"kind": "linear", "type": "float", "keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1}]}}}
+  ],
+  "skeletons": [{"name": "rig", "bones": [{"name": "Root", "pos": [0, 1, 0]}, {"name": "Arm", "parent": "Root", "pos": [0, 0.5, 0]}]}]
+}
+EOF
+RIG=$TMP/rig.json
+run compress "$RIG" -o "$TMP/rig.amxc"
+check_ok "compress rig"
+check_contains "^animation 'slide' of rig.json, skeleton 'rig' \(2 bones\)$" "compress rig: first animation"
+check_contains "^frames: 11 at 10 Hz$" "compress rig: frames"
+check_contains "^channels: 1 animated \(0 raw\), 0 constant, 5 rest$" "compress rig: channels"
+check_contains "^source keys: 11$" "compress rig: source keys"
+check_contains "^stored keys: 2$" "compress rig: a straight line keeps its ends"
+check_at_most "$(field 'max position error')" 0.1 "compress rig: max mm"
+check_clip_file "$TMP/rig.amxc" "compress rig"
+run compress "$RIG" -o "$TMP/rig-all.amxc" --no-reduction
+check_contains "^stored keys: 11$" "compress --no-reduction keeps every frame"
+run compress "$RIG" -o "$TMP/rig-rate.amxc" --rate 20
+check_contains "^frames: 21 at 20 Hz$" "compress --rate"
+# The embedded character (curves: the error between frames shrinks with the rate).
+run compress "$CHAR" -o "$TMP/walk.amxc" --mm 1 --deg 0.1 --rate 480
+check_ok "compress character"
+check_contains "^animation 'walk' of char.amx, skeleton 'character' \(28 bones\)$" "compress character: names"
+check_contains "^tolerances: 1 mm, 0.1 deg \(tips at 100 mm, 1 units per metre\)$" "compress character: tolerances"
+check_contains "^frames: 481 at 480 Hz$" "compress character: frames"
+check_contains "^source keys: 117$" "compress character: walk's 117 keys"
+check_at_most "$(field 'max position error')" 1 "compress character: max mm"
+check_at_most "$(field 'max rotation error')" 0.1 "compress character: max deg"
+check_contains "^max position error: [0-9.]+ mm \(bone '[A-Za-z]+', (tip|origin), at [0-9.e-]+ s\)$" "compress: where"
+check_contains "^within tolerances: yes$" "compress character: within"
+check_clip_file "$TMP/walk.amxc" "compress character"
+bytes=$(field bytes)
+keys=$(field 'stored keys')
+per=$(field 'bytes per stored key')
+if awk -v b="$bytes" -v k="$keys" -v p="$per" 'BEGIN { d = b / k - p; exit !(d < 0.005 && d > -0.005) }'; then pass; else
+    fail "compress: bytes per stored key $per != $bytes / $keys"
+fi
+run compress "$CHAR" -o "$TMP/run.amxc" --anim run --no-reduction --units-per-meter 100 --tip-mm 50
+check_ok "compress --anim --no-reduction"
+frames=$(sed -n 's/^frames: \([0-9]*\) .*/\1/p' "$OUT")
+animated=$(sed -n 's/^channels: \([0-9]*\) animated.*/\1/p' "$OUT")
+check_contains "^stored keys: $((frames * animated))$" "compress --no-reduction: every frame of every animated channel"
+check_contains "^tolerances: 0.1 mm, 0.01 deg \(tips at 50 mm, 100 units per metre, no reduction\)$" \
+    "compress options echoed"
+# Errors: usage (2), data (1); the output stays untouched.
+echo keep >"$TMP/keep.amxc"
+run compress "$CHAR" -o "$TMP/keep.amxc" --anim Jump
+check_error 1 "^animix: $CHAR: animation 'Jump' not found$" "compress unknown animation"
+run compress "$CHAR" -o "$TMP/keep.amxc" --skeleton nope
+check_error 1 "^animix: $CHAR: skeleton 'nope' not found$" "compress unknown skeleton"
+run compress "$BOX" -o "$TMP/keep.amxc"
+check_error 1 "box.json: the file has no skeleton to compress for$" "compress without skeleton"
+run compress "$RIG" -o "$TMP/keep.amxc" --anim typo
+check_error 1 "rig.json: cannot compress animation 'typo': track 'Arm.pos': type float, expected vec3$" \
+    "compress track of the wrong type"
+run compress "$RIG" -o "$TMP/keep.amxc" --anim elsewhere
+check_error 1 "rig.json: animation 'elsewhere' animates no bone of skeleton 'rig'$" "compress nothing bound"
+run compress "$TMP/no-such-file.amx" -o "$TMP/keep.amxc"
+check_error 1 "^animix: $TMP/no-such-file.amx: " "compress missing input"
+run compress "$CHAR" -o "$TMP/keep.amxc" --mm 0
+check_error 2 "^animix: compress: --mm: must be greater than 0, got 0 \(see 'animix compress --help'\)$" \
+    "compress --mm 0"
+run compress "$CHAR" -o "$TMP/keep.amxc" --deg -1
+check_error 2 "--deg: must be greater than 0, got -1" "compress negative --deg"
+run compress "$CHAR" -o "$TMP/keep.amxc" --tip-mm 1e-60
+check_error 2 "--tip-mm: must be greater than 0, got 1e-60" "compress --tip-mm below the float range"
+run compress "$CHAR" -o "$TMP/keep.amxc" --units-per-meter 1e40
+check_error 2 "--units-per-meter: 1e\+40 is beyond the float range" "compress --units-per-meter too large"
+run compress "$CHAR" -o "$TMP/keep.amxc" --rate 20000
+check_error 2 "--rate: must be at most 10000, got 20000" "compress --rate too high"
+run compress "$CHAR" -o "$TMP/keep.amxc" --mm nan
+check_error 2 "--mm: 'nan' is not a finite number" "compress NaN --mm"
+run compress "$CHAR" -o "$TMP/keep.amxc" --no-reduction=1
+check_error 2 "--no-reduction takes no value" "compress flag with a value"
+run compress "$CHAR"
+check_error 2 "missing -o OUT.amxc" "compress without -o"
+run compress -o "$TMP/keep.amxc"
+check_error 2 "missing IN" "compress without IN"
+run compress "$CHAR" -o "$TMP/walk.amx"
+check_error 2 "OUT must end in .amxc, got '$TMP/walk.amx'" "compress bad extension"
+if [ "$(cat "$TMP/keep.amxc")" = keep ]; then pass; else fail "compress: output changed on failure"; fi
+run compress "$CHAR" -o "$TMP/no/such/dir/walk.amxc"
+check_error 1 "walk.amxc: cannot write: " "compress unwritable output"
+
 # ---- plot, render ----
 run plot "$CHAR" --anim walk --channel 'LeftUpLeg.*' --channel Hips.pos -o "$TMP/plot.png"
 check_ok "plot"
@@ -545,6 +659,13 @@ if [ -f "$FOX" ]; then
     run demo "$FOX" -o "$TMP/fox-demo.png"
     check_ok "demo Fox"
     check_png "$TMP/fox-demo.png" "demo Fox"
+    run compress "$FOX" --anim Walk --units-per-meter 100 -o "$TMP/fox-walk.amxc"
+    check_ok "compress Fox"
+    check_contains "^source keys: 378$" "compress Fox: Walk's 378 keys"
+    check_at_most "$(field 'max position error')" 0.1 "compress Fox: max mm"
+    check_at_most "$(field 'max rotation error')" 0.01 "compress Fox: max deg"
+    check_contains "^within tolerances: yes$" "compress Fox: within"
+    check_clip_file "$TMP/fox-walk.amxc" "compress Fox"
     head -c 3000 "$FOX" >"$TMP/fox-cut.glb"
     run info "$TMP/fox-cut.glb"
     check_error 1 "^animix: $TMP/fox-cut.glb: " "truncated Fox.glb"

@@ -3,7 +3,9 @@
  * path: amx_pose_sample_reference and amx_pose_to_model_scalar, not the
  * builder's double code), exact constant and rest channels, the chain
  * criterion of keyframe reduction, forward / backward / random sampling
- * giving identical poses, loops, grids, bad options and allocation failures. */
+ * giving identical poses, loops, grids, bad options and allocation failures,
+ * and what the loader refuses. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -884,6 +886,176 @@ TEST(save_load)
     amx_skeleton_free(s);
 }
 
+/* Little-endian 32-bit field at byte p and 32 bits at bit position pos of a stream. */
+static void put_u32_at(unsigned char *p, uint32_t v)
+{
+    for (int k = 0; k < 4; k++)
+        p[k] = (unsigned char)(v >> (8 * k));
+}
+
+static void put_bits32(unsigned char *stream, uint64_t pos, uint32_t v)
+{
+    for (unsigned k = 0; k < 32; k++, pos++) {
+        unsigned char bit = (unsigned char)(1u << (pos & 7u));
+        stream[pos >> 3] = (unsigned char)((v >> k) & 1u ? stream[pos >> 3] | bit : stream[pos >> 3] & ~bit);
+    }
+}
+
+static uint32_t float_bits(float f)
+{
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    return u;
+}
+
+/* Index of the first channel of clip c with the given mode and kind (rotation or not), or -1. */
+static int find_channel(const amx_compressed_clip *c, uint8_t mode, bool rotation)
+{
+    for (uint32_t i = 0; i < c->channel_count; i++)
+        if (c->channels[i].mode == mode && (c->channels[i].channel == AMX__CC_ROT) == rotation)
+            return (int)i;
+    return -1;
+}
+
+/* Loads bytes[size] after resealing; the result, *out untouched on failure. */
+static amx_result load_resealed(unsigned char *bytes, size_t size, const amx_skeleton *s, amx_test_allocator *ta)
+{
+    amx_compressed_clip *sentinel = (amx_compressed_clip *)(uintptr_t)0x5EED, *out = sentinel;
+    amx_error e;
+    reseal(bytes, size);
+    amx_result r = amx_compressed_clip_load(bytes, size, s, ta ? &ta->allocator : NULL, &out, &e);
+    if (r == AMX_OK)
+        amx_compressed_clip_free(out);
+    else
+        CHECK(out == sentinel && e.message[0] != 0);
+    return r;
+}
+
+/* Values a loaded clip could decode but not sample into a finite pose (found
+ * by fuzz_compressed): raw keys of the stream that are not finite, not unit
+ * rotations, or so large that interpolating them overflows; quantised ranges
+ * whose codes decode beyond the float range (or, for rotations, beyond unit
+ * components); and counts announcing more array bytes than the input holds,
+ * which once made the loader allocate gigabytes for a 132-byte input. Field
+ * offsets from docs/format.md: channel descriptors of 47 bytes from byte 100
+ * (min x3 then step x3), the stream last, the stream byte count at byte 80. */
+TEST(load_rejects_unsafe_values)
+{
+    amx_skeleton *s = rig_skeleton();
+    amx_animation *a = rig_animation(s, false);
+    amx_compress_options tight = {0.0f, 1e-6f, 1e-6f, 0.0f, 0.0f, true};
+    amx_compressed_clip *raw = NULL, *quant = NULL;
+    CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, &tight, NULL, &raw, NULL, NULL), AMX_OK);
+    CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, NULL, NULL, &quant, NULL, NULL), AMX_OK);
+    int raw_rot = find_channel(raw, AMX__CM_RAW, true), raw_vec = find_channel(raw, AMX__CM_RAW, false);
+    int q_rot = find_channel(quant, AMX__CM_QUANT, true), q_vec = find_channel(quant, AMX__CM_QUANT, false);
+    CHECK(raw_rot >= 0 && raw_vec >= 0 && q_rot >= 0 && q_vec >= 0);
+    amx_buffer rb = round_trip(raw, s), qb = round_trip(quant, s);
+    unsigned char *copy = (unsigned char *)malloc(rb.size > qb.size ? rb.size : qb.size);
+    size_t stream_at = rb.size - raw->stream_bytes;
+    if (raw_rot >= 0 && raw_vec >= 0) {
+        const amx__cchannel *rot = &raw->channels[raw_rot], *vec = &raw->channels[raw_vec];
+        struct {
+            const amx__cchannel *ch;
+            uint32_t key, component;
+            float value;
+        } cases[] = {
+            {vec, 0, 0, NAN},          {vec, 3, 1, INFINITY},     {vec, 1, 2, 3e38f},  {vec, 2, 0, -2e38f},
+            {rot, 0, 3, NAN},          {rot, 1, 0, 0.5f},         {rot, 2, 3, 0.0f},   {rot, 1, 1, 1e30f},
+        };
+        for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+            memcpy(copy, rb.data, rb.size);
+            uint64_t pos = cases[i].ch->bit_offset + (uint64_t)cases[i].key * cases[i].ch->key_bits +
+                           32u * cases[i].component;
+            put_bits32(copy + stream_at, pos, float_bits(cases[i].value));
+            CHECK_RESULT(load_resealed(copy, rb.size, s, NULL), AMX_ERR_INVALID_DATA);
+        }
+        /* The same change to a value that is still valid loads. */
+        memcpy(copy, rb.data, rb.size);
+        put_bits32(copy + stream_at, vec->bit_offset, float_bits(1e37f));
+        CHECK_RESULT(load_resealed(copy, rb.size, s, NULL), AMX_OK);
+    }
+    if (q_rot >= 0 && q_vec >= 0) {
+        struct {
+            int channel;
+            uint32_t field; /* 0..2 min, 3..5 step */
+            float value;
+        } cases[] = {
+            {q_vec, 3, 1e38f}, {q_vec, 0, 2e38f}, {q_vec, 4, -1e37f}, {q_rot, 0, 1.5f}, {q_rot, 3, 1.0f},
+        };
+        for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+            memcpy(copy, qb.data, qb.size);
+            const amx__cchannel *ch = &quant->channels[cases[i].channel];
+            uint32_t field = cases[i].field, k = field % 3u;
+            /* The decoded range of component k: min .. min + (2^bits - 1) step. */
+            double min = field < 3u ? (double)cases[i].value : (double)ch->min[k];
+            double step = field < 3u ? (double)ch->step[k] : (double)cases[i].value;
+            double top = min + (double)((1u << ch->bits[k]) - 1u) * step;
+            double limit = cases[i].channel == q_rot ? 1.01 : 1e38;
+            bool bad = fabs(min) > limit || fabs(top) > limit;
+            CHECK(bad); /* every case leaves the range */
+            put_u32_at(copy + 100u + 47u * (uint32_t)cases[i].channel + 4u * field, float_bits(cases[i].value));
+            CHECK_RESULT(load_resealed(copy, qb.size, s, NULL), bad ? AMX_ERR_INVALID_DATA : AMX_OK);
+        }
+        /* Stream byte count of 4 GB: rejected before any allocation. */
+        memcpy(copy, qb.data, qb.size);
+        put_u32_at(copy + 80u, 0xFFFFFFF0u);
+        amx_test_allocator ta;
+        amx_test_allocator_init(&ta, 0);
+        CHECK_RESULT(load_resealed(copy, qb.size, s, &ta), AMX_ERR_INVALID_DATA);
+        CHECK_EQ_INT(ta.allocations, 0);
+    }
+    free(copy);
+    amx_buffer_free(&rb);
+    amx_buffer_free(&qb);
+    amx_compressed_clip_free(raw);
+    amx_compressed_clip_free(quant);
+    amx_animation_free(a);
+    amx_skeleton_free(s);
+}
+
+/* Keys 1e-41 s apart in a time table (1 / 1e-41 overflows to inf): the
+ * interpolation parameter at the first key was 0 * inf = NaN, a NaN pose
+ * (found by fuzz_compressed on a loaded clip; a built one had it too). By hand:
+ * b0.pos goes 0 -> 0.5 in x at once, linearly to 0.6 at t = 0.3337 (a time no
+ * uniform grid up to 1000 Hz holds: a time table), then to 1 at t = 1. */
+TEST(keys_closer_than_float_inverse)
+{
+    amx_skeleton *s = rig_skeleton();
+    const float times[4] = {0.0f, 1e-41f, 0.3337f, 1.0f};
+    const amx_vec3 v[4] = {{0.0f, 1.0f, 0.0f}, {0.5f, 1.0f, 0.0f}, {0.6f, 1.0f, 0.0f}, {1.0f, 1.0f, 0.0f}};
+    amx_track_desc d;
+    memset(&d, 0, sizeof d);
+    d.kind = AMX_TRACK_KIND_LINEAR, d.type = AMX_TYPE_VEC3, d.key_count = 4, d.times = times, d.values.v3 = v;
+    amx_track *t = NULL;
+    CHECK_RESULT(amx_track_create(&d, NULL, &t, NULL), AMX_OK);
+    const char *name = "b0.pos";
+    amx_animation_desc ad = {"jump", &name, &t, 1, false, 0.0f};
+    amx_animation *a = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, NULL, &a, NULL), AMX_OK);
+    amx_compressed_clip *c = NULL;
+    amx_compress_report rep;
+    CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, NULL, NULL, &c, &rep, NULL), AMX_OK);
+    amx_pose *p = NULL;
+    CHECK_RESULT(amx_pose_create(RIG_BONES, s, NULL, &p), AMX_OK);
+    if (c && p) {
+        CHECK(amx_compressed_clip_sample_rate(c) == 0.0); /* a time table */
+        CHECK(isfinite(rep.max_position_error_mm));
+        const float at[5] = {0.0f, 1e-41f, 0.3337f, 0.66685f, 1.0f}, x[5] = {0.0f, 0.5f, 0.6f, 0.8f, 1.0f};
+        amx_buffer bytes = round_trip(c, s);
+        for (int i = 0; i < 5; i++) {
+            amx_compressed_clip_sample(c, at[i], NULL, p);
+            CHECK_NEAR(p->translations[0].x, x[i], 1e-4);
+            CHECK_NEAR(p->translations[0].y, 1.0, 1e-4);
+        }
+        amx_buffer_free(&bytes);
+    }
+    amx_pose_free(p);
+    amx_compressed_clip_free(c);
+    amx_animation_free(a);
+    amx_skeleton_free(s);
+}
+
 /* ---- the files of ../shared/data ---- */
 
 typedef struct real_file {
@@ -967,4 +1139,5 @@ TEST_MAIN(TEST_ENTRY(defaults_and_bad_options), TEST_ENTRY(constant_and_rest_cha
           TEST_ENTRY(stated_quantisation_bounds), TEST_ENTRY(synthetic_within_tolerance),
           TEST_ENTRY(chain_error_rejects_removal), TEST_ENTRY(forward_backward_random_identical),
           TEST_ENTRY(loop_clip), TEST_ENTRY(frame_grids), TEST_ENTRY(allocation_failures), TEST_ENTRY(save_load),
+          TEST_ENTRY(load_rejects_unsafe_values), TEST_ENTRY(keys_closer_than_float_inverse),
           TEST_ENTRY(real_files_within_tolerance))

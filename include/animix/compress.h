@@ -240,7 +240,8 @@ amx_result amx_compressed_clip_save(const amx_compressed_clip *clip, const amx_a
  * was built for). Everything is validated, whatever the bytes: sizes, counts,
  * widths, key frame numbers, bit ranges, that every channel of every bone is
  * described exactly once, finite numbers and unit rotations where they are
- * used; a loaded clip is valid or does not exist. AMX_ERR_TRUNCATED (shorter
+ * used (every key a channel can decode, raw ones included, within +-1e38, so
+ * that sampling gives finite poses); a loaded clip is valid or does not exist. AMX_ERR_TRUNCATED (shorter
  * than announced), AMX_ERR_BAD_MAGIC, AMX_ERR_BAD_VERSION, AMX_ERR_CHECKSUM,
  * AMX_ERR_INVALID_DATA (another skeleton, inconsistent content, bytes after
  * the clip), AMX_ERR_LIMIT, AMX_ERR_INVALID_ARGUMENT, AMX_ERR_OUT_OF_MEMORY.

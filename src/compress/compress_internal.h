@@ -167,11 +167,13 @@ static inline void amx__cdecode(const amx_compressed_clip *c, uint32_t i, uint32
     amx__cdecode_codes(ch, i < c->rot_count ? c->refs[i] : identity, codes, v);
 }
 
-/* Interpolation parameter of t in a segment starting at ta with inv = 1 / (tb - ta). */
+/* Interpolation parameter of t in a segment starting at ta with inv = 1 / (tb - ta).
+ * Keys closer than 1 / FLT_MAX give inv = inf, and 0 * inf at t = ta is NaN:
+ * NaN goes to 0 (key a), as every s <= 0 does. */
 static inline float amx__cparam(float t, float ta, float inv)
 {
     float s = (t - ta) * inv;
-    return s <= 0.0f ? 0.0f : s >= 1.0f ? 1.0f : s;
+    return s > 0.0f ? (s < 1.0f ? s : 1.0f) : 0.0f;
 }
 
 /* Rotation interpolation of compressed clips: amx_pose_slerp's formula

@@ -14,6 +14,8 @@ static const unsigned char magic[4] = {'A', 'M', 'X', 'C'};
 /* magic, version, total size (u64), CRC-32 of the bytes after the header. */
 #define HEADER_BYTES 20u
 #define FLAG_LOOPS 1u
+/* Serialised channel descriptor: min, step, bit offset, first key, key count, bone, 9 bytes. */
+#define CHANNEL_BYTES 47u
 
 uint32_t amx__cskeleton_fingerprint(const amx_skeleton *s)
 {
@@ -197,6 +199,25 @@ static bool unit_quat(const float *v)
     return finite_n(v, 4) && n2 > 0.99f && n2 < 1.01f;
 }
 
+/* Largest magnitude of a decoded vector component: the sampler's
+ * interpolation a + (b - a) s between two of them stays finite. */
+#define VALUE_LIMIT 1e38f
+/* Quantised rotations hold x, y, z of a unit quaternion (1 % slack, as unit_quat). */
+#define ROT_COMPONENT_LIMIT 1.01f
+
+/* Every value a quantised channel decodes, min + code * step for codes up to
+ * 2^bits - 1 (monotonic in the code, so its two ends), lies within limit. */
+static bool quant_range_ok(const amx__cchannel *ch, float limit)
+{
+    for (unsigned k = 0; k < 3; k++) {
+        float top = (float)((UINT32_C(1) << ch->bits[k]) - 1u);
+        float lo = ch->min[k], hi = ch->min[k] + top * ch->step[k];
+        if (!(fabsf(lo) <= limit && fabsf(hi) <= limit))
+            return false;
+    }
+    return true;
+}
+
 /* One channel descriptor read and checked (i: its index). */
 static bool read_channel(amx__cursor *c, const clip_head *h, uint32_t i, amx__cchannel *ch)
 {
@@ -225,7 +246,8 @@ static bool read_channel(amx__cursor *c, const clip_head *h, uint32_t i, amx__cc
     return ch->bone < h->bones && ch->channel < 3u && (ch->channel == AMX__CC_ROT) == rot &&
            ch->mode <= AMX__CM_RAW && ch->components == comps && ch->key_bits == sum && ch->dense <= 1u &&
            ch->key_count >= 2u && ch->key_count <= h->frames && (!ch->dense || ch->key_count == h->frames) &&
-           finite_n(ch->min, 3) && finite_n(ch->step, 3);
+           finite_n(ch->min, 3) && finite_n(ch->step, 3) &&
+           (ch->mode == AMX__CM_RAW || quant_range_ok(ch, rot ? ROT_COMPONENT_LIMIT : VALUE_LIMIT));
 }
 
 /* Key frames, stream ranges and every channel's bounds against the arrays. */
@@ -249,6 +271,25 @@ static bool check_keys(const amx_compressed_clip *clip, uint64_t listed)
                 return false;
     }
     return stored == clip->stored_keys;
+}
+
+/* The keys of the raw channels (float bits in the stream; after check_keys):
+ * unit rotations as the reference ones, vectors within VALUE_LIMIT. */
+static bool check_raw(const amx_compressed_clip *clip)
+{
+    for (uint32_t i = 0; i < clip->channel_count; i++) {
+        const amx__cchannel *ch = &clip->channels[i];
+        for (uint32_t k = 0; ch->mode == AMX__CM_RAW && k < ch->key_count; k++) {
+            float v[4];
+            amx__cdecode(clip, i, k, v);
+            bool ok = i < clip->rot_count ? unit_quat(v)
+                                          : fabsf(v[0]) <= VALUE_LIMIT && fabsf(v[1]) <= VALUE_LIMIT &&
+                                                fabsf(v[2]) <= VALUE_LIMIT;
+            if (!ok)
+                return false;
+        }
+    }
+    return true;
 }
 
 static bool check_times(const amx_compressed_clip *c)
@@ -368,8 +409,17 @@ static amx_result load_body(amx__cursor *c, const clip_head *h, const amx_skelet
     bool table = h->delta == 0.0 && h->frames > 1u;
     if (!peek_listed(*c, h, &listed))
         return amx__fail(err, AMX_ERR_INVALID_DATA, "compressed clip: bad channel descriptor");
-    if (!amx__clayout_compute(h->counts[0], h->counts[1], h->counts[2], table ? h->frames : 0u,
-                              h->counts[3] + h->counts[4] + h->counts[5], listed, h->counts[7], &l))
+    /* The arrays' bytes as the counts announce them, before allocating for them. */
+    uint64_t rests = (uint64_t)h->counts[3] + h->counts[4] + h->counts[5];
+    uint64_t announced = CHANNEL_BYTES * (uint64_t)h->counts[0] + 16u * (uint64_t)h->counts[1] +
+                         20u * (uint64_t)h->counts[2] + (table ? 4u * (uint64_t)h->frames : 0u) + 2u * rests +
+                         2u * listed + h->counts[7];
+    if (announced != (uint64_t)c->left)
+        return amx__fail(err, AMX_ERR_INVALID_DATA,
+                         "compressed clip: the counts announce %llu bytes of arrays, %zu follow",
+                         (unsigned long long)announced, c->left);
+    if (!amx__clayout_compute(h->counts[0], h->counts[1], h->counts[2], table ? h->frames : 0u, (uint32_t)rests,
+                              listed, h->counts[7], &l))
         return amx__fail(err, AMX_ERR_LIMIT, "compressed clip: size overflow");
     unsigned char *block = (unsigned char *)amx__calloc(alloc, l.size, _Alignof(max_align_t));
     uint8_t *seen = (uint8_t *)amx__alloc(alloc, 3u * (size_t)h->bones, 1);
@@ -388,7 +438,7 @@ static amx_result load_body(amx__cursor *c, const clip_head *h, const amx_skelet
     amx__cblock b;
     amx__clayout_apply(clip, &l, table, &b);
     bool ok = read_arrays(c, h, clip, &b, listed) && c->left == 0 && check_times(clip) &&
-              check_keys(clip, listed) && check_coverage(clip, seen);
+              check_keys(clip, listed) && check_raw(clip) && check_coverage(clip, seen);
     uint32_t raw = 0;
     for (uint32_t i = 0; ok && i < clip->channel_count; i++)
         raw += clip->channels[i].mode == AMX__CM_RAW;

@@ -43,6 +43,12 @@ static const option_info option_table[CLI_OPT_COUNT] = {
     [CLI_OPT_REFERENCE] = {"reference", 0, true, false},
     [CLI_OPT_REFERENCE_TIME] = {"reference-time", 0, true, false},
     [CLI_OPT_REFERENCE_ANIM] = {"reference-anim", 0, true, false},
+    [CLI_OPT_MM] = {"mm", 0, true, false},
+    [CLI_OPT_DEG] = {"deg", 0, true, false},
+    [CLI_OPT_UNITS_PER_METER] = {"units-per-meter", 0, true, false},
+    [CLI_OPT_TIP_MM] = {"tip-mm", 0, true, false},
+    [CLI_OPT_RATE] = {"rate", 0, true, false},
+    [CLI_OPT_NO_REDUCTION] = {"no-reduction", 0, false, false},
 };
 
 /* ---- numbers ---- */
@@ -233,6 +239,12 @@ static int store_option(const char *command, cli_opt_id id, const char *value, c
     case CLI_OPT_THREADS:
     case CLI_OPT_REPEAT:
         return store_count_option(command, id, value, o);
+    case CLI_OPT_MM: return parse_double(command, "mm", value, &o->mm);
+    case CLI_OPT_DEG: return parse_double(command, "deg", value, &o->deg);
+    case CLI_OPT_UNITS_PER_METER: return parse_double(command, "units-per-meter", value, &o->units_per_meter);
+    case CLI_OPT_TIP_MM: return parse_double(command, "tip-mm", value, &o->tip_mm);
+    case CLI_OPT_RATE: return parse_double(command, "rate", value, &o->rate);
+    case CLI_OPT_NO_REDUCTION: return CLI_EXIT_OK; /* a flag */
     case CLI_OPT_COUNT:
         break;
     }

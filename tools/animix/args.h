@@ -42,6 +42,12 @@ typedef enum cli_opt_id {
     CLI_OPT_REFERENCE,
     CLI_OPT_REFERENCE_TIME,
     CLI_OPT_REFERENCE_ANIM,
+    CLI_OPT_MM,              /* animix compress */
+    CLI_OPT_DEG,
+    CLI_OPT_UNITS_PER_METER,
+    CLI_OPT_TIP_MM,
+    CLI_OPT_RATE,
+    CLI_OPT_NO_REDUCTION,
     CLI_OPT_COUNT
 } cli_opt_id;
 
@@ -80,6 +86,7 @@ typedef struct cli_opts {
     uint32_t frames, characters, threads, repeat;
     const char *reference, *reference_anim; /* animix additive: --reference FILE, --reference-anim NAME */
     double reference_time;                  /* --reference-time (seen[CLI_OPT_REFERENCE_TIME]) */
+    double mm, deg, units_per_meter, tip_mm, rate; /* animix compress: --mm ... --rate (seen[] tells which) */
     const char *positional[CLI_MAX_POSITIONAL];
     uint32_t positional_count;
 } cli_opts;

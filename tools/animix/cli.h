@@ -47,6 +47,7 @@ int cmd_sample(int argc, char **argv);
 int cmd_mix(int argc, char **argv);
 int cmd_convert(int argc, char **argv);
 int cmd_additive(int argc, char **argv);
+int cmd_compress(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_render(int argc, char **argv);
 int cmd_bench(int argc, char **argv);

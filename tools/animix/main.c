@@ -18,6 +18,7 @@ static const command commands[] = {
     {"mix", cmd_mix, "mix up to 8 animations with weights, templates, masks, sync"},
     {"convert", cmd_convert, "convert a file to the native .amx or .json format"},
     {"additive", cmd_additive, "make additive (delta) animations from a reference pose"},
+    {"compress", cmd_compress, "compress an animation of a skeleton within stated errors (.amxc)"},
     {"plot", cmd_plot, "draw the curves of channels over time (PNG)"},
     {"render", cmd_render, "draw a contact sheet of skeleton poses over time (PNG)"},
     {"bench", cmd_bench, "time mixer evaluation and skeleton computation"},
