@@ -141,6 +141,11 @@ TEST(animation_rejects_bad_descs)
     d.track_names = ok;
     d.tracks = null_track;
     CHECK_RESULT(amx_animation_create(&d, NULL, &anim, NULL), AMX_ERR_INVALID_ARGUMENT);
+    amx_track *twice[3] = {tracks[1], tracks[0], tracks[1]}; /* would be freed twice */
+    const char *three[3] = {"a", "b", "c"};
+    amx_animation_desc d3 = {"anim", three, twice, 3, false, 0.0f};
+    CHECK_RESULT(amx_animation_create(&d3, NULL, &anim, &err), AMX_ERR_INVALID_ARGUMENT);
+    CHECK(strstr(err.message, "'a'") != NULL && strstr(err.message, "twice") != NULL);
     d.tracks = tracks;
     d.name = "";
     CHECK_RESULT(amx_animation_create(&d, NULL, &anim, NULL), AMX_ERR_INVALID_ARGUMENT);

@@ -274,6 +274,16 @@ static void anim_duplicate_track_names(bad_ctx *c)
     try_animation(c, &d, 2);
 }
 
+/* One track given twice would be freed twice: refused (and freed once here). */
+static void anim_same_track_twice(bad_ctx *c)
+{
+    amx_track *t[3] = {plain_track(c), plain_track(c), NULL};
+    t[2] = t[0];
+    const char *names[3] = {"a.pos", "b.pos", "c.pos"};
+    amx_animation_desc d = {"clip", names, t, 3, false, 0};
+    try_animation(c, &d, 2);
+}
+
 static void anim_empty_track_name(bad_ctx *c)
 {
     amx_track *t[1] = {plain_track(c)};
@@ -1948,6 +1958,7 @@ static const bad_case catalogue[] = {
     E("track", "eval at NaN time", NON_FINITE, eval_nan_time),
     E("track", "eval at infinite time", NON_FINITE, eval_inf_time),
     E("animation", "two tracks of one name", DUPLICATE_NAME, anim_duplicate_track_names),
+    E("animation", "one track given twice", INVALID_ARGUMENT, anim_same_track_twice),
     E("animation", "empty track name", INVALID_ARGUMENT, anim_empty_track_name),
     E("animation", "no animation name", INVALID_ARGUMENT, anim_no_name),
     E("animation", "NaN minimum end time", NON_FINITE, anim_nan_min_end),

@@ -39,7 +39,9 @@ typedef struct amx_animation_desc {
 
 #define AMX_ANIMATION_MAX_TRACKS (1u << 20)
 
-/* AMX_ERR_INVALID_ARGUMENT for a missing name or NULL track (or a bad allocator),
+/* AMX_ERR_INVALID_ARGUMENT for a missing name, a NULL track, one track given
+ * twice (or a bad allocator); a track may belong to one animation only (giving
+ * it to two animations frees it twice: not detectable here);
  * AMX_ERR_DUPLICATE_NAME for two tracks of one name, AMX_ERR_NON_FINITE for a
  * NaN or infinite min_end_time, AMX_ERR_LIMIT for more than
  * AMX_ANIMATION_MAX_TRACKS tracks, AMX_ERR_OUT_OF_MEMORY. *out untouched on failure. */

@@ -118,6 +118,39 @@ amx_result amx__animation_build_at(void *mem, const amx_animation_desc *desc, co
     return AMX_OK;
 }
 
+static int compare_pointers(const void *a, const void *b)
+{
+    uintptr_t x = (uintptr_t) * (const amx_track *const *)a, y = (uintptr_t) * (const amx_track *const *)b;
+    return (x > y) - (x < y);
+}
+
+/* The animation takes ownership of its tracks: one track given twice would be
+ * freed twice. Sorts a temporary copy of the pointers (O(n log n)). */
+static amx_result check_distinct_tracks(const amx_animation_desc *desc, const amx_allocator *alloc, amx_error *err)
+{
+    if (desc->track_count < 2)
+        return AMX_OK;
+    size_t size = (size_t)desc->track_count * sizeof(amx_track *);
+    const amx_track **sorted = amx__alloc(alloc, size, _Alignof(amx_track *));
+    if (!sorted)
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation '%s': out of memory", desc->name);
+    memcpy(sorted, desc->tracks, size);
+    qsort(sorted, desc->track_count, sizeof *sorted, compare_pointers);
+    const amx_track *twice = NULL;
+    for (uint32_t i = 1; i < desc->track_count && !twice; i++)
+        if (sorted[i] == sorted[i - 1])
+            twice = sorted[i];
+    amx__free(alloc, sorted, size);
+    if (!twice)
+        return AMX_OK;
+    for (uint32_t i = 0; i < desc->track_count; i++)
+        if (desc->tracks[i] == twice)
+            return amx__fail(err, AMX_ERR_INVALID_ARGUMENT,
+                             "animation '%s': the track of '%s' is given twice (each track may be owned once)",
+                             desc->name, desc->track_names[i]);
+    return AMX_OK;
+}
+
 amx_result amx_animation_create(const amx_animation_desc *desc, const amx_allocator *allocator,
                                 amx_animation **out, amx_error *err)
 {
@@ -129,6 +162,8 @@ amx_result amx_animation_create(const amx_animation_desc *desc, const amx_alloca
     if (!amx__allocator_resolve(allocator, &alloc))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation: allocator needs both alloc and free");
     amx_result r = amx__animation_validate(desc, err);
+    if (r == AMX_OK)
+        r = check_distinct_tracks(desc, &alloc, err);
     if (r != AMX_OK)
         return r;
     if (!amx__strings_size(desc->name, desc->track_names, desc->track_count, &strings) ||
