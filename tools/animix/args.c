@@ -49,6 +49,7 @@ static const option_info option_table[CLI_OPT_COUNT] = {
     [CLI_OPT_TIP_MM] = {"tip-mm", 0, true, false},
     [CLI_OPT_RATE] = {"rate", 0, true, false},
     [CLI_OPT_NO_REDUCTION] = {"no-reduction", 0, false, false},
+    [CLI_OPT_IK] = {"ik", 0, true, true},
 };
 
 /* ---- numbers ---- */
@@ -154,6 +155,59 @@ static int parse_slot_target(const char *command, cli_opt_id id, const char *tex
     return CLI_EXIT_OK;
 }
 
+/* "X,Y,Z[:WEIGHT]" of --ik. */
+static int parse_ik_numbers(const char *command, const char *text, cli_ik_spec *out)
+{
+    double v[4] = {0.0, 0.0, 0.0, 1.0};
+    char buffer[256];
+    size_t len = strlen(text);
+    if (len >= sizeof buffer)
+        return cli_usage_error(command, "--ik: '%s' is too long", text);
+    memcpy(buffer, text, len + 1);
+    char *colon = strchr(buffer, ':');
+    if (colon) {
+        *colon = '\0';
+        if (!parse_double_text(colon + 1, &v[3]) || v[3] < 0.0 || v[3] > 1.0)
+            return cli_usage_error(command, "--ik: the weight '%s' is not a number from 0 to 1", colon + 1);
+    }
+    char *item = buffer;
+    for (int i = 0; i < 3; i++) {
+        char *comma = strchr(item, ',');
+        if ((i < 2) != (comma != NULL))
+            return cli_usage_error(command, "--ik: expected BONE@X,Y,Z[:WEIGHT], got target '%s'", text);
+        if (comma)
+            *comma = '\0';
+        if (!parse_double_text(item, &v[i]) || fabs(v[i]) > 1e30)
+            return cli_usage_error(command, "--ik: '%s' is not a finite coordinate", item);
+        item = comma ? comma + 1 : item;
+    }
+    out->target = amx_vec3_make((float)v[0], (float)v[1], (float)v[2]);
+    out->weight = (float)v[3];
+    return CLI_EXIT_OK;
+}
+
+/* "BONE@X,Y,Z[:WEIGHT]": the bone name is everything before the last '@'. */
+static int parse_ik(const char *command, const char *text, cli_opts *opts)
+{
+    const char *at = strrchr(text, '@');
+    if (!at || at == text || at[1] == '\0')
+        return cli_usage_error(command, "--ik: expected BONE@X,Y,Z[:WEIGHT], got '%s'", text);
+    if (opts->ik_count == CLI_MAX_IK_OPTS)
+        return cli_usage_error(command, "at most %d --ik options", CLI_MAX_IK_OPTS);
+    cli_ik_spec spec;
+    int status = parse_ik_numbers(command, at + 1, &spec);
+    if (status != CLI_EXIT_OK)
+        return status;
+    size_t len = (size_t)(at - text);
+    spec.bone = malloc(len + 1);
+    if (!spec.bone)
+        return cli_usage_error(command, "out of memory");
+    memcpy(spec.bone, text, len);
+    spec.bone[len] = '\0';
+    opts->ik[opts->ik_count++] = spec;
+    return CLI_EXIT_OK;
+}
+
 /* ---- storing one option ---- */
 
 static int store_list_option(const char *command, cli_opt_id id, const char *value, cli_opts *o)
@@ -224,6 +278,7 @@ static int store_option(const char *command, cli_opt_id id, const char *value, c
     case CLI_OPT_REFERENCE_ANIM: o->reference_anim = value; return CLI_EXIT_OK;
     case CLI_OPT_REFERENCE_TIME: return parse_double(command, "reference-time", value, &o->reference_time);
     case CLI_OPT_AT: return parse_time_list(command, value, &o->times);
+    case CLI_OPT_IK: return parse_ik(command, value, o);
     case CLI_OPT_CHANNEL:
     case CLI_OPT_SLOT:
     case CLI_OPT_TEMPLATE:
@@ -354,6 +409,9 @@ void cli_opts_free(cli_opts *opts)
     for (uint32_t i = 0; i < opts->target_count; i++)
         free(opts->target_text[i]);
     opts->target_count = 0;
+    for (uint32_t i = 0; i < opts->ik_count; i++)
+        free(opts->ik[i].bone);
+    opts->ik_count = 0;
 }
 
 int cli_parse_choice(const char *command, const char *option, const char *value, const char *const *choices,

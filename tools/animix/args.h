@@ -48,6 +48,7 @@ typedef enum cli_opt_id {
     CLI_OPT_TIP_MM,
     CLI_OPT_RATE,
     CLI_OPT_NO_REDUCTION,
+    CLI_OPT_IK,
     CLI_OPT_COUNT
 } cli_opt_id;
 
@@ -72,6 +73,14 @@ typedef struct cli_slot_target {
     cli_opt_id option;
 } cli_slot_target;
 
+/* --ik BONE@X,Y,Z[:WEIGHT]: two-bone IK putting BONE's joint on (X, Y, Z). */
+#define CLI_MAX_IK_OPTS 4
+typedef struct cli_ik_spec {
+    char *bone; /* owned by cli_opts */
+    amx_vec3 target;
+    float weight; /* in [0, 1], default 1 */
+} cli_ik_spec;
+
 typedef struct cli_opts {
     bool seen[CLI_OPT_COUNT];
     const char *format, *output, *anim, *wrap, *skeleton, *up, *upper, *save;
@@ -83,6 +92,8 @@ typedef struct cli_opts {
     cli_slot_target targets[CLI_MAX_MASKS]; /* --template, --mask, --mask-invert in order */
     uint32_t target_count;
     char *target_text[CLI_MAX_MASKS];       /* owned copies behind targets[].name */
+    cli_ik_spec ik[CLI_MAX_IK_OPTS];
+    uint32_t ik_count;
     uint32_t frames, characters, threads, repeat;
     const char *reference, *reference_anim; /* animix additive: --reference FILE, --reference-anim NAME */
     double reference_time;                  /* --reference-time (seen[CLI_OPT_REFERENCE_TIME]) */

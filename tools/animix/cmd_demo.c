@@ -172,6 +172,25 @@ static void ascii_title(const char *title, char *out, size_t size)
     out[n] = '\0';
 }
 
+static void print_ik_rows(const demo_scene *s)
+{
+    const demo_panel *p = &s->panels[DEMO_IK];
+    char name[200], check[200];
+    ascii_title(p->title, name, sizeof name);
+    if (!s->step.found) {
+        printf("%-54s %6.2f  %-24s %s\n", name, p->t0, "", "not shown");
+        return;
+    }
+    snprintf(check, sizeof check, "IK weight 0: pose = %s alone (max %.3g deg)",
+             amx_animation_name(amx_animation_set_animation(amx_asset_animation_set(s->asset), s->a)),
+             p->max_rest_error);
+    printf("%-54s %6.2f  IK weight %-14.2f %s\n", name, p->times[0], p->weights[1][0], check);
+    snprintf(check, sizeof check, "foot on the target in %u of %u samples (max %.2g from it)", p->ik_reached,
+             p->ik_full, p->ik_max_distance);
+    printf("%-54s %6.2f  IK weight %-14.2f %s\n", "", p->times[DEMO_SAMPLES - 1], p->weights[1][DEMO_SAMPLES - 1],
+           check);
+}
+
 static void print_summary(const demo_scene *s, const char *png, long png_bytes)
 {
     char name[200], check[200];
@@ -200,6 +219,7 @@ static void print_summary(const demo_scene *s, const char *png, long png_bytes)
              amx_animation_name(amx_animation_set_animation(amx_asset_animation_set(s->asset), p->anims[0])),
              p->max_lower_error);
     print_row(s, p, DEMO_SAMPLES / 3, name, check);
+    print_ik_rows(s);
     printf("wrote %s (%ld KB)\n", png, (png_bytes + 1023) / 1024);
 }
 

@@ -17,7 +17,7 @@ static const char usage[] =
     "usage: animix render FILE (--anim NAME | --slot ANIM[:WEIGHT[:OFFSET]] ...) -o OUT.png\n"
     "                    [--frames N] [--from T0] [--to T1] [--skeleton NAME] [--up auto|y|z]\n"
     "                    [--template NAME@SLOT] [--mask BONE@SLOT] [--mask-invert BONE@SLOT]\n"
-    "                    [--sync] [--wrap repeat|clamp]\n"
+    "                    [--sync] [--wrap repeat|clamp] [--ik BONE@X,Y,Z[:WEIGHT]] ...\n"
     "\n"
     "Draws a contact sheet of the skeleton's poses at N evenly spaced times: a front\n"
     "view and a side view of each, bones as segments (left side blue, right side red),\n"
@@ -26,6 +26,11 @@ static const char usage[] =
     "\n"
     "  --anim NAME         one animation (default: the file's first when no --slot)\n"
     "  --slot, --template, --mask, --mask-invert, --sync, --wrap   as in animix mix\n"
+    "  --ik BONE@X,Y,Z[:W] two-bone IK after the mix: BONE's joint (a foot, a hand) is\n"
+    "                      put on the model-space point X,Y,Z (file units and axes),\n"
+    "                      its parent bends, its grandparent turns; W the IK weight\n"
+    "                      (default 1). The target is drawn as a cross; up to 4.\n"
+    "                      Prints how many poses reached every target\n"
     "  --frames N          number of poses (default 8)\n"
     "  --from T0, --to T1  the time range (default: the animation, or 0 to the longest slot)\n"
     "  --skeleton NAME     the skeleton to pose (default: the one the file animates most)\n"
@@ -56,7 +61,23 @@ typedef struct render_job {
     amx_vec3 *joints; /* [frames][bones] */
     bool *drawn;      /* [bones] */
     char subject[512];
+    uint32_t ik_reached;      /* poses in which every IK job reached its target */
+    double ik_max_distance;   /* largest |end joint - target| over poses and jobs */
 } render_job;
+
+/* Records how close the IK jobs brought their end joints to their targets. */
+static void record_ik(render_job *job, const cli_rig *rig)
+{
+    const amx_mat34 *model = amx_skeleton_instance_model_matrices(rig->instance);
+    bool all = rig->ik_count > 0;
+    for (uint32_t i = 0; i < rig->ik_count; i++) {
+        const amx_mat34 *m = &model[rig->ik[i].end_bone];
+        amx_vec3 d = amx_vec3_sub(amx_vec3_make(m->m[9], m->m[10], m->m[11]), rig->ik[i].target);
+        job->ik_max_distance = fmax(job->ik_max_distance, (double)amx_vec3_length(d));
+        all = all && rig->ik[i].reached;
+    }
+    job->ik_reached += all;
+}
 
 static int pose_frames(render_job *job)
 {
@@ -76,6 +97,9 @@ static int pose_frames(render_job *job)
     for (uint32_t f = 0; f < job->frames && r == AMX_OK; f++) {
         job->times[f] = job->frames == 1 ? job->from : job->from + (job->to - job->from) * f / (job->frames - 1);
         r = cli_rig_eval(rig, job->times[f]);
+        if (r != AMX_OK)
+            break;
+        record_ik(job, rig);
         amx_vec3 *joints = job->joints + (size_t)f * bones;
         if (job->up < 0) { /* decided on the first pose */
             cli_pose_joints(rig, CLI_UP_Y, joints);
@@ -121,6 +145,9 @@ static void draw_cell(cli_image *img, const render_job *job, uint32_t f, cli_vie
     cli_fill_rect(img, left + 10.0f, frame.screen_y, CELL_WIDTH - 20.0f, 1.0f, ground);
     float width = bones > 40 ? 2.0f : 2.6f;
     cli_draw_pose(img, job->skel, joints, job->drawn, view, &frame, NULL, width);
+    for (uint32_t i = 0; i < job->mix.ik_count; i++)
+        cli_draw_target(img, &frame, cli_up_point(job->mix.ik[i].target, (cli_up_axis)job->up), view,
+                        cli_rgb(230, 140, 0));
     char label[48];
     snprintf(label, sizeof label, "t = %.3g s", job->times[f]);
     cli_draw_text(img, left + CELL_WIDTH * 0.5f, top + CELL_HEIGHT - 14.0f, label, 12.0f, ink, CLI_ALIGN_CENTER,
@@ -135,6 +162,11 @@ static void draw_header(cli_image *img, const render_job *job)
     snprintf(title, sizeof title,
              "skeleton %u bones, %u poses from %.4g s to %.4g s; left side blue, right side red, the far side paler",
              amx_skeleton_bone_count(job->skel), job->frames, job->from, job->to);
+    if (job->mix.ik_count > 0) {
+        size_t used = strlen(title);
+        snprintf(title + used, sizeof title - used, "; IK targets (orange crosses) reached in %u of %u poses, %s %.3g",
+                 job->ik_reached, job->frames, "largest joint-to-target distance", job->ik_max_distance);
+    }
     cli_draw_text(img, 16.0f, 50.0f, title, 12.0f, muted, CLI_ALIGN_LEFT, CLI_FONT_REGULAR);
 }
 
@@ -166,7 +198,21 @@ static int draw_sheet(const render_job *job, const char *out_path)
     return status;
 }
 
-/* The mix: --anim alone (times local to it), or the --slot options. */
+/* The --ik options, named in the subject. */
+static int add_ik(render_job *job, const cli_opts *opts)
+{
+    int status = cli_mix_add_ik(job->path, job->asset, opts, &job->mix);
+    size_t used = strlen(job->subject);
+    for (uint32_t i = 0; i < job->mix.ik_count && status == CLI_EXIT_OK && used < sizeof job->subject; i++) {
+        const cli_ik *ik = &job->mix.ik[i];
+        used += (size_t)snprintf(job->subject + used, sizeof job->subject - used, "%s %s on (%.3g, %.3g, %.3g)",
+                                 i ? "," : ", IK:", ik->end_bone, (double)ik->target.x, (double)ik->target.y,
+                                 (double)ik->target.z);
+    }
+    return status;
+}
+
+/* The mix: --anim alone (times local to it), or the --slot options, and --ik. */
 static int build_mix(const char *command, render_job *job, const cli_opts *opts, cli_mix_masks *masks)
 {
     const amx_animation_set *set = amx_asset_animation_set(job->asset);
@@ -181,7 +227,8 @@ static int build_mix(const char *command, render_job *job, const cli_opts *opts,
         job->from = (double)amx_animation_begin(a);
         job->to = (double)amx_animation_end(a);
         snprintf(job->subject, sizeof job->subject, "animation '%s'", amx_animation_name(a));
-        return cli_parse_wrap(command, opts->wrap, AMX_WRAP_MODE_CLAMP, &job->mix.wrap);
+        status = cli_parse_wrap(command, opts->wrap, AMX_WRAP_MODE_CLAMP, &job->mix.wrap);
+        return status == CLI_EXIT_OK ? add_ik(job, opts) : status;
     }
     int status = cli_mix_from_opts(command, job->path, job->asset, opts, &job->mix, masks);
     job->from = 0.0;
@@ -195,7 +242,7 @@ static int build_mix(const char *command, render_job *job, const cli_opts *opts,
         if (used >= sizeof job->subject)
             used = sizeof job->subject - 1;
     }
-    return status;
+    return status == CLI_EXIT_OK ? add_ik(job, opts) : status;
 }
 
 static int run_render(const char *command, render_job *job, const cli_opts *opts)
@@ -216,6 +263,9 @@ static int run_render(const char *command, render_job *job, const cli_opts *opts
         status = pose_frames(job);
     if (status == CLI_EXIT_OK)
         status = draw_sheet(job, opts->output);
+    if (status == CLI_EXIT_OK && job->mix.ik_count > 0)
+        printf("ik: targets reached in %u of %u poses, largest joint-to-target distance %.3g\n", job->ik_reached,
+               job->frames, job->ik_max_distance);
     cli_mix_masks_free(&masks);
     return status;
 }
@@ -224,7 +274,8 @@ int cmd_render(int argc, char **argv)
 {
     static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_ANIM, CLI_OPT_SLOT, CLI_OPT_TEMPLATE, CLI_OPT_MASK,
                                           CLI_OPT_MASK_INVERT, CLI_OPT_SYNC, CLI_OPT_WRAP, CLI_OPT_FRAMES,
-                                          CLI_OPT_FROM, CLI_OPT_TO, CLI_OPT_SKELETON, CLI_OPT_UP, CLI_OPT_OUTPUT};
+                                          CLI_OPT_FROM, CLI_OPT_TO, CLI_OPT_SKELETON, CLI_OPT_UP, CLI_OPT_OUTPUT,
+                                          CLI_OPT_IK};
     static const char *const ups[] = {"auto", "y", "z"};
     const char *command = argv[0];
     cli_opts opts;

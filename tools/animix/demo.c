@@ -70,7 +70,25 @@ static void describe_per_bone(const demo_scene *s, demo_panel *p, bool embedded)
              upper, anim_name(s, s->c), anim_name(s, s->b));
 }
 
-static void describe_panel(const demo_scene *s, demo_panel *p, demo_kind kind, bool embedded)
+static void describe_ik(demo_scene *s, demo_panel *p)
+{
+    p->t1 = 2.0 * demo_length(s, s->a);
+    s->step.fade_end = 0.4 * p->t1;
+    snprintf(p->labels[1], sizeof p->labels[1], "IK weight");
+    if (!s->step.found) {
+        snprintf(p->title, sizeof p->title, "IK: no foot bone found (%s alone)", anim_name(s, s->a));
+        snprintf(p->subtitle, sizeof p->subtitle, "no bone named like \"foot\" or \"ankle\" with two ancestors");
+        return;
+    }
+    const char *foot = amx_skeleton_bone_name(s->skel, s->step.foot);
+    snprintf(p->title, sizeof p->title, "IK: %s on a step while %s plays", foot, anim_name(s, s->a));
+    snprintf(p->subtitle, sizeof p->subtitle,
+             "amx_ik_two_bone_run after the mix puts %s's joint on the step (the cross); its weight fades in "
+             "from 0 to 1 over %.3g s through a play-list fade (amx_ik_playlist_weight)",
+             foot, s->step.fade_end);
+}
+
+static void describe_panel(demo_scene *s, demo_panel *p, demo_kind kind, bool embedded)
 {
     p->kind = kind;
     p->t0 = 0.0;
@@ -80,12 +98,18 @@ static void describe_panel(const demo_scene *s, demo_panel *p, demo_kind kind, b
         p->colors[i] = anim_colors[kind == DEMO_PER_BONE ? i + 1 : i];
         snprintf(p->labels[i], sizeof p->labels[i], "%s", anim_name(s, p->anims[i]));
     }
+    if (kind == DEMO_IK) {
+        p->anims[0] = p->anims[1] = s->a;
+        p->colors[1] = (cli_color){230, 140, 0};
+    }
     if (kind == DEMO_TEMPORAL)
         describe_temporal(s, p);
     else if (kind == DEMO_LAYER)
         describe_layer(s, p);
-    else
+    else if (kind == DEMO_PER_BONE)
         describe_per_bone(s, p, embedded);
+    else
+        describe_ik(s, p);
     if (kind == DEMO_PER_BONE) {
         snprintf(p->labels[0], sizeof p->labels[0], "%s (lower body)", anim_name(s, p->anims[0]));
         snprintf(p->labels[1], sizeof p->labels[1], "%s (upper body)", anim_name(s, p->anims[1]));
@@ -108,6 +132,13 @@ static amx_result setup_panel(const demo_scene *s, const demo_panel *p, cli_rig 
         mix.slot_count = 1;
         mix.slots[0] = slot_of(s->a, 1.0f);
         mix.sync = true;
+    } else if (p->kind == DEMO_IK) {
+        mix.slot_count = 1;
+        mix.slots[0] = slot_of(s->a, 1.0f);
+        if (s->step.found) {
+            mix.ik_count = 1;
+            demo_ik_spec(s, p->t0, &mix.ik[0]);
+        }
     } else if (p->kind == DEMO_LAYER) {
         mix.slot_count = 2;
         mix.slots[0] = slot_of(s->a, 0.25f);
@@ -143,6 +174,11 @@ static void record_weights(const demo_scene *s, demo_panel *p, const cli_rig *ri
 {
     for (int i = 0; i < DEMO_ANIMS; i++)
         p->weights[i][k] = p->phases[i][k] = 0.0;
+    if (p->kind == DEMO_IK) {
+        p->weights[0][k] = 1.0;
+        p->weights[1][k] = rig->ik_count ? (double)rig->ik[0].weight : 0.0;
+        return;
+    }
     for (uint32_t slot = 0; slot < AMX_MIXER_SLOT_COUNT; slot++) {
         int32_t anim = amx_mixer_slot_animation(rig->mixer, slot);
         float w = amx_mixer_slot_weight(rig->mixer, slot);
@@ -173,7 +209,8 @@ static void record_colors(const demo_scene *s, const demo_panel *p, const cli_ri
         for (uint32_t slot = 0; ch >= 0 && slot < AMX_MIXER_SLOT_COUNT; slot++) {
             int32_t anim = amx_mixer_slot_animation(rig->mixer, slot);
             double c = (double)cli_rig_contribution(rig, slot, (uint32_t)ch);
-            for (int i = 0; anim >= 0 && c > 0.0 && i < DEMO_ANIMS; i++)
+            int anims = p->kind == DEMO_IK ? 1 : DEMO_ANIMS; /* the IK panel's second curve is no slot */
+            for (int i = 0; anim >= 0 && c > 0.0 && i < anims; i++)
                 if ((uint32_t)anim == p->anims[i]) {
                     rgb[0] += c * p->colors[i].r;
                     rgb[1] += c * p->colors[i].g;
@@ -191,7 +228,7 @@ static void record_colors(const demo_scene *s, const demo_panel *p, const cli_ri
 /* ---- the per-bone check: the mix equals each animation alone on its part ---- */
 
 typedef struct solo_rigs {
-    cli_rig *lower, *upper; /* B alone, C alone */
+    cli_rig *lower, *upper, *first; /* B alone, C alone, A alone */
 } solo_rigs;
 
 static amx_result create_solo(const demo_scene *s, uint32_t anim, cli_rig **out)
@@ -236,6 +273,20 @@ static void compare_with_solos(const demo_scene *s, demo_panel *p, cli_rig *mix,
     }
 }
 
+/* While the IK weight is 0 the pose is A's alone, bit for bit. */
+static void compare_with_first(const demo_scene *s, demo_panel *p, cli_rig *mix, solo_rigs *solo, double t)
+{
+    if (mix->ik_count > 0 && mix->ik[0].weight > 0.0f)
+        return;
+    if (cli_rig_eval(solo->first, t) != AMX_OK)
+        return;
+    for (uint32_t b = 0; b < s->bone_count; b++) {
+        amx_quat q = amx_skeleton_instance_bone(mix->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        amx_quat r = amx_skeleton_instance_bone(solo->first->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        p->max_rest_error = fmax(p->max_rest_error, rotation_difference_degrees(q, r));
+    }
+}
+
 /* ---- sampling a panel ---- */
 
 static amx_result sample_panel(demo_scene *s, demo_panel *p, cli_rig *rig, solo_rigs *solo)
@@ -253,11 +304,19 @@ static amx_result sample_panel(demo_scene *s, demo_panel *p, cli_rig *rig, solo_
         record_weights(s, p, rig, k);
         if (p->kind == DEMO_PER_BONE)
             compare_with_solos(s, p, rig, solo, t);
+        if (p->kind == DEMO_IK) {
+            compare_with_first(s, p, rig, solo, t);
+            demo_check_ik(s, p, rig);
+        }
         if (k % DEMO_POSE_EVERY)
             continue;
         size_t pose = (size_t)(k / DEMO_POSE_EVERY) * s->bone_count;
         cli_pose_joints(rig, s->up, p->joints + pose);
         record_colors(s, p, rig, p->bone_colors + pose);
+        if (p->kind == DEMO_IK && rig->ik_count > 0) {
+            demo_color_ik_leg(s, rig, p->weights[1][k], p->bone_colors + pose);
+            p->ik_targets[k / DEMO_POSE_EVERY] = cli_up_point(rig->ik[0].target, s->up);
+        }
     }
     return r;
 }
@@ -283,14 +342,19 @@ int demo_compute(demo_scene *s)
     s->bone_count = amx_skeleton_bone_count(s->skel);
     if (allocate_panels(s) != CLI_EXIT_OK)
         return cli_data_error(s->source, "out of memory");
+    int status = demo_prepare_step(s);
+    if (status != CLI_EXIT_OK)
+        return status;
     bool embedded = strcmp(s->source, "embedded character") == 0;
     cli_rig *rig = NULL;
-    solo_rigs solo = {NULL, NULL};
+    solo_rigs solo = {NULL, NULL, NULL};
     amx_result r = cli_rig_create(s->asset, s->skel, &rig);
     if (r == AMX_OK)
         r = create_solo(s, s->b, &solo.lower);
     if (r == AMX_OK)
         r = create_solo(s, s->c, &solo.upper);
+    if (r == AMX_OK)
+        r = create_solo(s, s->a, &solo.first);
     for (int i = 0; i < DEMO_PANELS && r == AMX_OK; i++) {
         describe_panel(s, &s->panels[i], (demo_kind)i, embedded);
         amx_playlist_clear(&rig->playlist);
@@ -300,6 +364,7 @@ int demo_compute(demo_scene *s)
     cli_rig_free(rig);
     cli_rig_free(solo.lower);
     cli_rig_free(solo.upper);
+    cli_rig_free(solo.first);
     return r == AMX_OK ? CLI_EXIT_OK : cli_library_error(s->source, "demo", r, NULL);
 }
 

@@ -280,6 +280,25 @@ static void add_shoot(anim_builder *b)
     add_track(b, "RightForeArm", "rotquat", &desc);
 }
 
+/* Bow: 2 s, the spine bends forward by up to 3 x 12 degrees and back while
+ * the neck keeps the head up; linear keys, rest at the first key (so made
+ * additive against its first frame it is a pure bow). */
+static void add_bow(anim_builder *b)
+{
+    static const char *const spine[] = {"Spine", "Spine1", "Chest"};
+    float times[KEYS];
+    double bend[KEYS], neck[KEYS];
+    cycle_times(2.0, times);
+    for (int k = 0; k < KEYS; k++) {
+        double amount = 0.5 * (1.0 - cos(2.0 * PI * k / (KEYS - 1)));
+        bend[k] = 12.0 * amount;
+        neck[k] = -18.0 * amount;
+    }
+    for (int i = 0; i < 3; i++)
+        add_rotation(b, spine[i], AMX_TRACK_KIND_LINEAR, times, bend, KEYS);
+    add_rotation(b, "Neck", AMX_TRACK_KIND_LINEAR, times, neck, KEYS);
+}
+
 /* ---- animations, set, asset ---- */
 
 static amx_result finish_animation(anim_builder *b, const char *name, amx_animation **out)
@@ -301,7 +320,7 @@ static amx_result finish_animation(anim_builder *b, const char *name, amx_animat
 
 static amx_result build_animation(int which, amx_animation **out, amx_error *err)
 {
-    static const char *const names[] = {"walk", "run", "shoot"};
+    static const char *const names[] = {"walk", "run", "shoot", "bow"};
     anim_builder b;
     memset(&b, 0, sizeof b);
     b.err = err;
@@ -309,27 +328,29 @@ static amx_result build_animation(int which, amx_animation **out, amx_error *err
         add_gait(&b, &walk_gait, AMX_TRACK_KIND_TCB);
     else if (which == 1)
         add_gait(&b, &run_gait, AMX_TRACK_KIND_BEZIER);
-    else
+    else if (which == 2)
         add_shoot(&b);
+    else
+        add_bow(&b);
     return finish_animation(&b, names[which], out);
 }
 
 static amx_result build_set(const amx_skeleton *skel, amx_animation_set **out, amx_error *err)
 {
-    amx_animation *anims[3] = {NULL, NULL, NULL};
+    amx_animation *anims[4] = {NULL, NULL, NULL, NULL};
     amx_weight_template *upper = NULL;
     amx_result r = AMX_OK;
-    for (int i = 0; i < 3 && r == AMX_OK; i++)
+    for (int i = 0; i < 4 && r == AMX_OK; i++)
         r = build_animation(i, &anims[i], err);
     if (r == AMX_OK)
         r = amx_weight_template_from_subtree(skel, "upper_body", "", CLI_DEMO_UPPER_BONE, 1.0f, 0.0f, 0, NULL,
                                              &upper, err);
     if (r == AMX_OK) {
-        amx_animation_set_desc desc = {anims, 3, &upper, 1};
+        amx_animation_set_desc desc = {anims, 4, &upper, 1};
         r = amx_animation_set_create(&desc, NULL, out, err);
     }
     if (r != AMX_OK) {
-        for (int i = 0; i < 3; i++)
+        for (int i = 0; i < 4; i++)
             amx_animation_free(anims[i]);
         amx_weight_template_free(upper);
     }

@@ -1,7 +1,7 @@
 /* demo_character.h - the embedded character of `animix demo`.
  *
  * A 29-bone biped (metres, Y up, facing +Z, +X on its left) named
- * "character", three looping in-place animations authored with every key
+ * "character", four looping in-place animations authored with every key
  * kind, and one weight template:
  *   walk   1.0 s  legs: TCB rotation keys, hips: TCB position keys,
  *                 arms: linear rotation keys
@@ -9,6 +9,8 @@
  *                 linear arms
  *   shoot  1.2 s  upper body only: linear aim keys, constant (stepped)
  *                 recoil keys on the right forearm
+ *   bow    2.0 s  the spine bends forward and back (linear keys, rest at
+ *                 the first key): the demo's additive layer
  *   upper_body    the subtree of "Spine" at weight 1, the rest at 0
  * The hips height of walk and run is computed from the leg angles so that
  * the lowest foot touches the ground. */

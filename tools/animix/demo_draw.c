@@ -20,6 +20,8 @@ static const cli_color muted = {105, 105, 105};
 static const cli_color guide = {205, 205, 205};
 static const cli_color ground = {170, 170, 170};
 static const cli_color band = {255, 244, 214};
+static const cli_color step_fill = {222, 214, 200};
+static const cli_color target_ink = {230, 140, 0};
 
 typedef struct pose_scale {
     float scale;
@@ -54,6 +56,18 @@ static cli_chart panel_chart(const demo_panel *p, float top)
     return c;
 }
 
+/* The step of the IK panel under the pose's target, seen from the side, standing on the ground line. */
+static void draw_step(cli_image *img, const demo_step *step, amx_vec3 target, const cli_pose_frame *frame,
+                      float ground_px)
+{
+    float x0, x1, top, unused;
+    amx_vec3 corner = amx_vec3_make(0.0f, target.y - step->drop, target.z);
+    cli_pose_project(frame, amx_vec3_make(0.0f, corner.y, corner.z - step->back), CLI_VIEW_SIDE, &x0, &top);
+    cli_pose_project(frame, amx_vec3_make(0.0f, corner.y, corner.z + step->front), CLI_VIEW_SIDE, &x1, &unused);
+    if (top < ground_px)
+        cli_fill_rect(img, x0, top, x1 - x0, ground_px - top, step_fill);
+}
+
 static void draw_poses(cli_image *img, const demo_scene *s, const demo_panel *p, const cli_chart *chart, float top,
                        pose_scale ps)
 {
@@ -67,8 +81,12 @@ static void draw_poses(cli_image *img, const demo_scene *s, const demo_panel *p,
         float px = cli_chart_x(chart, t);
         cli_draw_dashed_line(img, px, ground_px + 16.0f, px, chart->top + chart->height, 1.0f, 3.0f, guide);
         cli_pose_frame frame = {px, ground_px, (x0 + x1) * 0.5f, ps.ground_y, ps.scale};
+        if (p->kind == DEMO_IK && s->step.found)
+            draw_step(img, &s->step, p->ik_targets[k], &frame, ground_px);
         cli_draw_pose(img, s->skel, joints, s->drawn, CLI_VIEW_SIDE, &frame,
                       p->bone_colors + (size_t)k * s->bone_count, 3.0f);
+        if (p->kind == DEMO_IK && s->step.found)
+            cli_draw_target(img, &frame, p->ik_targets[k], CLI_VIEW_SIDE, target_ink);
         char label[32];
         snprintf(label, sizeof label, "%.2f s", t);
         cli_draw_text(img, px, ground_px + 13.0f, label, 10.5f, muted, CLI_ALIGN_CENTER, CLI_FONT_REGULAR);
@@ -95,7 +113,7 @@ static void draw_weights(cli_image *img, const demo_panel *p, const cli_chart *c
                 start = k + 1;
             }
     for (int i = 0; i < DEMO_ANIMS; i++) {
-        bool overlaps = p->kind == DEMO_PER_BONE && i == 1; /* both at 1: the second one dashed on top */
+        bool overlaps = (p->kind == DEMO_PER_BONE || p->kind == DEMO_IK) && i == 1; /* may lie on the first: dashed */
         cli_chart_polyline(img, chart, p->times, p->weights[i], DEMO_SAMPLES, 2.5f, overlaps ? 6.0f : 0.0f,
                            p->colors[i]);
     }
@@ -110,7 +128,8 @@ static void draw_panel_legend(cli_image *img, const demo_panel *p, float top)
     cli_legend_entry entries[DEMO_ANIMS + 1];
     size_t n = 0;
     for (int i = 0; i < DEMO_ANIMS; i++)
-        entries[n++] = (cli_legend_entry){p->labels[i], p->colors[i], p->kind == DEMO_PER_BONE && i == 1};
+        entries[n++] =
+            (cli_legend_entry){p->labels[i], p->colors[i], (p->kind == DEMO_PER_BONE || p->kind == DEMO_IK) && i == 1};
     if (p->kind == DEMO_LAYER)
         entries[n++] = (cli_legend_entry){"shared phase", muted, true};
     float width = 0.0f;
@@ -135,7 +154,7 @@ static void draw_panel(cli_image *img, const demo_scene *s, const demo_panel *p,
 
 static void draw_header(cli_image *img, const demo_scene *s)
 {
-    cli_draw_text(img, 20.0f, 32.0f, "animix demo \xe2\x80\x94 three ways to blend animations", 22.0f, ink,
+    cli_draw_text(img, 20.0f, 32.0f, "animix demo \xe2\x80\x94 blending, IK and additive layers", 22.0f, ink,
                   CLI_ALIGN_LEFT, CLI_FONT_BOLD);
     char line[400];
     const amx_animation_set *set = amx_asset_animation_set(s->asset);

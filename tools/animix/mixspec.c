@@ -184,3 +184,20 @@ void cli_mix_masks_free(cli_mix_masks *masks)
         masks->slot[s] = NULL;
     }
 }
+
+int cli_mix_add_ik(const char *path, const amx_asset *asset, const cli_opts *opts, cli_mix *mix)
+{
+    for (uint32_t i = 0; i < opts->ik_count && i < CLI_MAX_IK; i++) {
+        const amx_skeleton *skel = NULL;
+        int status = find_bone_skeleton(path, asset, opts->ik[i].bone, &skel);
+        if (status != CLI_EXIT_OK)
+            return status;
+        cli_ik *ik = &mix->ik[mix->ik_count++];
+        memset(ik, 0, sizeof *ik);
+        ik->end_bone = opts->ik[i].bone;
+        ik->target = opts->ik[i].target;
+        ik->weight = opts->ik[i].weight;
+        ik->follow_bone = -1;
+    }
+    return CLI_EXIT_OK;
+}

@@ -29,6 +29,10 @@ int cli_mix_from_opts(const char *command, const char *path, const amx_asset *as
                       cli_mix *mix, cli_mix_masks *masks);
 void cli_mix_masks_free(cli_mix_masks *masks);
 
+/* Copies the --ik options into mix (constant weights; names borrowed from
+ * opts). CLI_EXIT_DATA when no skeleton of the asset has the bone. */
+int cli_mix_add_ik(const char *path, const amx_asset *asset, const cli_opts *opts, cli_mix *mix);
+
 /* A mask of slot `slot`: the subtree of `bone` at weight 1 and the rest at 0
  * (inverted: the subtree at 0, the rest at 1), multiplied into *mask when one
  * is already there. CLI_EXIT_DATA when no skeleton has the bone. */

@@ -6,14 +6,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+amx_vec3 cli_up_point(amx_vec3 p, cli_up_axis up) { return up == CLI_UP_Z ? amx_vec3_make(p.x, p.z, -p.y) : p; }
+
 void cli_pose_joints(const cli_rig *rig, cli_up_axis up, amx_vec3 *out)
 {
     const amx_skeleton *skel = amx_skeleton_instance_skeleton(rig->instance);
     const amx_mat34 *model = amx_skeleton_instance_model_matrices(rig->instance);
-    for (uint32_t b = 0; b < amx_skeleton_bone_count(skel); b++) {
-        amx_vec3 p = amx_vec3_make(model[b].m[9], model[b].m[10], model[b].m[11]);
-        out[b] = up == CLI_UP_Z ? amx_vec3_make(p.x, p.z, -p.y) : p;
-    }
+    for (uint32_t b = 0; b < amx_skeleton_bone_count(skel); b++)
+        out[b] = cli_up_point(amx_vec3_make(model[b].m[9], model[b].m[10], model[b].m[11]), up);
 }
 
 /* First bone whose lower-case name contains one of the words, or -1. */
@@ -154,7 +154,7 @@ void cli_pose_bounds(const amx_vec3 *joints, const bool *drawn, uint32_t count, 
 
 /* ---- drawing ---- */
 
-static void project(const cli_pose_frame *f, amx_vec3 p, cli_view view, float *x, float *y)
+void cli_pose_project(const cli_pose_frame *f, amx_vec3 p, cli_view view, float *x, float *y)
 {
     *x = f->screen_x + (cli_view_x(p, view) - f->center_x) * f->scale;
     *y = f->screen_y - (p.y - f->ground_y) * f->scale;
@@ -188,8 +188,8 @@ static void draw_layer(cli_image *img, const pose_layer *l, const cli_pose_frame
         if (pale)
             c = cli_color_mix(c, cli_rgb(255, 255, 255), 0.45f);
         float x0, y0, x1, y1;
-        project(frame, joints[parent], view, &x0, &y0);
-        project(frame, joints[b], view, &x1, &y1);
+        cli_pose_project(frame, joints[parent], view, &x0, &y0);
+        cli_pose_project(frame, joints[b], view, &x1, &y1);
         cli_draw_line(img, x0, y0, x1, y1, width, c);
         cli_fill_circle(img, x1, y1, width * 0.65f, cli_color_mix(c, cli_rgb(0, 0, 0), 0.35f));
     }
@@ -206,4 +206,12 @@ void cli_draw_pose(cli_image *img, const amx_skeleton *skel, const amx_vec3 *joi
     } else {
         draw_layer(img, &layer, frame, 2, false);
     }
+}
+
+void cli_draw_target(cli_image *img, const cli_pose_frame *frame, amx_vec3 p, cli_view view, cli_color c)
+{
+    float x, y;
+    cli_pose_project(frame, p, view, &x, &y);
+    cli_draw_line(img, x - 5.0f, y - 5.0f, x + 5.0f, y + 5.0f, 1.6f, c);
+    cli_draw_line(img, x - 5.0f, y + 5.0f, x + 5.0f, y - 5.0f, 1.6f, c);
 }

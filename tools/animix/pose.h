@@ -24,6 +24,8 @@ typedef enum cli_up_axis {
     CLI_UP_AXIS_COUNT
 } cli_up_axis;
 
+/* A model-space point with the up axis made Y. */
+amx_vec3 cli_up_point(amx_vec3 p, cli_up_axis up);
 /* Joint positions (model space, up axis made Y) of the rig's skeleton after cli_rig_eval. */
 void cli_pose_joints(const cli_rig *rig, cli_up_axis up, amx_vec3 *out);
 /* Z when the skeleton's head is far more above its feet along Z than along
@@ -61,5 +63,10 @@ typedef struct cli_pose_frame {
  * In the side view, the far (left) side is drawn first and paler. */
 void cli_draw_pose(cli_image *img, const amx_skeleton *skel, const amx_vec3 *joints, const bool *drawn,
                    cli_view view, const cli_pose_frame *frame, const cli_color *colors, float line_width);
+
+/* Picture coordinates of a point (up axis made Y) in a view. */
+void cli_pose_project(const cli_pose_frame *frame, amx_vec3 p, cli_view view, float *x, float *y);
+/* An IK target: a small cross at p (up axis made Y). */
+void cli_draw_target(cli_image *img, const cli_pose_frame *frame, amx_vec3 p, cli_view view, cli_color c);
 
 #endif /* ANIMIX_POSE_H */

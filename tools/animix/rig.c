@@ -177,14 +177,51 @@ static amx_result set_slot(cli_rig *rig, uint32_t s, const cli_slot *slot, const
     return r;
 }
 
+/* ik[i]'s bones from the end bone's name, and its weight curve in fade slot i. */
+static amx_result set_ik(cli_rig *rig, uint32_t i, const cli_ik *ik)
+{
+    const amx_skeleton *skel = amx_skeleton_instance_skeleton(rig->instance);
+    amx_ik_two_bone_job *job = &rig->ik[i];
+    memset(job, 0, sizeof *job);
+    job->instance = rig->instance;
+    if (amx_skeleton_find_bone(skel, ik->end_bone, &job->end_bone) != AMX_OK)
+        return AMX_ERR_NOT_FOUND;
+    int32_t mid = amx_skeleton_bone_parent(skel, job->end_bone);
+    int32_t start = mid >= 0 ? amx_skeleton_bone_parent(skel, (uint32_t)mid) : -1;
+    if (start < 0)
+        return AMX_ERR_PARENT_ORDER;
+    job->mid_bone = (uint32_t)mid;
+    job->start_bone = (uint32_t)start;
+    job->target = ik->target;
+    rig->ik_specs[i] = *ik;
+    if (ik->follow_bone >= (int32_t)amx_skeleton_bone_count(skel))
+        return AMX_ERR_INDEX_RANGE;
+    bool fades = ik->fade_to > ik->fade_from;
+    amx_result r = amx_playlist_set_start_weight(&rig->ik_fades, i, fades ? 0.0f : ik->weight, ik->fade_from);
+    return r == AMX_OK ? amx_playlist_set_end_weight(&rig->ik_fades, i, ik->weight, fades ? ik->fade_to : ik->fade_from)
+                       : r;
+}
+
 amx_result cli_rig_set_mix(cli_rig *rig, const cli_mix *mix)
 {
     amx_playlist_clear(&rig->playlist);
+    amx_playlist_init(&rig->ik_fades, NULL);
     free_masks(rig);
+    rig->ik_count = 0;
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) /* forget the last mix's masks */
+        (void)amx_mixer_reset_template(rig->mixer, s);
     for (uint32_t s = 0; s < mix->slot_count; s++) {
         amx_result r = set_slot(rig, s, &mix->slots[s], mix);
         if (r != AMX_OK)
             return r;
+    }
+    if (mix->ik_count > 0 && !rig->instance)
+        return AMX_ERR_INVALID_ARGUMENT;
+    for (uint32_t i = 0; i < mix->ik_count && i < CLI_MAX_IK; i++) {
+        amx_result r = set_ik(rig, i, &mix->ik[i]);
+        if (r != AMX_OK)
+            return r;
+        rig->ik_count = i + 1;
     }
     return AMX_OK;
 }
@@ -214,12 +251,34 @@ void cli_rig_compute(cli_rig *rig)
         amx_skeleton_instance_compute(rig->instance, NULL);
 }
 
+/* The IK jobs on the computed pose (they share one compute: each job's bones
+ * must not be below another job's), then the matrices again. */
+static amx_result run_ik(cli_rig *rig, double t)
+{
+    const amx_mat34 *model = amx_skeleton_instance_model_matrices(rig->instance);
+    for (uint32_t i = 0; i < rig->ik_count; i++) {
+        const cli_ik *spec = &rig->ik_specs[i];
+        if (spec->follow_bone >= 0) {
+            const amx_mat34 *m = &model[spec->follow_bone];
+            amx_vec3 moved = amx_vec3_sub(amx_vec3_make(m->m[9], m->m[10], m->m[11]), spec->follow_origin);
+            rig->ik[i].target = amx_vec3_add(spec->target, amx_vec3_mul(spec->follow_axes, moved));
+        }
+        rig->ik[i].weight = amx_ik_playlist_weight(&rig->ik_fades, i, t);
+        amx_result r = amx_ik_two_bone_run(&rig->ik[i]);
+        if (r != AMX_OK)
+            return r;
+    }
+    if (rig->ik_count > 0)
+        cli_rig_compute(rig);
+    return AMX_OK;
+}
+
 amx_result cli_rig_eval(cli_rig *rig, double t)
 {
     amx_result r = cli_rig_mix(rig, t);
     if (r == AMX_OK)
         cli_rig_compute(rig);
-    return r;
+    return r == AMX_OK ? run_ik(rig, t) : r;
 }
 
 const amx_value *cli_rig_value(const cli_rig *rig, uint32_t channel)

@@ -26,11 +26,32 @@ typedef struct cli_slot {
     const amx_weight_template *mask;  /* channel weights from a template outside the set; borrowed */
 } cli_slot;
 
+/* Two-bone IK after the mix: the joint of end_bone is put on target (model
+ * space of the skeleton, file units); its parent is the mid bone and its
+ * grandparent the start bone (a leg: thigh, shin, foot). The weight is
+ * constant when fade_to <= fade_from, else it rises from 0 at global time
+ * fade_from to `weight` at fade_to (through a fade play list and
+ * amx_ik_playlist_weight). */
+#define CLI_MAX_IK 4
+typedef struct cli_ik {
+    const char *end_bone; /* borrowed */
+    amx_vec3 target;
+    float weight;
+    double fade_from, fade_to;
+    /* follow_bone >= 0: the target moves with that bone's joint J, along the
+     * axes where follow_axes is 1: target + follow_axes * (J - follow_origin)
+     * (a step that travels with a character whose root moves). */
+    int32_t follow_bone;
+    amx_vec3 follow_origin, follow_axes;
+} cli_ik;
+
 typedef struct cli_mix {
     cli_slot slots[AMX_MIXER_SLOT_COUNT];
     uint32_t slot_count;
     amx_wrap_mode wrap;
     bool sync; /* every slot in sync group 0 */
+    cli_ik ik[CLI_MAX_IK];
+    uint32_t ik_count; /* needs a rig with a skeleton */
 } cli_mix;
 
 /* Channel weights of one slot taken from a mask, resolved to channel ids. */
@@ -48,6 +69,10 @@ typedef struct cli_rig {
     amx_track **owned_tracks; /* default tracks made here, [channel count] (entries may be NULL) */
     amx_skeleton_instance *instance; /* with a skeleton, else NULL */
     cli_slot_mask masks[AMX_MIXER_SLOT_COUNT];
+    amx_ik_two_bone_job ik[CLI_MAX_IK]; /* resolved cli_mix.ik, run by cli_rig_eval */
+    cli_ik ik_specs[CLI_MAX_IK];
+    uint32_t ik_count;
+    amx_playlist ik_fades;              /* slot i: the weight curve of ik[i] */
 } cli_rig;
 
 /* A rig for asset's set. skeleton NULL: every channel of the set gets a value
@@ -57,9 +82,12 @@ typedef struct cli_rig {
 amx_result cli_rig_create(const amx_asset *asset, const amx_skeleton *skeleton, cli_rig **out);
 void cli_rig_free(cli_rig *rig);
 
-/* Puts the mix into the play list (and resolves the masks). */
+/* Puts the mix into the play list (and resolves the masks and the IK bones:
+ * AMX_ERR_NOT_FOUND for an unknown bone, AMX_ERR_PARENT_ORDER for a bone
+ * without a grandparent, AMX_ERR_INVALID_ARGUMENT for IK without a skeleton). */
 amx_result cli_rig_set_mix(cli_rig *rig, const cli_mix *mix);
-/* Sets the mixer up for global time t, evaluates it and computes the skeleton.
+/* Sets the mixer up for global time t, evaluates it, computes the skeleton,
+ * then runs the IK jobs and computes the skeleton again (results in rig->ik).
  * Times must not decrease between calls when slots are synchronised. */
 amx_result cli_rig_eval(cli_rig *rig, double t);
 /* The same without computing the skeleton's matrices (sampling and blending only). */
