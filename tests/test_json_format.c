@@ -390,7 +390,7 @@ TEST(skeleton_errors)
                 "{\"name\": \"a\", \"pos\": [0, 0]}]}]}",
                 AMX_ERR_INVALID_DATA, "skeletons[0].bones[0].pos: expected an array of 3 numbers");
     EXPECT_TEXT("{\"format\": \"animix\", \"version\": 1, \"skeletons\": [{\"name\": \"s\", \"bones\": []}]}",
-                AMX_ERR_INVALID_ARGUMENT, "skeletons[0]: skeleton: no bones");
+                AMX_ERR_INVALID_DATA, "skeletons[0]: skeleton 's' has no bones");
     EXPECT_TEXT("{\"format\": \"animix\", \"version\": 1, \"skeletons\": [{\"name\": \"s\", \"bones\": ["
                 "{\"name\": \"a\"}]}, {\"name\": \"s\", \"bones\": [{\"name\": \"a\"}]}]}",
                 AMX_ERR_DUPLICATE_NAME, "two skeletons named 's'");

@@ -168,7 +168,7 @@ amx_result amx_animation_create(const amx_animation_desc *desc, const amx_alloca
         return r;
     if (!amx__strings_size(desc->name, desc->track_names, desc->track_count, &strings) ||
         !amx__animation_layout_compute(desc->track_count, strings, &layout))
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation '%s': size overflow", desc->name);
+        return amx__fail(err, AMX_ERR_LIMIT, "animation '%s': size overflow", desc->name);
     void *block = amx__alloc(&alloc, layout.size, _Alignof(max_align_t));
     if (!block)
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation '%s': out of memory", desc->name);

@@ -287,7 +287,7 @@ static amx_result create_with_scratch(const amx_animation_set_desc *desc, const 
     if (r != AMX_OK)
         return r;
     if (!amx__animation_set_layout_compute(counts, &layout))
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation set: size overflow");
+        return amx__fail(err, AMX_ERR_LIMIT, "animation set: size overflow");
     void *block = amx__alloc(alloc, layout.size, _Alignof(max_align_t));
     if (!block)
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation set: out of memory");
@@ -311,7 +311,7 @@ amx_result amx_animation_set_create(const amx_animation_set_desc *desc, const am
         return r;
     size_t scratch_size;
     if (!amx__animation_set_count(desc, &counts) || !amx__animation_set_scratch_size(&counts, &scratch_size))
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation set: size overflow");
+        return amx__fail(err, AMX_ERR_LIMIT, "animation set: size overflow");
     void *scratch = NULL;
     if (scratch_size > 0) {
         scratch = amx__alloc(&alloc, scratch_size, _Alignof(max_align_t));

@@ -101,7 +101,7 @@ amx_result amx_weight_template_create(const amx_weight_template_desc *desc, cons
         return r;
     if (!amx__strings_size(desc->name, desc->channel_names, desc->count, &strings) ||
         !amx__weight_template_layout_compute(desc->count, strings, &layout))
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "weight template '%s': size overflow", desc->name);
+        return amx__fail(err, AMX_ERR_LIMIT, "weight template '%s': size overflow", desc->name);
     void *block = amx__alloc(&alloc, layout.size, _Alignof(max_align_t));
     if (!block)
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "weight template '%s': out of memory", desc->name);

@@ -57,8 +57,12 @@ amx_result amx__bin_truncated(amx__bin_loader *ld, const char *what)
 }
 
 /* The error a validator or builder reported, prefixed with the object. */
+/* A builder's INVALID_ARGUMENT (an empty name, no bones) is the file's fault
+ * here: reported as INVALID_DATA. */
 amx_result amx__bin_rethrow(amx__bin_loader *ld, amx_result r, const amx_error *inner)
 {
+    if (r == AMX_ERR_INVALID_ARGUMENT)
+        r = AMX_ERR_INVALID_DATA;
     return r == AMX_OK ? r : amx__bin_fail(ld, r, "%s", inner->message);
 }
 

@@ -81,7 +81,8 @@ void amx__bin_at(amx__bin_loader *ld, const char *what, uint32_t index, amx__bin
 void amx__bin_at_track(amx__bin_loader *ld, uint32_t track, amx__bin_string_ref name);
 /* AMX_ERR_TRUNCATED naming what and the byte offset. */
 amx_result amx__bin_truncated(amx__bin_loader *ld, const char *what);
-/* The error a validator or builder left in inner, prefixed with ld->where (AMX_OK passes). */
+/* The error a validator or builder left in inner, prefixed with ld->where (AMX_OK passes;
+ * INVALID_ARGUMENT becomes INVALID_DATA: here it is the file's fault). */
 amx_result amx__bin_rethrow(amx__bin_loader *ld, amx_result r, const amx_error *inner);
 
 /* Length and bytes of a file string for "%.*s" in messages. */

@@ -371,7 +371,7 @@ amx_result amx_skeleton_create(const amx_bone_desc *bones, uint32_t count, const
     if (r != AMX_OK)
         return r;
     if (!amx__skeleton_name_bytes(bones, count, &names) || !amx__skeleton_layout_compute(count, names, &layout))
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "skeleton: size overflow");
+        return amx__fail(err, AMX_ERR_LIMIT, "skeleton: size overflow");
     void *block = amx__alloc(&alloc, layout.size, _Alignof(max_align_t));
     if (!block)
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "skeleton: out of memory (%zu bytes)", layout.size);

@@ -306,7 +306,7 @@ amx_result amx_track_create(const amx_track_desc *desc, const amx_allocator *all
     if (r != AMX_OK)
         return r;
     if (!amx__track_shape_of(desc, &shape) || !amx__track_layout_compute(&shape, &layout))
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "track size overflows");
+        return amx__fail(err, AMX_ERR_LIMIT, "track size overflows");
     void *block = amx__alloc(&a, layout.size, alignof(max_align_t));
     if (!block)
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "out of memory for a track of %zu bytes", layout.size);

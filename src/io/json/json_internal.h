@@ -42,6 +42,7 @@ void amx__json_path_pop(amx__json_reader *jr, size_t len);
 /* Fails with code and a message prefixed with the path. */
 amx_result amx__json_fail(amx__json_reader *jr, amx_result code, const char *fmt, ...) AMX_PRINTF_LIKE(3, 4);
 /* Prefixes the message a create function left in inner with the path. */
+/* Passes a builder's error on with the path (INVALID_ARGUMENT becomes INVALID_DATA). */
 amx_result amx__json_rethrow(amx__json_reader *jr, amx_result code, const amx_error *inner);
 
 /* Fields of an object: AMX_ERR_INVALID_DATA for a non-object, a field not in

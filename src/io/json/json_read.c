@@ -254,6 +254,8 @@ static amx_result read_skeleton(amx__json_reader *jr, const cJSON *obj, const ch
     TRY(amx__json_field_list(jr, obj, "bones", true, false, &bones, &count));
     if (count > AMX_SKELETON_MAX_BONES)
         return amx__json_fail(jr, AMX_ERR_LIMIT, "%u bones (limit %u)", count, AMX_SKELETON_MAX_BONES);
+    if (count == 0) /* the file's fault, not the caller's (amx_skeleton_create says INVALID_ARGUMENT) */
+        return amx__json_fail(jr, AMX_ERR_INVALID_DATA, "skeleton '%s' has no bones", *name);
     TRY(bone_list_alloc(jr, &l, count));
     amx_result r = read_bones(jr, bones, &l, count);
     if (r == AMX_OK) {

@@ -39,8 +39,12 @@ amx_result amx__json_fail(amx__json_reader *jr, amx_result code, const char *fmt
     return amx__fail(jr->err, code, "%s: %s", jr->path_len ? jr->path : "(document)", text);
 }
 
+/* A builder's INVALID_ARGUMENT (an empty name, a NULL-like value) is the
+ * file's fault here: reported as INVALID_DATA. */
 amx_result amx__json_rethrow(amx__json_reader *jr, amx_result code, const amx_error *inner)
 {
+    if (code == AMX_ERR_INVALID_ARGUMENT)
+        code = AMX_ERR_INVALID_DATA;
     return code == AMX_OK ? code : amx__json_fail(jr, code, "%s", inner->message);
 }
 
