@@ -192,7 +192,7 @@ static int build_mix(const char *command, bench_job *job, const cli_opts *opts, 
     int status = cli_anim_or_first(job->path, amx_asset_animation_set(job->asset), NULL, &anim);
     memset(&job->mix, 0, sizeof job->mix);
     job->mix.slot_count = 1;
-    job->mix.slots[0] = (cli_slot){anim, 1.0f, 0.0, -1, false, NULL};
+    job->mix.slots[0] = cli_slot_of(anim, 1.0f, 0.0);
     job->mix.sync = opts->seen[CLI_OPT_SYNC];
     if (status == CLI_EXIT_OK)
         status = cli_parse_wrap(command, opts->wrap, AMX_WRAP_MODE_REPEAT, &job->mix.wrap);

@@ -85,7 +85,7 @@ static int guess_up(demo_scene *s)
     cli_mix mix;
     memset(&mix, 0, sizeof mix);
     mix.slot_count = 1;
-    mix.slots[0] = (cli_slot){s->a, 1.0f, 0.0, -1, false, NULL};
+    mix.slots[0] = cli_slot_of(s->a, 1.0f, 0.0);
     amx_result r = joints && drawn ? cli_rig_create(s->asset, s->skel, &rig) : AMX_ERR_OUT_OF_MEMORY;
     if (r == AMX_OK)
         r = cli_rig_set_mix(rig, &mix);
@@ -191,6 +191,20 @@ static void print_ik_rows(const demo_scene *s)
            check);
 }
 
+static void print_additive_rows(const demo_scene *s)
+{
+    const demo_panel *p = &s->panels[DEMO_ADDITIVE];
+    const char *base = amx_animation_name(amx_animation_set_animation(amx_asset_animation_set(s->asset), s->a));
+    char name[200], check[200];
+    ascii_title(p->title, name, sizeof name);
+    snprintf(check, sizeof check, "layer weight 0: pose = %s alone (max %.3g deg)", base, p->max_rest_error);
+    printf("%-54s %6.2f  layer weight %-11.2f %s\n", name, p->times[0], p->weights[1][0], check);
+    snprintf(check, sizeof check, "weight 1: = %s conj(ref) layer in %u samples (max %.2g deg)", base, p->layer_full,
+             p->max_layer_error);
+    printf("%-54s %6.2f  layer weight %-11.2f %s\n", "", p->times[DEMO_SAMPLES - 1], p->weights[1][DEMO_SAMPLES - 1],
+           check);
+}
+
 static void print_summary(const demo_scene *s, const char *png, long png_bytes)
 {
     char name[200], check[200];
@@ -220,6 +234,7 @@ static void print_summary(const demo_scene *s, const char *png, long png_bytes)
              p->max_lower_error);
     print_row(s, p, DEMO_SAMPLES / 3, name, check);
     print_ik_rows(s);
+    print_additive_rows(s);
     printf("wrote %s (%ld KB)\n", png, (png_bytes + 1023) / 1024);
 }
 

@@ -260,7 +260,7 @@ static int run_plot(plot_job *job, const amx_asset *asset, const cli_opts *opts)
     cli_mix mix = {0};
     mix.slot_count = 1;
     mix.wrap = AMX_WRAP_MODE_CLAMP;
-    mix.slots[0] = (cli_slot){job->anim, 1.0f, (double)amx_animation_begin(anim), -1, false, NULL};
+    mix.slots[0] = cli_slot_of(job->anim, 1.0f, (double)amx_animation_begin(anim));
     cli_rig *rig = NULL;
     amx_result r = cli_rig_create(asset, NULL, &rig);
     if (r == AMX_OK)

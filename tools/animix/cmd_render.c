@@ -223,7 +223,7 @@ static int build_mix(const char *command, render_job *job, const cli_opts *opts,
             return status;
         const amx_animation *a = amx_animation_set_animation(set, anim);
         job->mix.slot_count = 1;
-        job->mix.slots[0] = (cli_slot){anim, 1.0f, (double)amx_animation_begin(a), -1, false, NULL};
+        job->mix.slots[0] = cli_slot_of(anim, 1.0f, (double)amx_animation_begin(a));
         job->from = (double)amx_animation_begin(a);
         job->to = (double)amx_animation_end(a);
         snprintf(job->subject, sizeof job->subject, "animation '%s'", amx_animation_name(a));

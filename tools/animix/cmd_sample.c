@@ -52,7 +52,7 @@ int cmd_sample(int argc, char **argv)
     if (status == CLI_EXIT_OK) {
         const amx_animation *a = amx_animation_set_animation(amx_asset_animation_set(asset), anim);
         mix.slot_count = 1;
-        mix.slots[0] = (cli_slot){anim, 1.0f, (double)amx_animation_begin(a), -1, false, NULL};
+        mix.slots[0] = cli_slot_of(anim, 1.0f, (double)amx_animation_begin(a));
         status = cli_write_samples(command, path, asset, &opts, &mix, (double)amx_animation_begin(a),
                                    (double)amx_animation_end(a));
     }

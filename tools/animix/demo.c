@@ -88,6 +88,19 @@ static void describe_ik(demo_scene *s, demo_panel *p)
              foot, s->step.fade_end);
 }
 
+static void describe_additive(demo_scene *s, demo_panel *p)
+{
+    const char *layer = anim_name(s, s->layer);
+    p->t1 = fmax(2.0 * demo_length(s, s->a), demo_length(s, s->layer));
+    p->layer_fade_end = 0.4 * p->t1;
+    snprintf(p->labels[1], sizeof p->labels[1], "%s (additive)", layer);
+    snprintf(p->title, sizeof p->title, "additive layer: %s on top of %s", layer, anim_name(s, s->a));
+    snprintf(p->subtitle, sizeof p->subtitle,
+             "amx_additive_animation makes %s a difference from its first frame; an additive slot adds it to %s, "
+             "its weight fading in from 0 to 1 over %.3g s",
+             layer, anim_name(s, s->a), p->layer_fade_end);
+}
+
 static void describe_panel(demo_scene *s, demo_panel *p, demo_kind kind, bool embedded)
 {
     p->kind = kind;
@@ -102,14 +115,21 @@ static void describe_panel(demo_scene *s, demo_panel *p, demo_kind kind, bool em
         p->anims[0] = p->anims[1] = s->a;
         p->colors[1] = (cli_color){230, 140, 0};
     }
+    if (kind == DEMO_ADDITIVE) {
+        p->anims[0] = 0; /* in scene->layer_set */
+        p->anims[1] = 1;
+        p->colors[1] = (cli_color){150, 60, 170};
+    }
     if (kind == DEMO_TEMPORAL)
         describe_temporal(s, p);
     else if (kind == DEMO_LAYER)
         describe_layer(s, p);
     else if (kind == DEMO_PER_BONE)
         describe_per_bone(s, p, embedded);
-    else
+    else if (kind == DEMO_IK)
         describe_ik(s, p);
+    else
+        describe_additive(s, p);
     if (kind == DEMO_PER_BONE) {
         snprintf(p->labels[0], sizeof p->labels[0], "%s (lower body)", anim_name(s, p->anims[0]));
         snprintf(p->labels[1], sizeof p->labels[1], "%s (upper body)", anim_name(s, p->anims[1]));
@@ -118,10 +138,7 @@ static void describe_panel(demo_scene *s, demo_panel *p, demo_kind kind, bool em
 
 /* ---- the mixes ---- */
 
-static cli_slot slot_of(uint32_t anim, float weight)
-{
-    return (cli_slot){anim, weight, 0.0, -1, false, NULL};
-}
+static cli_slot slot_of(uint32_t anim, float weight) { return cli_slot_of(anim, weight, 0.0); }
 
 static amx_result setup_panel(const demo_scene *s, const demo_panel *p, cli_rig *rig)
 {
@@ -139,6 +156,13 @@ static amx_result setup_panel(const demo_scene *s, const demo_panel *p, cli_rig 
             mix.ik_count = 1;
             demo_ik_spec(s, p->t0, &mix.ik[0]);
         }
+    } else if (p->kind == DEMO_ADDITIVE) {
+        mix.slot_count = 2;
+        mix.slots[0] = slot_of(0, 1.0f);
+        mix.slots[1] = slot_of(1, 1.0f);
+        mix.slots[1].additive = true;
+        mix.slots[1].fade_from = p->t0;
+        mix.slots[1].fade_to = p->layer_fade_end;
     } else if (p->kind == DEMO_LAYER) {
         mix.slot_count = 2;
         mix.slots[0] = slot_of(s->a, 0.25f);
@@ -200,7 +224,7 @@ static int32_t bone_channel(const cli_rig *rig, uint32_t bone)
     return ch >= 0 ? ch : amx_skeleton_instance_channel(rig->instance, bone, AMX_TRANSFORM_POS);
 }
 
-/* Each bone's colour: its driving animations' colours mixed by their contributions. */
+/* Each bone's colour: the colours of the animations with a track for it, mixed by their contributions. */
 static void record_colors(const demo_scene *s, const demo_panel *p, const cli_rig *rig, cli_color *out)
 {
     for (uint32_t b = 0; b < s->bone_count; b++) {
@@ -208,6 +232,8 @@ static void record_colors(const demo_scene *s, const demo_panel *p, const cli_ri
         double sum = 0.0, rgb[3] = {0.0, 0.0, 0.0};
         for (uint32_t slot = 0; ch >= 0 && slot < AMX_MIXER_SLOT_COUNT; slot++) {
             int32_t anim = amx_mixer_slot_animation(rig->mixer, slot);
+            if (anim < 0 || !amx_animation_set_track(rig->set, (uint32_t)anim, (uint32_t)ch))
+                continue; /* no track: the slot does not drive the bone */
             double c = (double)cli_rig_contribution(rig, slot, (uint32_t)ch);
             int anims = p->kind == DEMO_IK ? 1 : DEMO_ANIMS; /* the IK panel's second curve is no slot */
             for (int i = 0; anim >= 0 && c > 0.0 && i < anims; i++)
@@ -220,8 +246,8 @@ static void record_colors(const demo_scene *s, const demo_panel *p, const cli_ri
         }
         if (sum > 0.0)
             out[b] = cli_rgb((uint8_t)(rgb[0] / sum + 0.5), (uint8_t)(rgb[1] / sum + 0.5), (uint8_t)(rgb[2] / sum + 0.5));
-        else
-            out[b] = ch < 0 && parent >= 0 ? out[parent] : undriven;
+        else /* a bone no animation drives (at rest) takes its parent's colour */
+            out[b] = parent >= 0 ? out[parent] : undriven;
     }
 }
 
@@ -244,7 +270,7 @@ static amx_result create_solo(const demo_scene *s, uint32_t anim, cli_rig **out)
 
 /* The angle of the rotation between two unit quaternions, in degrees:
  * 4 atan2(|a - b|, |a + b|) with b in a's hemisphere (exact for a == b). */
-static double rotation_difference_degrees(amx_quat qa, amx_quat qb)
+double demo_rotation_difference_degrees(amx_quat qa, amx_quat qb)
 {
     double a[4] = {(double)qa.x, (double)qa.y, (double)qa.z, (double)qa.w};
     double b[4] = {(double)qb.x, (double)qb.y, (double)qb.z, (double)qb.w};
@@ -266,24 +292,24 @@ static void compare_with_solos(const demo_scene *s, demo_panel *p, cli_rig *mix,
         cli_rig *ref = upper ? solo->upper : solo->lower;
         amx_quat q = amx_skeleton_instance_bone(mix->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
         amx_quat r = amx_skeleton_instance_bone(ref->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
-        double diff = rotation_difference_degrees(q, r);
+        double diff = demo_rotation_difference_degrees(q, r);
         double *worst = upper ? &p->max_upper_error : &p->max_lower_error;
         if (diff > *worst)
             *worst = diff;
     }
 }
 
-/* While the IK weight is 0 the pose is A's alone, bit for bit. */
+/* While the IK weight (or the additive slot's weight) is 0 the pose is A's alone, bit for bit. */
 static void compare_with_first(const demo_scene *s, demo_panel *p, cli_rig *mix, solo_rigs *solo, double t)
 {
-    if (mix->ik_count > 0 && mix->ik[0].weight > 0.0f)
+    if (p->kind == DEMO_IK ? mix->ik_count > 0 && mix->ik[0].weight > 0.0f : amx_mixer_slot_weight(mix->mixer, 1) > 0.0f)
         return;
     if (cli_rig_eval(solo->first, t) != AMX_OK)
         return;
     for (uint32_t b = 0; b < s->bone_count; b++) {
         amx_quat q = amx_skeleton_instance_bone(mix->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
         amx_quat r = amx_skeleton_instance_bone(solo->first->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
-        p->max_rest_error = fmax(p->max_rest_error, rotation_difference_degrees(q, r));
+        p->max_rest_error = fmax(p->max_rest_error, demo_rotation_difference_degrees(q, r));
     }
 }
 
@@ -304,10 +330,12 @@ static amx_result sample_panel(demo_scene *s, demo_panel *p, cli_rig *rig, solo_
         record_weights(s, p, rig, k);
         if (p->kind == DEMO_PER_BONE)
             compare_with_solos(s, p, rig, solo, t);
-        if (p->kind == DEMO_IK) {
+        if (p->kind == DEMO_IK || p->kind == DEMO_ADDITIVE)
             compare_with_first(s, p, rig, solo, t);
+        if (p->kind == DEMO_IK)
             demo_check_ik(s, p, rig);
-        }
+        if (p->kind == DEMO_ADDITIVE)
+            demo_check_layer(s, p, rig);
         if (k % DEMO_POSE_EVERY)
             continue;
         size_t pose = (size_t)(k / DEMO_POSE_EVERY) * s->bone_count;
@@ -355,16 +383,26 @@ int demo_compute(demo_scene *s)
         r = create_solo(s, s->c, &solo.upper);
     if (r == AMX_OK)
         r = create_solo(s, s->a, &solo.first);
+    cli_rig *layer_rig = NULL; /* the additive panel plays scene->layer_set */
+    int layer_status = r == AMX_OK ? demo_prepare_layer(s) : CLI_EXIT_OK;
+    if (layer_status != CLI_EXIT_OK)
+        r = AMX_ERR_INVALID_DATA; /* already reported */
+    if (r == AMX_OK)
+        r = cli_rig_create_with_set(s->layer_set, s->skel, &layer_rig);
     for (int i = 0; i < DEMO_PANELS && r == AMX_OK; i++) {
+        cli_rig *panel_rig = i == DEMO_ADDITIVE ? layer_rig : rig;
         describe_panel(s, &s->panels[i], (demo_kind)i, embedded);
-        amx_playlist_clear(&rig->playlist);
-        amx_skeleton_instance_reset_pose(rig->instance);
-        r = sample_panel(s, &s->panels[i], rig, &solo);
+        amx_playlist_clear(&panel_rig->playlist);
+        amx_skeleton_instance_reset_pose(panel_rig->instance);
+        r = sample_panel(s, &s->panels[i], panel_rig, &solo);
     }
     cli_rig_free(rig);
+    cli_rig_free(layer_rig);
     cli_rig_free(solo.lower);
     cli_rig_free(solo.upper);
     cli_rig_free(solo.first);
+    if (layer_status != CLI_EXIT_OK)
+        return layer_status;
     return r == AMX_OK ? CLI_EXIT_OK : cli_library_error(s->source, "demo", r, NULL);
 }
 
@@ -375,6 +413,7 @@ void demo_scene_free(demo_scene *scene)
         free(scene->panels[i].bone_colors);
     }
     free(scene->drawn);
+    amx_animation_set_free(scene->layer_set);
     amx_weight_template_free(scene->upper_mask);
     amx_weight_template_free(scene->lower_mask);
     memset(scene, 0, sizeof *scene);

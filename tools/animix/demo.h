@@ -8,6 +8,9 @@
  *             of the upper bone's subtree, inverted on B's slot)
  *   IK        A with two-bone IK putting the left foot on a step, the IK
  *             weight fading in through a play-list fade
+ *   additive  A with an additive layer on top: L (bow for the embedded
+ *             character, else C) made additive against its first frame, in
+ *             an additive slot whose weight fades in
  * For the embedded character A, B, C are walk, run and shoot. */
 #ifndef ANIMIX_DEMO_H
 #define ANIMIX_DEMO_H
@@ -31,6 +34,7 @@ typedef enum demo_kind {
     DEMO_LAYER,
     DEMO_PER_BONE,
     DEMO_IK,
+    DEMO_ADDITIVE,
     DEMO_KIND_COUNT
 } demo_kind;
 
@@ -52,6 +56,9 @@ typedef struct demo_panel {
     double max_rest_error;               /* IK: degrees from A alone while the IK weight is 0 */
     double ik_max_distance;              /* IK: largest |foot - target| at IK weight 1 */
     uint32_t ik_full, ik_reached;        /* IK: samples at weight 1, and of those reached */
+    double layer_fade_end;               /* additive: the layer's weight reaches 1 at this time */
+    double max_layer_error;              /* additive: degrees from the formula at weight 1 */
+    uint32_t layer_full;                 /* additive: samples at weight 1 */
 } demo_panel;
 
 /* The IK panel's set-up: the foot, its target on top of a step. */
@@ -78,8 +85,18 @@ typedef struct demo_scene {
     int32_t upper_template;      /* template of the set for the upper body, or -1 (masks) */
     amx_weight_template *upper_mask, *lower_mask; /* owned, when upper_template < 0 */
     demo_step step;
+    uint32_t layer;                 /* the animation made additive */
+    amx_animation_set *layer_set;   /* owned: [0] a copy of A, [1] the layer's additive animation */
     demo_panel panels[DEMO_PANELS];
 } demo_scene;
+
+/* The angle between two rotations, in degrees (exact for equal ones). */
+double demo_rotation_difference_degrees(amx_quat a, amx_quat b);
+
+/* Builds scene->layer_set. */
+int demo_prepare_layer(demo_scene *scene);
+/* Records the additive check of one sample (at layer weight 1). */
+void demo_check_layer(const demo_scene *scene, demo_panel *panel, const cli_rig *rig);
 
 /* Finds the left foot and places the step in front of it (A's pose at t = 0). */
 int demo_prepare_step(demo_scene *scene);

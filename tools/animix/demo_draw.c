@@ -93,6 +93,12 @@ static void draw_poses(cli_image *img, const demo_scene *s, const demo_panel *p,
     }
 }
 
+/* Panels whose second weight curve may lie on the first draw it dashed. */
+static bool second_curve_dashed(demo_kind kind)
+{
+    return kind == DEMO_PER_BONE || kind == DEMO_IK || kind == DEMO_ADDITIVE;
+}
+
 static void draw_weights(cli_image *img, const demo_panel *p, const cli_chart *chart)
 {
     if (p->kind == DEMO_TEMPORAL) {
@@ -113,7 +119,7 @@ static void draw_weights(cli_image *img, const demo_panel *p, const cli_chart *c
                 start = k + 1;
             }
     for (int i = 0; i < DEMO_ANIMS; i++) {
-        bool overlaps = (p->kind == DEMO_PER_BONE || p->kind == DEMO_IK) && i == 1; /* may lie on the first: dashed */
+        bool overlaps = i == 1 && second_curve_dashed(p->kind);
         cli_chart_polyline(img, chart, p->times, p->weights[i], DEMO_SAMPLES, 2.5f, overlaps ? 6.0f : 0.0f,
                            p->colors[i]);
     }
@@ -128,8 +134,7 @@ static void draw_panel_legend(cli_image *img, const demo_panel *p, float top)
     cli_legend_entry entries[DEMO_ANIMS + 1];
     size_t n = 0;
     for (int i = 0; i < DEMO_ANIMS; i++)
-        entries[n++] =
-            (cli_legend_entry){p->labels[i], p->colors[i], (p->kind == DEMO_PER_BONE || p->kind == DEMO_IK) && i == 1};
+        entries[n++] = (cli_legend_entry){p->labels[i], p->colors[i], i == 1 && second_curve_dashed(p->kind)};
     if (p->kind == DEMO_LAYER)
         entries[n++] = (cli_legend_entry){"shared phase", muted, true};
     float width = 0.0f;

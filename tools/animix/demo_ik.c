@@ -104,7 +104,7 @@ int demo_prepare_step(demo_scene *s)
     cli_mix mix;
     memset(&mix, 0, sizeof mix);
     mix.slot_count = 1;
-    mix.slots[0] = (cli_slot){s->a, 1.0f, 0.0, -1, false, NULL};
+    mix.slots[0] = cli_slot_of(s->a, 1.0f, 0.0);
     amx_result r = cli_rig_create(s->asset, s->skel, &rig);
     if (r == AMX_OK)
         r = cli_rig_set_mix(rig, &mix);

@@ -88,12 +88,13 @@ static amx_result add_value_channels(cli_rig *rig, const amx_asset *asset)
 
 /* ---- creation ---- */
 
-amx_result cli_rig_create(const amx_asset *asset, const amx_skeleton *skeleton, cli_rig **out)
+static amx_result create_rig(const amx_animation_set *set, const amx_asset *asset, const amx_skeleton *skeleton,
+                             cli_rig **out)
 {
     cli_rig *rig = calloc(1, sizeof *rig);
     if (!rig)
         return AMX_ERR_OUT_OF_MEMORY;
-    rig->set = amx_asset_animation_set(asset);
+    rig->set = set;
     amx_playlist_init(&rig->playlist, rig->set);
     amx_mixer_desc desc = {0};
     desc.set = rig->set;
@@ -111,6 +112,16 @@ amx_result cli_rig_create(const amx_asset *asset, const amx_skeleton *skeleton, 
     }
     *out = rig;
     return AMX_OK;
+}
+
+amx_result cli_rig_create(const amx_asset *asset, const amx_skeleton *skeleton, cli_rig **out)
+{
+    return create_rig(amx_asset_animation_set(asset), asset, skeleton, out);
+}
+
+amx_result cli_rig_create_with_set(const amx_animation_set *set, const amx_skeleton *skeleton, cli_rig **out)
+{
+    return skeleton ? create_rig(set, NULL, skeleton, out) : AMX_ERR_INVALID_ARGUMENT;
 }
 
 static void free_masks(cli_rig *rig)
@@ -162,8 +173,15 @@ static amx_result set_slot(cli_rig *rig, uint32_t s, const cli_slot *slot, const
 {
     amx_playlist *pl = &rig->playlist;
     amx_result r = amx_playlist_set_animation(pl, s, (int32_t)slot->animation);
-    if (r == AMX_OK)
+    if (r == AMX_OK && slot->fade_to > slot->fade_from) {
+        r = amx_playlist_set_start_weight(pl, s, 0.0f, slot->fade_from);
+        if (r == AMX_OK)
+            r = amx_playlist_set_end_weight(pl, s, slot->weight, slot->fade_to);
+    } else if (r == AMX_OK) {
         r = amx_playlist_set_weight(pl, s, slot->weight);
+    }
+    if (r == AMX_OK)
+        r = amx_playlist_set_additive(pl, s, slot->additive);
     if (r == AMX_OK)
         r = amx_playlist_set_time_origin(pl, s, slot->origin);
     if (r == AMX_OK)

@@ -24,6 +24,9 @@ typedef struct cli_slot {
     int32_t template_index;           /* template of the set applied to the slot, -1: none */
     bool template_invert;
     const amx_weight_template *mask;  /* channel weights from a template outside the set; borrowed */
+    bool additive;                    /* the animation holds deltas (additive.h): an additive slot */
+    double fade_from, fade_to;        /* fade_to > fade_from: the weight rises from 0 at global time
+                                         fade_from to `weight` at fade_to; else constant */
 } cli_slot;
 
 /* Two-bone IK after the mix: the joint of end_bone is put on target (model
@@ -44,6 +47,17 @@ typedef struct cli_ik {
     int32_t follow_bone;
     amx_vec3 follow_origin, follow_axes;
 } cli_ik;
+
+/* A normal slot of constant weight playing anim from global time origin. */
+static inline cli_slot cli_slot_of(uint32_t animation, float weight, double origin)
+{
+    cli_slot slot = {0};
+    slot.animation = animation;
+    slot.weight = weight;
+    slot.origin = origin;
+    slot.template_index = -1;
+    return slot;
+}
 
 typedef struct cli_mix {
     cli_slot slots[AMX_MIXER_SLOT_COUNT];
@@ -80,6 +94,9 @@ typedef struct cli_rig {
  * "<bone>.<pos|rotquat|...>", else zero / identity / one for scales); else the
  * skeleton's bones are the channels. Returns AMX_OK or an error code. */
 amx_result cli_rig_create(const amx_asset *asset, const amx_skeleton *skeleton, cli_rig **out);
+/* A rig for another set than an asset's (e.g. one holding an additive
+ * animation made at run time) posing `skeleton` (required). */
+amx_result cli_rig_create_with_set(const amx_animation_set *set, const amx_skeleton *skeleton, cli_rig **out);
 void cli_rig_free(cli_rig *rig);
 
 /* Puts the mix into the play list (and resolves the masks and the IK bones:
