@@ -344,6 +344,35 @@ run additive "$BOX" --output "$TMP/add2.json" --anim hold --reference "$BOX" --r
 check_ok "additive --reference"
 run sample "$TMP/add2.json" --anim hold_additive --at 0
 check_contains "^0,Box.weight,float,10$" "additive against another file"
+# The output keeps the input's animations, so it mixes at once. bow bends
+# Spine and Spine1 by 12 (1 - cos(2 pi t / 2)) / 2 degrees about X: 6 degrees
+# at t = 0.5; its first frame is the rest pose, so its delta is the bow
+# itself. At weight 0.5 the layer adds 3 degrees: walk does not animate
+# Spine1 (rest, identity) -> 3 degrees, quaternion (sin 1.5, 0, 0, cos 1.5);
+# walk's Spine leans 3 + 1.5 cos(4 pi 0.5) = 4.5 degrees at 0.5 s -> 7.5.
+run additive "$CHAR" --anim bow -o "$TMP/bow.amx"
+check_ok "additive keeps the input"
+run info "$TMP/bow.amx"
+check_contains "^animations: 5$" "additive output: the 4 animations and bow_additive"
+check_contains "^skeletons: 1$" "additive output keeps the skeleton"
+run mix "$TMP/bow.amx" --slot walk --slot bow_additive:0.5 --additive 1 --at 0.5 --channel Spine.rotquat \
+    --channel Spine1.rotquat
+check_ok "mix --additive"
+check_quat() { # LINE_REGEX X W WHAT: the quaternion (X, 0, 0, W) within 1e-6
+    if awk -F, -v x="$2" -v w="$3" "/$1/"' { split($4, q, " "); d = (q[1] - x) ^ 2 + q[2] ^ 2 + q[3] ^ 2 + (q[4] - w) ^ 2;
+        found = 1; if (d > 1e-12) exit 1 } END { exit !found }' "$OUT"; then pass; else fail "$4"; fi
+}
+check_quat "^0.5,Spine1.rotquat," 0.0261769483 0.9996573250 "mix --additive: 3 degrees on a rest bone"
+check_quat "^0.5,Spine.rotquat," 0.0654031292 0.9978589232 "mix --additive: 4.5 + 3 degrees"
+run mix "$TMP/bow.amx" --slot walk --slot bow_additive:0 --additive 1 --at 0.5 --channel Spine.rotquat
+check_quat "^0.5,Spine.rotquat," 0.0392598158 0.9992290362 "mix --additive weight 0: walk alone (4.5 degrees)"
+run mix "$TMP/bow.amx" --slot walk --additive 3
+check_error 2 "--additive 3: there is no slot 3 \(1 --slot given\)" "mix --additive beyond the slots"
+run mix "$TMP/bow.amx" --slot walk --additive 9
+check_error 2 "--additive: '9' is not a whole number from 0 to 7" "mix --additive 9"
+run render "$TMP/bow.amx" --slot walk --slot bow_additive --additive 1 --frames 3 -o "$TMP/bow.png"
+check_ok "render --additive"
+check_png "$TMP/bow.png" "render --additive picture"
 run additive "$BOX" -o "$TMP/add3.json"
 check_error 1 "box.json: animation 'slide': track 'Box.color': key 1: rgba delta 255 outside \[-128, 127\]" \
     "additive rgba delta out of range"
@@ -546,14 +575,19 @@ rc=$?
 check_ok "demo"
 check_png "$TMP/demo/animix-demo.png" "demo picture"
 size=$(wc -c <"$TMP/demo/animix-demo.png")
-if [ "$size" -le 204800 ]; then pass; else fail "demo picture is $size bytes (> 200 KB)"; fi
+if [ "$size" -le 327680 ]; then pass; else fail "demo picture is $size bytes (> 320 KB)"; fi
 check_contains "^temporal blend: walk -> run " "demo table: temporal"
 check_contains "^layer blend: walk 25% \+ run 75% \(phase-synchronised\)" "demo table: layer"
 check_contains "^per-bone blend: upper body shoots, lower body runs .*max 0 deg.*max 0 deg" "demo table: per-bone"
 # IK: the pose equals walk alone while the IK weight is 0; from 0.8 s (weight 1)
 # to 2 s the foot is on its target: samples 96..240 of 0..240, 145 of them.
 check_contains "^IK: LeftFoot on a step while walk plays .*IK weight 0: pose = walk alone \(max 0 deg\)" "demo table: IK at weight 0"
-check_contains "foot on the target in 145 of 145 samples \(max [0-9.e-]+ from it\)" "demo table: IK at weight 1"
+check_contains "foot on the target in 145 of 145 samples \(max (0|[0-9.]+e-0[5-9]) from it\)" "demo table: IK at weight 1 (within 1e-4 m)"
+# additive: walk alone while the layer's weight is 0; at weight 1 (0.8 s to
+# 2 s, samples 96..240) every bone equals q_walk conj(q_bow(0)) q_bow(t),
+# computed by the demo from the source tracks in double precision.
+check_contains "^additive layer: bow on top of walk .*layer weight 0: pose = walk alone \(max 0 deg\)" "demo table: additive at weight 0"
+check_contains "weight 1: = walk conj\(ref\) layer in 145 samples \(max (0|[0-9.]+e-0[5-9]) deg\)" "demo table: additive at weight 1 (within 1e-4 deg)"
 run demo "$CHAR" -o "$TMP/demo-file.png"
 check_ok "demo FILE"
 check_png "$TMP/demo-file.png" "demo FILE picture"

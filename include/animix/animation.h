@@ -47,6 +47,14 @@ typedef struct amx_animation_desc {
  * AMX_ANIMATION_MAX_TRACKS tracks, AMX_ERR_OUT_OF_MEMORY. *out untouched on failure. */
 amx_result amx_animation_create(const amx_animation_desc *desc, const amx_allocator *allocator,
                                 amx_animation **out, amx_error *err);
+/* A deep copy of src (every track rebuilt from its key data, so it evaluates
+ * bit for bit as the original), named `name` (NULL: src's name), owned by
+ * the caller. For building new sets from animations another set owns (sets
+ * are immutable). AMX_ERR_INVALID_ARGUMENT (NULL src/out, half-set
+ * allocator), AMX_ERR_OUT_OF_MEMORY, the builders' errors (an empty name).
+ * *out untouched on failure. */
+amx_result amx_animation_copy(const amx_animation *src, const char *name, const amx_allocator *allocator,
+                              amx_animation **out, amx_error *err);
 /* Frees the animation and its tracks; NULL is a no-op. Never free an animation
  * owned by an animation set. */
 void amx_animation_free(amx_animation *anim);

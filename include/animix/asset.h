@@ -36,6 +36,18 @@ amx_result amx_asset_create(const amx_asset_desc *desc, const amx_allocator *all
                             amx_error *err);
 void amx_asset_free(amx_asset *asset);
 
+/* A new asset holding deep copies of base's animations, templates and
+ * skeletons (same names, same order) followed by copies of extra[extra_count]
+ * (e.g. animations made at run time with amx_additive_animation or
+ * amx_retarget_animation), for saving or playing them together. The inputs
+ * are only read (the caller still owns and frees extra). Errors:
+ * AMX_ERR_INVALID_ARGUMENT (NULL base or out, NULL extra entries, half-set
+ * allocator), AMX_ERR_DUPLICATE_NAME (an extra animation named like another
+ * one), AMX_ERR_TYPE_MISMATCH (an extra track of another type than the
+ * base's channel of that name), AMX_ERR_OUT_OF_MEMORY. *out untouched on failure. */
+amx_result amx_asset_add_animations(const amx_asset *base, const amx_animation *const *extra, uint32_t extra_count,
+                                    const amx_allocator *allocator, amx_asset **out, amx_error *err);
+
 const amx_animation_set *amx_asset_animation_set(const amx_asset *asset);
 uint32_t amx_asset_skeleton_count(const amx_asset *asset);
 const amx_skeleton *amx_asset_skeleton(const amx_asset *asset, uint32_t index);

@@ -178,6 +178,41 @@ amx_result amx_animation_create(const amx_animation_desc *desc, const amx_alloca
     return r;
 }
 
+amx_result amx_animation_copy(const amx_animation *src, const char *name, const amx_allocator *allocator,
+                              amx_animation **out, amx_error *err)
+{
+    if (!src || !out)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "amx_animation_copy: NULL animation or out");
+    amx_allocator alloc;
+    if (!amx__allocator_resolve(allocator, &alloc))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "animation: allocator needs both alloc and free");
+    uint32_t n = src->track_count;
+    size_t tracks_size = (size_t)(n ? n : 1) * sizeof(amx_track *), names_size = (size_t)(n ? n : 1) * sizeof(char *);
+    amx_track **tracks = amx__alloc(&alloc, tracks_size, _Alignof(amx_track *));
+    const char **names = amx__alloc(&alloc, names_size, _Alignof(char *));
+    amx_result r = tracks && names ? AMX_OK
+                                   : amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "animation '%s': out of memory", src->name);
+    uint32_t made = 0;
+    for (; made < n && r == AMX_OK; made++) {
+        amx_track_desc desc;
+        amx_track_get_desc(src->entries[made].track, &desc);
+        names[made] = src->entries[made].name;
+        r = amx_track_create(&desc, &alloc, &tracks[made], err);
+        if (r != AMX_OK)
+            break;
+    }
+    if (r == AMX_OK) {
+        amx_animation_desc d = {name ? name : src->name, names, tracks, n, src->has_min_end_time, src->min_end_time};
+        r = amx_animation_create(&d, &alloc, out, err);
+    }
+    if (r != AMX_OK)
+        for (uint32_t i = 0; i < made; i++)
+            amx_track_free(tracks[i]);
+    amx__free(&alloc, tracks, tracks_size);
+    amx__free(&alloc, (void *)names, names_size);
+    return r;
+}
+
 void amx_animation_free(amx_animation *anim)
 {
     if (!anim || anim->block_size == 0) /* 0: freed with the block it lives in */

@@ -50,6 +50,7 @@ static const option_info option_table[CLI_OPT_COUNT] = {
     [CLI_OPT_RATE] = {"rate", 0, true, false},
     [CLI_OPT_NO_REDUCTION] = {"no-reduction", 0, false, false},
     [CLI_OPT_IK] = {"ik", 0, true, true},
+    [CLI_OPT_ADDITIVE] = {"additive", 0, true, true},
 };
 
 /* ---- numbers ---- */
@@ -208,6 +209,16 @@ static int parse_ik(const char *command, const char *text, cli_opts *opts)
     return CLI_EXIT_OK;
 }
 
+/* --additive SLOT: a slot number 0..7 (checked against the --slot count later). */
+static int parse_additive_slot(const char *command, const char *text, cli_opts *opts)
+{
+    uint32_t slot = 0;
+    int status = parse_count(command, "additive", text, 0, AMX_MIXER_SLOT_COUNT - 1, &slot);
+    if (status == CLI_EXIT_OK)
+        opts->additive_slots |= 1u << slot;
+    return status;
+}
+
 /* ---- storing one option ---- */
 
 static int store_list_option(const char *command, cli_opt_id id, const char *value, cli_opts *o)
@@ -279,6 +290,7 @@ static int store_option(const char *command, cli_opt_id id, const char *value, c
     case CLI_OPT_REFERENCE_TIME: return parse_double(command, "reference-time", value, &o->reference_time);
     case CLI_OPT_AT: return parse_time_list(command, value, &o->times);
     case CLI_OPT_IK: return parse_ik(command, value, o);
+    case CLI_OPT_ADDITIVE: return parse_additive_slot(command, value, o);
     case CLI_OPT_CHANNEL:
     case CLI_OPT_SLOT:
     case CLI_OPT_TEMPLATE:

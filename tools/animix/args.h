@@ -49,6 +49,7 @@ typedef enum cli_opt_id {
     CLI_OPT_RATE,
     CLI_OPT_NO_REDUCTION,
     CLI_OPT_IK,
+    CLI_OPT_ADDITIVE,
     CLI_OPT_COUNT
 } cli_opt_id;
 
@@ -94,6 +95,7 @@ typedef struct cli_opts {
     char *target_text[CLI_MAX_MASKS];       /* owned copies behind targets[].name */
     cli_ik_spec ik[CLI_MAX_IK_OPTS];
     uint32_t ik_count;
+    uint32_t additive_slots; /* --additive SLOT: bit SLOT set */
     uint32_t frames, characters, threads, repeat;
     const char *reference, *reference_anim; /* animix additive: --reference FILE, --reference-anim NAME */
     double reference_time;                  /* --reference-time (seen[CLI_OPT_REFERENCE_TIME]) */

@@ -17,8 +17,10 @@ static const char usage[] =
     "Makes the additive animation of each animation of IN (or of --anim NAME): every track\n"
     "holds its difference from a reference pose, so that an additive mixer slot of weight w\n"
     "adds w times the motion (translation += w d, rotation *= slerp(1, dq, w), scale *=\n"
-    "lerp(1, ds, w) for channels named *.scale). Writes the new animations, named\n"
-    "<name>_additive, to OUT (.amx or .json). Bool and string tracks (markers) are copied.\n"
+    "lerp(1, ds, w) for channels named *.scale). Writes IN with the new animations,\n"
+    "named <name>_additive, added (its animations, templates and skeletons kept, so OUT\n"
+    "mixes at once: animix mix OUT --slot walk --slot bow_additive --additive 1) to OUT\n"
+    "(.amx or .json). Bool and string tracks (markers) are copied.\n"
     "\n"
     "  -o, --output OUT        the output file, ending in .amx or .json (required)\n"
     "  --anim NAME             only this animation of IN (default: all of them)\n"
@@ -91,23 +93,15 @@ static int make_all(const cli_opts *o, const char *in, const amx_asset *input, c
     return CLI_EXIT_OK;
 }
 
-/* Writes the animations (taken over) as an asset to out_path. */
-static int save(const char *out_path, bool to_json, amx_animation **anims, uint32_t *count)
+/* Writes input plus the new animations (still ours, freed by the caller) to out_path. */
+static int save(const char *out_path, bool to_json, const amx_asset *input, amx_animation *const *anims,
+                uint32_t count)
 {
-    amx_animation_set_desc sd = {anims, *count, NULL, 0};
-    amx_animation_set *set = NULL;
     amx_asset *asset = NULL;
     amx_error err = {0};
-    amx_result r = amx_animation_set_create(&sd, NULL, &set, &err);
+    amx_result r = amx_asset_add_animations(input, (const amx_animation *const *)anims, count, NULL, &asset, &err);
     if (r != AMX_OK)
-        return cli_library_error(out_path, "cannot build the animation set", r, &err);
-    *count = 0; /* owned by the set */
-    amx_asset_desc ad = {set, NULL, NULL, 0};
-    r = amx_asset_create(&ad, NULL, &asset, &err);
-    if (r != AMX_OK) {
-        amx_animation_set_free(set);
-        return cli_library_error(out_path, "cannot build the asset", r, &err);
-    }
+        return cli_library_error(out_path, "cannot add the animations", r, &err);
     amx_buffer buffer = {0};
     r = to_json ? amx_asset_save_json(asset, NULL, &buffer, &err) : amx_asset_save_binary(asset, NULL, &buffer, &err);
     amx_asset_free(asset);
@@ -172,7 +166,7 @@ int cmd_additive(int argc, char **argv)
     if (status == CLI_EXIT_OK)
         status = make_all(&opts, in, input, ref, made, &made_count);
     if (status == CLI_EXIT_OK)
-        status = save(opts.output, to_json, made, &made_count);
+        status = save(opts.output, to_json, input, made, made_count);
     for (uint32_t i = 0; i < made_count; i++)
         amx_animation_free(made[i]);
     free(made);

@@ -226,7 +226,7 @@ int cmd_bench(int argc, char **argv)
     static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_SLOT, CLI_OPT_TEMPLATE, CLI_OPT_MASK,
                                           CLI_OPT_MASK_INVERT, CLI_OPT_SYNC, CLI_OPT_WRAP, CLI_OPT_FRAMES,
                                           CLI_OPT_CHARACTERS, CLI_OPT_THREADS, CLI_OPT_REPEAT, CLI_OPT_SKELETON,
-                                          CLI_OPT_FORMAT};
+                                          CLI_OPT_FORMAT, CLI_OPT_ADDITIVE};
     static const char *const formats[] = {"text", "json"};
     const char *command = argv[0];
     cli_opts opts;

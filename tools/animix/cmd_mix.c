@@ -9,7 +9,8 @@
 static const char usage[] =
     "usage: animix mix FILE --slot ANIM[:WEIGHT[:OFFSET]] [--slot ...] (up to 8)\n"
     "                 [--template NAME@SLOT] [--mask BONE@SLOT] [--mask-invert BONE@SLOT]\n"
-    "                 [--sync] [--wrap repeat|clamp] [--at T1,... | --from T0 --to T1 --step DT]\n"
+    "                 [--additive SLOT] [--sync] [--wrap repeat|clamp]\n"
+    "                 [--at T1,... | --from T0 --to T1 --step DT]\n"
     "                 [--channel GLOB]... [--format csv|json] [-o OUT]\n"
     "\n"
     "Mixes animations with the channel mixer. Slot i plays its animation at local time\n"
@@ -20,6 +21,9 @@ static const char usage[] =
     "  --mask BONE@SLOT       slot SLOT drives only BONE's subtree (weight 1 there, 0 elsewhere)\n"
     "  --mask-invert BONE@SLOT  slot SLOT drives everything but BONE's subtree\n"
     "                         (several masks on one slot multiply)\n"
+    "  --additive SLOT        slot SLOT is additive: its animation holds deltas (made by\n"
+    "                         animix additive), added on top of the other slots' blend,\n"
+    "                         scaled by its weight; repeatable\n"
     "  --sync                 play every slot at one phase (a play list sync group)\n"
     "  --wrap repeat|clamp    local times outside an animation: repeat (default) or clamp\n"
     "  --at, --from, --to, --step  the times (default: 0 to the longest slot's length, 1/30 s)\n"
@@ -49,7 +53,7 @@ int cmd_mix(int argc, char **argv)
     static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_SLOT, CLI_OPT_TEMPLATE, CLI_OPT_MASK,
                                           CLI_OPT_MASK_INVERT, CLI_OPT_SYNC, CLI_OPT_WRAP, CLI_OPT_AT,
                                           CLI_OPT_FROM, CLI_OPT_TO, CLI_OPT_STEP, CLI_OPT_CHANNEL,
-                                          CLI_OPT_FORMAT, CLI_OPT_OUTPUT};
+                                          CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_ADDITIVE};
     const char *command = argv[0];
     cli_opts opts;
     int status = cli_parse_command(argc, argv, usage, accepted, sizeof accepted / sizeof accepted[0], &opts);

@@ -16,7 +16,7 @@
 static const char usage[] =
     "usage: animix render FILE (--anim NAME | --slot ANIM[:WEIGHT[:OFFSET]] ...) -o OUT.png\n"
     "                    [--frames N] [--from T0] [--to T1] [--skeleton NAME] [--up auto|y|z]\n"
-    "                    [--template NAME@SLOT] [--mask BONE@SLOT] [--mask-invert BONE@SLOT]\n"
+    "                    [--template NAME@SLOT] [--mask BONE@SLOT] [--mask-invert BONE@SLOT] [--additive SLOT]\n"
     "                    [--sync] [--wrap repeat|clamp] [--ik BONE@X,Y,Z[:WEIGHT]] ...\n"
     "\n"
     "Draws a contact sheet of the skeleton's poses at N evenly spaced times: a front\n"
@@ -25,7 +25,8 @@ static const char usage[] =
     "with --slot the mix is the one `animix mix` computes (times from 0).\n"
     "\n"
     "  --anim NAME         one animation (default: the file's first when no --slot)\n"
-    "  --slot, --template, --mask, --mask-invert, --sync, --wrap   as in animix mix\n"
+    "  --slot, --template, --mask, --mask-invert, --additive, --sync, --wrap\n"
+    "                      as in animix mix\n"
     "  --ik BONE@X,Y,Z[:W] two-bone IK after the mix: BONE's joint (a foot, a hand) is\n"
     "                      put on the model-space point X,Y,Z (file units and axes),\n"
     "                      its parent bends, its grandparent turns; W the IK weight\n"
@@ -275,7 +276,7 @@ int cmd_render(int argc, char **argv)
     static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_ANIM, CLI_OPT_SLOT, CLI_OPT_TEMPLATE, CLI_OPT_MASK,
                                           CLI_OPT_MASK_INVERT, CLI_OPT_SYNC, CLI_OPT_WRAP, CLI_OPT_FRAMES,
                                           CLI_OPT_FROM, CLI_OPT_TO, CLI_OPT_SKELETON, CLI_OPT_UP, CLI_OPT_OUTPUT,
-                                          CLI_OPT_IK};
+                                          CLI_OPT_IK, CLI_OPT_ADDITIVE};
     static const char *const ups[] = {"auto", "y", "z"};
     const char *command = argv[0];
     cli_opts opts;

@@ -173,6 +173,14 @@ int cli_mix_from_opts(const char *command, const char *path, const amx_asset *as
         status = apply_target(command, path, asset, opts, i, mix, masks);
     for (uint32_t s = 0; s < mix->slot_count; s++)
         mix->slots[s].mask = masks->slot[s];
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT && status == CLI_EXIT_OK; s++) {
+        if (!(opts->additive_slots & (1u << s)))
+            continue;
+        if (s >= mix->slot_count)
+            return cli_usage_error(command, "--additive %u: there is no slot %u (%u --slot given)", s, s,
+                                   mix->slot_count);
+        mix->slots[s].additive = true;
+    }
     mix->sync = opts->seen[CLI_OPT_SYNC];
     return status;
 }

@@ -1,6 +1,6 @@
 /* mixspec.h - from command-line options to a cli_mix on a loaded asset:
  * --slot ANIM[:WEIGHT[:OFFSET]], --template NAME@SLOT, --mask BONE@SLOT,
- * --mask-invert BONE@SLOT, --sync, --wrap, and --anim. */
+ * --mask-invert BONE@SLOT, --additive SLOT, --sync, --wrap, --ik and --anim. */
 #ifndef ANIMIX_MIXSPEC_H
 #define ANIMIX_MIXSPEC_H
 
@@ -22,7 +22,8 @@ int cli_anim_or_first(const char *path, const amx_animation_set *set, const char
 int cli_parse_wrap(const char *command, const char *text, amx_wrap_mode fallback, amx_wrap_mode *out);
 
 /* Fills mix from opts->slots (at least one needed unless allow_empty), the
- * targets, --sync and --wrap (default repeat). Masks are built on the
+ * targets, --additive (a slot number beyond the --slot options is a usage
+ * error), --sync and --wrap (default repeat). Masks are built on the
  * skeleton holding the bone; *masks owns them (cli_mix_masks_free).
  * CLI_EXIT_USAGE for option errors, CLI_EXIT_DATA for unknown names. */
 int cli_mix_from_opts(const char *command, const char *path, const amx_asset *asset, const cli_opts *opts,
