@@ -9,35 +9,6 @@
 #include "cli.h"
 #include "demo.h"
 
-/* A copy of src (tracks rebuilt from their key data) named `name`. */
-static amx_result copy_animation(const amx_animation *src, const char *name, amx_animation **out, amx_error *err)
-{
-    uint32_t n = amx_animation_track_count(src);
-    amx_track **tracks = calloc(n ? n : 1, sizeof *tracks);
-    const char **names = calloc(n ? n : 1, sizeof *names);
-    amx_result r = tracks && names ? AMX_OK : AMX_ERR_OUT_OF_MEMORY;
-    for (uint32_t i = 0; i < n && r == AMX_OK; i++) {
-        amx_track_desc desc;
-        amx_track_get_desc(amx_animation_track(src, i), &desc);
-        names[i] = amx_animation_track_name(src, i);
-        r = amx_track_create(&desc, NULL, &tracks[i], err);
-    }
-    amx_animation_desc desc = {0};
-    desc.name = name;
-    desc.track_names = names;
-    desc.tracks = tracks;
-    desc.track_count = n;
-    desc.has_min_end_time = amx_animation_min_end_time(src, &desc.min_end_time);
-    if (r == AMX_OK)
-        r = amx_animation_create(&desc, NULL, out, err);
-    if (r != AMX_OK && tracks)
-        for (uint32_t i = 0; i < n; i++)
-            amx_track_free(tracks[i]);
-    free(tracks);
-    free(names);
-    return r;
-}
-
 /* The set of the panel: [0] a copy of A, [1] the additive animation of the layer. */
 static amx_result build_layer_set(demo_scene *s, amx_error *err)
 {
@@ -47,7 +18,7 @@ static amx_result build_layer_set(demo_scene *s, amx_error *err)
     amx_additive_desc desc = {0};
     desc.source = layer;
     desc.name = "layer_additive";
-    amx_result r = copy_animation(amx_animation_set_animation(set, s->a), "base", &anims[0], err);
+    amx_result r = amx_animation_copy(amx_animation_set_animation(set, s->a), "base", NULL, &anims[0], err);
     if (r == AMX_OK)
         r = amx_additive_animation(&desc, NULL, &anims[1], err);
     if (r == AMX_OK) {
