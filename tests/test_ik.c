@@ -900,6 +900,10 @@ TEST(chain_validation)
     CHECK_RESULT(amx_ik_chain_run(&j), AMX_ERR_INVALID_ARGUMENT);
     j = good, j.bones = long_chain, j.bone_count = AMX_IK_CHAIN_MAX_BONES + 1;
     CHECK_RESULT(amx_ik_chain_run(&j), AMX_ERR_LIMIT);
+    /* a huge count with a short limits array: refused before the limits are read (ASan checks) */
+    amx_ik_joint_limit few[1] = {{AMX_IK_LIMIT_CONE, {0.0f, 0.0f, 0.0f}, 0.0f, 1.0f}};
+    j = good, j.bones = long_chain, j.bone_count = UINT32_MAX, j.limits = few;
+    CHECK_RESULT(amx_ik_chain_validate(&j), AMX_ERR_LIMIT);
     j = good, j.bones = bad_index, j.bone_count = 2;
     CHECK_RESULT(amx_ik_chain_run(&j), AMX_ERR_INDEX_RANGE);
     j = good, j.bones = bad_order, j.bone_count = 3;

@@ -228,8 +228,9 @@ typedef struct amx_ik_chain_job {
 } amx_ik_chain_job;
 
 /* Errors, in this order: AMX_ERR_INVALID_ARGUMENT (NULL job, instance or
- * bones; bone_count < 2; an unknown limit type), AMX_ERR_LIMIT (bone_count >
- * AMX_IK_CHAIN_MAX_BONES), AMX_ERR_INDEX_RANGE (a bone index), AMX_ERR_PARENT_ORDER
+ * bones; bone_count < 2), AMX_ERR_LIMIT (bone_count > AMX_IK_CHAIN_MAX_BONES;
+ * checked before the limits array is read), AMX_ERR_INVALID_ARGUMENT (an
+ * unknown limit type), AMX_ERR_INDEX_RANGE (a bone index), AMX_ERR_PARENT_ORDER
  * (a bone not strictly below the previous one), AMX_ERR_UNSUPPORTED (a rotating
  * joint in Euler mode), AMX_ERR_NON_FINITE (target, effector_offset, tolerance,
  * weight or a limit's numbers), AMX_ERR_VALUE_RANGE (negative tolerance, a cone

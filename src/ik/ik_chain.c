@@ -76,11 +76,11 @@ amx_result amx_ik_chain_validate(const amx_ik_chain_job *job)
 {
     if (!job || !job->instance || !job->bones || job->bone_count < 2)
         return AMX_ERR_INVALID_ARGUMENT;
+    if (job->bone_count > AMX_IK_CHAIN_MAX_BONES) /* before reading limits[bone_count - 2] */
+        return AMX_ERR_LIMIT;
     amx_result limits = check_limits(job);
     if (limits == AMX_ERR_INVALID_ARGUMENT)
         return limits;
-    if (job->bone_count > AMX_IK_CHAIN_MAX_BONES)
-        return AMX_ERR_LIMIT;
     amx_result r = check_chain_bones(job);
     return r == AMX_OK ? check_chain_numbers(job, limits) : r;
 }
