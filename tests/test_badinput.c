@@ -1083,7 +1083,7 @@ IK_CHAIN_CASE(chain_hinge_min_above_max, true, (limits[1].min_angle = 0.5f, limi
 IK_CHAIN_CASE(chain_hinge_below_minus_pi, true, limits[1].min_angle = -3.2f)
 IK_CHAIN_CASE(chain_weight_above_one, false, job.weight = 1.5f)
 IK_CHAIN_CASE(chain_negative_weight, false, job.weight = -1.0f)
-IK_CHAIN_CASE(chain_order_limit_type_first, true,
+IK_CHAIN_CASE(chain_order_count_first, true, /* the count is checked before the limits are read */
               (limits[0].max_angle = NAN, limits[2].type = AMX_IK_LIMIT_TYPE_COUNT, job.bone_count = 40))
 IK_CHAIN_CASE(chain_order_finite_before_range, true, (limits[0].max_angle = 9.0f, limits[1].min_angle = NAN))
 
@@ -2202,7 +2202,7 @@ static const bad_case catalogue[] = {
     E("ik chain", "hinge min_angle -3.2 (below -pi)", VALUE_RANGE, chain_hinge_below_minus_pi),
     E("ik chain", "weight 1.5", INVALID_WEIGHT, chain_weight_above_one),
     E("ik chain", "weight -1", INVALID_WEIGHT, chain_negative_weight),
-    E("ik chain", "order: unknown limit type, NaN cone and 40 bones", INVALID_ARGUMENT, chain_order_limit_type_first),
+    E("ik chain", "order: 40 bones with an unknown limit type and a NaN cone", LIMIT, chain_order_count_first),
     E("ik chain", "order: cone angle 9 and NaN hinge angle", NON_FINITE, chain_order_finite_before_range),
     {"retarget", "baseline of the cases below: a skeleton onto itself (valid)", AMX_OK, rt_valid},
     E("retarget", "NULL desc", INVALID_ARGUMENT, rt_null_desc),
