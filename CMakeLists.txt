@@ -1,5 +1,14 @@
 cmake_minimum_required(VERSION 3.16)
-project(animix VERSION 0.1.0 LANGUAGES C CXX)
+# AMX_CORE_ONLY: only the core library (animix, animix_shared), the examples and
+# the tests that need nothing else: no animix_io (cJSON, Assimp), tool, fuzz
+# targets, benchmarks, header check or C++ compiler. For cross builds, e.g.
+# the emulated AArch64 (NEON) run of scripts/ci-neon.sh.
+option(AMX_CORE_ONLY "Build only the core library, the examples and the core tests" OFF)
+if(AMX_CORE_ONLY)
+  project(animix VERSION 0.1.0 LANGUAGES C)
+else()
+  project(animix VERSION 0.1.0 LANGUAGES C CXX)
+endif()
 
 # ---- options ------------------------------------------------------------------
 option(AMX_WERROR "Treat warnings as errors" OFF)
@@ -74,6 +83,9 @@ add_library(animix::animix ALIAS animix)
 add_library(animix::animix_shared ALIAS animix_shared)
 
 # ---- animix_io: importers and the JSON format (cJSON; Assimp when found) -----
+set(AMX_INSTALL_TARGETS animix animix_shared)
+if(NOT AMX_CORE_ONLY)
+list(APPEND AMX_INSTALL_TARGETS animix_io)
 find_package(cJSON REQUIRED)
 # src/io/assimp/*.c is always compiled; it calls Assimp only when AMX_HAVE_ASSIMP.
 file(GLOB AMX_ASSIMP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/assimp/*.c)
@@ -99,10 +111,11 @@ else()
   message(STATUS "animix: Assimp importer disabled (install libassimp-dev)")
   target_compile_definitions(animix_io PRIVATE AMX_HAVE_ASSIMP=0)
 endif()
+endif() # NOT AMX_CORE_ONLY
 
 # ---- install, CMake package, pkg-config ---------------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS animix animix_shared animix_io EXPORT animixTargets
+install(TARGETS ${AMX_INSTALL_TARGETS} EXPORT animixTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -125,7 +138,12 @@ if(AMX_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
   add_subdirectory(examples)
-  add_subdirectory(fuzz)
+  if(NOT AMX_CORE_ONLY)
+    add_subdirectory(fuzz)
+  endif()
+endif()
+if(AMX_CORE_ONLY)
+  return()
 endif()
 
 # ---- the animix command-line tool ------------------------------------------------

@@ -6,10 +6,24 @@ target_compile_definitions(amx_harness PRIVATE AMX_SOURCE_DIR="${PROJECT_SOURCE_
 target_compile_options(amx_harness PRIVATE ${AMX_C_WARNINGS})
 
 file(GLOB AMX_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+# AMX_CORE_ONLY: the tests calling nothing of animix_io (no glTF, BVH, Assimp or
+# JSON function in their source).
+set(AMX_TEST_IO_LIBRARY animix_io)
+if(AMX_CORE_ONLY)
+  set(AMX_TEST_IO_LIBRARY "")
+  set(core_sources "")
+  foreach(src IN LISTS AMX_TEST_SOURCES)
+    file(STRINGS ${src} io_calls REGEX "amx_(gltf|bvh|assimp)_|amx_asset_(load|save)_json|amx__(json|gltf)_")
+    if(NOT io_calls)
+      list(APPEND core_sources ${src})
+    endif()
+  endforeach()
+  set(AMX_TEST_SOURCES ${core_sources})
+endif()
 foreach(src IN LISTS AMX_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE amx_harness animix_io animix m)
+  target_link_libraries(${name} PRIVATE amx_harness ${AMX_TEST_IO_LIBRARY} animix m)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src
     ${PROJECT_SOURCE_DIR}/src/base)
   target_compile_options(${name} PRIVATE ${AMX_C_WARNINGS})
@@ -17,6 +31,10 @@ foreach(src IN LISTS AMX_TEST_SOURCES)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 300)
 endforeach()
+
+if(AMX_CORE_ONLY)
+  return()
+endif()
 
 # Each public header compiles alone, as C11 and as C++11.
 set(AMX_HEADER_CHECK_SOURCES "")

@@ -10,6 +10,11 @@
 #include "animix/pose.h"
 #include "animix/pose_character.h"
 #include "harness.h"
+#include "pose/pose_internal.h" /* AMX__POSE_SIMD, AMX__POSE_SIMD_NAME: the SIMD path under test */
+
+/* Which SIMD path amx_pose_sample / _blend / _to_model take on this build
+ * (SSE2 on x86, NEON on AArch64; else the scalar reference: nothing to compare). */
+static const char *simd_path(void) { return AMX__POSE_SIMD_NAME; }
 
 /* Stated bound of amx_pose_slerp (pose.h): arc angle on the unit 4-sphere
  * between the result and amx_quat_slerp (the rotation angle error is twice it). */
@@ -248,6 +253,8 @@ TEST(simd_matches_scalar)
         amx_pose_to_model_scalar(s, a, mb);
         differ += memcmp(ma, mb, sizeof ma) != 0;
     }
+    printf("simd_matches_scalar: %s == scalar (amx_pose_sample, amx_pose_to_model) at 2000 times: %d differ\n",
+           simd_path(), differ);
     CHECK_EQ_INT(differ, 0);
     CHECK(worst <= SLERP_BOUND);
     amx_pose_free(a);
@@ -319,6 +326,8 @@ TEST(blend_and_model_match_mixer)
     }
     printf("pose blend + model vs mixer + instance: max matrix element difference %.3g\n", worst);
     CHECK(worst <= 2e-5);
+    printf("blend_and_model_match_mixer: %s == scalar (amx_pose_blend) over 200 frames: %d differ\n", simd_path(),
+           differ);
     CHECK_EQ_INT(differ, 0); /* SSE2 blend == scalar blend */
     /* No layer with weight: the rest pose. */
     amx_pose_layer none = {poses[0], 0.0f, NULL};
@@ -549,6 +558,7 @@ TEST(merged_timelines_match_track_eval)
     printf("merged timelines (from %u) vs amx_track_eval: vectors max %.2f FLT_EPSILON x |track| (%d of %d vectors "
            "not bit-identical), rotations max arc %.3g rad\n",
            (unsigned)amx_pose_clip_timeline_count(separate), ulps, between_differ, 9000 * REDUCED_BONES * 2, arc);
+    printf("merged timelines: %s == scalar (amx_pose_sample) at 9000 times: %d differ\n", simd_path(), simd_differ);
     CHECK_EQ_INT(simd_differ, 0);
     CHECK(ulps <= 8.0);
     CHECK(arc <= SLERP_BOUND);
@@ -674,10 +684,236 @@ TEST(model_simd_matches_scalar_large)
             }
         }
     }
+    printf("model_simd_matches_scalar_large: %s == scalar (amx_pose_to_model, 103 bones) in 200 rounds: %d differ\n",
+           simd_path(), differ);
     CHECK_EQ_INT(differ, 0);
     CHECK(worst <= 1e-5);
     amx_pose_free(pose);
     amx_skeleton_free(s);
+}
+
+/* ---- SIMD (SSE2 / NEON) == scalar on edge values, every bone count 1..13
+ * (full 4-lane blocks and every remainder) ---- */
+
+enum { EDGE_MAX_BONES = 13 };
+
+/* A float from a small set of edge values (zeros of both signs, a subnormal,
+ * tiny, large) or random in [lo, hi]. */
+static float edge_float(uint64_t *rng, float lo, float hi)
+{
+    static const float edges[6] = {0.0f, -0.0f, 1e-40f, 1e-20f, 1.0f, 1e3f};
+    uint32_t r = amx_test_rand_u32(rng) % 16;
+    return r < 6 ? edges[r] : amx_test_rand_float(rng, lo, hi);
+}
+
+/* A rotation: random unit, scaled (non-unit), zero, huge (|q|^2 overflows
+ * float), tiny (|q|^2 subnormal or zero) or one component only. */
+static amx_quat edge_quat(uint64_t *rng)
+{
+    amx_quat q = random_unit(rng);
+    float k;
+    switch (amx_test_rand_u32(rng) % 8) {
+    case 0:
+        return amx_quat_make(0.0f, 0.0f, 0.0f, 0.0f);
+    case 1:
+        k = 1e19f;
+        break;
+    case 2:
+        k = 1e-20f;
+        break;
+    case 3:
+        k = 1e-23f;
+        break;
+    case 4:
+        return amx_quat_make(0.0f, -1.0f, 0.0f, 0.0f);
+    default:
+        k = amx_test_rand_float(rng, 0.5f, 2.0f);
+        break;
+    }
+    return amx_quat_make(q.x * k, q.y * k, q.z * k, q.w * k);
+}
+
+static bool same_pose(const amx_pose *a, const amx_pose *b)
+{
+    size_t n = a->bone_count;
+    return memcmp(a->translations, b->translations, n * sizeof(amx_vec3)) == 0 &&
+           memcmp(a->rotations, b->rotations, n * sizeof(amx_quat)) == 0 &&
+           memcmp(a->scales, b->scales, n * sizeof(amx_vec3)) == 0;
+}
+
+/* Blend: 3 layers with edge bone weights (0, -0, NaN, subnormal, large; NaN
+ * and -0 must count as 0 as in the scalar code), edge rotations (zero and
+ * overflowing sums take the per-lane redo path), bones no layer weights. */
+TEST(simd_blend_edge_cases_match_scalar)
+{
+    uint64_t rng = amx_test_seed();
+    int differ = 0, cases = 0;
+    for (uint32_t n = 1; n <= EDGE_MAX_BONES; n++) {
+        amx_pose *layer_pose[3], *rest = NULL, *out = NULL, *out_scalar = NULL;
+        float bone_w[3][EDGE_MAX_BONES];
+        for (int l = 0; l < 3; l++)
+            CHECK_RESULT(amx_pose_create(n, NULL, NULL, &layer_pose[l]), AMX_OK);
+        CHECK_RESULT(amx_pose_create(n, NULL, NULL, &rest), AMX_OK);
+        CHECK_RESULT(amx_pose_create(n, NULL, NULL, &out), AMX_OK);
+        CHECK_RESULT(amx_pose_create(n, NULL, NULL, &out_scalar), AMX_OK);
+        for (uint32_t b = 0; b < n; b++)
+            rest->rotations[b] = random_unit(&rng), rest->translations[b] = amx_vec3_make(1.0f, 2.0f, 3.0f);
+        for (int round = 0; round < 60; round++) {
+            for (int l = 0; l < 3; l++)
+                for (uint32_t b = 0; b < n; b++) {
+                    amx_pose *p = layer_pose[l];
+                    p->translations[b] = amx_vec3_make(edge_float(&rng, -5, 5), edge_float(&rng, -5, 5),
+                                                       edge_float(&rng, -5, 5));
+                    p->scales[b] = amx_vec3_make(edge_float(&rng, 0, 2), edge_float(&rng, -2, 2), 1.0f);
+                    p->rotations[b] = edge_quat(&rng);
+                    uint32_t r = amx_test_rand_u32(&rng) % 10;
+                    bone_w[l][b] = r == 0 ? NAN : r == 1 ? -0.0f : edge_float(&rng, 0, 1);
+                }
+            /* the second layer sometimes without bone weights, the third sometimes with a zero layer weight */
+            const float layer_w[3] = {round % 5 == 0 ? 1e-30f : 0.6f, 0.3f, round % 4 == 0 ? 0.0f : 0.25f};
+            amx_pose_layer layers[3];
+            for (int l = 0; l < 3; l++)
+                layers[l] = (amx_pose_layer){layer_pose[l], layer_w[l], l == 1 && round % 3 == 0 ? NULL : bone_w[l]};
+            amx_pose_blend(layers, 3, rest, out);
+            amx_pose_blend_scalar(layers, 3, rest, out_scalar);
+            differ += !same_pose(out, out_scalar);
+            cases++;
+        }
+        for (int l = 0; l < 3; l++)
+            amx_pose_free(layer_pose[l]);
+        amx_pose_free(rest);
+        amx_pose_free(out);
+        amx_pose_free(out_scalar);
+    }
+    printf("simd_blend_edge_cases: %s == scalar (amx_pose_blend, 1..%d bones) in %d blends: %d differ\n",
+           simd_path(), EDGE_MAX_BONES, cases, differ);
+    CHECK_EQ_INT(differ, 0);
+}
+
+/* Model matrices: random trees (roots, chains, branches, pivots, bones
+ * without scale inheritance) with edge rotations (zero, overflowing and
+ * subnormal |q|^2) and scales (zeros, subnormal, negative). */
+TEST(simd_model_edge_cases_match_scalar)
+{
+    uint64_t rng = amx_test_seed();
+    int differ = 0, cases = 0;
+    for (uint32_t n = 1; n <= EDGE_MAX_BONES; n++) {
+        amx_bone_desc bones[EDGE_MAX_BONES];
+        char names[EDGE_MAX_BONES][8];
+        memset(bones, 0, sizeof bones);
+        for (uint32_t b = 0; b < n; b++) {
+            snprintf(names[b], sizeof names[b], "e%u", (unsigned)b);
+            bones[b].name = names[b];
+            uint32_t r = amx_test_rand_u32(&rng) % 8;
+            bones[b].parent = b == 0 || r == 0 ? -1 : r < 5 ? (int32_t)b - 1 : (int32_t)(amx_test_rand_u32(&rng) % b);
+            bones[b].rot = amx_quat_identity();
+            bones[b].scale = amx_vec3_make(1.0f, 1.0f, 1.0f);
+            if (amx_test_rand_u32(&rng) % 5 == 0)
+                bones[b].pivot = amx_vec3_make(amx_test_rand_float(&rng, -1, 1), 0.0f, -0.0f);
+            bones[b].no_inherit_scale = amx_test_rand_u32(&rng) % 6 == 0;
+        }
+        amx_skeleton *s = NULL;
+        amx_pose *pose = NULL;
+        CHECK_RESULT(amx_skeleton_create(bones, n, NULL, &s, NULL), AMX_OK);
+        CHECK_RESULT(amx_pose_create(n, s, NULL, &pose), AMX_OK);
+        amx_mat34 simd[EDGE_MAX_BONES], scalar[EDGE_MAX_BONES];
+        for (int round = 0; round < 60; round++) {
+            for (uint32_t b = 0; b < n; b++) {
+                pose->rotations[b] = edge_quat(&rng);
+                pose->scales[b] = amx_vec3_make(edge_float(&rng, -2, 2), edge_float(&rng, 0.5f, 2), -1.5f);
+                pose->translations[b] = amx_vec3_make(edge_float(&rng, -3, 3), 0.5f, edge_float(&rng, -3, 3));
+            }
+            memset(simd, 0xff, sizeof simd);
+            memset(scalar, 0xff, sizeof scalar);
+            amx_pose_to_model(s, pose, simd);
+            amx_pose_to_model_scalar(s, pose, scalar);
+            differ += memcmp(simd, scalar, n * sizeof(amx_mat34)) != 0;
+            cases++;
+        }
+        amx_pose_free(pose);
+        amx_skeleton_free(s);
+    }
+    printf("simd_model_edge_cases: %s == scalar (amx_pose_to_model, 1..%d bones) in %d poses: %d differ\n",
+           simd_path(), EDGE_MAX_BONES, cases, differ);
+    CHECK_EQ_INT(differ, 0);
+}
+
+/* Sampling: every bone's rotation a LINEAR track whose keys turn by up to 90
+ * degrees (lanes on both sides of the nlerp threshold, redone exactly) with
+ * sign flips; even and odd bones on different key times, so merged clips
+ * sample one dense timeline and separate ones two sparse ones (the 4-entry
+ * buffer path). */
+TEST(simd_sample_edge_cases_match_scalar)
+{
+    uint64_t rng = amx_test_seed();
+    int differ = 0, cases = 0;
+    for (uint32_t n = 1; n <= EDGE_MAX_BONES; n++) {
+        amx_bone_desc bones[EDGE_MAX_BONES];
+        char bone_names[EDGE_MAX_BONES][8], names[EDGE_MAX_BONES][16];
+        const char *ptrs[EDGE_MAX_BONES];
+        amx_track *tracks[EDGE_MAX_BONES];
+        memset(bones, 0, sizeof bones);
+        for (uint32_t b = 0; b < n; b++) {
+            snprintf(bone_names[b], sizeof bone_names[b], "e%u", (unsigned)b);
+            bones[b].name = bone_names[b];
+            bones[b].parent = (int32_t)b - 1;
+            bones[b].rot = amx_quat_identity();
+            bones[b].scale = amx_vec3_make(1.0f, 1.0f, 1.0f);
+            enum { EDGE_KEYS = 24 };
+            float times[EDGE_KEYS];
+            amx_quat q[EDGE_KEYS];
+            q[0] = random_unit(&rng);
+            for (uint32_t k = 0; k < EDGE_KEYS; k++) {
+                times[k] = (float)k * (b % 2 ? 0.13f : 0.1f);
+                if (k > 0) {
+                    float u = amx_test_rand_float(&rng, 0, 1);
+                    q[k] = rotated_from(q[k - 1], u * u * 1.5707963f, &rng);
+                }
+                if (amx_test_rand_u32(&rng) % 3 == 0)
+                    q[k] = amx_quat_make(-q[k].x, -q[k].y, -q[k].z, -q[k].w);
+            }
+            amx_track_desc d;
+            memset(&d, 0, sizeof d);
+            d.kind = AMX_TRACK_KIND_LINEAR;
+            d.type = AMX_TYPE_QUAT;
+            d.key_count = EDGE_KEYS;
+            d.times = times;
+            d.values.q = q;
+            tracks[b] = NULL;
+            CHECK_RESULT(amx_track_create(&d, NULL, &tracks[b], NULL), AMX_OK);
+            snprintf(names[b], sizeof names[b], "e%u.rotquat", (unsigned)b);
+            ptrs[b] = names[b];
+        }
+        amx_animation_desc ad = {"edge", ptrs, tracks, n, false, 0.0f};
+        amx_animation *anim = NULL;
+        amx_skeleton *s = NULL;
+        CHECK_RESULT(amx_animation_create(&ad, NULL, &anim, NULL), AMX_OK);
+        CHECK_RESULT(amx_skeleton_create(bones, n, NULL, &s, NULL), AMX_OK);
+        amx_pose *fast = NULL, *scalar = NULL;
+        CHECK_RESULT(amx_pose_create(n, s, NULL, &fast), AMX_OK);
+        CHECK_RESULT(amx_pose_create(n, s, NULL, &scalar), AMX_OK);
+        for (int separate = 0; separate < 2; separate++) {
+            amx_pose_clip_options o = {NULL, separate ? AMX_POSE_CLIP_SEPARATE_TIMELINES : 0u, 0};
+            amx_pose_clip *clip = NULL;
+            CHECK_RESULT(amx_pose_clip_create_with_options(s, anim, &o, NULL, &clip, NULL), AMX_OK);
+            for (int i = 0; i < 300; i++) {
+                float t = i < 100 ? (float)i * 0.031f : amx_test_rand_float(&rng, -0.2f, 3.2f);
+                amx_pose_sample(clip, t, NULL, fast);
+                amx_pose_sample_scalar(clip, t, NULL, scalar);
+                differ += !same_pose(fast, scalar);
+                cases++;
+            }
+            amx_pose_clip_free(clip);
+        }
+        amx_pose_free(fast);
+        amx_pose_free(scalar);
+        amx_animation_free(anim);
+        amx_skeleton_free(s);
+    }
+    printf("simd_sample_edge_cases: %s == scalar (amx_pose_sample, 1..%d bones, merged and separate timelines) at "
+           "%d times: %d differ\n",
+           simd_path(), EDGE_MAX_BONES, cases, differ);
+    CHECK_EQ_INT(differ, 0);
 }
 
 
@@ -972,4 +1208,6 @@ TEST_MAIN(TEST_ENTRY(slerp_within_bound), TEST_ENTRY(sample_matches_track_eval),
           TEST_ENTRY(blend_and_model_match_mixer), TEST_ENTRY(errors_and_allocation_failures),
           TEST_ENTRY(merged_timelines_match_track_eval), TEST_ENTRY(merge_growth_cap_and_options),
           TEST_ENTRY(model_simd_matches_scalar_large), TEST_ENTRY(quat_blend_error_table),
-          TEST_ENTRY(character_matches_pipeline_and_ranges), TEST_ENTRY(range_split_covers_evenly))
+          TEST_ENTRY(character_matches_pipeline_and_ranges), TEST_ENTRY(range_split_covers_evenly),
+          TEST_ENTRY(simd_blend_edge_cases_match_scalar), TEST_ENTRY(simd_model_edge_cases_match_scalar),
+          TEST_ENTRY(simd_sample_edge_cases_match_scalar))

@@ -16,6 +16,10 @@
  *   amx_pose        bone_count translations, rotations, scales (contiguous).
  *   amx_pose_blend  layers with a weight and optional per-bone weights.
  *   amx_pose_to_model  3x4 model matrices, parents first.
+ * SIMD: SSE2 on x86, NEON (Advanced SIMD) on AArch64, in the quaternion
+ * interpolation, the blend and the matrices; the *_scalar functions are the
+ * portable reference, bit-identical on both (tests/test_pose.c; NEON tested
+ * under qemu-aarch64 by scripts/ci-neon.sh).
  *
  * Semantics, compared with the generic path (mixer.h, skeleton.h):
  * - sampling equals amx_track_eval on each track, except that LINEAR rotation
@@ -135,8 +139,8 @@ size_t amx_pose_clip_size(const amx_pose_clip *clip);
  * pose (bone_count equal to the clip's). cursors: amx_pose_clip_cursor_count
  * entries, or NULL (binary search every time). */
 void amx_pose_sample(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose);
-/* Same computed with the portable scalar code only (the reference of the SSE2
- * path: bit-identical results, tested). */
+/* Same computed with the portable scalar code only (the reference of the SSE2 /
+ * NEON path: bit-identical results, tested). */
 void amx_pose_sample_scalar(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose);
 /* Same with amx_track_eval on every track (the exact reference). */
 void amx_pose_sample_reference(const amx_pose_clip *clip, float time, amx_pose *pose);
@@ -151,15 +155,15 @@ typedef struct amx_pose_layer {
 
 /* out = blend of layers[count] (semantics above; rest for bones no layer
  * contributes to). Every pose has out's bone count; out may not be a layer.
- * Rotations are accumulated 4 bones at a time with SSE2 on x86-64. */
+ * Rotations are accumulated 4 bones at a time with SSE2 on x86, NEON on AArch64. */
 void amx_pose_blend(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out);
 /* Same computed with the portable scalar code only (bit-identical, tested). */
 void amx_pose_blend_scalar(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out);
 
 /* model[bone_count] = skeleton-space 3x4 matrices of the pose (the matrix
- * products with SSE2 on x86-64). */
+ * products with SSE2 on x86, NEON on AArch64). */
 void amx_pose_to_model(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model);
-/* Same computed with the portable scalar code only (the reference of the SSE2 path). */
+/* Same computed with the portable scalar code only (the reference of the SIMD path). */
 void amx_pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model);
 
 /* Shortest-arc interpolation of unit quaternions used by amx_pose_sample: a

@@ -121,7 +121,7 @@ static inline float layer_bone_weight(float weight, const float *bone_weights, u
 }
 
 /* Rotation sums of bone i: acc += (dot(acc, q) < 0 ? -b : b) q, dot summed
- * x, y, z, w in that order (the SSE2 lanes do exactly the same). */
+ * x, y, z, w in that order (the SSE2 / NEON lanes do exactly the same). */
 static inline void accumulate_rotation(const blend_work *bw, uint32_t i, amx_quat q, float b)
 {
     float d = bw->x[i] * q.x + bw->y[i] * q.y + bw->z[i] * q.z + bw->w[i] * q.w;
@@ -147,48 +147,48 @@ static void accumulate_scalar(const amx_pose *src, float weight, const float *bo
     }
 }
 
-#if AMX__POSE_SSE2
+#if AMX__POSE_SIMD
 /* Bones i..i+3: the 4 quaternions transposed to SoA, then accumulate_rotation per lane. */
-static inline void accumulate_rotations4_sse2(const blend_work *bw, uint32_t i, const amx_quat *q, __m128 b)
+static inline void accumulate_rotations4_simd(const blend_work *bw, uint32_t i, const amx_quat *q, amx__v4 b)
 {
-    __m128 qx = _mm_loadu_ps(&q[0].x), qy = _mm_loadu_ps(&q[1].x), qz = _mm_loadu_ps(&q[2].x),
-           qw = _mm_loadu_ps(&q[3].x);
-    _MM_TRANSPOSE4_PS(qx, qy, qz, qw);
-    __m128 ax = _mm_load_ps(bw->x + i), ay = _mm_load_ps(bw->y + i), az = _mm_load_ps(bw->z + i),
-           aw = _mm_load_ps(bw->w + i);
-    __m128 d = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, qx), _mm_mul_ps(ay, qy)), _mm_mul_ps(az, qz)),
-                          _mm_mul_ps(aw, qw));
-    __m128 flip = _mm_and_ps(_mm_cmplt_ps(d, _mm_setzero_ps()), _mm_set1_ps(-0.0f));
-    __m128 bq = _mm_xor_ps(b, flip);
-    _mm_store_ps(bw->x + i, _mm_add_ps(ax, _mm_mul_ps(bq, qx)));
-    _mm_store_ps(bw->y + i, _mm_add_ps(ay, _mm_mul_ps(bq, qy)));
-    _mm_store_ps(bw->z + i, _mm_add_ps(az, _mm_mul_ps(bq, qz)));
-    _mm_store_ps(bw->w + i, _mm_add_ps(aw, _mm_mul_ps(bq, qw)));
+    amx__v4 qx, qy, qz, qw;
+    amx__v4_load_quat4(q, &qx, &qy, &qz, &qw);
+    amx__v4 ax = amx__v4_load(bw->x + i), ay = amx__v4_load(bw->y + i), az = amx__v4_load(bw->z + i),
+            aw = amx__v4_load(bw->w + i);
+    amx__v4 d = amx__v4_add(amx__v4_add(amx__v4_add(amx__v4_mul(ax, qx), amx__v4_mul(ay, qy)), amx__v4_mul(az, qz)),
+                            amx__v4_mul(aw, qw));
+    amx__v4 flip = amx__v4_and(amx__v4_lt(d, amx__v4_zero()), amx__v4_set1(-0.0f));
+    amx__v4 bq = amx__v4_xor(b, flip);
+    amx__v4_store(bw->x + i, amx__v4_add(ax, amx__v4_mul(bq, qx)));
+    amx__v4_store(bw->y + i, amx__v4_add(ay, amx__v4_mul(bq, qy)));
+    amx__v4_store(bw->z + i, amx__v4_add(az, amx__v4_mul(bq, qz)));
+    amx__v4_store(bw->w + i, amx__v4_add(aw, amx__v4_mul(bq, qw)));
 }
 
 /* accumulate_scalar for bones [0, n4), n4 a multiple of 4, 4 bones at a time
  * in one pass: b = max(weight * bone weight, 0) (layer_bone_weight's value:
- * maxps gives 0 for NaN and -0), the vector sums with the 4 weights spread as
- * b0 b0 b0 b1 | b1 b1 b2 b2 | b2 b3 b3 b3 over 12 floats, the rotation sums. */
-static void accumulate4_sse2(const amx_pose *src, float weight, const float *bone_weights, amx_pose *out,
+ * amx__v4_max, maxps's semantics, gives 0 for NaN and -0), the vector sums
+ * with the 4 weights spread as b0 b0 b0 b1 | b1 b1 b2 b2 | b2 b3 b3 b3 over
+ * 12 floats, the rotation sums. */
+static void accumulate4_simd(const amx_pose *src, float weight, const float *bone_weights, amx_pose *out,
                              const blend_work *bw, uint32_t n4)
 {
     const float *tin = &src->translations[0].x, *sin_ = &src->scales[0].x;
     float *tout = &out->translations[0].x, *sout = &out->scales[0].x;
-    __m128 w = _mm_set1_ps(weight), zero = _mm_setzero_ps(), lone = _mm_max_ps(w, zero);
+    amx__v4 w = amx__v4_set1(weight), zero = amx__v4_zero(), lone = amx__v4_max(w, zero);
     for (uint32_t i = 0; i < n4; i += 4) {
-        __m128 b = bone_weights ? _mm_max_ps(_mm_mul_ps(w, _mm_loadu_ps(bone_weights + i)), zero) : lone;
-        _mm_store_ps(bw->sum + i, _mm_add_ps(_mm_load_ps(bw->sum + i), b));
-        __m128 spread[3] = {_mm_shuffle_ps(b, b, _MM_SHUFFLE(1, 0, 0, 0)),
-                            _mm_shuffle_ps(b, b, _MM_SHUFFLE(2, 2, 1, 1)),
-                            _mm_shuffle_ps(b, b, _MM_SHUFFLE(3, 3, 3, 2))};
+        amx__v4 b = bone_weights ? amx__v4_max(amx__v4_mul(w, amx__v4_loadu(bone_weights + i)), zero) : lone;
+        amx__v4_store(bw->sum + i, amx__v4_add(amx__v4_load(bw->sum + i), b));
+        amx__v4 spread[3];
+        amx__v4_spread3(b, spread);
         for (uint32_t k = 0; k < 3; k++) {
             size_t e = 3u * (size_t)i + 4u * k;
-            _mm_storeu_ps(tout + e, _mm_add_ps(_mm_loadu_ps(tout + e), _mm_mul_ps(spread[k], _mm_loadu_ps(tin + e))));
-            _mm_storeu_ps(sout + e,
-                          _mm_add_ps(_mm_loadu_ps(sout + e), _mm_mul_ps(spread[k], _mm_loadu_ps(sin_ + e))));
+            amx__v4_storeu(tout + e,
+                           amx__v4_add(amx__v4_loadu(tout + e), amx__v4_mul(spread[k], amx__v4_loadu(tin + e))));
+            amx__v4_storeu(sout + e,
+                           amx__v4_add(amx__v4_loadu(sout + e), amx__v4_mul(spread[k], amx__v4_loadu(sin_ + e))));
         }
-        accumulate_rotations4_sse2(bw, i, &src->rotations[i], b);
+        accumulate_rotations4_simd(bw, i, &src->rotations[i], b);
     }
 }
 #endif
@@ -212,32 +212,30 @@ static void finish_bone(const amx_pose *rest, const blend_work *bw, amx_pose *ou
     out->rotations[i] = amx__pose_normalize(q);
 }
 
-#if AMX__POSE_SSE2
+#if AMX__POSE_SIMD
 /* Bones i..i+3 as finish_bone, the same operations per lane; returns a mask of
  * the lanes finish_bone must redo (no weight, or a zero / non-finite sum). */
-static int finish4_sse2(const blend_work *bw, amx_pose *out, uint32_t i)
+static int finish4_simd(const blend_work *bw, amx_pose *out, uint32_t i)
 {
-    __m128 sum = _mm_load_ps(bw->sum + i), one = _mm_set1_ps(1.0f);
-    __m128 inv = _mm_div_ps(one, sum);
-    __m128 w[3] = {_mm_shuffle_ps(inv, inv, _MM_SHUFFLE(1, 0, 0, 0)), _mm_shuffle_ps(inv, inv, _MM_SHUFFLE(2, 2, 1, 1)),
-                   _mm_shuffle_ps(inv, inv, _MM_SHUFFLE(3, 3, 3, 2))};
+    amx__v4 sum = amx__v4_load(bw->sum + i), one = amx__v4_set1(1.0f);
+    amx__v4 inv = amx__v4_div(one, sum);
+    amx__v4 w[3];
+    amx__v4_spread3(inv, w);
     float *t = &out->translations[i].x, *s = &out->scales[i].x;
     for (uint32_t k = 0; k < 3; k++) {
-        _mm_storeu_ps(t + 4 * k, _mm_mul_ps(_mm_loadu_ps(t + 4 * k), w[k]));
-        _mm_storeu_ps(s + 4 * k, _mm_mul_ps(_mm_loadu_ps(s + 4 * k), w[k]));
+        amx__v4_storeu(t + 4 * k, amx__v4_mul(amx__v4_loadu(t + 4 * k), w[k]));
+        amx__v4_storeu(s + 4 * k, amx__v4_mul(amx__v4_loadu(s + 4 * k), w[k]));
     }
-    __m128 x = _mm_load_ps(bw->x + i), y = _mm_load_ps(bw->y + i), z = _mm_load_ps(bw->z + i),
-           ww = _mm_load_ps(bw->w + i);
-    __m128 n2 = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z)),
-                           _mm_mul_ps(ww, ww));
-    __m128 qinv = _mm_div_ps(one, _mm_sqrt_ps(n2));
-    x = _mm_mul_ps(x, qinv), y = _mm_mul_ps(y, qinv), z = _mm_mul_ps(z, qinv), ww = _mm_mul_ps(ww, qinv);
-    _MM_TRANSPOSE4_PS(x, y, z, ww);
-    _mm_storeu_ps(&out->rotations[i].x, x), _mm_storeu_ps(&out->rotations[i + 1].x, y);
-    _mm_storeu_ps(&out->rotations[i + 2].x, z), _mm_storeu_ps(&out->rotations[i + 3].x, ww);
-    __m128 good = _mm_and_ps(_mm_cmpgt_ps(sum, _mm_setzero_ps()),
-                             _mm_and_ps(_mm_cmpgt_ps(n2, _mm_setzero_ps()), _mm_cmplt_ps(n2, _mm_set1_ps(INFINITY))));
-    return _mm_movemask_ps(good) ^ 0xF;
+    amx__v4 x = amx__v4_load(bw->x + i), y = amx__v4_load(bw->y + i), z = amx__v4_load(bw->z + i),
+            ww = amx__v4_load(bw->w + i);
+    amx__v4 n2 = amx__v4_add(amx__v4_add(amx__v4_add(amx__v4_mul(x, x), amx__v4_mul(y, y)), amx__v4_mul(z, z)),
+                             amx__v4_mul(ww, ww));
+    amx__v4 qinv = amx__v4_div(one, amx__v4_sqrt(n2));
+    x = amx__v4_mul(x, qinv), y = amx__v4_mul(y, qinv), z = amx__v4_mul(z, qinv), ww = amx__v4_mul(ww, qinv);
+    AMX__V4_STORE_QUAT4(out->rotations, i, x, y, z, ww);
+    amx__v4 good = amx__v4_and(amx__v4_gt(sum, amx__v4_zero()), amx__v4_and(amx__v4_gt(n2, amx__v4_zero()),
+                                                                           amx__v4_lt(n2, amx__v4_set1(INFINITY))));
+    return amx__v4_movemask(good) ^ 0xF;
 }
 #endif
 
@@ -246,9 +244,9 @@ static int finish4_sse2(const blend_work *bw, amx_pose *out, uint32_t i)
 static void finish(const amx_pose *rest, const blend_work *bw, amx_pose *out, bool simd)
 {
     uint32_t i = 0, n = out->bone_count;
-#if AMX__POSE_SSE2
+#if AMX__POSE_SIMD
     for (; simd && i + 4 <= n; i += 4) {
-        int redo = finish4_sse2(bw, out, i);
+        int redo = finish4_simd(bw, out, i);
         for (uint32_t lane = 0; redo && lane < 4; lane++)
             if (redo & (1 << lane)) {
                 /* finish_bone from the sums: undo nothing, the lane's values are rebuilt. */
@@ -284,10 +282,10 @@ static void blend(const amx_pose_layer *layers, uint32_t count, const amx_pose *
         if (!(layer->weight > 0.0f) || !layer->pose || layer->pose->bone_count != out->bone_count)
             continue;
         uint32_t from = 0;
-#if AMX__POSE_SSE2
+#if AMX__POSE_SIMD
         if (simd) {
             from = out->bone_count & ~3u;
-            accumulate4_sse2(layer->pose, layer->weight, layer->bone_weights, out, &bw, from);
+            accumulate4_simd(layer->pose, layer->weight, layer->bone_weights, out, &bw, from);
         }
 #endif
         accumulate_scalar(layer->pose, layer->weight, layer->bone_weights, out, &bw, from, out->bone_count);
@@ -343,39 +341,33 @@ static void mul_scalar(const amx_mat34 *a, const amx_mat34 *b, amx_mat34 *out)
     }
 }
 
-#if AMX__POSE_SSE2
+#if AMX__POSE_SIMD
 /* The rotation-scale part of the local matrices of 4 bones (q, s: 4 entries
  * each), structure of arrays: loc[4 e + lane] = local_matrix's m[e], e < 9, of
  * that lane's bone, computed with the same operations in the same order. */
-static void local_rs4_sse2(const amx_quat *q, const amx_vec3 *s, float *loc)
+static void local_rs4_simd(const amx_quat *q, const amx_vec3 *s, float *loc)
 {
-    __m128 x = _mm_loadu_ps(&q[0].x), y = _mm_loadu_ps(&q[1].x), z = _mm_loadu_ps(&q[2].x),
-           w = _mm_loadu_ps(&q[3].x);
-    _MM_TRANSPOSE4_PS(x, y, z, w);
-    /* 4 vec3 (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3) to sx, sy, sz. */
-    const float *sf = &s[0].x;
-    __m128 v0 = _mm_loadu_ps(sf), v1 = _mm_loadu_ps(sf + 4), v2 = _mm_loadu_ps(sf + 8);
-    __m128 sx = _mm_shuffle_ps(v0, _mm_shuffle_ps(v1, v2, _MM_SHUFFLE(1, 0, 0, 2)), _MM_SHUFFLE(3, 0, 3, 0));
-    __m128 sy = _mm_shuffle_ps(_mm_shuffle_ps(v0, v1, _MM_SHUFFLE(0, 0, 1, 1)),
-                               _mm_shuffle_ps(v1, v2, _MM_SHUFFLE(2, 2, 3, 3)), _MM_SHUFFLE(2, 0, 2, 0));
-    __m128 sz = _mm_shuffle_ps(_mm_shuffle_ps(v0, v1, _MM_SHUFFLE(1, 1, 2, 2)), v2, _MM_SHUFFLE(3, 0, 2, 0));
-    __m128 n2 = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z)),
-                           _mm_mul_ps(w, w));
-    __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
-    __m128 k = _mm_and_ps(_mm_div_ps(_mm_set1_ps(2.0f), n2), _mm_cmpgt_ps(n2, zero)); /* n2 > 0 ? 2 / n2 : 0 */
-    __m128 kx = _mm_mul_ps(k, x), ky = _mm_mul_ps(k, y), kz = _mm_mul_ps(k, z), kw = _mm_mul_ps(k, w);
-    __m128 xx = _mm_mul_ps(kx, x), yy = _mm_mul_ps(ky, y), zz = _mm_mul_ps(kz, z);
-    __m128 xy = _mm_mul_ps(kx, y), xz = _mm_mul_ps(kx, z), yz = _mm_mul_ps(ky, z);
-    __m128 wx = _mm_mul_ps(kw, x), wy = _mm_mul_ps(kw, y), wz = _mm_mul_ps(kw, z);
-    _mm_storeu_ps(loc + 0, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, yy), zz), sx));
-    _mm_storeu_ps(loc + 4, _mm_mul_ps(_mm_add_ps(xy, wz), sx));
-    _mm_storeu_ps(loc + 8, _mm_mul_ps(_mm_sub_ps(xz, wy), sx));
-    _mm_storeu_ps(loc + 12, _mm_mul_ps(_mm_sub_ps(xy, wz), sy));
-    _mm_storeu_ps(loc + 16, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, xx), zz), sy));
-    _mm_storeu_ps(loc + 20, _mm_mul_ps(_mm_add_ps(yz, wx), sy));
-    _mm_storeu_ps(loc + 24, _mm_mul_ps(_mm_add_ps(xz, wy), sz));
-    _mm_storeu_ps(loc + 28, _mm_mul_ps(_mm_sub_ps(yz, wx), sz));
-    _mm_storeu_ps(loc + 32, _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(one, xx), yy), sz));
+    amx__v4 x, y, z, w, sx, sy, sz;
+    amx__v4_load_quat4(q, &x, &y, &z, &w);
+    amx__v4_load_vec3x4(s, &sx, &sy, &sz);
+    amx__v4 n2 = amx__v4_add(amx__v4_add(amx__v4_add(amx__v4_mul(x, x), amx__v4_mul(y, y)), amx__v4_mul(z, z)),
+                             amx__v4_mul(w, w));
+    amx__v4 zero = amx__v4_zero(), one = amx__v4_set1(1.0f);
+    /* n2 > 0 ? 2 / n2 : 0 */
+    amx__v4 k = amx__v4_and(amx__v4_div(amx__v4_set1(2.0f), n2), amx__v4_gt(n2, zero));
+    amx__v4 kx = amx__v4_mul(k, x), ky = amx__v4_mul(k, y), kz = amx__v4_mul(k, z), kw = amx__v4_mul(k, w);
+    amx__v4 xx = amx__v4_mul(kx, x), yy = amx__v4_mul(ky, y), zz = amx__v4_mul(kz, z);
+    amx__v4 xy = amx__v4_mul(kx, y), xz = amx__v4_mul(kx, z), yz = amx__v4_mul(ky, z);
+    amx__v4 wx = amx__v4_mul(kw, x), wy = amx__v4_mul(kw, y), wz = amx__v4_mul(kw, z);
+    amx__v4_storeu(loc + 0, amx__v4_mul(amx__v4_sub(amx__v4_sub(one, yy), zz), sx));
+    amx__v4_storeu(loc + 4, amx__v4_mul(amx__v4_add(xy, wz), sx));
+    amx__v4_storeu(loc + 8, amx__v4_mul(amx__v4_sub(xz, wy), sx));
+    amx__v4_storeu(loc + 12, amx__v4_mul(amx__v4_sub(xy, wz), sy));
+    amx__v4_storeu(loc + 16, amx__v4_mul(amx__v4_sub(amx__v4_sub(one, xx), zz), sy));
+    amx__v4_storeu(loc + 20, amx__v4_mul(amx__v4_add(yz, wx), sy));
+    amx__v4_storeu(loc + 24, amx__v4_mul(amx__v4_add(xz, wy), sz));
+    amx__v4_storeu(loc + 28, amx__v4_mul(amx__v4_sub(yz, wx), sz));
+    amx__v4_storeu(loc + 32, amx__v4_mul(amx__v4_sub(amx__v4_sub(one, xx), yy), sz));
 }
 
 /* A non-zero pivot (any component not +-0), from the bits: one test. */
@@ -391,24 +383,24 @@ static inline bool has_pivot(const amx_bone_desc *bone)
  * model matrix's columns, each element ((a0 b0 + a1 b1) + a2 b2) (+ a3) as
  * mul_scalar computes it (bit-identical; no FMA: -ffp-contract=off). */
 typedef struct cols4 {
-    __m128 c0, c1, c2, c3;
+    amx__v4 c0, c1, c2, c3;
 } cols4;
 
 /* One model column: ((a0 b0 + a1 b1) + a2 b2), b0..b2 broadcast from memory. */
-static inline __m128 column_sse2(cols4 a, const float *b0, const float *b1, const float *b2)
+static inline amx__v4 column_simd(cols4 a, const float *b0, const float *b1, const float *b2)
 {
-    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(a.c0, _mm_load1_ps(b0)), _mm_mul_ps(a.c1, _mm_load1_ps(b1))),
-                      _mm_mul_ps(a.c2, _mm_load1_ps(b2)));
+    return amx__v4_add(amx__v4_add(amx__v4_mul(a.c0, amx__v4_load1(b0)), amx__v4_mul(a.c1, amx__v4_load1(b1))),
+                       amx__v4_mul(a.c2, amx__v4_load1(b2)));
 }
 
-static inline cols4 product_sse2(cols4 a, const float *loc, uint32_t lane, const float *t)
+static inline cols4 product_simd(cols4 a, const float *loc, uint32_t lane, const float *t)
 {
     const float *m = loc + lane;
     cols4 r;
-    r.c0 = column_sse2(a, m, m + 4, m + 8);
-    r.c1 = column_sse2(a, m + 12, m + 16, m + 20);
-    r.c2 = column_sse2(a, m + 24, m + 28, m + 32);
-    r.c3 = _mm_add_ps(column_sse2(a, t, t + 1, t + 2), a.c3);
+    r.c0 = column_simd(a, m, m + 4, m + 8);
+    r.c1 = column_simd(a, m + 12, m + 16, m + 20);
+    r.c2 = column_simd(a, m + 24, m + 28, m + 32);
+    r.c3 = amx__v4_add(column_simd(a, t, t + 1, t + 2), a.c3);
     return r;
 }
 
@@ -421,7 +413,7 @@ static inline cols4 parent_cols(const amx_mat34 *model, uint32_t parent, uint32_
     if (parent == prev)
         return last;
     const float *m = model[parent].m;
-    cols4 a = {_mm_loadu_ps(m), _mm_loadu_ps(m + 3), _mm_loadu_ps(m + 6), _mm_loadu_ps(m + 9)};
+    cols4 a = {amx__v4_loadu(m), amx__v4_loadu(m + 3), amx__v4_loadu(m + 6), amx__v4_loadu(m + 9)};
     return a;
 }
 
@@ -430,15 +422,13 @@ static inline cols4 parent_cols(const amx_mat34 *model, uint32_t parent, uint32_
  * last matrix of the array gets (c2.z, c3.x, c3.y, c3.z) at m + 8 instead. */
 static inline void store_cols(float *m, cols4 c, bool last)
 {
-    _mm_storeu_ps(m, c.c0);
-    _mm_storeu_ps(m + 3, c.c1);
-    _mm_storeu_ps(m + 6, c.c2);
-    if (!last) {
-        _mm_storeu_ps(m + 9, c.c3);
-    } else {
-        __m128 z3 = _mm_shuffle_ps(c.c2, c.c3, _MM_SHUFFLE(0, 0, 2, 2));
-        _mm_storeu_ps(m + 8, _mm_shuffle_ps(z3, c.c3, _MM_SHUFFLE(2, 1, 2, 0)));
-    }
+    amx__v4_storeu(m, c.c0);
+    amx__v4_storeu(m + 3, c.c1);
+    amx__v4_storeu(m + 6, c.c2);
+    if (!last)
+        amx__v4_storeu(m + 9, c.c3);
+    else
+        amx__v4_storeu(m + 8, amx__v4_tail(c.c2, c.c3));
 }
 
 /* Mask of the bones of i..i+count-1 needing the general path: a root, no
@@ -469,7 +459,7 @@ static bool special_bone(const amx_skeleton *skeleton, const amx_pose *pose, con
     }
     int32_t parent = bone->parent;
     if (parent >= 0 && !bone->no_inherit_scale) {
-        *cols = product_sse2(parent_cols(model, (uint32_t)parent, prev, *cols), loc, lane, t);
+        *cols = product_simd(parent_cols(model, (uint32_t)parent, prev, *cols), loc, lane, t);
         store_cols(model[i].m, *cols, i + 1 == pose->bone_count);
         return true;
     }
@@ -484,28 +474,28 @@ static bool special_bone(const amx_skeleton *skeleton, const amx_pose *pose, con
     return false;
 }
 
-/* Local matrices 4 bones at a time (local_rs4_sse2; a last partial block
- * padded with identities), then per bone M = M_parent L (product_sse2, the
+/* Local matrices 4 bones at a time (local_rs4_simd; a last partial block
+ * padded with identities), then per bone M = M_parent L (product_simd, the
  * parent's columns from the registers along chains). Ordinary bones (a
  * parent, scale inherited, no pivot) take the straight path; the others go
  * through special_bone, the same operations. */
-static void to_model_sse2(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
+static void to_model_simd(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
 {
     const amx_bone_desc *bones = skeleton->bones;
     uint32_t n = pose->bone_count, prev = UINT32_MAX;
     float loc[36];
-    cols4 cols = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+    cols4 cols = {amx__v4_zero(), amx__v4_zero(), amx__v4_zero(), amx__v4_zero()};
     for (uint32_t i = 0; i < n; i += 4) {
         uint32_t count = n - i < 4 ? n - i : 4;
         if (count == 4) {
-            local_rs4_sse2(&pose->rotations[i], &pose->scales[i], loc);
+            local_rs4_simd(&pose->rotations[i], &pose->scales[i], loc);
         } else {
             amx_quat q[4] = {{0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f},
                              {0.0f, 0.0f, 0.0f, 1.0f}};
             amx_vec3 s[4] = {{1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}};
             for (uint32_t j = 0; j < count; j++)
                 q[j] = pose->rotations[i + j], s[j] = pose->scales[i + j];
-            local_rs4_sse2(q, s, loc);
+            local_rs4_simd(q, s, loc);
         }
         unsigned special = special_lanes(bones, i, count);
         for (uint32_t lane = 0; lane < count; lane++) {
@@ -514,7 +504,7 @@ static void to_model_sse2(const amx_skeleton *skeleton, const amx_pose *pose, am
                 prev = special_bone(skeleton, pose, loc, b, lane, prev, &cols, model) ? b : UINT32_MAX;
                 continue;
             }
-            cols = product_sse2(parent_cols(model, (uint32_t)bones[b].parent, prev, cols), loc, lane,
+            cols = product_simd(parent_cols(model, (uint32_t)bones[b].parent, prev, cols), loc, lane,
                                 &pose->translations[b].x);
             store_cols(model[b].m, cols, b + 1 == n);
             prev = b;
@@ -545,8 +535,8 @@ void amx_pose_to_model(const amx_skeleton *skeleton, const amx_pose *pose, amx_m
 {
     if (!skeleton || !pose || !model || pose->bone_count != skeleton->bone_count)
         return;
-#if AMX__POSE_SSE2
-    to_model_sse2(skeleton, pose, model);
+#if AMX__POSE_SIMD
+    to_model_simd(skeleton, pose, model);
 #else
     to_model_scalar(skeleton, pose, model);
 #endif

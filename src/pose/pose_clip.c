@@ -474,45 +474,41 @@ static void lerp_rows(const amx_vec3 *row_a, const amx_vec3 *row_b, float s, con
         dst[bones[j]] = amx__pose_lerp3(row_a[j], row_b[j], s);
 }
 
-#if AMX__POSE_SSE2
-/* Four nlerps at once, SoA inside registers; the same operations as
- * amx__pose_nlerp lane by lane. Returns a 4-bit mask of the lanes whose
- * |dot| is below the nlerp threshold (the caller redoes them exactly). */
-static int nlerp4_sse2(const amx_quat *a, const amx_quat *b, float t, float c, amx_quat *out)
+#if AMX__POSE_SIMD
+/* Four nlerps at once, SoA inside registers (SSE2 or NEON, pose_internal.h);
+ * the same operations as amx__pose_nlerp lane by lane. Returns a 4-bit mask
+ * of the lanes whose |dot| is below the nlerp threshold (the caller redoes
+ * them exactly). */
+static int nlerp4_simd(const amx_quat *a, const amx_quat *b, float t, float c, amx_quat *out)
 {
-    __m128 ax = _mm_loadu_ps(&a[0].x), ay = _mm_loadu_ps(&a[1].x), az = _mm_loadu_ps(&a[2].x),
-           aw = _mm_loadu_ps(&a[3].x);
-    __m128 bx = _mm_loadu_ps(&b[0].x), by = _mm_loadu_ps(&b[1].x), bz = _mm_loadu_ps(&b[2].x),
-           bw = _mm_loadu_ps(&b[3].x);
-    _MM_TRANSPOSE4_PS(ax, ay, az, aw);
-    _MM_TRANSPOSE4_PS(bx, by, bz, bw);
-    __m128 d = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz)),
-                          _mm_mul_ps(aw, bw));
-    __m128 sign_bit = _mm_set1_ps(-0.0f);
-    __m128 negative = _mm_cmplt_ps(d, _mm_setzero_ps());
-    __m128 abs_d = _mm_andnot_ps(sign_bit, d); /* fabsf */
-    __m128 e = _mm_sub_ps(_mm_set1_ps(1.0f), abs_d);
-    __m128 k = _mm_mul_ps(e, _mm_add_ps(_mm_set1_ps(0.6666667f), _mm_mul_ps(_mm_set1_ps(0.19f), e)));
-    __m128 tc = _mm_add_ps(_mm_set1_ps(t), _mm_mul_ps(_mm_set1_ps(c), k));
-    __m128 kb = _mm_xor_ps(tc, _mm_and_ps(negative, sign_bit)); /* d < 0 ? -tc : tc */
-    __m128 ka = _mm_sub_ps(_mm_set1_ps(1.0f), tc);
-    __m128 rx = _mm_add_ps(_mm_mul_ps(ka, ax), _mm_mul_ps(kb, bx));
-    __m128 ry = _mm_add_ps(_mm_mul_ps(ka, ay), _mm_mul_ps(kb, by));
-    __m128 rz = _mm_add_ps(_mm_mul_ps(ka, az), _mm_mul_ps(kb, bz));
-    __m128 rw = _mm_add_ps(_mm_mul_ps(ka, aw), _mm_mul_ps(kb, bw));
-    __m128 n2 = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(rx, rx), _mm_mul_ps(ry, ry)), _mm_mul_ps(rz, rz)),
-                           _mm_mul_ps(rw, rw));
-    __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(n2));
-    rx = _mm_mul_ps(rx, inv), ry = _mm_mul_ps(ry, inv), rz = _mm_mul_ps(rz, inv), rw = _mm_mul_ps(rw, inv);
-    _MM_TRANSPOSE4_PS(rx, ry, rz, rw);
-    _mm_storeu_ps(&out[0].x, rx), _mm_storeu_ps(&out[1].x, ry), _mm_storeu_ps(&out[2].x, rz);
-    _mm_storeu_ps(&out[3].x, rw);
-    return _mm_movemask_ps(_mm_cmplt_ps(abs_d, _mm_set1_ps(AMX__POSE_NLERP_DOT)));
+    amx__v4 ax, ay, az, aw, bx, by, bz, bw;
+    amx__v4_load_quat4(a, &ax, &ay, &az, &aw);
+    amx__v4_load_quat4(b, &bx, &by, &bz, &bw);
+    amx__v4 d = amx__v4_add(amx__v4_add(amx__v4_add(amx__v4_mul(ax, bx), amx__v4_mul(ay, by)), amx__v4_mul(az, bz)),
+                            amx__v4_mul(aw, bw));
+    amx__v4 sign_bit = amx__v4_set1(-0.0f);
+    amx__v4 negative = amx__v4_lt(d, amx__v4_zero());
+    amx__v4 abs_d = amx__v4_andnot(sign_bit, d); /* fabsf */
+    amx__v4 e = amx__v4_sub(amx__v4_set1(1.0f), abs_d);
+    amx__v4 k = amx__v4_mul(e, amx__v4_add(amx__v4_set1(0.6666667f), amx__v4_mul(amx__v4_set1(0.19f), e)));
+    amx__v4 tc = amx__v4_add(amx__v4_set1(t), amx__v4_mul(amx__v4_set1(c), k));
+    amx__v4 kb = amx__v4_xor(tc, amx__v4_and(negative, sign_bit)); /* d < 0 ? -tc : tc */
+    amx__v4 ka = amx__v4_sub(amx__v4_set1(1.0f), tc);
+    amx__v4 rx = amx__v4_add(amx__v4_mul(ka, ax), amx__v4_mul(kb, bx));
+    amx__v4 ry = amx__v4_add(amx__v4_mul(ka, ay), amx__v4_mul(kb, by));
+    amx__v4 rz = amx__v4_add(amx__v4_mul(ka, az), amx__v4_mul(kb, bz));
+    amx__v4 rw = amx__v4_add(amx__v4_mul(ka, aw), amx__v4_mul(kb, bw));
+    amx__v4 n2 = amx__v4_add(amx__v4_add(amx__v4_add(amx__v4_mul(rx, rx), amx__v4_mul(ry, ry)), amx__v4_mul(rz, rz)),
+                             amx__v4_mul(rw, rw));
+    amx__v4 inv = amx__v4_div(amx__v4_set1(1.0f), amx__v4_sqrt(n2));
+    rx = amx__v4_mul(rx, inv), ry = amx__v4_mul(ry, inv), rz = amx__v4_mul(rz, inv), rw = amx__v4_mul(rw, inv);
+    AMX__V4_STORE_QUAT4(out, 0, rx, ry, rz, rw);
+    return amx__v4_movemask(amx__v4_lt(abs_d, amx__v4_set1(AMX__POSE_NLERP_DOT)));
 }
 #endif
 
 /* dst[bones[j]] = amx__pose_slerp(row_a[j], row_b[j], s); with simd, four
- * channels at a time through the SSE2 nlerp (identical results), written in
+ * channels at a time through the SSE2 / NEON nlerp (identical results), written in
  * place for dense rows, else through a 4-entry buffer. */
 static void slerp_rows(const amx_quat *row_a, const amx_quat *row_b, float s, const uint32_t *bones, uint32_t n,
                        bool dense, bool simd, amx_quat *dst)
@@ -526,12 +522,12 @@ static void slerp_rows(const amx_quat *row_a, const amx_quat *row_b, float s, co
                 dst[bones[j]] = row_a[j];
         return;
     }
-#if AMX__POSE_SSE2
+#if AMX__POSE_SIMD
     float c = amx__pose_nlerp_shape(s);
     for (; simd && j + 4 <= n; j += 4) {
-        amx_quat four[4] = {{0.0f, 0.0f, 0.0f, 1.0f}}; /* written by nlerp4_sse2; initialised for the analyzer */
+        amx_quat four[4] = {{0.0f, 0.0f, 0.0f, 1.0f}}; /* written by nlerp4_simd; initialised for the analyzer */
         amx_quat *out = dense ? &dst[j] : four;
-        int slow = nlerp4_sse2(&row_a[j], &row_b[j], s, c, out);
+        int slow = nlerp4_simd(&row_a[j], &row_b[j], s, c, out);
         for (uint32_t lane = 0; slow && lane < 4; lane++)
             if (slow & (1 << lane))
                 out[lane] = amx__pose_slerp(row_a[j + lane], row_b[j + lane], s);
