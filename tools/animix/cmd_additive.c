@@ -4,11 +4,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "animix/amx_format.h"
-#include "animix/json_format.h"
 #include "args.h"
 #include "cli.h"
 #include "load.h"
+#include "output.h"
 
 static const char usage[] =
     "usage: animix additive IN -o OUT [--anim NAME] [--reference FILE] [--reference-anim NAME]\n"
@@ -102,20 +101,9 @@ static int save(const char *out_path, bool to_json, const amx_asset *input, amx_
     amx_result r = amx_asset_add_animations(input, (const amx_animation *const *)anims, count, NULL, &asset, &err);
     if (r != AMX_OK)
         return cli_library_error(out_path, "cannot add the animations", r, &err);
-    amx_buffer buffer = {0};
-    r = to_json ? amx_asset_save_json(asset, NULL, &buffer, &err) : amx_asset_save_binary(asset, NULL, &buffer, &err);
+    int status = cli_save_asset(out_path, to_json, asset);
     amx_asset_free(asset);
-    if (r != AMX_OK)
-        return cli_library_error(out_path, "cannot convert", r, &err);
-    FILE *f = fopen(out_path, "wb");
-    bool ok = f && fwrite(buffer.data, 1, buffer.size, f) == buffer.size;
-    if (f && fclose(f) != 0)
-        ok = false;
-    amx_buffer_free(&buffer);
-    if (ok)
-        return CLI_EXIT_OK;
-    remove(out_path);
-    return cli_data_error(out_path, "cannot write the file");
+    return status;
 }
 
 static int check_usage(const char *command, cli_opts *opts, bool *to_json)

@@ -1,13 +1,11 @@
 /* animix convert: any readable file to the native .amx or JSON format. */
-#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "animix/amx_format.h"
-#include "animix/json_format.h"
 #include "args.h"
 #include "cli.h"
 #include "load.h"
+#include "output.h"
 #include "progress.h"
 
 static const char usage[] =
@@ -19,37 +17,6 @@ static const char usage[] =
     "between .amx and .json are lossless.\n"
     "\n"
     "  -h, --help  show this help\n";
-
-/* Writes data[size] to path; a partial file is removed on failure. */
-static int write_file(const char *path, const void *data, size_t size)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        return cli_data_error(path, "cannot write: %s", strerror(errno));
-    bool ok = fwrite(data, 1, size, f) == size;
-    int saved = errno;
-    if (fclose(f) != 0 && ok) {
-        ok = false;
-        saved = errno;
-    }
-    if (ok)
-        return CLI_EXIT_OK;
-    remove(path);
-    return cli_data_error(path, "cannot write: %s", strerror(saved ? saved : EIO));
-}
-
-static int save_asset(const char *out_path, bool to_json, const amx_asset *asset)
-{
-    amx_buffer buffer = {0};
-    amx_error err = {0};
-    amx_result r = to_json ? amx_asset_save_json(asset, NULL, &buffer, &err)
-                           : amx_asset_save_binary(asset, NULL, &buffer, &err);
-    if (r != AMX_OK)
-        return cli_library_error(out_path, "cannot convert", r, &err);
-    int status = write_file(out_path, buffer.data, buffer.size);
-    amx_buffer_free(&buffer);
-    return status;
-}
 
 int cmd_convert(int argc, char **argv)
 {
@@ -73,7 +40,7 @@ int cmd_convert(int argc, char **argv)
         status = cli_load_asset(in, &asset, NULL);
     cli_progress_update(&bar, 1);
     if (status == CLI_EXIT_OK)
-        status = save_asset(out, to_json, asset);
+        status = cli_save_asset(out, to_json, asset);
     cli_progress_end(&bar);
     amx_asset_free(asset);
     cli_opts_free(&opts);

@@ -1,20 +1,17 @@
 /* animix demo: temporal, layer and per-bone blending on the embedded
  * character (or a file's first animations), as a picture and a table. */
-#include <ctype.h>
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
-#include "animix/amx_format.h"
-#include "animix/json_format.h"
 #include "args.h"
 #include "cli.h"
 #include "demo.h"
 #include "demo_character.h"
 #include "load.h"
 #include "mixspec.h"
+#include "output.h"
 
 static const char usage[] =
     "usage: animix demo [FILE] [-o OUT.png] [--upper BONE] [--skeleton NAME] [--up auto|y|z]\n"
@@ -40,16 +37,6 @@ static const char usage[] =
 
 /* ---- choosing the parts ---- */
 
-static bool name_contains(const char *name, const char *word)
-{
-    char lower[256];
-    size_t n = 0;
-    for (; name[n] && n + 1 < sizeof lower; n++)
-        lower[n] = (char)tolower((unsigned char)name[n]);
-    lower[n] = '\0';
-    return strstr(lower, word) != NULL;
-}
-
 static int find_upper_bone(const demo_scene *s, const char *requested, uint32_t *out)
 {
     if (requested) {
@@ -60,7 +47,7 @@ static int find_upper_bone(const demo_scene *s, const char *requested, uint32_t 
     static const char *const words[] = {"spine", "chest", "torso", "back"};
     for (size_t w = 0; w < sizeof words / sizeof words[0]; w++)
         for (uint32_t b = 0; b < amx_skeleton_bone_count(s->skel); b++)
-            if (name_contains(amx_skeleton_bone_name(s->skel, b), words[w])) {
+            if (cli_name_contains(amx_skeleton_bone_name(s->skel, b), words[w])) {
                 *out = b;
                 return CLI_EXIT_OK;
             }
@@ -258,25 +245,13 @@ static int save_embedded(const char *command, const char *path)
     if (!json && !cli_has_suffix(path, ".amx"))
         return cli_usage_error(command, "--save: OUT must end in .amx or .json, got '%s'", path);
     amx_asset *asset = NULL;
-    amx_buffer buffer = {0};
     amx_error err = {0};
     amx_result r = cli_demo_character_create(&asset, &err);
-    if (r == AMX_OK)
-        r = json ? amx_asset_save_json(asset, NULL, &buffer, &err) : amx_asset_save_binary(asset, NULL, &buffer, &err);
-    amx_asset_free(asset);
     if (r != AMX_OK)
-        return cli_library_error(path, "cannot save the embedded character", r, &err);
-    FILE *f = fopen(path, "wb");
-    bool ok = f && fwrite(buffer.data, 1, buffer.size, f) == buffer.size;
-    int saved = errno;
-    if (f && fclose(f) != 0)
-        ok = false;
-    amx_buffer_free(&buffer);
-    if (!ok) {
-        remove(path);
-        return cli_data_error(path, "cannot write: %s", strerror(saved ? saved : EIO));
-    }
-    return CLI_EXIT_OK;
+        return cli_library_error(path, "cannot build the embedded character", r, &err);
+    int status = cli_save_asset(path, json, asset);
+    amx_asset_free(asset);
+    return status;
 }
 
 /* ---- the command ---- */

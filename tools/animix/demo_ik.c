@@ -1,6 +1,5 @@
 /* The IK panel of the demo: a step in front of the character, the left foot
  * put on it by amx_ik_two_bone_run. */
-#include <ctype.h>
 #include <math.h>
 #include <string.h>
 
@@ -16,17 +15,12 @@ static int32_t find_foot(const amx_skeleton *skel)
     static const char *const words[] = {"foot", "ankle"};
     int32_t any = -1;
     for (uint32_t b = 0; b < amx_skeleton_bone_count(skel); b++) {
-        char lower[256];
         const char *name = amx_skeleton_bone_name(skel, b);
-        size_t n = 0;
-        for (; name[n] && n + 1 < sizeof lower; n++)
-            lower[n] = (char)tolower((unsigned char)name[n]);
-        lower[n] = '\0';
         int32_t parent = amx_skeleton_bone_parent(skel, b);
         if (parent < 0 || amx_skeleton_bone_parent(skel, (uint32_t)parent) < 0)
             continue;
         for (size_t w = 0; w < sizeof words / sizeof words[0]; w++) {
-            if (!strstr(lower, words[w]))
+            if (!cli_name_contains(name, words[w]))
                 continue;
             if (cli_bone_side(name) > 0)
                 return (int32_t)b;

@@ -5,6 +5,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "animix/amx_format.h"
+#include "animix/json_format.h"
 #include "args.h"
 #include "cli.h"
 
@@ -239,4 +241,34 @@ void cli_table_end(cli_table_writer *w)
 {
     if (w->format == CLI_TABLE_JSON)
         fputs(w->rows ? "\n  ]\n}\n" : "]\n}\n", w->file);
+}
+
+int cli_write_file(const char *path, const void *data, size_t size)
+{
+    FILE *f = fopen(path, "wb");
+    if (!f)
+        return cli_data_error(path, "cannot write: %s", strerror(errno));
+    bool ok = fwrite(data, 1, size, f) == size;
+    int saved = errno;
+    if (fclose(f) != 0 && ok) {
+        ok = false;
+        saved = errno;
+    }
+    if (ok)
+        return CLI_EXIT_OK;
+    remove(path);
+    return cli_data_error(path, "cannot write: %s", strerror(saved ? saved : EIO));
+}
+
+int cli_save_asset(const char *path, bool to_json, const amx_asset *asset)
+{
+    amx_buffer buffer = {0};
+    amx_error err = {0};
+    amx_result r = to_json ? amx_asset_save_json(asset, NULL, &buffer, &err)
+                           : amx_asset_save_binary(asset, NULL, &buffer, &err);
+    if (r != AMX_OK)
+        return cli_library_error(path, "cannot convert", r, &err);
+    int status = cli_write_file(path, buffer.data, buffer.size);
+    amx_buffer_free(&buffer);
+    return status;
 }

@@ -27,6 +27,13 @@ typedef struct cli_output {
 
 /* CLI_EXIT_OK, or CLI_EXIT_DATA after "animix: path: cannot write: ...". */
 int cli_output_open(cli_output *out, const char *path);
+
+/* Writes data[size] to path; a partial file is removed on failure.
+ * CLI_EXIT_DATA after "animix: path: cannot write: <reason>". */
+int cli_write_file(const char *path, const void *data, size_t size);
+/* Saves asset to path as JSON (to_json) or .amx; CLI_EXIT_DATA after
+ * "animix: path: cannot convert: ..." or a write error. */
+int cli_save_asset(const char *path, bool to_json, const amx_asset *asset);
 /* Flushes and closes; reports write errors the same way. */
 int cli_output_close(cli_output *out);
 

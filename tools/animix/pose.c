@@ -16,20 +16,23 @@ void cli_pose_joints(const cli_rig *rig, cli_up_axis up, amx_vec3 *out)
         out[b] = cli_up_point(amx_vec3_make(model[b].m[9], model[b].m[10], model[b].m[11]), up);
 }
 
-/* First bone whose lower-case name contains one of the words, or -1. */
+bool cli_name_contains(const char *name, const char *word)
+{
+    char lower[256];
+    size_t n = 0;
+    for (; name[n] && n + 1 < sizeof lower; n++)
+        lower[n] = (char)tolower((unsigned char)name[n]);
+    lower[n] = '\0';
+    return strstr(lower, word) != NULL;
+}
+
+/* First bone whose name contains one of the (lower-case) words, or -1. */
 static int32_t find_bone_like(const amx_skeleton *skel, const char *const *words, int count)
 {
-    for (uint32_t b = 0; b < amx_skeleton_bone_count(skel); b++) {
-        char lower[256];
-        const char *name = amx_skeleton_bone_name(skel, b);
-        size_t n = 0;
-        for (; name[n] && n + 1 < sizeof lower; n++)
-            lower[n] = (char)tolower((unsigned char)name[n]);
-        lower[n] = '\0';
+    for (uint32_t b = 0; b < amx_skeleton_bone_count(skel); b++)
         for (int w = 0; w < count; w++)
-            if (strstr(lower, words[w]))
+            if (cli_name_contains(amx_skeleton_bone_name(skel, b), words[w]))
                 return (int32_t)b;
-    }
     return -1;
 }
 

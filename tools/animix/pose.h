@@ -36,6 +36,8 @@ cli_up_axis cli_guess_up_axis(const amx_skeleton *skel, const amx_vec3 *joints, 
 /* Horizontal picture coordinate of a point in a view (the vertical one is y). */
 float cli_view_x(amx_vec3 p, cli_view view);
 
+/* True when the name, lower-cased (its first 255 bytes), contains the lower-case word. */
+bool cli_name_contains(const char *name, const char *word);
 /* -1 for a bone of the character's right side, +1 for the left, 0 otherwise,
  * guessed from its name ("LeftArm", "l_hand", "Bip01 R Thigh", "arm.L", ...). */
 int cli_bone_side(const char *name);
