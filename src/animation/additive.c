@@ -169,6 +169,7 @@ static void scratch_free(scratch *s)
 static amx_value key_value(const amx_track_desc *d, uint32_t k)
 {
     amx_value v;
+    memset(&v, 0, sizeof v); /* bool and string keys are not read here: a zero value */
     v.type = d->type;
     switch (d->type) {
     case AMX_TYPE_FLOAT: v.as.f = d->values.f[k]; break;
