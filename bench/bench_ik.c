@@ -6,8 +6,21 @@
  *
  *   bench_ik [--runs 21] [--solves 100000] [--only 0..3]
  *
+ * A timed two-bone or aim solve is one amx_ik_*_run call, all of it: the
+ * job's validation (bone indices, parent order, rotation modes, finite
+ * numbers), reading the instance's model matrices and animated local
+ * rotations (and orthonormalising the parent frames), the solve, and writing
+ * the rotations (value + touch, as amx_transform_set_rot_quat). The model
+ * matrices are not recomputed between solves (except in the "+ recompute"
+ * rows), so every solve starts from the same joints and the rotation the
+ * previous one wrote.
+ *
  * Reference: ozz-animation's two-bone and aim IK jobs, 133 ns and 64 ns on
- * this kind of machine (docs: /work/shared/reference/ecosystem.md). */
+ * this kind of machine (docs: /work/shared/reference/ecosystem.md). They take
+ * model-space matrices and output correction quaternions: comparable to our
+ * read + solve; our validation against the skeleton and the write into the
+ * transforms have no counterpart there (about 6% + 6% of our two-bone solve
+ * and 9% + 4% of our aim solve in instructions; docs/performance.md, "IK"). */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <math.h>
 #include <stdio.h>

@@ -333,7 +333,7 @@ amx_result amx_ik_chain_run(amx_ik_chain_job *job)
     uint32_t used = chain_has_limits(job) ? ccd_solve(job, &st, iterations, tolerance)
                                           : fabrik_ccd_solve(job, &st, iterations, tolerance);
     for (uint32_t j = 0; j + 1 < st.count; j++)
-        amx__ik_write(&st.joints[j], st.local[j], job->weight);
+        amx__ik_write(st.joints[j].transform, st.joints[j].local, st.local[j], job->weight);
     job->distance = effector_distance(job, &st);
     job->reached = job->distance <= tolerance;
     job->iterations_used = used;

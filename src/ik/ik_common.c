@@ -1,5 +1,6 @@
-/* Shared IK helpers: bone frames and joints, weighted writes, vector geometry
- * and the checks the validators share. */
+/* Shared IK helpers, the out-of-line part (the inline ones are in
+ * ik_internal.h): quaternion frames for the CCD chain, degenerate-frame and
+ * degenerate-angle fallbacks, vector geometry, fading. */
 #include <math.h>
 
 #include "ik/ik_internal.h"
@@ -28,45 +29,29 @@ static amx_quat quat_of_basis(amx_vec3 x, amx_vec3 y, amx_vec3 z)
     return ik_qnormalize(q);
 }
 
-amx_quat amx__ik_frame_of(const amx_mat34 *m)
+void amx__ik_basis_fallback(const amx_mat34 *m, amx__ik_basis *out)
 {
-    amx_vec3 cx = ik_v(m->m[0], m->m[1], m->m[2]), cy = ik_v(m->m[3], m->m[4], m->m[5]);
-    float lx2 = ik_dot(cx, cx), ly2 = ik_dot(cy, cy);
-    if (!(lx2 > 1e-20f) || !(ly2 > 1e-20f) || !isfinite(lx2) || !isfinite(ly2))
-        return amx_quat_from_mat34(m);
-    amx_vec3 x = ik_scale(cx, 1.0f / sqrtf(lx2));
-    amx_vec3 y = ik_sub(cy, ik_scale(x, ik_dot(cy, x)));
-    float oy2 = ik_dot(y, y);
-    if (!(oy2 > 1e-8f * ly2))
-        return amx_quat_from_mat34(m);
-    y = ik_scale(y, 1.0f / sqrtf(oy2));
-    return quat_of_basis(x, y, ik_cross(x, y));
+    amx_quat q = amx_quat_from_mat34(m);
+    out->x = ik_rotate(q, ik_v(1.0f, 0.0f, 0.0f));
+    out->y = ik_rotate(q, ik_v(0.0f, 1.0f, 0.0f));
+    out->z = ik_rotate(q, ik_v(0.0f, 0.0f, 1.0f));
 }
 
-amx_vec3 amx__ik_joint(amx_skeleton_instance *inst, uint32_t bone)
+amx_quat amx__ik_frame_of(const amx_mat34 *m)
 {
-    const amx_mat34 *model = amx_skeleton_instance_model_matrices(inst);
-    const amx_transform *t = amx_skeleton_instance_bone(inst, bone);
-    return ik_transform_point(&model[bone], t->values[AMX_TRANSFORM_PIVOT].as.v3);
+    amx__ik_basis b;
+    if (!amx__ik_orthonormal(m, &b))
+        return amx_quat_from_mat34(m);
+    return quat_of_basis(b.x, b.y, b.z);
 }
 
 void amx__ik_bone_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_bone *out)
 {
-    const amx_skeleton *s = amx_skeleton_instance_skeleton(inst);
-    const amx_mat34 *model = amx_skeleton_instance_model_matrices(inst);
-    int32_t parent = amx_skeleton_bone_parent(s, bone);
-    out->transform = amx_skeleton_instance_bone(inst, bone);
+    int32_t parent = inst->skeleton->bones[bone].parent;
+    out->transform = &inst->bones[bone];
     out->local = ik_qnormalize(out->transform->values[AMX_TRANSFORM_ROTQUAT].as.q);
-    out->frame = parent < 0 ? ik_qidentity() : amx__ik_frame_of(&model[parent]);
+    out->frame = parent < 0 ? ik_qidentity() : amx__ik_frame_of(&inst->model[parent]);
     out->joint = amx__ik_joint(inst, bone);
-}
-
-void amx__ik_write(const amx__ik_bone *b, amx_quat solved, float weight)
-{
-    if (weight <= 0.0f)
-        return;
-    amx_quat q = weight >= 1.0f ? amx_quat_align(solved, b->local) : amx_quat_slerp(b->local, solved, weight);
-    (void)amx_transform_set_rot_quat(b->transform, q);
 }
 
 /* ---- geometry ---- */
@@ -76,22 +61,6 @@ amx_vec3 amx__ik_perpendicular(amx_vec3 v)
     amx_vec3 n = ik_normalize(v);
     amx_vec3 other = fabsf(n.x) < 0.9f ? ik_v(1.0f, 0.0f, 0.0f) : ik_v(0.0f, 1.0f, 0.0f);
     return ik_normalize(ik_cross(n, other));
-}
-
-/* q = (a x b, |a||b| + a.b) normalised: the rotation of the angle between
- * a and b about a x b (half-angle form, no trigonometry). */
-amx_quat amx__ik_rotation_between(amx_vec3 from, amx_vec3 to)
-{
-    float f2 = ik_dot(from, from), t2 = ik_dot(to, to);
-    if (f2 <= AMX__IK_TINY2 || t2 <= AMX__IK_TINY2)
-        return ik_qidentity();
-    float lengths = sqrtf(f2 * t2), w = lengths + ik_dot(from, to);
-    if (w < 1e-6f * lengths) {
-        amx_vec3 axis = amx__ik_perpendicular(from);
-        return ik_q(axis.x, axis.y, axis.z, 0.0f);
-    }
-    amx_vec3 c = ik_cross(from, to);
-    return ik_qnormalize(ik_q(c.x, c.y, c.z, w));
 }
 
 static amx_vec3 project_on_plane(amx_vec3 v, amx_vec3 unit_normal)
@@ -116,29 +85,16 @@ bool amx__ik_angle_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *angle)
     return true;
 }
 
-/* ---- checks ---- */
-
-amx_result amx__ik_check_index(const amx_skeleton_instance *inst, uint32_t bone)
+void amx__ik_half_angle_scaled(float d, float s, float *c_out, float *s_out)
 {
-    return bone < amx_skeleton_bone_count(amx_skeleton_instance_skeleton(inst)) ? AMX_OK : AMX_ERR_INDEX_RANGE;
-}
-
-amx_result amx__ik_check_below(const amx_skeleton_instance *inst, uint32_t bone, uint32_t ancestor)
-{
-    const amx_skeleton *s = amx_skeleton_instance_skeleton(inst);
-    return bone != ancestor && amx_skeleton_is_descendant(s, bone, ancestor) ? AMX_OK : AMX_ERR_PARENT_ORDER;
-}
-
-amx_result amx__ik_check_quat_mode(amx_skeleton_instance *inst, uint32_t bone)
-{
-    return amx_skeleton_instance_bone(inst, bone)->mode == AMX_ROTATION_MODE_QUAT ? AMX_OK : AMX_ERR_UNSUPPORTED;
-}
-
-amx_result amx__ik_check_weight(float weight)
-{
-    if (!isfinite(weight))
-        return AMX_ERR_NON_FINITE;
-    return weight >= 0.0f && weight <= 1.0f ? AMX_OK : AMX_ERR_INVALID_WEIGHT;
+    float m = fabsf(d) > fabsf(s) ? fabsf(d) : fabsf(s);
+    *c_out = 1.0f;
+    *s_out = 0.0f;
+    if (!(m > 0.0f) || !isfinite(m) || !isfinite(d) || !isfinite(s))
+        return;
+    d /= m; /* one of them +-1 */
+    s /= m;
+    amx__ik_half_angle_r(d, s, sqrtf(d * d + s * s), c_out, s_out);
 }
 
 /* ---- fading ---- */

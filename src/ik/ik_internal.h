@@ -1,5 +1,9 @@
 /* Internal helpers of the IK jobs: reading a bone's rotation frame and joint,
- * writing a weighted result, and small vector geometry. Not installed. */
+ * writing a weighted result, small vector geometry and the validators'
+ * checks. The per-solve ones are inline and read the instance's arrays
+ * directly (skeleton_internal.h), so a solve makes no call into the skeleton
+ * or transform modules except amx_animatable_touch per written bone. Not
+ * installed. */
 #ifndef AMX_IK_INTERNAL_H
 #define AMX_IK_INTERNAL_H
 
@@ -8,12 +12,14 @@
 
 #include "animix/ik.h"
 #include "ik/ik_math.h"
+#include "skeleton/skeleton_internal.h"
 
 /* Squared lengths below this count as zero. */
 #define AMX__IK_TINY2 1e-24f
 
-/* A bone as an IK job sees it (ik.h): its transform, animated local rotation
- * R (normalised), the rotation P of the frame R acts in, and its joint J. */
+/* A bone as the CCD chain sees it (ik.h): its transform, animated local
+ * rotation R (normalised), the rotation P of the frame R acts in, and its
+ * joint J. */
 typedef struct amx__ik_bone {
     amx_transform *transform;
     amx_quat local;
@@ -21,39 +27,186 @@ typedef struct amx__ik_bone {
     amx_vec3 joint;
 } amx__ik_bone;
 
-/* Rotation of a model matrix's orthonormalised 3x3 part (Gram-Schmidt on the
- * X and Y columns, Z = X x Y); amx_quat_from_mat34 when they are degenerate. */
+/* An orthonormal right-handed basis: the columns of a rotation matrix. */
+typedef struct amx__ik_basis {
+    amx_vec3 x, y, z;
+} amx__ik_basis;
+
+/* A bone as the two-bone and aim solvers see it: as amx__ik_bone, with the
+ * frame P as its basis (P v and P^-1 v are 3 dot products, and P^-1 D P is D
+ * with its vector part taken through P^-1: no quaternion of P is needed). */
+typedef struct amx__ik_basis_bone {
+    amx_transform *transform;
+    amx_quat local;
+    amx__ik_basis frame;
+    amx_vec3 joint;
+} amx__ik_basis_bone;
+
+/* Gram-Schmidt on the X and Y columns of a model matrix's 3x3 part, Z = X x Y;
+ * false when they are degenerate (a zero, non-finite or parallel column). */
+static inline bool amx__ik_orthonormal(const amx_mat34 *m, amx__ik_basis *out)
+{
+    amx_vec3 cx = ik_v(m->m[0], m->m[1], m->m[2]), cy = ik_v(m->m[3], m->m[4], m->m[5]);
+    float lx2 = ik_dot(cx, cx), ly2 = ik_dot(cy, cy);
+    if (!(lx2 > 1e-20f) || !(ly2 > 1e-20f) || !isfinite(lx2) || !isfinite(ly2))
+        return false;
+    amx_vec3 x = ik_scale(cx, 1.0f / sqrtf(lx2));
+    amx_vec3 y = ik_sub(cy, ik_scale(x, ik_dot(cy, x)));
+    float oy2 = ik_dot(y, y);
+    if (!(oy2 > 1e-8f * ly2))
+        return false;
+    out->x = x;
+    out->y = ik_scale(y, 1.0f / sqrtf(oy2));
+    out->z = ik_cross(out->x, out->y);
+    return true;
+}
+/* The basis of amx_quat_from_mat34(m), for the degenerate matrices. */
+void amx__ik_basis_fallback(const amx_mat34 *m, amx__ik_basis *out);
+/* The rotation of a model matrix's orthonormalised 3x3 part, as a quaternion
+ * (amx_quat_from_mat34 when degenerate). */
 amx_quat amx__ik_frame_of(const amx_mat34 *m);
 /* Reads bone `bone` of inst (valid index) from its values and model matrices. */
 void amx__ik_bone_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_bone *out);
-/* Joint of bone `bone`: M * pivot. */
-amx_vec3 amx__ik_joint(amx_skeleton_instance *inst, uint32_t bone);
-/* Writes slerp(R, solved, weight) as the bone's rotquat; weight 0 writes nothing. */
-void amx__ik_write(const amx__ik_bone *b, amx_quat solved, float weight);
 
-/* Shortest rotation taking the direction of `from` onto that of `to`;
- * identity when either is (nearly) zero; a half turn about a perpendicular
- * axis when they are opposite. */
-amx_quat amx__ik_rotation_between(amx_vec3 from, amx_vec3 to);
-/* Signed angle about the unit axis u from p to q, both projected on the plane
- * perpendicular to u; false (angle 0) when a projection is (nearly) zero. */
-bool amx__ik_angle_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *angle);
+/* Joint of bone `bone` (valid index): M * pivot. */
+static inline amx_vec3 amx__ik_joint(const amx_skeleton_instance *inst, uint32_t bone)
+{
+    return ik_transform_point(&inst->model[bone], inst->bones[bone].values[AMX_TRANSFORM_PIVOT].as.v3);
+}
+
+/* Reads bone `bone` of inst (valid index): its transform, normalised local
+ * rotation and frame; not its joint. */
+static inline void amx__ik_frame_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_basis_bone *out)
+{
+    int32_t parent = inst->skeleton->bones[bone].parent;
+    out->transform = &inst->bones[bone];
+    out->local = ik_qnormalize(out->transform->values[AMX_TRANSFORM_ROTQUAT].as.q);
+    if (parent < 0) {
+        out->frame.x = ik_v(1.0f, 0.0f, 0.0f);
+        out->frame.y = ik_v(0.0f, 1.0f, 0.0f);
+        out->frame.z = ik_v(0.0f, 0.0f, 1.0f);
+    } else if (!amx__ik_orthonormal(&inst->model[parent], &out->frame)) {
+        amx__ik_basis_fallback(&inst->model[parent], &out->frame);
+    }
+}
+/* The same with its joint. */
+static inline void amx__ik_basis_bone_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_basis_bone *out)
+{
+    amx__ik_frame_read(inst, bone, out);
+    out->joint = amx__ik_joint(inst, bone);
+}
+
+/* Writes slerp(R, solved, weight) as the bone's rotquat (R = local), as
+ * amx_transform_set_rot_quat does (value, then touch) without its finiteness
+ * check: a solved or slerped unit quaternion is finite. Weight 0 writes
+ * nothing; weight 1 writes solved in R's hemisphere. */
+static inline void amx__ik_write(amx_transform *t, amx_quat local, amx_quat solved, float weight)
+{
+    if (weight <= 0.0f)
+        return;
+    t->values[AMX_TRANSFORM_ROTQUAT].as.q =
+        weight >= 1.0f ? ik_qalign(solved, local) : amx_quat_slerp(local, solved, weight);
+    amx_animatable_touch(&t->animatable, AMX_TRANSFORM_ROTQUAT);
+}
+
 /* A unit vector perpendicular to the non-zero v. */
 amx_vec3 amx__ik_perpendicular(amx_vec3 v);
 
-/* R_solved = P^-1 D P R for a model-space correction D about the joint. */
-static inline amx_quat amx__ik_corrected(const amx__ik_bone *b, amx_quat d)
+/* Shortest rotation taking the direction of `from` onto that of `to`:
+ * q = (a x b, |a||b| + a.b) normalised, the rotation of the angle between a
+ * and b about a x b (half-angle form, no trigonometry); identity when either
+ * is (nearly) zero; a half turn about a perpendicular axis when they are
+ * opposite. */
+static inline amx_quat amx__ik_rotation_between(amx_vec3 from, amx_vec3 to)
 {
-    return ik_qnormalize(ik_qmul(ik_in_frame(b->frame, d), b->local));
+    float f2 = ik_dot(from, from), t2 = ik_dot(to, to);
+    if (f2 <= AMX__IK_TINY2 || t2 <= AMX__IK_TINY2)
+        return ik_qidentity();
+    float lengths = sqrtf(f2 * t2), w = lengths + ik_dot(from, to);
+    if (w < 1e-6f * lengths) {
+        amx_vec3 axis = amx__ik_perpendicular(from);
+        return ik_q(axis.x, axis.y, axis.z, 0.0f);
+    }
+    amx_vec3 c = ik_cross(from, to);
+    return ik_qnormalize(ik_q(c.x, c.y, c.z, w));
 }
 
-/* Angle wrapped to (-pi, pi], for |a| < 3 pi. */
-static inline float amx__ik_wrap_angle(float a)
+/* Signed angle about the unit axis u from p to q, both projected on the plane
+ * perpendicular to u; false (angle 0) when a projection is (nearly) zero. */
+bool amx__ik_angle_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *angle);
+/* (cos, sin)(theta / 2) for theta = atan2(s, d) in [-pi, pi], (d, s) of length
+ * r (> 0), without trigonometry: (r + d, s) = 2r cos(theta/2) (cos, sin)(theta/2)
+ * for d >= 0, (|s|, sign(s) (r - d)) = 2r |sin(theta/2)| (cos, sin)(theta/2)
+ * otherwise, each free of cancellation, then normalised. */
+static inline void amx__ik_half_angle_r(float d, float s, float r, float *c_out, float *s_out)
 {
-    if (a > AMX_PI)
-        return a - 2.0f * AMX_PI;
-    return a <= -AMX_PI ? a + 2.0f * AMX_PI : a;
+    float hc = d >= 0.0f ? r + d : fabsf(s), hs = d >= 0.0f ? s : copysignf(r - d, s);
+    float inv = 1.0f / sqrtf(hc * hc + hs * hs);
+    *c_out = hc * inv;
+    *s_out = hs * inv;
 }
+/* The same for any (d, s); (1, 0) for a zero or non-finite vector. A vector
+ * whose squared length would under- or overflow is scaled first. */
+void amx__ik_half_angle_scaled(float d, float s, float *c, float *sn);
+static inline void amx__ik_half_angle(float d, float s, float *c, float *sn)
+{
+    float r2 = d * d + s * s, r = sqrtf(r2);
+    if (!(r2 > 1e-30f && r2 < 1e30f))
+        amx__ik_half_angle_scaled(d, s, c, sn);
+    else
+        amx__ik_half_angle_r(d, s, r, c, sn);
+}
+/* The angle of amx__ik_angle_about as (cos, sin)(angle / 2), without
+ * trigonometry; (1, 0) and false when a projection is (nearly) zero. */
+static inline bool amx__ik_half_angle_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *c, float *s)
+{
+    amx_vec3 pp = ik_sub(p, ik_scale(u, ik_dot(p, u))), qp = ik_sub(q, ik_scale(u, ik_dot(q, u)));
+    float p2 = ik_dot(pp, pp), q2 = ik_dot(qp, qp);
+    *c = 1.0f;
+    *s = 0.0f;
+    /* a projection shorter than 1e-5 of its vector counts as zero (as amx__ik_angle_about) */
+    if (!(p2 > AMX__IK_TINY2 && p2 > 1e-10f * ik_dot(p, p)) || !(q2 > AMX__IK_TINY2 && q2 > 1e-10f * ik_dot(q, q)))
+        return false;
+    amx__ik_half_angle(ik_dot(pp, qp), ik_dot(u, ik_cross(pp, qp)), c, s);
+    return true;
+}
+
+/* P v and P^-1 v. */
+static inline amx_vec3 amx__ik_basis_apply(const amx__ik_basis *p, amx_vec3 v)
+{
+    return ik_add(ik_add(ik_scale(p->x, v.x), ik_scale(p->y, v.y)), ik_scale(p->z, v.z));
+}
+static inline amx_vec3 amx__ik_basis_unapply(const amx__ik_basis *p, amx_vec3 v)
+{
+    return ik_v(ik_dot(p->x, v), ik_dot(p->y, v), ik_dot(p->z, v));
+}
+
+/* R_solved = P^-1 D P R for a model-space correction D about the joint:
+ * P^-1 D P = (P^-1 D.xyz, D.w). */
+static inline amx_quat amx__ik_basis_corrected(const amx__ik_basis_bone *b, amx_quat d)
+{
+    amx_vec3 v = amx__ik_basis_unapply(&b->frame, ik_v(d.x, d.y, d.z));
+    return ik_qnormalize(ik_qmul(ik_q(v.x, v.y, v.z, d.w), b->local));
+}
+
+/* Rotation about the unit axis u by the angle of the unit half-angle pair
+ * (c, s) = (cos, sin)(angle / 2). */
+static inline amx_quat amx__ik_half_angle_quat(amx_vec3 u, float c, float s)
+{
+    return ik_q(u.x * s, u.y * s, u.z * s, c);
+}
+
+/* (c, s) turned further by `angle` (half-angle pairs multiply as complex
+ * numbers); no trigonometry when the angle is 0. */
+static inline void amx__ik_half_angle_add(float angle, float *c, float *s)
+{
+    if (angle == 0.0f)
+        return;
+    float ca = cosf(0.5f * angle), sa = sinf(0.5f * angle), c0 = *c;
+    *c = c0 * ca - *s * sa;
+    *s = *s * ca + c0 * sa;
+}
+
 
 /* p rotated by q about the centre c. */
 static inline amx_vec3 amx__ik_rotate_about(amx_quat q, amx_vec3 c, amx_vec3 p)
@@ -62,15 +215,50 @@ static inline amx_vec3 amx__ik_rotate_about(amx_quat q, amx_vec3 c, amx_vec3 p)
 }
 
 static inline bool amx__ik_finite3(amx_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+/* 0 when x is finite, NaN when it is infinite or NaN (x - x is not folded
+ * without -ffinite-math-only): a sum of these checks many numbers with one
+ * comparison. */
+static inline float amx__ik_nan_if_not_finite(float x) { return x - x; }
+static inline float amx__ik_nan_if_not_finite3(amx_vec3 v)
+{
+    return (v.x - v.x) + (v.y - v.y) + (v.z - v.z);
+}
 static inline bool amx__ik_is_zero3(amx_vec3 v) { return ik_dot(v, v) <= AMX__IK_TINY2; }
 
-/* Checks shared by the validators: AMX_ERR_INDEX_RANGE for a bad index. */
-amx_result amx__ik_check_index(const amx_skeleton_instance *inst, uint32_t bone);
-/* AMX_ERR_PARENT_ORDER unless `bone` is strictly below `ancestor`. */
-amx_result amx__ik_check_below(const amx_skeleton_instance *inst, uint32_t bone, uint32_t ancestor);
-/* AMX_ERR_UNSUPPORTED for a bone in Euler rotation mode. */
-amx_result amx__ik_check_quat_mode(amx_skeleton_instance *inst, uint32_t bone);
+/* Checks shared by the validators, inline on the instance's own arrays
+ * (skeleton_internal.h): AMX_ERR_INDEX_RANGE for a bad index. */
+static inline amx_result amx__ik_check_index(const amx_skeleton_instance *inst, uint32_t bone)
+{
+    return bone < inst->skeleton->bone_count ? AMX_OK : AMX_ERR_INDEX_RANGE;
+}
+/* AMX_ERR_PARENT_ORDER unless `bone` is strictly below `ancestor` (valid
+ * indices; parents precede children, so the walk up stops below the ancestor's index). */
+static inline amx_result amx__ik_check_below(const amx_skeleton_instance *inst, uint32_t bone, uint32_t ancestor)
+{
+    if (bone <= ancestor)
+        return AMX_ERR_PARENT_ORDER;
+    const amx_bone_desc *bones = inst->skeleton->bones;
+    int32_t b = (int32_t)bone;
+    while (b > (int32_t)ancestor)
+        b = bones[b].parent;
+    return b == (int32_t)ancestor ? AMX_OK : AMX_ERR_PARENT_ORDER;
+}
+/* AMX_ERR_UNSUPPORTED for a bone (valid index) in Euler rotation mode. */
+static inline amx_result amx__ik_check_quat_mode(const amx_skeleton_instance *inst, uint32_t bone)
+{
+    return inst->bones[bone].mode == AMX_ROTATION_MODE_QUAT ? AMX_OK : AMX_ERR_UNSUPPORTED;
+}
 /* AMX_ERR_NON_FINITE for NaN/inf, AMX_ERR_INVALID_WEIGHT outside [0, 1]. */
-amx_result amx__ik_check_weight(float weight);
+static inline amx_result amx__ik_check_weight(float weight)
+{
+    if (!isfinite(weight))
+        return AMX_ERR_NON_FINITE;
+    return weight >= 0.0f && weight <= 1.0f ? AMX_OK : AMX_ERR_INVALID_WEIGHT;
+}
+/* Bone (valid index) computed at the current LOD distance. */
+static inline bool amx__ik_computed(const amx_skeleton_instance *inst, uint32_t bone)
+{
+    return (inst->state[bone] & AMX__BONE_COMPUTED) != 0;
+}
 
 #endif /* AMX_IK_INTERNAL_H */

@@ -22,6 +22,10 @@ static inline amx_vec3 ik_cross(amx_vec3 a, amx_vec3 b)
 {
     return ik_v(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
+/* Min, max and clamp of numbers (not NaN; no libm call as fminf / fmaxf are). */
+static inline float ik_minf(float a, float b) { return a < b ? a : b; }
+static inline float ik_maxf(float a, float b) { return a > b ? a : b; }
+static inline float ik_clampf(float v, float lo, float hi) { return ik_minf(ik_maxf(v, lo), hi); }
 static inline float ik_length(amx_vec3 a) { return sqrtf(ik_dot(a, a)); }
 /* a / |a|; zero (or a denormal length) stays zero. */
 static inline amx_vec3 ik_normalize(amx_vec3 a)
@@ -42,6 +46,12 @@ static inline amx_quat ik_qmul(amx_quat a, amx_quat b)
                 a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w, a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z);
 }
 static inline amx_quat ik_qconj(amx_quat q) { return ik_q(-q.x, -q.y, -q.z, q.w); }
+/* q or -q, whichever is in ref's hemisphere (amx_quat_align). */
+static inline amx_quat ik_qalign(amx_quat q, amx_quat ref)
+{
+    float d = q.x * ref.x + q.y * ref.y + q.z * ref.z + q.w * ref.w;
+    return d < 0.0f ? ik_q(-q.x, -q.y, -q.z, -q.w) : q;
+}
 /* q / |q|; zero or non-finite gives the identity. */
 static inline amx_quat ik_qnormalize(amx_quat q)
 {

@@ -1,5 +1,8 @@
 /* Two-bone IK (geometry in animix/ik.h): soft reach, the mid joint's hinge
- * angle from the law of cosines, then the start joint's aim and pole twist. */
+ * angle from the law of cosines, then the start joint's aim and pole twist.
+ * Angles are carried as half-angle pairs (cos, sin)(angle / 2), which are the
+ * quaternions' own components: no atan2, acos, sin or cos per solve (expf only
+ * in the soft zone, sinf / cosf only for a non-zero twist). */
 #include <math.h>
 
 #include "ik/ik_internal.h"
@@ -27,8 +30,10 @@ static amx_result check_bones(const amx_ik_two_bone_job *job)
 
 static amx_result check_numbers(const amx_ik_two_bone_job *job)
 {
-    if (!amx__ik_finite3(job->target) || !amx__ik_finite3(job->pole) || !amx__ik_finite3(job->mid_axis) ||
-        !isfinite(job->twist) || !isfinite(job->softness) || !isfinite(job->weight))
+    float nan = amx__ik_nan_if_not_finite3(job->target) + amx__ik_nan_if_not_finite3(job->pole) +
+                amx__ik_nan_if_not_finite3(job->mid_axis) + amx__ik_nan_if_not_finite(job->twist) +
+                amx__ik_nan_if_not_finite(job->softness) + amx__ik_nan_if_not_finite(job->weight);
+    if (nan != 0.0f)
         return AMX_ERR_NON_FINITE;
     if (job->softness < 0.0f || job->softness > 1.0f)
         return AMX_ERR_VALUE_RANGE;
@@ -45,10 +50,11 @@ amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job)
 
 /* ---- solver ---- */
 
-/* Model-space joints and lengths of the chain. */
+/* Model-space joints, the bones e1 = A - B and e2 = C - B, their squared
+ * lengths and lengths. */
 typedef struct chain3 {
-    amx_vec3 a, b, c, t;
-    float l1, l2;
+    amx_vec3 a, b, c, t, e1, e2;
+    float l1_2, l2_2, l1, l2;
 } chain3;
 
 /* Step 1: the distance the end joint is placed at, and whether it is d itself. */
@@ -62,84 +68,140 @@ static float reach_distance(const chain3 *ch, float d, float softness, bool *rea
         e = soft_start + soft_span * (1.0f - expf(-(d - soft_start) / soft_span));
         *reached = false;
     }
-    return fminf(fmaxf(e, shortest), full);
+    return ik_clampf(e, shortest, full);
 }
 
-/* Step 2's axis n in model space (unit). */
-static amx_vec3 hinge_axis(const amx_ik_two_bone_job *job, const amx__ik_bone *mid, amx_vec3 e1, amx_vec3 e2)
+/* Step 2's hinge: the unit axis n and the terms of
+ * e1 . Rot(n, phi) e2 = lin + b cos(phi) + c sin(phi), with e2p = e2 - (e2.n) n,
+ * lin = (e1.n)(e2.n), b = e1.e2p, c = e1.(n x e2p). in_plane: the default
+ * axes (perpendicular to both bones). */
+typedef struct hinge {
+    amx_vec3 n;
+    float lin, b, c;
+    bool in_plane;
+} hinge;
+
+static void hinge_terms(const chain3 *ch, hinge *h)
 {
-    if (!amx__ik_is_zero3(job->mid_axis)) {
-        amx_quat model_rot = ik_qmul(mid->frame, mid->local);
-        return ik_normalize(ik_rotate(model_rot, job->mid_axis));
-    }
-    amx_vec3 n = ik_cross(e1, e2);
-    float scale2 = ik_dot(e1, e1) * ik_dot(e2, e2);
-    if (ik_dot(n, n) > 1e-12f * scale2 && !amx__ik_is_zero3(n))
-        return ik_normalize(n);
-    n = ik_cross(e1, job->pole);
-    if (!amx__ik_is_zero3(n) && ik_dot(n, n) > 1e-12f * ik_dot(e1, e1) * ik_dot(job->pole, job->pole))
-        return ik_normalize(n);
-    return amx__ik_is_zero3(e1) ? ik_v(1.0f, 0.0f, 0.0f) : amx__ik_perpendicular(e1);
+    float e2n = ik_dot(ch->e2, h->n);
+    amx_vec3 e2p = ik_sub(ch->e2, ik_scale(h->n, e2n));
+    h->lin = ik_dot(ch->e1, h->n) * e2n;
+    h->b = ik_dot(ch->e1, e2p);
+    h->c = ik_dot(ch->e1, ik_cross(h->n, e2p));
 }
 
-/* Interior angle at B of the triangle (l1, l2, d) in its stable half-angle
- * form: tan(theta / 2)^2 = (d - l1 + l2)(d + l1 - l2) / ((L - d)(L + d)), exact
- * (pi) at full extension where acos of the law of cosines loses half the
- * digits. d lies in [|l1 - l2|, L]. */
-static float interior_angle(float l1, float l2, float d)
+/* n = the mid bone's mid_axis in model space (Q mid_axis, Q = P R of the
+ * mid bone, read into *mid), else the bend-plane normal e1 x e2 / |e1 x e2|
+ * (then e2.n = 0, b = e1.e2 and c = -|e1 x e2| exactly), else e1 x pole,
+ * else any axis perpendicular to e1. */
+static void hinge_setup(const amx_ik_two_bone_job *job, const chain3 *ch, amx__ik_basis_bone *mid, hinge *h)
+{
+    h->in_plane = amx__ik_is_zero3(job->mid_axis);
+    if (!h->in_plane) {
+        amx__ik_frame_read(job->instance, job->mid_bone, mid);
+        h->n = ik_normalize(amx__ik_basis_apply(&mid->frame, ik_rotate(mid->local, job->mid_axis)));
+        hinge_terms(ch, h);
+        return;
+    }
+    amx_vec3 cross = ik_cross(ch->e1, ch->e2);
+    float c2 = ik_dot(cross, cross);
+    if (c2 > 1e-12f * ch->l1_2 * ch->l2_2 && c2 > AMX__IK_TINY2) {
+        float length = sqrtf(c2);
+        h->n = ik_scale(cross, 1.0f / length);
+        h->lin = 0.0f;
+        h->b = ik_dot(ch->e1, ch->e2);
+        h->c = -length;
+        return;
+    }
+    amx_vec3 n = ik_cross(ch->e1, job->pole);
+    if (!amx__ik_is_zero3(n) && ik_dot(n, n) > 1e-12f * ch->l1_2 * ik_dot(job->pole, job->pole))
+        h->n = ik_normalize(n);
+    else
+        h->n = amx__ik_is_zero3(ch->e1) ? ik_v(1.0f, 0.0f, 0.0f) : amx__ik_perpendicular(ch->e1);
+    hinge_terms(ch, h);
+}
+
+/* Half of the interior angle theta at B of the triangle (l1, l2, d), as
+ * (cos, sin)(theta / 2), from its stable half-angle form
+ * tan(theta / 2)^2 = (d - l1 + l2)(d + l1 - l2) / ((L - d)(L + d)): exact
+ * (theta = pi) at full extension, where acos of the law of cosines loses half
+ * the digits. d lies in [|l1 - l2|, L]. */
+static void half_interior_angle(float l1, float l2, float d, float *c, float *s)
 {
     float full = l1 + l2;
-    float open = fmaxf((d - l1 + l2) * (d + l1 - l2), 0.0f), closed = fmaxf((full - d) * (full + d), 0.0f);
-    return 2.0f * atan2f(sqrtf(open), sqrtf(closed));
+    float open = ik_maxf((d - l1 + l2) * (d + l1 - l2), 0.0f), closed = ik_maxf((full - d) * (full + d), 0.0f);
+    float sum = open + closed; /* 4 l1 l2 */
+    if (!(sum > 0.0f)) {
+        *c = 1.0f, *s = 0.0f;
+        return;
+    }
+    float inv = 1.0f / sqrtf(sum);
+    *c = sqrtf(closed) * inv;
+    *s = sqrtf(open) * inv;
 }
 
-/* Step 2's angle: e1 . Rot(n, phi) e2 = k, i.e. lin + b cos(phi) + c sin(phi) = k;
- * phi = atan2(c, b) +- acos((k - lin) / rho), rho = |(b, c)|. When n is
- * perpendicular to both bones (the default axes), lin = 0, rho = l1 l2 and the
- * acos is the triangle's interior angle, taken from interior_angle(). *feasible
+/* A half-angle pair (c, s) with c >= 0 (the rotation's angle in [-pi, pi]);
+ * c = 0 takes s = 1 (the angle pi, not -pi). */
+static void canonical_half(float *c, float *s)
+{
+    if (*c < 0.0f || (*c == 0.0f && *s < 0.0f)) {
+        *c = -*c;
+        *s = -*s;
+    }
+}
+
+/* Step 2's rotation: lin + b cos(phi) + c sin(phi) = k;
+ * phi = psi +- spread, psi = atan2(c, b), spread = acos((k - lin) / rho),
+ * rho = |(b, c)|. For the default axes lin = 0, rho = l1 l2 and the spread is
+ * the triangle's interior angle, from half_interior_angle(). No
+ * trigonometry: both candidates are built from the half-angle pairs of psi
+ * and the spread (their product and quotient as complex numbers), the smaller
+ * rotation being the one with the larger |cos(phi / 2)|. A near tie (|p1| and
+ * |p2| within 1e-4: psi or the spread within 5e-5 of 0 or pi, i.e. |sin psi|
+ * or |sin spread| below 5e-5) takes the larger (positive) angle. *feasible
  * when |k - lin| <= rho (the closest angle otherwise). */
-static float hinge_angle(const chain3 *ch, amx_vec3 e1, amx_vec3 e2, amx_vec3 n, bool in_plane, float d,
-                         bool *feasible)
+static amx_quat hinge_rotation(const chain3 *ch, const hinge *h, float d, bool *feasible)
 {
-    float k = 0.5f * (ch->l1 * ch->l1 + ch->l2 * ch->l2 - d * d);
-    float e2n = ik_dot(e2, n);
-    amx_vec3 e2p = ik_sub(e2, ik_scale(n, e2n));
-    float lin = ik_dot(e1, n) * e2n;
-    float b = ik_dot(e1, e2p), c = ik_dot(e1, ik_cross(n, e2p));
-    float rho = sqrtf(b * b + c * c), scale = ik_dot(e1, e1) + ik_dot(e2, e2);
+    float k = 0.5f * (ch->l1_2 + ch->l2_2 - d * d);
+    float rho = sqrtf(h->b * h->b + h->c * h->c), scale = ch->l1_2 + ch->l2_2;
     if (rho <= 1e-7f * scale) {
-        *feasible = fabsf(k - lin) <= 1e-6f * scale;
-        return 0.0f;
+        *feasible = fabsf(k - h->lin) <= 1e-6f * scale;
+        return ik_qidentity();
     }
-    float x = (k - lin) / rho, spread;
-    if (in_plane) {
+    float sc, ss; /* (cos, sin)(spread / 2) */
+    if (h->in_plane) {
         *feasible = true;
-        spread = interior_angle(ch->l1, ch->l2, d);
+        half_interior_angle(ch->l1, ch->l2, d, &sc, &ss);
     } else {
+        float x = (k - h->lin) / rho;
         *feasible = fabsf(x) <= 1.0f + 1e-5f;
-        spread = acosf(fminf(fmaxf(x, -1.0f), 1.0f));
+        x = ik_clampf(x, -1.0f, 1.0f);
+        sc = sqrtf(0.5f * (1.0f + x));
+        ss = sqrtf(0.5f * (1.0f - x));
     }
-    float psi = atan2f(c, b);
-    float p1 = amx__ik_wrap_angle(psi + spread), p2 = amx__ik_wrap_angle(psi - spread);
-    if (fabsf(fabsf(p1) - fabsf(p2)) < 1e-4f)
-        return fmaxf(p1, p2);
-    return fabsf(p1) < fabsf(p2) ? p1 : p2;
+    float pc, ps; /* (cos, sin)(psi / 2) */
+    amx__ik_half_angle_r(h->b, h->c, rho, &pc, &ps);
+    float c1 = pc * sc - ps * ss, s1 = ps * sc + pc * ss; /* psi + spread */
+    float c2 = pc * sc + ps * ss, s2 = ps * sc - pc * ss; /* psi - spread */
+    canonical_half(&c1, &s1);
+    canonical_half(&c2, &s2);
+    bool tie = fabsf(h->c) < 5e-5f * rho || fabsf(2.0f * sc * ss) < 5e-5f;
+    bool first = tie ? s1 >= s2 : c1 >= c2;
+    return first ? amx__ik_half_angle_quat(h->n, c1, s1) : amx__ik_half_angle_quat(h->n, c2, s2);
 }
 
-/* Step 3: aim C' at T about A, then turn the mid joint toward the pole. */
-static amx_quat start_rotation(const amx_ik_two_bone_job *job, const chain3 *ch, amx_vec3 c1)
+/* Step 3: aim C' at T about A, then turn the mid joint toward the pole.
+ * distance = |T - A| (> 0). Unit up to rounding (normalised with the bone's
+ * result). */
+static amx_quat start_rotation(const amx_ik_two_bone_job *job, const chain3 *ch, amx_vec3 c1, float distance)
 {
-    amx_vec3 to_target = ik_sub(ch->t, ch->a);
-    if (amx__ik_is_zero3(to_target))
-        return ik_qidentity();
-    amx_vec3 u = ik_normalize(to_target);
+    amx_vec3 to_target = ik_sub(ch->t, ch->a), u = ik_scale(to_target, 1.0f / distance);
     amx_quat aim = amx__ik_rotation_between(ik_sub(c1, ch->a), to_target);
-    amx_vec3 mid_offset = ik_rotate(aim, ik_sub(ch->b, ch->a));
-    float angle = 0.0f;
+    float hc = 1.0f, hs = 0.0f; /* (cos, sin) of half the pole angle */
     if (!amx__ik_is_zero3(job->pole))
-        (void)amx__ik_angle_about(mid_offset, job->pole, u, &angle);
-    amx_quat twist = ik_axis_angle(u, angle + job->twist);
-    return ik_qnormalize(ik_qmul(twist, aim));
+        (void)amx__ik_half_angle_about(ik_rotate(aim, ik_sub(ch->b, ch->a)), job->pole, u, &hc, &hs);
+    amx__ik_half_angle_add(job->twist, &hc, &hs);
+    return ik_qmul(amx__ik_half_angle_quat(u, hc, hs), aim);
 }
 
 amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job)
@@ -148,31 +210,40 @@ amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job)
     if (r != AMX_OK)
         return r;
     amx_skeleton_instance *inst = job->instance;
-    if (!amx_skeleton_instance_bone_computed(inst, job->start_bone) ||
-        !amx_skeleton_instance_bone_computed(inst, job->mid_bone) ||
-        !amx_skeleton_instance_bone_computed(inst, job->end_bone)) {
+    if (!amx__ik_computed(inst, job->start_bone) || !amx__ik_computed(inst, job->mid_bone) ||
+        !amx__ik_computed(inst, job->end_bone)) {
         job->reached = false;
         return AMX_OK;
     }
-    amx__ik_bone start, mid;
-    amx__ik_bone_read(inst, job->start_bone, &start);
-    amx__ik_bone_read(inst, job->mid_bone, &mid);
-    chain3 ch = {start.joint, mid.joint, amx__ik_joint(inst, job->end_bone), job->target, 0.0f, 0.0f};
-    amx_vec3 e1 = ik_sub(ch.a, ch.b), e2 = ik_sub(ch.c, ch.b);
-    ch.l1 = ik_length(e1);
-    ch.l2 = ik_length(e2);
+    chain3 ch;
+    ch.a = amx__ik_joint(inst, job->start_bone);
+    ch.b = amx__ik_joint(inst, job->mid_bone);
+    ch.c = amx__ik_joint(inst, job->end_bone);
+    ch.t = job->target;
+    ch.e1 = ik_sub(ch.a, ch.b);
+    ch.e2 = ik_sub(ch.c, ch.b);
+    ch.l1_2 = ik_dot(ch.e1, ch.e1);
+    ch.l2_2 = ik_dot(ch.e2, ch.e2);
+    ch.l1 = sqrtf(ch.l1_2);
+    ch.l2 = sqrtf(ch.l2_2);
 
     bool reach_ok, hinge_ok;
-    float d = reach_distance(&ch, ik_length(ik_sub(ch.t, ch.a)), job->softness, &reach_ok);
-    amx_vec3 n = hinge_axis(job, &mid, e1, e2);
-    bool in_plane = amx__ik_is_zero3(job->mid_axis);
-    amx_quat bend = ik_axis_angle(n, hinge_angle(&ch, e1, e2, n, in_plane, d, &hinge_ok));
-    amx_vec3 c1 = ik_add(ch.b, ik_rotate(bend, e2));
-    amx_quat aim = start_rotation(job, &ch, c1);
+    amx_vec3 to_target = ik_sub(ch.t, ch.a);
+    float distance2 = ik_dot(to_target, to_target), distance = sqrtf(distance2);
+    float d = reach_distance(&ch, distance, job->softness, &reach_ok);
+    amx__ik_basis_bone start, mid;
+    hinge h;
+    hinge_setup(job, &ch, &mid, &h);
+    amx_quat bend = hinge_rotation(&ch, &h, d, &hinge_ok);
+    amx_vec3 c1 = ik_add(ch.b, ik_rotate(bend, ch.e2));
+    amx_quat aim = distance2 <= AMX__IK_TINY2 ? ik_qidentity() : start_rotation(job, &ch, c1, distance);
 
-    amx_quat start_solved = amx__ik_corrected(&start, aim), mid_solved = amx__ik_corrected(&mid, bend);
-    amx__ik_write(&start, start_solved, job->weight);
-    amx__ik_write(&mid, mid_solved, job->weight);
+    amx__ik_frame_read(inst, job->start_bone, &start);
+    if (h.in_plane)
+        amx__ik_frame_read(inst, job->mid_bone, &mid);
+    amx_quat start_solved = amx__ik_basis_corrected(&start, aim), mid_solved = amx__ik_basis_corrected(&mid, bend);
+    amx__ik_write(start.transform, start.local, start_solved, job->weight);
+    amx__ik_write(mid.transform, mid.local, mid_solved, job->weight);
     job->reached = reach_ok && hinge_ok;
     return AMX_OK;
 }
