@@ -1,7 +1,8 @@
 /* Fuzz target: serialised compressed clips (AMXC) through
  * amx_compressed_clip_load, bound to a fixed skeleton (seed_docs.h's
  * sd_skeleton, the one gen_corpus builds the seed clips for). A clip that
- * loads must save back to the same bytes, and sample at edge and inner times
+ * loads must save back to the same bytes (but for the version, which is the
+ * current one: version 1 clips are read too), and sample at edge and inner times
  * (clamped and wrapped ones included) into a finite pose with unit rotations,
  * the same bits with a context (forward, then backward) and without one.
  *
@@ -15,9 +16,11 @@
 #include "animix/compress.h"
 #include "fuzz_common.h"
 #include "io/binary_internal.h"
+#include "io/byte_cursor.h"
 #include "seed_docs.h"
 
 /* magic, version, total size (u64), CRC-32 of the bytes after the header. */
+#define CLIP_OFFSET_VERSION 4u
 #define CLIP_OFFSET_SIZE 8u
 #define CLIP_OFFSET_CRC 16u
 #define CLIP_HEADER 20u
@@ -153,7 +156,10 @@ static void check_clip(const amx_compressed_clip *clip, const unsigned char *dat
     amx_error err;
     amx_result r = amx_compressed_clip_save(clip, fz_allocator(), &saved, &err);
     FZ_CHECK(r == AMX_OK, "save failed: %s: %s", amx_result_name(r), err.message);
-    FZ_CHECK(saved.size == size && memcmp(saved.data, data, size) == 0,
+    const unsigned char *out = (const unsigned char *)saved.data;
+    FZ_CHECK(saved.size == size && memcmp(out, data, CLIP_OFFSET_VERSION) == 0 &&
+                 amx__le32(out + CLIP_OFFSET_VERSION) == AMX_COMPRESSED_FORMAT_VERSION &&
+                 memcmp(out + CLIP_OFFSET_SIZE, data + CLIP_OFFSET_SIZE, size - CLIP_OFFSET_SIZE) == 0,
              "save(load(x)) != x (%zu vs %zu bytes)", saved.size, size);
     amx_buffer_free(&saved);
     sample_everywhere(clip);

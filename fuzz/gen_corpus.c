@@ -173,13 +173,14 @@ static void bvh_documents(void)
 
 /* ---- compressed clips of sd_skeleton (fuzz_compressed) ---- */
 
-/* How the LINEAR tracks of a seed clip move. */
+/* How the tracks of a seed clip move (LINEAR but for CLIP_STEPS). */
 typedef enum clip_shape {
     CLIP_CONSTANT, /* equal keys (CONSTANT channels), rest values (REST) */
     CLIP_SMOOTH,   /* every channel moving on a 30 Hz grid */
     CLIP_RAMPS,    /* straight ramps and one slow wave: reduced to few keys */
     CLIP_TABLE,    /* irregular key times: a time table */
-    CLIP_ONE_KEY   /* one key per track: one frame */
+    CLIP_ONE_KEY,  /* one key per track: one frame */
+    CLIP_STEPS     /* CONSTANT tracks at irregular times: step channels, a time table */
 } clip_shape;
 
 #define CLIP_KEYS 31
@@ -193,9 +194,10 @@ static amx_track *clip_track(amx_type type, uint32_t bone, clip_shape shape, boo
     amx_bone_desc rest[SD_BONES];
     amx_mat34 bind;
     sd_bones(rest, &bind);
-    uint32_t n = shape == CLIP_TABLE ? 5u : shape == CLIP_ONE_KEY ? 1u : CLIP_KEYS;
+    bool table = shape == CLIP_TABLE || shape == CLIP_STEPS;
+    uint32_t n = table ? 5u : shape == CLIP_ONE_KEY ? 1u : CLIP_KEYS;
     for (uint32_t k = 0; k < n; k++) {
-        float t = shape == CLIP_TABLE ? irregular[k] : shape == CLIP_ONE_KEY ? 0.5f : (float)k / 30.0f;
+        float t = table ? irregular[k] : shape == CLIP_ONE_KEY ? 0.5f : (float)k / 30.0f;
         float ph = 6.2831853f * t + (float)bone, u = shape == CLIP_RAMPS ? t : sinf(ph);
         times[k] = t;
         v[k] = amx_vec3_make(0.1f * u, 1.0f + 0.05f * cosf(ph), 0.02f * (float)bone * u);
@@ -208,7 +210,7 @@ static amx_track *clip_track(amx_type type, uint32_t bone, clip_shape shape, boo
     }
     amx_track_desc d;
     memset(&d, 0, sizeof d);
-    d.kind = AMX_TRACK_KIND_LINEAR;
+    d.kind = shape == CLIP_STEPS ? AMX_TRACK_KIND_CONSTANT : AMX_TRACK_KIND_LINEAR;
     d.type = type;
     d.key_count = n;
     d.times = times;
@@ -268,7 +270,7 @@ static void compressed_clips(void)
     } clips[] = {
         {CLIP_CONSTANT, false, "constant.amxc"}, {CLIP_RAMPS, false, "reduced.amxc"},
         {CLIP_TABLE, false, "time_table.amxc"},  {CLIP_RAMPS, true, "loop.amxc"},
-        {CLIP_ONE_KEY, false, "one_frame.amxc"},
+        {CLIP_ONE_KEY, false, "one_frame.amxc"},  {CLIP_STEPS, false, "steps.amxc"},
     };
     for (size_t i = 0; i < sizeof clips / sizeof clips[0]; i++) {
         amx_animation *anim = clip_animation(clips[i].shape, clips[i].loop);
@@ -279,7 +281,7 @@ static void compressed_clips(void)
     clip_seed(skeleton, smooth, &dense, "dense.amxc");
     clip_seed(skeleton, smooth, &raw, "raw.amxc");
     amx_animation_free(smooth);
-    /* Bezier and TCB tracks: sampled at 60 Hz. */
+    /* Bezier and TCB tracks: the first of 30, 60, 120, 240, 480 Hz within the tolerances. */
     must(sd_set(NULL, &set, &err), &err, "set");
     clip_seed(skeleton, amx_animation_set_animation(set, 0), NULL, "curves.amxc");
     amx_animation_set_free(set);

@@ -32,6 +32,12 @@ foreach(src IN LISTS AMX_TEST_SOURCES)
   set_tests_properties(${name} PROPERTIES TIMEOUT 300)
 endforeach()
 
+# test_compress measures the embedded character of `animix demo`.
+if(TARGET test_compress)
+  target_sources(test_compress PRIVATE ${PROJECT_SOURCE_DIR}/tools/animix/demo_character.c)
+  target_include_directories(test_compress PRIVATE ${PROJECT_SOURCE_DIR}/tools/animix)
+endif()
+
 if(AMX_CORE_ONLY)
   return()
 endif()

@@ -397,12 +397,12 @@ check_at_most() {
         fail "$3: '$1' is not <= $2"
     fi
 }
-# check_clip_file FILE WHAT: AMXC, version 1, the header's size = the file's = the printed one.
+# check_clip_file FILE WHAT: AMXC, version 2, the header's size = the file's = the printed one.
 check_clip_file() {
     size=$(wc -c <"$1")
     magic=$(head -c 4 "$1")
     header=$(od -An -t u4 -j 4 -N 12 "$1" | tr -s ' ')
-    if [ "$magic" = AMXC ] && [ "$header" = " 1 $size 0" ]; then pass; else
+    if [ "$magic" = AMXC ] && [ "$header" = " 2 $size 0" ]; then pass; else
         fail "$2: header '$magic$header', $size bytes"
     fi
     check_contains "^bytes: [0-9]+ \(file $size\)$" "$2: printed file size"
@@ -455,6 +455,27 @@ per=$(field 'bytes per stored key')
 if awk -v b="$bytes" -v k="$keys" -v p="$per" 'BEGIN { d = b / k - p; exit !(d < 0.005 && d > -0.005) }'; then pass; else
     fail "compress: bytes per stored key $per != $bytes / $keys"
 fi
+# Defaults: shoot's stepped recoil (a CONSTANT track) is held between its keys, at
+# the 8 distinct key times; walk (TCB legs) gets the first curve rate of 30, 60, 120,
+# 240, 480 Hz within the tolerances between frames (480); run (Bezier) departs
+# between frames even at 480 Hz, and says so.
+run compress "$CHAR" -o "$TMP/shoot.amxc" --anim shoot
+check_ok "compress shoot"
+check_contains "^frames: 8 \(time table\)$" "compress shoot: the key times"
+check_at_most "$(field 'max position error')" 0.1 "compress shoot: max mm"
+check_at_most "$(field 'max rotation error')" 0.01 "compress shoot: max deg"
+check_contains "^within tolerances: yes$" "compress shoot: within"
+check_clip_file "$TMP/shoot.amxc" "compress shoot"
+run compress "$CHAR" -o "$TMP/walk-auto.amxc" --anim walk
+check_ok "compress walk"
+check_contains "^frames: 481 at 480 Hz$" "compress walk: the first curve rate within the tolerances"
+check_at_most "$(field 'max position error')" 0.1 "compress walk: max mm"
+check_at_most "$(field 'max rotation error')" 0.01 "compress walk: max deg"
+check_contains "^within tolerances: yes$" "compress walk: within"
+run compress "$CHAR" -o "$TMP/run-auto.amxc" --anim run
+check_ok "compress run"
+check_contains "^frames: 337 at 480 Hz$" "compress run: the cap of the curve rates"
+check_contains "^within tolerances: at the frames only \(.*stops at 480 Hz\)$" "compress run: not within, said"
 run compress "$CHAR" -o "$TMP/run.amxc" --anim run --no-reduction --units-per-meter 100 --tip-mm 50
 check_ok "compress --anim --no-reduction"
 frames=$(sed -n 's/^frames: \([0-9]*\) .*/\1/p' "$OUT")

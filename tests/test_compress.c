@@ -15,6 +15,7 @@
 #include "animix/compress.h"
 #include "animix/gltf.h"
 #include "compress/compress_internal.h"
+#include "demo_character.h"
 #include "harness.h"
 #include "io/binary_internal.h"
 
@@ -652,7 +653,7 @@ TEST(frame_grids)
     } cases[] = {
         {uniform, AMX_TRACK_KIND_LINEAR, 0.0f, 25.0, 5},
         {irregular, AMX_TRACK_KIND_LINEAR, 0.0f, 0.0, 5},
-        {irregular, AMX_TRACK_KIND_BEZIER, 0.0f, 60.0, 61},
+        {irregular, AMX_TRACK_KIND_BEZIER, 0.0f, 480.0, 481}, /* curves: 30..240 Hz depart between frames */
         {irregular, AMX_TRACK_KIND_LINEAR, 50.0f, 50.0, 51},
         {irregular, AMX_TRACK_KIND_LINEAR, 33.0f, 33.0, 34},
     };
@@ -686,41 +687,54 @@ TEST(frame_grids)
     amx_skeleton_free(s);
 }
 
+static amx_animation *step_animation(const amx_skeleton *s, amx_track **tracks);
+
+/* Every allocation failure of a build: LINEAR tracks, step tracks (a time
+ * table from their key times), a curve (several builds and measures: the
+ * automatic curve rate). */
 TEST(allocation_failures)
 {
     amx_skeleton *s = rig_skeleton();
-    amx_animation *a = rig_animation(s, false);
-    long points = 0;
-    for (int persistent = 0; persistent < 2; persistent++)
-        for (long fail = 1;; fail++) {
-            amx_test_allocator ta;
-            amx_test_allocator_init(&ta, fail);
-            ta.persistent = persistent;
-            amx_compressed_clip *sentinel = (amx_compressed_clip *)(uintptr_t)0x5EED, *c = sentinel;
-            amx_compress_report rep, fresh;
-            memset(&rep, 0xAB, sizeof rep);
-            memcpy(&fresh, &rep, sizeof rep);
-            amx_error e;
-            amx_result r = amx_compressed_clip_create(s, a, NULL, NULL, &ta.allocator, &c, &rep, &e);
-            if (r == AMX_OK) {
-                amx_compressed_context *ctx = NULL;
-                amx_test_allocator tb;
-                amx_test_allocator_init(&tb, 1);
-                CHECK_RESULT(amx_compressed_context_create(c, &tb.allocator, &ctx), AMX_ERR_OUT_OF_MEMORY);
-                CHECK(ctx == NULL && tb.live_blocks == 0);
-                amx_compressed_clip_free(c);
+    static const float irregular[5] = {0.0f, 0.1f, 0.25f, 0.7f, 1.0f};
+    amx_track *step_tracks[4];
+    amx_animation *anims[3] = {rig_animation(s, false), step_animation(s, step_tracks),
+                               times_animation(irregular, 5, AMX_TRACK_KIND_BEZIER)};
+    long points = 0, all = 0;
+    for (int which = 0; which < 3; which++, all += points, points = 0) {
+        const amx_animation *a = anims[which];
+        for (int persistent = 0; persistent < 2; persistent++)
+            for (long fail = 1;; fail++) {
+                amx_test_allocator ta;
+                amx_test_allocator_init(&ta, fail);
+                ta.persistent = persistent;
+                amx_compressed_clip *sentinel = (amx_compressed_clip *)(uintptr_t)0x5EED, *c = sentinel;
+                amx_compress_report rep, fresh;
+                memset(&rep, 0xAB, sizeof rep);
+                memcpy(&fresh, &rep, sizeof rep);
+                amx_error e;
+                amx_result r = amx_compressed_clip_create(s, a, NULL, NULL, &ta.allocator, &c, &rep, &e);
+                if (r == AMX_OK) {
+                    amx_compressed_context *ctx = NULL;
+                    amx_test_allocator tb;
+                    amx_test_allocator_init(&tb, 1);
+                    CHECK_RESULT(amx_compressed_context_create(c, &tb.allocator, &ctx), AMX_ERR_OUT_OF_MEMORY);
+                    CHECK(ctx == NULL && tb.live_blocks == 0);
+                    amx_compressed_clip_free(c);
+                    CHECK_EQ_INT(ta.live_blocks, 0);
+                    break;
+                }
+                points++;
+                CHECK_RESULT(r, AMX_ERR_OUT_OF_MEMORY);
+                CHECK(e.code == AMX_ERR_OUT_OF_MEMORY && e.message[0]);
+                CHECK(c == sentinel && memcmp(&rep, &fresh, sizeof rep) == 0);
                 CHECK_EQ_INT(ta.live_blocks, 0);
-                break;
             }
-            points++;
-            CHECK_RESULT(r, AMX_ERR_OUT_OF_MEMORY);
-            CHECK(e.code == AMX_ERR_OUT_OF_MEMORY && e.message[0]);
-            CHECK(c == sentinel && memcmp(&rep, &fresh, sizeof rep) == 0);
-            CHECK_EQ_INT(ta.live_blocks, 0);
-        }
-    printf("%ld allocation failure points\n", points);
-    CHECK(points >= 8);
-    amx_animation_free(a);
+        printf("animation %d: %ld allocation failure points\n", which, points);
+        CHECK(points >= 8);
+    }
+    CHECK(all >= 24);
+    for (int which = 0; which < 3; which++)
+        amx_animation_free(anims[which]);
     amx_skeleton_free(s);
 }
 
@@ -806,8 +820,17 @@ TEST(save_load)
     copy[0] = 'X';
     CHECK_RESULT(amx_compressed_clip_load(copy, bytes.size, s, NULL, &out, &e), AMX_ERR_BAD_MAGIC);
     memcpy(copy, p, bytes.size);
-    copy[4] = 2;
+    copy[4] = 3;
     CHECK_RESULT(amx_compressed_clip_load(copy, bytes.size, s, NULL, &out, &e), AMX_ERR_BAD_VERSION);
+    copy[4] = 0;
+    CHECK_RESULT(amx_compressed_clip_load(copy, bytes.size, s, NULL, &out, &e), AMX_ERR_BAD_VERSION);
+    /* Version 1 (no step channels) is still read. */
+    copy[4] = 1;
+    amx_compressed_clip *v1 = NULL;
+    CHECK_RESULT(amx_compressed_clip_load(copy, bytes.size, s, NULL, &v1, &e), AMX_OK);
+    if (v1)
+        check_same_samples(clips[0], v1, s);
+    amx_compressed_clip_free(v1);
     memcpy(copy, p, bytes.size);
     copy[bytes.size / 2] ^= 0x10;
     CHECK_RESULT(amx_compressed_clip_load(copy, bytes.size, s, NULL, &out, &e), AMX_ERR_CHECKSUM);
@@ -1056,6 +1079,298 @@ TEST(keys_closer_than_float_inverse)
     amx_skeleton_free(s);
 }
 
+/* ---- step tracks ---- */
+
+/* A hold track: CONSTANT, or BEZIER with every key a step (vec3: zero
+ * tangents); rotations about (0.3, 1, 0.2) after the rest rotation, angles
+ * `values`, or positions (values, 1, -values). */
+static amx_track *step_track(amx_type type, bool bezier, const float *times, const float *values, uint32_t n,
+                             bool loop, float range_end, const amx_skeleton *s, uint32_t bone)
+{
+    amx_vec3 v[8];
+    amx_quat q[8];
+    float tangents[3 * 8];
+    bool steps[8];
+    amx_bone_desc rest;
+    amx_skeleton_bone(s, bone, &rest);
+    for (uint32_t k = 0; k < n; k++) {
+        v[k] = amx_vec3_make(values[k], 1.0f, -values[k]);
+        q[k] = amx_quat_normalize(
+            amx_quat_mul(rest.rot, amx_quat_from_angle_axis(amx_vec3_make(0.3f, 1.0f, 0.2f), values[k])));
+        steps[k] = true;
+    }
+    memset(tangents, 0, sizeof tangents);
+    amx_track_desc d;
+    memset(&d, 0, sizeof d);
+    d.kind = bezier ? AMX_TRACK_KIND_BEZIER : AMX_TRACK_KIND_CONSTANT;
+    d.type = type, d.key_count = n, d.times = times, d.loop = loop;
+    if (type == AMX_TYPE_QUAT)
+        d.values.q = q;
+    else
+        d.values.v3 = v;
+    if (bezier) {
+        d.step = steps;
+        d.in_tangents = d.out_tangents = type == AMX_TYPE_QUAT ? NULL : tangents;
+    }
+    if (range_end > 0.0f)
+        d.range_unlocked = true, d.range_begin = 0.0f, d.range_end = range_end;
+    amx_track *t = NULL;
+    CHECK_RESULT(amx_track_create(&d, NULL, &t, NULL), AMX_OK);
+    return t;
+}
+
+/* b1 rotation CONSTANT (keys at 0, 0.13, 0.4, 0.41, 0.9 s), b0 position
+ * BEZIER steps (0, 0.25, 0.5, 0.77), b3 rotation CONSTANT looping over
+ * [0, 0.3) (keys 0, 0.1, 0.2: changes every 0.1 s up to 1 s), b2 rotation
+ * LINEAR at 30 Hz over [0, 1]. */
+static amx_animation *step_animation(const amx_skeleton *s, amx_track **tracks)
+{
+    static const float t1[5] = {0.0f, 0.13f, 0.4f, 0.41f, 0.9f}, v1[5] = {0.1f, -0.4f, 0.7f, 0.2f, -0.3f};
+    static const float t0[4] = {0.0f, 0.25f, 0.5f, 0.77f}, v0[4] = {0.05f, -0.08f, 0.12f, 0.0f};
+    static const float t3[3] = {0.0f, 0.1f, 0.2f}, v3[3] = {0.3f, -0.2f, 0.5f};
+    static const char *const names[4] = {"b1.rotquat", "b0.pos", "b3.rotquat", "b2.rotquat"};
+    tracks[0] = step_track(AMX_TYPE_QUAT, false, t1, v1, 5, false, 0.0f, s, 1);
+    tracks[1] = step_track(AMX_TYPE_VEC3, true, t0, v0, 4, false, 0.0f, s, 0);
+    tracks[2] = step_track(AMX_TYPE_QUAT, false, t3, v3, 3, true, 0.3f, s, 3);
+    tracks[3] = rig_track(AMX_TYPE_QUAT, 2, SHAPE_SMOOTH, 31, false, s);
+    amx_animation_desc ad = {"steps", names, tracks, 4, false, 0.0f};
+    amx_animation *a = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, NULL, &a, NULL), AMX_OK);
+    return a;
+}
+
+/* Every frame time, its float neighbours and 7 points between frames, and
+ * extra[n] with 2 floats on each side, within [begin, end]. */
+static float *dense_times(const amx_compressed_clip *c, const float *extra, uint32_t n, uint32_t *count)
+{
+    uint32_t between, m = 0;
+    float *t = clip_times(c, 7, &between);
+    float *all = (float *)malloc((size_t)(between + 2u * c->frame_count + 5u * n) * sizeof *all);
+    for (uint32_t i = 0; i < between; i++)
+        all[m++] = t[i];
+    for (uint32_t f = 0; f < c->frame_count; f++) {
+        all[m++] = nextafterf(amx__cframe_time(c, f), -INFINITY);
+        all[m++] = nextafterf(amx__cframe_time(c, f), INFINITY);
+    }
+    for (uint32_t i = 0; i < n; i++) {
+        float x = nextafterf(nextafterf(extra[i], -INFINITY), -INFINITY);
+        for (int k = 0; k < 5; k++, x = nextafterf(x, INFINITY))
+            all[m++] = x;
+    }
+    free(t);
+    uint32_t kept = 0;
+    for (uint32_t i = 0; i < m; i++)
+        if (all[i] >= c->begin && all[i] <= c->end)
+            all[kept++] = all[i];
+    *count = kept;
+    return all;
+}
+
+static const amx__cchannel *channel_of(const amx_compressed_clip *c, uint32_t bone, uint8_t kind)
+{
+    for (uint32_t i = 0; i < c->channel_count; i++)
+        if (c->channels[i].bone == bone && c->channels[i].channel == kind)
+            return &c->channels[i];
+    return NULL;
+}
+
+/* Step tracks are held, not interpolated: with raw channels (tolerances of
+ * 1e-6) the sampled values are the source's amx_track_eval bit for bit at
+ * every frame, just before and after it and between frames, loaded or not;
+ * reduction keeps the first frame, the frames where the value changes and
+ * the last one (by hand: 6 keys for b1, 5 for b0, 11 for b3); with the default
+ * tolerances the independent measure holds at the same times. The grid: the
+ * union of the key times (35 frames: 31 at 30 Hz and 0.13, 0.25, 0.41, 0.77),
+ * and with sample_rate 30 the same times (the step times off the 30 Hz grid
+ * are added as a time table). */
+TEST(step_tracks_exact)
+{
+    amx_skeleton *s = rig_skeleton();
+    amx_track *tracks[4];
+    amx_animation *a = step_animation(s, tracks);
+    amx_pose *p = NULL;
+    CHECK_RESULT(amx_pose_create(RIG_BONES, s, NULL, &p), AMX_OK);
+    /* Where the step tracks may change: their keys, the loop's repeated every 0.3 s. */
+    static const float loop_keys[3] = {0.0f, 0.1f, 0.2f};
+    float changes[16] = {0.13f, 0.4f, 0.41f, 0.9f, 0.25f, 0.5f, 0.77f};
+    for (int n = 1; n <= 9; n++)
+        changes[6 + n] = (float)((double)loop_keys[n % 3] + (double)(n / 3) * (double)0.3f);
+    static const struct {
+        uint32_t bone;
+        uint8_t kind;
+        uint32_t track, keys;
+    } steps[3] = {{1, AMX__CC_ROT, 0, 6}, {0, AMX__CC_POS, 1, 5}, {3, AMX__CC_ROT, 2, 11}};
+    for (int rate = 0; rate < 2; rate++) {
+        amx_compress_options tight = {0.0f, 1e-6f, 1e-6f, 0.0f, rate ? 30.0f : 0.0f, false};
+        amx_compressed_clip *c = NULL, *loaded = NULL;
+        amx_error e;
+        CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, &tight, NULL, &c, NULL, &e), AMX_OK);
+        if (!c)
+            continue;
+        amx_buffer bytes = round_trip(c, s);
+        CHECK_RESULT(amx_compressed_clip_load(bytes.data, bytes.size, s, NULL, &loaded, &e), AMX_OK);
+        /* The 31 frames at 30 Hz, the 4 key times off them, the loop's changes
+         * where they are not bit-equal to k / 30. */
+        CHECK(amx_compressed_clip_sample_rate(c) == 0.0);
+        CHECK_MSG(c->frame_count >= 35u && c->frame_count <= 35u + 9u, "%u frames", c->frame_count);
+        for (int k = 0; k < 3; k++) {
+            const amx__cchannel *ch = channel_of(c, steps[k].bone, steps[k].kind);
+            CHECK(ch && ch->hold && ch->mode == AMX__CM_RAW);
+            CHECK_MSG(ch && ch->key_count == steps[k].keys, "step channel %d: %u keys, expected %u", k,
+                      ch ? ch->key_count : 0u, steps[k].keys);
+        }
+        const amx__cchannel *linear = channel_of(c, 2, AMX__CC_ROT);
+        CHECK(linear && !linear->hold);
+        uint32_t count;
+        float *times = dense_times(c, changes, 16, &count);
+        int mismatches = 0;
+        for (uint32_t i = 0; i < count; i++)
+            for (int which = 0; which < 2; which++) {
+                amx_compressed_clip_sample(which ? loaded : c, times[i], NULL, p);
+                for (int k = 0; k < 3; k++) {
+                    amx_value v;
+                    CHECK_RESULT(amx_track_eval(tracks[steps[k].track], times[i], NULL, &v), AMX_OK);
+                    if (steps[k].kind == AMX__CC_ROT) {
+                        amx_quat q = p->rotations[steps[k].bone];
+                        mismatches += q.x != v.as.q.x || q.y != v.as.q.y || q.z != v.as.q.z || q.w != v.as.q.w;
+                    } else {
+                        amx_vec3 x = p->translations[steps[k].bone];
+                        mismatches += x.x != v.as.v3.x || x.y != v.as.v3.y || x.z != v.as.v3.z;
+                    }
+                }
+            }
+        CHECK_EQ_INT(mismatches, 0);
+        /* Default tolerances: the chain within them at the same times. */
+        amx_compress_options defaults = {0.0f, 0.0f, 0.0f, 0.0f, rate ? 30.0f : 0.0f, false};
+        amx_compressed_clip *d = NULL;
+        amx_compress_report rep;
+        CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, &defaults, NULL, &d, &rep, &e), AMX_OK);
+        if (d) {
+            measured m = measure(s, a, d, 1e-3, 0.1, times, count);
+            printf("steps (%s): %u frames, measured %.4f mm %.5f deg, report %.4f mm %.5f deg\n",
+                   rate ? "30 Hz + step times" : "key times", d->frame_count, m.mm, m.deg,
+                   rep.max_position_error_mm, rep.max_rotation_error_deg);
+            CHECK(m.mm <= 0.1 + SLACK_MM && m.deg <= 0.01 + SLACK_DEG);
+            CHECK(rep.within_tolerance);
+            amx_compressed_clip_free(d);
+        }
+        free(times);
+        amx_buffer_free(&bytes);
+        amx_compressed_clip_free(loaded);
+        amx_compressed_clip_free(c);
+    }
+    amx_pose_free(p);
+    amx_animation_free(a);
+    amx_skeleton_free(s);
+}
+
+/* A step channel in a version 1 file, or an unknown channel flag, is refused
+ * (docs/format.md: the last byte of the 47-byte descriptors from byte 100). */
+TEST(load_rejects_step_flags)
+{
+    amx_skeleton *s = rig_skeleton();
+    amx_track *tracks[4];
+    amx_animation *a = step_animation(s, tracks);
+    amx_compressed_clip *c = NULL;
+    CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, NULL, NULL, &c, NULL, NULL), AMX_OK);
+    if (c) {
+        amx_buffer bytes = round_trip(c, s);
+        unsigned char *copy = (unsigned char *)malloc(bytes.size);
+        int hold = -1, moving = -1;
+        for (uint32_t i = 0; i < c->channel_count; i++) {
+            if (c->channels[i].hold && hold < 0)
+                hold = (int)i;
+            if (!c->channels[i].hold && moving < 0)
+                moving = (int)i;
+        }
+        CHECK(hold >= 0 && moving >= 0);
+        size_t at = 100u + 47u * (size_t)hold + 46u, at_moving = 100u + 47u * (size_t)moving + 46u;
+        CHECK(((const unsigned char *)bytes.data)[at] == 2u || ((const unsigned char *)bytes.data)[at] == 3u);
+        memcpy(copy, bytes.data, bytes.size);
+        copy[4] = 1; /* version 1 has no step flag */
+        CHECK_RESULT(load_resealed(copy, bytes.size, s, NULL), AMX_ERR_INVALID_DATA);
+        for (unsigned bit = 2; bit < 8; bit++) {
+            memcpy(copy, bytes.data, bytes.size);
+            copy[at_moving] = (unsigned char)(copy[at_moving] | (1u << bit));
+            CHECK_RESULT(load_resealed(copy, bytes.size, s, NULL), AMX_ERR_INVALID_DATA);
+        }
+        /* The step flag set on an interpolated channel is valid: it samples as a hold. */
+        memcpy(copy, bytes.data, bytes.size);
+        copy[at_moving] = (unsigned char)(copy[at_moving] | 2u);
+        CHECK_RESULT(load_resealed(copy, bytes.size, s, NULL), AMX_OK);
+        free(copy);
+        amx_buffer_free(&bytes);
+        amx_compressed_clip_free(c);
+    }
+    amx_animation_free(a);
+    amx_skeleton_free(s);
+}
+
+/* ---- the embedded character of `animix demo` ---- */
+
+/* shoot (a CONSTANT recoil on the right forearm) and walk (TCB legs) at the
+ * default tolerances: the report within them, and the independent measure at
+ * every frame, its neighbours and 7 points between frames agreeing. walk is
+ * a curve source: its grid is the first automatic rate within the tolerances,
+ * and the independent measure finds the rate below it outside them. */
+TEST(embedded_character)
+{
+    amx_asset *asset = NULL;
+    amx_error e;
+    CHECK_RESULT(cli_demo_character_create(&asset, &e), AMX_OK);
+    if (!asset)
+        return;
+    const amx_skeleton *s = amx_asset_skeleton(asset, 0);
+    const amx_animation_set *set = amx_asset_animation_set(asset);
+    static const struct {
+        const char *name;
+        double rate; /* 0: a time table */
+    } cases[2] = {{"shoot", 0.0}, {"walk", 480.0}};
+    for (int i = 0; i < 2; i++) {
+        uint32_t index = 0;
+        CHECK_RESULT(amx_animation_set_find_animation(set, cases[i].name, &index), AMX_OK);
+        const amx_animation *a = amx_animation_set_animation(set, index);
+        amx_compressed_clip *c = NULL;
+        amx_compress_report rep;
+        CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, NULL, NULL, &c, &rep, &e), AMX_OK);
+        if (!c)
+            continue;
+        uint32_t count;
+        float *times = dense_times(c, NULL, 0, &count);
+        measured m = measure(s, a, c, 1e-3, 0.1, times, count);
+        printf("%s: %u frames at %g Hz, %zu bytes, measured %.4f mm %.5f deg, report %.4f mm %.5f deg\n",
+               cases[i].name, c->frame_count, amx_compressed_clip_sample_rate(c), amx_compressed_clip_size(c), m.mm,
+               m.deg, rep.max_position_error_mm, rep.max_rotation_error_deg);
+        CHECK(rep.within_tolerance && rep.max_position_error_mm <= 0.1 && rep.max_rotation_error_deg <= 0.01);
+        CHECK(m.mm <= 0.1 + SLACK_MM && m.deg <= 0.01 + SLACK_DEG);
+        CHECK_NEAR(amx_compressed_clip_sample_rate(c), cases[i].rate, 1e-6);
+        uint32_t holds = 0;
+        for (uint32_t k = 0; k < c->channel_count; k++)
+            holds += c->channels[k].hold;
+        CHECK_EQ_INT(holds, i == 0 ? 1 : 0); /* shoot: RightForeArm's rotation */
+        amx_buffer bytes = round_trip(c, s);
+        amx_buffer_free(&bytes);
+        free(times);
+        if (cases[i].rate > 0.0) { /* the rate below the one chosen departs between frames */
+            amx_compress_options lower = {0.0f, 0.0f, 0.0f, 0.0f, (float)(cases[i].rate / 2.0), false};
+            amx_compressed_clip *l = NULL;
+            CHECK_RESULT(amx_compressed_clip_create(s, a, NULL, &lower, NULL, &l, &rep, &e), AMX_OK);
+            if (l) {
+                times = dense_times(l, NULL, 0, &count);
+                m = measure(s, a, l, 1e-3, 0.1, times, count);
+                printf("%s at %g Hz: measured %.4f mm %.5f deg, report %.4f mm (within: %s)\n", cases[i].name,
+                       cases[i].rate / 2.0, m.mm, m.deg, rep.max_position_error_mm,
+                       rep.within_tolerance ? "yes" : "no");
+                CHECK(!rep.within_tolerance && (m.mm > 0.1 || m.deg > 0.01));
+                free(times);
+                amx_compressed_clip_free(l);
+            }
+        }
+        amx_compressed_clip_free(c);
+    }
+    amx_asset_free(asset);
+}
+
 /* ---- the files of ../shared/data ---- */
 
 typedef struct real_file {
@@ -1140,4 +1455,5 @@ TEST_MAIN(TEST_ENTRY(defaults_and_bad_options), TEST_ENTRY(constant_and_rest_cha
           TEST_ENTRY(chain_error_rejects_removal), TEST_ENTRY(forward_backward_random_identical),
           TEST_ENTRY(loop_clip), TEST_ENTRY(frame_grids), TEST_ENTRY(allocation_failures), TEST_ENTRY(save_load),
           TEST_ENTRY(load_rejects_unsafe_values), TEST_ENTRY(keys_closer_than_float_inverse),
+          TEST_ENTRY(step_tracks_exact), TEST_ENTRY(load_rejects_step_flags), TEST_ENTRY(embedded_character),
           TEST_ENTRY(real_files_within_tolerance))

@@ -16,8 +16,21 @@
  *    options->sample_rate, or by default the source's own key rate when every
  *    key lies within 1e-4 frames of one uniform grid (<= 1000 Hz); otherwise,
  *    for LINEAR and CONSTANT tracks, the frames are the sorted union of the
- *    key times (a time table, 4 bytes per frame: exact at every source key);
- *    sources with BEZIER or TCB tracks are sampled at 60 Hz. F <= 65536.
+ *    key times (a time table, 4 bytes per frame: exact at every source key).
+ *    Sources with curves (BEZIER or TCB tracks) are sampled at the first of
+ *    30, 60, 120, 240, 480 Hz whose clip (all the steps below) measures within
+ *    the tolerances at the frames and between them (the report's measure); a
+ *    rate whose error exceeds them by at most 2x is first built again with the
+ *    tolerances scaled by 0.97 tol / error (reduction checks the frames only;
+ *    curves add a little between them). When even 480 Hz (the cap) does not
+ *    meet them, or a rate would exceed F <= 65536, the clip of the last rate
+ *    built at the tolerances is kept and the report says so
+ *    (within_tolerance false). Step tracks (CONSTANT, and BEZIER whose every
+ *    key is a step; a BEZIER track with only some step keys is a curve) hold
+ *    each key until the next one: every time where one changes value (its
+ *    key times and their loop repeats, to the float at which amx_track_eval
+ *    changes) must be a frame, and when one is not on the grid chosen above
+ *    the grid becomes a time table holding both. F <= 65536.
  * 2. Channels. A channel whose frames all equal its rest value (bit for bit)
  *    is REST (0 bytes); one whose frames are all equal is CONSTANT (its value
  *    stored once, exactly: 0 bytes per key); the others are animated. A
@@ -50,7 +63,8 @@
  * 4. Keyframe reduction (unless options->no_reduction), per channel, top-down
  *    (Ramer-Douglas-Peucker): a segment between two kept frames a, b replaces
  *    the frames between them by the interpolation of the two decoded keys
- *    (the sampler's), and it is accepted only when, at every frame in (a, b),
+ *    (the sampler's; for a step channel, key a held: only frames equal to it
+ *    within the tolerances go), and it is accepted only when, at every frame in (a, b),
  *    every joint of the channel's bone's subtree and its virtual tips stay
  *    within the tolerances in model space, the other channels being in their
  *    current (quantised, reduced) state; else it is split at the kept frame of
@@ -63,9 +77,12 @@
  *    numbers is smaller becomes dense (every frame a key, the restored frames
  *    checked on the chain again).
  * The tolerances hold at every frame (checked); between frames the result is
- * the interpolation of the same keys, and the report measures it there too.
+ * the interpolation of the same keys (step channels: the key at or before the
+ * time, as their source, whose changes are frames), and the report measures
+ * it there too.
  *
- * Interpolation: vectors a + (b - a) s; rotations, for unit keys a, b with
+ * Interpolation (channels of step tracks are held: key a until key b, no
+ * interpolation): vectors a + (b - a) s; rotations, for unit keys a, b with
  * d = dot(a, b), e = 1 - |d|: when |d| >= 0.95 (keys up to 36 degrees apart)
  * t' = s + s (s - 1/2) (s - 1) e (2/3 + 0.19 e), q = normalise((1 - t') a +
  * sign(d) t' b) (amx_pose_slerp's corrected nlerp, within 2e-6 rad of slerp),
@@ -83,7 +100,7 @@
  * looping clip wraps it into [begin, end) as looping tracks do); per animated
  * channel the segment of kept keys containing the time (binary search on its
  * key frames, O(log keys); direct for dense channels on a uniform grid), its
- * two keys decoded and interpolated. A caller-owned context keeps each
+ * two keys decoded and interpolated (a step channel decodes key a only). A caller-owned context keeps each
  * channel's decoded segment: forward playback decodes only when a key is
  * passed (O(1) amortised), random access costs a search per channel. Never
  * allocates.
@@ -140,7 +157,8 @@ typedef struct amx_compress_options {
 
 /* Error of a compressed clip against its source (amx_compressed_clip_measure),
  * sampled at every frame and 3 points between consecutive frames. Lengths in
- * mm (through units_per_meter), angles in degrees. */
+ * mm (through units_per_meter), angles in degrees. within_tolerance: both
+ * maxima within the tolerances of the options (defaults applied). */
 typedef struct amx_compress_report {
     uint32_t samples;              /* times measured */
     double max_position_error_mm;  /* over joint origins and tips */
@@ -152,6 +170,7 @@ typedef struct amx_compress_report {
     uint32_t rotation_bone;
     float rotation_time;
     double max_local_rotation_error_deg; /* local rotations, for comparison */
+    bool within_tolerance;         /* max position <= max_position_error_mm and max rotation <= max_rotation_error_deg */
 } amx_compress_report;
 
 /* Figures of a compressed clip. */
@@ -177,7 +196,8 @@ typedef struct amx_compressed_stats {
  * 340 bytes per bone and frame plus 33 per animated channel and frame) is
  * allocated and freed during the call. On
  * success *out owns the clip (free with amx_compressed_clip_free); on failure
- * *out and *report are untouched and nothing stays allocated. */
+ * *out and *report are untouched and nothing stays allocated. Curve sources
+ * without a sample_rate are built up to 10 times (step 1), each build measured. */
 amx_result amx_compressed_clip_create(const amx_skeleton *skeleton, const amx_animation *animation,
                                       const char *prefix, const amx_compress_options *options,
                                       const amx_allocator *allocator, amx_compressed_clip **out,
@@ -214,7 +234,7 @@ void amx_compressed_clip_sample(const amx_compressed_clip *clip, float time, amx
 
 /* Measures the clip against `animation` bound with `prefix` on the clip's
  * skeleton (normally its source) with the units and tip distance of options
- * (may be NULL; the tolerances are not used). Working memory is allocated and
+ * (may be NULL; the tolerances only decide out->within_tolerance). Working memory is allocated and
  * freed. AMX_ERR_INVALID_ARGUMENT, the option and binding errors of
  * amx_compressed_clip_create, AMX_ERR_OUT_OF_MEMORY; *out untouched on failure. */
 amx_result amx_compressed_clip_measure(const amx_compressed_clip *clip, const amx_animation *animation,
@@ -224,8 +244,9 @@ amx_result amx_compressed_clip_measure(const amx_compressed_clip *clip, const am
 
 /* ---- serialised clips ---- */
 
-/* Version of the serialised form (docs/format.md, "Compressed clips"). */
-#define AMX_COMPRESSED_FORMAT_VERSION 1u
+/* Version of the serialised form (docs/format.md, "Compressed clips"): 2 adds
+ * step channels; amx_compressed_clip_load reads versions 1 and 2. */
+#define AMX_COMPRESSED_FORMAT_VERSION 2u
 
 /* The clip as bytes: "AMXC", the format version, the total size, a CRC-32
  * of the rest, then every field little-endian (independent of the host).

@@ -21,10 +21,23 @@ static const double reduction_passes[] = {0.5, 0.75, 0.95};
 #define ROT_BOUND_MARGIN 1.05
 /* Rotations whose relative w falls below this are kept raw. */
 #define MIN_RELATIVE_W 0.05
-/* Automatic grids: highest detected key rate, rate for curves, grid tolerance in frames. */
+/* Automatic grids: highest detected key rate, grid tolerance in frames. */
 #define MAX_DETECTED_RATE 1000.0
-#define CURVE_RATE 60.0
 #define GRID_TOLERANCE 1e-4
+/* Automatic grids of curve sources: the rates tried in turn (Hz); the first
+ * whose measured error (frames and between) is within the tolerances is kept,
+ * else the last (the cap). */
+static const double curve_rates[] = {30.0, 60.0, 120.0, 240.0, 480.0};
+#define CURVE_RATE_COUNT (sizeof curve_rates / sizeof curve_rates[0])
+/* A rate whose measured error exceeds the tolerances by at most 1 / MIN_SCALE
+ * is built again with the tolerances scaled by MARGIN tol / error (the
+ * reduction checks the frames; between them curves add a little). */
+#define CURVE_RETRY_MARGIN 0.97
+#define CURVE_RETRY_MIN_SCALE 0.5
+/* Floats searched on each side of a computed step time for the exact change. */
+#define STEP_SEARCH_ULPS 4
+/* Step times examined at most (key times and their loop repeats), per frame limit. */
+#define STEP_CANDIDATES_PER_FRAME 8u
 /* Budget halvings tried when the quantised chain exceeds its share; growth steps. */
 #define MAX_QUANT_ROUNDS 12
 #define GROW_STEPS 8
@@ -53,6 +66,8 @@ typedef struct build {
     float begin, end;
     double delta;            /* 0: time table */
     bool loops;
+    double curve_rate;       /* grid of curve sources without options->sample_rate */
+    bool curve_grid;         /* the grid is curve_rate (the caller's rate search) */
     double share;            /* of the tolerances for quantisation */
     uint64_t source_keys;
     const amx_track **tracks; /* [3 n] bound tracks (their own allocation) */
@@ -120,6 +135,46 @@ static int compare_floats(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* Sorts t[n] and drops repeated values and those outside [lo, hi]; the count left. */
+static size_t sort_unique(float *t, size_t n, float lo, float hi)
+{
+    qsort(t, n, sizeof *t, compare_floats);
+    size_t u = 0;
+    for (size_t i = 0; i < n; i++)
+        if (t[i] >= lo && t[i] <= hi && (u == 0 || t[i] != t[u - 1]))
+            t[u++] = t[i];
+    return u;
+}
+
+/* Whether a track holds each key until the next one: CONSTANT, or BEZIER
+ * with every key a step (the last one too when a loop gap follows it). */
+static bool hold_track(const amx_track *t)
+{
+    amx_track_kind k = amx_track_get_kind(t);
+    if (k == AMX_TRACK_KIND_CONSTANT)
+        return true;
+    if (k != AMX_TRACK_KIND_BEZIER)
+        return false;
+    amx_track_desc d;
+    amx_track_get_desc(t, &d);
+    uint32_t n = d.key_count;
+    if (!d.step || n == 0)
+        return false;
+    for (uint32_t j = 0; j + 1u < n; j++)
+        if (!d.step[j])
+            return false;
+    double period = (double)amx_track_end(t) - (double)amx_track_begin(t);
+    bool gap = amx_track_loops(t) && period > (double)d.times[n - 1u] - (double)d.times[0];
+    return !gap || d.step[n - 1u];
+}
+
+/* A curve: BEZIER (but for holds) or TCB. */
+static bool curve_track(const amx_track *t)
+{
+    amx_track_kind k = amx_track_get_kind(t);
+    return k == AMX_TRACK_KIND_TCB || (k == AMX_TRACK_KIND_BEZIER && !hold_track(t));
+}
+
 /* True when every key of the bound tracks lies within GRID_TOLERANCE frames
  * of the grid begin + k d. */
 static bool keys_on_grid(const build *w, double d)
@@ -151,8 +206,7 @@ static double key_grid(const build *w, bool *curves)
         uint32_t n = t ? amx_track_key_count(t) : 0u;
         if (!t)
             continue;
-        amx_track_kind k = amx_track_get_kind(t);
-        *curves = *curves || k == AMX_TRACK_KIND_BEZIER || k == AMX_TRACK_KIND_TCB;
+        *curves = *curves || curve_track(t);
         for (uint32_t j = 1; j < n; j++) {
             double g = (double)amx_track_key_time(t, j) - (double)amx_track_key_time(t, j - 1u);
             d = g > 0.0 && g < d ? g : d;
@@ -190,15 +244,142 @@ static amx_result key_union(build *w, float **out, size_t *out_size, uint32_t *c
     for (uint32_t i = 0; i < 3u * w->n; i++)
         for (uint32_t j = 0; w->tracks[i] && j < amx_track_key_count(w->tracks[i]); j++)
             t[m++] = amx_track_key_time(w->tracks[i], j);
-    qsort(t, m, sizeof *t, compare_floats);
-    size_t u = 0;
-    for (size_t i = 0; i < m; i++)
-        if (t[i] >= w->begin && t[i] <= w->end && (u == 0 || t[i] != t[u - 1]))
-            t[u++] = t[i];
+    size_t u = sort_unique(t, m, w->begin, w->end);
     *out = t;
     *out_size = bytes;
     *count = u > AMX_COMPRESS_MAX_FRAMES ? AMX_COMPRESS_MAX_FRAMES + 1u : (uint32_t)u;
     return AMX_OK;
+}
+
+/* The first float within STEP_SEARCH_ULPS of (float)c where bound channel ci
+ * takes another value than at the float before (the source's own rounding of
+ * its loop wrap decides): false when there is none (equal keys). */
+static bool step_change(const build *w, uint32_t ci, double c, float *out)
+{
+    const amx_bone_desc *bone = &w->bones[ci / 3u];
+    int channel = (int)(ci % 3u);
+    float x = (float)c, prev[4], v[4];
+    for (int k = 0; k <= STEP_SEARCH_ULPS; k++)
+        x = nextafterf(x, -INFINITY);
+    amx__csource_value(bone, channel, w->tracks[ci], x, prev);
+    for (int k = 0; k < 2 * STEP_SEARCH_ULPS + 1; k++) {
+        x = nextafterf(x, INFINITY);
+        amx__csource_value(bone, channel, w->tracks[ci], x, v);
+        if (memcmp(v, prev, sizeof v) != 0) {
+            *out = x;
+            return true;
+        }
+        memcpy(prev, v, sizeof v);
+    }
+    return false;
+}
+
+/* Loop repeats of a hold track's keys that may fall in [begin, end]: the
+ * first repeat *first and their count (1 without a loop). */
+static double loop_repeats(const build *w, const amx_track *t, double *first)
+{
+    double period = (double)amx_track_end(t) - (double)amx_track_begin(t), t0 = (double)amx_track_key_time(t, 0);
+    *first = 0.0;
+    if (!amx_track_loops(t) || !(period > 0.0))
+        return 1.0;
+    *first = floor(((double)w->begin - t0) / period) - 1.0;
+    return floor(((double)w->end - t0) / period) + 2.0 - *first;
+}
+
+/* The times in (begin, end) where a bound hold track changes value (its key
+ * times and their loop repeats, exact), sorted, into *out (allocated, or NULL
+ * when there is none). */
+static amx_result step_times(const build *w, float **out, size_t *out_size, uint32_t *count, amx_error *err)
+{
+    const double limit = (double)STEP_CANDIDATES_PER_FRAME * (double)AMX_COMPRESS_MAX_FRAMES;
+    double total = 0.0, first;
+    *out = NULL, *out_size = 0, *count = 0;
+    for (uint32_t ci = 0; ci < 3u * w->n; ci++)
+        if (w->tracks[ci] && amx_track_key_count(w->tracks[ci]) > 1u && hold_track(w->tracks[ci]))
+            total += (double)amx_track_key_count(w->tracks[ci]) * loop_repeats(w, w->tracks[ci], &first);
+    if (total == 0.0)
+        return AMX_OK;
+    if (!(total <= limit))
+        return amx__fail(err, AMX_ERR_LIMIT,
+                         "amx_compressed_clip_create: step tracks change value more than %.0f times (limit %u frames)",
+                         total, (unsigned)AMX_COMPRESS_MAX_FRAMES);
+    size_t bytes = (size_t)total * sizeof(float), m = 0;
+    float *t = (float *)amx__alloc(&w->alloc, bytes, _Alignof(float));
+    if (!t)
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "amx_compressed_clip_create: out of memory");
+    for (uint32_t ci = 0; ci < 3u * w->n; ci++) {
+        const amx_track *tr = w->tracks[ci];
+        if (!tr || amx_track_key_count(tr) < 2u || !hold_track(tr))
+            continue;
+        double repeats = loop_repeats(w, tr, &first);
+        double period = (double)amx_track_end(tr) - (double)amx_track_begin(tr);
+        for (double r = 0.0; r < repeats; r++)
+            for (uint32_t k = 0; k < amx_track_key_count(tr); k++) {
+                double c = (double)amx_track_key_time(tr, k) + (repeats > 1.0 ? (first + r) * period : 0.0);
+                float x;
+                if (step_change(w, ci, c, &x) && x > w->begin && x < w->end)
+                    t[m++] = x;
+            }
+    }
+    *count = (uint32_t)sort_unique(t, m, w->begin, w->end);
+    *out = t, *out_size = bytes;
+    return AMX_OK;
+}
+
+/* Every time where a hold track changes value must be a frame (else its
+ * channel would change at the next frame): when one is not, the grid (uniform,
+ * or the table *table) becomes a time table holding them. On failure *table
+ * is freed. */
+static amx_result add_step_frames(build *w, float **table, size_t *table_size, amx_error *err)
+{
+    float *steps;
+    size_t steps_size;
+    uint32_t n;
+    amx_result r = step_times(w, &steps, &steps_size, &n, err);
+    bool present = true;
+    for (uint32_t i = 0, f = 0; r == AMX_OK && i < n && present; i++) {
+        if (*table) {
+            while (f < w->frames && (*table)[f] < steps[i])
+                f++;
+            present = f < w->frames && (*table)[f] == steps[i];
+        } else {
+            double u = floor(((double)steps[i] - (double)w->begin) / w->delta + 0.5);
+            present = u >= 0.0 && u < (double)w->frames &&
+                      (float)((double)w->begin + u * w->delta) == steps[i];
+        }
+    }
+    size_t bytes, m = 0;
+    float *merged = NULL;
+    if (r == AMX_OK && !present) {
+        bytes = ((size_t)w->frames + n) * sizeof(float);
+        merged = (float *)amx__alloc(&w->alloc, bytes, _Alignof(float));
+        if (!merged)
+            r = amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "amx_compressed_clip_create: out of memory");
+    }
+    if (merged) {
+        for (uint32_t f = 0; f < w->frames; f++)
+            merged[m++] = *table ? (*table)[f]
+                                 : f == 0 ? w->begin
+                                          : f + 1u == w->frames ? w->end
+                                                                : (float)((double)w->begin + (double)f * w->delta);
+        memcpy(merged + m, steps, (size_t)n * sizeof(float));
+        m = sort_unique(merged, m + n, w->begin, w->end);
+        amx__free(&w->alloc, *table, *table_size);
+        *table = merged, *table_size = bytes;
+        w->delta = 0.0;
+        if (m > AMX_COMPRESS_MAX_FRAMES)
+            r = amx__fail(err, AMX_ERR_LIMIT,
+                          "amx_compressed_clip_create: %zu frames with the times of the step keys (limit %u; lower "
+                          "sample_rate)",
+                          m, (unsigned)AMX_COMPRESS_MAX_FRAMES);
+        w->frames = (uint32_t)(m > AMX_COMPRESS_MAX_FRAMES ? AMX_COMPRESS_MAX_FRAMES : m);
+    }
+    amx__free(&w->alloc, steps, steps_size);
+    if (r != AMX_OK) {
+        amx__free(&w->alloc, *table, *table_size);
+        *table = NULL;
+    }
+    return r;
 }
 
 /* Chooses the grid: w->frames, w->delta; *table (allocated, or NULL) holds
@@ -219,7 +400,7 @@ static amx_result choose_grid(build *w, float **table, size_t *table_size, amx_e
         bool curves;
         double interval = key_grid(w, &curves);
         if (curves)
-            rate = CURVE_RATE;
+            rate = w->curve_rate, w->curve_grid = true;
         else if (interval > 0.0)
             rate = 1.0 / interval;
         else {
@@ -232,7 +413,7 @@ static amx_result choose_grid(build *w, float **table, size_t *table_size, amx_e
                                  (unsigned)AMX_COMPRESS_MAX_FRAMES);
             }
             w->delta = 0.0;
-            return r;
+            return r == AMX_OK ? add_step_frames(w, table, table_size, err) : r;
         }
     }
     double intervals = floor(duration * rate + 0.5);
@@ -244,7 +425,7 @@ static amx_result choose_grid(build *w, float **table, size_t *table_size, amx_e
                          intervals + 1.0, rate, duration, (unsigned)AMX_COMPRESS_MAX_FRAMES);
     w->frames = (uint32_t)intervals + 1u;
     w->delta = duration / intervals;
-    return AMX_OK;
+    return add_step_frames(w, table, table_size, err);
 }
 
 /* ---- working memory ---- */
@@ -728,9 +909,14 @@ static bool frame_ok(build *w, uint32_t f, uint32_t j, int c, const float *v, do
     return true;
 }
 
-/* Value of channel i at frame f on the segment of frames a, b (the sampler's formula). */
+/* Value of channel i at frame f on the segment of frames a, b (the sampler's
+ * formula: a step channel holds a). */
 static void segment_value(const build *w, uint32_t i, uint32_t a, uint32_t b, uint32_t f, float *v)
 {
+    if (w->chans[i].ch.hold) {
+        memcpy(v, qval_at(w, i, a), 4 * sizeof *v);
+        return;
+    }
     float inv = 1.0f / (w->times[b] - w->times[a]);
     amx__cinterp(w->chans[i].ch.channel, qval_at(w, i, a), qval_at(w, i, b), amx__cparam(w->times[f], w->times[a], inv),
                  v);
@@ -767,7 +953,7 @@ static bool segment_ok(build *w, uint32_t i, uint32_t a, uint32_t b, double lp, 
     *split = m;
     if (m == UINT32_MAX)
         return true;
-    if (w->chans[i].ch.channel == AMX__CC_ROT) { /* keep reduced segments on the sampler's fast path */
+    if (w->chans[i].ch.channel == AMX__CC_ROT && !w->chans[i].ch.hold) { /* keep reduced segments on the sampler's fast path */
         const float *qa = qval_at(w, i, a), *qb = qval_at(w, i, b);
         if (fabsf(qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3]) < AMX__C_NLERP_DOT)
             return false;
@@ -1090,6 +1276,7 @@ static void list_channels(build *w)
             cw->ref = amx_quat_identity();
             cw->ch.channel = (uint8_t)(ci % 3u);
             cw->ch.bone = (uint16_t)(ci / 3u);
+            cw->ch.hold = (uint8_t)(w->tracks[ci] && hold_track(w->tracks[ci]));
         }
     channel_budgets(w);
 }
@@ -1130,38 +1317,104 @@ static void free_work(build *w)
     amx__free(&w->alloc, (void *)w->tracks, w->tracks_size);
 }
 
+/* One build with the tolerances scaled by `scale`; curve sources without a
+ * rate on a curve_rate grid (*curve_grid tells whether that rate was used). */
+static amx_result build_clip(const amx_skeleton *skeleton, const amx_animation *animation, const char *prefix,
+                             const amx__coptions *o, double scale, const amx_allocator *alloc, double curve_rate,
+                             amx_compressed_clip **out, bool *curve_grid, amx_error *err)
+{
+    build w;
+    memset(&w, 0, sizeof w);
+    w.o = *o, w.alloc = *alloc;
+    w.o.tol_pos *= scale, w.o.tol_rot *= scale;
+    w.s = skeleton, w.bones = skeleton->bones, w.n = skeleton->bone_count;
+    w.begin = amx_animation_begin(animation), w.end = amx_animation_end(animation);
+    w.loops = amx_animation_loops(animation) && w.end > w.begin;
+    w.share = QUANT_SHARE;
+    w.curve_rate = curve_rate;
+    amx_result r = compress(&w, animation, prefix, err);
+    if (r == AMX_OK)
+        r = emit(&w, out, err);
+    free_work(&w);
+    *curve_grid = w.curve_grid;
+    return r;
+}
+
+/* Scale of the tolerances for a second build at the same curve rate, from the
+ * measured excess of the first (0: none, the excess is the curves' own). */
+static double retry_scale(const amx__coptions *o, const amx_compress_report *rep)
+{
+    double p = rep->max_position_error_mm > 0.0 ? o->tol_mm / rep->max_position_error_mm : 1.0;
+    double r = rep->max_rotation_error_deg > 0.0 ? o->tol_deg / rep->max_rotation_error_deg : 1.0;
+    double s = CURVE_RETRY_MARGIN * (p < r ? p : r);
+    return s >= CURVE_RETRY_MIN_SCALE && s < 1.0 ? s : 0.0;
+}
+
 amx_result amx_compressed_clip_create(const amx_skeleton *skeleton, const amx_animation *animation,
                                       const char *prefix, const amx_compress_options *options,
                                       const amx_allocator *allocator, amx_compressed_clip **out,
                                       amx_compress_report *report, amx_error *err)
 {
-    build w;
-    memset(&w, 0, sizeof w);
-    if (!skeleton || !animation || !out || !amx__allocator_resolve(allocator, &w.alloc))
+    amx_allocator alloc;
+    amx__coptions o;
+    if (!skeleton || !animation || !out || !amx__allocator_resolve(allocator, &alloc))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "amx_compressed_clip_create: NULL argument");
-    amx_result r = amx__coptions_resolve(options, &w.o, err);
+    amx_result r = amx__coptions_resolve(options, &o, err);
     if (r != AMX_OK)
         return r;
-    w.s = skeleton, w.bones = skeleton->bones, w.n = skeleton->bone_count;
-    w.begin = amx_animation_begin(animation), w.end = amx_animation_end(animation);
-    w.loops = amx_animation_loops(animation) && w.end > w.begin;
-    w.share = QUANT_SHARE;
+    /* Curve sources without a rate: the rates of curve_rates in turn until
+     * the measured error is within the tolerances, each built at the
+     * tolerances, then (when the excess allows) at tolerances scaled down by
+     * it; else the clip of the last rate at the tolerances. */
     amx_compressed_clip *clip = NULL;
-    r = compress(&w, animation, prefix, err);
-    if (r == AMX_OK)
-        r = emit(&w, &clip, err);
-    free_work(&w);
-    if (r != AMX_OK)
-        return r;
-    if (report) {
-        amx_compress_report rep;
-        r = amx_compressed_clip_measure(clip, animation, prefix, options, allocator, &rep, err);
-        if (r != AMX_OK) {
-            amx_compressed_clip_free(clip);
-            return r;
+    amx_compress_report rep;
+    memset(&rep, 0, sizeof rep);
+    for (size_t k = 0; k < CURVE_RATE_COUNT; k++) {
+        amx_compressed_clip *next = NULL;
+        amx_error scratch;
+        bool curve_grid = false;
+        memset(&scratch, 0, sizeof scratch);
+        r = build_clip(skeleton, animation, prefix, &o, 1.0, &alloc, curve_rates[k], &next, &curve_grid,
+                       k == 0 ? err : &scratch);
+        if (r == AMX_ERR_LIMIT && clip) { /* more frames than the limit: the lower rate stays */
+            r = AMX_OK;
+            break;
         }
-        *report = rep;
+        if (r != AMX_OK) {
+            if (k > 0 && err)
+                *err = scratch;
+            break;
+        }
+        amx_compressed_clip_free(clip);
+        clip = next;
+        if (!curve_grid && !report)
+            break;
+        if ((r = amx_compressed_clip_measure(clip, animation, prefix, options, allocator, &rep, err)) != AMX_OK ||
+            !curve_grid || rep.within_tolerance)
+            break;
+        double scale = retry_scale(&o, &rep);
+        if (scale == 0.0)
+            continue;
+        amx_compress_report again;
+        next = NULL;
+        r = build_clip(skeleton, animation, prefix, &o, scale, &alloc, curve_rates[k], &next, &curve_grid, err);
+        if (r == AMX_OK)
+            r = amx_compressed_clip_measure(next, animation, prefix, options, allocator, &again, err);
+        if (r != AMX_OK || again.within_tolerance) {
+            if (r == AMX_OK)
+                amx_compressed_clip_free(clip), clip = next, rep = again;
+            else
+                amx_compressed_clip_free(next);
+            break;
+        }
+        amx_compressed_clip_free(next);
     }
+    if (r != AMX_OK) {
+        amx_compressed_clip_free(clip);
+        return r;
+    }
+    if (report)
+        *report = rep;
     *out = clip;
     return AMX_OK;
 }

@@ -138,8 +138,10 @@ amx_result amx__coptions_resolve(const amx_compress_options *o, amx__coptions *o
                          (double)d.sample_rate, (double)AMX_COMPRESS_MAX_SAMPLE_RATE);
     double upm = d.units_per_meter > 0.0f ? (double)d.units_per_meter : 1.0;
     out->units_per_mm = upm / 1000.0;
-    out->tol_pos = (d.max_position_error_mm > 0.0f ? (double)d.max_position_error_mm : 0.1) * out->units_per_mm;
-    out->tol_rot = (d.max_rotation_error_deg > 0.0f ? (double)d.max_rotation_error_deg : 0.01) / DEG_PER_RAD;
+    out->tol_mm = d.max_position_error_mm > 0.0f ? (double)d.max_position_error_mm : 0.1;
+    out->tol_deg = d.max_rotation_error_deg > 0.0f ? (double)d.max_rotation_error_deg : 0.01;
+    out->tol_pos = out->tol_mm * out->units_per_mm;
+    out->tol_rot = out->tol_deg / DEG_PER_RAD;
     out->tip = (d.tip_distance_mm > 0.0f ? (double)d.tip_distance_mm : 100.0) * out->units_per_mm;
     out->sample_rate = (double)d.sample_rate;
     out->no_reduction = d.no_reduction;
@@ -304,6 +306,7 @@ amx_result amx_compressed_clip_measure(const amx_compressed_clip *clip, const am
         }
     }
     rep.mean_position_error_mm = sum / ((double)rep.samples * (double)s->bone_count);
+    rep.within_tolerance = rep.max_position_error_mm <= o.tol_mm && rep.max_rotation_error_deg <= o.tol_deg;
     amx_pose_free(pose);
     amx__free(&alloc, w.block, w.size);
     *out = rep;

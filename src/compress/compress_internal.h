@@ -30,7 +30,9 @@ enum {
 
 /* An animated channel: key_count >= 2 keys at frames key_frames[first_key ..]
  * (dense: key k at frame k, every frame kept), the first at frame 0 and the
- * last at frame F - 1. */
+ * last at frame F - 1. A step channel (source tracks that hold each key:
+ * CONSTANT, or BEZIER with every key a step) takes the key at or before the
+ * time, without interpolation. */
 typedef struct amx__cchannel {
     float min[3];        /* component minimum (QUANT) */
     float step[3];       /* extent / (2^bits - 1), 0 for 0 bits */
@@ -44,7 +46,7 @@ typedef struct amx__cchannel {
     uint8_t key_bits;    /* sum of bits */
     uint8_t components;  /* 3, or 4 for raw rotations */
     uint8_t dense;       /* 1: every frame is a key (no frame numbers) */
-    uint8_t pad_;
+    uint8_t hold;        /* 1: a step channel, key k held until key k + 1 */
 } amx__cchannel;
 
 typedef struct amx__cconst {
@@ -78,7 +80,7 @@ struct amx_compressed_clip {
 /* Decoded segment of one channel (a context entry). */
 typedef struct amx__cslot {
     float ta, tb;   /* key times; tb = INFINITY after the last key (hold) */
-    float inv;      /* 1 / (tb - ta), 0 for a hold */
+    float inv;      /* 1 / (tb - ta), 0 for a hold (after the last key, or a step channel) */
     uint32_t key;   /* index of key a; UINT32_MAX: empty */
     float a[4], b[4]; /* decoded keys (rotations absolute, b in a's hemisphere) */
 } amx__cslot;
@@ -284,6 +286,7 @@ double amx__cquat_angle(const double *a, const double *b);
 typedef struct amx__coptions {
     double units_per_mm;
     double tol_pos, tol_rot, tip;
+    double tol_mm, tol_deg; /* the tolerances as given (defaults applied) */
     double sample_rate; /* 0: automatic */
     bool no_reduction;
 } amx__coptions;

@@ -16,6 +16,11 @@ static const unsigned char magic[4] = {'A', 'M', 'X', 'C'};
 #define FLAG_LOOPS 1u
 /* Serialised channel descriptor: min, step, bit offset, first key, key count, bone, 9 bytes. */
 #define CHANNEL_BYTES 47u
+/* Last byte of a channel descriptor: its flags (version 1: dense only). */
+#define CHANNEL_DENSE 1u
+#define CHANNEL_STEP 2u
+/* Oldest version read (version 1 has no step channels). */
+#define OLDEST_VERSION 1u
 
 uint32_t amx__cskeleton_fingerprint(const amx_skeleton *s)
 {
@@ -83,8 +88,9 @@ static void write_body(const amx_compressed_clip *c, amx__writer *w)
         amx__put_u32(w, ch->first_key);
         amx__put_u32(w, ch->key_count);
         put_u16(w, ch->bone);
+        const uint8_t flags = (uint8_t)((ch->dense ? CHANNEL_DENSE : 0u) | (ch->hold ? CHANNEL_STEP : 0u));
         const uint8_t bytes[9] = {ch->channel, ch->mode,       ch->bits[0],    ch->bits[1], ch->bits[2],
-                                  ch->bits[3], ch->key_bits, ch->components, ch->dense};
+                                  ch->bits[3], ch->key_bits, ch->components, flags};
         amx__put_bytes(w, bytes, sizeof bytes);
     }
     for (uint32_t i = 0; i < c->rot_count; i++) {
@@ -146,6 +152,7 @@ static bool get_u16(amx__cursor *c, uint16_t *out)
 
 /* Fixed part of the body. */
 typedef struct clip_head {
+    uint32_t version; /* of the envelope */
     uint32_t fingerprint, bones, frames, flags, counts[8];
     float begin, end;
     double delta;
@@ -231,7 +238,11 @@ static bool read_channel(amx__cursor *c, const clip_head *h, uint32_t i, amx__cc
          amx__cur_u32(c, &ch->key_count) && get_u16(c, &ch->bone) && amx__cur_bytes(c, b, sizeof b);
     if (!ok)
         return false;
-    ch->channel = b[0], ch->mode = b[1], ch->key_bits = b[6], ch->components = b[7], ch->dense = b[8];
+    uint8_t known = h->version >= 2u ? CHANNEL_DENSE | CHANNEL_STEP : CHANNEL_DENSE;
+    if (b[8] & ~known)
+        return false;
+    ch->channel = b[0], ch->mode = b[1], ch->key_bits = b[6], ch->components = b[7];
+    ch->dense = (uint8_t)(b[8] & CHANNEL_DENSE), ch->hold = (uint8_t)((b[8] & CHANNEL_STEP) != 0u);
     memcpy(ch->bits, &b[2], 4);
     bool rot = i < h->counts[1];
     unsigned sum = 0, want = ch->mode == AMX__CM_RAW ? AMX__C_RAW_BITS : AMX__C_MAX_BITS;
@@ -244,7 +255,7 @@ static bool read_channel(amx__cursor *c, const clip_head *h, uint32_t i, amx__cc
         sum += ch->bits[k];
     }
     return ch->bone < h->bones && ch->channel < 3u && (ch->channel == AMX__CC_ROT) == rot &&
-           ch->mode <= AMX__CM_RAW && ch->components == comps && ch->key_bits == sum && ch->dense <= 1u &&
+           ch->mode <= AMX__CM_RAW && ch->components == comps && ch->key_bits == sum &&
            ch->key_count >= 2u && ch->key_count <= h->frames && (!ch->dense || ch->key_count == h->frames) &&
            finite_n(ch->min, 3) && finite_n(ch->step, 3) &&
            (ch->mode == AMX__CM_RAW || quant_range_ok(ch, rot ? ROT_COMPONENT_LIMIT : VALUE_LIMIT));
@@ -378,7 +389,7 @@ static bool peek_listed(amx__cursor c, const clip_head *h, uint64_t *listed)
     return true;
 }
 
-static amx_result check_envelope(const unsigned char *p, size_t size, amx_error *err)
+static amx_result check_envelope(const unsigned char *p, size_t size, uint32_t *version_out, amx_error *err)
 {
     if (size < HEADER_BYTES)
         return amx__fail(err, AMX_ERR_TRUNCATED, "compressed clip: %zu bytes, shorter than its header", size);
@@ -386,9 +397,10 @@ static amx_result check_envelope(const unsigned char *p, size_t size, amx_error 
         return amx__fail(err, AMX_ERR_BAD_MAGIC, "compressed clip: not an AMXC block");
     uint32_t version = amx__le32(p + 4), crc = amx__le32(p + 16);
     uint64_t total = (uint64_t)amx__le32(p + 8) | (uint64_t)amx__le32(p + 12) << 32;
-    if (version != AMX_COMPRESSED_FORMAT_VERSION)
-        return amx__fail(err, AMX_ERR_BAD_VERSION, "compressed clip: format version %u (this library reads %u)",
-                         (unsigned)version, (unsigned)AMX_COMPRESSED_FORMAT_VERSION);
+    if (version < OLDEST_VERSION || version > AMX_COMPRESSED_FORMAT_VERSION)
+        return amx__fail(err, AMX_ERR_BAD_VERSION,
+                         "compressed clip: format version %u (this library reads %u to %u)", (unsigned)version,
+                         (unsigned)OLDEST_VERSION, (unsigned)AMX_COMPRESSED_FORMAT_VERSION);
     if (total > size)
         return amx__fail(err, AMX_ERR_TRUNCATED, "compressed clip: %llu bytes announced, %zu given",
                          (unsigned long long)total, size);
@@ -397,6 +409,7 @@ static amx_result check_envelope(const unsigned char *p, size_t size, amx_error 
                          (unsigned long long)total, size);
     if (amx__crc32(0, p + HEADER_BYTES, size - HEADER_BYTES) != crc)
         return amx__fail(err, AMX_ERR_CHECKSUM, "compressed clip: checksum mismatch");
+    *version_out = version;
     return AMX_OK;
 }
 
@@ -458,11 +471,14 @@ amx_result amx_compressed_clip_load(const void *data, size_t size, const amx_ske
     if (!data || !skeleton || !out || !amx__allocator_resolve(allocator, &alloc))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "amx_compressed_clip_load: NULL argument");
     const unsigned char *p = (const unsigned char *)data;
-    amx_result r = check_envelope(p, size, err);
+    uint32_t version = 0;
+    amx_result r = check_envelope(p, size, &version, err);
     if (r != AMX_OK)
         return r;
     amx__cursor c = {p + HEADER_BYTES, size - HEADER_BYTES};
     clip_head h;
+    memset(&h, 0, sizeof h);
+    h.version = version;
     if ((r = read_head(&c, &h, err)) != AMX_OK || (r = check_head(&h, skeleton, err)) != AMX_OK)
         return r;
     return load_body(&c, &h, skeleton, &alloc, out, err);

@@ -1,7 +1,8 @@
 /* Sampling of compressed clips (compress.h): the time wrapped or clamped,
  * static channels written, then per animated channel its segment of kept keys
  * (the context's decoded segment when the time is still inside it, else a
- * short forward walk or a binary search), decoded and interpolated. */
+ * short forward walk or a binary search), decoded and interpolated (step
+ * channels: held, a segment whose interpolation parameter is always 0). */
 #include "compress/compress_internal.h"
 #include "skeleton/skeleton_internal.h"
 
@@ -191,15 +192,15 @@ static void seek(const amx_compressed_clip *c, uint32_t i, float t, amx__cslot *
     } else {
         k = find_key(c, ch, 0, last, t);
     }
-    if (old != UINT32_MAX && old + 1u == k && old < last)
+    if (!ch->hold && old != UINT32_MAX && old + 1u == k && old < last)
         memcpy(slot->a, slot->b, sizeof slot->a); /* key k was the old segment's b */
     else
         amx__cdecode(c, i, k, slot->a);
     slot->key = k;
     slot->ta = key_time(c, ch, k);
-    if (k == last) {
+    if (k == last || ch->hold) { /* a hold: s = 0, key a until tb */
         memcpy(slot->b, slot->a, sizeof slot->b);
-        slot->tb = INFINITY;
+        slot->tb = k == last ? INFINITY : key_time(c, ch, k + 1u);
         slot->inv = 0.0f;
         return;
     }

@@ -33,7 +33,8 @@ static const char usage[] =
     "                          100 for centimetres)\n"
     "  --tip-mm D              distance of the virtual tips from each joint, in mm (default 100)\n"
     "  --rate HZ               frames per second of the grid, at most 10000 (default: the\n"
-    "                          keys' own rate, their times, or 60 Hz for curves)\n"
+    "                          keys' own rate or their times; for curves the first of\n"
+    "                          30, 60, 120, 240, 480 Hz within the tolerances between frames)\n"
     "  --no-reduction          keep every frame (quantisation only)\n"
     "  -h, --help              show this help\n";
 
@@ -192,11 +193,11 @@ static void print_report(const compress_job *job)
     printf("mean position error: %.5f mm (joint origins, %u times)\n", r->mean_position_error_mm, r->samples);
     printf("max rotation error: %.6f deg (bone '%s', at %.6g s)\n", r->max_rotation_error_deg,
            amx_skeleton_bone_name(job->skel, r->rotation_bone), (double)r->rotation_time);
-    if (r->max_position_error_mm <= mm && r->max_rotation_error_deg <= deg)
+    if (r->within_tolerance)
         printf("within tolerances: yes\n");
     else
-        printf("within tolerances: at the frames only (between frames, curves or steps of the source depart "
-               "from the interpolation of the frames: try a higher --rate)\n");
+        printf("within tolerances: at the frames only (between frames, the source departs from the "
+               "interpolation of the frames: try a higher --rate; the automatic rate of curves stops at 480 Hz)\n");
     printf("wrote %s (%zu bytes)\n", job->out, job->bytes.size);
 }
 
