@@ -90,7 +90,9 @@ void demo_check_layer(const demo_scene *s, demo_panel *p, const cli_rig *rig)
         const amx_track *lt = bone_track(layer, bone);
         amx_quat qa = rotation_at(bone_track(base, bone), ta, rest.as.q);
         amx_quat qr = rotation_at(lt, amx_animation_begin(layer), rest.as.q), ql = rotation_at(lt, tl, rest.as.q);
-        double a[4] = {qa.x, qa.y, qa.z, qa.w}, r[4] = {-qr.x, -qr.y, -qr.z, qr.w}, l[4] = {ql.x, ql.y, ql.z, ql.w};
+        double a[4] = {(double)qa.x, (double)qa.y, (double)qa.z, (double)qa.w};
+        double r[4] = {-(double)qr.x, -(double)qr.y, -(double)qr.z, (double)qr.w}; /* conj(q_ref) */
+        double l[4] = {(double)ql.x, (double)ql.y, (double)ql.z, (double)ql.w};
         double delta[4], expected[4];
         quat_mul_d(r, l, delta);
         quat_mul_d(a, delta, expected);
