@@ -44,7 +44,8 @@ typedef struct amx_marker {
 /* Markers of `track` crossed between t0 and t1 in an animation of range
  * [begin, end], looping or clamped. Writes the first min(capacity, total)
  * crossings in order into out[] and the total into *count (so a caller sees
- * when out was too small). AMX_ERR_TYPE_MISMATCH (not a string track),
+ * when out was too small). AMX_ERR_INVALID_ARGUMENT (NULL track or count, NULL
+ * out with a capacity above 0), AMX_ERR_TYPE_MISMATCH (not a string track),
  * AMX_ERR_NON_FINITE (NaN/inf times), AMX_ERR_INVALID_RANGE (end < begin),
  * AMX_ERR_LIMIT (the interval spans more than a million periods); outputs
  * untouched on failure (out may hold partial results). */
@@ -61,7 +62,8 @@ typedef struct amx_playlist_marker {
  * times g0 and g1, from the animation's track `track_name` (animations
  * without it report nothing); looping when the slot wraps with REPEAT,
  * clamped otherwise. Ordered by slot, then by crossing. Same buffer rule and
- * errors as amx_markers_crossed, plus AMX_ERR_NO_ANIMATION_SET. */
+ * errors as amx_markers_crossed (AMX_ERR_INVALID_ARGUMENT also for a NULL play
+ * list or track name), plus AMX_ERR_NO_ANIMATION_SET. */
 amx_result amx_playlist_markers(const amx_playlist *pl, const char *track_name, double g0, double g1,
                                 amx_playlist_marker *out, size_t capacity, size_t *count);
 

@@ -71,8 +71,8 @@ typedef struct amx_pose {
 } amx_pose;
 
 /* One allocation; the pose starts at the skeleton's rest pose when skeleton is
- * non-NULL, else at identity. AMX_ERR_INVALID_ARGUMENT (count 0, NULL out),
- * AMX_ERR_OUT_OF_MEMORY. */
+ * non-NULL, else at identity. AMX_ERR_INVALID_ARGUMENT (count 0, NULL out, a
+ * skeleton of another bone count, a half-set allocator), AMX_ERR_OUT_OF_MEMORY. */
 amx_result amx_pose_create(uint32_t bone_count, const amx_skeleton *skeleton, const amx_allocator *allocator,
                            amx_pose **out);
 void amx_pose_free(amx_pose *pose);

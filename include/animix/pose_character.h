@@ -49,7 +49,8 @@ typedef struct amx_pose_character amx_pose_character;
 typedef struct amx_pose_workspace amx_pose_workspace;
 
 /* Temporaries for characters of up to max_bones bones (one allocation).
- * AMX_ERR_INVALID_ARGUMENT (0 bones, NULL out), AMX_ERR_OUT_OF_MEMORY. */
+ * AMX_ERR_INVALID_ARGUMENT (0 bones, NULL out, a half-set allocator),
+ * AMX_ERR_OUT_OF_MEMORY. */
 amx_result amx_pose_workspace_create(uint32_t max_bones, const amx_allocator *allocator, amx_pose_workspace **out);
 void amx_pose_workspace_free(amx_pose_workspace *workspace);
 /* The blended local pose of the last character this workspace evaluated (its
@@ -65,7 +66,7 @@ typedef struct amx_pose_character_desc {
 /* Layers start at time 0, weight 0 (inactive) and no per-bone weights; the
  * model matrices are identities until the first evaluation.
  * AMX_ERR_INVALID_ARGUMENT (NULL, layer count, a NULL clip or one of another
- * bone count), AMX_ERR_OUT_OF_MEMORY. *out untouched on failure. */
+ * bone count, a half-set allocator), AMX_ERR_OUT_OF_MEMORY. *out untouched on failure. */
 amx_result amx_pose_character_create(const amx_pose_character_desc *desc, const amx_allocator *allocator,
                                      amx_pose_character **out);
 void amx_pose_character_free(amx_pose_character *character);

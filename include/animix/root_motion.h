@@ -77,9 +77,9 @@ amx_result amx_root_motion_extract(const amx_root_motion_desc *desc, const amx_a
                                    amx_animation **out, amx_error *err);
 
 /* Motion of `root` in anim between unwrapped local times t0 and t1 (see
- * above). A missing motion track contributes zero. AMX_ERR_NON_FINITE for
- * NaN/inf times or up components; outputs untouched on failure. delta_yaw may
- * be NULL. */
+ * above). A missing motion track contributes zero. AMX_ERR_INVALID_ARGUMENT
+ * for a NULL animation, root or delta_pos, AMX_ERR_NON_FINITE for NaN/inf
+ * times or up components; outputs untouched on failure. delta_yaw may be NULL. */
 amx_result amx_root_motion_delta(const amx_animation *anim, const char *root, amx_vec3 up, bool loop, double t0,
                                  double t1, amx_vec3 *delta_pos, float *delta_yaw);
 
