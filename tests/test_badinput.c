@@ -479,6 +479,69 @@ static amx_animation *one_track_animation(bad_ctx *c, const char *name, const ch
     return anim;
 }
 
+/* ---- copies: amx_animation_copy, amx_asset_add_animations ---- */
+
+/* An asset of one animation "clip" (channel "a.pos", float) and no skeleton. */
+static amx_asset *clip_asset(bad_ctx *c)
+{
+    amx_animation *anim = one_track_animation(c, "clip", "a.pos", AMX_TYPE_FLOAT);
+    amx_animation_set *set = NULL;
+    amx_asset *asset = NULL;
+    amx_animation_set_desc sd = {&anim, 1, NULL, 0};
+    CHECK_RESULT(amx_animation_set_create(&sd, A(c), &set, NULL), AMX_OK);
+    amx_asset_desc ad = {set, NULL, NULL, 0};
+    CHECK_RESULT(amx_asset_create(&ad, A(c), &asset, NULL), AMX_OK);
+    return asset;
+}
+
+/* base + extra[count]: the outputs stay untouched, the extra animations the caller's. */
+static void try_add(bad_ctx *c, const amx_asset *base, amx_animation **extra, uint32_t count)
+{
+    amx_asset *out = (amx_asset *)SENTINEL;
+    c->takes_err = true;
+    c->result = amx_asset_add_animations(base, (const amx_animation *const *)extra, count, A(c), &out, &c->err);
+    c->untouched = out == (amx_asset *)SENTINEL;
+    if (c->result == AMX_OK)
+        amx_asset_free(out);
+}
+
+static void add_same_name(bad_ctx *c)
+{
+    amx_asset *base = clip_asset(c);
+    amx_animation *extra = one_track_animation(c, "clip", "b.pos", AMX_TYPE_FLOAT);
+    try_add(c, base, &extra, 1);
+    amx_animation_free(extra);
+    amx_asset_free(base);
+}
+
+static void add_type_mismatch(bad_ctx *c)
+{
+    amx_asset *base = clip_asset(c);
+    amx_animation *extra = one_track_animation(c, "other", "a.pos", AMX_TYPE_VEC3);
+    try_add(c, base, &extra, 1);
+    amx_animation_free(extra);
+    amx_asset_free(base);
+}
+
+static void add_null_extra(bad_ctx *c)
+{
+    amx_asset *base = clip_asset(c);
+    amx_animation *extra = NULL;
+    try_add(c, base, &extra, 1);
+    amx_asset_free(base);
+}
+
+static void copy_empty_name(bad_ctx *c)
+{
+    amx_animation *src = one_track_animation(c, "clip", "a.pos", AMX_TYPE_FLOAT), *out = (amx_animation *)SENTINEL;
+    c->takes_err = true;
+    c->result = amx_animation_copy(src, "", A(c), &out, &c->err);
+    c->untouched = out == (amx_animation *)SENTINEL;
+    if (c->result == AMX_OK)
+        amx_animation_free(out);
+    amx_animation_free(src);
+}
+
 static void try_set(bad_ctx *c, amx_animation **anims, uint32_t count, uint32_t to_free)
 {
     amx_animation_set_desc d = {anims, count, NULL, 0};
@@ -2130,6 +2193,10 @@ static const bad_case catalogue[] = {
     E("binary", "skeleton count 2^30", TRUNCATED, binary_huge_skeleton_count),
     E("binary", "channel count 2^32 - 1", LIMIT, binary_channels_over_limit),
     E("binary", "channel count not the set's", INVALID_DATA, binary_wrong_channel_count),
+    E("asset", "add: an extra animation named like one of the base", DUPLICATE_NAME, add_same_name),
+    E("asset", "add: an extra track of another type than the base's channel", TYPE_MISMATCH, add_type_mismatch),
+    E("asset", "add: a NULL extra animation", INVALID_ARGUMENT, add_null_extra),
+    E("animation", "copy under an empty name", INVALID_ARGUMENT, copy_empty_name),
     E("additive", "NaN reference time", NON_FINITE, additive_nan_time),
     E("additive", "reference scale with a zero component", VALUE_RANGE, additive_zero_scale),
     E("additive", "reference animation without a source track", NOT_FOUND, additive_missing_reference_track),
