@@ -39,6 +39,7 @@
 #include "animix/compress.h"
 #include "animix/gltf.h"
 #include "track/track_internal.h"
+#include "bench_stats.h"
 
 #ifndef AMX_SOURCE_DIR
 #define AMX_SOURCE_DIR "."
@@ -83,23 +84,6 @@ static double now_seconds(void)
     struct timespec ts;
     timespec_get(&ts, TIME_UTC);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
-static int compare_doubles(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-typedef struct stats {
-    double median, min, max;
-} stats;
-
-static stats stats_of(double *v, unsigned n)
-{
-    qsort(v, n, sizeof *v, compare_doubles);
-    stats s = {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v[0], v[n - 1]};
-    return s;
 }
 
 /* ---- loading ---- */

@@ -26,6 +26,7 @@
 #include "animix/gltf.h"
 #include "animix/json_format.h"
 #include "io/binary_internal.h"
+#include "bench_stats.h"
 
 typedef struct options {
     unsigned bones, fps, seconds, runs;
@@ -39,18 +40,6 @@ static double now_seconds(void)
     struct timespec ts;
     timespec_get(&ts, TIME_UTC);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
-static int compare_doubles(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double *v, unsigned n)
-{
-    qsort(v, n, sizeof *v, compare_doubles);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 /* ---- a counting allocator, for the bytes in memory ---- */

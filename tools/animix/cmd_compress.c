@@ -1,5 +1,4 @@
 /* animix compress: one animation as a compressed clip of a skeleton (compress.h). */
-#include <errno.h>
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -9,6 +8,7 @@
 #include "args.h"
 #include "cli.h"
 #include "load.h"
+#include "output.h"
 #include "progress.h"
 #include "rig.h"
 
@@ -144,24 +144,6 @@ static int build(compress_job *job)
     return CLI_EXIT_OK;
 }
 
-/* Writes data[size] to path; a partial file is removed on failure. */
-static int write_file(const char *path, const void *data, size_t size)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        return cli_data_error(path, "cannot write: %s", strerror(errno));
-    bool ok = fwrite(data, 1, size, f) == size;
-    int saved = errno;
-    if (fclose(f) != 0 && ok) {
-        ok = false;
-        saved = errno;
-    }
-    if (ok)
-        return CLI_EXIT_OK;
-    remove(path);
-    return cli_data_error(path, "cannot write: %s", strerror(saved ? saved : EIO));
-}
-
 static void print_report(const compress_job *job)
 {
     const amx_compress_options *o = &job->options;
@@ -227,7 +209,7 @@ int cmd_compress(int argc, char **argv)
         status = build(&job);
     cli_progress_update(&bar, 2);
     if (status == CLI_EXIT_OK)
-        status = write_file(job.out, job.bytes.data, job.bytes.size);
+        status = cli_write_file(job.out, job.bytes.data, job.bytes.size);
     cli_progress_end(&bar);
     if (status == CLI_EXIT_OK)
         print_report(&job);
