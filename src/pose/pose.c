@@ -307,7 +307,7 @@ void amx_pose_blend_scalar(const amx_pose_layer *layers, uint32_t count, const a
 
 /* L = T(pos) T(pivot) R S T(-pivot) of bone i; R from q scaled by 2 / |q|^2, so
  * a non-unit q is normalised without a square root (zero q: identity). */
-static void local_matrix(const amx_pose *pose, const amx_bone_desc *bone, uint32_t i, amx_mat34 *out)
+static void local_matrix(const amx_pose *pose, amx_vec3 p, uint32_t i, amx_mat34 *out)
 {
     amx_quat q = pose->rotations[i];
     amx_vec3 s = pose->scales[i], t = pose->translations[i];
@@ -321,7 +321,6 @@ static void local_matrix(const amx_pose *pose, const amx_bone_desc *bone, uint32
     m[3] = (xy - wz) * s.y, m[4] = (1.0f - xx - zz) * s.y, m[5] = (yz + wx) * s.y;
     m[6] = (xz + wy) * s.z, m[7] = (yz - wx) * s.z, m[8] = (1.0f - xx - yy) * s.z;
     m[9] = t.x, m[10] = t.y, m[11] = t.z;
-    amx_vec3 p = bone->pivot;
     if (p.x != 0.0f || p.y != 0.0f || p.z != 0.0f) {
         m[9] += p.x - (m[0] * p.x + m[3] * p.y + m[6] * p.z);
         m[10] += p.y - (m[1] * p.x + m[4] * p.y + m[7] * p.z);
@@ -518,17 +517,23 @@ static void to_model_simd(const amx_skeleton *skeleton, const amx_pose *pose, am
 static void to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
 {
     const amx_bone_desc *bones = skeleton->bones;
-    for (uint32_t i = 0; i < pose->bone_count; i++) {
-        amx_mat34 local;
-        local_matrix(pose, &bones[i], i, &local);
-        int32_t p = bones[i].parent;
-        if (p < 0)
-            model[i] = local;
-        else if (bones[i].no_inherit_scale)
-            amx__bone_model(&model[p], &pose->scales[p], &local, pose->translations[i], &model[i]);
-        else
-            mul_scalar(&model[p], &local, &model[i]);
-    }
+    for (uint32_t i = 0; i < pose->bone_count; i++)
+        amx__pose_bone_model(skeleton, pose, i, bones[i].pivot, model);
+}
+
+void amx__pose_bone_model(const amx_skeleton *skeleton, const amx_pose *pose, uint32_t i, amx_vec3 pivot,
+                          amx_mat34 *model)
+{
+    const amx_bone_desc *bone = &skeleton->bones[i];
+    amx_mat34 local;
+    local_matrix(pose, pivot, i, &local);
+    int32_t p = bone->parent;
+    if (p < 0)
+        model[i] = local;
+    else if (bone->no_inherit_scale)
+        amx__bone_model(&model[p], &pose->scales[p], &local, pose->translations[i], &model[i]);
+    else
+        mul_scalar(&model[p], &local, &model[i]);
 }
 
 void amx_pose_to_model(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)

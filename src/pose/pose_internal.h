@@ -314,4 +314,11 @@ static inline amx_quat amx__pose_slerp(amx_quat a, amx_quat b, float t)
     return amx__pose_nlerp(a, b, t, amx__pose_nlerp_shape(t));
 }
 
+/* Model matrix of bone i of the pose into model[i], from model[parent]
+ * (which must be current): the scalar reference of amx_pose_to_model for one
+ * bone (skeleton.h's formulas), bit-identical to it when pivot is the bone's
+ * rest pivot. For incremental updates (skeleton instances, IK sub-trees). */
+void amx__pose_bone_model(const amx_skeleton *skeleton, const amx_pose *pose, uint32_t i, amx_vec3 pivot,
+                          amx_mat34 *model);
+
 #endif /* AMX_POSE_INTERNAL_H */
