@@ -624,7 +624,7 @@ static void instance_nan_blend(bad_ctx *c)
 {
     amx_skeleton *skeleton = NULL;
     CHECK_RESULT(sd_skeleton(A(c), &skeleton, NULL), AMX_OK);
-    amx_skeleton_instance_desc d = {NAN};
+    amx_skeleton_instance_desc d = {NAN, 0u};
     amx_skeleton_instance *out = (amx_skeleton_instance *)SENTINEL;
     c->result = amx_skeleton_instance_create(skeleton, &d, A(c), &out);
     c->untouched = out == (amx_skeleton_instance *)SENTINEL;

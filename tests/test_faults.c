@@ -339,7 +339,7 @@ static void release_skeleton(fault_env *env) { amx_skeleton_free((amx_skeleton *
 
 static amx_result run_instance(fault_env *env)
 {
-    amx_skeleton_instance_desc d = {0.25f};
+    amx_skeleton_instance_desc d = {0.25f, 0u};
     return amx_skeleton_instance_create(env->skeleton, &d, A(env), (amx_skeleton_instance **)&env->out);
 }
 

@@ -189,7 +189,7 @@ TEST(instance_allocation_failures)
         }
     }
     amx_skeleton_instance *inst = NULL;
-    amx_skeleton_instance_desc desc = {nanf("")};
+    amx_skeleton_instance_desc desc = {nanf(""), 0u};
     CHECK_RESULT(amx_skeleton_instance_create(s, &desc, NULL, &inst), AMX_ERR_NON_FINITE);
     CHECK_RESULT(amx_skeleton_instance_create(NULL, NULL, NULL, &inst), AMX_ERR_INVALID_ARGUMENT);
     CHECK_RESULT(amx_skeleton_instance_create(s, NULL, NULL, NULL), AMX_ERR_INVALID_ARGUMENT);

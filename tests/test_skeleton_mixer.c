@@ -96,7 +96,7 @@ static void fixture_init(fixture *f, const char *prefix, const amx_bone_desc *bo
     memset(&md, 0, sizeof md);
     md.set = f->set;
     CHECK_RESULT(amx_mixer_create(&md, a, &f->mixer), AMX_OK);
-    amx_skeleton_instance_desc id = {lod_blend_distance};
+    amx_skeleton_instance_desc id = {lod_blend_distance, 0u};
     CHECK_RESULT(amx_skeleton_instance_create(f->skeleton, &id, a, &f->inst), AMX_OK);
     CHECK_RESULT(amx_skeleton_instance_register(f->inst, f->mixer, prefix), AMX_OK);
     CHECK_RESULT(amx_animation_set_find_animation(f->set, "run", &f->run), AMX_OK);
@@ -441,7 +441,7 @@ TEST(lod_disabled_root)
 static double sweep_max_jump(const amx_skeleton *s, float blend, const amx_quat *pose, float step)
 {
     amx_skeleton_instance *inst = NULL;
-    amx_skeleton_instance_desc desc = {blend};
+    amx_skeleton_instance_desc desc = {blend, 0u};
     CHECK_RESULT(amx_skeleton_instance_create(s, &desc, NULL, &inst), AMX_OK);
     for (uint32_t i = 0; i < HUMANOID_BONES; i++)
         CHECK_RESULT(amx_transform_set_rot_quat(amx_skeleton_instance_bone(inst, i), pose[i]), AMX_OK);

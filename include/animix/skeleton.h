@@ -132,9 +132,17 @@ amx_result amx_weight_template_invert(const amx_weight_template *tpl, const char
 
 /* ---- instances ---- */
 
+/* Outputs amx_skeleton_instance_compute may skip (amx_skeleton_instance_desc.skip):
+ * their arrays then keep whatever they held (the identity from creation on). */
+#define AMX_SKELETON_SKIP_LOCAL 1u /* local matrices */
+#define AMX_SKELETON_SKIP_WORLD 2u /* world matrices (root_world * model) */
+#define AMX_SKELETON_SKIP_SKIN 4u  /* skin matrices (model * inverse bind) */
+
 typedef struct amx_skeleton_instance_desc {
     float lod_blend_distance; /* 0 (or desc NULL): the default 0.5 (units of distance);
                                  < 0 disables the blend; NaN or infinite: AMX_ERR_NON_FINITE */
+    uint32_t skip;            /* AMX_SKELETON_SKIP_* (default 0: every output computed);
+                                 unknown bits: AMX_ERR_INVALID_ARGUMENT */
 } amx_skeleton_instance_desc;
 
 /* desc may be NULL. Bones start at their rest pose, at distance 0, and the

@@ -307,7 +307,7 @@ void amx_pose_blend_scalar(const amx_pose_layer *layers, uint32_t count, const a
 
 /* L = T(pos) T(pivot) R S T(-pivot) of bone i; R from q scaled by 2 / |q|^2, so
  * a non-unit q is normalised without a square root (zero q: identity). */
-static void local_matrix(const amx_pose *pose, amx_vec3 p, uint32_t i, amx_mat34 *out)
+void amx__pose_local_matrix(const amx_pose *pose, amx_vec3 p, uint32_t i, amx_mat34 *out)
 {
     amx_quat q = pose->rotations[i];
     amx_vec3 s = pose->scales[i], t = pose->translations[i];
@@ -526,7 +526,7 @@ void amx__pose_bone_model(const amx_skeleton *skeleton, const amx_pose *pose, ui
 {
     const amx_bone_desc *bone = &skeleton->bones[i];
     amx_mat34 local;
-    local_matrix(pose, pivot, i, &local);
+    amx__pose_local_matrix(pose, pivot, i, &local);
     int32_t p = bone->parent;
     if (p < 0)
         model[i] = local;

@@ -314,6 +314,11 @@ static inline amx_quat amx__pose_slerp(amx_quat a, amx_quat b, float t)
     return amx__pose_nlerp(a, b, t, amx__pose_nlerp_shape(t));
 }
 
+/* L = T(pos) T(pivot) R S T(-pivot) of bone i of the pose, R from the
+ * rotation scaled by 2 / |q|^2 (a non-unit q is normalised without a square
+ * root; a zero q gives the identity rotation). */
+void amx__pose_local_matrix(const amx_pose *pose, amx_vec3 pivot, uint32_t i, amx_mat34 *out);
+
 /* Model matrix of bone i of the pose into model[i], from model[parent]
  * (which must be current): the scalar reference of amx_pose_to_model for one
  * bone (skeleton.h's formulas), bit-identical to it when pivot is the bone's

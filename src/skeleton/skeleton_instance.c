@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "pose/pose_internal.h"
 #include "skeleton/skeleton_internal.h"
 
 #define DEFAULT_LOD_BLEND_DISTANCE 0.5f
@@ -11,7 +12,8 @@
 /* ---- layout ---- */
 
 typedef struct instance_layout {
-    size_t flags, bones, local, model, world, skin, channels, state, name_buffer, total;
+    size_t flags, bones, translations, rotations, scales, work, pivots;
+    size_t local, model, world, skin, channels, state, name_buffer, total;
     size_t flag_words, name_capacity;
 } instance_layout;
 
@@ -28,6 +30,11 @@ static bool compute_layout(const amx_skeleton *s, instance_layout *l)
     l->name_capacity = (size_t)AMX_SKELETON_MAX_PREFIX + s->max_name_length + 2u; /* '.' and NUL */
     bool ok = carve_array(&offset, l->flag_words, sizeof(uint32_t), _Alignof(uint32_t), &l->flags) &&
               carve_array(&offset, n, sizeof(amx_transform), _Alignof(amx_transform), &l->bones) &&
+              carve_array(&offset, n, sizeof(amx_vec3), _Alignof(amx_vec3), &l->translations) &&
+              carve_array(&offset, n, sizeof(amx_quat), 16, &l->rotations) &&
+              carve_array(&offset, n, sizeof(amx_vec3), _Alignof(amx_vec3), &l->scales) &&
+              carve_array(&offset, (n + 3u) / 4u * 4u, 5u * sizeof(float), 16, &l->work) &&
+              carve_array(&offset, n, sizeof(amx_vec3), _Alignof(amx_vec3), &l->pivots) &&
               carve_array(&offset, n, sizeof(amx_mat34), _Alignof(amx_mat34), &l->local) &&
               carve_array(&offset, n, sizeof(amx_mat34), _Alignof(amx_mat34), &l->model) &&
               carve_array(&offset, n, sizeof(amx_mat34), _Alignof(amx_mat34), &l->world) &&
@@ -50,6 +57,12 @@ static amx_skeleton_instance *carve_instance(unsigned char *block, const instanc
     inst->skeleton = s;
     inst->flags = (uint32_t *)(block + l->flags);
     inst->bones = (amx_transform *)(block + l->bones);
+    inst->pose.bone_count = s->bone_count;
+    inst->pose.translations = (amx_vec3 *)(void *)(block + l->translations);
+    inst->pose.rotations = (amx_quat *)(void *)(block + l->rotations);
+    inst->pose.scales = (amx_vec3 *)(void *)(block + l->scales);
+    inst->pose.work = (float *)(void *)(block + l->work);
+    inst->pivots = (amx_vec3 *)(void *)(block + l->pivots);
     inst->local = (amx_mat34 *)(block + l->local);
     inst->model = (amx_mat34 *)(block + l->model);
     inst->world = (amx_mat34 *)(block + l->world);
@@ -89,6 +102,11 @@ static amx_result init_bone(amx_skeleton_instance *inst, uint32_t i)
     for (unsigned v = 0; v < AMX_TRANSFORM_VALUE_COUNT; v++)
         inst->channels[(size_t)i * AMX_TRANSFORM_VALUE_COUNT + v] = -1;
     inst->state[i] = AMX__BONE_COMPUTED;
+    inst->local[i] = inst->model[i] = inst->world[i] = inst->skin[i] = amx_mat34_identity();
+    inst->pose.translations[i] = s->bones[i].pos;
+    inst->pose.rotations[i] = s->bones[i].rot;
+    inst->pose.scales[i] = s->bones[i].scale;
+    inst->pivots[i] = s->bones[i].pivot;
     return r;
 }
 
@@ -125,7 +143,8 @@ amx_result amx_skeleton_instance_create(const amx_skeleton *skeleton, const amx_
 {
     amx_allocator alloc;
     float blend_distance = 0.0f;
-    if (!skeleton || !out || !amx__allocator_resolve(allocator, &alloc))
+    if (!skeleton || !out || !amx__allocator_resolve(allocator, &alloc) ||
+        (desc && (desc->skip & ~(uint32_t)(AMX_SKELETON_SKIP_LOCAL | AMX_SKELETON_SKIP_WORLD | AMX_SKELETON_SKIP_SKIN))))
         return AMX_ERR_INVALID_ARGUMENT;
     amx_result r = blend_distance_of(desc, &blend_distance);
     if (r != AMX_OK)
@@ -133,11 +152,12 @@ amx_result amx_skeleton_instance_create(const amx_skeleton *skeleton, const amx_
     instance_layout layout;
     if (!compute_layout(skeleton, &layout))
         return AMX_ERR_OUT_OF_MEMORY;
-    unsigned char *block = (unsigned char *)amx__alloc(&alloc, layout.total, _Alignof(max_align_t));
+    unsigned char *block = (unsigned char *)amx__alloc(&alloc, layout.total, 16);
     if (!block)
         return AMX_ERR_OUT_OF_MEMORY;
     amx_skeleton_instance *inst = carve_instance(block, &layout, &alloc, skeleton);
     inst->lod_blend_distance = blend_distance;
+    inst->skip = desc ? desc->skip : 0u;
     r = init_instance(inst, layout.flag_words);
     if (r != AMX_OK) {
         amx__free(&alloc, block, layout.total);
@@ -234,15 +254,6 @@ void amx_skeleton_instance_reset_pose(amx_skeleton_instance *inst)
 
 /* ---- compute ---- */
 
-/* Per element: a * (1 - k) + b * k (NeL's interpolateBoneSkinMatrix, not re-orthonormalised). */
-static amx_mat34 lerp_matrix(const amx_mat34 *a, const amx_mat34 *b, float k)
-{
-    amx_mat34 out;
-    for (int e = 0; e < 12; e++)
-        out.m[e] = a->m[e] * (1.0f - k) + b->m[e] * k;
-    return out;
-}
-
 static bool has_state(const amx_skeleton_instance *inst, uint32_t bone, unsigned bit)
 {
     return (inst->state[bone] & bit) != 0;
@@ -253,17 +264,76 @@ static void set_state(amx_skeleton_instance *inst, uint32_t bone, unsigned bit, 
     inst->state[bone] = (uint8_t)(on ? inst->state[bone] | bit : inst->state[bone] & ~bit);
 }
 
-/* M_i from the current local, the parent's model and, without scale inheritance, the parent's scale value. */
-static void rebuild_model(amx_skeleton_instance *inst, uint32_t i)
+static bool same_vec3(amx_vec3 a, amx_vec3 b) { return memcmp(&a, &b, sizeof a) == 0; }
+
+/* Copies a touched bone's transform values into the pose: pos, the rotation of
+ * its mode (Euler angles converted to a quaternion), scale, pivot. */
+static void gather_bone(amx_skeleton_instance *inst, uint32_t i)
 {
-    const amx_bone_desc *b = &inst->skeleton->bones[i];
-    const amx_animatable *bone = &inst->bones[i].animatable;
-    const amx_mat34 *parent_model = b->parent >= 0 ? &inst->model[b->parent] : NULL;
-    const amx_vec3 *parent_scale = NULL;
-    if (b->parent >= 0 && b->no_inherit_scale)
-        parent_scale = &inst->bones[b->parent].animatable.values[AMX_TRANSFORM_SCALE].as.v3;
-    amx__bone_model(parent_model, parent_scale, &inst->local[i], bone->values[AMX_TRANSFORM_POS].as.v3,
-                    &inst->model[i]);
+    const amx_transform *t = &inst->bones[i];
+    const amx_value *v = t->values;
+    inst->pose.translations[i] = v[AMX_TRANSFORM_POS].as.v3;
+    inst->pose.rotations[i] = t->mode == AMX_ROTATION_MODE_EULER
+                                  ? amx_quat_from_euler(v[AMX_TRANSFORM_ROTEULER].as.v3, t->order)
+                                  : v[AMX_TRANSFORM_ROTQUAT].as.q;
+    inst->pose.scales[i] = v[AMX_TRANSFORM_SCALE].as.v3;
+    amx_vec3 rest = inst->skeleton->bones[i].pivot, pivot = v[AMX_TRANSFORM_PIVOT].as.v3;
+    bool was_custom = !same_vec3(inst->pivots[i], rest), is_custom = !same_vec3(pivot, rest);
+    inst->custom_pivots = inst->custom_pivots + (uint32_t)is_custom - (uint32_t)was_custom;
+    inst->pivots[i] = pivot;
+}
+
+/* First pass: gathers the touched bones into the pose and sets TOUCHED, and
+ * MODEL_CHANGED on the computed bones whose model matrix changes (touched, or
+ * the parent's changed; a computed bone's parent is computed). Returns the
+ * number of computed bones marked; *disabled receives the number of
+ * LOD-disabled bones. */
+static uint32_t mark_changed(amx_skeleton_instance *inst, bool any_touched, uint32_t *disabled)
+{
+    const amx_bone_desc *bones = inst->skeleton->bones;
+    uint32_t n = inst->skeleton->bone_count, changed_count = 0, off = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        bool touched = any_touched && amx_animatable_is_child_touched(&inst->animatable, i);
+        if (touched)
+            gather_bone(inst, i);
+        set_state(inst, i, AMX__BONE_TOUCHED, touched);
+        if (!has_state(inst, i, AMX__BONE_COMPUTED)) {
+            set_state(inst, i, AMX__BONE_MODEL_CHANGED, false);
+            off++;
+            continue;
+        }
+        int32_t p = bones[i].parent;
+        bool changed = touched || (p >= 0 && has_state(inst, (uint32_t)p, AMX__BONE_MODEL_CHANGED));
+        set_state(inst, i, AMX__BONE_MODEL_CHANGED, changed);
+        changed_count += changed;
+    }
+    *disabled = off;
+    return changed_count;
+}
+
+/* Model matrices of the marked bones from the pose: amx_pose_to_model (SIMD)
+ * when every bone is marked, computed and has its rest pivot, else
+ * amx__pose_bone_model (the same operations, scalar) per marked bone. */
+static void rebuild_models(amx_skeleton_instance *inst, uint32_t changed, uint32_t disabled)
+{
+    const amx_skeleton *s = inst->skeleton;
+    if (changed == s->bone_count && disabled == 0 && inst->custom_pivots == 0) {
+        amx_pose_to_model(s, &inst->pose, inst->model);
+    } else {
+        for (uint32_t i = 0; i < s->bone_count; i++)
+            if (has_state(inst, i, AMX__BONE_MODEL_CHANGED))
+                amx__pose_bone_model(s, &inst->pose, i, inst->pivots[i], inst->model);
+    }
+    inst->rebuilt_count = changed;
+}
+
+/* Per element: a * (1 - k) + b * k (NeL's interpolateBoneSkinMatrix, not re-orthonormalised). */
+static amx_mat34 lerp_matrix(const amx_mat34 *a, const amx_mat34 *b, float k)
+{
+    amx_mat34 out;
+    for (int e = 0; e < 12; e++)
+        out.m[e] = a->m[e] * (1.0f - k) + b->m[e] * k;
+    return out;
 }
 
 /* Skin of a computed bone: model * inverse bind, blended toward the parent's
@@ -272,6 +342,8 @@ static bool update_skin(amx_skeleton_instance *inst, uint32_t i, bool model_chan
 {
     bool blend = has_state(inst, i, AMX__BONE_INTERPOLATE) && inst->blend_k < 1.0f;
     if (!blend && !model_changed && !has_state(inst, i, AMX__BONE_SKIN_BLENDED))
+        return false;
+    if (inst->skip & AMX_SKELETON_SKIP_SKIN)
         return false;
     amx_mat34 own = amx_mat34_mul(&inst->model[i], &inst->skeleton->inverse_binds[i]);
     if (blend)
@@ -282,31 +354,25 @@ static bool update_skin(amx_skeleton_instance *inst, uint32_t i, bool model_chan
     return true;
 }
 
-/* A computed bone: local when touched, model when it or an ancestor changed,
- * world when the model or root_world changed, then the skin. */
-static void compute_bone(amx_skeleton_instance *inst, uint32_t i, bool touched, bool root_changed)
+/* The outputs of a computed bone after its model: local when touched, world
+ * when the model or root_world changed, then the skin. */
+static void finish_bone(amx_skeleton_instance *inst, uint32_t i, bool root_changed)
 {
-    int32_t p = inst->skeleton->bones[i].parent;
-    bool model_changed = touched || (p >= 0 && has_state(inst, (uint32_t)p, AMX__BONE_MODEL_CHANGED));
-    if (touched)
-        inst->local[i] = *amx_transform_local_matrix(&inst->bones[i]);
-    if (model_changed) {
-        rebuild_model(inst, i);
-        inst->rebuilt_count++;
-    }
-    if (model_changed || root_changed)
+    bool model_changed = has_state(inst, i, AMX__BONE_MODEL_CHANGED);
+    if (has_state(inst, i, AMX__BONE_TOUCHED) && !(inst->skip & AMX_SKELETON_SKIP_LOCAL))
+        amx__pose_local_matrix(&inst->pose, inst->pivots[i], i, &inst->local[i]);
+    if ((model_changed || root_changed) && !(inst->skip & AMX_SKELETON_SKIP_WORLD))
         inst->world[i] = amx_mat34_mul(&inst->root_world, &inst->model[i]);
     bool skin_changed = update_skin(inst, i, model_changed);
-    set_state(inst, i, AMX__BONE_MODEL_CHANGED, model_changed);
     set_state(inst, i, AMX__BONE_OUTPUT_CHANGED, model_changed || root_changed || skin_changed);
 }
 
 /* A LOD-disabled bone takes its parent's final matrices (hence its nearest
  * computed ancestor's); a disabled root keeps its model and skin. */
-static void follow_ancestor(amx_skeleton_instance *inst, uint32_t i, bool touched, bool root_changed)
+static void follow_ancestor(amx_skeleton_instance *inst, uint32_t i, bool root_changed)
 {
     int32_t p = inst->skeleton->bones[i].parent;
-    bool changed;
+    bool touched = has_state(inst, i, AMX__BONE_TOUCHED), changed;
     if (p < 0) {
         changed = touched || root_changed;
         if (changed)
@@ -331,14 +397,14 @@ void amx_skeleton_instance_compute(amx_skeleton_instance *inst, const amx_mat34 
     amx_mat34 root = root_world ? *root_world : amx_mat34_identity();
     bool root_changed = memcmp(&root, &inst->root_world, sizeof root) != 0;
     inst->root_world = root;
-    inst->rebuilt_count = 0;
-    bool any_touched = amx_animatable_any_touched(&inst->animatable);
+    uint32_t disabled = 0;
+    uint32_t changed = mark_changed(inst, amx_animatable_any_touched(&inst->animatable), &disabled);
+    rebuild_models(inst, changed, disabled);
     for (uint32_t i = 0; i < inst->skeleton->bone_count; i++) {
-        bool touched = any_touched && amx_animatable_is_child_touched(&inst->animatable, i);
         if (has_state(inst, i, AMX__BONE_COMPUTED))
-            compute_bone(inst, i, touched, root_changed);
+            finish_bone(inst, i, root_changed);
         else
-            follow_ancestor(inst, i, touched, root_changed);
+            follow_ancestor(inst, i, root_changed);
     }
     amx_animatable_clear_flags(&inst->animatable);
 }

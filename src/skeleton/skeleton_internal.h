@@ -10,6 +10,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "animix/pose.h"
 #include "animix/skeleton.h"
 #include "internal.h"
 
@@ -87,9 +88,15 @@ enum {
     AMX__BONE_INTERPOLATE = 2u,    /* computed, has a parent, disabled at the next level */
     AMX__BONE_SKIN_BLENDED = 4u,   /* skin[] holds a LOD blend, not model * inverse bind */
     AMX__BONE_MODEL_CHANGED = 8u,  /* model matrix rebuilt during the current pass */
-    AMX__BONE_OUTPUT_CHANGED = 16u /* model, world or skin changed during the current pass */
+    AMX__BONE_OUTPUT_CHANGED = 16u, /* model, world or skin changed during the current pass */
+    AMX__BONE_TOUCHED = 32u        /* a value was touched since the previous pass */
 };
 
+/* The instance's local pose runs on the pose path (pose.h): the bones'
+ * transform values (the seed's API) are gathered into `pose` (SoA) when
+ * touched, the model matrices come from the pose kernels (amx_pose_to_model
+ * when every bone changed, else amx__pose_bone_model per changed bone), then
+ * the local, world and skin matrices of the changed bones (unless skipped). */
 struct amx_skeleton_instance {
     amx_allocator allocator;
     size_t block_size;
@@ -98,6 +105,9 @@ struct amx_skeleton_instance {
     amx_animatable animatable;   /* no values; child bit i = bone i */
     uint32_t *flags;             /* the animatable's flag words */
     amx_transform *bones;        /* [bone_count], initialised in place, never moved */
+    amx_pose pose;               /* the local pose (arrays in the block) */
+    amx_vec3 *pivots;            /* [bone_count] current pivot values */
+    uint32_t custom_pivots;      /* bones whose pivot differs from the rest pivot */
     amx_mat34 *local, *model, *world, *skin; /* [bone_count] each */
     amx_mat34 root_world;        /* of the last compute */
     int32_t *channels;           /* [bone_count * AMX_TRANSFORM_VALUE_COUNT], -1 = none */
@@ -108,6 +118,7 @@ struct amx_skeleton_instance {
     uint32_t lod;                /* current LOD level */
     float blend_k;               /* 1 = no blend; else K = lerp(K_parent, K_own, blend_k) */
     uint32_t rebuilt_count;
+    uint32_t skip;               /* AMX_SKELETON_SKIP_* outputs not computed */
 };
 
 /* Sets the LOD level and blend factor for distance (>= 0, not NaN): updates
