@@ -137,3 +137,43 @@ const char *amx_test_shared_data(void)
 #endif
     return NULL;
 }
+
+bool amx_test_within_mixer_bound(const amx_value *got, const amx_value *want, double *err)
+{
+    double e = 0.0;
+    bool ok;
+    if (got->type != want->type) {
+        ok = false;
+    } else if (want->type == AMX_TYPE_QUAT) {
+        const float *qa = &got->as.q.x, *qb = &want->as.q.x;
+        double dot = 0.0, na = 0.0, nb = 0.0;
+        for (int k = 0; k < 4; k++) {
+            dot += (double)qa[k] * (double)qb[k];
+            na += (double)qa[k] * (double)qa[k];
+            nb += (double)qb[k] * (double)qb[k];
+        }
+        dot = fabs(dot), na = sqrt(na), nb = sqrt(nb);
+        double c = dot / (na * nb);
+        e = 2.0 * acos(c < 1.0 ? c : 1.0);
+        ok = e <= AMX_TEST_MIXER_ROT_BOUND;
+    } else if (want->type == AMX_TYPE_VEC3) {
+        const float *a = &got->as.v3.x, *b = &want->as.v3.x;
+        double scale = 1.0;
+        for (int k = 0; k < 3; k++)
+            scale = fabs((double)b[k]) > scale ? fabs((double)b[k]) : scale;
+        for (int k = 0; k < 3; k++) {
+            double d = fabs((double)a[k] - (double)b[k]) / scale;
+            e = d > e ? d : e;
+        }
+        ok = e <= AMX_TEST_MIXER_VEC_BOUND;
+    } else if (want->type == AMX_TYPE_FLOAT) {
+        double scale = fabs((double)want->as.f) > 1.0 ? fabs((double)want->as.f) : 1.0;
+        e = fabs((double)got->as.f - (double)want->as.f) / scale;
+        ok = e <= AMX_TEST_MIXER_VEC_BOUND;
+    } else {
+        ok = amx_value_equal(got, want);
+    }
+    if (err)
+        *err = e;
+    return ok;
+}

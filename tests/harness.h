@@ -100,4 +100,14 @@ float amx_test_rand_float(uint64_t *state, float lo, float hi);
 /* Path of ../shared/data (from AMX_SHARED_DATA or the source tree), NULL if absent. */
 const char *amx_test_shared_data(void);
 
+/* mixer.h's bound between the mixer's bone path (pose kernels) and the exact
+ * per-channel evaluation: quaternions within 2e-6 rad (as rotations: q and -q
+ * are equal), vectors within 1e-6 * max(1, largest |component| of want). Other
+ * types must be equal. Returns the error found (radians or relative units)
+ * in *err when non-NULL. */
+#include "animix/value.h"
+bool amx_test_within_mixer_bound(const amx_value *got, const amx_value *want, double *err);
+#define AMX_TEST_MIXER_ROT_BOUND 2e-6
+#define AMX_TEST_MIXER_VEC_BOUND 1e-6
+
 #endif /* AMX_TEST_HARNESS_H */

@@ -397,8 +397,10 @@ static void check_bones(amx_skeleton_instance *inst, const amx_animation_set *se
         for (int k = 0; k < 3; k++) {
             amx_value want = expected_value(set, sk, in ? survey : run, b, values[k], in ? t_survey : t_run);
             const amx_value *got = &amx_skeleton_instance_bone(inst, b)->values[values[k]];
-            CHECK_MSG(amx_value_equal(got, &want), "bone %s value %d: not exactly %s's",
-                      amx_skeleton_bone_name(sk, b), (int)values[k], in ? "Survey" : "Run");
+            /* The mixer's bone path: within mixer.h's bound of the exact track value. */
+            double err = 0.0;
+            CHECK_MSG(amx_test_within_mixer_bound(got, &want, &err), "bone %s value %d: %g from %s's",
+                      amx_skeleton_bone_name(sk, b), (int)values[k], err, in ? "Survey" : "Run");
         }
     }
 }

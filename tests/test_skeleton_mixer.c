@@ -195,9 +195,11 @@ static void check_upper_shoots_lower_runs(fixture *f)
             amx_value v;
             CHECK_RESULT(amx_track_eval(amx_animation_set_track(f->set, anim, channel), t, NULL, &v), AMX_OK);
             amx_quat q = bone_rot(f, i);
-            CHECK_MSG(q.x == v.as.q.x && q.y == v.as.q.y && q.z == v.as.q.z && q.w == v.as.q.w,
-                      "t %g bone %s: (%g %g %g %g) != %s's (%g %g %g %g)", (double)t, humanoid_names[i],
-                      (double)q.x, (double)q.y, (double)q.z, (double)q.w, is_upper((int)i) ? "shoot" : "run",
+            amx_value got = amx_value_quat(q);
+            double err = 0.0; /* the mixer's bone path: within mixer.h's bound of the exact track value */
+            CHECK_MSG(amx_test_within_mixer_bound(&got, &v, &err),
+                      "t %g bone %s: (%g %g %g %g) %g rad from %s's (%g %g %g %g)", (double)t, humanoid_names[i],
+                      (double)q.x, (double)q.y, (double)q.z, (double)q.w, err, is_upper((int)i) ? "shoot" : "run",
                       (double)v.as.q.x, (double)v.as.q.y, (double)v.as.q.z, (double)v.as.q.w);
             int key = t == 0.0f ? 0 : t == 0.5f ? 1 : t == 1.0f ? 2 : -1;
             if (key >= 0) {
@@ -213,7 +215,10 @@ static void check_upper_shoots_lower_runs(fixture *f)
             hmat local = h_local(b.pos, v.as.q, amx_vec3_make(1, 1, 1), amx_vec3_make(0, 0, 0));
             int32_t p = b.parent;
             expected_model[i] = p < 0 ? local : h_mul(expected_model[p], local);
-            CHECK_MAT(&amx_skeleton_instance_local_matrices(f->inst)[i], local, 1e-6);
+            /* The rotation is within the mixer's 2e-6 rad of v (a unit-scale
+             * matrix element within 2e-6), plus float rounding (1e-6). */
+            CHECK_MAT(&amx_skeleton_instance_local_matrices(f->inst)[i], local,
+                      AMX_TEST_MIXER_ROT_BOUND + AMX_TEST_MIXER_VEC_BOUND);
             CHECK_MAT(&amx_skeleton_instance_model_matrices(f->inst)[i], expected_model[i], 1e-5);
         }
     }
@@ -515,8 +520,10 @@ TEST(frames_do_not_allocate)
     CHECK_RESULT(amx_mixer_set_slot_animation(f.mixer, 1, f.shoot), AMX_OK);
     CHECK_RESULT(amx_mixer_apply_template(f.mixer, 1, f.upper, false), AMX_OK);
     CHECK_RESULT(amx_mixer_apply_template(f.mixer, 0, f.upper, true), AMX_OK);
+    /* Registering binds the bones to the pose path: it makes the clips of the
+     * slots' animations (once per animation); frames allocate nothing. */
+    CHECK_RESULT(amx_skeleton_instance_register(f.inst, f.mixer, ""), AMX_OK);
     long attempts = a.attempts, live = a.live_blocks;
-    CHECK_RESULT(amx_skeleton_instance_register(f.inst, f.mixer, ""), AMX_OK); /* registering: none either */
     uint32_t rebuilt = 0;
     for (int frame = 0; frame < 1000; frame++) {
         float t = (float)frame / 60.0f;

@@ -60,6 +60,7 @@ void amx_mixer_free(amx_mixer *mixer)
     if (!mixer)
         return;
     amx_allocator alloc = mixer->allocator;
+    amx__mixer_unbind_all(mixer);
     amx__free(&alloc, mixer->channels, mixer->block_size);
     amx__free(&alloc, mixer, sizeof *mixer);
 }
@@ -88,6 +89,7 @@ amx_result amx_mixer_set_animation_set(amx_mixer *mixer, const amx_animation_set
         if (!block)
             return AMX_ERR_OUT_OF_MEMORY;
     }
+    amx__mixer_unbind_all(mixer);
     amx__free(&mixer->allocator, mixer->channels, mixer->block_size);
     mixer->set = set;
     mixer->channel_count = count;
@@ -135,6 +137,15 @@ static amx_result check_channel(const amx_mixer *mixer, const amx_channel_desc *
         (desc->delta == AMX_DELTA_OP_MULTIPLY && type != AMX_TYPE_VEC3))
         return AMX_ERR_TYPE_MISMATCH;
     return amx_track_eval(desc->default_track, 0.0f, NULL, rest);
+}
+
+/* Channel weights of the slot changed (the bone bindings resolve them again). */
+static void weights_changed(amx_mixer *mixer, uint32_t slot) { mixer->slot_weights_version[slot]++; }
+
+static void all_weights_changed(amx_mixer *mixer)
+{
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++)
+        weights_changed(mixer, s);
 }
 
 /* Weight of a new channel in a slot: its weight in the slot's template when one
@@ -190,6 +201,7 @@ amx_result amx_mixer_add_channel(amx_mixer *mixer, const amx_channel_desc *desc,
     if (delta_op_of(mixer, desc, id) == AMX_DELTA_OP_MULTIPLY)
         ch->flags |= AMX__CHANNEL_MULTIPLY;
     mixer->lists_dirty = true;
+    all_weights_changed(mixer);
     amx__mixer_write(ch, &rest);
     if (out_id)
         *out_id = id;
@@ -202,7 +214,9 @@ amx_result amx_mixer_remove_channel(amx_mixer *mixer, uint32_t channel)
     if (!ch)
         return AMX_ERR_NOT_FOUND;
     ch->flags = 0;
+    ch->bones = NULL;
     mixer->lists_dirty = true;
+    all_weights_changed(mixer);
     return AMX_OK;
 }
 
@@ -210,9 +224,11 @@ void amx_mixer_reset_channels(amx_mixer *mixer)
 {
     if (!mixer)
         return;
+    amx__mixer_unbind_all(mixer);
     for (uint32_t c = 0; c < mixer->channel_count; c++)
         mixer->channels[c].flags = 0;
     mixer->lists_dirty = true;
+    all_weights_changed(mixer);
 }
 
 bool amx_mixer_has_channel(const amx_mixer *mixer, uint32_t channel) { return find_channel(mixer, channel) != NULL; }
@@ -270,6 +286,9 @@ amx_result amx_mixer_set_slot_animation(amx_mixer *mixer, uint32_t slot, uint32_
     if (animation >= amx_animation_set_animation_count(mixer->set) || animation > (uint32_t)INT32_MAX)
         return AMX_ERR_INDEX_RANGE;
     if (mixer->slot_animation[slot] != (int32_t)animation) {
+        amx_result r = amx__mixer_bones_prepare_slot(mixer, slot, animation);
+        if (r != AMX_OK)
+            return r;
         mixer->slot_animation[slot] = (int32_t)animation;
         mixer->lists_dirty = true;
     }
@@ -356,6 +375,7 @@ amx_result amx_mixer_set_channel_weight(amx_mixer *mixer, uint32_t slot, uint32_
         return AMX_ERR_NOT_FOUND;
     ch->weights[slot] = weight;
     mixer->slot_weights_state[slot] = AMX__WEIGHTS_CUSTOM;
+    weights_changed(mixer, slot);
     return AMX_OK;
 }
 
@@ -367,6 +387,7 @@ float amx_mixer_channel_weight(const amx_mixer *mixer, uint32_t slot, uint32_t c
 
 static void reset_slot_weights(amx_mixer *mixer, uint32_t slot)
 {
+    weights_changed(mixer, slot);
     for (uint32_t c = 0; c < mixer->channel_count; c++)
         mixer->channels[c].weights[slot] = 1.0f;
 }

@@ -18,19 +18,6 @@
 #include "animation/animation_internal.h"
 #include "mixer/mixer_internal.h"
 
-/* Active slots of one kind (animation set, weight > 0), in index order. */
-typedef struct slot_list {
-    uint32_t count;
-    uint32_t slot[AMX_MIXER_SLOT_COUNT];
-    float time[AMX_MIXER_SLOT_COUNT];
-    double weight[AMX_MIXER_SLOT_COUNT];
-} slot_list;
-
-/* The active slots of one evaluation: normal ones (blended), additive ones (applied after). */
-typedef struct active_slots {
-    slot_list normal, additive;
-} active_slots;
-
 /* ---- used-channel lists ---- */
 
 /* Merge cursor over one slot's animation: its tracks' channel ids ascend. */
@@ -111,11 +98,13 @@ static void refresh_eval_lists(amx_mixer *mixer)
         uint32_t n = 0;
         for (uint32_t i = 0; i < mixer->used_count[list]; i++) {
             uint32_t c = mixer->used[list][i];
-            if ((mixer->channels[c].flags & enabled) == enabled)
+            uint32_t flags = mixer->channels[c].flags;
+            if ((flags & enabled) == enabled && !(flags & AMX__CHANNEL_BONE))
                 mixer->to_eval[list][n++] = c;
         }
         mixer->to_eval_count[list] = n;
     }
+    amx__mixer_bones_refresh(mixer);
     mixer->to_eval_dirty = false;
 }
 
@@ -129,7 +118,7 @@ void amx__mixer_refresh(amx_mixer *mixer)
 
 /* ---- blending ---- */
 
-static void add_slot(slot_list *list, const amx_mixer *mixer, uint32_t s)
+static void add_slot(amx__slot_list *list, const amx_mixer *mixer, uint32_t s)
 {
     list->slot[list->count] = s;
     list->time[list->count] = mixer->slot_time[s];
@@ -138,7 +127,7 @@ static void add_slot(slot_list *list, const amx_mixer *mixer, uint32_t s)
 }
 
 /* Fills act; returns the number of active slots of both kinds. */
-static uint32_t collect_active_slots(const amx_mixer *mixer, active_slots *act)
+static uint32_t collect_amx__active_slots(const amx_mixer *mixer, amx__active_slots *act)
 {
     act->normal.count = act->additive.count = 0;
     for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
@@ -158,7 +147,7 @@ static void sample_slot(amx__mixer_channel *ch, uint32_t s, float t, amx_value *
 }
 
 /* The seed's chained normalised blend through amx_value_blend, into *out. */
-static void blend_chain(amx__mixer_channel *ch, const slot_list *act, bool fill_rest, amx_value *out)
+static void blend_chain(amx__mixer_channel *ch, const amx__slot_list *act, bool fill_rest, amx_value *out)
 {
     amx_value acc, sample;
     double sum = 0.0;
@@ -221,7 +210,7 @@ static amx_quat quat_sum_result(const quat_sum *acc)
 }
 
 /* Order-independent quaternion blend: normalised sum of hemisphere-aligned b * q, into *out. */
-static void blend_quat_sum(amx__mixer_channel *ch, const slot_list *act, bool fill_rest, amx_value *out)
+static void blend_quat_sum(amx__mixer_channel *ch, const amx__slot_list *act, bool fill_rest, amx_value *out)
 {
     quat_sum acc = {0.0, 0.0, 0.0, 0.0, 0.0, {0.0f, 0.0f, 0.0f, 1.0f}, 0u};
     amx_value sample;
@@ -245,7 +234,7 @@ static void blend_quat_sum(amx__mixer_channel *ch, const slot_list *act, bool fi
 
 /* Applies the deltas of the additive slots to v, in slot order (additive.h):
  * a slot without the channel's track, or with b == 0, adds nothing. */
-static void add_deltas(amx__mixer_channel *ch, const slot_list *act, amx_value *v)
+static void add_deltas(amx__mixer_channel *ch, const amx__slot_list *act, amx_value *v)
 {
     if (v->type == AMX_TYPE_BOOL || v->type == AMX_TYPE_STRING)
         return;
@@ -261,7 +250,7 @@ static void add_deltas(amx__mixer_channel *ch, const slot_list *act, amx_value *
     }
 }
 
-static void blend_channel(amx__mixer_channel *ch, const active_slots *act, bool fill_rest)
+void amx__mixer_blend_channel(amx__mixer_channel *ch, const amx__active_slots *act, bool fill_rest)
 {
     amx_value v;
     if (ch->flags & AMX__CHANNEL_QUAT_SUM)
@@ -273,27 +262,29 @@ static void blend_channel(amx__mixer_channel *ch, const active_slots *act, bool 
     amx__mixer_write(ch, &v);
 }
 
-static void eval_ids(amx_mixer *mixer, const uint32_t *ids, size_t count, const active_slots *act)
+static void eval_ids(amx_mixer *mixer, const uint32_t *ids, size_t count, const amx__active_slots *act)
 {
     bool fill_rest = (mixer->flags & AMX_MIXER_FILL_REST) != 0;
     for (size_t i = 0; i < count; i++)
-        blend_channel(&mixer->channels[ids[i]], act, fill_rest);
+        amx__mixer_blend_channel(&mixer->channels[ids[i]], act, fill_rest);
 }
 
 /* ---- public evaluation ---- */
 
 void amx_mixer_eval(amx_mixer *mixer, uint32_t lists)
 {
-    active_slots act;
+    amx__active_slots act;
     if (!mixer || !mixer->set)
         return;
     amx__mixer_refresh(mixer);
-    if (collect_active_slots(mixer, &act) == 0)
+    if (collect_amx__active_slots(mixer, &act) == 0)
         return;
     if (lists & AMX_EVAL_GLOBAL)
         eval_ids(mixer, mixer->to_eval[0], mixer->to_eval_count[0], &act);
-    if (lists & AMX_EVAL_DETAIL)
+    if (lists & AMX_EVAL_DETAIL) {
         eval_ids(mixer, mixer->to_eval[1], mixer->to_eval_count[1], &act);
+        amx__mixer_bones_eval(mixer, &act);
+    }
 }
 
 void amx_mixer_eval_detail(amx_mixer *mixer, int64_t frame)
@@ -309,7 +300,7 @@ void amx_mixer_eval_detail(amx_mixer *mixer, int64_t frame)
 
 amx_result amx_mixer_eval_channels(amx_mixer *mixer, const uint32_t *channels, size_t count)
 {
-    active_slots act;
+    amx__active_slots act;
     if (!mixer || (count > 0 && !channels))
         return AMX_ERR_INVALID_ARGUMENT;
     for (size_t i = 0; i < count; i++)
@@ -318,7 +309,7 @@ amx_result amx_mixer_eval_channels(amx_mixer *mixer, const uint32_t *channels, s
     if (!mixer->set)
         return AMX_OK;
     amx__mixer_refresh(mixer);
-    if (collect_active_slots(mixer, &act) > 0)
+    if (collect_amx__active_slots(mixer, &act) > 0)
         eval_ids(mixer, channels, count, &act);
     return AMX_OK;
 }

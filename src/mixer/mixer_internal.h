@@ -23,7 +23,8 @@ enum {
     AMX__CHANNEL_LOD = 1u << 3,      /* LOD enable flag */
     AMX__CHANNEL_LISTED = 1u << 4,   /* in a used-channel list */
     AMX__CHANNEL_QUAT_SUM = 1u << 5, /* quaternion blended as a normalised weighted sum */
-    AMX__CHANNEL_MULTIPLY = 1u << 6  /* additive slots multiply (scale ratios); else they add */
+    AMX__CHANNEL_MULTIPLY = 1u << 6, /* additive slots multiply (scale ratios); else they add */
+    AMX__CHANNEL_BONE = 1u << 7      /* a bone's pos / rotquat / scale, evaluated by its amx__mixer_bones */
 };
 
 /* What a slot's channel weights hold, so that re-applying the same template or
@@ -37,6 +38,9 @@ enum {
 /* List indices: 0 global, 1 detail (AMX_EVAL_GLOBAL / AMX_EVAL_DETAIL bits). */
 #define AMX__LIST_COUNT 2
 
+typedef struct amx__mixer_bones amx__mixer_bones;
+typedef struct amx_skeleton amx_skeleton; /* skeleton.h */
+
 typedef struct amx__mixer_channel {
     const amx_track *tracks[AMX_MIXER_SLOT_COUNT]; /* per slot; NULL: contributes rest */
     amx_track_cursor cursors[AMX_MIXER_SLOT_COUNT];
@@ -46,6 +50,9 @@ typedef struct amx__mixer_channel {
     uint32_t value_index;
     uint32_t flags;                                /* AMX__CHANNEL_* */
     amx_value rest;                                /* default track evaluated at t = 0 */
+    amx__mixer_bones *bones;                       /* BONE channels: their skeleton binding */
+    uint32_t bone;                                 /* BONE channels: bone index */
+    uint32_t kind;                                 /* BONE channels: AMX__POSE_POS / ROT / SCALE */
 } amx__mixer_channel;
 
 struct amx_mixer {
@@ -67,6 +74,8 @@ struct amx_mixer {
     bool slot_template_invert[AMX_MIXER_SLOT_COUNT];
     uint8_t slot_weights_state[AMX_MIXER_SLOT_COUNT]; /* AMX__WEIGHTS_* */
     bool slot_additive[AMX_MIXER_SLOT_COUNT];    /* applied after the normal blend (additive.h) */
+    uint32_t slot_weights_version[AMX_MIXER_SLOT_COUNT]; /* bumped when a channel weight of the slot changes */
+    amx__mixer_bones *bones;                     /* skeleton bindings (mixer_pose.c), a list */
     bool lists_dirty;                            /* slot animations or channels changed */
     bool to_eval_dirty;                          /* enable flags changed */
     bool has_detail_frame;
@@ -80,6 +89,46 @@ static inline void amx__mixer_write(amx__mixer_channel *ch, const amx_value *v)
     if (ch->owner)
         amx_animatable_touch(ch->owner, ch->value_index);
 }
+
+/* ---- the pose path for skeleton bones (mixer_pose.c) ----
+ * A skeleton instance that registers its bones binds them (amx__mixer_bind_bones):
+ * each slot's animation is then bound to the skeleton once (an amx_pose_clip,
+ * cached per animation), and a frame samples every active slot into a pose,
+ * blends them with layer weight x per-bone weight (resolved from the channel
+ * weights when they change), applies the additive slots and writes the bone
+ * channels that changed. Channels keep their tracks and cursors, so the
+ * generic per-channel blend remains the fallback (a slot whose clip could not
+ * be made, a bone whose pos / rotquat / scale weights differ in a slot). */
+
+/* Binds the bone channels ids[bone * AMX_TRANSFORM_VALUE_COUNT + value] (-1:
+ * none) of `owner` (replacing an earlier binding of the same owner). Allocates
+ * the binding; AMX_ERR_OUT_OF_MEMORY leaves the channels on the generic path. */
+amx_result amx__mixer_bind_bones(amx_mixer *mixer, const void *owner, const amx_skeleton *skeleton,
+                                 const char *prefix, const int32_t *ids);
+/* Makes the clips of animation `animation` for every binding (once) and sizes
+ * slot `slot`'s cursors; AMX_ERR_OUT_OF_MEMORY changes nothing visible. */
+amx_result amx__mixer_bones_prepare_slot(amx_mixer *mixer, uint32_t slot, uint32_t animation);
+/* Frees every binding (the set changed, the channels were reset, the mixer is freed). */
+void amx__mixer_unbind_all(amx_mixer *mixer);
+/* Rebuilds each binding's list of channels to evaluate (after refresh_eval_lists). */
+void amx__mixer_bones_refresh(amx_mixer *mixer);
+/* Active slots of one kind (animation set, weight > 0), in index order. */
+typedef struct amx__slot_list {
+    uint32_t count;
+    uint32_t slot[AMX_MIXER_SLOT_COUNT];
+    float time[AMX_MIXER_SLOT_COUNT];
+    double weight[AMX_MIXER_SLOT_COUNT];
+} amx__slot_list;
+
+/* The active slots of one evaluation: normal ones (blended), additive ones (applied after). */
+typedef struct amx__active_slots {
+    amx__slot_list normal, additive;
+} amx__active_slots;
+
+/* The generic evaluation of one channel (mixer.h's semantics), written and touched. */
+void amx__mixer_blend_channel(amx__mixer_channel *ch, const amx__active_slots *act, bool fill_rest);
+/* Evaluates every binding's bones for this frame's active slots. */
+void amx__mixer_bones_eval(amx_mixer *mixer, const amx__active_slots *act);
 
 /* Rebuilds whatever is dirty: used-channel lists (resolving per-slot tracks and
  * resetting channels that leave the lists), then the to-evaluate lists. */

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "pose/pose_internal.h"
+#include "mixer/mixer_internal.h"
 #include "skeleton/skeleton_internal.h"
 
 #define DEFAULT_LOD_BLEND_DISTANCE 0.5f
@@ -220,7 +221,8 @@ amx_result amx_skeleton_instance_register(amx_skeleton_instance *inst, amx_mixer
         if (r != AMX_OK)
             return r;
     }
-    return AMX_OK;
+    inst->name_buffer[prefix_len] = '\0';
+    return amx__mixer_bind_bones(mixer, inst, inst->skeleton, prefix_len ? inst->name_buffer : NULL, inst->channels);
 }
 
 int32_t amx_skeleton_instance_channel(const amx_skeleton_instance *inst, uint32_t bone, amx_transform_value v)

@@ -1,0 +1,528 @@
+/* The mixer's pose path for skeleton bones (mixer_internal.h): the bone
+ * channels a skeleton instance registered are evaluated with the pose kernels
+ * (pose.h) instead of one channel at a time.
+ *
+ * Per frame and binding, with the active slots of mixer_eval.c:
+ *   sample   each active slot's clip (its animation bound to the skeleton once)
+ *            into a pose, with the slot's cursors;
+ *   blend    AMX_QUAT_BLEND_WEIGHTED_SUM: amx_pose_blend with layer weight =
+ *            slot weight and per-bone weights = the bone's channel weights
+ *            (pos, rotquat and scale agree, else the generic fallback); a lone
+ *            normal slot is its sample unchanged (rest where its bone weight is
+ *            0), as mixer.h says; AMX_MIXER_FILL_REST adds the rest pose with
+ *            per-bone weight 1 - sum(b) where that is > 0;
+ *            AMX_QUAT_BLEND_CHAINED_SLERP: the seed's chain through
+ *            amx_value_blend per bone, in slot order (the generic formula);
+ *   additive amx_pose_sample_additive + amx_pose_add per additive slot;
+ *   write    the listed, enabled bone channels whose value changed (touched).
+ * Differences from the generic path are rounding only (the bound is in
+ * mixer.h). Nothing here allocates but binding and preparing slots. */
+#include <string.h>
+
+#include "mixer/mixer_internal.h"
+#include "pose/pose_internal.h"
+#include "skeleton/skeleton_internal.h"
+
+enum { CLIP_UNTRIED = 0, CLIP_READY = 1, CLIP_FAILED = 2 };
+
+#define NO_CHANNEL UINT32_MAX
+
+struct amx__mixer_bones {
+    amx__mixer_bones *next;
+    const void *owner;                 /* the registering instance */
+    const amx_skeleton *skeleton;      /* borrowed */
+    uint32_t bone_count, animation_count;
+    char *prefix;                      /* copy, NULL when none */
+    size_t prefix_size;
+    uint32_t *channel;                 /* [3 * bone_count] channel id per bone and kind, NO_CHANNEL */
+    uint32_t *eval;                    /* [3 * bone_count] listed, enabled bone channels */
+    uint32_t eval_count;
+    amx_pose_clip **clips;             /* [animation_count] */
+    uint8_t *clip_state;               /* [animation_count] CLIP_* */
+    amx_pose *slot_pose[AMX_MIXER_SLOT_COUNT];
+    amx_pose *out, *rest;
+    amx_track_cursor *cursors[AMX_MIXER_SLOT_COUNT];
+    uint32_t cursor_capacity[AMX_MIXER_SLOT_COUNT];
+    int32_t cursor_animation[AMX_MIXER_SLOT_COUNT]; /* animation the cursors follow, -1 none */
+    float *bone_weights;               /* [(AMX_MIXER_SLOT_COUNT + 1) * bone_count]: per slot, then fill */
+    uint32_t weights_seen[AMX_MIXER_SLOT_COUNT];    /* slot_weights_version resolved */
+    bool ones[AMX_MIXER_SLOT_COUNT];   /* every bone weight of the slot is 1 */
+    bool uniform[AMX_MIXER_SLOT_COUNT]; /* pos, rotquat, scale weights agree on every bone */
+};
+
+/* The transform value of each pose kind (AMX__POSE_POS, _ROT, _SCALE). */
+static const amx_transform_value kind_value[3] = {AMX_TRANSFORM_POS, AMX_TRANSFORM_ROTQUAT, AMX_TRANSFORM_SCALE};
+
+static float *slot_weights(const amx__mixer_bones *b, uint32_t slot)
+{
+    return b->bone_weights + (size_t)slot * b->bone_count;
+}
+
+/* ---- binding ---- */
+
+static void free_binding(const amx_allocator *a, amx__mixer_bones *b)
+{
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+        amx_pose_free(b->slot_pose[s]);
+        amx__free(a, b->cursors[s], (size_t)b->cursor_capacity[s] * sizeof(amx_track_cursor));
+    }
+    amx_pose_free(b->out);
+    amx_pose_free(b->rest);
+    if (b->clips)
+        for (uint32_t i = 0; i < b->animation_count; i++)
+            amx_pose_clip_free(b->clips[i]);
+    size_t n = b->bone_count;
+    amx__free(a, b->clips, b->animation_count * sizeof *b->clips);
+    amx__free(a, b->clip_state, b->animation_count);
+    amx__free(a, b->channel, 3u * n * sizeof(uint32_t));
+    amx__free(a, b->eval, 3u * n * sizeof(uint32_t));
+    amx__free(a, b->bone_weights, (AMX_MIXER_SLOT_COUNT + 1u) * n * sizeof(float));
+    amx__free(a, b->prefix, b->prefix_size);
+    amx__free(a, b, sizeof *b);
+}
+
+/* Clears the BONE marks of the channels that point at b. */
+static void release_channels(amx_mixer *mixer, const amx__mixer_bones *b)
+{
+    for (uint32_t c = 0; c < mixer->channel_count; c++) {
+        amx__mixer_channel *ch = &mixer->channels[c];
+        if (ch->bones == b) {
+            ch->flags &= ~(uint32_t)AMX__CHANNEL_BONE;
+            ch->bones = NULL;
+        }
+    }
+}
+
+static void unlink_owner(amx_mixer *mixer, const void *owner)
+{
+    for (amx__mixer_bones **link = &mixer->bones; *link; link = &(*link)->next) {
+        amx__mixer_bones *b = *link;
+        if (b->owner == owner) {
+            *link = b->next;
+            release_channels(mixer, b);
+            free_binding(&mixer->allocator, b);
+            return;
+        }
+    }
+}
+
+void amx__mixer_unbind_all(amx_mixer *mixer)
+{
+    while (mixer->bones) {
+        amx__mixer_bones *b = mixer->bones;
+        mixer->bones = b->next;
+        release_channels(mixer, b);
+        free_binding(&mixer->allocator, b);
+    }
+}
+
+static bool allocate_binding(const amx_allocator *a, amx__mixer_bones *b, const char *prefix)
+{
+    size_t n = b->bone_count, bytes;
+    if (!amx__size_mad(n, 3u * sizeof(uint32_t), 0, &bytes))
+        return false;
+    b->channel = (uint32_t *)amx__alloc(a, bytes, _Alignof(uint32_t));
+    b->eval = (uint32_t *)amx__alloc(a, bytes, _Alignof(uint32_t));
+    b->bone_weights = (float *)amx__calloc(a, (AMX_MIXER_SLOT_COUNT + 1u) * n * sizeof(float), 16);
+    b->clips = (amx_pose_clip **)amx__calloc(a, b->animation_count * sizeof *b->clips, _Alignof(amx_pose_clip *));
+    b->clip_state = (uint8_t *)amx__calloc(a, b->animation_count, 1);
+    if (prefix && *prefix)
+        b->prefix = amx__strdup(a, prefix, &b->prefix_size);
+    bool ok = b->channel && b->eval && b->bone_weights && (b->animation_count == 0 || (b->clips && b->clip_state)) &&
+              (!prefix || !*prefix || b->prefix);
+    ok = ok && amx_pose_create(b->bone_count, b->skeleton, a, &b->out) == AMX_OK &&
+         amx_pose_create(b->bone_count, b->skeleton, a, &b->rest) == AMX_OK;
+    for (uint32_t s = 0; ok && s < AMX_MIXER_SLOT_COUNT; s++)
+        ok = amx_pose_create(b->bone_count, b->skeleton, a, &b->slot_pose[s]) == AMX_OK;
+    return ok;
+}
+
+/* Marks the bone channels of ids (pos, rotquat, scale of each bone) as b's. */
+static void claim_channels(amx_mixer *mixer, amx__mixer_bones *b, const int32_t *ids)
+{
+    for (uint32_t i = 0; i < b->bone_count; i++) {
+        for (uint32_t k = 0; k < 3; k++) {
+            int32_t id = ids[(size_t)i * AMX_TRANSFORM_VALUE_COUNT + (size_t)kind_value[k]];
+            b->channel[3u * i + k] = NO_CHANNEL;
+            if (id < 0 || (uint32_t)id >= mixer->channel_count ||
+                !(mixer->channels[id].flags & AMX__CHANNEL_PRESENT))
+                continue;
+            amx__mixer_channel *ch = &mixer->channels[id];
+            ch->flags |= AMX__CHANNEL_BONE;
+            ch->bones = b;
+            ch->bone = i;
+            ch->kind = k;
+            b->channel[3u * i + k] = (uint32_t)id;
+        }
+    }
+}
+
+amx_result amx__mixer_bind_bones(amx_mixer *mixer, const void *owner, const amx_skeleton *skeleton,
+                                 const char *prefix, const int32_t *ids)
+{
+    unlink_owner(mixer, owner);
+    mixer->to_eval_dirty = true;
+    if (!mixer->set)
+        return AMX_OK;
+    amx__mixer_bones *b = (amx__mixer_bones *)amx__calloc(&mixer->allocator, sizeof *b, _Alignof(amx__mixer_bones));
+    if (!b)
+        return AMX_ERR_OUT_OF_MEMORY;
+    b->owner = owner;
+    b->skeleton = skeleton;
+    b->bone_count = skeleton->bone_count;
+    b->animation_count = amx_animation_set_animation_count(mixer->set);
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+        b->cursor_animation[s] = -1;
+        b->weights_seen[s] = ~mixer->slot_weights_version[s];
+    }
+    if (!allocate_binding(&mixer->allocator, b, prefix)) {
+        free_binding(&mixer->allocator, b);
+        return AMX_ERR_OUT_OF_MEMORY;
+    }
+    claim_channels(mixer, b, ids);
+    b->next = mixer->bones;
+    mixer->bones = b;
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+        if (mixer->slot_animation[s] < 0)
+            continue;
+        amx_result r = amx__mixer_bones_prepare_slot(mixer, s, (uint32_t)mixer->slot_animation[s]);
+        if (r != AMX_OK) /* the binding stays: that slot's clip is missing, the generic path plays it */
+            return r;
+    }
+    return AMX_OK;
+}
+
+/* ---- clips and cursors, made when a slot's animation is set ---- */
+
+/* b's clip of `animation`, made on first use; a clip that cannot be made for
+ * another reason than memory (a bone track of the wrong type) is FAILED: the
+ * generic path plays that animation. */
+static amx_result ensure_clip(const amx_mixer *mixer, amx__mixer_bones *b, uint32_t animation)
+{
+    if (animation >= b->animation_count || b->clip_state[animation] != CLIP_UNTRIED)
+        return AMX_OK;
+    amx_pose_clip_options options;
+    memset(&options, 0, sizeof options);
+    options.prefix = b->prefix;
+    const amx_animation *anim = amx_animation_set_animation(mixer->set, animation);
+    amx_result r = amx_pose_clip_create_with_options(b->skeleton, anim, &options, &mixer->allocator,
+                                                     &b->clips[animation], NULL);
+    if (r == AMX_ERR_OUT_OF_MEMORY)
+        return r;
+    b->clip_state[animation] = r == AMX_OK ? CLIP_READY : CLIP_FAILED;
+    return AMX_OK;
+}
+
+/* Slot s's cursor array holds at least `count` cursors. */
+static amx_result ensure_cursors(const amx_allocator *a, amx__mixer_bones *b, uint32_t s, uint32_t count)
+{
+    if (count <= b->cursor_capacity[s])
+        return AMX_OK;
+    amx_track_cursor *c = (amx_track_cursor *)amx__calloc(a, (size_t)count * sizeof *c, _Alignof(amx_track_cursor));
+    if (!c)
+        return AMX_ERR_OUT_OF_MEMORY;
+    amx__free(a, b->cursors[s], (size_t)b->cursor_capacity[s] * sizeof *c);
+    b->cursors[s] = c;
+    b->cursor_capacity[s] = count;
+    b->cursor_animation[s] = -1;
+    return AMX_OK;
+}
+
+amx_result amx__mixer_bones_prepare_slot(amx_mixer *mixer, uint32_t slot, uint32_t animation)
+{
+    for (amx__mixer_bones *b = mixer->bones; b; b = b->next) {
+        amx_result r = ensure_clip(mixer, b, animation);
+        if (r == AMX_OK && b->clip_state[animation] == CLIP_READY)
+            r = ensure_cursors(&mixer->allocator, b, slot, amx_pose_clip_cursor_count(b->clips[animation]));
+        if (r != AMX_OK)
+            return r;
+    }
+    return AMX_OK;
+}
+
+/* ---- lists ---- */
+
+void amx__mixer_bones_refresh(amx_mixer *mixer)
+{
+    const uint32_t enabled = AMX__CHANNEL_ENABLED | AMX__CHANNEL_LOD | AMX__CHANNEL_BONE;
+    for (amx__mixer_bones *b = mixer->bones; b; b = b->next) {
+        uint32_t n = 0;
+        for (uint32_t list = 0; list < AMX__LIST_COUNT; list++)
+            for (uint32_t i = 0; i < mixer->used_count[list]; i++) {
+                const amx__mixer_channel *ch = &mixer->channels[mixer->used[list][i]];
+                if ((ch->flags & enabled) == enabled && ch->bones == b)
+                    b->eval[n++] = mixer->used[list][i];
+            }
+        b->eval_count = n;
+    }
+}
+
+/* ---- per-bone weights ---- */
+
+/* Slot s's bone weights from its channel weights: a bone's weight is that of
+ * its pos / rotquat / scale channels (1 for a bone without any). */
+static void resolve_weights(const amx_mixer *mixer, amx__mixer_bones *b, uint32_t s)
+{
+    float *w = slot_weights(b, s);
+    bool ones = true, uniform = true;
+    for (uint32_t i = 0; i < b->bone_count; i++) {
+        float bone_w = 1.0f;
+        bool have = false;
+        for (uint32_t k = 0; k < 3; k++) {
+            uint32_t id = b->channel[3u * i + k];
+            if (id == NO_CHANNEL || mixer->channels[id].bones != b)
+                continue;
+            float cw = mixer->channels[id].weights[s];
+            uniform = uniform && (!have || cw == bone_w);
+            bone_w = have ? bone_w : cw;
+            have = true;
+        }
+        w[i] = bone_w;
+        ones = ones && bone_w == 1.0f;
+    }
+    b->ones[s] = ones;
+    b->uniform[s] = uniform;
+    b->weights_seen[s] = mixer->slot_weights_version[s];
+}
+
+/* True when every active slot has a clip and uniform bone weights; resets the
+ * cursors of slots whose animation changed. */
+static bool slots_ready(const amx_mixer *mixer, amx__mixer_bones *b, const amx__slot_list *list)
+{
+    for (uint32_t i = 0; i < list->count; i++) {
+        uint32_t s = list->slot[i];
+        int32_t anim = mixer->slot_animation[s];
+        if ((uint32_t)anim >= b->animation_count || b->clip_state[anim] != CLIP_READY)
+            return false;
+        if (b->weights_seen[s] != mixer->slot_weights_version[s])
+            resolve_weights(mixer, b, s);
+        if (!b->uniform[s])
+            return false;
+        if (b->cursor_animation[s] != anim) {
+            memset(b->cursors[s], 0, (size_t)b->cursor_capacity[s] * sizeof(amx_track_cursor));
+            b->cursor_animation[s] = anim;
+        }
+    }
+    return true;
+}
+
+static const float *layer_bone_weights(const amx__mixer_bones *b, uint32_t s)
+{
+    return b->ones[s] ? NULL : slot_weights(b, s);
+}
+
+/* ---- blends ---- */
+
+static void copy_pose(const amx_pose *src, amx_pose *dst)
+{
+    size_t n = src->bone_count;
+    memcpy(dst->translations, src->translations, n * sizeof *dst->translations);
+    memcpy(dst->rotations, src->rotations, n * sizeof *dst->rotations);
+    memcpy(dst->scales, src->scales, n * sizeof *dst->scales);
+}
+
+/* A lone normal slot with bone weights: its sample where the weight is > 0, rest elsewhere. */
+static void select_lone(const amx__mixer_bones *b, uint32_t s, amx_pose *out)
+{
+    const float *w = slot_weights(b, s);
+    const amx_pose *src = b->slot_pose[s];
+    for (uint32_t i = 0; i < b->bone_count; i++) {
+        const amx_pose *from = w[i] > 0.0f ? src : b->rest;
+        out->translations[i] = from->translations[i];
+        out->rotations[i] = from->rotations[i];
+        out->scales[i] = from->scales[i];
+    }
+}
+
+/* Per-bone weight of the rest pose under AMX_MIXER_FILL_REST: 1 - sum(b) where > 0. */
+static const float *fill_weights(const amx__mixer_bones *b, const amx__slot_list *list)
+{
+    float *fill = slot_weights(b, AMX_MIXER_SLOT_COUNT);
+    for (uint32_t i = 0; i < b->bone_count; i++) {
+        double sum = 0.0;
+        for (uint32_t k = 0; k < list->count; k++) {
+            uint32_t s = list->slot[k];
+            sum += (b->ones[s] ? 1.0 : (double)slot_weights(b, s)[i]) * list->weight[k];
+        }
+        fill[i] = sum < 1.0 ? (float)(1.0 - sum) : 0.0f;
+    }
+    return fill;
+}
+
+/* mixer.h's "a lone contributor gives its value unchanged" per bone: where
+ * per-bone weights leave one slot with b > 0, that slot's sample (the blend's
+ * sum(b v) / b and normalisation would round it). Only with per-bone weights. */
+static void copy_lone_bones(const amx__mixer_bones *b, const amx__slot_list *list, amx_pose *out)
+{
+    bool any_weights = false;
+    for (uint32_t k = 0; k < list->count; k++)
+        any_weights = any_weights || !b->ones[list->slot[k]];
+    if (!any_weights)
+        return;
+    for (uint32_t i = 0; i < b->bone_count; i++) {
+        uint32_t contributors = 0, lone = 0;
+        for (uint32_t k = 0; k < list->count && contributors < 2; k++) {
+            uint32_t s = list->slot[k];
+            float bw = b->ones[s] ? (float)list->weight[k] : (float)list->weight[k] * slot_weights(b, s)[i];
+            if (bw > 0.0f)
+                contributors++, lone = s;
+        }
+        if (contributors != 1)
+            continue;
+        out->translations[i] = b->slot_pose[lone]->translations[i];
+        out->rotations[i] = b->slot_pose[lone]->rotations[i];
+        out->scales[i] = b->slot_pose[lone]->scales[i];
+    }
+}
+
+/* AMX_QUAT_BLEND_WEIGHTED_SUM; returns the blended pose (a slot pose, out or rest). */
+static const amx_pose *blend_sum(const amx__mixer_bones *b, const amx__slot_list *list, bool fill_rest)
+{
+    if (list->count == 0)
+        return b->rest;
+    if (list->count == 1 && !fill_rest) {
+        uint32_t s = list->slot[0];
+        if (b->ones[s])
+            return b->slot_pose[s];
+        select_lone(b, s, b->out);
+        return b->out;
+    }
+    amx_pose_layer layers[AMX_MIXER_SLOT_COUNT + 1];
+    uint32_t n = 0;
+    for (uint32_t k = 0; k < list->count; k++) {
+        uint32_t s = list->slot[k];
+        layers[n].pose = b->slot_pose[s];
+        layers[n].weight = (float)list->weight[k];
+        layers[n].bone_weights = layer_bone_weights(b, s);
+        n++;
+    }
+    if (fill_rest) {
+        layers[n].pose = b->rest;
+        layers[n].weight = 1.0f;
+        layers[n].bone_weights = fill_weights(b, list);
+        n++;
+    }
+    amx_pose_blend(layers, n, b->rest, b->out);
+    if (!fill_rest)
+        copy_lone_bones(b, list, b->out);
+    return b->out;
+}
+
+/* One bone value through the seed's chain (mixer_eval.c's blend_chain, the
+ * same amx_value_blend calls and weights). */
+static void chain_value(const amx__mixer_bones *b, const amx__slot_list *list, bool fill_rest, uint32_t i,
+                        uint32_t kind, amx_value *acc)
+{
+    amx_value v;
+    double sum = 0.0;
+    for (uint32_t k = 0; k < list->count; k++) {
+        uint32_t s = list->slot[k];
+        double bw = (b->ones[s] ? 1.0 : (double)slot_weights(b, s)[i]) * list->weight[k];
+        if (bw == 0.0)
+            continue;
+        const amx_pose *p = b->slot_pose[s];
+        v = kind == AMX__POSE_ROT ? amx_value_quat(p->rotations[i])
+                                  : amx_value_vec3(kind == AMX__POSE_POS ? p->translations[i] : p->scales[i]);
+        if (sum == 0.0)
+            *acc = v;
+        else
+            (void)amx_value_blend(acc, &v, (float)(sum / (sum + bw)));
+        sum += bw;
+    }
+    const amx_pose *r = b->rest;
+    amx_value rest = kind == AMX__POSE_ROT ? amx_value_quat(r->rotations[i])
+                                           : amx_value_vec3(kind == AMX__POSE_POS ? r->translations[i] : r->scales[i]);
+    if (sum == 0.0)
+        *acc = rest;
+    else if (fill_rest && sum < 1.0)
+        (void)amx_value_blend(acc, &rest, (float)sum);
+}
+
+/* AMX_QUAT_BLEND_CHAINED_SLERP, every bone, into out. */
+static const amx_pose *blend_chained(const amx__mixer_bones *b, const amx__slot_list *list, bool fill_rest)
+{
+    amx_pose *out = b->out;
+    for (uint32_t i = 0; i < b->bone_count; i++) {
+        amx_value v;
+        chain_value(b, list, fill_rest, i, AMX__POSE_POS, &v);
+        out->translations[i] = v.as.v3;
+        chain_value(b, list, fill_rest, i, AMX__POSE_ROT, &v);
+        out->rotations[i] = v.as.q;
+        chain_value(b, list, fill_rest, i, AMX__POSE_SCALE, &v);
+        out->scales[i] = v.as.v3;
+    }
+    return out;
+}
+
+/* ---- one frame ---- */
+
+static void sample_slots(const amx_mixer *mixer, amx__mixer_bones *b, const amx__slot_list *list, bool additive)
+{
+    for (uint32_t k = 0; k < list->count; k++) {
+        uint32_t s = list->slot[k];
+        const amx_pose_clip *clip = b->clips[mixer->slot_animation[s]];
+        if (additive)
+            amx_pose_sample_additive(clip, list->time[k], b->cursors[s], b->slot_pose[s]);
+        else
+            amx_pose_sample(clip, list->time[k], b->cursors[s], b->slot_pose[s]);
+    }
+}
+
+static bool same_bits(const void *a, const void *b, size_t size) { return memcmp(a, b, size) == 0; }
+
+/* Writes the listed, enabled bone channels whose value differs from the pose's, touching them. */
+static void write_channels(amx_mixer *mixer, const amx__mixer_bones *b, const amx_pose *pose)
+{
+    for (uint32_t e = 0; e < b->eval_count; e++) {
+        amx__mixer_channel *ch = &mixer->channels[b->eval[e]];
+        uint32_t i = ch->bone;
+        amx_value *v = ch->value;
+        if (ch->kind == AMX__POSE_ROT) {
+            if (same_bits(&v->as.q, &pose->rotations[i], sizeof v->as.q))
+                continue;
+            v->as.q = pose->rotations[i];
+        } else {
+            const amx_vec3 *src = ch->kind == AMX__POSE_POS ? &pose->translations[i] : &pose->scales[i];
+            if (same_bits(&v->as.v3, src, sizeof *src))
+                continue;
+            v->as.v3 = *src;
+        }
+        if (ch->owner)
+            amx_animatable_touch(ch->owner, ch->value_index);
+    }
+}
+
+/* The fast frame of one binding; false (nothing done) when a slot needs the generic path. */
+static bool eval_binding(amx_mixer *mixer, amx__mixer_bones *b, const amx__active_slots *act)
+{
+    if (!slots_ready(mixer, b, &act->normal) || !slots_ready(mixer, b, &act->additive))
+        return false;
+    bool fill_rest = (mixer->flags & AMX_MIXER_FILL_REST) != 0;
+    sample_slots(mixer, b, &act->normal, false);
+    const amx_pose *result = mixer->quat_blend == AMX_QUAT_BLEND_CHAINED_SLERP
+                                 ? blend_chained(b, &act->normal, fill_rest)
+                                 : blend_sum(b, &act->normal, fill_rest);
+    if (act->additive.count > 0) {
+        if (result != b->out)
+            copy_pose(result, b->out);
+        sample_slots(mixer, b, &act->additive, true);
+        for (uint32_t k = 0; k < act->additive.count; k++) {
+            uint32_t s = act->additive.slot[k];
+            amx_pose_add(b->out, b->slot_pose[s], (float)act->additive.weight[k], layer_bone_weights(b, s));
+        }
+        result = b->out;
+    }
+    write_channels(mixer, b, result);
+    return true;
+}
+
+void amx__mixer_bones_eval(amx_mixer *mixer, const amx__active_slots *act)
+{
+    bool fill_rest = (mixer->flags & AMX_MIXER_FILL_REST) != 0;
+    for (amx__mixer_bones *b = mixer->bones; b; b = b->next) {
+        if (b->eval_count == 0 || eval_binding(mixer, b, act))
+            continue;
+        for (uint32_t e = 0; e < b->eval_count; e++)
+            amx__mixer_blend_channel(&mixer->channels[b->eval[e]], act, fill_rest);
+    }
+}
