@@ -330,7 +330,9 @@ static void mixer_character_init(mixer_character *c, const rig *r, unsigned slot
 {
     amx_mixer_desc md = {r->set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0u};
     must(amx_mixer_create(&md, NULL, &c->mixer), NULL, "mixer");
-    must(amx_skeleton_instance_create(r->skeleton, NULL, NULL, &c->inst), NULL, "instance");
+    /* Model matrices only, as the pose path computes (local, world and skin skipped). */
+    amx_skeleton_instance_desc id = {0.0f, AMX_SKELETON_SKIP_LOCAL | AMX_SKELETON_SKIP_WORLD | AMX_SKELETON_SKIP_SKIN};
+    must(amx_skeleton_instance_create(r->skeleton, &id, NULL, &c->inst), NULL, "instance");
     must(amx_skeleton_instance_register(c->inst, c->mixer, NULL), NULL, "register");
     for (uint32_t s = 0; s < slots; s++) {
         must(amx_mixer_set_slot_animation(c->mixer, s, r->anims[s % 3]), NULL, "slot");

@@ -48,7 +48,7 @@ amx_quat amx__ik_frame_of(const amx_mat34 *m)
 void amx__ik_bone_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_bone *out)
 {
     int32_t parent = inst->skeleton->bones[bone].parent;
-    out->transform = &inst->bones[bone];
+    out->transform = amx_skeleton_instance_bone(inst, bone); /* brought up to date from the pose */
     out->local = ik_qnormalize(out->transform->values[AMX_TRANSFORM_ROTQUAT].as.q);
     out->frame = parent < 0 ? ik_qidentity() : amx__ik_frame_of(&inst->model[parent]);
     out->joint = amx__ik_joint(inst, bone);

@@ -79,7 +79,7 @@ static inline amx_vec3 amx__ik_joint(const amx_skeleton_instance *inst, uint32_t
 static inline void amx__ik_frame_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_basis_bone *out)
 {
     int32_t parent = inst->skeleton->bones[bone].parent;
-    out->transform = &inst->bones[bone];
+    out->transform = amx_skeleton_instance_bone(inst, bone); /* brought up to date from the pose */
     out->local = ik_qnormalize(out->transform->values[AMX_TRANSFORM_ROTQUAT].as.q);
     if (parent < 0) {
         out->frame.x = ik_v(1.0f, 0.0f, 0.0f);

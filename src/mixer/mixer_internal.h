@@ -40,6 +40,7 @@ enum {
 
 typedef struct amx__mixer_bones amx__mixer_bones;
 typedef struct amx_skeleton amx_skeleton; /* skeleton.h */
+typedef struct amx_pose amx_pose;         /* pose.h */
 
 typedef struct amx__mixer_channel {
     const amx_track *tracks[AMX_MIXER_SLOT_COUNT]; /* per slot; NULL: contributes rest */
@@ -100,11 +101,24 @@ static inline void amx__mixer_write(amx__mixer_channel *ch, const amx_value *v)
  * generic per-channel blend remains the fallback (a slot whose clip could not
  * be made, a bone whose pos / rotquat / scale weights differ in a slot). */
 
+/* Where the bone path writes (skeleton_internal.h): the instance's pose, its
+ * newer[] kind bits, its per-bone changed[] marks and its pose_changed flag.
+ * A written value goes into the pose, sets its kind in newer[b], changed[b]
+ * and *pose_changed, and clears the value's bit in the bone's own flags (the
+ * channel's owner: the transform's older write is superseded). */
+typedef struct amx__mixer_bones_target {
+    amx_pose *pose;
+    uint8_t *newer;
+    uint8_t *changed;
+    bool *pose_changed;
+} amx__mixer_bones_target;
+
 /* Binds the bone channels ids[bone * AMX_TRANSFORM_VALUE_COUNT + value] (-1:
- * none) of `owner` (replacing an earlier binding of the same owner). Allocates
- * the binding; AMX_ERR_OUT_OF_MEMORY leaves the channels on the generic path. */
+ * none) of `owner` (replacing an earlier binding of the same owner), writing
+ * into target (borrowed, as the channels' values are). Allocates the binding;
+ * AMX_ERR_OUT_OF_MEMORY leaves the channels on the generic path. */
 amx_result amx__mixer_bind_bones(amx_mixer *mixer, const void *owner, const amx_skeleton *skeleton,
-                                 const char *prefix, const int32_t *ids);
+                                 const char *prefix, const int32_t *ids, const amx__mixer_bones_target *target);
 /* Makes the clips of animation `animation` for every binding (once) and sizes
  * slot `slot`'s cursors; AMX_ERR_OUT_OF_MEMORY changes nothing visible. */
 amx_result amx__mixer_bones_prepare_slot(amx_mixer *mixer, uint32_t slot, uint32_t animation);

@@ -14,7 +14,9 @@
  *            AMX_QUAT_BLEND_CHAINED_SLERP: the seed's chain through
  *            amx_value_blend per bone, in slot order (the generic formula);
  *   additive amx_pose_sample_additive + amx_pose_add per additive slot;
- *   write    the listed, enabled bone channels whose value changed (touched).
+ *   write    the listed, enabled bone channels whose value changed, straight
+ *            into the instance's pose (amx__mixer_bones_target), the bone's
+ *            child bit set so the instance rebuilds its matrices.
  * Differences from the generic path are rounding only (the bound is in
  * mixer.h). Nothing here allocates but binding and preparing slots. */
 #include <string.h>
@@ -22,21 +24,35 @@
 #include "mixer/mixer_internal.h"
 #include "pose/pose_internal.h"
 #include "skeleton/skeleton_internal.h"
+#include "value/animatable_internal.h"
 
 enum { CLIP_UNTRIED = 0, CLIP_READY = 1, CLIP_FAILED = 2 };
 
 #define NO_CHANNEL UINT32_MAX
 
+/* One bone a frame writes: its listed, enabled kinds (1 << AMX__POSE_*), and
+ * per kind the bit of the channel's value in its owner's first flag word
+ * (cleared when written: the transform's older write is superseded). */
+typedef struct amx__bone_write {
+    uint32_t *owner_word;  /* the bone transform's flags (NULL: no owner) */
+    uint32_t bone;
+    uint32_t kinds;
+    uint32_t owner_mask[3];
+} amx__bone_write;
+
 struct amx__mixer_bones {
     amx__mixer_bones *next;
     const void *owner;                 /* the registering instance */
     const amx_skeleton *skeleton;      /* borrowed */
+    amx__mixer_bones_target target;    /* borrowed */
     uint32_t bone_count, animation_count;
     char *prefix;                      /* copy, NULL when none */
     size_t prefix_size;
     uint32_t *channel;                 /* [3 * bone_count] channel id per bone and kind, NO_CHANNEL */
     uint32_t *eval;                    /* [3 * bone_count] listed, enabled bone channels */
-    uint32_t eval_count;
+    amx__bone_write *writes;           /* [bone_count] the same per bone, what a frame writes */
+    uint32_t eval_count, write_count;
+    uint32_t full_kinds;               /* kinds listed on every bone: written as whole arrays */
     amx_pose_clip **clips;             /* [animation_count] */
     uint8_t *clip_state;               /* [animation_count] CLIP_* */
     amx_pose *slot_pose[AMX_MIXER_SLOT_COUNT];
@@ -76,6 +92,7 @@ static void free_binding(const amx_allocator *a, amx__mixer_bones *b)
     amx__free(a, b->clip_state, b->animation_count);
     amx__free(a, b->channel, 3u * n * sizeof(uint32_t));
     amx__free(a, b->eval, 3u * n * sizeof(uint32_t));
+    amx__free(a, b->writes, n * sizeof(amx__bone_write));
     amx__free(a, b->bone_weights, (AMX_MIXER_SLOT_COUNT + 1u) * n * sizeof(float));
     amx__free(a, b->prefix, b->prefix_size);
     amx__free(a, b, sizeof *b);
@@ -123,12 +140,13 @@ static bool allocate_binding(const amx_allocator *a, amx__mixer_bones *b, const 
         return false;
     b->channel = (uint32_t *)amx__alloc(a, bytes, _Alignof(uint32_t));
     b->eval = (uint32_t *)amx__alloc(a, bytes, _Alignof(uint32_t));
+    b->writes = (amx__bone_write *)amx__alloc(a, n * sizeof(amx__bone_write), _Alignof(amx__bone_write));
     b->bone_weights = (float *)amx__calloc(a, (AMX_MIXER_SLOT_COUNT + 1u) * n * sizeof(float), 16);
     b->clips = (amx_pose_clip **)amx__calloc(a, b->animation_count * sizeof *b->clips, _Alignof(amx_pose_clip *));
     b->clip_state = (uint8_t *)amx__calloc(a, b->animation_count, 1);
     if (prefix && *prefix)
         b->prefix = amx__strdup(a, prefix, &b->prefix_size);
-    bool ok = b->channel && b->eval && b->bone_weights && (b->animation_count == 0 || (b->clips && b->clip_state)) &&
+    bool ok = b->channel && b->eval && b->writes && b->bone_weights && (b->animation_count == 0 || (b->clips && b->clip_state)) &&
               (!prefix || !*prefix || b->prefix);
     ok = ok && amx_pose_create(b->bone_count, b->skeleton, a, &b->out) == AMX_OK &&
          amx_pose_create(b->bone_count, b->skeleton, a, &b->rest) == AMX_OK;
@@ -158,7 +176,7 @@ static void claim_channels(amx_mixer *mixer, amx__mixer_bones *b, const int32_t 
 }
 
 amx_result amx__mixer_bind_bones(amx_mixer *mixer, const void *owner, const amx_skeleton *skeleton,
-                                 const char *prefix, const int32_t *ids)
+                                 const char *prefix, const int32_t *ids, const amx__mixer_bones_target *target)
 {
     unlink_owner(mixer, owner);
     mixer->to_eval_dirty = true;
@@ -169,6 +187,7 @@ amx_result amx__mixer_bind_bones(amx_mixer *mixer, const void *owner, const amx_
         return AMX_ERR_OUT_OF_MEMORY;
     b->owner = owner;
     b->skeleton = skeleton;
+    b->target = *target;
     b->bone_count = skeleton->bone_count;
     b->animation_count = amx_animation_set_animation_count(mixer->set);
     for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
@@ -242,18 +261,45 @@ amx_result amx__mixer_bones_prepare_slot(amx_mixer *mixer, uint32_t slot, uint32
 
 /* ---- lists ---- */
 
+/* Adds channel ch to b's per-bone write list (bones arrive in any order: the
+ * entry of a bone is found through the last entries, channels of one bone
+ * being adjacent in id order in practice; else a new entry). Values of a
+ * bone's transform are bits of its first flag word (5 values < 31 bits). */
+static void add_write(amx__mixer_bones *b, const amx__mixer_channel *ch)
+{
+    amx__bone_write *w = b->write_count > 0 ? &b->writes[b->write_count - 1] : NULL;
+    if (!w || w->bone != ch->bone || (w->kinds & (1u << ch->kind))) {
+        w = &b->writes[b->write_count++];
+        memset(w, 0, sizeof *w);
+        w->bone = ch->bone;
+        w->owner_word = ch->owner ? ch->owner->flags : NULL;
+    }
+    w->kinds |= 1u << ch->kind;
+    w->owner_mask[ch->kind] = 1u << amx__value_bit(ch->value_index);
+}
+
 void amx__mixer_bones_refresh(amx_mixer *mixer)
 {
     const uint32_t enabled = AMX__CHANNEL_ENABLED | AMX__CHANNEL_LOD | AMX__CHANNEL_BONE;
     for (amx__mixer_bones *b = mixer->bones; b; b = b->next) {
         uint32_t n = 0;
+        b->write_count = 0;
         for (uint32_t list = 0; list < AMX__LIST_COUNT; list++)
             for (uint32_t i = 0; i < mixer->used_count[list]; i++) {
                 const amx__mixer_channel *ch = &mixer->channels[mixer->used[list][i]];
-                if ((ch->flags & enabled) == enabled && ch->bones == b)
-                    b->eval[n++] = mixer->used[list][i];
+                if ((ch->flags & enabled) != enabled || ch->bones != b)
+                    continue;
+                add_write(b, ch);
+                b->eval[n++] = mixer->used[list][i];
             }
         b->eval_count = n;
+        uint32_t per_kind[3] = {0, 0, 0};
+        for (uint32_t e = 0; e < b->write_count; e++)
+            for (uint32_t k = 0; k < 3; k++)
+                per_kind[k] += (b->writes[e].kinds >> k) & 1u;
+        b->full_kinds = 0;
+        for (uint32_t k = 0; k < 3; k++)
+            b->full_kinds |= per_kind[k] == b->bone_count ? 1u << k : 0u;
     }
 }
 
@@ -468,28 +514,76 @@ static void sample_slots(const amx_mixer *mixer, amx__mixer_bones *b, const amx_
     }
 }
 
-static bool same_bits(const void *a, const void *b, size_t size) { return memcmp(a, b, size) == 0; }
-
-/* Writes the listed, enabled bone channels whose value differs from the pose's, touching them. */
-static void write_channels(amx_mixer *mixer, const amx__mixer_bones *b, const amx_pose *pose)
+/* Copies n floats of src over dst when their bits differ; true when they did. */
+static inline bool copy_if_changed(float *dst, const float *src, uint32_t n)
 {
-    for (uint32_t e = 0; e < b->eval_count; e++) {
-        amx__mixer_channel *ch = &mixer->channels[b->eval[e]];
-        uint32_t i = ch->bone;
-        amx_value *v = ch->value;
-        if (ch->kind == AMX__POSE_ROT) {
-            if (same_bits(&v->as.q, &pose->rotations[i], sizeof v->as.q))
-                continue;
-            v->as.q = pose->rotations[i];
-        } else {
-            const amx_vec3 *src = ch->kind == AMX__POSE_POS ? &pose->translations[i] : &pose->scales[i];
-            if (same_bits(&v->as.v3, src, sizeof *src))
-                continue;
-            v->as.v3 = *src;
-        }
-        if (ch->owner)
-            amx_animatable_touch(ch->owner, ch->value_index);
+    uint32_t diff = 0;
+    for (uint32_t k = 0; k < n; k++) {
+        uint32_t x, y;
+        memcpy(&x, &dst[k], 4), memcpy(&y, &src[k], 4);
+        diff |= x ^ y;
     }
+    if (diff == 0)
+        return false;
+    memcpy(dst, src, n * sizeof(float));
+    return true;
+}
+
+/* The float array of kind k of a pose, and its length in floats. */
+static float *kind_array(const amx_pose *p, uint32_t k, size_t *floats)
+{
+    *floats = (size_t)p->bone_count * (k == AMX__POSE_ROT ? 4u : 3u);
+    return k == AMX__POSE_POS ? &p->translations[0].x : k == AMX__POSE_ROT ? &p->rotations[0].x : &p->scales[0].x;
+}
+
+/* Kinds listed on every bone, as whole arrays: the kinds whose array changed. */
+static uint32_t write_full_kinds(const amx__mixer_bones *b, const amx_pose *pose)
+{
+    uint32_t changed = 0;
+    for (uint32_t k = 0; k < 3; k++) {
+        if (!(b->full_kinds & (1u << k)))
+            continue;
+        size_t n;
+        float *dst = kind_array(b->target.pose, k, &n);
+        const float *src = kind_array(pose, k, &n);
+        if (memcmp(dst, src, n * sizeof(float)) != 0) {
+            memcpy(dst, src, n * sizeof(float));
+            changed |= 1u << k;
+        }
+    }
+    return changed;
+}
+
+/* Writes the listed, enabled kinds of each bone that differ into the target
+ * pose (amx__mixer_bones_target says what else is marked): kinds listed on
+ * every bone as whole arrays (a bone then counts as changed when its kind's
+ * array changed), the others bone by bone. */
+static void write_channels(const amx__mixer_bones *b, const amx_pose *pose)
+{
+    const amx__mixer_bones_target *t = &b->target;
+    amx_pose *dst = t->pose;
+    uint32_t full_changed = write_full_kinds(b, pose), partial = 7u & ~b->full_kinds;
+    bool any = false;
+    for (uint32_t e = 0; e < b->write_count; e++) {
+        const amx__bone_write *w = &b->writes[e];
+        uint32_t i = w->bone, changed = w->kinds & full_changed, todo = w->kinds & partial;
+        if ((todo & 1u) && copy_if_changed(&dst->translations[i].x, &pose->translations[i].x, 3))
+            changed |= 1u;
+        if ((todo & 2u) && copy_if_changed(&dst->rotations[i].x, &pose->rotations[i].x, 4))
+            changed |= 2u;
+        if ((todo & 4u) && copy_if_changed(&dst->scales[i].x, &pose->scales[i].x, 3))
+            changed |= 4u;
+        if (!changed)
+            continue;
+        t->newer[i] = (uint8_t)(t->newer[i] | changed);
+        t->changed[i] = 1;
+        any = true;
+        if (w->owner_word)
+            *w->owner_word &= ~((changed & 1u ? w->owner_mask[0] : 0u) | (changed & 2u ? w->owner_mask[1] : 0u) |
+                                (changed & 4u ? w->owner_mask[2] : 0u));
+    }
+    if (any)
+        *t->pose_changed = true;
 }
 
 /* The fast frame of one binding; false (nothing done) when a slot needs the generic path. */
@@ -512,7 +606,7 @@ static bool eval_binding(amx_mixer *mixer, amx__mixer_bones *b, const amx__activ
         }
         result = b->out;
     }
-    write_channels(mixer, b, result);
+    write_channels(b, result);
     return true;
 }
 

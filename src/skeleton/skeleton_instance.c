@@ -7,13 +7,14 @@
 #include "pose/pose_internal.h"
 #include "mixer/mixer_internal.h"
 #include "skeleton/skeleton_internal.h"
+#include "value/animatable_internal.h"
 
 #define DEFAULT_LOD_BLEND_DISTANCE 0.5f
 
 /* ---- layout ---- */
 
 typedef struct instance_layout {
-    size_t flags, bones, translations, rotations, scales, work, pivots;
+    size_t flags, bones, translations, rotations, scales, work, pivots, newer, changed;
     size_t local, model, world, skin, channels, state, name_buffer, total;
     size_t flag_words, name_capacity;
 } instance_layout;
@@ -43,6 +44,8 @@ static bool compute_layout(const amx_skeleton *s, instance_layout *l)
               carve_array(&offset, n * AMX_TRANSFORM_VALUE_COUNT, sizeof(int32_t), _Alignof(int32_t),
                           &l->channels) &&
               carve_array(&offset, n, sizeof(uint8_t), 1, &l->state) &&
+              carve_array(&offset, n, sizeof(uint8_t), 1, &l->newer) &&
+              carve_array(&offset, n, sizeof(uint8_t), 1, &l->changed) &&
               amx__size_carve(&offset, l->name_capacity, 1, &l->name_buffer);
     l->total = offset;
     return ok;
@@ -70,6 +73,8 @@ static amx_skeleton_instance *carve_instance(unsigned char *block, const instanc
     inst->skin = (amx_mat34 *)(block + l->skin);
     inst->channels = (int32_t *)(block + l->channels);
     inst->state = (uint8_t *)(block + l->state);
+    inst->newer = (uint8_t *)(block + l->newer);
+    inst->changed = (uint8_t *)(block + l->changed);
     inst->name_buffer = (char *)(block + l->name_buffer);
     inst->name_capacity = l->name_capacity;
     inst->root_world = amx_mat34_identity();
@@ -103,6 +108,8 @@ static amx_result init_bone(amx_skeleton_instance *inst, uint32_t i)
     for (unsigned v = 0; v < AMX_TRANSFORM_VALUE_COUNT; v++)
         inst->channels[(size_t)i * AMX_TRANSFORM_VALUE_COUNT + v] = -1;
     inst->state[i] = AMX__BONE_COMPUTED;
+    inst->newer[i] = 0;
+    inst->changed[i] = 0;
     inst->local[i] = inst->model[i] = inst->world[i] = inst->skin[i] = amx_mat34_identity();
     inst->pose.translations[i] = s->bones[i].pos;
     inst->pose.rotations[i] = s->bones[i].rot;
@@ -222,7 +229,9 @@ amx_result amx_skeleton_instance_register(amx_skeleton_instance *inst, amx_mixer
             return r;
     }
     inst->name_buffer[prefix_len] = '\0';
-    return amx__mixer_bind_bones(mixer, inst, inst->skeleton, prefix_len ? inst->name_buffer : NULL, inst->channels);
+    amx__mixer_bones_target target = {&inst->pose, inst->newer, inst->changed, &inst->pose_changed};
+    return amx__mixer_bind_bones(mixer, inst, inst->skeleton, prefix_len ? inst->name_buffer : NULL, inst->channels,
+                                 &target);
 }
 
 int32_t amx_skeleton_instance_channel(const amx_skeleton_instance *inst, uint32_t bone, amx_transform_value v)
@@ -234,9 +243,37 @@ int32_t amx_skeleton_instance_channel(const amx_skeleton_instance *inst, uint32_
 
 /* ---- pose ---- */
 
+/* Copies the kinds the mixer's bone path wrote into the pose into bone's
+ * transform values, flagging them touched on the transform only (its own
+ * lazy local matrix), not on the instance (nothing to rebuild). */
+static void sync_bone(amx_skeleton_instance *inst, uint32_t bone)
+{
+    uint8_t newer = inst->newer[bone];
+    amx_transform *t = &inst->bones[bone];
+    uint32_t *flags = t->animatable.flags;
+    if (newer & AMX__NEWER_POS) {
+        t->values[AMX_TRANSFORM_POS].as.v3 = inst->pose.translations[bone];
+        amx__bit_set(flags, amx__value_bit(AMX_TRANSFORM_POS));
+    }
+    if (newer & AMX__NEWER_ROT) {
+        t->values[AMX_TRANSFORM_ROTQUAT].as.q = inst->pose.rotations[bone];
+        amx__bit_set(flags, amx__value_bit(AMX_TRANSFORM_ROTQUAT));
+    }
+    if (newer & AMX__NEWER_SCALE) {
+        t->values[AMX_TRANSFORM_SCALE].as.v3 = inst->pose.scales[bone];
+        amx__bit_set(flags, amx__value_bit(AMX_TRANSFORM_SCALE));
+    }
+    amx__bit_set(flags, AMX__OWNER_BIT);
+    inst->newer[bone] = 0;
+}
+
 amx_transform *amx_skeleton_instance_bone(amx_skeleton_instance *inst, uint32_t bone)
 {
-    return inst && bone < inst->skeleton->bone_count ? &inst->bones[bone] : NULL;
+    if (!inst || bone >= inst->skeleton->bone_count)
+        return NULL;
+    if (inst->newer[bone])
+        sync_bone(inst, bone);
+    return &inst->bones[bone];
 }
 
 void amx_skeleton_instance_reset_pose(amx_skeleton_instance *inst)
@@ -268,24 +305,42 @@ static void set_state(amx_skeleton_instance *inst, uint32_t bone, unsigned bit, 
 
 static bool same_vec3(amx_vec3 a, amx_vec3 b) { return memcmp(&a, &b, sizeof a) == 0; }
 
-/* Copies a touched bone's transform values into the pose: pos, the rotation of
- * its mode (Euler angles converted to a quaternion), scale, pivot. */
+/* The transform's touched values (bits in its flags) into the pose, then its
+ * own local matrix rebuilt (which clears the bits). An Euler-mode bone's rotation comes from its angles;
+ * a quaternion the mixer's bone path wrote for it goes to its rotquat value. */
 static void gather_bone(amx_skeleton_instance *inst, uint32_t i)
 {
-    const amx_transform *t = &inst->bones[i];
+    amx_transform *t = &inst->bones[i];
+    uint32_t *flags = t->animatable.flags;
     const amx_value *v = t->values;
-    inst->pose.translations[i] = v[AMX_TRANSFORM_POS].as.v3;
-    inst->pose.rotations[i] = t->mode == AMX_ROTATION_MODE_EULER
-                                  ? amx_quat_from_euler(v[AMX_TRANSFORM_ROTEULER].as.v3, t->order)
-                                  : v[AMX_TRANSFORM_ROTQUAT].as.q;
-    inst->pose.scales[i] = v[AMX_TRANSFORM_SCALE].as.v3;
-    amx_vec3 rest = inst->skeleton->bones[i].pivot, pivot = v[AMX_TRANSFORM_PIVOT].as.v3;
-    bool was_custom = !same_vec3(inst->pivots[i], rest), is_custom = !same_vec3(pivot, rest);
-    inst->custom_pivots = inst->custom_pivots + (uint32_t)is_custom - (uint32_t)was_custom;
-    inst->pivots[i] = pivot;
+    if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_POS))) {
+        inst->pose.translations[i] = v[AMX_TRANSFORM_POS].as.v3;
+        inst->newer[i] &= (uint8_t)~AMX__NEWER_POS;
+    }
+    if (t->mode == AMX_ROTATION_MODE_EULER) {
+        if (inst->newer[i] & AMX__NEWER_ROT)
+            t->values[AMX_TRANSFORM_ROTQUAT].as.q = inst->pose.rotations[i];
+        inst->pose.rotations[i] = amx_quat_from_euler(v[AMX_TRANSFORM_ROTEULER].as.v3, t->order);
+        inst->newer[i] &= (uint8_t)~AMX__NEWER_ROT;
+    } else if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_ROTQUAT))) {
+        inst->pose.rotations[i] = v[AMX_TRANSFORM_ROTQUAT].as.q;
+        inst->newer[i] &= (uint8_t)~AMX__NEWER_ROT;
+    }
+    if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_SCALE))) {
+        inst->pose.scales[i] = v[AMX_TRANSFORM_SCALE].as.v3;
+        inst->newer[i] &= (uint8_t)~AMX__NEWER_SCALE;
+    }
+    if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_PIVOT))) {
+        amx_vec3 rest = inst->skeleton->bones[i].pivot, pivot = v[AMX_TRANSFORM_PIVOT].as.v3;
+        bool was_custom = !same_vec3(inst->pivots[i], rest), is_custom = !same_vec3(pivot, rest);
+        inst->custom_pivots = inst->custom_pivots + (uint32_t)is_custom - (uint32_t)was_custom;
+        inst->pivots[i] = pivot;
+    }
+    (void)amx_transform_local_matrix(t); /* rebuilds the transform's own matrix, clears its flags */
 }
 
-/* First pass: gathers the touched bones into the pose and sets TOUCHED, and
+/* First pass: gathers the bones whose transform was touched into the pose and
+ * sets TOUCHED on them and on the bones the mixer's bone path changed, and
  * MODEL_CHANGED on the computed bones whose model matrix changes (touched, or
  * the parent's changed; a computed bone's parent is computed). Returns the
  * number of computed bones marked; *disabled receives the number of
@@ -294,21 +349,27 @@ static uint32_t mark_changed(amx_skeleton_instance *inst, bool any_touched, uint
 {
     const amx_bone_desc *bones = inst->skeleton->bones;
     uint32_t n = inst->skeleton->bone_count, changed_count = 0, off = 0;
+    bool pose_changed = inst->pose_changed;
     for (uint32_t i = 0; i < n; i++) {
-        bool touched = any_touched && amx_animatable_is_child_touched(&inst->animatable, i);
-        if (touched)
+        bool from_transform = any_touched && amx__animatable_child_touched(&inst->animatable, i);
+        if (from_transform)
             gather_bone(inst, i);
-        set_state(inst, i, AMX__BONE_TOUCHED, touched);
-        if (!has_state(inst, i, AMX__BONE_COMPUTED)) {
-            set_state(inst, i, AMX__BONE_MODEL_CHANGED, false);
+        bool touched = from_transform || (pose_changed && inst->changed[i]);
+        inst->changed[i] = 0;
+        uint8_t st = inst->state[i];
+        if (!(st & AMX__BONE_COMPUTED)) {
+            inst->state[i] = (uint8_t)((st & ~(uint32_t)(AMX__BONE_MODEL_CHANGED | AMX__BONE_TOUCHED)) |
+                                       (touched ? AMX__BONE_TOUCHED : 0u));
             off++;
             continue;
         }
         int32_t p = bones[i].parent;
-        bool changed = touched || (p >= 0 && has_state(inst, (uint32_t)p, AMX__BONE_MODEL_CHANGED));
-        set_state(inst, i, AMX__BONE_MODEL_CHANGED, changed);
+        bool changed = touched || (p >= 0 && (inst->state[p] & AMX__BONE_MODEL_CHANGED));
+        inst->state[i] = (uint8_t)((st & ~(uint32_t)(AMX__BONE_MODEL_CHANGED | AMX__BONE_TOUCHED)) |
+                                   (touched ? AMX__BONE_TOUCHED : 0u) | (changed ? AMX__BONE_MODEL_CHANGED : 0u));
         changed_count += changed;
     }
+    inst->pose_changed = false;
     *disabled = off;
     return changed_count;
 }
@@ -402,6 +463,11 @@ void amx_skeleton_instance_compute(amx_skeleton_instance *inst, const amx_mat34 
     uint32_t disabled = 0;
     uint32_t changed = mark_changed(inst, amx_animatable_any_touched(&inst->animatable), &disabled);
     rebuild_models(inst, changed, disabled);
+    const uint32_t all_skipped = AMX_SKELETON_SKIP_LOCAL | AMX_SKELETON_SKIP_WORLD | AMX_SKELETON_SKIP_SKIN;
+    if (inst->skip == all_skipped && disabled == 0) { /* model matrices only: nothing else to derive */
+        amx_animatable_clear_flags(&inst->animatable);
+        return;
+    }
     for (uint32_t i = 0; i < inst->skeleton->bone_count; i++) {
         if (has_state(inst, i, AMX__BONE_COMPUTED))
             finish_bone(inst, i, root_changed);

@@ -82,6 +82,9 @@ uint32_t amx__skeleton_lod_for_distance(const amx_skeleton *s, float distance);
 
 /* ---- instances ---- */
 
+/* Kinds of newer[] (the pose's kinds, pose_internal.h: 1 << AMX__POSE_POS / ROT / SCALE). */
+enum { AMX__NEWER_POS = 1u, AMX__NEWER_ROT = 2u, AMX__NEWER_SCALE = 4u };
+
 /* Per-bone state bits of an instance. */
 enum {
     AMX__BONE_COMPUTED = 1u,       /* active at the current LOD level */
@@ -92,11 +95,22 @@ enum {
     AMX__BONE_TOUCHED = 32u        /* a value was touched since the previous pass */
 };
 
-/* The instance's local pose runs on the pose path (pose.h): the bones'
- * transform values (the seed's API) are gathered into `pose` (SoA) when
- * touched, the model matrices come from the pose kernels (amx_pose_to_model
- * when every bone changed, else amx__pose_bone_model per changed bone), then
- * the local, world and skin matrices of the changed bones (unless skipped). */
+/* The instance's local pose runs on the pose path (pose.h). `pose` (SoA) is
+ * what the matrices are computed from: the model matrices come from the pose
+ * kernels (amx_pose_to_model when every bone changed, else
+ * amx__pose_bone_model per changed bone), then the local, world and skin
+ * matrices of the changed bones (unless skipped).
+ * Two writers feed the pose:
+ * - the bones' transforms (the seed's values: user setters, the generic mixer
+ *   path): a touched value (its bit in the bone's flags) is gathered into the
+ *   pose at compute, and its bit cleared;
+ * - the mixer's bone path, which writes pos / rotation / scale straight into
+ *   the pose, sets changed[bone] and pose_changed, and marks the kind in
+ *   newer[bone] (the transform does not hold it yet), clearing that value's
+ *   bit in the bone's flags (the later write wins). It never touches the
+ *   transforms' memory, so a frame driven by the mixer alone reads none.
+ * amx_skeleton_instance_bone() copies the newer kinds into the transform
+ * before returning it, so every read through the API sees current values. */
 struct amx_skeleton_instance {
     amx_allocator allocator;
     size_t block_size;
@@ -106,6 +120,9 @@ struct amx_skeleton_instance {
     uint32_t *flags;             /* the animatable's flag words */
     amx_transform *bones;        /* [bone_count], initialised in place, never moved */
     amx_pose pose;               /* the local pose (arrays in the block) */
+    uint8_t *newer;              /* [bone_count] AMX__NEWER_* kinds the transform lacks */
+    uint8_t *changed;            /* [bone_count] 1: the mixer's bone path changed the bone's pose */
+    bool pose_changed;           /* some changed[] is set */
     amx_vec3 *pivots;            /* [bone_count] current pivot values */
     uint32_t custom_pivots;      /* bones whose pivot differs from the rest pivot */
     amx_mat34 *local, *model, *world, *skin; /* [bone_count] each */

@@ -10,18 +10,13 @@
 #include "animix/mixer.h"
 #include "animix/track.h"
 #include "internal.h"
+#include "value/animatable_internal.h"
 
-#define OWNER_BIT 0u
-
-/* ---- bit array ---- */
-
-static void bit_set(uint32_t *flags, uint32_t bit) { flags[bit / 32u] |= 1u << (bit % 32u); }
-
-static bool bit_test(const uint32_t *flags, uint32_t bit) { return (flags[bit / 32u] >> (bit % 32u)) & 1u; }
-
-static uint32_t value_bit(uint32_t value_index) { return 1u + value_index; }
-
-static uint32_t child_bit(const amx_animatable *a, uint32_t child) { return 1u + a->value_count + child; }
+#define OWNER_BIT AMX__OWNER_BIT
+#define bit_set amx__bit_set
+#define bit_test amx__bit_test
+#define value_bit amx__value_bit
+#define child_bit amx__child_bit
 
 static uint32_t flag_word_count(const amx_animatable *a)
 {
