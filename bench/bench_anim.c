@@ -3,7 +3,9 @@
  * skeleton path ("pose": pose.h).
  *
  * Workloads (stable names): sample_forward, sample_random (also on a 10x
- * longer clip), mix3_model, mix8_perbone_model, model_only (20..1000 bones),
+ * longer clip), mix3_model, mix8_perbone_model, playlist_ik (mixer path: a
+ * play list cross-fading between two animations in a sync group every 2 s,
+ * two-bone IK on both legs, model matrices), model_only (20..1000 bones),
  * crowd (1000 characters x mix3_model on 1 and 2 threads), size.
  * Rigs: "pab" = ProAnimationBank walk/jog/run (FBX through Assimp, the Hips
  * subtree) or "synthetic" (67 bones, 30 fps keys) when the data or Assimp is
@@ -578,6 +580,8 @@ static void frame_workload(const char *workload, const rig *r, const pose_rig *p
     }
 }
 
+static void playlist_ik(const rig *r);
+
 static void rig_workloads(const rig *r, bool all)
 {
     if (!rig_wanted(r->name))
@@ -612,7 +616,103 @@ static void rig_workloads(const rig *r, bool all)
         frame_workload("mix3_model", r, &pr, 3, false, true, false);
     if (all && wanted("mix8_perbone_model"))
         frame_workload("mix8_perbone_model", r, &pr, 8, false, true, true);
+    playlist_ik(r);
     pose_rig_free(&pr);
+}
+
+/* ---- playlist_ik: the seed's API end to end on the mixer path ---- */
+
+/* The first child of bone b after it, or UINT32_MAX. */
+static uint32_t first_child(const amx_skeleton *s, uint32_t b)
+{
+    for (uint32_t c = b + 1; c < amx_skeleton_bone_count(s); c++)
+        if (amx_skeleton_bone_parent(s, c) == (int32_t)b)
+            return c;
+    return UINT32_MAX;
+}
+
+static bool is_leg_name(const char *name, const char *side)
+{
+    static const char *const words[] = {"UpLeg", "Thigh", "UpperLeg", "Leg", "leg", "thigh"};
+    if (!strstr(name, side))
+        return false;
+    for (size_t w = 0; w < sizeof words / sizeof words[0]; w++)
+        if (strstr(name, words[w]))
+            return true;
+    return false;
+}
+
+/* A chain start -> child -> grandchild for a leg: the first bone whose name has
+ * `side` and a leg word, with a child and a grandchild; else (a rig without
+ * such names) the first bone from `skip` on with a child and a grandchild. */
+static bool find_leg(const amx_skeleton *s, const char *side, uint32_t skip, uint32_t chain[3])
+{
+    for (int pass = 0; pass < 2; pass++)
+        for (uint32_t b = pass ? skip : 0; b < amx_skeleton_bone_count(s); b++) {
+            if (pass == 0 && !is_leg_name(amx_skeleton_bone_name(s, b), side))
+                continue;
+            uint32_t mid = first_child(s, b), end = mid == UINT32_MAX ? UINT32_MAX : first_child(s, mid);
+            if (end == UINT32_MAX)
+                continue;
+            chain[0] = b, chain[1] = mid, chain[2] = end;
+            return true;
+        }
+    return false;
+}
+
+static void playlist_ik(const rig *r)
+{
+    if (!path_wanted(PATH_MIXER) || !wanted("playlist_ik"))
+        return;
+    uint32_t legs[2][3];
+    if (!find_leg(r->skeleton, "Left", 0, legs[0]) || !find_leg(r->skeleton, "Right", legs[0][2] + 1, legs[1])) {
+        printf("# playlist_ik %s: no two leg chains found, skipped\n", r->name);
+        return;
+    }
+    mixer_character mc;
+    mixer_character_init(&mc, r, 0, false);
+    amx_playlist pl;
+    amx_playlist_init(&pl, r->set);
+    amx_ik_two_bone_job jobs[2];
+    memset(jobs, 0, sizeof jobs);
+    for (int k = 0; k < 2; k++) {
+        jobs[k].instance = mc.inst;
+        jobs[k].start_bone = legs[k][0], jobs[k].mid_bone = legs[k][1], jobs[k].end_bone = legs[k][2];
+        jobs[k].weight = 1.0f;
+    }
+    uint32_t n = amx_skeleton_bone_count(r->skeleton);
+    double *per = (double *)malloc(g_opt.runs * sizeof *per), checksum = 0.0, t = 0.0;
+    uint32_t next = 1;
+    unsigned frame = 0;
+    must(amx_playlist_transition(&pl, r->anims[0], 0.0, 0.0f, AMX_WRAP_MODE_REPEAT, NULL), NULL, "transition");
+    for (unsigned run = 0; run <= g_opt.runs; run++) {
+        double t0 = now_seconds();
+        for (unsigned f = 0; f < g_opt.frames; f++, frame++, t += 1.0 / 60.0) {
+            if (frame % 120 == 0 && frame > 0) { /* every 2 s: cross-fade to the other animation over 0.5 s */
+                uint32_t slot = 0;
+                must(amx_playlist_transition(&pl, r->anims[next], t, 0.5f, AMX_WRAP_MODE_REPEAT, &slot), NULL,
+                     "transition");
+                must(amx_playlist_set_sync_group(&pl, slot, 0), NULL, "sync group");
+                next = (next + 1) % 2;
+            }
+            must(amx_playlist_setup_mixer(&pl, mc.mixer, t), NULL, "setup");
+            amx_mixer_eval(mc.mixer, AMX_EVAL_DETAIL);
+            amx_skeleton_instance_compute(mc.inst, NULL);
+            const amx_mat34 *m = amx_skeleton_instance_model_matrices(mc.inst);
+            for (int k = 0; k < 2; k++) { /* the foot 2 cm up and forward of where the animation puts it */
+                const float *foot = &m[legs[k][2]].m[9];
+                jobs[k].target = amx_vec3_make(foot[0], foot[1] + 0.02f * (float)(1 + (frame & 1)), foot[2] + 0.01f);
+                (void)amx_ik_two_bone_run(&jobs[k]);
+            }
+            amx_skeleton_instance_compute(mc.inst, NULL);
+            checksum += model_checksum(amx_skeleton_instance_model_matrices(mc.inst), n);
+        }
+        if (run > 0)
+            per[run - 1] = (now_seconds() - t0) * 1e9 / (double)g_opt.frames;
+    }
+    print_row("playlist_ik", r->name, "mixer", n, stats_of(per, g_opt.runs), checksum);
+    free(per);
+    mixer_character_free(&mc);
 }
 
 /* ---- model_only ---- */

@@ -52,8 +52,32 @@
  * materials): eval() takes which lists to evaluate. Each channel has a user and
  * a LOD enable flag; a disabled channel is not evaluated and keeps its value.
  *
- * Memory: selecting a set allocates per-channel state once; adding channels,
- * setting slots and evaluating never allocate. Threading: a mixer and the values
+ * Skeleton bones run on the pose path (pose.h). When a skeleton instance
+ * registers (amx_skeleton_instance_register), its bones' pos, rotquat and
+ * scale channels are bound to it: each slot's animation is bound to the
+ * skeleton once (an amx_pose_clip, made when the animation first plays in a
+ * slot, cached per animation), and a frame samples every active slot into a
+ * pose, blends with b = slot weight x the bone's channel weight (weight
+ * templates and per-channel weights resolve to per-bone weights when they
+ * change), applies the additive slots and writes the bones whose values
+ * changed into the instance's pose, with the semantics above. Other channels
+ * (roteuler, pivot, floats, colours, ints, bools, strings, morph weights, any
+ * animatable) keep the per-channel path in the same amx_mixer_eval. A slot
+ * whose bone weights differ between a bone's pos, rotquat and scale, or whose
+ * animation could not be bound, makes that skeleton use the per-channel path
+ * for the frame. Both paths follow the rules above; the bone path samples
+ * LINEAR rotations with amx_pose_slerp and blends in float, so its values
+ * differ from the per-channel path by rounding only: rotations within 2e-6
+ * rad, vectors within 1e-6 times the largest |component| of the contributing
+ * values (at least 1); a lone contributor, and LINEAR vectors at keys, are
+ * bit-identical to their tracks (tests/test_mixer_reference_data.c measures
+ * the bound on every real file of ../shared/data at 10 000 random times).
+ *
+ * Memory: selecting a set allocates per-channel state once; registering a
+ * skeleton instance allocates its binding once, and a slot's animation its
+ * clip the first time it plays with that skeleton (set_slot_animation then
+ * returns AMX_ERR_OUT_OF_MEMORY when that fails, leaving the slot as it was);
+ * adding channels, setting times and weights and evaluating never allocate. Threading: a mixer and the values
  * it drives belong to one thread at a time; the animation set it reads is
  * immutable and may be shared by mixers on other threads.
  * Ownership: the mixer borrows the set, the values, the default tracks and the
@@ -141,7 +165,9 @@ bool amx_mixer_is_channel_lod_enabled(const amx_mixer *mixer, uint32_t channel);
 amx_delta_op amx_mixer_channel_delta_op(const amx_mixer *mixer, uint32_t channel);
 
 /* Slots. Every function returns AMX_ERR_INDEX_RANGE for slot >= AMX_MIXER_SLOT_COUNT. */
-/* animation: an index in the set (AMX_ERR_INDEX_RANGE otherwise, AMX_ERR_NO_ANIMATION_SET). */
+/* animation: an index in the set (AMX_ERR_INDEX_RANGE otherwise, AMX_ERR_NO_ANIMATION_SET).
+ * AMX_ERR_OUT_OF_MEMORY when the animation's clip for a registered skeleton
+ * cannot be made (the first time it plays; the slot is unchanged). */
 amx_result amx_mixer_set_slot_animation(amx_mixer *mixer, uint32_t slot, uint32_t animation);
 /* Removes the slot's animation; its time, weight and channel weights are kept. */
 amx_result amx_mixer_empty_slot(amx_mixer *mixer, uint32_t slot);

@@ -22,6 +22,17 @@
  *
  * Only bones whose values were touched (and their descendants) are rebuilt.
  *
+ * The local pose is an amx_pose (pose.h): the matrices come from the pose
+ * kernels (amx_pose_to_model, SSE2 / NEON, when every bone changed; its scalar
+ * reference per bone otherwise), within float rounding of the formulas above.
+ * A registered mixer writes the bones' pos, rotquat and scale straight into
+ * that pose (mixer.h); amx_skeleton_instance_bone() brings the bone's
+ * transform values up to date before returning it, so read and write bone
+ * values through a pointer it returned after the last amx_mixer_eval (a
+ * pointer kept from before an evaluation may show older values; a value set
+ * through such a pointer still wins over the mixer's when set after the
+ * evaluation).
+ *
  * Bone LOD: a bone with lod_distance d > 0 is not computed when the
  * character is at distance >= d (a bone never stays enabled farther than its
  * parent: children's distances are clamped to their parent's). Its mixer
@@ -31,8 +42,9 @@
  * toward the ancestor's (k = clamp((d - distance) / lod_blend_distance, 0, 1),
  * K = lerp(K_ancestor, K_own, k)), so nothing pops at the switch.
  *
- * Memory: creating a skeleton or an instance allocates once; registering,
- * computing and LOD changes never allocate. An instance belongs to one thread
+ * Memory: creating a skeleton or an instance allocates once; registering
+ * allocates the mixer's binding of the bones (mixer.h); computing and LOD
+ * changes never allocate. An instance belongs to one thread
  * at a time. Ownership: the instance borrows the skeleton (it must outlive
  * it); the mixer borrows the instance's values once registered. */
 #ifndef AMX_SKELETON_H
@@ -157,14 +169,18 @@ const amx_skeleton *amx_skeleton_instance_skeleton(const amx_skeleton_instance *
 /* Registers every bone's five values as detail channels "<prefix><bone>.<value>"
  * (prefix may be NULL). Values no animation animates are skipped. The instance
  * remembers the mixer for LOD (channels of bones disabled at the current
- * distance are LOD-disabled right away). AMX_ERR_INVALID_ARGUMENT (NULL),
- * AMX_ERR_LIMIT (prefix longer than AMX_SKELETON_MAX_PREFIX), else the mixer's
- * errors. Never allocates. */
+ * distance are LOD-disabled right away), and the mixer binds the bones to its
+ * pose path (mixer.h: allocates the binding and the clips of the slots'
+ * current animations). AMX_ERR_INVALID_ARGUMENT (NULL), AMX_ERR_LIMIT (prefix
+ * longer than AMX_SKELETON_MAX_PREFIX), AMX_ERR_OUT_OF_MEMORY (the channels
+ * are registered and evaluated on the per-channel path), else the mixer's
+ * errors. */
 amx_result amx_skeleton_instance_register(amx_skeleton_instance *inst, amx_mixer *mixer, const char *prefix);
 /* Channel id of a bone value in the registered mixer, or -1. */
 int32_t amx_skeleton_instance_channel(const amx_skeleton_instance *inst, uint32_t bone, amx_transform_value v);
 
-/* The bone's transform (its values; set them directly for procedural poses). */
+/* The bone's transform (its values; set them directly for procedural poses),
+ * brought up to date with what the mixer wrote into the pose. */
 amx_transform *amx_skeleton_instance_bone(amx_skeleton_instance *inst, uint32_t bone);
 /* Puts every bone back to its rest pose (touching them). */
 void amx_skeleton_instance_reset_pose(amx_skeleton_instance *inst);
