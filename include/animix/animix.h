@@ -40,5 +40,6 @@
 #include "pose_character.h"
 #include "additive.h"
 #include "compress.h"
+#include "character.h"
 
 #endif /* AMX_ANIMIX_H */

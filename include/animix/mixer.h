@@ -202,6 +202,16 @@ amx_result amx_mixer_apply_template(amx_mixer *mixer, uint32_t slot, uint32_t tp
  * are looked up by name (O(entries log channels); not for every frame). The
  * template is only read during the call. */
 amx_result amx_mixer_apply_weights(amx_mixer *mixer, uint32_t slot, const amx_weight_template *tpl, bool invert);
+/* The entries of tpl (not necessarily in the set) that name channels of the
+ * mixer, as channel ids and weights (1 - w when invert), in template order:
+ * what amx_mixer_apply_weights sets, resolved once so that a caller can set
+ * them every frame with amx_mixer_set_channel_weight. Writes at most capacity
+ * entries (capacity >= amx_weight_template_count(tpl) always suffices; channels
+ * and weights may be NULL when capacity is 0); *count receives the number of
+ * matching entries. AMX_ERR_INVALID_ARGUMENT (NULL mixer, tpl or count, NULL
+ * arrays with capacity > 0), AMX_ERR_NO_ANIMATION_SET. */
+amx_result amx_mixer_template_channels(const amx_mixer *mixer, const amx_weight_template *tpl, bool invert,
+                                       uint32_t *channels, float *weights, size_t capacity, size_t *count);
 /* Sets every channel weight of the slot back to 1 (and forgets the template). */
 amx_result amx_mixer_reset_template(amx_mixer *mixer, uint32_t slot);
 /* The template applied to the slot (-1: none; *invert receives its flag when

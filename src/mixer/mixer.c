@@ -419,6 +419,39 @@ amx_result amx_mixer_apply_template(amx_mixer *mixer, uint32_t slot, uint32_t tp
     return AMX_OK;
 }
 
+/* Entry e of tpl as a channel of the mixer (false when it names none) and its weight. */
+static bool template_entry(const amx_mixer *mixer, const amx_weight_template *tpl, uint32_t e, bool invert,
+                           uint32_t *channel, float *weight)
+{
+    if (amx_animation_set_find_channel(mixer->set, amx_weight_template_channel(tpl, e), channel) != AMX_OK ||
+        !find_channel(mixer, *channel))
+        return false;
+    float w = amx_weight_template_weight(tpl, e);
+    *weight = invert ? 1.0f - w : w;
+    return true;
+}
+
+amx_result amx_mixer_template_channels(const amx_mixer *mixer, const amx_weight_template *tpl, bool invert,
+                                       uint32_t *channels, float *weights, size_t capacity, size_t *count)
+{
+    if (!mixer || !tpl || !count || (capacity > 0 && (!channels || !weights)))
+        return AMX_ERR_INVALID_ARGUMENT;
+    if (!mixer->set)
+        return AMX_ERR_NO_ANIMATION_SET;
+    size_t n = 0;
+    for (uint32_t e = 0, total = amx_weight_template_count(tpl); e < total; e++) {
+        uint32_t channel;
+        float w;
+        if (!template_entry(mixer, tpl, e, invert, &channel, &w))
+            continue;
+        if (n < capacity)
+            channels[n] = channel, weights[n] = w;
+        n++;
+    }
+    *count = n;
+    return AMX_OK;
+}
+
 amx_result amx_mixer_apply_weights(amx_mixer *mixer, uint32_t slot, const amx_weight_template *tpl, bool invert)
 {
     if (bad_slot(mixer, slot) || !tpl)
@@ -428,12 +461,9 @@ amx_result amx_mixer_apply_weights(amx_mixer *mixer, uint32_t slot, const amx_we
     reset_slot_weights(mixer, slot);
     for (uint32_t e = 0, n = amx_weight_template_count(tpl); e < n; e++) {
         uint32_t channel;
-        if (amx_animation_set_find_channel(mixer->set, amx_weight_template_channel(tpl, e), &channel) != AMX_OK)
-            continue;
-        amx__mixer_channel *ch = find_channel(mixer, channel);
-        float w = amx_weight_template_weight(tpl, e);
-        if (ch)
-            ch->weights[slot] = invert ? 1.0f - w : w;
+        float w;
+        if (template_entry(mixer, tpl, e, invert, &channel, &w))
+            mixer->channels[channel].weights[slot] = w;
     }
     mixer->slot_template[slot] = -1;
     mixer->slot_template_invert[slot] = false;
