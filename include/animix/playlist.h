@@ -1,11 +1,16 @@
 /* animix/playlist.h - play lists (temporal blend), transitions, phase-synchronised
  * layers, and a manager that drives many (play list, mixer) pairs.
  *
- * A play list mirrors the mixer's AMX_MIXER_SLOT_COUNT slots. Each slot has an
+ * A play list has AMX_PLAYLIST_SLOT_COUNT slots (as many as the mixer's
+ * AMX_MIXER_SLOT_COUNT; a static assertion keeps them equal). Each slot has an
  * animation (index in the set, or -1), a skeleton weight template (index or -1)
  * with an invert flag, a time origin (double seconds), a speed factor, a start
  * and an end weight with their (global) times, a weight smoothness and a wrap
- * mode. amx_playlist_setup_mixer() sets the mixer's slots for a global time:
+ * mode. amx_playlist_evaluate() computes every slot's state at a global time
+ * (amx_playlist_slot_state: animation, local time, weight, additive flag,
+ * template), which a mixer (amx_playlist_apply_to_mixer, or both steps in one
+ * with amx_playlist_setup_mixer), a pose character
+ * (amx_pose_character_apply_states, pose_character.h) or user code consume:
  *
  *   local time   t = begin + (global - origin) * speed (in double), then wrapped:
  *                CLAMP   to [begin, end]
@@ -57,7 +62,10 @@
  * A play list is a plain struct (no allocation; init it in place); the
  * manager allocates its pair array when pairs are added. Not thread-safe:
  * a play list and its mixer belong to one thread at a time; different pairs
- * may run on different threads. Functions given a NULL play list, mixer or
+ * may run on different threads. Slot states are plain values owned by the
+ * caller: evaluate on one thread, consume anywhere. The play list module uses
+ * the mixer only in amx_playlist_apply_to_mixer, setup_mixer and the manager
+ * (declared with an incomplete amx_mixer; include mixer.h to call them). Functions given a NULL play list, mixer or
  * manager return AMX_ERR_INVALID_ARGUMENT (the float queries return 0). */
 #ifndef AMX_PLAYLIST_H
 #define AMX_PLAYLIST_H
@@ -68,12 +76,18 @@
 
 #include "alloc.h"
 #include "animation_set.h"
-#include "mixer.h"
 #include "result.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* Slots of a play list; equal to AMX_MIXER_SLOT_COUNT (mixer.h). */
+#define AMX_PLAYLIST_SLOT_COUNT 8
+
+/* The mixer (mixer.h) that amx_playlist_apply_to_mixer, amx_playlist_setup_mixer
+ * and the manager drive; this header does not need its definition. */
+typedef struct amx_mixer amx_mixer;
 
 typedef enum amx_wrap_mode {
     AMX_WRAP_MODE_CLAMP,
@@ -103,8 +117,8 @@ typedef struct amx_playlist_slot {
 
 typedef struct amx_playlist {
     const amx_animation_set *set;
-    amx_playlist_slot slots[AMX_MIXER_SLOT_COUNT];
-    double group_phase[AMX_MIXER_SLOT_COUNT]; /* per sync group (ids < slot count), -1 = stopped */
+    amx_playlist_slot slots[AMX_PLAYLIST_SLOT_COUNT];
+    double group_phase[AMX_PLAYLIST_SLOT_COUNT]; /* per sync group (ids < slot count), -1 = stopped */
     double last_global_time;
     bool has_last_time;
 } amx_playlist;
@@ -119,7 +133,7 @@ void amx_playlist_clear(amx_playlist *pl);
  * -1 meaning none; without a set only -1 is valid), AMX_ERR_NON_FINITE for NaN/inf
  * numbers, AMX_ERR_VALUE_RANGE for a smoothness outside [0, 1],
  * AMX_ERR_INVALID_ARGUMENT for a bad wrap mode or sync group (< -1 or
- * >= AMX_MIXER_SLOT_COUNT). A failing setter changes nothing. Speeds and
+ * >= AMX_PLAYLIST_SLOT_COUNT). A failing setter changes nothing. Speeds and
  * weights may be any finite number (a weight <= 0 makes the mixer slot inactive). */
 amx_result amx_playlist_set_animation(amx_playlist *pl, uint32_t slot, int32_t animation);
 amx_result amx_playlist_set_template(amx_playlist *pl, uint32_t slot, int32_t weight_template, bool invert);
@@ -146,16 +160,73 @@ float amx_playlist_local_time(const amx_playlist *pl, uint32_t slot, double glob
 /* The slot's weight at a global time (the formula above; 0 for a bad slot). */
 float amx_playlist_weight(const amx_playlist *pl, uint32_t slot, double global_time);
 
-/* Sets the mixer's slots for the global time, every slot every frame, in the
- * original's order: time, animation (or empty), template (apply, or reset when
- * none), weight; DISABLE slots outside their range are emptied instead. First
- * empties the released slots whose end time has passed, and advances the sync
- * groups. The mixer must use the play list's set (AMX_ERR_INVALID_ARGUMENT
- * otherwise; AMX_ERR_NO_ANIMATION_SET when the play list has none),
- * AMX_ERR_NON_FINITE for a NaN/inf global time (nothing changed). A slot whose
- * animation or template index is outside the set is emptied in the mixer and
- * gives AMX_ERR_INDEX_RANGE; the other slots are still set up (the first error
- * is returned). */
+/* ---- slot states: what a play list plays at one global time ---- */
+
+/* Why a slot state plays or not. */
+typedef enum amx_playlist_slot_status {
+    AMX_PLAYLIST_SLOT_STATUS_EMPTY,    /* the slot has no animation */
+    AMX_PLAYLIST_SLOT_STATUS_PLAYING,  /* animation plays at time with weight */
+    AMX_PLAYLIST_SLOT_STATUS_DISABLED, /* DISABLE wrap mode, local time outside [begin, end]: emptied */
+    AMX_PLAYLIST_SLOT_STATUS_INVALID,  /* animation or template index outside the set: emptied */
+    AMX_PLAYLIST_SLOT_STATUS_COUNT
+} amx_playlist_slot_status;
+
+/* One slot at one global time, as a consumer plays it. Only `animation` says
+ * whether the slot plays (>= 0) or is empty (-1); status tells why. A
+ * playing state has a valid animation index, a finite time and weight, and a
+ * template index that is -1 or valid, all for the play list's set. A state
+ * that does not play has animation -1, time 0 and template -1; its weight and
+ * additive flag are still the slot's. Plain value: copy it freely. */
+typedef struct amx_playlist_slot_state {
+    int32_t animation;               /* index in the set, -1: the slot plays nothing */
+    float time;                      /* local time (seconds): wrapped, or from the sync group */
+    float weight;                    /* fade weight at the global time; <= 0: the slot is inactive */
+    int32_t weight_template;         /* index in the set, -1: none (every channel / bone at 1) */
+    bool invert_template;            /* weights 1 - w for the template's channels */
+    bool additive;                   /* the slot's animation is a delta (additive.h) */
+    bool synced;                     /* time came from the slot's sync group */
+    amx_playlist_slot_status status; /* why it plays or not */
+} amx_playlist_slot_state;
+
+/* Evaluates the play list at global_time into states[0 .. AMX_PLAYLIST_SLOT_COUNT)
+ * (state_count >= AMX_PLAYLIST_SLOT_COUNT; entries beyond are not written),
+ * advancing it as a frame: first empties the released slots whose end time
+ * has passed, then advances the sync groups (from the previous evaluation's
+ * global time), then computes each slot's state with the formulas above.
+ * AMX_ERR_INVALID_ARGUMENT (NULL pl or states, state_count too small),
+ * AMX_ERR_NON_FINITE (NaN/inf global time), AMX_ERR_NO_ANIMATION_SET (the play
+ * list has none): on these, nothing changes (play list and states). A slot
+ * whose animation or template index is outside the set (changed behind the
+ * setters' back) gets an INVALID state and the call returns
+ * AMX_ERR_INDEX_RANGE; every state is still written and the play list
+ * advanced. Never allocates; the states depend only on the play list and
+ * the global times it was evaluated at. */
+amx_result amx_playlist_evaluate(amx_playlist *pl, double global_time, amx_playlist_slot_state *states,
+                                 size_t state_count);
+
+/* Applies states[0 .. count) to mixer slots 0 .. count-1 (count <=
+ * AMX_MIXER_SLOT_COUNT; later slots untouched), in the original's order, per
+ * slot: additive flag (always), then for a playing state time, animation,
+ * template (apply it, or reset the slot's weights when the state has none and
+ * the mixer slot has one; channel weights set by hand on a template-less slot
+ * stay) and weight; a state with animation -1 empties the slot (its time,
+ * weight and channel weights kept). States are checked first and a failure
+ * changes nothing: AMX_ERR_INVALID_ARGUMENT (NULL mixer, NULL states with
+ * count > 0, count > AMX_MIXER_SLOT_COUNT), AMX_ERR_NO_ANIMATION_SET (a
+ * playing state and a mixer without a set), AMX_ERR_INDEX_RANGE (animation <
+ * -1, or an animation / template index outside the mixer's set),
+ * AMX_ERR_NON_FINITE (time or weight of a playing state). Never allocates
+ * (the mixer rebuilds its channel lists when a slot's animation changes, as
+ * amx_mixer_set_slot_animation does). */
+amx_result amx_playlist_apply_to_mixer(const amx_playlist_slot_state *states, size_t count, amx_mixer *mixer);
+
+/* amx_playlist_evaluate + amx_playlist_apply_to_mixer: sets the mixer's slots
+ * for the global time, every slot every frame. The mixer must use the play
+ * list's set (AMX_ERR_INVALID_ARGUMENT otherwise; AMX_ERR_NO_ANIMATION_SET
+ * when the play list has none), AMX_ERR_NON_FINITE for a NaN/inf global time
+ * (nothing changed). A slot whose animation or template index is outside the
+ * set is emptied in the mixer and gives AMX_ERR_INDEX_RANGE; the other slots
+ * are still set up. */
 amx_result amx_playlist_setup_mixer(amx_playlist *pl, amx_mixer *mixer, double global_time);
 
 /* Cross-fades from whatever is playing to `animation` over `duration` seconds

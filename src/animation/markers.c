@@ -129,7 +129,7 @@ amx_result amx_playlist_markers(const amx_playlist *pl, const char *track_name, 
     if (!isfinite(g0) || !isfinite(g1))
         return AMX_ERR_NON_FINITE;
     marker_sink s = {put_playlist_marker, 0, out, capacity, 0, 0};
-    for (uint32_t slot = 0; slot < AMX_MIXER_SLOT_COUNT; slot++) {
+    for (uint32_t slot = 0; slot < AMX_PLAYLIST_SLOT_COUNT; slot++) {
         const amx_playlist_slot *ps = &pl->slots[slot];
         uint32_t index;
         if (ps->animation < 0 || (uint32_t)ps->animation >= amx_animation_set_animation_count(pl->set))

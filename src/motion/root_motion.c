@@ -358,7 +358,7 @@ amx_result amx_playlist_root_motion(const amx_playlist *pl, const char *root, am
     if (!isfinite(global_t0) || !isfinite(global_t1) || !isfinite(up.x) || !isfinite(up.y) || !isfinite(up.z))
         return AMX_ERR_NON_FINITE;
     double sum[4] = {0.0, 0.0, 0.0, 0.0}, weights = 0.0;
-    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+    for (uint32_t s = 0; s < AMX_PLAYLIST_SLOT_COUNT; s++) {
         const amx_playlist_slot *slot = &pl->slots[s];
         float w = amx_playlist_weight(pl, s, global_t1);
         if (slot->animation < 0 || (uint32_t)slot->animation >= amx_animation_set_animation_count(pl->set) ||

@@ -30,7 +30,7 @@ void amx_playlist_clear(amx_playlist *pl)
 {
     if (!pl)
         return;
-    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+    for (uint32_t s = 0; s < AMX_PLAYLIST_SLOT_COUNT; s++) {
         amx__playlist_slot_reset(&pl->slots[s]);
         pl->group_phase[s] = -1.0;
     }
@@ -65,7 +65,7 @@ static amx_playlist_slot *slot_at(amx_playlist *pl, uint32_t slot, amx_result *r
         *r = AMX_ERR_INVALID_ARGUMENT;
         return NULL;
     }
-    if (slot >= AMX_MIXER_SLOT_COUNT) {
+    if (slot >= AMX_PLAYLIST_SLOT_COUNT) {
         *r = AMX_ERR_INDEX_RANGE;
         return NULL;
     }
@@ -199,7 +199,7 @@ amx_result amx_playlist_set_sync_group(amx_playlist *pl, uint32_t slot, int32_t 
     amx_playlist_slot *s = slot_at(pl, slot, &r);
     if (!s)
         return r;
-    if (group < -1 || group >= (int32_t)AMX_MIXER_SLOT_COUNT)
+    if (group < -1 || group >= (int32_t)AMX_PLAYLIST_SLOT_COUNT)
         return AMX_ERR_INVALID_ARGUMENT;
     s->sync_group = group;
     return AMX_OK;
@@ -264,7 +264,7 @@ static float clamped_time(float begin, float end, double offset)
 float amx_playlist_local_time(const amx_playlist *pl, uint32_t slot, double global_time)
 {
     float begin, end;
-    if (!pl || slot >= AMX_MIXER_SLOT_COUNT || !amx__playlist_anim_range(pl, pl->slots[slot].animation, &begin, &end))
+    if (!pl || slot >= AMX_PLAYLIST_SLOT_COUNT || !amx__playlist_anim_range(pl, pl->slots[slot].animation, &begin, &end))
         return 0.0f;
     const amx_playlist_slot *s = &pl->slots[slot];
     double offset = amx__playlist_slot_offset(s, global_time);
@@ -304,7 +304,7 @@ static float fade_weight(double t0, double t1, double t, float w0, float w1, flo
 
 float amx_playlist_weight(const amx_playlist *pl, uint32_t slot, double global_time)
 {
-    if (!pl || slot >= AMX_MIXER_SLOT_COUNT)
+    if (!pl || slot >= AMX_PLAYLIST_SLOT_COUNT)
         return 0.0f;
     const amx_playlist_slot *s = &pl->slots[slot];
     return fade_weight(s->start_time, s->end_time, global_time, s->start_weight, s->end_weight, s->smoothness);

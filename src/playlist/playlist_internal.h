@@ -1,6 +1,6 @@
 /* Play list internals shared by its source files (state and formulas in
- * playlist.c, sync groups in playlist_sync.c, setup_mixer in
- * playlist_setup.c). Not installed. */
+ * playlist.c, sync groups in playlist_sync.c, slot states and
+ * the mixer in playlist_setup.c). Not installed. */
 #ifndef AMX_PLAYLIST_INTERNAL_H
 #define AMX_PLAYLIST_INTERNAL_H
 

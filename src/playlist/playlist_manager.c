@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "animix/mixer.h"
 #include "internal.h"
 #include "playlist/playlist_internal.h"
 

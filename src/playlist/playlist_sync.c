@@ -7,9 +7,9 @@
 
 /* The non-empty slots of one group at one setup. */
 typedef struct sync_group {
-    uint32_t slots[AMX_MIXER_SLOT_COUNT];
-    float begin[AMX_MIXER_SLOT_COUNT];
-    float end[AMX_MIXER_SLOT_COUNT];
+    uint32_t slots[AMX_PLAYLIST_SLOT_COUNT];
+    float begin[AMX_PLAYLIST_SLOT_COUNT];
+    float end[AMX_PLAYLIST_SLOT_COUNT];
     uint32_t count;
     double cycle; /* L = sum(w_i L_i) / sum(w_i) over w_i > 0, else mean(L_i) */
 } sync_group;
@@ -21,7 +21,7 @@ static bool gather_group(const amx_playlist *pl, int32_t g, const float *weights
     double weighted = 0.0, weight_sum = 0.0, length_sum = 0.0;
     float begin, end;
     out->count = 0;
-    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+    for (uint32_t s = 0; s < AMX_PLAYLIST_SLOT_COUNT; s++) {
         const amx_playlist_slot *slot = &pl->slots[s];
         if (slot->sync_group != g || !amx__playlist_anim_range(pl, slot->animation, &begin, &end))
             continue;
@@ -72,9 +72,9 @@ static double next_phase(const amx_playlist *pl, int32_t g, const sync_group *gr
 void amx__playlist_sync_times(amx_playlist *pl, double global_time, const float *weights, float *times,
                               bool *synced)
 {
-    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++)
+    for (uint32_t s = 0; s < AMX_PLAYLIST_SLOT_COUNT; s++)
         synced[s] = false;
-    for (int32_t g = 0; g < (int32_t)AMX_MIXER_SLOT_COUNT; g++) {
+    for (int32_t g = 0; g < (int32_t)AMX_PLAYLIST_SLOT_COUNT; g++) {
         sync_group group;
         if (!gather_group(pl, g, weights, &group)) {
             pl->group_phase[g] = -1.0;

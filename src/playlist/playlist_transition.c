@@ -14,7 +14,7 @@ static uint32_t choose_slot(const amx_playlist *pl, double global_time)
     uint32_t best = 0;
     float best_weight = INFINITY;
     bool best_additive = true;
-    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+    for (uint32_t s = 0; s < AMX_PLAYLIST_SLOT_COUNT; s++) {
         if (pl->slots[s].animation < 0)
             return s;
         bool additive = pl->slots[s].additive;
@@ -80,7 +80,7 @@ amx_result amx_playlist_transition(amx_playlist *pl, uint32_t animation, double 
     uint32_t target = choose_slot(pl, global_time);
     double end_time = global_time + (double)duration;
     bool cut = duration == 0.0f;
-    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+    for (uint32_t s = 0; s < AMX_PLAYLIST_SLOT_COUNT; s++) {
         if (s != target && pl->slots[s].animation >= 0 && !pl->slots[s].additive)
             fade_out(&pl->slots[s], amx_playlist_weight(pl, s, global_time), global_time, end_time, cut);
     }
