@@ -130,6 +130,26 @@ amx_result amx_weight_template_invert(const amx_weight_template *tpl, const char
                                       const amx_allocator *allocator, amx_weight_template **out,
                                       amx_error *err);
 
+/* Longest channel name amx_weight_template_bone_weights builds, in bytes. */
+#define AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME 255u
+
+/* Resolves a template (one of a set's, or a run-time one such as
+ * amx_weight_template_from_subtree's) to per-bone weights for the pose path
+ * (pose.h, pose_character.h): out[b] is the weight the mixer gives bone b's
+ * channels "<prefix><bone>.pos", ".rotquat" and ".scale" (prefix may be NULL)
+ * when the template is applied to a slot: w for a listed channel (1 - w when
+ * invert), 1 for an unlisted one. The pose path has one weight per bone, so
+ * the three must be equal (AMX_ERR_UNSUPPORTED otherwise, err names the bone;
+ * ".roteuler" and ".pivot", which the pose path does not play, are not read).
+ * count must be the skeleton's bone count. AMX_ERR_INVALID_ARGUMENT (NULL
+ * tpl, skeleton or out, another count), AMX_ERR_LIMIT (a channel name longer
+ * than AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME bytes); out is untouched on
+ * failure. O(bones log entries), never allocates: call it when the template
+ * changes, not every frame. Reads only immutable objects (thread-safe). */
+amx_result amx_weight_template_bone_weights(const amx_weight_template *tpl, bool invert,
+                                            const amx_skeleton *skeleton, const char *prefix, float *out,
+                                            uint32_t count, amx_error *err);
+
 /* ---- instances ---- */
 
 typedef struct amx_skeleton_instance_desc {

@@ -229,3 +229,84 @@ amx_result amx_weight_template_invert(const amx_weight_template *tpl, const char
         entry_list_push(&list, amx_weight_template_channel(tpl, i), 1.0f - amx_weight_template_weight(tpl, i));
     return entry_list_build(&list, name, allocator, out, err);
 }
+
+/* ---- per-bone weights for the pose path ---- */
+
+/* The pose path's three channels of a bone. */
+static const amx_transform_value pose_values[3] = {AMX_TRANSFORM_POS, AMX_TRANSFORM_ROTQUAT, AMX_TRANSFORM_SCALE};
+
+/* Weight of `channel` in the sorted template (binary search): w, 1 - w when
+ * invert, 1 when the template does not list it (the mixer's rule). */
+static float channel_weight(const amx_weight_template *tpl, const char *channel, bool invert)
+{
+    uint32_t lo = 0, hi = amx_weight_template_count(tpl);
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2u;
+        int c = strcmp(amx_weight_template_channel(tpl, mid), channel);
+        if (c == 0) {
+            float w = amx_weight_template_weight(tpl, mid);
+            return invert ? 1.0f - w : w;
+        }
+        if (c < 0)
+            lo = mid + 1u;
+        else
+            hi = mid;
+    }
+    return 1.0f;
+}
+
+/* "<prefix><bone>.<value>" into buf[AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME + 1]; false when longer. */
+static bool channel_name(char *buf, const char *prefix, const char *bone, const char *value)
+{
+    size_t a = strlen(prefix), b = strlen(bone), c = strlen(value);
+    if (a > AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME || b > AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME - a ||
+        c + 1u > AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME - a - b)
+        return false;
+    memcpy(buf, prefix, a);
+    memcpy(buf + a, bone, b);
+    buf[a + b] = '.';
+    memcpy(buf + a + b + 1, value, c + 1);
+    return true;
+}
+
+/* Bone i's weight; AMX_ERR_LIMIT or AMX_ERR_UNSUPPORTED (channels disagree). */
+static amx_result bone_weight(const amx_weight_template *tpl, bool invert, const amx_skeleton *s, const char *prefix,
+                              uint32_t i, float *out, amx_error *err)
+{
+    char name[AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME + 1];
+    float w[3];
+    for (unsigned v = 0; v < 3; v++) {
+        if (!channel_name(name, prefix, s->bones[i].name, amx_transform_value_name(pose_values[v])))
+            return amx__fail(err, AMX_ERR_LIMIT, "weight template '%s': channel name of bone '%s' longer than %u bytes",
+                             amx_weight_template_name(tpl), s->bones[i].name, AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME);
+        w[v] = channel_weight(tpl, name, invert);
+    }
+    if (w[0] != w[1] || w[1] != w[2])
+        return amx__fail(err, AMX_ERR_UNSUPPORTED,
+                         "weight template '%s': bone '%s' has pos %g, rotquat %g, scale %g (one weight per bone)",
+                         amx_weight_template_name(tpl), s->bones[i].name, (double)w[0], (double)w[1], (double)w[2]);
+    *out = w[0];
+    return AMX_OK;
+}
+
+amx_result amx_weight_template_bone_weights(const amx_weight_template *tpl, bool invert,
+                                            const amx_skeleton *skeleton, const char *prefix, float *out,
+                                            uint32_t count, amx_error *err)
+{
+    if (!tpl || !skeleton || !out)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "weight template: NULL template, skeleton or out");
+    if (count != skeleton->bone_count)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "weight template '%s': %u weights for %u bones",
+                         amx_weight_template_name(tpl), count, skeleton->bone_count);
+    if (!prefix)
+        prefix = "";
+    float w;
+    for (uint32_t i = 0; i < count; i++) { /* check every bone first: out untouched on failure */
+        amx_result r = bone_weight(tpl, invert, skeleton, prefix, i, &w, err);
+        if (r != AMX_OK)
+            return r;
+    }
+    for (uint32_t i = 0; i < count; i++)
+        (void)bone_weight(tpl, invert, skeleton, prefix, i, &out[i], NULL);
+    return AMX_OK;
+}
