@@ -1618,6 +1618,165 @@ static void layer_inf_time(bad_ctx *c) { try_set_layer(c, false, 0, INFINITY, 1.
 static void layer_nan_weight(bad_ctx *c) { try_set_layer(c, false, 0, 1.0f, NAN); }
 static void layer_inf_weight(bad_ctx *c) { try_set_layer(c, false, 0, 1.0f, -INFINITY); }
 
+/* ---- slot states (playlist.h) and characters driven by a play list ---- */
+
+/* evaluate: the play list and the states must be as before the call. */
+static void try_evaluate(bad_ctx *c, bool with_set, double time, size_t count)
+{
+    pl_fixture p;
+    pl_open(c, &p);
+    if (!with_set) {
+        p.pl.set = NULL;
+        p.before.set = NULL;
+    }
+    amx_playlist_slot_state st[AMX_PLAYLIST_SLOT_COUNT], kept[AMX_PLAYLIST_SLOT_COUNT];
+    memset(st, 0x5a, sizeof st);
+    memcpy(kept, st, sizeof st);
+    c->result = amx_playlist_evaluate(&p.pl, time, st, count);
+    c->untouched = pl_unchanged(&p) && memcmp(st, kept, sizeof st) == 0;
+    amx_animation_set_free(p.set);
+}
+
+static void evaluate_nan_time(bad_ctx *c) { try_evaluate(c, true, (double)NAN, AMX_PLAYLIST_SLOT_COUNT); }
+static void evaluate_short_states(bad_ctx *c) { try_evaluate(c, true, 1.0, AMX_PLAYLIST_SLOT_COUNT - 1); }
+static void evaluate_no_set(bad_ctx *c) { try_evaluate(c, false, 1.0, AMX_PLAYLIST_SLOT_COUNT); }
+
+/* apply_to_mixer of the fixture's states at 0.5 with state `slot` edited: the mixer must keep its slots. */
+static void try_apply_mixer(bad_ctx *c, uint32_t slot, amx_playlist_slot_state edit, size_t count)
+{
+    pl_fixture p;
+    amx_mixer *mixer = NULL;
+    pl_open(c, &p);
+    amx_mixer_desc d = {p.set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0};
+    CHECK_RESULT(amx_mixer_create(&d, A(c), &mixer), AMX_OK);
+    amx_playlist_slot_state st[AMX_PLAYLIST_SLOT_COUNT + 1];
+    CHECK_RESULT(amx_playlist_evaluate(&p.pl, 0.5, st, AMX_PLAYLIST_SLOT_COUNT), AMX_OK);
+    st[AMX_PLAYLIST_SLOT_COUNT] = st[AMX_PLAYLIST_SLOT_COUNT - 1];
+    st[slot] = edit;
+    c->result = amx_playlist_apply_to_mixer(st, count, mixer);
+    c->untouched = amx_mixer_slot_animation(mixer, 0) == -1 && amx_mixer_slot_time(mixer, 0) == 0.0f;
+    amx_mixer_free(mixer);
+    amx_animation_set_free(p.set);
+}
+
+static amx_playlist_slot_state playing_state(int32_t animation, float time, float weight, int32_t tpl)
+{
+    amx_playlist_slot_state st = {animation, time, weight, tpl, false, false, false, AMX_PLAYLIST_SLOT_STATUS_PLAYING};
+    return st;
+}
+
+static void apply_mixer_bad_animation(bad_ctx *c) { try_apply_mixer(c, 2, playing_state(3, 0.0f, 1.0f, -1), 8); }
+static void apply_mixer_bad_template(bad_ctx *c) { try_apply_mixer(c, 2, playing_state(1, 0.0f, 1.0f, 1), 8); }
+static void apply_mixer_nan_time(bad_ctx *c) { try_apply_mixer(c, 2, playing_state(1, NAN, 1.0f, -1), 8); }
+static void apply_mixer_nine_states(bad_ctx *c) { try_apply_mixer(c, 2, playing_state(1, 0.0f, 1.0f, -1), 9); }
+
+/* A play-list character of the seed skeleton and set (walk, run, idle: no
+ * clip, NULL entries) with `edit` applied to its desc. */
+static void try_playlist_character(bad_ctx *c, int edit)
+{
+    amx_skeleton *skeleton = NULL;
+    amx_animation_set *set = NULL;
+    CHECK_RESULT(sd_skeleton(A(c), &skeleton, NULL), AMX_OK);
+    CHECK_RESULT(sd_set(A(c), &set, NULL), AMX_OK);
+    static char prefix[300];
+    memset(prefix, 'p', sizeof prefix - 1);
+    const amx_pose_clip *clips[3] = {NULL, NULL, NULL};
+    amx_pose_character_playlist_desc d = {skeleton, set, clips, 3, NULL};
+    if (edit == 0)
+        d.clip_count = 2;
+    else if (edit == 1)
+        d.set = NULL;
+    else
+        d.template_prefix = prefix;
+    amx_pose_character *out = (amx_pose_character *)SENTINEL;
+    c->result = amx_pose_character_create_for_playlist(&d, A(c), &out);
+    c->untouched = out == (amx_pose_character *)SENTINEL;
+    if (c->result == AMX_OK)
+        amx_pose_character_free(out);
+    amx_animation_set_free(set);
+    amx_skeleton_free(skeleton);
+}
+
+static void playlist_character_count(bad_ctx *c) { try_playlist_character(c, 0); }
+static void playlist_character_no_set(bad_ctx *c) { try_playlist_character(c, 1); }
+static void playlist_character_long_prefix(bad_ctx *c) { try_playlist_character(c, 2); }
+
+/* apply_states with state 1 edited on a play-list character whose layer 0
+ * plays "walk" (a NULL clip: the rest pose) at weight 1 (fixed: a fixed-layer
+ * character): the failing call must leave the evaluated matrices as they were. */
+static void try_apply_states(bad_ctx *c, amx_playlist_slot_state edit, bool fixed)
+{
+    char_fixture f;
+    char_open(c, &f);
+    amx_animation_set *set = NULL;
+    CHECK_RESULT(sd_set(A(c), &set, NULL), AMX_OK);
+    const amx_pose_clip *table[3] = {NULL, f.clip, NULL};
+    amx_pose_character_playlist_desc d = {f.skeleton, set, table, 3, NULL};
+    amx_pose_character *ch = NULL, *ref = NULL;
+    amx_pose_workspace *w = NULL;
+    CHECK_RESULT(fixed ? amx_pose_character_create(&f.desc, A(c), &ch)
+                       : amx_pose_character_create_for_playlist(&d, A(c), &ch),
+                 AMX_OK);
+    CHECK_RESULT(fixed ? amx_pose_character_create(&f.desc, A(c), &ref)
+                       : amx_pose_character_create_for_playlist(&d, A(c), &ref),
+                 AMX_OK);
+    CHECK_RESULT(amx_pose_workspace_create(SD_BONES, A(c), &w), AMX_OK);
+    amx_playlist_slot_state st[2] = {playing_state(0, 0.5f, 1.0f, -1), edit};
+    if (!fixed) {
+        CHECK_RESULT(amx_pose_character_apply_states(ch, st, 1), AMX_OK);
+        CHECK_RESULT(amx_pose_character_apply_states(ref, st, 1), AMX_OK);
+    }
+    c->result = amx_pose_character_apply_states(ch, st, 2);
+    amx_pose_character_evaluate(ch, w);
+    amx_pose_character_evaluate(ref, w);
+    c->untouched = memcmp(amx_pose_character_model(ch), amx_pose_character_model(ref),
+                          SD_BONES * sizeof(amx_mat34)) == 0;
+    amx_pose_workspace_free(w);
+    amx_pose_character_free(ch);
+    amx_pose_character_free(ref);
+    amx_animation_set_free(set);
+    char_close(&f);
+}
+
+static void apply_states_bad_animation(bad_ctx *c) { try_apply_states(c, playing_state(3, 0.0f, 1.0f, -1), false); }
+static void apply_states_nan_weight(bad_ctx *c) { try_apply_states(c, playing_state(1, 0.0f, NAN, -1), false); }
+static void apply_states_fixed_layers(bad_ctx *c) { try_apply_states(c, playing_state(1, 0.0f, 1.0f, -1), true); }
+/* The seed's "upper" lists only rotations (head.rotquat 0.5): head's pos and scale stay 1. */
+static void apply_states_unsupported_template(bad_ctx *c)
+{
+    try_apply_states(c, playing_state(1, 0.0f, 1.0f, 0), false);
+}
+
+/* amx_weight_template_bone_weights of the seed template on the seed skeleton. */
+static void try_bone_weights(bad_ctx *c, uint32_t count, const char *prefix, bool listed_alike)
+{
+    amx_skeleton *skeleton = NULL;
+    amx_weight_template *tpl = NULL;
+    CHECK_RESULT(sd_skeleton(A(c), &skeleton, NULL), AMX_OK);
+    static const char *const channels[3] = {"head.pos", "head.rotquat", "head.scale"};
+    static const float weights[3] = {0.5f, 0.5f, 0.5f};
+    amx_weight_template_desc td = {"head", channels, weights, 3};
+    CHECK_RESULT(listed_alike ? amx_weight_template_create(&td, A(c), &tpl, NULL) : sd_template(A(c), &tpl, NULL),
+                 AMX_OK);
+    float out[SD_BONES + 1] = {7, 7, 7, 7, 7, 7};
+    c->takes_err = true;
+    c->result = amx_weight_template_bone_weights(tpl, false, skeleton, prefix, out, count, &c->err);
+    c->untouched = true;
+    for (int i = 0; i <= SD_BONES; i++)
+        c->untouched = c->untouched && out[i] == 7.0f;
+    amx_weight_template_free(tpl);
+    amx_skeleton_free(skeleton);
+}
+
+static void bone_weights_count(bad_ctx *c) { try_bone_weights(c, SD_BONES + 1, NULL, true); }
+static void bone_weights_unsupported(bad_ctx *c) { try_bone_weights(c, SD_BONES, NULL, false); }
+static void bone_weights_long_name(bad_ctx *c)
+{
+    static char prefix[AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME];
+    memset(prefix, 'p', sizeof prefix - 1); /* 254 bytes + "root.pos" */
+    try_bone_weights(c, SD_BONES, prefix, true);
+}
+
 /* ---- other public entry points ---- */
 
 static void track_half_allocator(bad_ctx *c)
@@ -2362,6 +2521,23 @@ static const bad_case catalogue[] = {
     E("playlist", "manager: NaN time", NON_FINITE, manager_nan_time),
     E("file", "read_file of a missing path", IO, read_file_missing),
     E("file", "read_file of a file above max_size", LIMIT, read_file_over_max),
+    E("playlist", "evaluate at a NaN time", NON_FINITE, evaluate_nan_time),
+    E("playlist", "evaluate into 7 slot states", INVALID_ARGUMENT, evaluate_short_states),
+    E("playlist", "evaluate without an animation set", NO_ANIMATION_SET, evaluate_no_set),
+    E("playlist", "apply_to_mixer: state animation beyond the set", INDEX_RANGE, apply_mixer_bad_animation),
+    E("playlist", "apply_to_mixer: state template beyond the set", INDEX_RANGE, apply_mixer_bad_template),
+    E("playlist", "apply_to_mixer: NaN state time", NON_FINITE, apply_mixer_nan_time),
+    E("playlist", "apply_to_mixer: 9 states", INVALID_ARGUMENT, apply_mixer_nine_states),
+    E("pose", "play-list character: clip count other than the set's", INVALID_ARGUMENT, playlist_character_count),
+    E("pose", "play-list character: NULL set", INVALID_ARGUMENT, playlist_character_no_set),
+    E("pose", "play-list character: 299-byte template prefix", LIMIT, playlist_character_long_prefix),
+    E("pose", "apply_states: animation beyond the clip table", INDEX_RANGE, apply_states_bad_animation),
+    E("pose", "apply_states: NaN weight", NON_FINITE, apply_states_nan_weight),
+    E("pose", "apply_states on a character of fixed layers", INVALID_ARGUMENT, apply_states_fixed_layers),
+    E("pose", "apply_states: template with two weights for one bone", UNSUPPORTED, apply_states_unsupported_template),
+    E("template", "bone weights: count other than the bone count", INVALID_ARGUMENT, bone_weights_count),
+    E("template", "bone weights: pos and rotquat of a bone weighted apart", UNSUPPORTED, bone_weights_unsupported),
+    E("template", "bone weights: channel name of 262 bytes", LIMIT, bone_weights_long_name),
 };
 #define CATALOGUE_SIZE (sizeof catalogue / sizeof catalogue[0])
 
