@@ -34,9 +34,9 @@
  *   amx_pose_character_set_layer sets its time, weight and per-bone weights.
  * - driven by a play list (amx_pose_character_create_for_playlist): the
  *   character has AMX_PLAYLIST_SLOT_COUNT layers, one per slot, and a table
- *   of clips indexed by the play list's set's animation index. amx_pose_character_apply_states
- *   copies a play list's slot states (amx_playlist_evaluate, playlist.h) into
- *   them: each playing slot's clip, local time, weight, additive flag and
+ *   of clips indexed by the animation index of the play list's set;
+ *   amx_pose_character_apply_states copies a play list's slot states
+ *   (amx_playlist_evaluate, playlist.h) into them: each playing slot's clip, local time, weight, additive flag and
  *   template, so transitions, fades, wrap modes and sync groups work as on a
  *   mixer. A template is resolved to per-bone weights
  *   (amx_weight_template_bone_weights, skeleton.h) into the character's own

@@ -264,7 +264,8 @@ static float clamped_time(float begin, float end, double offset)
 float amx_playlist_local_time(const amx_playlist *pl, uint32_t slot, double global_time)
 {
     float begin, end;
-    if (!pl || slot >= AMX_PLAYLIST_SLOT_COUNT || !amx__playlist_anim_range(pl, pl->slots[slot].animation, &begin, &end))
+    if (!pl || slot >= AMX_PLAYLIST_SLOT_COUNT ||
+        !amx__playlist_anim_range(pl, pl->slots[slot].animation, &begin, &end))
         return 0.0f;
     const amx_playlist_slot *s = &pl->slots[slot];
     double offset = amx__playlist_slot_offset(s, global_time);
