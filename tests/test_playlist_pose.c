@@ -5,7 +5,9 @@
  * the pose of a mixer + skeleton instance driven by the same play list within
  * the bounds of pose.h; templates resolved to per-bone weights
  * (amx_weight_template_bone_weights); bad inputs. Expected numbers are worked
- * out by hand in the comments, never copied from the library's output. */
+ * out by hand in the comments, never copied from the library's output. No
+ * animix_io call, so it runs in AMX_CORE_ONLY builds (the NEON CI) too; the
+ * real file is in test_playlist_pose_data.c. */
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
@@ -13,8 +15,8 @@
 
 #include "anim_fixtures.h"
 #include "animix/animix.h"
-#include "animix/gltf.h"
 #include "harness.h"
+#include "test_playlist_pose_common.h"
 
 /* ---- fixture: a 4-bone skeleton and five animations ---- */
 
@@ -417,49 +419,6 @@ TEST(setup_mixer_is_evaluate_then_apply)
 
 /* ---- pose character vs mixer + skeleton instance ---- */
 
-/* Angle between two unit quaternions (double, robust near 0). */
-static double quat_angle(amx_quat a, amx_quat b)
-{
-    double dot = (double)a.x * (double)b.x + (double)a.y * (double)b.y + (double)a.z * (double)b.z +
-                 (double)a.w * (double)b.w;
-    double s = dot < 0.0 ? -1.0 : 1.0, d2 = 0.0, p2 = 0.0;
-    const float qa[4] = {a.x, a.y, a.z, a.w}, qb[4] = {b.x, b.y, b.z, b.w};
-    for (int i = 0; i < 4; i++) {
-        double d = (double)qa[i] - s * (double)qb[i], p = (double)qa[i] + s * (double)qb[i];
-        d2 += d * d;
-        p2 += p * p;
-    }
-    return 4.0 * atan2(sqrt(d2), sqrt(p2));
-}
-
-static double vec_diff(amx_vec3 a, amx_vec3 b)
-{
-    double dx = fabs((double)a.x - (double)b.x), dy = fabs((double)a.y - (double)b.y),
-           dz = fabs((double)a.z - (double)b.z);
-    return fmax(dx, fmax(dy, dz));
-}
-
-static double vec_mag(amx_vec3 a) { return fmax(fabs((double)a.x), fmax(fabs((double)a.y), fabs((double)a.z))); }
-
-typedef struct pose_diff {
-    double rad, rel; /* worst rotation angle; worst |d| / max(1, |v|) of translations and scales */
-} pose_diff;
-
-/* The mixer's bone values (amx_transform values) against the character's blended pose. */
-static void compare_pose(amx_skeleton_instance *inst, const amx_pose *pose, pose_diff *worst)
-{
-    for (uint32_t b = 0; b < pose->bone_count; b++) {
-        const amx_transform *t = amx_skeleton_instance_bone(inst, b);
-        amx_quat q = t->values[AMX_TRANSFORM_ROTQUAT].as.q;
-        amx_vec3 p = t->values[AMX_TRANSFORM_POS].as.v3, s = t->values[AMX_TRANSFORM_SCALE].as.v3;
-        double rad = quat_angle(q, pose->rotations[b]);
-        double rp = vec_diff(p, pose->translations[b]) / fmax(1.0, vec_mag(p));
-        double rs = vec_diff(s, pose->scales[b]) / fmax(1.0, vec_mag(s));
-        worst->rad = fmax(worst->rad, rad);
-        worst->rel = fmax(worst->rel, fmax(rp, rs));
-    }
-}
-
 /* The play list of the comparison: walk (REPEAT, sync group 0); at 0.5 a
  * transition to run over 0.8 s (REPEAT, joins group 0); shoot with the upper
  * template at 0.6 from 0.5; bow additive with the inverted upper template
@@ -800,89 +759,7 @@ TEST(character_rejects_bad_inputs)
     fixture_free(&f);
 }
 
-/* ---- a real file: Fox.glb, Walk -> Run in one sync group, Survey beside ---- */
-
-TEST(real_file_character_matches_mixer)
-{
-    const char *dir = amx_test_shared_data();
-    if (!dir) {
-        printf("  SKIP: ../shared/data not found\n");
-        return;
-    }
-    char path[1024];
-    snprintf(path, sizeof path, "%s/gltf/Fox.glb", dir);
-    amx_asset *asset = NULL;
-    amx_error e;
-    if (amx_gltf_load_file(path, NULL, NULL, &asset, &e) != AMX_OK) {
-        printf("  SKIP: %s: %s\n", path, e.message);
-        return;
-    }
-    const amx_animation_set *set = amx_asset_animation_set(asset);
-    const amx_skeleton *skeleton = amx_asset_skeleton(asset, 0);
-    uint32_t n = amx_animation_set_animation_count(set), bones = amx_skeleton_bone_count(skeleton);
-    uint32_t walk = 0, run = 0, survey = 0;
-    CHECK_RESULT(amx_animation_set_find_animation(set, "Walk", &walk), AMX_OK);
-    CHECK_RESULT(amx_animation_set_find_animation(set, "Run", &run), AMX_OK);
-    CHECK_RESULT(amx_animation_set_find_animation(set, "Survey", &survey), AMX_OK);
-    amx_pose_clip *clips[8] = {NULL};
-    CHECK(n <= 8);
-    for (uint32_t i = 0; i < n && i < 8; i++)
-        CHECK_RESULT(amx_pose_clip_create(skeleton, amx_animation_set_animation(set, i), NULL, NULL, &clips[i], &e),
-                     AMX_OK);
-    amx_pose_character_playlist_desc d = {skeleton, set, (const amx_pose_clip *const *)clips, n, NULL};
-    amx_pose_character *c = NULL;
-    amx_pose_workspace *w = NULL;
-    CHECK_RESULT(amx_pose_character_create_for_playlist(&d, NULL, &c), AMX_OK);
-    CHECK_RESULT(amx_pose_workspace_create(bones, NULL, &w), AMX_OK);
-    amx_mixer_desc md = {set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0u};
-    amx_mixer *mixer = NULL;
-    amx_skeleton_instance *inst = NULL;
-    CHECK_RESULT(amx_mixer_create(&md, NULL, &mixer), AMX_OK);
-    CHECK_RESULT(amx_skeleton_instance_create(skeleton, NULL, NULL, &inst), AMX_OK);
-    CHECK_RESULT(amx_skeleton_instance_register(inst, mixer, NULL), AMX_OK);
-    amx_playlist pm, pc;
-    memset(&pm, 0, sizeof pm);
-    amx_playlist_init(&pm, set);
-    CHECK_RESULT(amx_playlist_set_animation(&pm, 0, (int32_t)walk), AMX_OK);
-    CHECK_RESULT(amx_playlist_set_wrap_mode(&pm, 0, AMX_WRAP_MODE_REPEAT), AMX_OK);
-    CHECK_RESULT(amx_playlist_set_sync_group(&pm, 0, 0), AMX_OK);
-    CHECK_RESULT(amx_playlist_set_animation(&pm, 1, (int32_t)survey), AMX_OK);
-    CHECK_RESULT(amx_playlist_set_wrap_mode(&pm, 1, AMX_WRAP_MODE_REPEAT), AMX_OK);
-    CHECK_RESULT(amx_playlist_set_weight(&pm, 1, 0.3f), AMX_OK);
-    memcpy(&pc, &pm, sizeof pm);
-    pose_diff worst = {0.0, 0.0};
-    for (int k = 0; k <= 300; k++) {
-        double g = (double)k / 60.0;
-        if (k == 60) { /* walk -> run over 1.5 s, run joins walk's group */
-            for (int i = 0; i < 2; i++) {
-                amx_playlist *pl = i ? &pc : &pm;
-                uint32_t slot = 0;
-                CHECK_RESULT(amx_playlist_transition(pl, run, g, 1.5f, AMX_WRAP_MODE_REPEAT, &slot), AMX_OK);
-                CHECK_RESULT(amx_playlist_set_sync_group(pl, slot, 0), AMX_OK);
-            }
-        }
-        CHECK_RESULT(amx_playlist_setup_mixer(&pm, mixer, g), AMX_OK);
-        amx_mixer_eval(mixer, AMX_EVAL_ALL);
-        amx_playlist_slot_state st[AMX_PLAYLIST_SLOT_COUNT];
-        CHECK_RESULT(amx_playlist_evaluate(&pc, g, st, AMX_PLAYLIST_SLOT_COUNT), AMX_OK);
-        CHECK_RESULT(amx_pose_character_apply_states(c, st, AMX_PLAYLIST_SLOT_COUNT), AMX_OK);
-        amx_pose_character_evaluate(c, w);
-        compare_pose(inst, amx_pose_workspace_pose(w), &worst);
-    }
-    printf("Fox.glb character vs mixer over 301 frames: %.3g rad, %.3g relative\n", worst.rad, worst.rel);
-    CHECK_MSG(worst.rad <= 2e-6, "rotation %.3g rad", worst.rad);
-    CHECK_MSG(worst.rel <= 1e-6, "translation / scale %.3g relative", worst.rel);
-    amx_mixer_free(mixer);
-    amx_skeleton_instance_free(inst);
-    amx_pose_workspace_free(w);
-    amx_pose_character_free(c);
-    for (uint32_t i = 0; i < 8; i++)
-        amx_pose_clip_free(clips[i]);
-    amx_asset_free(asset);
-}
-
 TEST_MAIN(TEST_ENTRY(states_fades_wraps_and_statuses), TEST_ENTRY(states_through_a_transition),
           TEST_ENTRY(states_sync_group_phases), TEST_ENTRY(setup_mixer_is_evaluate_then_apply),
           TEST_ENTRY(character_matches_mixer_through_a_transition), TEST_ENTRY(template_bone_weights),
-          TEST_ENTRY(evaluate_and_apply_reject_bad_inputs), TEST_ENTRY(character_rejects_bad_inputs),
-          TEST_ENTRY(real_file_character_matches_mixer))
+          TEST_ENTRY(evaluate_and_apply_reject_bad_inputs), TEST_ENTRY(character_rejects_bad_inputs))
