@@ -507,6 +507,58 @@ TEST(character_matches_mixer_through_a_transition)
     fixture_free(&f);
 }
 
+/* Slot 1's template (and slot 0's animation) change from frame to frame: the
+ * character's cached per-bone weights follow every change (and a slot that
+ * stops and comes back with the template it had), as the mixer's do. */
+TEST(template_cache_follows_changes)
+{
+    fixture f;
+    fixture_init(&f);
+    mixer_rig m;
+    mixer_rig_init(&m, &f);
+    amx_pose_character *c = make_character(&f, NULL);
+    amx_pose_workspace *w = NULL;
+    CHECK_RESULT(amx_pose_workspace_create(BONES, NULL, &w), AMX_OK);
+    amx_playlist pm, pc;
+    memset(&pm, 0, sizeof pm);
+    amx_playlist_init(&pm, f.set);
+    CHECK_RESULT(amx_playlist_set_weight(&pm, 0, 0.5f), AMX_OK);
+    CHECK_RESULT(amx_playlist_set_animation(&pm, 1, ANIM_SHOOT), AMX_OK);
+    memcpy(&pc, &pm, sizeof pm);
+    /* per frame: slot 1's template (-1 none, 2 slot emptied), its invert flag, slot 0's animation */
+    static const int32_t tpl[] = {TPL_UPPER, TPL_UPPER, TPL_UPPER, -1, TPL_UPPER, 2, TPL_UPPER, -1, TPL_UPPER, 2, -1};
+    static const bool inv[] = {false, false, true, false, true, false, true, false, false, false, false};
+    static const int32_t anim0[] = {ANIM_WALK, ANIM_RUN, ANIM_SHOOT, ANIM_WALK, ANIM_RUN, ANIM_RUN,
+                                    ANIM_WALK, ANIM_SHOOT, ANIM_BOW, ANIM_WALK, ANIM_RUN};
+    pose_diff worst = {0.0, 0.0};
+    for (size_t k = 0; k < sizeof tpl / sizeof tpl[0]; k++) {
+        double g = 0.1 + 0.13 * (double)k;
+        for (int i = 0; i < 2; i++) {
+            amx_playlist *pl = i ? &pc : &pm;
+            CHECK_RESULT(amx_playlist_set_animation(pl, 0, anim0[k]), AMX_OK);
+            CHECK_RESULT(amx_playlist_set_animation(pl, 1, tpl[k] == 2 ? -1 : ANIM_SHOOT), AMX_OK);
+            CHECK_RESULT(amx_playlist_set_template(pl, 1, tpl[k] == 2 ? TPL_UPPER : tpl[k], inv[k]), AMX_OK);
+        }
+        CHECK_RESULT(amx_playlist_setup_mixer(&pm, m.mixer, g), AMX_OK);
+        amx_mixer_eval(m.mixer, AMX_EVAL_ALL);
+        amx_playlist_slot_state st[AMX_PLAYLIST_SLOT_COUNT];
+        CHECK_RESULT(amx_playlist_evaluate(&pc, g, st, AMX_PLAYLIST_SLOT_COUNT), AMX_OK);
+        CHECK_RESULT(amx_pose_character_apply_states(c, st, AMX_PLAYLIST_SLOT_COUNT), AMX_OK);
+        amx_pose_character_evaluate(c, w);
+        pose_diff frame = {0.0, 0.0};
+        compare_pose(m.inst, amx_pose_workspace_pose(w), &frame);
+        CHECK_MSG(frame.rad <= 2e-6 && frame.rel <= 1e-6, "frame %zu: %.3g rad, %.3g relative", k, frame.rad,
+                  frame.rel);
+        worst.rad = fmax(worst.rad, frame.rad);
+        worst.rel = fmax(worst.rel, frame.rel);
+    }
+    printf("template changes: %.3g rad, %.3g relative\n", worst.rad, worst.rel);
+    amx_pose_workspace_free(w);
+    amx_pose_character_free(c);
+    mixer_rig_free(&m);
+    fixture_free(&f);
+}
+
 /* ---- templates -> per-bone weights ---- */
 
 TEST(template_bone_weights)
@@ -761,5 +813,6 @@ TEST(character_rejects_bad_inputs)
 
 TEST_MAIN(TEST_ENTRY(states_fades_wraps_and_statuses), TEST_ENTRY(states_through_a_transition),
           TEST_ENTRY(states_sync_group_phases), TEST_ENTRY(setup_mixer_is_evaluate_then_apply),
-          TEST_ENTRY(character_matches_mixer_through_a_transition), TEST_ENTRY(template_bone_weights),
+          TEST_ENTRY(character_matches_mixer_through_a_transition), TEST_ENTRY(template_cache_follows_changes),
+          TEST_ENTRY(template_bone_weights),
           TEST_ENTRY(evaluate_and_apply_reject_bad_inputs), TEST_ENTRY(character_rejects_bad_inputs))
