@@ -29,25 +29,26 @@
  * the weight reaches 0 (then the mixer stops writing: the pose freezes). To
  * fade a lone slot toward the rest pose, create the mixer with
  * AMX_MIXER_FILL_REST: when the weights sum to less than 1, the rest value
- * fills the remainder.
+ * fills the remainder. A pose character normalises the same way (it has no
+ * FILL_REST) and gives the rest pose once no layer has a weight > 0.
  *
  * Sync groups: slots with the same sync group (>= 0) play at one normalised
  * phase p in [0, 1). The group's cycle length is the weighted mean of its
  * non-empty slots' lengths L_i = end_i - begin_i over the slots of weight
  * w_i > 0, L = sum(w_i L_i) / sum(w_i) (the plain mean when no weight is > 0),
  * and the phase advances by (global - previous global) * speed / L at each
- * setup, so a walk (1.0 s) at 25% and a run (0.7 s) at 75% keep their feet in
+ * evaluation (amx_playlist_evaluate or setup_mixer), so a walk (1.0 s) at 25% and a run (0.7 s) at 75% keep their feet in
  * step (cycle 0.775 s); each slot's local time is begin_i + p * L_i. Speed is
  * that of the group's first (lowest) non-empty slot. When a group starts (at
- * the first setup where it has a non-empty slot) p is taken from its first
+ * the first evaluation where it has a non-empty slot) p is taken from its first
  * slot's unwrapped local time, (t - begin) / L_1 mod 1. A slot in a group
  * plays cyclically whatever its wrap mode, and its time origin only matters
  * when the group starts. A group without a non-empty slot stops (restarts
  * from its first slot's time when it gets one again).
  *
- * Additive slots (amx_playlist_set_additive) drive additive mixer slots: their
- * animations' deltas go on top of the other slots' blend (mixer.h), faded by
- * their weight.
+ * Additive slots (amx_playlist_set_additive) drive additive mixer slots (or
+ * additive layers of a pose character): their animations' deltas go on top
+ * of the other slots' blend (mixer.h, pose.h), faded by their weight.
  *
  * Transitions: amx_playlist_transition() starts an animation in a free slot
  * (or the normal one of lowest current weight, whose animation is then cut)
@@ -56,7 +57,8 @@
  * new transition during one starts from the weights of that moment, so
  * nothing pops, and weights that summed to 1 keep summing to 1. The slots a
  * transition fades out are marked `release`:
- * setup_mixer empties them (they become free) once their end time has passed.
+ * evaluation (amx_playlist_evaluate, setup_mixer) empties them (they become
+ * free) once their end time has passed.
  * Slots faded to 0 by the setters are never emptied automatically.
  *
  * A play list is a plain struct (no allocation; init it in place); the
@@ -109,7 +111,7 @@ typedef struct amx_playlist_slot {
     float smoothness;      /* 0 linear .. 1 smoothstep, default 0 */
     amx_wrap_mode wrap;    /* default CLAMP */
     int32_t sync_group;    /* -1 = none */
-    bool release;          /* emptied by setup_mixer once end_time has passed; set by
+    bool release;          /* emptied by evaluation once end_time has passed; set by
                               amx_playlist_transition on the slots it fades out, cleared
                               by set_animation, set_end_weight and set_weight */
     bool additive;         /* default false: the mixer slot is made additive (additive.h) */
@@ -176,7 +178,9 @@ typedef enum amx_playlist_slot_status {
  * playing state has a valid animation index, a finite time and weight, and a
  * template index that is -1 or valid, all for the play list's set. A state
  * that does not play has animation -1, time 0 and template -1; its weight and
- * additive flag are still the slot's. Plain value: copy it freely. */
+ * additive flag are still the slot's. Plain value: copy it freely (a state
+ * built by hand from {0} plays animation 0 at weight 0, i.e. is inactive; set
+ * animation to -1 for an empty slot). */
 typedef struct amx_playlist_slot_state {
     int32_t animation;               /* index in the set, -1: the slot plays nothing */
     float time;                      /* local time (seconds): wrapped, or from the sync group */
