@@ -44,30 +44,31 @@ static amx_quat quat_axis(float x, float y, float z, float angle)
     return amx_quat_make(x * s, y * s, z * s, cosf(0.5f * angle));
 }
 
-static amx_track *vec3_track(uint32_t n, const float *times, const amx_vec3 *values)
+/* LINEAR track of n keys: values are amx_vec3 (type VEC3) or amx_quat (QUAT). */
+static amx_track *linear_track(amx_type type, uint32_t n, const float *times, const void *values)
 {
     amx_track_desc d = {0};
     amx_track *t = NULL;
     d.kind = AMX_TRACK_KIND_LINEAR;
-    d.type = AMX_TYPE_VEC3;
+    d.type = type;
     d.key_count = n;
     d.times = times;
-    d.values.v3 = values;
-    fixture_must(amx_track_create(&d, NULL, &t, NULL), "vec3 track");
+    if (type == AMX_TYPE_VEC3)
+        d.values.v3 = (const amx_vec3 *)values;
+    else
+        d.values.q = (const amx_quat *)values;
+    fixture_must(amx_track_create(&d, NULL, &t, NULL), "linear track");
     return t;
+}
+
+static amx_track *vec3_track(uint32_t n, const float *times, const amx_vec3 *values)
+{
+    return linear_track(AMX_TYPE_VEC3, n, times, values);
 }
 
 static amx_track *quat_track(uint32_t n, const float *times, const amx_quat *values)
 {
-    amx_track_desc d = {0};
-    amx_track *t = NULL;
-    d.kind = AMX_TRACK_KIND_LINEAR;
-    d.type = AMX_TYPE_QUAT;
-    d.key_count = n;
-    d.times = times;
-    d.values.q = values;
-    fixture_must(amx_track_create(&d, NULL, &t, NULL), "quat track");
-    return t;
+    return linear_track(AMX_TYPE_QUAT, n, times, values);
 }
 
 static amx_skeleton *make_skeleton(void)
