@@ -20,7 +20,8 @@
  * skeleton's matrices (amx_skeleton_instance_compute), then, when IK jobs
  * were added, each job in the order added with its current inputs, and the
  * matrices again. amx_character_mix and amx_character_solve split the frame
- * in two for callers that place IK targets from the animated pose.
+ * in two for callers that place IK targets from the animated pose
+ * (amx_character_blend is the mix without the matrices).
  *
  * Everything the character is made of stays reachable (amx_character_mixer,
  * _playlist, _instance), so every feature of those objects applies: weight
@@ -117,8 +118,11 @@ void amx_character_clear_ik(amx_character *character);
  * or of an IK job (the jobs after it still run). AMX_ERR_NON_FINITE for a
  * NaN / infinite time: nothing done. */
 amx_result amx_character_advance(amx_character *character, double global_time, const amx_mat34 *root_world);
-/* The first half of advance: setup, eval, matrices (the animated pose). */
+/* The first half of advance: amx_character_blend, then the matrices (of the animated pose). */
 amx_result amx_character_mix(amx_character *character, double global_time, const amx_mat34 *root_world);
+/* The play list's setup, the masks and the mixer's evaluation only: the
+ * animated local pose, no matrix (same errors as advance). */
+amx_result amx_character_blend(amx_character *character, double global_time);
 /* The second half: the IK jobs on the current matrices, then the matrices
  * again (nothing when there is no job). */
 amx_result amx_character_solve(amx_character *character, const amx_mat34 *root_world);

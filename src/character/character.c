@@ -200,7 +200,7 @@ void amx_character_clear_ik(amx_character *character)
 
 /* ---- frames ---- */
 
-amx_result amx_character_mix(amx_character *character, double global_time, const amx_mat34 *root_world)
+amx_result amx_character_blend(amx_character *character, double global_time)
 {
     if (!character)
         return AMX_ERR_INVALID_ARGUMENT;
@@ -209,7 +209,14 @@ amx_result amx_character_mix(amx_character *character, double global_time, const
     amx_result r = amx_playlist_setup_mixer(&character->playlist, character->mixer, global_time);
     apply_masks(character);
     amx_mixer_eval(character->mixer, AMX_EVAL_ALL);
-    amx_skeleton_instance_compute(character->instance, root_world);
+    return r;
+}
+
+amx_result amx_character_mix(amx_character *character, double global_time, const amx_mat34 *root_world)
+{
+    amx_result r = amx_character_blend(character, global_time);
+    if (r != AMX_ERR_INVALID_ARGUMENT && r != AMX_ERR_NON_FINITE)
+        amx_skeleton_instance_compute(character->instance, root_world);
     return r;
 }
 

@@ -72,10 +72,10 @@ static void record_ik(render_job *job, const cli_rig *rig)
     const amx_mat34 *model = amx_skeleton_instance_model_matrices(rig->instance);
     bool all = rig->ik_count > 0;
     for (uint32_t i = 0; i < rig->ik_count; i++) {
-        const amx_mat34 *m = &model[rig->ik[i].end_bone];
-        amx_vec3 d = amx_vec3_sub(amx_vec3_make(m->m[9], m->m[10], m->m[11]), rig->ik[i].target);
+        const amx_mat34 *m = &model[rig->ik[i]->end_bone];
+        amx_vec3 d = amx_vec3_sub(amx_vec3_make(m->m[9], m->m[10], m->m[11]), rig->ik[i]->target);
         job->ik_max_distance = fmax(job->ik_max_distance, (double)amx_vec3_length(d));
-        all = all && rig->ik[i].reached;
+        all = all && rig->ik[i]->reached;
     }
     job->ik_reached += all;
 }

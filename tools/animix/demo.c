@@ -187,9 +187,9 @@ static amx_result maybe_transition(const demo_scene *s, const demo_panel *p, cli
         return AMX_OK;
     *started = true;
     uint32_t slot = 0;
-    amx_result r = amx_playlist_transition(&rig->playlist, s->b, p->band_t0, (float)(p->band_t1 - p->band_t0),
+    amx_result r = amx_playlist_transition(rig->playlist, s->b, p->band_t0, (float)(p->band_t1 - p->band_t0),
                                            AMX_WRAP_MODE_REPEAT, &slot);
-    return r == AMX_OK ? amx_playlist_set_sync_group(&rig->playlist, slot, 0) : r;
+    return r == AMX_OK ? amx_playlist_set_sync_group(rig->playlist, slot, 0) : r;
 }
 
 /* ---- recording ---- */
@@ -200,7 +200,7 @@ static void record_weights(const demo_scene *s, demo_panel *p, const cli_rig *ri
         p->weights[i][k] = p->phases[i][k] = 0.0;
     if (p->kind == DEMO_IK) {
         p->weights[0][k] = 1.0;
-        p->weights[1][k] = rig->ik_count ? (double)rig->ik[0].weight : 0.0;
+        p->weights[1][k] = rig->ik_count ? (double)rig->ik[0]->weight : 0.0;
         return;
     }
     for (uint32_t slot = 0; slot < AMX_MIXER_SLOT_COUNT; slot++) {
@@ -302,7 +302,7 @@ static void compare_with_solos(const demo_scene *s, demo_panel *p, cli_rig *mix,
 /* While the IK weight (or the additive slot's weight) is 0 the pose is A's alone, bit for bit. */
 static void compare_with_first(const demo_scene *s, demo_panel *p, cli_rig *mix, solo_rigs *solo, double t)
 {
-    if (p->kind == DEMO_IK ? mix->ik_count > 0 && mix->ik[0].weight > 0.0f : amx_mixer_slot_weight(mix->mixer, 1) > 0.0f)
+    if (p->kind == DEMO_IK ? mix->ik_count > 0 && mix->ik[0]->weight > 0.0f : amx_mixer_slot_weight(mix->mixer, 1) > 0.0f)
         return;
     if (cli_rig_eval(solo->first, t) != AMX_OK)
         return;
@@ -343,7 +343,7 @@ static amx_result sample_panel(demo_scene *s, demo_panel *p, cli_rig *rig, solo_
         record_colors(s, p, rig, p->bone_colors + pose);
         if (p->kind == DEMO_IK && rig->ik_count > 0) {
             demo_color_ik_leg(s, rig, p->weights[1][k], p->bone_colors + pose);
-            p->ik_targets[k / DEMO_POSE_EVERY] = cli_up_point(rig->ik[0].target, s->up);
+            p->ik_targets[k / DEMO_POSE_EVERY] = cli_up_point(rig->ik[0]->target, s->up);
         }
     }
     return r;
@@ -392,7 +392,7 @@ int demo_compute(demo_scene *s)
     for (int i = 0; i < DEMO_PANELS && r == AMX_OK; i++) {
         cli_rig *panel_rig = i == DEMO_ADDITIVE ? layer_rig : rig;
         describe_panel(s, &s->panels[i], (demo_kind)i, embedded);
-        amx_playlist_clear(&panel_rig->playlist);
+        amx_playlist_clear(panel_rig->playlist);
         amx_skeleton_instance_reset_pose(panel_rig->instance);
         r = sample_panel(s, &s->panels[i], panel_rig, &solo);
     }

@@ -114,7 +114,7 @@ void demo_color_ik_leg(const demo_scene *s, const cli_rig *rig, double ik_weight
 {
     if (rig->ik_count == 0 || !(ik_weight > 0.0))
         return;
-    const amx_ik_two_bone_job *job = &rig->ik[0];
+    const amx_ik_two_bone_job *job = rig->ik[0];
     for (uint32_t b = 0; b < s->bone_count; b++)
         if (b == job->mid_bone || b == job->end_bone)
             colors[b] = cli_color_mix(colors[b], ik_color, (float)ik_weight);
@@ -122,11 +122,11 @@ void demo_color_ik_leg(const demo_scene *s, const cli_rig *rig, double ik_weight
 
 void demo_check_ik(const demo_scene *s, demo_panel *p, const cli_rig *rig)
 {
-    if (rig->ik_count == 0 || rig->ik[0].weight < 1.0f)
+    if (rig->ik_count == 0 || rig->ik[0]->weight < 1.0f)
         return;
     const amx_mat34 *model = amx_skeleton_instance_model_matrices(rig->instance);
-    double d = (double)amx_vec3_length(amx_vec3_sub(joint(model, s->step.foot), rig->ik[0].target));
+    double d = (double)amx_vec3_length(amx_vec3_sub(joint(model, s->step.foot), rig->ik[0]->target));
     p->ik_max_distance = fmax(p->ik_max_distance, d);
     p->ik_full++;
-    p->ik_reached += rig->ik[0].reached;
+    p->ik_reached += rig->ik[0]->reached;
 }

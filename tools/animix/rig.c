@@ -95,16 +95,25 @@ static amx_result create_rig(const amx_animation_set *set, const amx_asset *asse
     if (!rig)
         return AMX_ERR_OUT_OF_MEMORY;
     rig->set = set;
-    amx_playlist_init(&rig->playlist, rig->set);
-    amx_mixer_desc desc = {0};
-    desc.set = rig->set;
-    amx_result r = amx_mixer_create(&desc, NULL, &rig->mixer);
-    if (r == AMX_OK && skeleton) {
-        r = amx_skeleton_instance_create(skeleton, NULL, NULL, &rig->instance);
+    amx_result r;
+    if (skeleton) {
+        amx_character_desc cd = {0};
+        cd.set = set;
+        cd.skeleton = skeleton;
+        r = amx_character_create(&cd, NULL, &rig->character, NULL);
+        if (r == AMX_OK) {
+            rig->mixer = amx_character_mixer(rig->character);
+            rig->playlist = amx_character_playlist(rig->character);
+            rig->instance = amx_character_instance(rig->character);
+        }
+    } else {
+        amx_playlist_init(&rig->own_playlist, rig->set);
+        rig->playlist = &rig->own_playlist;
+        amx_mixer_desc desc = {0};
+        desc.set = rig->set;
+        r = amx_mixer_create(&desc, NULL, &rig->mixer);
         if (r == AMX_OK)
-            r = amx_skeleton_instance_register(rig->instance, rig->mixer, NULL);
-    } else if (r == AMX_OK) {
-        r = add_value_channels(rig, asset);
+            r = add_value_channels(rig, asset);
     }
     if (r != AMX_OK) {
         cli_rig_free(rig);
@@ -137,8 +146,10 @@ void cli_rig_free(cli_rig *rig)
 {
     if (!rig)
         return;
-    amx_mixer_free(rig->mixer);
-    amx_skeleton_instance_free(rig->instance);
+    if (rig->character)
+        amx_character_free(rig->character);
+    else
+        amx_mixer_free(rig->mixer);
     if (rig->owned_tracks)
         for (uint32_t c = 0; c < amx_animation_set_channel_count(rig->set); c++)
             amx_track_free(rig->owned_tracks[c]);
@@ -150,28 +161,24 @@ void cli_rig_free(cli_rig *rig)
 
 /* ---- the mix ---- */
 
-/* The mask's entries that name channels of the mixer. */
-static amx_result resolve_mask(cli_rig *rig, const amx_weight_template *mask, cli_slot_mask *out)
+/* The mask's entries that name channels of the mixer (a rig without a
+ * skeleton; a character resolves its own masks, amx_character_set_mask). */
+static amx_result resolve_mask(cli_rig *rig, uint32_t s, const amx_weight_template *mask)
 {
+    if (rig->character)
+        return amx_character_set_mask(rig->character, s, mask, false);
+    cli_slot_mask *out = &rig->masks[s];
     uint32_t n = amx_weight_template_count(mask);
     out->channels = malloc((n ? n : 1) * sizeof *out->channels);
     out->weights = malloc((n ? n : 1) * sizeof *out->weights);
     if (!out->channels || !out->weights)
         return AMX_ERR_OUT_OF_MEMORY;
-    for (uint32_t i = 0; i < n; i++) {
-        uint32_t channel;
-        if (amx_animation_set_find_channel(rig->set, amx_weight_template_channel(mask, i), &channel) != AMX_OK ||
-            !amx_mixer_has_channel(rig->mixer, channel))
-            continue;
-        out->channels[out->count] = channel;
-        out->weights[out->count++] = amx_weight_template_weight(mask, i);
-    }
-    return AMX_OK;
+    return amx_mixer_template_channels(rig->mixer, mask, false, out->channels, out->weights, n, &out->count);
 }
 
 static amx_result set_slot(cli_rig *rig, uint32_t s, const cli_slot *slot, const cli_mix *mix)
 {
-    amx_playlist *pl = &rig->playlist;
+    amx_playlist *pl = rig->playlist;
     amx_result r = amx_playlist_set_animation(pl, s, (int32_t)slot->animation);
     if (r == AMX_OK && slot->fade_to > slot->fade_from) {
         r = amx_playlist_set_start_weight(pl, s, 0.0f, slot->fade_from);
@@ -191,7 +198,7 @@ static amx_result set_slot(cli_rig *rig, uint32_t s, const cli_slot *slot, const
     if (r == AMX_OK && mix->sync)
         r = amx_playlist_set_sync_group(pl, s, 0);
     if (r == AMX_OK && slot->mask)
-        r = resolve_mask(rig, slot->mask, &rig->masks[s]);
+        r = resolve_mask(rig, s, slot->mask);
     return r;
 }
 
@@ -199,21 +206,25 @@ static amx_result set_slot(cli_rig *rig, uint32_t s, const cli_slot *slot, const
 static amx_result set_ik(cli_rig *rig, uint32_t i, const cli_ik *ik)
 {
     const amx_skeleton *skel = amx_skeleton_instance_skeleton(rig->instance);
-    amx_ik_two_bone_job *job = &rig->ik[i];
-    memset(job, 0, sizeof *job);
-    job->instance = rig->instance;
-    if (amx_skeleton_find_bone(skel, ik->end_bone, &job->end_bone) != AMX_OK)
+    amx_ik_two_bone_job job;
+    memset(&job, 0, sizeof job);
+    if (amx_skeleton_find_bone(skel, ik->end_bone, &job.end_bone) != AMX_OK)
         return AMX_ERR_NOT_FOUND;
-    int32_t mid = amx_skeleton_bone_parent(skel, job->end_bone);
+    int32_t mid = amx_skeleton_bone_parent(skel, job.end_bone);
     int32_t start = mid >= 0 ? amx_skeleton_bone_parent(skel, (uint32_t)mid) : -1;
     if (start < 0)
         return AMX_ERR_PARENT_ORDER;
-    job->mid_bone = (uint32_t)mid;
-    job->start_bone = (uint32_t)start;
-    job->target = ik->target;
+    job.mid_bone = (uint32_t)mid;
+    job.start_bone = (uint32_t)start;
+    job.target = ik->target;
     rig->ik_specs[i] = *ik;
     if (ik->follow_bone >= (int32_t)amx_skeleton_bone_count(skel))
         return AMX_ERR_INDEX_RANGE;
+    uint32_t index = 0;
+    amx_result added = amx_character_add_two_bone_ik(rig->character, &job, &index);
+    if (added != AMX_OK)
+        return added;
+    rig->ik[i] = amx_character_two_bone_ik(rig->character, index);
     bool fades = ik->fade_to > ik->fade_from;
     amx_result r = amx_playlist_set_start_weight(&rig->ik_fades, i, fades ? 0.0f : ik->weight, ik->fade_from);
     return r == AMX_OK ? amx_playlist_set_end_weight(&rig->ik_fades, i, ik->weight, fades ? ik->fade_to : ik->fade_from)
@@ -222,12 +233,17 @@ static amx_result set_ik(cli_rig *rig, uint32_t i, const cli_ik *ik)
 
 amx_result cli_rig_set_mix(cli_rig *rig, const cli_mix *mix)
 {
-    amx_playlist_clear(&rig->playlist);
+    amx_playlist_clear(rig->playlist);
     amx_playlist_init(&rig->ik_fades, NULL);
     free_masks(rig);
     rig->ik_count = 0;
-    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) /* forget the last mix's masks */
+    if (rig->character)
+        amx_character_clear_ik(rig->character);
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) { /* forget the last mix's masks */
         (void)amx_mixer_reset_template(rig->mixer, s);
+        if (rig->character)
+            (void)amx_character_set_mask(rig->character, s, NULL, false);
+    }
     for (uint32_t s = 0; s < mix->slot_count; s++) {
         amx_result r = set_slot(rig, s, &mix->slots[s], mix);
         if (r != AMX_OK)
@@ -255,7 +271,9 @@ static void apply_masks(cli_rig *rig)
 
 amx_result cli_rig_mix(cli_rig *rig, double t)
 {
-    amx_result r = amx_playlist_setup_mixer(&rig->playlist, rig->mixer, t);
+    if (rig->character)
+        return amx_character_blend(rig->character, t);
+    amx_result r = amx_playlist_setup_mixer(rig->playlist, rig->mixer, t);
     if (r != AMX_OK)
         return r;
     apply_masks(rig);
@@ -269,8 +287,10 @@ void cli_rig_compute(cli_rig *rig)
         amx_skeleton_instance_compute(rig->instance, NULL);
 }
 
-/* The IK jobs on the computed pose (they share one compute: each job's bones
- * must not be below another job's), then the matrices again. */
+/* The IK jobs' inputs at time t (targets following a bone's joint in the
+ * animated pose, weights from their fades), then the character's IK and
+ * matrices (the jobs share one compute: each job's bones must not be below
+ * another job's). */
 static amx_result run_ik(cli_rig *rig, double t)
 {
     const amx_mat34 *model = amx_skeleton_instance_model_matrices(rig->instance);
@@ -279,23 +299,18 @@ static amx_result run_ik(cli_rig *rig, double t)
         if (spec->follow_bone >= 0) {
             const amx_mat34 *m = &model[spec->follow_bone];
             amx_vec3 moved = amx_vec3_sub(amx_vec3_make(m->m[9], m->m[10], m->m[11]), spec->follow_origin);
-            rig->ik[i].target = amx_vec3_add(spec->target, amx_vec3_mul(spec->follow_axes, moved));
+            rig->ik[i]->target = amx_vec3_add(spec->target, amx_vec3_mul(spec->follow_axes, moved));
         }
-        rig->ik[i].weight = amx_ik_playlist_weight(&rig->ik_fades, i, t);
-        amx_result r = amx_ik_two_bone_run(&rig->ik[i]);
-        if (r != AMX_OK)
-            return r;
+        rig->ik[i]->weight = amx_ik_playlist_weight(&rig->ik_fades, i, t);
     }
-    if (rig->ik_count > 0)
-        cli_rig_compute(rig);
-    return AMX_OK;
+    return amx_character_solve(rig->character, NULL);
 }
 
 amx_result cli_rig_eval(cli_rig *rig, double t)
 {
-    amx_result r = cli_rig_mix(rig, t);
-    if (r == AMX_OK)
-        cli_rig_compute(rig);
+    if (!rig->character)
+        return cli_rig_mix(rig, t);
+    amx_result r = amx_character_mix(rig->character, t, NULL); /* setup, masks, eval, matrices */
     return r == AMX_OK ? run_ik(rig, t) : r;
 }
 

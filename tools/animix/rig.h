@@ -1,6 +1,7 @@
 /* rig.h - the runtime objects behind every command: a mixer driven by a
  * play list, with either one value per channel of the animation set (sample,
- * mix, plot) or a skeleton instance (render, bench, demo).
+ * mix, plot) or, for a skeleton, the library's character (character.h: mixer,
+ * play list, skeleton instance and IK in one object; render, bench, demo).
  *
  * Each frame, cli_rig_eval sets the mixer up from the play list at a global
  * time (slot i plays begin_i + (t - origin_i), wrapped; synchronised slots
@@ -77,13 +78,15 @@ typedef struct cli_slot_mask {
 
 typedef struct cli_rig {
     const amx_animation_set *set;
-    amx_mixer *mixer;
-    amx_playlist playlist;
+    amx_character *character;  /* with a skeleton, else NULL */
+    amx_mixer *mixer;          /* the character's, or the rig's own */
+    amx_playlist *playlist;    /* the character's, or own_playlist */
+    amx_playlist own_playlist;
     amx_value *values;        /* [channel count] without a skeleton, else NULL */
     amx_track **owned_tracks; /* default tracks made here, [channel count] (entries may be NULL) */
-    amx_skeleton_instance *instance; /* with a skeleton, else NULL */
-    cli_slot_mask masks[AMX_MIXER_SLOT_COUNT];
-    amx_ik_two_bone_job ik[CLI_MAX_IK]; /* resolved cli_mix.ik, run by cli_rig_eval */
+    amx_skeleton_instance *instance; /* the character's, else NULL */
+    cli_slot_mask masks[AMX_MIXER_SLOT_COUNT]; /* rigs without a skeleton (a character keeps its own) */
+    amx_ik_two_bone_job *ik[CLI_MAX_IK]; /* resolved cli_mix.ik: the character's jobs, run by cli_rig_eval */
     cli_ik ik_specs[CLI_MAX_IK];
     uint32_t ik_count;
     amx_playlist ik_fades;              /* slot i: the weight curve of ik[i] */
