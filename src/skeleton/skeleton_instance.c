@@ -78,6 +78,7 @@ static amx_skeleton_instance *carve_instance(unsigned char *block, const instanc
     inst->name_buffer = (char *)(block + l->name_buffer);
     inst->name_capacity = l->name_capacity;
     inst->root_world = amx_mat34_identity();
+    inst->root_identity = true;
     return inst;
 }
 
@@ -425,7 +426,7 @@ static void finish_bone(amx_skeleton_instance *inst, uint32_t i, bool root_chang
     if (has_state(inst, i, AMX__BONE_TOUCHED) && !(inst->skip & AMX_SKELETON_SKIP_LOCAL))
         amx__pose_local_matrix(&inst->pose, inst->pivots[i], i, &inst->local[i]);
     if ((model_changed || root_changed) && !(inst->skip & AMX_SKELETON_SKIP_WORLD))
-        inst->world[i] = amx_mat34_mul(&inst->root_world, &inst->model[i]);
+        inst->world[i] = inst->root_identity ? inst->model[i] : amx_mat34_mul(&inst->root_world, &inst->model[i]);
     bool skin_changed = update_skin(inst, i, model_changed);
     set_state(inst, i, AMX__BONE_OUTPUT_CHANGED, model_changed || root_changed || skin_changed);
 }
@@ -460,6 +461,10 @@ void amx_skeleton_instance_compute(amx_skeleton_instance *inst, const amx_mat34 
     amx_mat34 root = root_world ? *root_world : amx_mat34_identity();
     bool root_changed = memcmp(&root, &inst->root_world, sizeof root) != 0;
     inst->root_world = root;
+    if (root_changed || !root_world) { /* I M = M exactly for finite M: the world matrices are copies */
+        amx_mat34 identity = amx_mat34_identity();
+        inst->root_identity = memcmp(&root, &identity, sizeof root) == 0;
+    }
     uint32_t disabled = 0;
     uint32_t changed = mark_changed(inst, amx_animatable_any_touched(&inst->animatable), &disabled);
     rebuild_models(inst, changed, disabled);

@@ -127,6 +127,7 @@ struct amx_skeleton_instance {
     uint32_t custom_pivots;      /* bones whose pivot differs from the rest pivot */
     amx_mat34 *local, *model, *world, *skin; /* [bone_count] each */
     amx_mat34 root_world;        /* of the last compute */
+    bool root_identity;          /* root_world is the identity: world = model */
     int32_t *channels;           /* [bone_count * AMX_TRANSFORM_VALUE_COUNT], -1 = none */
     uint8_t *state;              /* [bone_count] AMX__BONE_* bits */
     char *name_buffer;           /* prefix + bone name + "." while registering */

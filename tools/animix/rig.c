@@ -100,6 +100,7 @@ static amx_result create_rig(const amx_animation_set *set, const amx_asset *asse
         amx_character_desc cd = {0};
         cd.set = set;
         cd.skeleton = skeleton;
+        cd.skip = AMX_SKELETON_SKIP_LOCAL | AMX_SKELETON_SKIP_WORLD | AMX_SKELETON_SKIP_SKIN; /* the tool draws model matrices */
         r = amx_character_create(&cd, NULL, &rig->character, NULL);
         if (r == AMX_OK) {
             rig->mixer = amx_character_mixer(rig->character);
