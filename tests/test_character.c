@@ -352,6 +352,159 @@ TEST(creation_faults)
     scene_free(&s);
 }
 
+/* ---- compressed clips in a mixer slot and in a pose character ---- */
+
+static bool same_pose(const amx_pose *a, const amx_pose *b)
+{
+    size_t n = a->bone_count;
+    return memcmp(a->translations, b->translations, n * sizeof *a->translations) == 0 &&
+           memcmp(a->rotations, b->rotations, n * sizeof *a->rotations) == 0 &&
+           memcmp(a->scales, b->scales, n * sizeof *a->scales) == 0;
+}
+
+/* The rotations of the animated bones (the legs: the only channels the
+ * clips animate, so the only ones the mixer writes) agree bit for bit. */
+static bool same_leg_rotations(const amx_pose *a, const amx_pose *b)
+{
+    static const int legs[4] = {LUP, LLEG, RUP, RLEG};
+    for (int k = 0; k < 4; k++)
+        if (memcmp(&a->rotations[legs[k]], &b->rotations[legs[k]], sizeof(amx_quat)) != 0)
+            return false;
+    return true;
+}
+
+/* The instance's bone values as a pose (read through amx_skeleton_instance_bone). */
+static void instance_pose(amx_skeleton_instance *inst, amx_pose *out)
+{
+    for (uint32_t b = 0; b < out->bone_count; b++) {
+        const amx_value *v = amx_skeleton_instance_bone(inst, b)->values;
+        out->translations[b] = v[AMX_TRANSFORM_POS].as.v3;
+        out->rotations[b] = v[AMX_TRANSFORM_ROTQUAT].as.q;
+        out->scales[b] = v[AMX_TRANSFORM_SCALE].as.v3;
+    }
+}
+
+/* A lone compressed slot plays exactly amx_compressed_clip_sample's pose; with
+ * a second (track) slot, exactly amx_pose_blend of the two samples; an additive
+ * slot and NULL go back to the tracks. */
+TEST(compressed_clips_in_a_mixer_slot)
+{
+    scene s;
+    scene_init(&s, NULL);
+    const amx_animation *walk = amx_animation_set_animation(s.set, s.walk);
+    amx_compressed_clip *cwalk = NULL;
+    amx_error err;
+    CHECK_RESULT(amx_compressed_clip_create(s.skeleton, walk, NULL, NULL, NULL, &cwalk, NULL, &err), AMX_OK);
+    amx_mixer_desc md = {s.set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0u};
+    amx_mixer *mixer = NULL;
+    amx_skeleton_instance *inst = NULL;
+    CHECK_RESULT(amx_mixer_create(&md, NULL, &mixer), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_create(s.skeleton, NULL, NULL, &inst), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_register(inst, mixer, NULL), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_animation(mixer, 0, s.walk), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_compressed_clip(mixer, s.walk, cwalk), AMX_OK); /* after the slot: its context now */
+    CHECK_RESULT(amx_mixer_set_compressed_clip(mixer, 2, cwalk), AMX_ERR_INDEX_RANGE);
+    amx_pose *want = NULL, *got = NULL, *run_pose = NULL, *blend = NULL, *rest = NULL;
+    CHECK_RESULT(amx_pose_create(BONES, s.skeleton, NULL, &want), AMX_OK);
+    CHECK_RESULT(amx_pose_create(BONES, s.skeleton, NULL, &got), AMX_OK);
+    CHECK_RESULT(amx_pose_create(BONES, s.skeleton, NULL, &run_pose), AMX_OK);
+    CHECK_RESULT(amx_pose_create(BONES, s.skeleton, NULL, &blend), AMX_OK);
+    CHECK_RESULT(amx_pose_create(BONES, s.skeleton, NULL, &rest), AMX_OK);
+    amx_pose_clip *run_clip = NULL;
+    CHECK_RESULT(amx_pose_clip_create(s.skeleton, amx_animation_set_animation(s.set, s.run), NULL, NULL, &run_clip,
+                                      NULL),
+                 AMX_OK);
+    uint32_t lone = 0, blended = 0;
+    for (int k = 0; k < 50; k++) {
+        float t = (float)k * 0.0213f;
+        CHECK_RESULT(amx_mixer_set_slot_time(mixer, 0, t), AMX_OK);
+        amx_mixer_eval(mixer, AMX_EVAL_ALL);
+        amx_compressed_clip_sample(cwalk, t, NULL, want);
+        instance_pose(inst, got);
+        lone += same_pose(got, want);
+    }
+    CHECK_EQ_INT(lone, 50);
+    CHECK_RESULT(amx_mixer_set_slot_animation(mixer, 1, s.run), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_weight(mixer, 0, 0.6f), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_weight(mixer, 1, 0.4f), AMX_OK);
+    for (int k = 0; k < 50; k++) {
+        float t = (float)k * 0.0137f;
+        CHECK_RESULT(amx_mixer_set_slot_time(mixer, 0, t), AMX_OK);
+        CHECK_RESULT(amx_mixer_set_slot_time(mixer, 1, t * 0.7f), AMX_OK);
+        amx_mixer_eval(mixer, AMX_EVAL_ALL);
+        amx_compressed_clip_sample(cwalk, t, NULL, want);
+        amx_pose_sample(run_clip, t * 0.7f, NULL, run_pose);
+        amx_pose_layer layers[2] = {{want, 0.6f, NULL}, {run_pose, 0.4f, NULL}};
+        amx_pose_blend(layers, 2, rest, blend);
+        instance_pose(inst, got);
+        blended += same_leg_rotations(got, blend);
+    }
+    CHECK_EQ_INT(blended, 50);
+    /* Back to the tracks: a lone walk equals its pose clip's sample. */
+    CHECK_RESULT(amx_mixer_set_compressed_clip(mixer, s.walk, NULL), AMX_OK);
+    CHECK_RESULT(amx_mixer_empty_slot(mixer, 1), AMX_OK);
+    amx_pose_clip *walk_clip = NULL;
+    CHECK_RESULT(amx_pose_clip_create(s.skeleton, walk, NULL, NULL, &walk_clip, NULL), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_time(mixer, 0, 0.3f), AMX_OK);
+    amx_mixer_eval(mixer, AMX_EVAL_ALL);
+    amx_pose_sample(walk_clip, 0.3f, NULL, want);
+    instance_pose(inst, got);
+    CHECK(same_pose(got, want));
+    amx_pose_clip_free(walk_clip);
+    amx_pose_clip_free(run_clip);
+    amx_pose_free(want), amx_pose_free(got), amx_pose_free(run_pose), amx_pose_free(blend), amx_pose_free(rest);
+    amx_skeleton_instance_free(inst);
+    amx_mixer_free(mixer);
+    CHECK_RESULT(amx_mixer_set_compressed_clip(NULL, 0, cwalk), AMX_ERR_INVALID_ARGUMENT);
+    amx_compressed_clip_free(cwalk);
+    scene_free(&s);
+}
+
+TEST(compressed_clips_in_a_pose_character)
+{
+    scene s;
+    scene_init(&s, NULL);
+    const amx_animation *walk = amx_animation_set_animation(s.set, s.walk);
+    amx_compressed_clip *cwalk = NULL;
+    amx_compressed_context *ctx = NULL;
+    CHECK_RESULT(amx_compressed_clip_create(s.skeleton, walk, NULL, NULL, NULL, &cwalk, NULL, NULL), AMX_OK);
+    CHECK_RESULT(amx_compressed_context_create(cwalk, NULL, &ctx), AMX_OK);
+    amx_pose_clip *clip = NULL;
+    CHECK_RESULT(amx_pose_clip_create(s.skeleton, walk, NULL, NULL, &clip, NULL), AMX_OK);
+    const amx_pose_clip *clips[1] = {clip};
+    amx_pose_character_desc d = {s.skeleton, 1, clips};
+    amx_pose_character *c = NULL;
+    amx_pose_workspace *w = NULL;
+    CHECK_RESULT(amx_pose_character_create(&d, NULL, &c), AMX_OK);
+    CHECK_RESULT(amx_pose_workspace_create(BONES, NULL, &w), AMX_OK);
+    CHECK_RESULT(amx_pose_character_set_layer_compressed(c, 1, cwalk, ctx), AMX_ERR_INVALID_ARGUMENT);
+    CHECK_RESULT(amx_pose_character_set_layer_compressed(c, 0, cwalk, ctx), AMX_OK);
+    amx_pose *sample = NULL, *rest = NULL, *want = NULL;
+    CHECK_RESULT(amx_pose_create(BONES, s.skeleton, NULL, &sample), AMX_OK);
+    CHECK_RESULT(amx_pose_create(BONES, s.skeleton, NULL, &rest), AMX_OK);
+    CHECK_RESULT(amx_pose_create(BONES, s.skeleton, NULL, &want), AMX_OK);
+    uint32_t same = 0;
+    for (int k = 0; k < 40; k++) {
+        float t = (float)k * 0.025f;
+        CHECK_RESULT(amx_pose_character_set_layer(c, 0, t, 1.0f, NULL), AMX_OK);
+        amx_pose_character_evaluate(c, w);
+        amx_compressed_clip_sample(cwalk, t, NULL, sample); /* the character blends its one layer */
+        amx_pose_layer layer = {sample, 1.0f, NULL};
+        amx_pose_blend(&layer, 1, rest, want);
+        same += same_pose(amx_pose_workspace_pose(w), want);
+    }
+    amx_pose_free(sample), amx_pose_free(rest);
+    CHECK_EQ_INT(same, 40);
+    amx_pose_free(want);
+    amx_pose_workspace_free(w);
+    amx_pose_character_free(c);
+    amx_pose_clip_free(clip);
+    amx_compressed_context_free(ctx);
+    amx_compressed_clip_free(cwalk);
+    scene_free(&s);
+}
+
 TEST_MAIN(TEST_ENTRY(create_errors), TEST_ENTRY(equals_its_parts), TEST_ENTRY(ik_puts_the_foot_on_the_target),
           TEST_ENTRY(crowd_ranges_are_bit_identical), TEST_ENTRY(frames_do_not_allocate),
-          TEST_ENTRY(creation_faults))
+          TEST_ENTRY(creation_faults), TEST_ENTRY(compressed_clips_in_a_mixer_slot),
+          TEST_ENTRY(compressed_clips_in_a_pose_character))

@@ -221,6 +221,20 @@ amx_result amx_mixer_reset_template(amx_mixer *mixer, uint32_t slot);
  * amx_mixer_set_channel_weight makes the next apply or reset rewrite the weights. */
 int32_t amx_mixer_slot_template(const amx_mixer *mixer, uint32_t slot, bool *invert);
 
+/* Compressed clips (compress.h) in slots: when animation `animation` plays
+ * in a normal slot, the bones of every registered skeleton instance whose
+ * skeleton has the clip's bone count (the clip's skeleton, or one with the
+ * same bones in the same order) are sampled from `clip` instead of the
+ * animation's tracks (within the clip's stated error of them); the
+ * animation's other channels still play from its tracks, and an additive slot
+ * plays its tracks. clip NULL: the tracks again. The clip is borrowed (it
+ * must outlive its use here). Allocates the mixer's table of clips on the
+ * first call and one sampling context per slot the first time the clip plays
+ * in it (AMX_ERR_OUT_OF_MEMORY leaves the mixer as it was).
+ * AMX_ERR_NO_ANIMATION_SET, AMX_ERR_INDEX_RANGE (animation outside the set). */
+typedef struct amx_compressed_clip amx_compressed_clip;
+amx_result amx_mixer_set_compressed_clip(amx_mixer *mixer, uint32_t animation, const amx_compressed_clip *clip);
+
 /* Which channel lists amx_mixer_eval evaluates. */
 #define AMX_EVAL_GLOBAL 1u
 #define AMX_EVAL_DETAIL 2u

@@ -148,6 +148,19 @@ amx_result amx_pose_character_set_layer(amx_pose_character *character, uint32_t 
 amx_result amx_pose_character_apply_states(amx_pose_character *character, const amx_playlist_slot_state *states,
                                            size_t count);
 
+/* Makes normal layer `layer` sample a compressed clip (compress.h) instead
+ * of its amx_pose_clip (clip NULL: the pose clip again), with the caller's
+ * context of that clip (NULL: a search at every sample; results are the same).
+ * Both are borrowed; the context belongs to this character's thread. An
+ * additive layer ignores it (deltas play from the pose clip). On a character
+ * driven by a play list, amx_pose_character_apply_states forgets it when the
+ * layer's clip changes. AMX_ERR_INVALID_ARGUMENT (NULL character, layer out of range, a clip of
+ * another bone count). Never allocates. */
+typedef struct amx_compressed_clip amx_compressed_clip;
+typedef struct amx_compressed_context amx_compressed_context;
+amx_result amx_pose_character_set_layer_compressed(amx_pose_character *character, uint32_t layer,
+                                                  const amx_compressed_clip *clip, amx_compressed_context *context);
+
 /* One frame: amx_pose_sample of every active normal layer (with its cursors)
  * into the workspace, amx_pose_blend of them over the skeleton's rest pose,
  * amx_pose_sample_additive + amx_pose_add of every active additive layer,

@@ -61,6 +61,7 @@ void amx_mixer_free(amx_mixer *mixer)
         return;
     amx_allocator alloc = mixer->allocator;
     amx__mixer_unbind_all(mixer);
+    amx__mixer_forget_compressed(mixer);
     amx__free(&alloc, mixer->channels, mixer->block_size);
     amx__free(&alloc, mixer, sizeof *mixer);
 }
@@ -90,6 +91,7 @@ amx_result amx_mixer_set_animation_set(amx_mixer *mixer, const amx_animation_set
             return AMX_ERR_OUT_OF_MEMORY;
     }
     amx__mixer_unbind_all(mixer);
+    amx__mixer_forget_compressed(mixer);
     amx__free(&mixer->allocator, mixer->channels, mixer->block_size);
     mixer->set = set;
     mixer->channel_count = count;

@@ -41,6 +41,7 @@ enum {
 typedef struct amx__mixer_bones amx__mixer_bones;
 typedef struct amx_skeleton amx_skeleton; /* skeleton.h */
 typedef struct amx_pose amx_pose;         /* pose.h */
+typedef struct amx_compressed_clip amx_compressed_clip; /* compress.h */
 
 typedef struct amx__mixer_channel {
     const amx_track *tracks[AMX_MIXER_SLOT_COUNT]; /* per slot; NULL: contributes rest */
@@ -77,6 +78,7 @@ struct amx_mixer {
     bool slot_additive[AMX_MIXER_SLOT_COUNT];    /* applied after the normal blend (additive.h) */
     uint32_t slot_weights_version[AMX_MIXER_SLOT_COUNT]; /* bumped when a channel weight of the slot changes */
     amx__mixer_bones *bones;                     /* skeleton bindings (mixer_pose.c), a list */
+    const amx_compressed_clip **compressed;      /* [the set's animation count] or NULL (mixer_pose.c) */
     bool lists_dirty;                            /* slot animations or channels changed */
     bool to_eval_dirty;                          /* enable flags changed */
     bool has_detail_frame;
@@ -124,6 +126,8 @@ amx_result amx__mixer_bind_bones(amx_mixer *mixer, const void *owner, const amx_
 amx_result amx__mixer_bones_prepare_slot(amx_mixer *mixer, uint32_t slot, uint32_t animation);
 /* Frees every binding (the set changed, the channels were reset, the mixer is freed). */
 void amx__mixer_unbind_all(amx_mixer *mixer);
+/* Frees the compressed-clip table (the set changed, the mixer is freed). */
+void amx__mixer_forget_compressed(amx_mixer *mixer);
 /* Rebuilds each binding's list of channels to evaluate (after refresh_eval_lists). */
 void amx__mixer_bones_refresh(amx_mixer *mixer);
 /* Active slots of one kind (animation set, weight > 0), in index order. */

@@ -21,6 +21,7 @@
  * mixer.h). Nothing here allocates but binding and preparing slots. */
 #include <string.h>
 
+#include "animix/compress.h"
 #include "mixer/mixer_internal.h"
 #include "pose/pose_internal.h"
 #include "skeleton/skeleton_internal.h"
@@ -58,6 +59,8 @@ struct amx__mixer_bones {
     amx_pose *slot_pose[AMX_MIXER_SLOT_COUNT];
     amx_pose *out, *rest;
     amx_track_cursor *cursors[AMX_MIXER_SLOT_COUNT];
+    amx_compressed_context *contexts[AMX_MIXER_SLOT_COUNT]; /* a compressed clip's, per slot */
+    const amx_compressed_clip *context_clip[AMX_MIXER_SLOT_COUNT]; /* the clip contexts[s] belongs to */
     uint32_t cursor_capacity[AMX_MIXER_SLOT_COUNT];
     int32_t cursor_animation[AMX_MIXER_SLOT_COUNT]; /* animation the cursors follow, -1 none */
     float *bone_weights;               /* [(AMX_MIXER_SLOT_COUNT + 1) * bone_count]: per slot, then fill */
@@ -81,6 +84,7 @@ static void free_binding(const amx_allocator *a, amx__mixer_bones *b)
     for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
         amx_pose_free(b->slot_pose[s]);
         amx__free(a, b->cursors[s], (size_t)b->cursor_capacity[s] * sizeof(amx_track_cursor));
+        amx_compressed_context_free(b->contexts[s]);
     }
     amx_pose_free(b->out);
     amx_pose_free(b->rest);
@@ -247,15 +251,80 @@ static amx_result ensure_cursors(const amx_allocator *a, amx__mixer_bones *b, ui
     return AMX_OK;
 }
 
+/* The compressed clip b plays for animation (NULL: its tracks). */
+static const amx_compressed_clip *compressed_of(const amx_mixer *mixer, const amx__mixer_bones *b,
+                                                uint32_t animation)
+{
+    const amx_compressed_clip *c = mixer->compressed && animation < b->animation_count ? mixer->compressed[animation]
+                                                                                      : NULL;
+    return c && amx_compressed_clip_bone_count(c) == b->bone_count ? c : NULL;
+}
+
+/* Slot s's sampling context belongs to clip (made when the slot first plays it). */
+static amx_result ensure_context(const amx_allocator *a, amx__mixer_bones *b, uint32_t s, const amx_compressed_clip *clip)
+{
+    if (!clip || b->context_clip[s] == clip)
+        return AMX_OK;
+    amx_compressed_context *ctx = NULL;
+    amx_result r = amx_compressed_context_create(clip, a, &ctx);
+    if (r != AMX_OK)
+        return r;
+    amx_compressed_context_free(b->contexts[s]);
+    b->contexts[s] = ctx;
+    b->context_clip[s] = clip;
+    return AMX_OK;
+}
+
 amx_result amx__mixer_bones_prepare_slot(amx_mixer *mixer, uint32_t slot, uint32_t animation)
 {
     for (amx__mixer_bones *b = mixer->bones; b; b = b->next) {
         amx_result r = ensure_clip(mixer, b, animation);
         if (r == AMX_OK && b->clip_state[animation] == CLIP_READY)
             r = ensure_cursors(&mixer->allocator, b, slot, amx_pose_clip_cursor_count(b->clips[animation]));
+        if (r == AMX_OK)
+            r = ensure_context(&mixer->allocator, b, slot, compressed_of(mixer, b, animation));
         if (r != AMX_OK)
             return r;
     }
+    return AMX_OK;
+}
+
+void amx__mixer_forget_compressed(amx_mixer *mixer)
+{
+    if (mixer->compressed)
+        amx__free(&mixer->allocator, mixer->compressed,
+                  amx_animation_set_animation_count(mixer->set) * sizeof *mixer->compressed);
+    mixer->compressed = NULL;
+}
+
+amx_result amx_mixer_set_compressed_clip(amx_mixer *mixer, uint32_t animation, const amx_compressed_clip *clip)
+{
+    if (!mixer)
+        return AMX_ERR_INVALID_ARGUMENT;
+    if (!mixer->set)
+        return AMX_ERR_NO_ANIMATION_SET;
+    uint32_t count = amx_animation_set_animation_count(mixer->set);
+    if (animation >= count)
+        return AMX_ERR_INDEX_RANGE;
+    if (!mixer->compressed && !clip)
+        return AMX_OK;
+    if (!mixer->compressed) {
+        mixer->compressed = (const amx_compressed_clip **)amx__calloc(&mixer->allocator, count * sizeof *mixer->compressed,
+                                                                      _Alignof(amx_compressed_clip *));
+        if (!mixer->compressed)
+            return AMX_ERR_OUT_OF_MEMORY;
+    }
+    /* The contexts of the slots playing it now, before the change is visible. */
+    for (amx__mixer_bones *b = mixer->bones; b; b = b->next)
+        for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+            const amx_compressed_clip *c = clip && amx_compressed_clip_bone_count(clip) == b->bone_count ? clip : NULL;
+            amx_result r = mixer->slot_animation[s] == (int32_t)animation
+                               ? ensure_context(&mixer->allocator, b, s, c)
+                               : AMX_OK;
+            if (r != AMX_OK)
+                return r;
+        }
+    mixer->compressed[animation] = clip;
     return AMX_OK;
 }
 
@@ -505,9 +574,12 @@ static const amx_pose *blend_chained(const amx__mixer_bones *b, const amx__slot_
 static void sample_slots(const amx_mixer *mixer, amx__mixer_bones *b, const amx__slot_list *list, bool additive)
 {
     for (uint32_t k = 0; k < list->count; k++) {
-        uint32_t s = list->slot[k];
-        const amx_pose_clip *clip = b->clips[mixer->slot_animation[s]];
-        if (additive)
+        uint32_t s = list->slot[k], anim = (uint32_t)mixer->slot_animation[s];
+        const amx_pose_clip *clip = b->clips[anim];
+        const amx_compressed_clip *compressed = additive ? NULL : compressed_of(mixer, b, anim);
+        if (compressed && b->context_clip[s] == compressed)
+            amx_compressed_clip_sample(compressed, list->time[k], b->contexts[s], b->slot_pose[s]);
+        else if (additive)
             amx_pose_sample_additive(clip, list->time[k], b->cursors[s], b->slot_pose[s]);
         else
             amx_pose_sample(clip, list->time[k], b->cursors[s], b->slot_pose[s]);

@@ -11,6 +11,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "animix/compress.h"
 #include "pose/pose_internal.h"
 #include "animix/pose_character.h"
 
@@ -24,6 +25,8 @@ struct amx_pose_character {
     float weights[MAX_LAYERS];
     const float *bone_weights[MAX_LAYERS];
     const amx_pose_clip *clips[MAX_LAYERS]; /* driven: NULL plays the rest pose */
+    const amx_compressed_clip *compressed[MAX_LAYERS]; /* when set: sampled instead of clips[i] */
+    amx_compressed_context *contexts[MAX_LAYERS];      /* the caller's, of compressed[i] (may be NULL) */
     amx_track_cursor *cursors[MAX_LAYERS];
     bool additive[MAX_LAYERS];
     amx_mat34 *model;
@@ -345,7 +348,10 @@ amx_result amx_pose_character_apply_states(amx_pose_character *character, const 
     for (uint32_t i = 0; i < (uint32_t)count; i++) {
         const amx_playlist_slot_state *st = &states[i];
         bool playing = st->animation >= 0;
-        character->clips[i] = playing ? character->table[st->animation] : NULL;
+        const amx_pose_clip *clip = playing ? character->table[st->animation] : NULL;
+        if (clip != character->clips[i]) /* a compressed clip set for the layer belonged to the old one */
+            character->compressed[i] = NULL, character->contexts[i] = NULL;
+        character->clips[i] = clip;
         character->times[i] = playing ? st->time : 0.0f;
         character->weights[i] = playing ? st->weight : 0.0f;
         character->additive[i] = st->additive;
@@ -377,7 +383,10 @@ static uint32_t sample_layers(amx_pose_character *c, amx_pose_workspace *w, amx_
         if (!(c->weights[i] > 0.0f) || c->additive[i])
             continue;
         const amx_pose *pose = &w->rest;
-        if (c->clips[i]) {
+        if (c->compressed[i]) {
+            amx_compressed_clip_sample(c->compressed[i], c->times[i], c->contexts[i], &w->layers[count]);
+            pose = &w->layers[count];
+        } else if (c->clips[i]) {
             amx_pose_sample(c->clips[i], c->times[i], c->cursors[i], &w->layers[count]);
             pose = &w->layers[count];
         }
@@ -387,6 +396,17 @@ static uint32_t sample_layers(amx_pose_character *c, amx_pose_workspace *w, amx_
         count++;
     }
     return count;
+}
+
+amx_result amx_pose_character_set_layer_compressed(amx_pose_character *character, uint32_t layer,
+                                                  const amx_compressed_clip *clip, amx_compressed_context *context)
+{
+    if (!character || layer >= character->layer_count ||
+        (clip && amx_compressed_clip_bone_count(clip) != character->bone_count))
+        return AMX_ERR_INVALID_ARGUMENT;
+    character->compressed[layer] = clip;
+    character->contexts[layer] = clip ? context : NULL;
+    return AMX_OK;
 }
 
 /* Every active additive layer with a clip, in layer order, on top of w->out. */
