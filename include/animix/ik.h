@@ -60,12 +60,18 @@
 
 #include "math.h"
 #include "playlist.h"
+#include "pose.h"
 #include "result.h"
 #include "skeleton.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* Pose-form flags. KEEP_MODEL: write the pose rotations only and leave model
+ * as it is (stale below the solved bones): for several jobs on disjoint
+ * chains followed by one amx_pose_to_model, or a caller that recomputes. */
+#define AMX_IK_POSE_KEEP_MODEL 1u
 
 /* ---- two-bone IK ------------------------------------------------------------
  * Joints A (start), B (mid), C (end), target T, lengths l1 = |B - A|,
@@ -124,6 +130,35 @@ amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job);
  * Bones not computed at the current LOD distance: nothing written, reached false. */
 amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job);
 
+/* The pose form (see "The pose form" above): the same solve on a pose and its
+ * model matrices. */
+typedef struct amx_ik_two_bone_pose_job {
+    const amx_skeleton *skeleton; /* parents, rest pivots, scale inheritance */
+    amx_pose *pose;               /* [in/out] local pose (the skeleton's bone count) */
+    amx_mat34 *model;             /* [in/out] pose's model matrices, [bone count]; sub-tree recomputed */
+    uint32_t start_bone, mid_bone, end_bone; /* as amx_ik_two_bone_job */
+    amx_vec3 target;
+    amx_vec3 pole;
+    amx_vec3 mid_axis;
+    float twist;
+    float softness;
+    float weight;
+    uint32_t flags;               /* AMX_IK_POSE_*; default 0 */
+    bool reached;                 /* [out] */
+} amx_ik_two_bone_pose_job;
+
+/* Errors, in this order: AMX_ERR_INVALID_ARGUMENT (NULL job, skeleton, pose,
+ * pose rotations or model; a pose of another bone count; unknown flags),
+ * AMX_ERR_INDEX_RANGE, AMX_ERR_PARENT_ORDER (as amx_ik_two_bone_validate),
+ * AMX_ERR_NON_FINITE (target, pole, mid_axis, twist, softness, weight, the
+ * start and mid bones' pose rotations, or a number of the model matrices of
+ * the three bones and of the start and mid bones' parents),
+ * AMX_ERR_VALUE_RANGE (softness outside [0, 1]), AMX_ERR_INVALID_WEIGHT. */
+amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job);
+/* Validates, then solves, writes the start and mid bones' pose rotations and
+ * recomputes the model matrices of start_bone's sub-tree. */
+amx_result amx_ik_two_bone_pose_run(amx_ik_two_bone_pose_job *job);
+
 /* ---- aim / look-at ----------------------------------------------------------
  * One bone turns about its joint J so that the ray from its offset point along
  * its forward axis passes through the target, and its up axis turns toward the
@@ -163,6 +198,34 @@ amx_result amx_ik_aim_validate(const amx_ik_aim_job *job);
 /* Validates, then solves and writes the bone's rotation (LOD-disabled bone:
  * nothing written, reached false). */
 amx_result amx_ik_aim_run(amx_ik_aim_job *job);
+
+/* The pose form. */
+typedef struct amx_ik_aim_pose_job {
+    const amx_skeleton *skeleton; /* parents, rest pivots, scale inheritance */
+    amx_pose *pose;               /* [in/out] local pose (the skeleton's bone count) */
+    amx_mat34 *model;             /* [in/out] pose's model matrices, [bone count]; sub-tree recomputed */
+    uint32_t bone;                /* as amx_ik_aim_job */
+    amx_vec3 target;
+    amx_vec3 forward;
+    amx_vec3 up;
+    amx_vec3 pole;
+    amx_vec3 offset;
+    float twist;
+    float weight;
+    uint32_t flags;               /* AMX_IK_POSE_*; default 0 */
+    bool reached;                 /* [out] */
+} amx_ik_aim_pose_job;
+
+/* Errors, in this order: AMX_ERR_INVALID_ARGUMENT (NULL job, skeleton, pose,
+ * pose rotations or model; a pose of another bone count; unknown flags),
+ * AMX_ERR_INDEX_RANGE (bad bone), AMX_ERR_NON_FINITE (target, forward, up,
+ * pole, offset, twist, weight, the bone's pose rotation, or a number of the
+ * model matrices of the bone and its parent), AMX_ERR_VALUE_RANGE (zero
+ * forward axis), AMX_ERR_INVALID_WEIGHT. */
+amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job);
+/* Validates, then solves, writes the bone's pose rotation and recomputes the
+ * model matrices of its sub-tree. */
+amx_result amx_ik_aim_pose_run(amx_ik_aim_pose_job *job);
 
 /* ---- N-bone chain (FABRIK + CCD) with joint limits --------------------------
  * bones[0 .. n-1] from the chain root to the tip, each strictly below the
@@ -240,6 +303,36 @@ amx_result amx_ik_chain_validate(const amx_ik_chain_job *job);
 /* Validates, then solves and writes the rotating joints' rotations
  * (any LOD-disabled chain bone: nothing written, reached false). */
 amx_result amx_ik_chain_run(amx_ik_chain_job *job);
+
+/* The pose form. */
+typedef struct amx_ik_chain_pose_job {
+    const amx_skeleton *skeleton;     /* parents, rest pivots and rotations, scale inheritance */
+    amx_pose *pose;                   /* [in/out] local pose (the skeleton's bone count) */
+    amx_mat34 *model;                 /* [in/out] pose's model matrices, [bone count]; sub-tree recomputed */
+    const uint32_t *bones;            /* as amx_ik_chain_job */
+    uint32_t bone_count;
+    const amx_ik_joint_limit *limits;
+    amx_vec3 target;
+    amx_vec3 effector_offset;
+    uint32_t iterations;
+    float tolerance;
+    float weight;
+    uint32_t flags;                   /* AMX_IK_POSE_*; default 0 */
+    bool reached;                     /* [out] */
+    float distance;                   /* [out] */
+    uint32_t iterations_used;         /* [out] */
+} amx_ik_chain_pose_job;
+
+/* Errors, in this order: AMX_ERR_INVALID_ARGUMENT (NULL job, skeleton, pose,
+ * pose rotations, model or bones; a pose of another bone count; unknown flags;
+ * bone_count < 2), then as amx_ik_chain_validate from AMX_ERR_LIMIT on,
+ * without AMX_ERR_UNSUPPORTED; AMX_ERR_NON_FINITE also for the rotating
+ * joints' pose rotations and the numbers of the model matrices of the chain's
+ * bones and their parents. */
+amx_result amx_ik_chain_pose_validate(const amx_ik_chain_pose_job *job);
+/* Validates, then solves, writes the rotating joints' pose rotations and
+ * recomputes the model matrices of bones[0]'s sub-tree. */
+amx_result amx_ik_chain_pose_run(amx_ik_chain_pose_job *job);
 
 /* ---- fading -------------------------------------------------------------- */
 

@@ -1,30 +1,66 @@
 /* Aim / look-at IK for one bone (geometry in animix/ik.h): turn the offset
  * ray onto the target, then turn the up axis toward the pole about the
  * joint-to-target axis; the pole angle as a half-angle pair (no atan2 or
- * sin / cos unless there is a twist). */
+ * sin / cos unless there is a twist). One solver core, aim_solve, for the
+ * instance and the pose form. */
 #include <math.h>
 
 #include "ik/ik_internal.h"
+
+/* ---- validation ---- */
+
+#define JOB_NUMBERS_NAN(job)                                                                                     \
+    (amx__ik_nan_if_not_finite3((job)->target) + amx__ik_nan_if_not_finite3((job)->forward) +                  \
+     amx__ik_nan_if_not_finite3((job)->up) + amx__ik_nan_if_not_finite3((job)->pole) +                         \
+     amx__ik_nan_if_not_finite3((job)->offset) + amx__ik_nan_if_not_finite((job)->twist) +                     \
+     amx__ik_nan_if_not_finite((job)->weight))
+
+/* The numbers, given the NaN-if-not-finite sum of the job's numbers and of
+ * the pose data it reads (0 in the instance form). */
+static amx_result check_numbers(float nan, amx_vec3 forward, float weight)
+{
+    if (nan != 0.0f)
+        return AMX_ERR_NON_FINITE;
+    if (amx__ik_is_zero3(forward))
+        return AMX_ERR_VALUE_RANGE;
+    return amx__ik_check_weight(weight);
+}
 
 amx_result amx_ik_aim_validate(const amx_ik_aim_job *job)
 {
     if (!job || !job->instance)
         return AMX_ERR_INVALID_ARGUMENT;
-    amx_result r = amx__ik_check_index(job->instance, job->bone);
+    amx_result r = amx__ik_check_index(job->instance->skeleton, job->bone);
     if (r == AMX_OK)
         r = amx__ik_check_quat_mode(job->instance, job->bone);
+    return r == AMX_OK ? check_numbers(JOB_NUMBERS_NAN(job), job->forward, job->weight) : r;
+}
+
+amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job)
+{
+    if (!job)
+        return AMX_ERR_INVALID_ARGUMENT;
+    amx_result r = amx__ik_check_pose_form(job->skeleton, job->pose, job->model, job->flags);
+    if (r == AMX_OK)
+        r = amx__ik_check_index(job->skeleton, job->bone);
     if (r != AMX_OK)
         return r;
-    float nan = amx__ik_nan_if_not_finite3(job->target) + amx__ik_nan_if_not_finite3(job->forward) +
-                amx__ik_nan_if_not_finite3(job->up) + amx__ik_nan_if_not_finite3(job->pole) +
-                amx__ik_nan_if_not_finite3(job->offset) + amx__ik_nan_if_not_finite(job->twist) +
-                amx__ik_nan_if_not_finite(job->weight);
-    if (nan != 0.0f)
-        return AMX_ERR_NON_FINITE;
-    if (amx__ik_is_zero3(job->forward))
-        return AMX_ERR_VALUE_RANGE;
-    return amx__ik_check_weight(job->weight);
+    float nan = JOB_NUMBERS_NAN(job) + amx__ik_nan_if_not_finite_quat(job->pose->rotations[job->bone]) +
+                amx__ik_nan_if_not_finite_frame(job->skeleton, job->model, job->bone);
+    return check_numbers(nan, job->forward, job->weight);
 }
+
+/* ---- solver ---- */
+
+/* What a solve reads besides the rig: the fields shared by both jobs. */
+typedef struct params {
+    uint32_t bone;
+    amx_vec3 target, forward, up, pole, offset;
+    float twist;
+} params;
+
+#define JOB_PARAMS(job)                                                                                          \
+    {(job)->bone, (job)->target, (job)->forward, (job)->up, (job)->pole, (job)->offset, (job)->twist}
 
 /* D1: p = o_p + sqrt(max(|t|^2 - r^2, 0)) f onto t. *reached when |t| >= r. */
 static amx_quat ray_onto_target(amx_vec3 f, amx_vec3 o, amx_vec3 t, bool *reached)
@@ -34,6 +70,34 @@ static amx_quat ray_onto_target(amx_vec3 f, amx_vec3 o, amx_vec3 t, bool *reache
     *reached = t2 >= r2;
     amx_vec3 p = ik_add(o_p, ik_scale(f, sqrtf(ik_maxf(t2 - r2, 0.0f))));
     return amx__ik_rotation_between(p, t);
+}
+
+/* The solver core of both forms: the bone's animated and solved rotations
+ * into *out; false (nothing to write, not reached) for a target at the
+ * joint. */
+static bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved *out, bool *reached)
+{
+    amx__ik_basis_bone b;
+    amx__ik_basis_bone_read(rig, job->bone, &b);
+    amx_vec3 t = ik_sub(job->target, b.joint);
+    *reached = false;
+    if (amx__ik_is_zero3(t))
+        return false;
+    /* Q v = P (R v), Q = P R the bone's model-space rotation */
+    amx_vec3 f = ik_normalize(amx__ik_basis_apply(&b.frame, ik_rotate(b.local, job->forward)));
+    amx_quat aim = ray_onto_target(f, ik_transform_vector(&rig->model[job->bone], job->offset), t, reached);
+
+    amx_vec3 u = ik_normalize(t);
+    float hc = 1.0f, hs = 0.0f; /* (cos, sin) of half the up angle */
+    if (!amx__ik_is_zero3(job->up) && !amx__ik_is_zero3(job->pole)) {
+        amx_vec3 up = ik_rotate(aim, amx__ik_basis_apply(&b.frame, ik_rotate(b.local, job->up)));
+        (void)amx__ik_half_angle_about(up, job->pole, u, &hc, &hs);
+    }
+    amx__ik_half_angle_add(job->twist, &hc, &hs);
+    amx_quat turn = ik_qmul(amx__ik_half_angle_quat(u, hc, hs), aim);
+    out->local = b.local;
+    out->solved = amx__ik_basis_corrected(&b, turn);
+    return true;
 }
 
 amx_result amx_ik_aim_run(amx_ik_aim_job *job)
@@ -46,27 +110,30 @@ amx_result amx_ik_aim_run(amx_ik_aim_job *job)
         job->reached = false;
         return AMX_OK;
     }
-    amx__ik_basis_bone b;
-    amx__ik_basis_bone_read(inst, job->bone, &b);
-    amx_vec3 t = ik_sub(job->target, b.joint);
-    if (amx__ik_is_zero3(t)) {
-        job->reached = false;
-        return AMX_OK;
-    }
-    /* Q v = P (R v), Q = P R the bone's model-space rotation */
-    amx_vec3 f = ik_normalize(amx__ik_basis_apply(&b.frame, ik_rotate(b.local, job->forward)));
+    amx__ik_rig rig = amx__ik_instance_rig(inst);
+    params p = JOB_PARAMS(job);
+    amx__ik_solved out;
     bool reached;
-    amx_quat aim = ray_onto_target(f, ik_transform_vector(&inst->model[job->bone], job->offset), t, &reached);
+    if (aim_solve(&rig, &p, &out, &reached))
+        amx__ik_write(&inst->bones[job->bone], &out, job->weight);
+    job->reached = reached;
+    return AMX_OK;
+}
 
-    amx_vec3 u = ik_normalize(t);
-    float hc = 1.0f, hs = 0.0f; /* (cos, sin) of half the up angle */
-    if (!amx__ik_is_zero3(job->up) && !amx__ik_is_zero3(job->pole)) {
-        amx_vec3 up = ik_rotate(aim, amx__ik_basis_apply(&b.frame, ik_rotate(b.local, job->up)));
-        (void)amx__ik_half_angle_about(up, job->pole, u, &hc, &hs);
+amx_result amx_ik_aim_pose_run(amx_ik_aim_pose_job *job)
+{
+    amx_result r = amx_ik_aim_pose_validate(job);
+    if (r != AMX_OK)
+        return r;
+    amx__ik_rig rig = amx__ik_pose_rig(job->skeleton, job->pose, job->model);
+    params p = JOB_PARAMS(job);
+    amx__ik_solved out;
+    bool reached;
+    if (aim_solve(&rig, &p, &out, &reached) && job->weight > 0.0f) {
+        amx__ik_pose_write(job->pose, job->bone, &out, job->weight);
+        if (!(job->flags & AMX_IK_POSE_KEEP_MODEL))
+            amx__ik_pose_update_model(job->skeleton, job->pose, job->bone, job->model);
     }
-    amx__ik_half_angle_add(job->twist, &hc, &hs);
-    amx_quat turn = ik_qmul(amx__ik_half_angle_quat(u, hc, hs), aim);
-    amx__ik_write(b.transform, b.local, amx__ik_basis_corrected(&b, turn), job->weight);
     job->reached = reached;
     return AMX_OK;
 }

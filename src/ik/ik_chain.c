@@ -36,53 +36,92 @@ static int limit_rank(amx_result r)
 }
 
 /* The first error of the highest rank over every limit. */
-static amx_result check_limits(const amx_ik_chain_job *job)
+static amx_result check_limits(const amx_ik_joint_limit *limits, uint32_t count)
 {
     amx_result worst = AMX_OK;
-    for (uint32_t j = 0; job->limits && j + 1 < job->bone_count; j++) {
-        amx_result r = check_limit(&job->limits[j]);
+    for (uint32_t j = 0; limits && j + 1 < count; j++) {
+        amx_result r = check_limit(&limits[j]);
         if (r != AMX_OK && (worst == AMX_OK || limit_rank(r) < limit_rank(worst)))
             worst = r;
     }
     return worst;
 }
 
-static amx_result check_chain_bones(const amx_ik_chain_job *job)
+static amx_result check_chain_bones(const amx_skeleton *s, const uint32_t *bones, uint32_t count)
 {
-    amx_skeleton_instance *inst = job->instance;
-    for (uint32_t j = 0; j < job->bone_count; j++)
-        if (amx__ik_check_index(inst, job->bones[j]) != AMX_OK)
+    for (uint32_t j = 0; j < count; j++)
+        if (amx__ik_check_index(s, bones[j]) != AMX_OK)
             return AMX_ERR_INDEX_RANGE;
-    for (uint32_t j = 1; j < job->bone_count; j++)
-        if (amx__ik_check_below(inst, job->bones[j], job->bones[j - 1]) != AMX_OK)
+    for (uint32_t j = 1; j < count; j++)
+        if (amx__ik_check_below(s, bones[j], bones[j - 1]) != AMX_OK)
             return AMX_ERR_PARENT_ORDER;
+    return AMX_OK;
+}
+
+static amx_result check_chain_quat_modes(const amx_ik_chain_job *job)
+{
     for (uint32_t j = 0; j + 1 < job->bone_count; j++)
-        if (amx__ik_check_quat_mode(inst, job->bones[j]) != AMX_OK)
+        if (amx__ik_check_quat_mode(job->instance, job->bones[j]) != AMX_OK)
             return AMX_ERR_UNSUPPORTED;
     return AMX_OK;
 }
 
-static amx_result check_chain_numbers(const amx_ik_chain_job *job, amx_result limits)
+/* The numbers; data_nan: the NaN-if-not-finite sum of the pose data the job
+ * reads (0 in the instance form). */
+static amx_result check_chain_numbers(amx_vec3 target, amx_vec3 effector_offset, float tolerance, float weight,
+                                      amx_result limits, float data_nan)
 {
-    if (!amx__ik_finite3(job->target) || !amx__ik_finite3(job->effector_offset) || !isfinite(job->tolerance) ||
-        !isfinite(job->weight) || limits == AMX_ERR_NON_FINITE)
+    if (!amx__ik_finite3(target) || !amx__ik_finite3(effector_offset) || !isfinite(tolerance) ||
+        !isfinite(weight) || limits == AMX_ERR_NON_FINITE || data_nan != 0.0f)
         return AMX_ERR_NON_FINITE;
-    if (job->tolerance < 0.0f || limits == AMX_ERR_VALUE_RANGE)
+    if (tolerance < 0.0f || limits == AMX_ERR_VALUE_RANGE)
         return AMX_ERR_VALUE_RANGE;
-    return amx__ik_check_weight(job->weight);
+    return amx__ik_check_weight(weight);
+}
+
+/* Count, then limit types: the checks before the bones. */
+static amx_result check_chain_shape(const amx_ik_joint_limit *limits, uint32_t count, amx_result *limit_result)
+{
+    if (count > AMX_IK_CHAIN_MAX_BONES) /* before reading limits[bone_count - 2] */
+        return AMX_ERR_LIMIT;
+    *limit_result = check_limits(limits, count);
+    return *limit_result == AMX_ERR_INVALID_ARGUMENT ? AMX_ERR_INVALID_ARGUMENT : AMX_OK;
 }
 
 amx_result amx_ik_chain_validate(const amx_ik_chain_job *job)
 {
     if (!job || !job->instance || !job->bones || job->bone_count < 2)
         return AMX_ERR_INVALID_ARGUMENT;
-    if (job->bone_count > AMX_IK_CHAIN_MAX_BONES) /* before reading limits[bone_count - 2] */
-        return AMX_ERR_LIMIT;
-    amx_result limits = check_limits(job);
-    if (limits == AMX_ERR_INVALID_ARGUMENT)
-        return limits;
-    amx_result r = check_chain_bones(job);
-    return r == AMX_OK ? check_chain_numbers(job, limits) : r;
+    amx_result limits = AMX_OK;
+    amx_result r = check_chain_shape(job->limits, job->bone_count, &limits);
+    if (r == AMX_OK)
+        r = check_chain_bones(job->instance->skeleton, job->bones, job->bone_count);
+    if (r == AMX_OK)
+        r = check_chain_quat_modes(job);
+    return r == AMX_OK ? check_chain_numbers(job->target, job->effector_offset, job->tolerance, job->weight, limits,
+                                             0.0f)
+                       : r;
+}
+
+amx_result amx_ik_chain_pose_validate(const amx_ik_chain_pose_job *job)
+{
+    if (!job || !job->bones || job->bone_count < 2)
+        return AMX_ERR_INVALID_ARGUMENT;
+    const amx_skeleton *s = job->skeleton;
+    amx_result r = amx__ik_check_pose_form(s, job->pose, job->model, job->flags), limits = AMX_OK;
+    if (r == AMX_OK)
+        r = check_chain_shape(job->limits, job->bone_count, &limits);
+    if (r == AMX_OK)
+        r = check_chain_bones(s, job->bones, job->bone_count);
+    if (r != AMX_OK)
+        return r;
+    float nan = 0.0f;
+    for (uint32_t j = 0; j < job->bone_count; j++) {
+        nan += amx__ik_nan_if_not_finite_frame(s, job->model, job->bones[j]);
+        if (j + 1 < job->bone_count)
+            nan += amx__ik_nan_if_not_finite_quat(job->pose->rotations[job->bones[j]]);
+    }
+    return check_chain_numbers(job->target, job->effector_offset, job->tolerance, job->weight, limits, nan);
 }
 
 /* ---- limits ---- */
@@ -109,6 +148,20 @@ static amx_quat limit_rotation(amx_quat local, amx_quat rest, const amx_ik_joint
 
 /* ---- chain state ---- */
 
+/* What a solve reads besides the rig: the fields shared by both jobs. */
+typedef struct params {
+    const uint32_t *bones;
+    uint32_t bone_count;
+    const amx_ik_joint_limit *limits;
+    amx_vec3 target, effector_offset;
+    uint32_t iterations;
+    float tolerance;
+} params;
+
+#define JOB_PARAMS(job)                                                                                          \
+    {(job)->bones, (job)->bone_count, (job)->limits, (job)->target, (job)->effector_offset, (job)->iterations,   \
+     (job)->tolerance}
+
 typedef struct chain_state {
     uint32_t count;                            /* bones in the chain */
     amx__ik_bone joints[AMX_IK_CHAIN_MAX_BONES]; /* [count - 1] rotating joints, as animated */
@@ -119,25 +172,20 @@ typedef struct chain_state {
     amx_vec3 effector;
 } chain_state;
 
-static void chain_read(const amx_ik_chain_job *job, chain_state *st)
+static void chain_read(const amx__ik_rig *rig, const params *job, chain_state *st)
 {
-    amx_skeleton_instance *inst = job->instance;
-    const amx_skeleton *s = amx_skeleton_instance_skeleton(inst);
     st->count = job->bone_count;
     for (uint32_t j = 0; j + 1 < st->count; j++) {
-        amx_bone_desc rest;
-        amx__ik_bone_read(inst, job->bones[j], &st->joints[j]);
-        amx_skeleton_bone(s, job->bones[j], &rest);
+        amx__ik_bone_read(rig, job->bones[j], &st->joints[j]);
         st->local[j] = st->joints[j].local;
         st->frame[j] = st->joints[j].frame;
-        st->rest[j] = rest.rot;
+        st->rest[j] = rig->bones[job->bones[j]].rot;
         st->pos[j] = st->joints[j].joint;
     }
     uint32_t tip = job->bones[st->count - 1];
-    const amx_transform *t = amx_skeleton_instance_bone(inst, tip);
-    amx_vec3 at = ik_add(t->values[AMX_TRANSFORM_PIVOT].as.v3, job->effector_offset);
-    st->pos[st->count - 1] = amx__ik_joint(inst, tip);
-    st->effector = ik_transform_point(&amx_skeleton_instance_model_matrices(inst)[tip], at);
+    amx_vec3 at = ik_add(amx__ik_rig_pivot(rig, tip), job->effector_offset);
+    st->pos[st->count - 1] = amx__ik_joint(rig, tip);
+    st->effector = ik_transform_point(&rig->model[tip], at);
 }
 
 /* Sets joint j's local rotation; the joints, frames and effector below it
@@ -155,7 +203,7 @@ static void chain_set_local(chain_state *st, uint32_t j, amx_quat local)
     st->effector = amx__ik_rotate_about(d, st->pos[j], st->effector);
 }
 
-static amx_quat limited(const amx_ik_chain_job *job, const chain_state *st, uint32_t j, amx_quat local)
+static amx_quat limited(const params *job, const chain_state *st, uint32_t j, amx_quat local)
 {
     if (!job->limits || job->limits[j].type == AMX_IK_LIMIT_NONE)
         return local;
@@ -165,7 +213,7 @@ static amx_quat limited(const amx_ik_chain_job *job, const chain_state *st, uint
 /* One CCD step at joint j: the rotation about J_j bringing E - J_j closest to
  * T - J_j - the shortest arc for a free or cone joint, the signed angle about
  * the hinge's model-space axis (Q h, Q = P R) for a hinge - then limited. */
-static void ccd_step(const amx_ik_chain_job *job, chain_state *st, uint32_t j)
+static void ccd_step(const params *job, chain_state *st, uint32_t j)
 {
     amx_vec3 to_effector = ik_sub(st->effector, st->pos[j]), to_target = ik_sub(job->target, st->pos[j]);
     amx_quat local;
@@ -184,20 +232,12 @@ static void ccd_step(const amx_ik_chain_job *job, chain_state *st, uint32_t j)
     chain_set_local(st, j, limited(job, st, j, local));
 }
 
-static float effector_distance(const amx_ik_chain_job *job, const chain_state *st)
+static float effector_distance(const params *job, const chain_state *st)
 {
     return ik_length(ik_sub(st->effector, job->target));
 }
 
-static bool chain_computed(const amx_ik_chain_job *job)
-{
-    for (uint32_t j = 0; j < job->bone_count; j++)
-        if (!amx_skeleton_instance_bone_computed(job->instance, job->bones[j]))
-            return false;
-    return true;
-}
-
-static bool chain_has_limits(const amx_ik_chain_job *job)
+static bool chain_has_limits(const params *job)
 {
     for (uint32_t j = 0; job->limits && j + 1 < job->bone_count; j++)
         if (job->limits[j].type != AMX_IK_LIMIT_NONE)
@@ -273,14 +313,14 @@ static void fabrik_apply(chain_state *st, const fabrik_points *f)
 
 /* ---- solvers ---- */
 
-static void ccd_sweep(const amx_ik_chain_job *job, chain_state *st)
+static void ccd_sweep(const params *job, chain_state *st)
 {
     for (uint32_t j = st->count - 1; j-- > 0;)
         ccd_step(job, st, j);
 }
 
 /* With limits: every joint clamped into its limit, then CCD sweeps. */
-static uint32_t ccd_solve(const amx_ik_chain_job *job, chain_state *st, uint32_t max_iterations, float tolerance)
+static uint32_t ccd_solve(const params *job, chain_state *st, uint32_t max_iterations, float tolerance)
 {
     uint32_t used = 0;
     for (uint32_t j = 0; j + 1 < st->count; j++)
@@ -294,7 +334,7 @@ static uint32_t ccd_solve(const amx_ik_chain_job *job, chain_state *st, uint32_t
 
 /* Without limits: stretched at once beyond reach, else iterations of one
  * FABRIK pass (turned into rotations) and one CCD sweep. */
-static uint32_t fabrik_ccd_solve(const amx_ik_chain_job *job, chain_state *st, uint32_t max_iterations,
+static uint32_t fabrik_ccd_solve(const params *job, chain_state *st, uint32_t max_iterations,
                                  float tolerance)
 {
     fabrik_points f;
@@ -315,6 +355,34 @@ static uint32_t fabrik_ccd_solve(const amx_ik_chain_job *job, chain_state *st, u
     return used;
 }
 
+/* The solver core of both forms: the rotating joints' animated and solved
+ * rotations into out[bone_count - 1]; the distance |E - T|, the tolerance
+ * used and the iterations into the outputs. */
+static void chain_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved *out, float *distance,
+                        float *tolerance_used, uint32_t *used)
+{
+    chain_state st;
+    chain_read(rig, job, &st);
+    uint32_t iterations = job->iterations ? job->iterations : AMX_IK_CHAIN_DEFAULT_ITERATIONS;
+    float tolerance = job->tolerance > 0.0f ? job->tolerance : AMX_IK_CHAIN_DEFAULT_TOLERANCE;
+    *used = chain_has_limits(job) ? ccd_solve(job, &st, iterations, tolerance)
+                                  : fabrik_ccd_solve(job, &st, iterations, tolerance);
+    for (uint32_t j = 0; j + 1 < st.count; j++) {
+        out[j].local = st.joints[j].local;
+        out[j].solved = st.local[j];
+    }
+    *distance = effector_distance(job, &st);
+    *tolerance_used = tolerance;
+}
+
+static bool chain_computed(const amx_ik_chain_job *job)
+{
+    for (uint32_t j = 0; j < job->bone_count; j++)
+        if (!amx_skeleton_instance_bone_computed(job->instance, job->bones[j]))
+            return false;
+    return true;
+}
+
 amx_result amx_ik_chain_run(amx_ik_chain_job *job)
 {
     amx_result r = amx_ik_chain_validate(job);
@@ -326,16 +394,39 @@ amx_result amx_ik_chain_run(amx_ik_chain_job *job)
         job->distance = 0.0f;
         return AMX_OK;
     }
-    chain_state st;
-    chain_read(job, &st);
-    uint32_t iterations = job->iterations ? job->iterations : AMX_IK_CHAIN_DEFAULT_ITERATIONS;
-    float tolerance = job->tolerance > 0.0f ? job->tolerance : AMX_IK_CHAIN_DEFAULT_TOLERANCE;
-    uint32_t used = chain_has_limits(job) ? ccd_solve(job, &st, iterations, tolerance)
-                                          : fabrik_ccd_solve(job, &st, iterations, tolerance);
-    for (uint32_t j = 0; j + 1 < st.count; j++)
-        amx__ik_write(st.joints[j].transform, st.joints[j].local, st.local[j], job->weight);
-    job->distance = effector_distance(job, &st);
-    job->reached = job->distance <= tolerance;
+    amx__ik_rig rig = amx__ik_instance_rig(job->instance);
+    params p = JOB_PARAMS(job);
+    amx__ik_solved out[AMX_IK_CHAIN_MAX_BONES];
+    float distance, tolerance;
+    uint32_t used;
+    chain_solve(&rig, &p, out, &distance, &tolerance, &used);
+    for (uint32_t j = 0; j + 1 < job->bone_count; j++)
+        amx__ik_write(&job->instance->bones[job->bones[j]], &out[j], job->weight);
+    job->distance = distance;
+    job->reached = distance <= tolerance;
+    job->iterations_used = used;
+    return AMX_OK;
+}
+
+amx_result amx_ik_chain_pose_run(amx_ik_chain_pose_job *job)
+{
+    amx_result r = amx_ik_chain_pose_validate(job);
+    if (r != AMX_OK)
+        return r;
+    amx__ik_rig rig = amx__ik_pose_rig(job->skeleton, job->pose, job->model);
+    params p = JOB_PARAMS(job);
+    amx__ik_solved out[AMX_IK_CHAIN_MAX_BONES];
+    float distance, tolerance;
+    uint32_t used;
+    chain_solve(&rig, &p, out, &distance, &tolerance, &used);
+    if (job->weight > 0.0f) {
+        for (uint32_t j = 0; j + 1 < job->bone_count; j++)
+            amx__ik_pose_write(job->pose, job->bones[j], &out[j], job->weight);
+        if (!(job->flags & AMX_IK_POSE_KEEP_MODEL))
+            amx__ik_pose_update_model(job->skeleton, job->pose, job->bones[0], job->model);
+    }
+    job->distance = distance;
+    job->reached = distance <= tolerance;
     job->iterations_used = used;
     return AMX_OK;
 }

@@ -2,8 +2,10 @@
  * ik_internal.h): quaternion frames for the CCD chain, degenerate-frame and
  * degenerate-angle fallbacks, vector geometry, fading. */
 #include <math.h>
+#include <string.h>
 
 #include "ik/ik_internal.h"
+#include "pose/pose_internal.h"
 
 /* ---- bones ---- */
 
@@ -45,13 +47,52 @@ amx_quat amx__ik_frame_of(const amx_mat34 *m)
     return quat_of_basis(b.x, b.y, b.z);
 }
 
-void amx__ik_bone_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_bone *out)
+void amx__ik_bone_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_bone *out)
 {
-    int32_t parent = inst->skeleton->bones[bone].parent;
-    out->transform = &inst->bones[bone];
-    out->local = ik_qnormalize(out->transform->values[AMX_TRANSFORM_ROTQUAT].as.q);
-    out->frame = parent < 0 ? ik_qidentity() : amx__ik_frame_of(&inst->model[parent]);
-    out->joint = amx__ik_joint(inst, bone);
+    int32_t parent = rig->bones[bone].parent;
+    out->local = amx__ik_rig_rotation(rig, bone);
+    out->frame = parent < 0 ? ik_qidentity() : amx__ik_frame_of(&rig->model[parent]);
+    out->joint = amx__ik_joint(rig, bone);
+}
+
+/* ---- the pose form ---- */
+
+static float nan_if_not_finite_mat(const amx_mat34 *m)
+{
+    const float *e = m->m;
+    float s[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    for (int k = 0; k < 12; k++)
+        s[k & 3] += e[k] - e[k];
+    return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
+float amx__ik_nan_if_not_finite_frame(const amx_skeleton *s, const amx_mat34 *model, uint32_t bone)
+{
+    int32_t parent = s->bones[bone].parent;
+    float nan = nan_if_not_finite_mat(&model[bone]);
+    return parent < 0 ? nan : nan + nan_if_not_finite_mat(&model[parent]);
+}
+
+void amx__ik_pose_update_model(const amx_skeleton *s, const amx_pose *pose, uint32_t first, amx_mat34 *model)
+{
+    /* bit i - first: bone i recomputed (parents precede children, so a bone
+     * below `first` has an index above it and a parent at or above it) */
+    uint32_t changed[(AMX_SKELETON_MAX_BONES + 31) / 32];
+    uint32_t count = s->bone_count, words = (count - first + 31) / 32;
+    const amx_bone_desc *bones = s->bones;
+    memset(changed, 0, sizeof(uint32_t) * words);
+    amx__pose_bone_model(s, pose, first, bones[first].pivot, model);
+    changed[0] = 1u;
+    for (uint32_t i = first + 1; i < count; i++) {
+        int32_t p = bones[i].parent;
+        if (p < (int32_t)first)
+            continue;
+        uint32_t k = (uint32_t)p - first;
+        if (!(changed[k >> 5] & (1u << (k & 31))))
+            continue;
+        amx__pose_bone_model(s, pose, i, bones[i].pivot, model);
+        changed[(i - first) >> 5] |= 1u << ((i - first) & 31);
+    }
 }
 
 /* ---- geometry ---- */

@@ -17,26 +17,42 @@
 /* Squared lengths below this count as zero. */
 #define AMX__IK_TINY2 1e-24f
 
-/* A bone as the CCD chain sees it (ik.h): its transform, animated local
- * rotation R (normalised), the rotation P of the frame R acts in, and its
- * joint J. */
-typedef struct amx__ik_bone {
-    amx_transform *transform;
-    amx_quat local;
-    amx_quat frame;
-    amx_vec3 joint;
-} amx__ik_bone;
+/* Where a solve reads the animated pose, whichever form holds it: the model
+ * matrices, the skeleton's bones (parents; rest rotations for the chain's
+ * limits) and per bone its animated local rotation and pivot - from the
+ * transforms' rotquat and pivot values in the instance form, from the pose's
+ * rotations and the skeleton's rest pivots in the pose form. The solvers
+ * (amx__ik_*_solve) read only through this and return rotations; the forms
+ * differ in where they write them. */
+typedef struct amx__ik_rig {
+    const amx_bone_desc *bones;      /* [bone_count] the skeleton's */
+    const amx_mat34 *model;          /* [bone_count] model matrices of the animated pose */
+    const amx_transform *transforms; /* instance form, else NULL */
+    const amx_quat *rotations;       /* pose form: the pose's local rotations */
+} amx__ik_rig;
+
+/* A solved bone: its animated local rotation R (normalised) and the solution. */
+typedef struct amx__ik_solved {
+    amx_quat local, solved;
+} amx__ik_solved;
 
 /* An orthonormal right-handed basis: the columns of a rotation matrix. */
 typedef struct amx__ik_basis {
     amx_vec3 x, y, z;
 } amx__ik_basis;
 
+/* A bone as the CCD chain sees it (ik.h): its animated local rotation R
+ * (normalised), the rotation P of the frame R acts in, and its joint J. */
+typedef struct amx__ik_bone {
+    amx_quat local;
+    amx_quat frame;
+    amx_vec3 joint;
+} amx__ik_bone;
+
 /* A bone as the two-bone and aim solvers see it: as amx__ik_bone, with the
  * frame P as its basis (P v and P^-1 v are 3 dot products, and P^-1 D P is D
  * with its vector part taken through P^-1: no quaternion of P is needed). */
 typedef struct amx__ik_basis_bone {
-    amx_transform *transform;
     amx_quat local;
     amx__ik_basis frame;
     amx_vec3 joint;
@@ -65,48 +81,71 @@ void amx__ik_basis_fallback(const amx_mat34 *m, amx__ik_basis *out);
 /* The rotation of a model matrix's orthonormalised 3x3 part, as a quaternion
  * (amx_quat_from_mat34 when degenerate). */
 amx_quat amx__ik_frame_of(const amx_mat34 *m);
-/* Reads bone `bone` of inst (valid index) from its values and model matrices. */
-void amx__ik_bone_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_bone *out);
+/* Reads bone `bone` (valid index) as the chain sees it. */
+void amx__ik_bone_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_bone *out);
 
-/* Joint of bone `bone` (valid index): M * pivot. */
-static inline amx_vec3 amx__ik_joint(const amx_skeleton_instance *inst, uint32_t bone)
+/* The animated local rotation of bone `bone` (valid index), normalised. */
+static inline amx_quat amx__ik_rig_rotation(const amx__ik_rig *rig, uint32_t bone)
 {
-    return ik_transform_point(&inst->model[bone], inst->bones[bone].values[AMX_TRANSFORM_PIVOT].as.v3);
+    return ik_qnormalize(rig->transforms ? rig->transforms[bone].values[AMX_TRANSFORM_ROTQUAT].as.q
+                                         : rig->rotations[bone]);
+}
+/* Its pivot: the transform's value, or the skeleton's rest pivot. */
+static inline amx_vec3 amx__ik_rig_pivot(const amx__ik_rig *rig, uint32_t bone)
+{
+    return rig->transforms ? rig->transforms[bone].values[AMX_TRANSFORM_PIVOT].as.v3 : rig->bones[bone].pivot;
+}
+/* Joint of bone `bone` (valid index): M * pivot. */
+static inline amx_vec3 amx__ik_joint(const amx__ik_rig *rig, uint32_t bone)
+{
+    return ik_transform_point(&rig->model[bone], amx__ik_rig_pivot(rig, bone));
 }
 
-/* Reads bone `bone` of inst (valid index): its transform, normalised local
- * rotation and frame; not its joint. */
-static inline void amx__ik_frame_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_basis_bone *out)
+/* Reads bone `bone` (valid index): its normalised local rotation and frame;
+ * not its joint. */
+static inline void amx__ik_frame_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_basis_bone *out)
 {
-    int32_t parent = inst->skeleton->bones[bone].parent;
-    out->transform = &inst->bones[bone];
-    out->local = ik_qnormalize(out->transform->values[AMX_TRANSFORM_ROTQUAT].as.q);
+    int32_t parent = rig->bones[bone].parent;
+    out->local = amx__ik_rig_rotation(rig, bone);
     if (parent < 0) {
         out->frame.x = ik_v(1.0f, 0.0f, 0.0f);
         out->frame.y = ik_v(0.0f, 1.0f, 0.0f);
         out->frame.z = ik_v(0.0f, 0.0f, 1.0f);
-    } else if (!amx__ik_orthonormal(&inst->model[parent], &out->frame)) {
-        amx__ik_basis_fallback(&inst->model[parent], &out->frame);
+    } else if (!amx__ik_orthonormal(&rig->model[parent], &out->frame)) {
+        amx__ik_basis_fallback(&rig->model[parent], &out->frame);
     }
 }
 /* The same with its joint. */
-static inline void amx__ik_basis_bone_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_basis_bone *out)
+static inline void amx__ik_basis_bone_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_basis_bone *out)
 {
-    amx__ik_frame_read(inst, bone, out);
-    out->joint = amx__ik_joint(inst, bone);
+    amx__ik_frame_read(rig, bone, out);
+    out->joint = amx__ik_joint(rig, bone);
 }
 
-/* Writes slerp(R, solved, weight) as the bone's rotquat (R = local), as
+/* The rotation written for a solved bone: slerp(R, solved, weight) (weight >
+ * 0); weight 1 gives solved in R's hemisphere. */
+static inline amx_quat amx__ik_blend(const amx__ik_solved *s, float weight)
+{
+    return weight >= 1.0f ? ik_qalign(s->solved, s->local) : amx_quat_slerp(s->local, s->solved, weight);
+}
+
+/* Instance form: writes amx__ik_blend as the bone's rotquat, as
  * amx_transform_set_rot_quat does (value, then touch) without its finiteness
  * check: a solved or slerped unit quaternion is finite. Weight 0 writes
- * nothing; weight 1 writes solved in R's hemisphere. */
-static inline void amx__ik_write(amx_transform *t, amx_quat local, amx_quat solved, float weight)
+ * nothing. */
+static inline void amx__ik_write(amx_transform *t, const amx__ik_solved *s, float weight)
 {
     if (weight <= 0.0f)
         return;
-    t->values[AMX_TRANSFORM_ROTQUAT].as.q =
-        weight >= 1.0f ? ik_qalign(solved, local) : amx_quat_slerp(local, solved, weight);
+    t->values[AMX_TRANSFORM_ROTQUAT].as.q = amx__ik_blend(s, weight);
     amx_animatable_touch(&t->animatable, AMX_TRANSFORM_ROTQUAT);
+}
+
+/* The instance form's rig: instance `inst`'s values and model matrices. */
+static inline amx__ik_rig amx__ik_instance_rig(const amx_skeleton_instance *inst)
+{
+    amx__ik_rig rig = {inst->skeleton->bones, inst->model, inst->bones, NULL};
+    return rig;
 }
 
 /* A unit vector perpendicular to the non-zero v. */
@@ -225,19 +264,19 @@ static inline float amx__ik_nan_if_not_finite3(amx_vec3 v)
 }
 static inline bool amx__ik_is_zero3(amx_vec3 v) { return ik_dot(v, v) <= AMX__IK_TINY2; }
 
-/* Checks shared by the validators, inline on the instance's own arrays
+/* Checks shared by the validators, inline on the skeleton's own arrays
  * (skeleton_internal.h): AMX_ERR_INDEX_RANGE for a bad index. */
-static inline amx_result amx__ik_check_index(const amx_skeleton_instance *inst, uint32_t bone)
+static inline amx_result amx__ik_check_index(const amx_skeleton *s, uint32_t bone)
 {
-    return bone < inst->skeleton->bone_count ? AMX_OK : AMX_ERR_INDEX_RANGE;
+    return bone < s->bone_count ? AMX_OK : AMX_ERR_INDEX_RANGE;
 }
 /* AMX_ERR_PARENT_ORDER unless `bone` is strictly below `ancestor` (valid
  * indices; parents precede children, so the walk up stops below the ancestor's index). */
-static inline amx_result amx__ik_check_below(const amx_skeleton_instance *inst, uint32_t bone, uint32_t ancestor)
+static inline amx_result amx__ik_check_below(const amx_skeleton *s, uint32_t bone, uint32_t ancestor)
 {
     if (bone <= ancestor)
         return AMX_ERR_PARENT_ORDER;
-    const amx_bone_desc *bones = inst->skeleton->bones;
+    const amx_bone_desc *bones = s->bones;
     int32_t b = (int32_t)bone;
     while (b > (int32_t)ancestor)
         b = bones[b].parent;
@@ -260,5 +299,43 @@ static inline bool amx__ik_computed(const amx_skeleton_instance *inst, uint32_t 
 {
     return (inst->state[bone] & AMX__BONE_COMPUTED) != 0;
 }
+
+/* ---- the pose form ---- */
+
+/* AMX_ERR_INVALID_ARGUMENT unless skeleton, pose and model are set, the pose
+ * has the skeleton's bone count and flags holds only AMX_IK_POSE_* bits. */
+static inline amx_result amx__ik_check_pose_form(const amx_skeleton *s, const amx_pose *pose,
+                                                 const amx_mat34 *model, uint32_t flags)
+{
+    if (!s || !pose || !model || !pose->rotations || pose->bone_count != s->bone_count ||
+        (flags & ~AMX_IK_POSE_KEEP_MODEL) != 0)
+        return AMX_ERR_INVALID_ARGUMENT;
+    return AMX_OK;
+}
+/* 0 when every number of the model matrix of `bone` and (when it has one) of
+ * its parent is finite, else NaN (see amx__ik_nan_if_not_finite). */
+float amx__ik_nan_if_not_finite_frame(const amx_skeleton *s, const amx_mat34 *model, uint32_t bone);
+/* The same for a quaternion. */
+static inline float amx__ik_nan_if_not_finite_quat(amx_quat q)
+{
+    return (q.x - q.x) + (q.y - q.y) + (q.z - q.z) + (q.w - q.w);
+}
+/* The pose form's rig. */
+static inline amx__ik_rig amx__ik_pose_rig(const amx_skeleton *s, const amx_pose *pose, const amx_mat34 *model)
+{
+    amx__ik_rig rig = {s->bones, model, NULL, pose->rotations};
+    return rig;
+}
+/* Pose form: writes amx__ik_blend into the pose's rotation of `bone`
+ * (weight > 0). */
+static inline void amx__ik_pose_write(amx_pose *pose, uint32_t bone, const amx__ik_solved *s, float weight)
+{
+    pose->rotations[bone] = amx__ik_blend(s, weight);
+}
+/* Recomputes the model matrices of bone `first` and of every bone below it
+ * (amx__pose_bone_model in index order, a bone when its parent was
+ * recomputed): bit-identical to amx_pose_to_model for the sub-tree when the
+ * other matrices are current. */
+void amx__ik_pose_update_model(const amx_skeleton *s, const amx_pose *pose, uint32_t first, amx_mat34 *model);
 
 #endif /* AMX_IK_INTERNAL_H */

@@ -9,46 +9,77 @@
 
 /* ---- validation ---- */
 
-static amx_result check_bones(const amx_ik_two_bone_job *job)
+/* Bone indices and order, against the skeleton: both forms. */
+static amx_result check_bones(const amx_skeleton *s, uint32_t start, uint32_t mid, uint32_t end)
 {
-    amx_skeleton_instance *inst = job->instance;
-    amx_result r = amx__ik_check_index(inst, job->start_bone);
+    amx_result r = amx__ik_check_index(s, start);
     if (r == AMX_OK)
-        r = amx__ik_check_index(inst, job->mid_bone);
+        r = amx__ik_check_index(s, mid);
     if (r == AMX_OK)
-        r = amx__ik_check_index(inst, job->end_bone);
+        r = amx__ik_check_index(s, end);
     if (r == AMX_OK)
-        r = amx__ik_check_below(inst, job->mid_bone, job->start_bone);
+        r = amx__ik_check_below(s, mid, start);
     if (r == AMX_OK)
-        r = amx__ik_check_below(inst, job->end_bone, job->mid_bone);
-    if (r == AMX_OK)
-        r = amx__ik_check_quat_mode(inst, job->start_bone);
-    if (r == AMX_OK)
-        r = amx__ik_check_quat_mode(inst, job->mid_bone);
+        r = amx__ik_check_below(s, end, mid);
     return r;
 }
 
-static amx_result check_numbers(const amx_ik_two_bone_job *job)
+/* The numbers, given the NaN-if-not-finite sum of the job's numbers and of
+ * the pose data it reads (0 in the instance form). */
+static amx_result check_numbers(float nan, float softness, float weight)
 {
-    float nan = amx__ik_nan_if_not_finite3(job->target) + amx__ik_nan_if_not_finite3(job->pole) +
-                amx__ik_nan_if_not_finite3(job->mid_axis) + amx__ik_nan_if_not_finite(job->twist) +
-                amx__ik_nan_if_not_finite(job->softness) + amx__ik_nan_if_not_finite(job->weight);
     if (nan != 0.0f)
         return AMX_ERR_NON_FINITE;
-    if (job->softness < 0.0f || job->softness > 1.0f)
+    if (softness < 0.0f || softness > 1.0f)
         return AMX_ERR_VALUE_RANGE;
-    return amx__ik_check_weight(job->weight);
+    return amx__ik_check_weight(weight);
 }
+
+#define JOB_NUMBERS_NAN(job)                                                                                     \
+    (amx__ik_nan_if_not_finite3((job)->target) + amx__ik_nan_if_not_finite3((job)->pole) +                     \
+     amx__ik_nan_if_not_finite3((job)->mid_axis) + amx__ik_nan_if_not_finite((job)->twist) +                   \
+     amx__ik_nan_if_not_finite((job)->softness) + amx__ik_nan_if_not_finite((job)->weight))
 
 amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job)
 {
     if (!job || !job->instance)
         return AMX_ERR_INVALID_ARGUMENT;
-    amx_result r = check_bones(job);
-    return r == AMX_OK ? check_numbers(job) : r;
+    const amx_skeleton_instance *inst = job->instance;
+    amx_result r = check_bones(inst->skeleton, job->start_bone, job->mid_bone, job->end_bone);
+    if (r == AMX_OK)
+        r = amx__ik_check_quat_mode(inst, job->start_bone);
+    if (r == AMX_OK)
+        r = amx__ik_check_quat_mode(inst, job->mid_bone);
+    return r == AMX_OK ? check_numbers(JOB_NUMBERS_NAN(job), job->softness, job->weight) : r;
+}
+
+amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job)
+{
+    if (!job)
+        return AMX_ERR_INVALID_ARGUMENT;
+    const amx_skeleton *s = job->skeleton;
+    amx_result r = amx__ik_check_pose_form(s, job->pose, job->model, job->flags);
+    if (r == AMX_OK)
+        r = check_bones(s, job->start_bone, job->mid_bone, job->end_bone);
+    if (r != AMX_OK)
+        return r;
+    const amx_quat *rot = job->pose->rotations;
+    float nan = JOB_NUMBERS_NAN(job) + amx__ik_nan_if_not_finite_quat(rot[job->start_bone]) +
+                amx__ik_nan_if_not_finite_quat(rot[job->mid_bone]) +
+                amx__ik_nan_if_not_finite_frame(s, job->model, job->start_bone) +
+                amx__ik_nan_if_not_finite_frame(s, job->model, job->mid_bone) +
+                amx__ik_nan_if_not_finite_frame(s, job->model, job->end_bone);
+    return check_numbers(nan, job->softness, job->weight);
 }
 
 /* ---- solver ---- */
+
+/* What a solve reads besides the rig: the fields shared by both jobs. */
+typedef struct params {
+    uint32_t start, mid, end;
+    amx_vec3 target, pole, mid_axis;
+    float twist, softness;
+} params;
 
 /* Model-space joints, the bones e1 = A - B and e2 = C - B, their squared
  * lengths and lengths. */
@@ -94,11 +125,12 @@ static void hinge_terms(const chain3 *ch, hinge *h)
  * mid bone, read into *mid), else the bend-plane normal e1 x e2 / |e1 x e2|
  * (then e2.n = 0, b = e1.e2 and c = -|e1 x e2| exactly), else e1 x pole,
  * else any axis perpendicular to e1. */
-static void hinge_setup(const amx_ik_two_bone_job *job, const chain3 *ch, amx__ik_basis_bone *mid, hinge *h)
+static void hinge_setup(const amx__ik_rig *rig, const params *job, const chain3 *ch, amx__ik_basis_bone *mid,
+                        hinge *h)
 {
     h->in_plane = amx__ik_is_zero3(job->mid_axis);
     if (!h->in_plane) {
-        amx__ik_frame_read(job->instance, job->mid_bone, mid);
+        amx__ik_frame_read(rig, job->mid, mid);
         h->n = ik_normalize(amx__ik_basis_apply(&mid->frame, ik_rotate(mid->local, job->mid_axis)));
         hinge_terms(ch, h);
         return;
@@ -193,7 +225,7 @@ static amx_quat hinge_rotation(const chain3 *ch, const hinge *h, float d, bool *
 /* Step 3: aim C' at T about A, then turn the mid joint toward the pole.
  * distance = |T - A| (> 0). Unit up to rounding (normalised with the bone's
  * result). */
-static amx_quat start_rotation(const amx_ik_two_bone_job *job, const chain3 *ch, amx_vec3 c1, float distance)
+static amx_quat start_rotation(const params *job, const chain3 *ch, amx_vec3 c1, float distance)
 {
     amx_vec3 to_target = ik_sub(ch->t, ch->a), u = ik_scale(to_target, 1.0f / distance);
     amx_quat aim = amx__ik_rotation_between(ik_sub(c1, ch->a), to_target);
@@ -204,21 +236,14 @@ static amx_quat start_rotation(const amx_ik_two_bone_job *job, const chain3 *ch,
     return ik_qmul(amx__ik_half_angle_quat(u, hc, hs), aim);
 }
 
-amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job)
+/* The solver core of both forms: the start and mid bones' animated and
+ * solved rotations into out[0], out[1]; returns `reached`. */
+static bool two_bone_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved out[2])
 {
-    amx_result r = amx_ik_two_bone_validate(job);
-    if (r != AMX_OK)
-        return r;
-    amx_skeleton_instance *inst = job->instance;
-    if (!amx__ik_computed(inst, job->start_bone) || !amx__ik_computed(inst, job->mid_bone) ||
-        !amx__ik_computed(inst, job->end_bone)) {
-        job->reached = false;
-        return AMX_OK;
-    }
     chain3 ch;
-    ch.a = amx__ik_joint(inst, job->start_bone);
-    ch.b = amx__ik_joint(inst, job->mid_bone);
-    ch.c = amx__ik_joint(inst, job->end_bone);
+    ch.a = amx__ik_joint(rig, job->start);
+    ch.b = amx__ik_joint(rig, job->mid);
+    ch.c = amx__ik_joint(rig, job->end);
     ch.t = job->target;
     ch.e1 = ik_sub(ch.a, ch.b);
     ch.e2 = ik_sub(ch.c, ch.b);
@@ -233,17 +258,61 @@ amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job)
     float d = reach_distance(&ch, distance, job->softness, &reach_ok);
     amx__ik_basis_bone start, mid;
     hinge h;
-    hinge_setup(job, &ch, &mid, &h);
+    hinge_setup(rig, job, &ch, &mid, &h);
     amx_quat bend = hinge_rotation(&ch, &h, d, &hinge_ok);
     amx_vec3 c1 = ik_add(ch.b, ik_rotate(bend, ch.e2));
     amx_quat aim = distance2 <= AMX__IK_TINY2 ? ik_qidentity() : start_rotation(job, &ch, c1, distance);
 
-    amx__ik_frame_read(inst, job->start_bone, &start);
+    amx__ik_frame_read(rig, job->start, &start);
     if (h.in_plane)
-        amx__ik_frame_read(inst, job->mid_bone, &mid);
-    amx_quat start_solved = amx__ik_basis_corrected(&start, aim), mid_solved = amx__ik_basis_corrected(&mid, bend);
-    amx__ik_write(start.transform, start.local, start_solved, job->weight);
-    amx__ik_write(mid.transform, mid.local, mid_solved, job->weight);
-    job->reached = reach_ok && hinge_ok;
+        amx__ik_frame_read(rig, job->mid, &mid);
+    out[0].local = start.local;
+    out[0].solved = amx__ik_basis_corrected(&start, aim);
+    out[1].local = mid.local;
+    out[1].solved = amx__ik_basis_corrected(&mid, bend);
+    return reach_ok && hinge_ok;
+}
+
+#define JOB_PARAMS(job)                                                                                          \
+    {(job)->start_bone, (job)->mid_bone, (job)->end_bone, (job)->target, (job)->pole, (job)->mid_axis,           \
+     (job)->twist, (job)->softness}
+
+amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job)
+{
+    amx_result r = amx_ik_two_bone_validate(job);
+    if (r != AMX_OK)
+        return r;
+    amx_skeleton_instance *inst = job->instance;
+    if (!amx__ik_computed(inst, job->start_bone) || !amx__ik_computed(inst, job->mid_bone) ||
+        !amx__ik_computed(inst, job->end_bone)) {
+        job->reached = false;
+        return AMX_OK;
+    }
+    amx__ik_rig rig = amx__ik_instance_rig(inst);
+    params p = JOB_PARAMS(job);
+    amx__ik_solved out[2];
+    bool reached = two_bone_solve(&rig, &p, out);
+    amx__ik_write(&inst->bones[job->start_bone], &out[0], job->weight);
+    amx__ik_write(&inst->bones[job->mid_bone], &out[1], job->weight);
+    job->reached = reached;
+    return AMX_OK;
+}
+
+amx_result amx_ik_two_bone_pose_run(amx_ik_two_bone_pose_job *job)
+{
+    amx_result r = amx_ik_two_bone_pose_validate(job);
+    if (r != AMX_OK)
+        return r;
+    amx__ik_rig rig = amx__ik_pose_rig(job->skeleton, job->pose, job->model);
+    params p = JOB_PARAMS(job);
+    amx__ik_solved out[2];
+    bool reached = two_bone_solve(&rig, &p, out);
+    if (job->weight > 0.0f) {
+        amx__ik_pose_write(job->pose, job->start_bone, &out[0], job->weight);
+        amx__ik_pose_write(job->pose, job->mid_bone, &out[1], job->weight);
+        if (!(job->flags & AMX_IK_POSE_KEEP_MODEL))
+            amx__ik_pose_update_model(job->skeleton, job->pose, job->start_bone, job->model);
+    }
+    job->reached = reached;
     return AMX_OK;
 }
