@@ -4,7 +4,7 @@
  * cycling through a fixed set (reachable and unreachable ones). Times are
  * process CPU time, so other load on the machine does not inflate them.
  *
- *   bench_ik [--runs 21] [--solves 100000] [--only 0..3]
+ *   bench_ik [--runs 21] [--solves 100000] [--only 0..8]
  *
  * A timed two-bone or aim solve is one amx_ik_*_run call, all of it: the
  * job's validation (bone indices, parent order, rotation modes, finite
@@ -94,6 +94,9 @@ static void make_targets(amx_vec3 *targets, amx_vec3 centre)
 
 typedef struct bench_state {
     amx_skeleton_instance *inst;
+    const amx_skeleton *skeleton;
+    amx_pose *pose;       /* the pose form's pose and matrices */
+    amx_mat34 model[6];
     amx_vec3 targets[TARGETS];
     unsigned solves;
 } bench_state;
@@ -157,6 +160,72 @@ static double time_chain(bench_state *b)
     return now_seconds() - t0;
 }
 
+/* ---- the pose form: the same jobs on an amx_pose and its matrices ---- */
+
+static double time_two_bone_pose(bench_state *b, uint32_t flags)
+{
+    amx_ik_two_bone_pose_job job;
+    memset(&job, 0, sizeof job);
+    job.skeleton = b->skeleton;
+    job.pose = b->pose;
+    job.model = b->model;
+    job.start_bone = 2;
+    job.mid_bone = 3;
+    job.end_bone = 4;
+    job.pole = amx_vec3_make(0.0f, 0.0f, 1.0f);
+    job.softness = 0.05f;
+    job.weight = 1.0f;
+    job.flags = flags;
+    double t0 = now_seconds();
+    for (unsigned i = 0; i < b->solves; i++) {
+        job.target = b->targets[i % TARGETS];
+        (void)amx_ik_two_bone_pose_run(&job);
+    }
+    return now_seconds() - t0;
+}
+
+static double time_aim_pose(bench_state *b, uint32_t flags)
+{
+    amx_ik_aim_pose_job job;
+    memset(&job, 0, sizeof job);
+    job.skeleton = b->skeleton;
+    job.pose = b->pose;
+    job.model = b->model;
+    job.bone = 5;
+    job.forward = amx_vec3_make(1.0f, 0.0f, 0.0f);
+    job.up = amx_vec3_make(0.0f, 0.0f, 1.0f);
+    job.pole = amx_vec3_make(0.0f, 0.0f, 1.0f);
+    job.offset = amx_vec3_make(0.05f, 0.1f, 0.0f);
+    job.weight = 1.0f;
+    job.flags = flags;
+    double t0 = now_seconds();
+    for (unsigned i = 0; i < b->solves; i++) {
+        job.target = b->targets[i % TARGETS];
+        (void)amx_ik_aim_pose_run(&job);
+    }
+    return now_seconds() - t0;
+}
+
+static double time_chain_pose(bench_state *b)
+{
+    static const uint32_t bones[5] = {1, 2, 3, 4, 5};
+    amx_ik_chain_pose_job job;
+    memset(&job, 0, sizeof job);
+    job.skeleton = b->skeleton;
+    job.pose = b->pose;
+    job.model = b->model;
+    job.bones = bones;
+    job.bone_count = 5;
+    job.tolerance = 1e-4f;
+    job.weight = 1.0f;
+    double t0 = now_seconds();
+    for (unsigned i = 0; i < b->solves; i++) {
+        job.target = b->targets[i % TARGETS];
+        (void)amx_ik_chain_pose_run(&job);
+    }
+    return now_seconds() - t0;
+}
+
 /* ---- main ---- */
 
 static options parse(int argc, char **argv)
@@ -168,27 +237,45 @@ static options parse(int argc, char **argv)
             o.runs = (unsigned)v;
         else if (strcmp(argv[i], "--solves") == 0 && v > 0)
             o.solves = (unsigned)v;
-        else if (strcmp(argv[i], "--only") == 0 && v < 4)
+        else if (strcmp(argv[i], "--only") == 0 && v < 9)
             o.only = (int)v;
         else {
-            fprintf(stderr, "usage: bench_ik [--runs 21] [--solves 100000] [--only 0..3]\n");
+            fprintf(stderr, "usage: bench_ik [--runs 21] [--solves 100000] [--only 0..8]\n");
             exit(2);
         }
     }
     return o;
 }
 
-typedef enum which { TWO_BONE, AIM, TWO_BONE_COMPUTE, CHAIN, WHICH_COUNT } which;
+typedef enum which {
+    TWO_BONE,
+    AIM,
+    TWO_BONE_COMPUTE,
+    CHAIN,
+    POSE_TWO_BONE,
+    POSE_AIM,
+    POSE_TWO_BONE_MODEL,
+    POSE_AIM_MODEL,
+    POSE_CHAIN_MODEL,
+    WHICH_COUNT
+} which;
 
 static double run_once(bench_state *b, which w)
 {
     amx_skeleton_instance_reset_pose(b->inst);
     amx_skeleton_instance_compute(b->inst, NULL);
+    amx_pose_set_rest(b->pose, b->skeleton);
+    amx_pose_to_model(b->skeleton, b->pose, b->model);
     switch (w) {
     case TWO_BONE: return time_two_bone(b, false);
     case AIM: return time_aim(b);
     case TWO_BONE_COMPUTE: return time_two_bone(b, true);
     case CHAIN: return time_chain(b);
+    case POSE_TWO_BONE: return time_two_bone_pose(b, AMX_IK_POSE_KEEP_MODEL);
+    case POSE_AIM: return time_aim_pose(b, AMX_IK_POSE_KEEP_MODEL);
+    case POSE_TWO_BONE_MODEL: return time_two_bone_pose(b, 0u);
+    case POSE_AIM_MODEL: return time_aim_pose(b, 0u);
+    case POSE_CHAIN_MODEL: return time_chain_pose(b);
     case WHICH_COUNT: break;
     }
     return 0.0;
@@ -202,14 +289,20 @@ int main(int argc, char **argv)
     bench_state b;
     memset(&b, 0, sizeof b);
     b.solves = o.solves;
-    if (amx_skeleton_instance_create(s, NULL, NULL, &b.inst) != AMX_OK)
+    if (amx_skeleton_instance_create(s, NULL, NULL, &b.inst) != AMX_OK ||
+        amx_pose_create(6, s, NULL, &b.pose) != AMX_OK)
         return 1;
+    b.skeleton = s;
     const amx_mat34 *model = amx_skeleton_instance_model_matrices(b.inst);
     make_targets(b.targets, amx_vec3_make(model[2].m[9], model[2].m[10], model[2].m[11]));
     static const char *const labels[WHICH_COUNT] = {
         "two-bone IK (solve + write 2 bones)", "aim IK (solve + write 1 bone)",
-        "two-bone IK + skeleton recompute", "5-bone chain (FABRIK+CCD, tol 1e-4) + recompute"};
-    static const char *const reference[WHICH_COUNT] = {"ozz 133 ns", "ozz 64 ns", "", ""};
+        "two-bone IK + skeleton recompute", "5-bone chain (FABRIK+CCD, tol 1e-4) + recompute",
+        "pose two-bone IK (solve + write 2 bones)", "pose aim IK (solve + write 1 bone)",
+        "pose two-bone IK + sub-tree matrices (4 bones)", "pose aim IK + sub-tree matrices (1 bone)",
+        "pose 5-bone chain + sub-tree matrices (5 bones)"};
+    static const char *const reference[WHICH_COUNT] = {"ozz 133 ns", "ozz 64 ns", "", "", "ozz 133 ns",
+                                                       "ozz 64 ns", "", "", ""};
     double *times = (double *)malloc(sizeof(double) * o.runs);
     if (!times)
         return 1;
@@ -229,6 +322,7 @@ int main(int argc, char **argv)
                med * 1e9 / o.solves, lo * 1e9 / o.solves, hi * 1e9 / o.solves, o.runs, reference[w]);
     }
     free(times);
+    amx_pose_free(b.pose);
     amx_skeleton_instance_free(b.inst);
     amx_skeleton_free(s);
     return 0;

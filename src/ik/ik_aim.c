@@ -9,12 +9,6 @@
 
 /* ---- validation ---- */
 
-#define JOB_NUMBERS_NAN(job)                                                                                     \
-    (amx__ik_nan_if_not_finite3((job)->target) + amx__ik_nan_if_not_finite3((job)->forward) +                  \
-     amx__ik_nan_if_not_finite3((job)->up) + amx__ik_nan_if_not_finite3((job)->pole) +                         \
-     amx__ik_nan_if_not_finite3((job)->offset) + amx__ik_nan_if_not_finite((job)->twist) +                     \
-     amx__ik_nan_if_not_finite((job)->weight))
-
 /* The numbers, given the NaN-if-not-finite sum of the job's numbers and of
  * the pose data it reads (0 in the instance form). */
 static amx_result check_numbers(float nan, amx_vec3 forward, float weight)
@@ -33,7 +27,9 @@ amx_result amx_ik_aim_validate(const amx_ik_aim_job *job)
     amx_result r = amx__ik_check_index(job->instance->skeleton, job->bone);
     if (r == AMX_OK)
         r = amx__ik_check_quat_mode(job->instance, job->bone);
-    return r == AMX_OK ? check_numbers(JOB_NUMBERS_NAN(job), job->forward, job->weight) : r;
+    return r == AMX_OK ? check_numbers(AMX__IK_FIELDS_NAN(job, amx_ik_aim_job, target, weight), job->forward,
+                                       job->weight)
+                       : r;
 }
 
 amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job)
@@ -45,7 +41,8 @@ amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job)
         r = amx__ik_check_index(job->skeleton, job->bone);
     if (r != AMX_OK)
         return r;
-    float nan = JOB_NUMBERS_NAN(job) + amx__ik_nan_if_not_finite_quat(job->pose->rotations[job->bone]) +
+    float nan = AMX__IK_FIELDS_NAN(job, amx_ik_aim_pose_job, target, weight) +
+                amx__ik_nan_if_not_finite_quat(job->pose->rotations[job->bone]) +
                 amx__ik_nan_if_not_finite_frame(job->skeleton, job->model, job->bone);
     return check_numbers(nan, job->forward, job->weight);
 }
@@ -62,41 +59,55 @@ typedef struct params {
 #define JOB_PARAMS(job)                                                                                          \
     {(job)->bone, (job)->target, (job)->forward, (job)->up, (job)->pole, (job)->offset, (job)->twist}
 
-/* D1: p = o_p + sqrt(max(|t|^2 - r^2, 0)) f onto t. *reached when |t| >= r. */
-static amx_quat ray_onto_target(amx_vec3 f, amx_vec3 o, amx_vec3 t, bool *reached)
-{
-    amx_vec3 o_p = ik_sub(o, ik_scale(f, ik_dot(o, f)));
-    float t2 = ik_dot(t, t), r2 = ik_dot(o_p, o_p);
-    *reached = t2 >= r2;
-    amx_vec3 p = ik_add(o_p, ik_scale(f, sqrtf(ik_maxf(t2 - r2, 0.0f))));
-    return amx__ik_rotation_between(p, t);
-}
-
 /* The solver core of both forms: the bone's animated and solved rotations
  * into *out; false (nothing to write, not reached) for a target at the
- * joint. */
+ * joint. In a sequence of solves on one bone each starts from the rotation
+ * the previous one wrote, so the time of a solve is the latency of the chain
+ * of operations from R to the result; the long operations (square roots,
+ * divisions) are arranged to stay off that chain: R is used as stored
+ * (R v R* / |R|^2), the unit vectors the solve needs (forward, up, pole, the
+ * joint-to-target axis) are scaled by inverse lengths computed from the
+ * inputs, D1 stays unnormalised (its inverse squared length rescales the up
+ * axis it turns), and the result is normalised by the product of the inverse
+ * lengths of its factors (R, D1, the pole angle's half-angle pair), each
+ * computed beside the chain. */
 static bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved *out, bool *reached)
 {
-    amx__ik_basis_bone b;
-    amx__ik_basis_bone_read(rig, job->bone, &b);
+    uint32_t bone = job->bone;
+    amx__ik_raw_bone b;
+    amx__ik_raw_bone_read(rig, bone, &b);
     amx_vec3 t = ik_sub(job->target, b.joint);
+    float t2 = ik_dot(t, t);
     *reached = false;
-    if (amx__ik_is_zero3(t))
+    if (t2 <= AMX__IK_TINY2)
         return false;
-    /* Q v = P (R v), Q = P R the bone's model-space rotation */
-    amx_vec3 f = ik_normalize(amx__ik_basis_apply(&b.frame, ik_rotate(b.local, job->forward)));
-    amx_quat aim = ray_onto_target(f, ik_transform_vector(&rig->model[job->bone], job->offset), t, reached);
+    float t_length = sqrtf(t2);
+    amx_vec3 u = ik_scale(t, 1.0f / t_length);
+    /* Q v = P (R v), Q = P R the bone's model-space rotation; |Q v| = |v| */
+    amx_vec3 forward = ik_scale(job->forward, amx__ik_inv_length(job->forward) * b.inv_norm2);
+    amx_vec3 f = amx__ik_basis_apply(&b.frame, ik_rotate_scaled(b.rotation, forward));
 
-    amx_vec3 u = ik_normalize(t);
-    float hc = 1.0f, hs = 0.0f; /* (cos, sin) of half the up angle */
+    /* D1: p = o_p + sqrt(max(|t|^2 - r^2, 0)) f onto t; |p|^2 = max(|t|^2, r^2) */
+    amx_vec3 o = ik_transform_vector(&rig->model[bone], job->offset);
+    amx_vec3 o_p = ik_sub(o, ik_scale(f, ik_dot(o, f)));
+    float r2 = ik_dot(o_p, o_p), p2 = ik_maxf(t2, r2);
+    *reached = t2 >= r2;
+    amx_vec3 p = ik_add(o_p, ik_scale(f, sqrtf(ik_maxf(t2 - r2, 0.0f))));
+    float n2;
+    amx_quat aim = amx__ik_arc(p, t, p2, t2, sqrtf(p2) * t_length, &n2);
+
+    float hc = 1.0f, hs = 0.0f; /* half the up angle, unnormalised */
     if (!amx__ik_is_zero3(job->up) && !amx__ik_is_zero3(job->pole)) {
-        amx_vec3 up = ik_rotate(aim, amx__ik_basis_apply(&b.frame, ik_rotate(b.local, job->up)));
-        (void)amx__ik_half_angle_about(up, job->pole, u, &hc, &hs);
+        amx_vec3 up = ik_scale(job->up, amx__ik_inv_length(job->up) * b.inv_norm2);
+        amx_vec3 pole = ik_scale(job->pole, amx__ik_inv_length(job->pole));
+        amx_vec3 up_m = amx__ik_basis_apply(&b.frame, ik_rotate_scaled(b.rotation, up));
+        (void)amx__ik_half_pair_about(ik_scale(ik_rotate_scaled(aim, up_m), 1.0f / n2), pole, u, &hc, &hs);
     }
     amx__ik_half_angle_add(job->twist, &hc, &hs);
+    float scale = b.inv_norm * (1.0f / sqrtf(n2 * (hc * hc + hs * hs)));
     amx_quat turn = ik_qmul(amx__ik_half_angle_quat(u, hc, hs), aim);
-    out->local = b.local;
-    out->solved = amx__ik_basis_corrected(&b, turn);
+    out->local = ik_qscale(b.rotation, b.inv_norm);
+    out->solved = ik_qscale(amx__ik_basis_corrected_raw(&b.frame, b.rotation, turn), scale);
     return true;
 }
 

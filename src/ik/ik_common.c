@@ -57,22 +57,6 @@ void amx__ik_bone_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_bone *out)
 
 /* ---- the pose form ---- */
 
-static float nan_if_not_finite_mat(const amx_mat34 *m)
-{
-    const float *e = m->m;
-    float s[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-    for (int k = 0; k < 12; k++)
-        s[k & 3] += e[k] - e[k];
-    return (s[0] + s[1]) + (s[2] + s[3]);
-}
-
-float amx__ik_nan_if_not_finite_frame(const amx_skeleton *s, const amx_mat34 *model, uint32_t bone)
-{
-    int32_t parent = s->bones[bone].parent;
-    float nan = nan_if_not_finite_mat(&model[bone]);
-    return parent < 0 ? nan : nan + nan_if_not_finite_mat(&model[parent]);
-}
-
 void amx__ik_pose_update_model(const amx_skeleton *s, const amx_pose *pose, uint32_t first, amx_mat34 *model)
 {
     /* bit i - first: bone i recomputed (parents precede children, so a bone

@@ -8,11 +8,17 @@
 #define AMX_IK_INTERNAL_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "animix/ik.h"
 #include "ik/ik_math.h"
 #include "skeleton/skeleton_internal.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 /* Squared lengths below this count as zero. */
 #define AMX__IK_TINY2 1e-24f
@@ -122,6 +128,43 @@ static inline void amx__ik_basis_bone_read(const amx__ik_rig *rig, uint32_t bone
     out->joint = amx__ik_joint(rig, bone);
 }
 
+/* A bone as the latency-arranged solvers read it: its rotation R as stored
+ * (any non-zero length; a zero or non-finite one reads as the identity) with
+ * 1 / |R|^2 and 1 / |R|, its frame P and its joint. */
+typedef struct amx__ik_raw_bone {
+    amx_quat rotation;
+    float inv_norm2, inv_norm;
+    amx__ik_basis frame;
+    amx_vec3 joint;
+} amx__ik_raw_bone;
+
+/* Reads bone `bone` (valid index) so, without its joint; _bone_read with it. */
+static inline void amx__ik_raw_frame_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_raw_bone *out)
+{
+    int32_t parent = rig->bones[bone].parent;
+    amx_quat q = rig->transforms ? rig->transforms[bone].values[AMX_TRANSFORM_ROTQUAT].as.q : rig->rotations[bone];
+    float n2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+    if (!(n2 > 1e-30f) || !isfinite(n2)) { /* as ik_qnormalize */
+        q = ik_qidentity();
+        n2 = 1.0f;
+    }
+    out->rotation = q;
+    out->inv_norm2 = 1.0f / n2;
+    out->inv_norm = 1.0f / sqrtf(n2);
+    if (parent < 0) {
+        out->frame.x = ik_v(1.0f, 0.0f, 0.0f);
+        out->frame.y = ik_v(0.0f, 1.0f, 0.0f);
+        out->frame.z = ik_v(0.0f, 0.0f, 1.0f);
+    } else if (!amx__ik_orthonormal(&rig->model[parent], &out->frame)) {
+        amx__ik_basis_fallback(&rig->model[parent], &out->frame);
+    }
+}
+static inline void amx__ik_raw_bone_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_raw_bone *out)
+{
+    amx__ik_raw_frame_read(rig, bone, out);
+    out->joint = amx__ik_joint(rig, bone);
+}
+
 /* The rotation written for a solved bone: slerp(R, solved, weight) (weight >
  * 0); weight 1 gives solved in R's hemisphere. */
 static inline amx_quat amx__ik_blend(const amx__ik_solved *s, float weight)
@@ -168,6 +211,55 @@ static inline amx_quat amx__ik_rotation_between(amx_vec3 from, amx_vec3 to)
     }
     amx_vec3 c = ik_cross(from, to);
     return ik_qnormalize(ik_q(c.x, c.y, c.z, w));
+}
+
+/* The shortest rotation of amx__ik_rotation_between, unnormalised, from the
+ * squared lengths and lengths = |from||to| the caller has: q = (a x b,
+ * |a||b| + a.b), or the identity / the half turn as there; *norm2 = |q|^2
+ * (> 0). A caller rotating with it uses ik_rotate_scaled and divides by
+ * *norm2, or normalises q by 1 / sqrt(*norm2) off its critical path. */
+static inline amx_quat amx__ik_arc(amx_vec3 from, amx_vec3 to, float from2, float to2, float lengths, float *norm2)
+{
+    *norm2 = 1.0f;
+    if (from2 <= AMX__IK_TINY2 || to2 <= AMX__IK_TINY2)
+        return ik_qidentity();
+    float w = lengths + ik_dot(from, to);
+    if (w < 1e-6f * lengths) {
+        amx_vec3 axis = amx__ik_perpendicular(from);
+        return ik_q(axis.x, axis.y, axis.z, 0.0f);
+    }
+    amx_vec3 c = ik_cross(from, to);
+    *norm2 = w * w + ik_dot(c, c);
+    return ik_q(c.x, c.y, c.z, w);
+}
+
+/* The angle of amx__ik_half_angle_about as an unnormalised half-angle pair: a
+ * positive multiple of (cos, sin)(angle / 2), of length sqrt(2 r (r + |d|))
+ * with r = |pp| |qp| <= |p| |q| (pp, qp the projections, d = pp.qp; the
+ * sign rule of amx__ik_half_angle_r, so no cancellation). For p and q of
+ * length <= 1 with defined projections (longer than 1e-5 of their vector) the
+ * pair's squared length lies in [2e-20 |p|^2 |q|^2, 4]: the caller's final
+ * normalisation then needs no range check. (1, 0) and false when a
+ * projection is (nearly) zero. */
+static inline bool amx__ik_half_pair_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *c, float *s)
+{
+    amx_vec3 pp = ik_sub(p, ik_scale(u, ik_dot(p, u))), qp = ik_sub(q, ik_scale(u, ik_dot(q, u)));
+    float p2 = ik_dot(pp, pp), q2 = ik_dot(qp, qp);
+    *c = 1.0f;
+    *s = 0.0f;
+    if (!(p2 > AMX__IK_TINY2 && p2 > 1e-10f * ik_dot(p, p)) || !(q2 > AMX__IK_TINY2 && q2 > 1e-10f * ik_dot(q, q)))
+        return false;
+    float d = ik_dot(pp, qp), sn = ik_dot(u, ik_cross(pp, qp)), r = sqrtf(d * d + sn * sn);
+    *c = d >= 0.0f ? r + d : fabsf(sn);
+    *s = d >= 0.0f ? sn : copysignf(r - d, sn);
+    return true;
+}
+
+/* 1 / |v| for a vector, 0 for a (nearly) zero one. */
+static inline float amx__ik_inv_length(amx_vec3 v)
+{
+    float l2 = ik_dot(v, v);
+    return l2 > AMX__IK_TINY2 ? 1.0f / sqrtf(l2) : 0.0f;
 }
 
 /* Signed angle about the unit axis u from p to q, both projected on the plane
@@ -226,6 +318,13 @@ static inline amx_quat amx__ik_basis_corrected(const amx__ik_basis_bone *b, amx_
 {
     amx_vec3 v = amx__ik_basis_unapply(&b->frame, ik_v(d.x, d.y, d.z));
     return ik_qnormalize(ik_qmul(ik_q(v.x, v.y, v.z, d.w), b->local));
+}
+
+/* (P^-1 D.xyz, D.w) R, not normalised: R_solved up to its length. */
+static inline amx_quat amx__ik_basis_corrected_raw(const amx__ik_basis *frame, amx_quat rotation, amx_quat d)
+{
+    amx_vec3 v = amx__ik_basis_unapply(frame, ik_v(d.x, d.y, d.z));
+    return ik_qmul(ik_q(v.x, v.y, v.z, d.w), rotation);
 }
 
 /* Rotation about the unit axis u by the angle of the unit half-angle pair
@@ -312,9 +411,56 @@ static inline amx_result amx__ik_check_pose_form(const amx_skeleton *s, const am
         return AMX_ERR_INVALID_ARGUMENT;
     return AMX_OK;
 }
-/* 0 when every number of the model matrix of `bone` and (when it has one) of
- * its parent is finite, else NaN (see amx__ik_nan_if_not_finite). */
-float amx__ik_nan_if_not_finite_frame(const amx_skeleton *s, const amx_mat34 *model, uint32_t bone);
+/* 0 when every number of a matrix is finite, else NaN (see
+ * amx__ik_nan_if_not_finite; 3 vectors of 4 on SSE2). */
+static inline float amx__ik_nan_if_not_finite_mat(const amx_mat34 *m)
+{
+    const float *e = m->m;
+#if defined(__SSE2__)
+    __m128 a = _mm_loadu_ps(e), b = _mm_loadu_ps(e + 4), c = _mm_loadu_ps(e + 8);
+    __m128 s = _mm_add_ps(_mm_add_ps(_mm_sub_ps(a, a), _mm_sub_ps(b, b)), _mm_sub_ps(c, c));
+    s = _mm_add_ps(s, _mm_movehl_ps(s, s));
+    return _mm_cvtss_f32(_mm_add_ss(s, _mm_shuffle_ps(s, s, 1)));
+#else
+    float s[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    for (int k = 0; k < 12; k++)
+        s[k & 3] += e[k] - e[k];
+    return (s[0] + s[1]) + (s[2] + s[3]);
+#endif
+}
+/* The same for `count` (<= 24) consecutive floats of a job struct, from byte
+ * `offset` of it (fields of float and amx_vec3 only, so no padding):
+ * copied into a zero-padded buffer and checked 4 at a time. */
+static inline float amx__ik_nan_if_not_finite_fields(const void *job, size_t offset, size_t count)
+{
+    float v[24] = {0.0f};
+    memcpy(v, (const char *)job + offset, sizeof(float) * count);
+#if defined(__SSE2__)
+    __m128 s = _mm_setzero_ps();
+    for (size_t k = 0; k < count; k += 4) {
+        __m128 a = _mm_loadu_ps(v + k);
+        s = _mm_add_ps(s, _mm_sub_ps(a, a));
+    }
+    s = _mm_add_ps(s, _mm_movehl_ps(s, s));
+    return _mm_cvtss_f32(_mm_add_ss(s, _mm_shuffle_ps(s, s, 1)));
+#else
+    float s = 0.0f;
+    for (size_t k = 0; k < count; k++)
+        s += v[k] - v[k];
+    return s;
+#endif
+}
+/* The floats of a job from field `first` to field `last` (float), inclusive. */
+#define AMX__IK_FIELDS_NAN(job, type, first, last)                                                               \
+    amx__ik_nan_if_not_finite_fields((job), offsetof(type, first),                                                \
+                                     (offsetof(type, last) + sizeof(float) - offsetof(type, first)) / sizeof(float))
+/* The same for the model matrix of `bone` and (when it has one) its parent's. */
+static inline float amx__ik_nan_if_not_finite_frame(const amx_skeleton *s, const amx_mat34 *model, uint32_t bone)
+{
+    int32_t parent = s->bones[bone].parent;
+    float nan = amx__ik_nan_if_not_finite_mat(&model[bone]);
+    return parent < 0 ? nan : nan + amx__ik_nan_if_not_finite_mat(&model[parent]);
+}
 /* The same for a quaternion. */
 static inline float amx__ik_nan_if_not_finite_quat(amx_quat q)
 {

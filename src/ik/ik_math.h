@@ -45,6 +45,7 @@ static inline amx_quat ik_qmul(amx_quat a, amx_quat b)
     return ik_q(a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y, a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
                 a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w, a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z);
 }
+static inline amx_quat ik_qscale(amx_quat q, float s) { return ik_q(q.x * s, q.y * s, q.z * s, q.w * s); }
 static inline amx_quat ik_qconj(amx_quat q) { return ik_q(-q.x, -q.y, -q.z, q.w); }
 /* q or -q, whichever is in ref's hemisphere (amx_quat_align). */
 static inline amx_quat ik_qalign(amx_quat q, amx_quat ref)
@@ -66,6 +67,14 @@ static inline amx_vec3 ik_rotate(amx_quat q, amx_vec3 v)
 {
     amx_vec3 u = ik_v(q.x, q.y, q.z), uv = ik_cross(u, v), uuv = ik_cross(u, uv);
     return ik_add(v, ik_add(ik_scale(uv, 2.0f * q.w), ik_scale(uuv, 2.0f)));
+}
+/* q v q* for any quaternion q: |q|^2 times v rotated by q / |q|,
+ * (w^2 - u.u) v + 2 (u.v) u + 2w (u x v). */
+static inline amx_vec3 ik_rotate_scaled(amx_quat q, amx_vec3 v)
+{
+    amx_vec3 u = ik_v(q.x, q.y, q.z);
+    float uu = ik_dot(u, u), uv = ik_dot(u, v);
+    return ik_add(ik_add(ik_scale(v, q.w * q.w - uu), ik_scale(u, 2.0f * uv)), ik_scale(ik_cross(u, v), 2.0f * q.w));
 }
 /* Rotation of `angle` radians about the unit axis. */
 static inline amx_quat ik_axis_angle(amx_vec3 unit_axis, float angle)

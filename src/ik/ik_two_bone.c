@@ -35,11 +35,6 @@ static amx_result check_numbers(float nan, float softness, float weight)
     return amx__ik_check_weight(weight);
 }
 
-#define JOB_NUMBERS_NAN(job)                                                                                     \
-    (amx__ik_nan_if_not_finite3((job)->target) + amx__ik_nan_if_not_finite3((job)->pole) +                     \
-     amx__ik_nan_if_not_finite3((job)->mid_axis) + amx__ik_nan_if_not_finite((job)->twist) +                   \
-     amx__ik_nan_if_not_finite((job)->softness) + amx__ik_nan_if_not_finite((job)->weight))
-
 amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job)
 {
     if (!job || !job->instance)
@@ -50,7 +45,9 @@ amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job)
         r = amx__ik_check_quat_mode(inst, job->start_bone);
     if (r == AMX_OK)
         r = amx__ik_check_quat_mode(inst, job->mid_bone);
-    return r == AMX_OK ? check_numbers(JOB_NUMBERS_NAN(job), job->softness, job->weight) : r;
+    return r == AMX_OK ? check_numbers(AMX__IK_FIELDS_NAN(job, amx_ik_two_bone_job, target, weight), job->softness,
+                                       job->weight)
+                       : r;
 }
 
 amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job)
@@ -64,11 +61,12 @@ amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job)
     if (r != AMX_OK)
         return r;
     const amx_quat *rot = job->pose->rotations;
-    float nan = JOB_NUMBERS_NAN(job) + amx__ik_nan_if_not_finite_quat(rot[job->start_bone]) +
+    float nan = AMX__IK_FIELDS_NAN(job, amx_ik_two_bone_pose_job, target, weight) +
+                amx__ik_nan_if_not_finite_quat(rot[job->start_bone]) +
                 amx__ik_nan_if_not_finite_quat(rot[job->mid_bone]) +
                 amx__ik_nan_if_not_finite_frame(s, job->model, job->start_bone) +
                 amx__ik_nan_if_not_finite_frame(s, job->model, job->mid_bone) +
-                amx__ik_nan_if_not_finite_frame(s, job->model, job->end_bone);
+                amx__ik_nan_if_not_finite_mat(&job->model[job->end_bone]);
     return check_numbers(nan, job->softness, job->weight);
 }
 
@@ -125,13 +123,12 @@ static void hinge_terms(const chain3 *ch, hinge *h)
  * mid bone, read into *mid), else the bend-plane normal e1 x e2 / |e1 x e2|
  * (then e2.n = 0, b = e1.e2 and c = -|e1 x e2| exactly), else e1 x pole,
  * else any axis perpendicular to e1. */
-static void hinge_setup(const amx__ik_rig *rig, const params *job, const chain3 *ch, amx__ik_basis_bone *mid,
-                        hinge *h)
+static void hinge_setup(const params *job, const chain3 *ch, const amx__ik_raw_bone *mid, hinge *h)
 {
     h->in_plane = amx__ik_is_zero3(job->mid_axis);
     if (!h->in_plane) {
-        amx__ik_frame_read(rig, job->mid, mid);
-        h->n = ik_normalize(amx__ik_basis_apply(&mid->frame, ik_rotate(mid->local, job->mid_axis)));
+        amx_vec3 axis = ik_rotate_scaled(mid->rotation, ik_scale(job->mid_axis, mid->inv_norm2));
+        h->n = ik_normalize(amx__ik_basis_apply(&mid->frame, axis));
         hinge_terms(ch, h);
         return;
     }
@@ -153,23 +150,21 @@ static void hinge_setup(const amx__ik_rig *rig, const params *job, const chain3 
     hinge_terms(ch, h);
 }
 
-/* Half of the interior angle theta at B of the triangle (l1, l2, d), as
- * (cos, sin)(theta / 2), from its stable half-angle form
+/* Half of the interior angle theta at B of the triangle (l1, l2, d), as a
+ * positive multiple of (cos, sin)(theta / 2), from its stable half-angle form
  * tan(theta / 2)^2 = (d - l1 + l2)(d + l1 - l2) / ((L - d)(L + d)): exact
  * (theta = pi) at full extension, where acos of the law of cosines loses half
- * the digits. d lies in [|l1 - l2|, L]. */
+ * the digits. d lies in [|l1 - l2|, L]. (1, 0) when degenerate. */
 static void half_interior_angle(float l1, float l2, float d, float *c, float *s)
 {
     float full = l1 + l2;
     float open = ik_maxf((d - l1 + l2) * (d + l1 - l2), 0.0f), closed = ik_maxf((full - d) * (full + d), 0.0f);
-    float sum = open + closed; /* 4 l1 l2 */
-    if (!(sum > 0.0f)) {
+    if (!(open + closed > 0.0f)) { /* 4 l1 l2 */
         *c = 1.0f, *s = 0.0f;
         return;
     }
-    float inv = 1.0f / sqrtf(sum);
-    *c = sqrtf(closed) * inv;
-    *s = sqrtf(open) * inv;
+    *c = sqrtf(closed);
+    *s = sqrtf(open);
 }
 
 /* A half-angle pair (c, s) with c >= 0 (the rotation's angle in [-pi, pi]);
@@ -200,7 +195,7 @@ static amx_quat hinge_rotation(const chain3 *ch, const hinge *h, float d, bool *
         *feasible = fabsf(k - h->lin) <= 1e-6f * scale;
         return ik_qidentity();
     }
-    float sc, ss; /* (cos, sin)(spread / 2) */
+    float sc, ss; /* (cos, sin)(spread / 2), up to a positive factor */
     if (h->in_plane) {
         *feasible = true;
         half_interior_angle(ch->l1, ch->l2, d, &sc, &ss);
@@ -211,33 +206,46 @@ static amx_quat hinge_rotation(const chain3 *ch, const hinge *h, float d, bool *
         sc = sqrtf(0.5f * (1.0f + x));
         ss = sqrtf(0.5f * (1.0f - x));
     }
-    float pc, ps; /* (cos, sin)(psi / 2) */
-    amx__ik_half_angle_r(h->b, h->c, rho, &pc, &ps);
+    /* (cos, sin)(psi / 2) up to a positive factor (amx__ik_half_angle_r unnormalised) */
+    float pc = h->b >= 0.0f ? rho + h->b : fabsf(h->c), ps = h->b >= 0.0f ? h->c : copysignf(rho - h->b, h->c);
     float c1 = pc * sc - ps * ss, s1 = ps * sc + pc * ss; /* psi + spread */
     float c2 = pc * sc + ps * ss, s2 = ps * sc - pc * ss; /* psi - spread */
     canonical_half(&c1, &s1);
     canonical_half(&c2, &s2);
-    bool tie = fabsf(h->c) < 5e-5f * rho || fabsf(2.0f * sc * ss) < 5e-5f;
+    bool tie = fabsf(h->c) < 5e-5f * rho || fabsf(2.0f * sc * ss) < 5e-5f * (sc * sc + ss * ss);
     bool first = tie ? s1 >= s2 : c1 >= c2;
-    return first ? amx__ik_half_angle_quat(h->n, c1, s1) : amx__ik_half_angle_quat(h->n, c2, s2);
+    float c = first ? c1 : c2, sn = first ? s1 : s2, inv = 1.0f / sqrtf(c * c + sn * sn);
+    return amx__ik_half_angle_quat(h->n, c * inv, sn * inv);
 }
 
 /* Step 3: aim C' at T about A, then turn the mid joint toward the pole.
- * distance = |T - A| (> 0). Unit up to rounding (normalised with the bone's
- * result). */
-static amx_quat start_rotation(const params *job, const chain3 *ch, amx_vec3 c1, float distance)
+ * distance = |T - A| (> 0). Returned unnormalised, with the factor *scale
+ * that makes it a unit quaternion: the shortest arc stays unnormalised (its
+ * inverse squared length rescales B - A, which it turns), the pole angle is
+ * an unnormalised half-angle pair of unit inputs, and both lengths are
+ * taken beside the chain of dependent operations. */
+static amx_quat start_rotation(const params *job, const chain3 *ch, amx_vec3 c1, float distance, float *scale)
 {
     amx_vec3 to_target = ik_sub(ch->t, ch->a), u = ik_scale(to_target, 1.0f / distance);
-    amx_quat aim = amx__ik_rotation_between(ik_sub(c1, ch->a), to_target);
-    float hc = 1.0f, hs = 0.0f; /* (cos, sin) of half the pole angle */
-    if (!amx__ik_is_zero3(job->pole))
-        (void)amx__ik_half_angle_about(ik_rotate(aim, ik_sub(ch->b, ch->a)), job->pole, u, &hc, &hs);
+    amx_vec3 from = ik_sub(c1, ch->a);
+    float from2 = ik_dot(from, from), n2;
+    amx_quat aim = amx__ik_arc(from, to_target, from2, distance * distance, sqrtf(from2) * distance, &n2);
+    float hc = 1.0f, hs = 0.0f; /* half the pole angle, unnormalised */
+    if (!amx__ik_is_zero3(job->pole)) {
+        float inv_l1 = ch->l1_2 > AMX__IK_TINY2 ? 1.0f / ch->l1 : 0.0f;
+        amx_vec3 pole = ik_scale(job->pole, amx__ik_inv_length(job->pole));
+        amx_vec3 mid = ik_scale(ik_rotate_scaled(aim, ik_sub(ch->b, ch->a)), inv_l1 / n2); /* unit */
+        (void)amx__ik_half_pair_about(mid, pole, u, &hc, &hs);
+    }
     amx__ik_half_angle_add(job->twist, &hc, &hs);
+    *scale = 1.0f / sqrtf(n2 * (hc * hc + hs * hs));
     return ik_qmul(amx__ik_half_angle_quat(u, hc, hs), aim);
 }
 
 /* The solver core of both forms: the start and mid bones' animated and
- * solved rotations into out[0], out[1]; returns `reached`. */
+ * solved rotations into out[0], out[1]; returns `reached`. The bones'
+ * rotations are used as stored, the results scaled to unit length by the
+ * product of their factors' inverse lengths (as in ik_aim.c). */
 static bool two_bone_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved out[2])
 {
     chain3 ch;
@@ -251,25 +259,25 @@ static bool two_bone_solve(const amx__ik_rig *rig, const params *job, amx__ik_so
     ch.l2_2 = ik_dot(ch.e2, ch.e2);
     ch.l1 = sqrtf(ch.l1_2);
     ch.l2 = sqrtf(ch.l2_2);
+    amx__ik_raw_bone start, mid;
+    amx__ik_raw_frame_read(rig, job->start, &start);
+    amx__ik_raw_frame_read(rig, job->mid, &mid);
 
     bool reach_ok, hinge_ok;
     amx_vec3 to_target = ik_sub(ch.t, ch.a);
     float distance2 = ik_dot(to_target, to_target), distance = sqrtf(distance2);
     float d = reach_distance(&ch, distance, job->softness, &reach_ok);
-    amx__ik_basis_bone start, mid;
     hinge h;
-    hinge_setup(rig, job, &ch, &mid, &h);
+    hinge_setup(job, &ch, &mid, &h);
     amx_quat bend = hinge_rotation(&ch, &h, d, &hinge_ok);
     amx_vec3 c1 = ik_add(ch.b, ik_rotate(bend, ch.e2));
-    amx_quat aim = distance2 <= AMX__IK_TINY2 ? ik_qidentity() : start_rotation(job, &ch, c1, distance);
+    float aim_scale = 1.0f;
+    amx_quat aim = distance2 <= AMX__IK_TINY2 ? ik_qidentity() : start_rotation(job, &ch, c1, distance, &aim_scale);
 
-    amx__ik_frame_read(rig, job->start, &start);
-    if (h.in_plane)
-        amx__ik_frame_read(rig, job->mid, &mid);
-    out[0].local = start.local;
-    out[0].solved = amx__ik_basis_corrected(&start, aim);
-    out[1].local = mid.local;
-    out[1].solved = amx__ik_basis_corrected(&mid, bend);
+    out[0].local = ik_qscale(start.rotation, start.inv_norm);
+    out[0].solved = ik_qscale(amx__ik_basis_corrected_raw(&start.frame, start.rotation, aim), aim_scale * start.inv_norm);
+    out[1].local = ik_qscale(mid.rotation, mid.inv_norm);
+    out[1].solved = ik_qscale(amx__ik_basis_corrected_raw(&mid.frame, mid.rotation, bend), mid.inv_norm);
     return reach_ok && hinge_ok;
 }
 
