@@ -61,53 +61,74 @@ typedef struct params {
 
 /* The solver core of both forms: the bone's animated and solved rotations
  * into *out; false (nothing to write, not reached) for a target at the
- * joint. In a sequence of solves on one bone each starts from the rotation
- * the previous one wrote, so the time of a solve is the latency of the chain
- * of operations from R to the result; the long operations (square roots,
- * divisions) are arranged to stay off that chain: R is used as stored
- * (R v R* / |R|^2), the unit vectors the solve needs (forward, up, pole, the
- * joint-to-target axis) are scaled by inverse lengths computed from the
- * inputs, D1 stays unnormalised (its inverse squared length rescales the up
- * axis it turns), and the result is normalised by the product of the inverse
- * lengths of its factors (R, D1, the pole angle's half-angle pair), each
- * computed beside the chain. */
+ * joint.
+ *
+ * In a sequence of solves on one bone each starts from the rotation R the
+ * previous one wrote, so a solve takes the latency of its chain of
+ * dependent operations from R to the result; the solve is arranged to keep
+ * that chain short (the operations are those of the formulas in ik.h):
+ * - what does not depend on R is computed beside the chain: the joint, the
+ *   joint-to-target axis u, the offset o = M offset (o.o, o.t, o x t), the
+ *   frame P and P^-1 u, the unit up and pole;
+ * - R is used as stored: R v R* / |R|^2 (the division runs beside the
+ *   rotation) and the result is scaled once by 1 / |R|;
+ * - with f the forward axis, p = o_p + s f = o + k f, k = s - o.f, so
+ *   r^2 = o.o - (o.f)^2, p.t = o.t + k f.t, p x t = o x t + k (f x t) and
+ *   |p|^2 = max(|t|^2, r^2): D1 = (p x t, |p||t| + p.t), unnormalised, of
+ *   squared length 2 |p||t| (|p||t| + p.t), from dot products with f;
+ * - P^-1 D P R = (P^-1 D2 P)(P^-1 D1 P) R: the last two factors are
+ *   multiplied while the up angle is found, so one product follows it;
+ * - the up angle's half-angle pair stays unnormalised and the result is
+ *   scaled by the product of the inverse lengths of its factors. */
 static bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved *out, bool *reached)
 {
     uint32_t bone = job->bone;
-    amx__ik_raw_bone b;
-    amx__ik_raw_bone_read(rig, bone, &b);
-    amx_vec3 t = ik_sub(job->target, b.joint);
-    float t2 = ik_dot(t, t);
+    const amx_mat34 *m = &rig->model[bone];
+    ik4 m0 = amx__ik_col(m, 0), m1 = amx__ik_col(m, 1), m2 = amx__ik_col(m, 2);
+    ik4 joint = ik4_add(ik4_combine3(m0, m1, m2, ik4_from_vec3(amx__ik_rig_pivot(rig, bone))), amx__ik_col(m, 3));
+    ik4 t = ik4_sub(ik4_from_vec3(job->target), joint);
+    float t2 = ik4_dot3(t, t);
     *reached = false;
     if (t2 <= AMX__IK_TINY2)
         return false;
+    amx__ik_raw4 b;
+    amx__ik_raw4_read(rig, bone, &b);
     float t_length = sqrtf(t2);
-    amx_vec3 u = ik_scale(t, 1.0f / t_length);
-    /* Q v = P (R v), Q = P R the bone's model-space rotation; |Q v| = |v| */
-    amx_vec3 forward = ik_scale(job->forward, amx__ik_inv_length(job->forward) * b.inv_norm2);
-    amx_vec3 f = amx__ik_basis_apply(&b.frame, ik_rotate_scaled(b.rotation, forward));
+    ik4 u = ik4_scale(t, 1.0f / t_length);
+    ik4 o = ik4_combine3(m0, m1, m2, ik4_from_vec3(job->offset));
+    float o2 = ik4_dot3(o, o), ot = ik4_dot3(o, t);
+    ik4 o_cross_t = ik4_cross(o, t);
 
-    /* D1: p = o_p + sqrt(max(|t|^2 - r^2, 0)) f onto t; |p|^2 = max(|t|^2, r^2) */
-    amx_vec3 o = ik_transform_vector(&rig->model[bone], job->offset);
-    amx_vec3 o_p = ik_sub(o, ik_scale(f, ik_dot(o, f)));
-    float r2 = ik_dot(o_p, o_p), p2 = ik_maxf(t2, r2);
+    /* f = P (R forward) / |forward| (|Q v| = |v|, Q = P R) */
+    ik4 forward = ik4_scale(ik4_from_vec3(job->forward), amx__ik_inv_length(job->forward));
+    ik4 f = ik4_scale(amx__ik_apply4(&b.frame, ik4_rotate_scaled(b.rotation, forward)), b.inv_norm2);
+    float of = ik4_dot3(o, f), ft = ik4_dot3(f, t);
+    float r2 = ik_maxf(o2 - of * of, 0.0f), p2 = ik_maxf(t2, r2);
     *reached = t2 >= r2;
-    amx_vec3 p = ik_add(o_p, ik_scale(f, sqrtf(ik_maxf(t2 - r2, 0.0f))));
-    float n2;
-    amx_quat aim = amx__ik_arc(p, t, p2, t2, sqrtf(p2) * t_length, &n2);
+    float k = sqrtf(ik_maxf(t2 - r2, 0.0f)) - of, lengths = sqrtf(p2) * t_length;
+    float w = lengths + (ot + k * ft), n2 = 1.0f;
+    ik4 aim;
+    if (w < 1e-6f * lengths) { /* p opposite t: a half turn */
+        amx_vec3 axis = amx__ik_perpendicular(ik4_to_vec3(ik4_add(o, ik4_scale(f, k))));
+        aim = ik4_set(axis.x, axis.y, axis.z, 0.0f);
+    } else {
+        aim = ik4_with_w(ik4_add(o_cross_t, ik4_scale(ik4_cross(f, t), k)), w);
+        n2 = 2.0f * lengths * w;
+    }
+    ik4 aim_r = ik4_qmul(ik4_with_w(amx__ik_unapply4(&b.frame, aim), ik4_w(aim)), b.rotation);
 
     float hc = 1.0f, hs = 0.0f; /* half the up angle, unnormalised */
     if (!amx__ik_is_zero3(job->up) && !amx__ik_is_zero3(job->pole)) {
-        amx_vec3 up = ik_scale(job->up, amx__ik_inv_length(job->up) * b.inv_norm2);
-        amx_vec3 pole = ik_scale(job->pole, amx__ik_inv_length(job->pole));
-        amx_vec3 up_m = amx__ik_basis_apply(&b.frame, ik_rotate_scaled(b.rotation, up));
-        (void)amx__ik_half_pair_about(ik_scale(ik_rotate_scaled(aim, up_m), 1.0f / n2), pole, u, &hc, &hs);
+        ik4 up = ik4_scale(ik4_from_vec3(job->up), amx__ik_inv_length(job->up));
+        ik4 up_m = ik4_scale(amx__ik_apply4(&b.frame, ik4_rotate_scaled(b.rotation, up)), b.inv_norm2);
+        ik4 pole = ik4_scale(ik4_from_vec3(job->pole), amx__ik_inv_length(job->pole));
+        (void)amx__ik_half_pair_about4(ik4_scale(ik4_rotate_scaled(aim, up_m), 1.0f / n2), pole, u, &hc, &hs);
     }
     amx__ik_half_angle_add(job->twist, &hc, &hs);
+    ik4 turn = ik4_with_w(ik4_scale(amx__ik_unapply4(&b.frame, u), hs), hc); /* P^-1 D2 P */
     float scale = b.inv_norm * (1.0f / sqrtf(n2 * (hc * hc + hs * hs)));
-    amx_quat turn = ik_qmul(amx__ik_half_angle_quat(u, hc, hs), aim);
-    out->local = ik_qscale(b.rotation, b.inv_norm);
-    out->solved = ik_qscale(amx__ik_basis_corrected_raw(&b.frame, b.rotation, turn), scale);
+    out->local = ik4_to_quat(ik4_scale(b.rotation, b.inv_norm));
+    out->solved = ik4_to_quat(ik4_scale(ik4_qmul(turn, aim_r), scale));
     return true;
 }
 

@@ -14,6 +14,7 @@
 
 #include "animix/ik.h"
 #include "ik/ik_math.h"
+#include "ik/ik_simd.h"
 #include "skeleton/skeleton_internal.h"
 
 #if defined(__SSE2__)
@@ -165,14 +166,24 @@ static inline void amx__ik_raw_bone_read(const amx__ik_rig *rig, uint32_t bone, 
     out->joint = amx__ik_joint(rig, bone);
 }
 
-/* The rotation written for a solved bone: slerp(R, solved, weight) (weight >
- * 0); weight 1 gives solved in R's hemisphere. */
-static inline amx_quat amx__ik_blend(const amx__ik_solved *s, float weight)
+/* Stores the rotation written for a solved bone, slerp(R, solved, weight)
+ * (weight > 0), at dst: weight 1 gives solved in R's hemisphere, computed on
+ * 4-float vectors and stored with one 16-byte store (a solve that reads it
+ * back with one 16-byte load, as the next frame's or the next job's does,
+ * then has it forwarded from the store). */
+static inline void amx__ik_store_blend(amx_quat *dst, const amx__ik_solved *s, float weight)
 {
-    return weight >= 1.0f ? ik_qalign(s->solved, s->local) : amx_quat_slerp(s->local, s->solved, weight);
+    if (weight < 1.0f) {
+        *dst = amx_quat_slerp(s->local, s->solved, weight);
+        return;
+    }
+    ik4 q = ik4_from_quat(s->solved);
+    if (ik4_dot4(q, ik4_from_quat(s->local)) < 0.0f)
+        q = ik4_sub(ik4_splat(0.0f), q);
+    ik4_store4(&dst->x, q);
 }
 
-/* Instance form: writes amx__ik_blend as the bone's rotquat, as
+/* Instance form: writes amx__ik_store_blend as the bone's rotquat, as
  * amx_transform_set_rot_quat does (value, then touch) without its finiteness
  * check: a solved or slerped unit quaternion is finite. Weight 0 writes
  * nothing. */
@@ -180,7 +191,7 @@ static inline void amx__ik_write(amx_transform *t, const amx__ik_solved *s, floa
 {
     if (weight <= 0.0f)
         return;
-    t->values[AMX_TRANSFORM_ROTQUAT].as.q = amx__ik_blend(s, weight);
+    amx__ik_store_blend(&t->values[AMX_TRANSFORM_ROTQUAT].as.q, s, weight);
     amx_animatable_touch(&t->animatable, AMX_TRANSFORM_ROTQUAT);
 }
 
@@ -399,6 +410,120 @@ static inline bool amx__ik_computed(const amx_skeleton_instance *inst, uint32_t 
     return (inst->state[bone] & AMX__BONE_COMPUTED) != 0;
 }
 
+/* ---- the solvers' 4-float forms (ik_simd.h) ---- */
+
+/* An orthonormal basis as 3 columns. */
+typedef struct amx__ik_basis4 {
+    ik4 x, y, z;
+} amx__ik_basis4;
+
+/* Column c (0..3) of a 3x4 matrix (lane w 0). */
+static inline ik4 amx__ik_col(const amx_mat34 *m, int c) { return ik4_load3(&m->m[3 * c]); }
+/* M p for a point p. */
+static inline ik4 amx__ik_transform_point4(const amx_mat34 *m, ik4 p)
+{
+    return ik4_add(ik4_combine3(amx__ik_col(m, 0), amx__ik_col(m, 1), amx__ik_col(m, 2), p), amx__ik_col(m, 3));
+}
+
+/* amx__ik_orthonormal, the same operations on 4-float vectors. */
+static inline bool amx__ik_orthonormal4(const amx_mat34 *m, amx__ik_basis4 *out)
+{
+    ik4 cx = amx__ik_col(m, 0), cy = amx__ik_col(m, 1);
+    float lx2 = ik4_dot3(cx, cx), ly2 = ik4_dot3(cy, cy);
+    if (!(lx2 > 1e-20f) || !(ly2 > 1e-20f) || !isfinite(lx2) || !isfinite(ly2))
+        return false;
+    ik4 x = ik4_scale(cx, 1.0f / sqrtf(lx2));
+    ik4 y = ik4_sub(cy, ik4_scale(x, ik4_dot3(cy, x)));
+    float oy2 = ik4_dot3(y, y);
+    if (!(oy2 > 1e-8f * ly2))
+        return false;
+    out->x = x;
+    out->y = ik4_scale(y, 1.0f / sqrtf(oy2));
+    out->z = ik4_cross(out->x, out->y);
+    return true;
+}
+
+/* amx__ik_raw_bone on 4-float vectors. */
+typedef struct amx__ik_raw4 {
+    ik4 rotation;
+    float inv_norm2, inv_norm;
+    amx__ik_basis4 frame;
+} amx__ik_raw4;
+
+static inline void amx__ik_raw4_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_raw4 *out)
+{
+    int32_t parent = rig->bones[bone].parent;
+    ik4 q = ik4_load4(rig->transforms ? &rig->transforms[bone].values[AMX_TRANSFORM_ROTQUAT].as.q.x
+                                      : &rig->rotations[bone].x);
+    float n2 = ik4_dot4(q, q);
+    if (!(n2 > 1e-30f) || !isfinite(n2)) { /* as ik_qnormalize */
+        q = ik4_set(0.0f, 0.0f, 0.0f, 1.0f);
+        n2 = 1.0f;
+    }
+    out->rotation = q;
+    out->inv_norm2 = 1.0f / n2;
+    out->inv_norm = 1.0f / sqrtf(n2);
+    if (parent < 0) {
+        out->frame.x = ik4_set(1.0f, 0.0f, 0.0f, 0.0f);
+        out->frame.y = ik4_set(0.0f, 1.0f, 0.0f, 0.0f);
+        out->frame.z = ik4_set(0.0f, 0.0f, 1.0f, 0.0f);
+    } else if (!amx__ik_orthonormal4(&rig->model[parent], &out->frame)) {
+        amx__ik_basis b;
+        amx__ik_basis_fallback(&rig->model[parent], &b);
+        out->frame.x = ik4_from_vec3(b.x);
+        out->frame.y = ik4_from_vec3(b.y);
+        out->frame.z = ik4_from_vec3(b.z);
+    }
+}
+/* Joint of bone `bone`: M * pivot. */
+static inline ik4 amx__ik_joint4(const amx__ik_rig *rig, uint32_t bone)
+{
+    return amx__ik_transform_point4(&rig->model[bone], ik4_from_vec3(amx__ik_rig_pivot(rig, bone)));
+}
+/* P v. */
+static inline ik4 amx__ik_apply4(const amx__ik_basis4 *p, ik4 v) { return ik4_combine3(p->x, p->y, p->z, v); }
+/* P^-1 v (lane w 0). */
+static inline ik4 amx__ik_unapply4(const amx__ik_basis4 *p, ik4 v)
+{
+    return ik4_set(ik4_dot3(p->x, v), ik4_dot3(p->y, v), ik4_dot3(p->z, v), 0.0f);
+}
+/* (P^-1 D.xyz, D.w) R, not normalised (amx__ik_basis_corrected_raw). */
+static inline ik4 amx__ik_corrected4(const amx__ik_basis4 *p, ik4 rotation, ik4 d)
+{
+    ik4 v = ik4_set(ik4_dot3(p->x, d), ik4_dot3(p->y, d), ik4_dot3(p->z, d), ik4_w(d));
+    return ik4_qmul(v, rotation);
+}
+/* amx__ik_arc on 4-float vectors. */
+static inline ik4 amx__ik_arc4(ik4 from, ik4 to, float from2, float to2, float lengths, float *norm2)
+{
+    *norm2 = 1.0f;
+    if (from2 <= AMX__IK_TINY2 || to2 <= AMX__IK_TINY2)
+        return ik4_set(0.0f, 0.0f, 0.0f, 1.0f);
+    float w = lengths + ik4_dot3(from, to);
+    if (w < 1e-6f * lengths) {
+        amx_vec3 axis = amx__ik_perpendicular(ik4_to_vec3(from));
+        return ik4_set(axis.x, axis.y, axis.z, 0.0f);
+    }
+    ik4 c = ik4_cross(from, to);
+    *norm2 = w * w + ik4_dot3(c, c);
+    return ik4_with_w(c, w);
+}
+/* amx__ik_half_pair_about on 4-float vectors. */
+static inline bool amx__ik_half_pair_about4(ik4 p, ik4 q, ik4 u, float *c, float *s)
+{
+    ik4 pp = ik4_sub(p, ik4_scale(u, ik4_dot3(p, u))), qp = ik4_sub(q, ik4_scale(u, ik4_dot3(q, u)));
+    float p2 = ik4_dot3(pp, pp), q2 = ik4_dot3(qp, qp);
+    *c = 1.0f;
+    *s = 0.0f;
+    if (!(p2 > AMX__IK_TINY2 && p2 > 1e-10f * ik4_dot3(p, p)) ||
+        !(q2 > AMX__IK_TINY2 && q2 > 1e-10f * ik4_dot3(q, q)))
+        return false;
+    float d = ik4_dot3(pp, qp), sn = ik4_dot3(u, ik4_cross(pp, qp)), r = sqrtf(d * d + sn * sn);
+    *c = d >= 0.0f ? r + d : fabsf(sn);
+    *s = d >= 0.0f ? sn : copysignf(r - d, sn);
+    return true;
+}
+
 /* ---- the pose form ---- */
 
 /* AMX_ERR_INVALID_ARGUMENT unless skeleton, pose and model are set, the pose
@@ -428,25 +553,31 @@ static inline float amx__ik_nan_if_not_finite_mat(const amx_mat34 *m)
     return (s[0] + s[1]) + (s[2] + s[3]);
 #endif
 }
-/* The same for `count` (<= 24) consecutive floats of a job struct, from byte
- * `offset` of it (fields of float and amx_vec3 only, so no padding):
- * copied into a zero-padded buffer and checked 4 at a time. */
+/* The same for `count` (>= 4) consecutive floats of a job struct, from byte
+ * `offset` of it (fields of float and amx_vec3 only, so no padding): read in
+ * place 4 at a time on SSE2 (the last 4 overlapping the previous ones). */
 static inline float amx__ik_nan_if_not_finite_fields(const void *job, size_t offset, size_t count)
 {
-    float v[24] = {0.0f};
-    memcpy(v, (const char *)job + offset, sizeof(float) * count);
+    const char *base = (const char *)job + offset;
 #if defined(__SSE2__)
     __m128 s = _mm_setzero_ps();
-    for (size_t k = 0; k < count; k += 4) {
-        __m128 a = _mm_loadu_ps(v + k);
+    for (size_t k = 0; k + 4 <= count; k += 4) {
+        __m128 a = _mm_loadu_ps((const float *)(const void *)(base + sizeof(float) * k));
+        s = _mm_add_ps(s, _mm_sub_ps(a, a));
+    }
+    if (count % 4 != 0) {
+        __m128 a = _mm_loadu_ps((const float *)(const void *)(base + sizeof(float) * (count - 4)));
         s = _mm_add_ps(s, _mm_sub_ps(a, a));
     }
     s = _mm_add_ps(s, _mm_movehl_ps(s, s));
     return _mm_cvtss_f32(_mm_add_ss(s, _mm_shuffle_ps(s, s, 1)));
 #else
     float s = 0.0f;
-    for (size_t k = 0; k < count; k++)
-        s += v[k] - v[k];
+    for (size_t k = 0; k < count; k++) {
+        float v;
+        memcpy(&v, base + sizeof(float) * k, sizeof v);
+        s += v - v;
+    }
     return s;
 #endif
 }
@@ -472,11 +603,11 @@ static inline amx__ik_rig amx__ik_pose_rig(const amx_skeleton *s, const amx_pose
     amx__ik_rig rig = {s->bones, model, NULL, pose->rotations};
     return rig;
 }
-/* Pose form: writes amx__ik_blend into the pose's rotation of `bone`
+/* Pose form: writes amx__ik_store_blend into the pose's rotation of `bone`
  * (weight > 0). */
 static inline void amx__ik_pose_write(amx_pose *pose, uint32_t bone, const amx__ik_solved *s, float weight)
 {
-    pose->rotations[bone] = amx__ik_blend(s, weight);
+    amx__ik_store_blend(&pose->rotations[bone], s, weight);
 }
 /* Recomputes the model matrices of bone `first` and of every bone below it
  * (amx__pose_bone_model in index order, a bone when its parent was
