@@ -1150,6 +1150,140 @@ IK_CHAIN_CASE(chain_order_count_first, true, /* the count is checked before the 
               (limits[0].max_angle = NAN, limits[2].type = AMX_IK_LIMIT_TYPE_COUNT, job.bone_count = 40))
 IK_CHAIN_CASE(chain_order_finite_before_range, true, (limits[0].max_angle = 9.0f, limits[1].min_angle = NAN))
 
+/* The pose form (ik.h): the same jobs on an amx_pose and its model matrices;
+ * run changes neither the pose, the matrices nor the job's outputs. */
+
+typedef struct ikp_fixture {
+    amx_skeleton *skeleton;
+    amx_pose *pose, *other; /* other: a pose of another bone count */
+    amx_mat34 model[SD_BONES], model0[SD_BONES];
+    amx_quat rot[SD_BONES];
+} ikp_fixture;
+
+static void ikp_open(bad_ctx *c, ikp_fixture *f)
+{
+    memset(f, 0, sizeof *f);
+    CHECK_RESULT(sd_skeleton(A(c), &f->skeleton, NULL), AMX_OK);
+    CHECK_RESULT(amx_pose_create(SD_BONES, f->skeleton, A(c), &f->pose), AMX_OK);
+    CHECK_RESULT(amx_pose_create(SD_BONES - 1, NULL, A(c), &f->other), AMX_OK);
+    amx_pose_to_model(f->skeleton, f->pose, f->model);
+    memcpy(f->model0, f->model, sizeof f->model);
+    memcpy(f->rot, f->pose->rotations, sizeof f->rot);
+}
+
+static bool ikp_unchanged(const ikp_fixture *f)
+{
+    return memcmp(f->model0, f->model, sizeof f->model) == 0 &&
+           memcmp(f->rot, f->pose->rotations, sizeof f->rot) == 0;
+}
+
+static void ikp_close(ikp_fixture *f)
+{
+    amx_pose_free(f->other);
+    amx_pose_free(f->pose);
+    amx_skeleton_free(f->skeleton);
+}
+
+/* Two-bone pose job hips -> spine -> head, one field changed by `edit`. */
+#define IKP_TWO_BONE_CASE(fn, edit)                                                                 \
+    static void fn(bad_ctx *c)                                                                      \
+    {                                                                                               \
+        ikp_fixture f;                                                                              \
+        ikp_open(c, &f);                                                                            \
+        amx_ik_two_bone_pose_job job;                                                               \
+        memset(&job, 0, sizeof job);                                                                \
+        job.skeleton = f.skeleton, job.pose = f.pose, job.model = f.model;                          \
+        job.start_bone = 1, job.mid_bone = 2, job.end_bone = 3;                                     \
+        job.target = amx_vec3_make(0.3f, 1.2f, 0.2f), job.weight = 1.0f, job.reached = true;       \
+        amx_ik_two_bone_pose_job *j = &job;                                                         \
+        edit;                                                                                       \
+        c->result = amx_ik_two_bone_pose_validate(j);                                               \
+        amx_result run = amx_ik_two_bone_pose_run(j);                                               \
+        c->untouched = run == c->result && ikp_unchanged(&f) && job.reached;                        \
+        ikp_close(&f);                                                                              \
+    }
+
+IKP_TWO_BONE_CASE(ikp2_null_job, j = NULL)
+IKP_TWO_BONE_CASE(ikp2_null_skeleton, job.skeleton = NULL)
+IKP_TWO_BONE_CASE(ikp2_null_pose, job.pose = NULL)
+IKP_TWO_BONE_CASE(ikp2_null_model, job.model = NULL)
+IKP_TWO_BONE_CASE(ikp2_other_bone_count, job.pose = f.other)
+IKP_TWO_BONE_CASE(ikp2_unknown_flag, job.flags = 2u)
+IKP_TWO_BONE_CASE(ikp2_start_out_of_range, job.start_bone = SD_BONES)
+IKP_TWO_BONE_CASE(ikp2_end_not_below_mid, job.end_bone = 4)
+IKP_TWO_BONE_CASE(ikp2_nan_target, job.target.z = NAN)
+IKP_TWO_BONE_CASE(ikp2_nan_parent_model, (f.model[0].m[4] = NAN, f.model0[0].m[4] = NAN))
+IKP_TWO_BONE_CASE(ikp2_inf_end_model, (f.model[3].m[10] = INFINITY, f.model0[3].m[10] = INFINITY))
+IKP_TWO_BONE_CASE(ikp2_nan_mid_rotation, (f.pose->rotations[2].w = NAN, f.rot[2].w = NAN))
+IKP_TWO_BONE_CASE(ikp2_softness_above_one, job.softness = 1.5f)
+IKP_TWO_BONE_CASE(ikp2_weight_above_one, job.weight = 1.01f)
+IKP_TWO_BONE_CASE(ikp2_order_bones_before_numbers, (job.end_bone = 9, job.target.x = NAN))
+
+/* Aim pose job on head, one field changed by `edit`. */
+#define IKP_AIM_CASE(fn, edit)                                                                      \
+    static void fn(bad_ctx *c)                                                                      \
+    {                                                                                               \
+        ikp_fixture f;                                                                              \
+        ikp_open(c, &f);                                                                            \
+        amx_ik_aim_pose_job job;                                                                    \
+        memset(&job, 0, sizeof job);                                                                \
+        job.skeleton = f.skeleton, job.pose = f.pose, job.model = f.model, job.bone = 3;           \
+        job.target = amx_vec3_make(0.0f, 2.0f, 1.0f), job.forward = amx_vec3_make(0.0f, 0.0f, 1.0f); \
+        job.weight = 1.0f, job.reached = true;                                                      \
+        amx_pose scratch = *f.pose; /* for the cases that break a pose */                          \
+        (void)scratch;                                                                              \
+        amx_ik_aim_pose_job *j = &job;                                                              \
+        edit;                                                                                       \
+        c->result = amx_ik_aim_pose_validate(j);                                                    \
+        amx_result run = amx_ik_aim_pose_run(j);                                                    \
+        c->untouched = run == c->result && ikp_unchanged(&f) && job.reached;                        \
+        ikp_close(&f);                                                                              \
+    }
+
+IKP_AIM_CASE(ikpa_null_job, j = NULL)
+IKP_AIM_CASE(ikpa_null_pose_rotations, (scratch.rotations = NULL, job.pose = &scratch))
+IKP_AIM_CASE(ikpa_other_bone_count, job.pose = f.other)
+IKP_AIM_CASE(ikpa_bone_out_of_range, job.bone = SD_BONES)
+IKP_AIM_CASE(ikpa_nan_parent_model, (f.model[2].m[0] = NAN, f.model0[2].m[0] = NAN))
+IKP_AIM_CASE(ikpa_inf_rotation, (f.pose->rotations[3].x = INFINITY, f.rot[3].x = INFINITY))
+IKP_AIM_CASE(ikpa_nan_up, job.up.x = NAN)
+IKP_AIM_CASE(ikpa_zero_forward, job.forward = amx_vec3_make(0.0f, 0.0f, 0.0f))
+IKP_AIM_CASE(ikpa_weight_above_one, job.weight = 2.0f)
+
+/* Chain pose job root -> hips -> spine -> head, one field changed by `edit`. */
+#define IKP_CHAIN_CASE(fn, edit)                                                                    \
+    static void fn(bad_ctx *c)                                                                      \
+    {                                                                                               \
+        ikp_fixture f;                                                                              \
+        ikp_open(c, &f);                                                                            \
+        uint32_t bones[AMX_IK_CHAIN_MAX_BONES + 8] = {0, 1, 2, 3};                                  \
+        amx_ik_joint_limit limits[AMX_IK_CHAIN_MAX_BONES + 8];                                      \
+        memset(limits, 0, sizeof limits);                                                           \
+        amx_ik_chain_pose_job job;                                                                  \
+        memset(&job, 0, sizeof job);                                                                \
+        job.skeleton = f.skeleton, job.pose = f.pose, job.model = f.model;                          \
+        job.bones = bones, job.bone_count = 4, job.target = amx_vec3_make(0.2f, 1.0f, 0.3f);       \
+        job.weight = 1.0f, job.reached = true, job.distance = -7.0f, job.iterations_used = 77;     \
+        amx_ik_chain_pose_job *j = &job;                                                            \
+        edit;                                                                                       \
+        c->result = amx_ik_chain_pose_validate(j);                                                  \
+        amx_result run = amx_ik_chain_pose_run(j);                                                  \
+        c->untouched = run == c->result && ikp_unchanged(&f) && job.reached && job.distance == -7.0f && \
+                       job.iterations_used == 77;                                                   \
+        ikp_close(&f);                                                                              \
+    }
+
+IKP_CHAIN_CASE(ikpc_null_bones, job.bones = NULL)
+IKP_CHAIN_CASE(ikpc_null_model, job.model = NULL)
+IKP_CHAIN_CASE(ikpc_one_bone, job.bone_count = 1)
+IKP_CHAIN_CASE(ikpc_over_limit, job.bone_count = AMX_IK_CHAIN_MAX_BONES + 1u)
+IKP_CHAIN_CASE(ikpc_unknown_limit_type, (job.limits = limits, limits[1].type = AMX_IK_LIMIT_TYPE_COUNT))
+IKP_CHAIN_CASE(ikpc_bone_not_below, bones[2] = 4)
+IKP_CHAIN_CASE(ikpc_nan_tip_model, (f.model[3].m[9] = NAN, f.model0[3].m[9] = NAN))
+IKP_CHAIN_CASE(ikpc_nan_joint_rotation, (f.pose->rotations[1].y = NAN, f.rot[1].y = NAN))
+IKP_CHAIN_CASE(ikpc_negative_tolerance, job.tolerance = -1e-3f)
+IKP_CHAIN_CASE(ikpc_weight_above_one, job.weight = 1.5f)
+
 /* ---- retargeting (retarget.h) ---- */
 
 /* An animation "clip" of one CONSTANT track `name` of `type` (base_track keys). */
@@ -2362,6 +2496,40 @@ static const bad_case catalogue[] = {
     E("playlist", "manager: NaN time", NON_FINITE, manager_nan_time),
     E("file", "read_file of a missing path", IO, read_file_missing),
     E("file", "read_file of a file above max_size", LIMIT, read_file_over_max),
+    E("ik two-bone pose", "NULL job", INVALID_ARGUMENT, ikp2_null_job),
+    E("ik two-bone pose", "NULL skeleton", INVALID_ARGUMENT, ikp2_null_skeleton),
+    E("ik two-bone pose", "NULL pose", INVALID_ARGUMENT, ikp2_null_pose),
+    E("ik two-bone pose", "NULL model matrices", INVALID_ARGUMENT, ikp2_null_model),
+    E("ik two-bone pose", "pose of another bone count", INVALID_ARGUMENT, ikp2_other_bone_count),
+    E("ik two-bone pose", "unknown flag", INVALID_ARGUMENT, ikp2_unknown_flag),
+    E("ik two-bone pose", "start bone = bone count", INDEX_RANGE, ikp2_start_out_of_range),
+    E("ik two-bone pose", "end bone not below the mid bone", PARENT_ORDER, ikp2_end_not_below_mid),
+    E("ik two-bone pose", "NaN target", NON_FINITE, ikp2_nan_target),
+    E("ik two-bone pose", "NaN in the start bone's parent's model matrix", NON_FINITE, ikp2_nan_parent_model),
+    E("ik two-bone pose", "infinity in the end bone's model matrix", NON_FINITE, ikp2_inf_end_model),
+    E("ik two-bone pose", "NaN in the mid bone's pose rotation", NON_FINITE, ikp2_nan_mid_rotation),
+    E("ik two-bone pose", "softness 1.5 (pose form)", VALUE_RANGE, ikp2_softness_above_one),
+    E("ik two-bone pose", "weight 1.01 (pose form)", INVALID_WEIGHT, ikp2_weight_above_one),
+    E("ik two-bone pose", "order: bone index 9 and NaN target (pose form)", INDEX_RANGE, ikp2_order_bones_before_numbers),
+    E("ik aim pose", "NULL job (aim pose form)", INVALID_ARGUMENT, ikpa_null_job),
+    E("ik aim pose", "pose with NULL rotations", INVALID_ARGUMENT, ikpa_null_pose_rotations),
+    E("ik aim pose", "pose of another bone count (aim)", INVALID_ARGUMENT, ikpa_other_bone_count),
+    E("ik aim pose", "bone = bone count (aim pose form)", INDEX_RANGE, ikpa_bone_out_of_range),
+    E("ik aim pose", "NaN in the bone's parent's model matrix", NON_FINITE, ikpa_nan_parent_model),
+    E("ik aim pose", "infinity in the bone's pose rotation", NON_FINITE, ikpa_inf_rotation),
+    E("ik aim pose", "NaN up (pose form)", NON_FINITE, ikpa_nan_up),
+    E("ik aim pose", "zero forward axis (pose form)", VALUE_RANGE, ikpa_zero_forward),
+    E("ik aim pose", "weight 2 (pose form)", INVALID_WEIGHT, ikpa_weight_above_one),
+    E("ik chain pose", "NULL bones (pose form)", INVALID_ARGUMENT, ikpc_null_bones),
+    E("ik chain pose", "NULL model matrices (chain)", INVALID_ARGUMENT, ikpc_null_model),
+    E("ik chain pose", "bone_count 1 (pose form)", INVALID_ARGUMENT, ikpc_one_bone),
+    E("ik chain pose", "bone_count above AMX_IK_CHAIN_MAX_BONES (pose form)", LIMIT, ikpc_over_limit),
+    E("ik chain pose", "unknown limit type (pose form)", INVALID_ARGUMENT, ikpc_unknown_limit_type),
+    E("ik chain pose", "bone not below the previous one (pose form)", PARENT_ORDER, ikpc_bone_not_below),
+    E("ik chain pose", "NaN in the tip's model matrix", NON_FINITE, ikpc_nan_tip_model),
+    E("ik chain pose", "NaN in a rotating joint's pose rotation", NON_FINITE, ikpc_nan_joint_rotation),
+    E("ik chain pose", "tolerance -0.001 (pose form)", VALUE_RANGE, ikpc_negative_tolerance),
+    E("ik chain pose", "weight 1.5 (pose form)", INVALID_WEIGHT, ikpc_weight_above_one),
 };
 #define CATALOGUE_SIZE (sizeof catalogue / sizeof catalogue[0])
 
