@@ -1,8 +1,33 @@
 /* animix/ik.h - inverse kinematics jobs: two-bone (arm, leg), aim / look-at,
  * and an N-bone CCD chain with per-joint angle limits.
  *
- * Where IK runs: after mixing, on a skeleton instance's bone values, between
- * two amx_skeleton_instance_compute() calls:
+ * Each job has two forms with one solver core: the pose form works on a
+ * local pose and its model matrices, as the pose path does (pose.h), the
+ * instance form on a skeleton instance's bone values. Both give the same
+ * rotations from the same animated rotations and matrices, bit for bit.
+ *
+ * The pose form (amx_ik_*_pose_job): in, the skeleton, the pose (amx_pose:
+ * SoA translations, rotations, scales) and its model matrices (bone_count
+ * amx_mat34, parents first, as amx_pose_to_model gives them), plus the
+ * target and parameters; out, the corrected local rotations written into the
+ * pose, then the model matrices of the solved bones' sub-tree recomputed
+ * (amx_pose_to_model's own formulas, bit-identical to a full pass; flag
+ * AMX_IK_POSE_KEEP_MODEL skips this). It runs after a mixer's or a pose
+ * character's pose:
+ *
+ *     amx_pose_character_evaluate(ch, ws);           blended pose + matrices
+ *     copy amx_pose_workspace_pose(ws) into pose, amx_pose_character_model(ch)
+ *     into model (or blend into your own pose and amx_pose_to_model it)
+ *     amx_ik_two_bone_pose_run(&left_leg);           reads model, writes pose
+ *     amx_ik_two_bone_pose_run(&right_leg);          and the leg's matrices
+ *     amx_ik_aim_pose_run(&head);                    sees the legs' matrices
+ *
+ * A pose job's pivots are the skeleton's rest pivots (a pose has none).
+ * Because each job recomputes its sub-tree, a later job sees the matrices of
+ * an earlier one (a spine chain, then a head aim).
+ *
+ * The instance form (amx_ik_*_job): after mixing, on a skeleton instance's
+ * bone values, between two amx_skeleton_instance_compute() calls:
  *
  *     amx_mixer_eval(mixer, AMX_EVAL_DETAIL);        animated pose
  *     amx_skeleton_instance_compute(inst, NULL);     model matrices of that pose
@@ -10,36 +35,44 @@
  *     amx_ik_two_bone_run(&right_leg);               matrices, write rotquat values
  *     amx_skeleton_instance_compute(inst, world);    rebuilds the touched bones only
  *
- * A job reads the instance's model matrices and assumes they are current for
- * its bones and their ancestors: run compute again before a job whose bones
- * (or ancestors) an earlier job changed (two legs can share one compute; a
- * spine chain then a head aim cannot). Targets, poles and directions are in
- * the skeleton's model space (the space of the model matrices, before
- * root_world); bring a world-space target there with the inverse of
- * root_world.
+ * An instance job reads the instance's model matrices and assumes they are
+ * current for its bones and their ancestors: run compute again before a job
+ * whose bones (or ancestors) an earlier job changed (two legs can share one
+ * compute; a spine chain then a head aim cannot). In both forms targets,
+ * poles and directions are in the skeleton's model space (the space of the
+ * model matrices, before root_world); bring a world-space target there with
+ * the inverse of root_world.
  *
  * Jobs (ozz style): a plain struct of inputs, parameters and outputs.
  * amx_ik_*_validate() checks every field and returns the first error in the
  * order listed; amx_ik_*_run() validates first and on failure changes neither
- * the pose nor the outputs. Run never allocates. Degenerate geometry (target at
- * the start joint, zero-length bones, a pole along the chain, a straight chain)
- * is not an error: the solver skips the undefined step and the pose stays
- * finite.
+ * the pose (nor, pose form, the matrices) nor the outputs. Run never
+ * allocates. Degenerate geometry (target at the start joint, zero-length
+ * bones, a pole along the chain, a straight chain) is not an error: the
+ * solver skips the undefined step and the pose stays finite.
  *
- * Writing the result: each solved bone's rotquat value becomes
+ * Writing the result: each solved bone's rotation (the rotquat value, set as
+ * amx_transform_set_rot_quat does, touching the bone; or the pose's rotation)
+ * becomes
  *     R = slerp(R_animated, R_solved, weight)
- * (set with amx_transform_set_rot_quat, which touches the bone); weight 0
- * writes nothing, so the pose is bit for bit unchanged. A solved rotation is
- * the animated local rotation corrected by a model-space rotation D about the
- * bone's joint: with P the rotation of the frame the bone's rotation acts in
+ * weight 0 writes nothing, so the pose (and, pose form, the matrices) is bit
+ * for bit unchanged. A solved rotation is the animated local rotation
+ * corrected by a model-space rotation D about the bone's joint: with P the
+ * rotation of the frame the bone's rotation acts in
  * (the orthonormalised model matrix of its parent, identity for a root),
  *     R_solved = P^-1 D P R_animated.
  * This is exact when the parent's model matrix is a rotation times a scale
  * given per axis of its own frame (the usual case); a sheared parent frame is
  * approximated by its rotation. A bone's joint is the point its rotation turns
  * about: J = M * pivot (M its model matrix; the origin of its frame when the
- * pivot is zero). The bones must be in quaternion rotation mode (the default
- * for skeleton instances).
+ * pivot is zero). The instance form's bones must be in quaternion rotation
+ * mode (the default for skeleton instances).
+ *
+ * Precision: the solvers work in float (the weighted write's slerp is
+ * amx_quat_slerp); on the same inputs the two forms agree bit for bit, and a
+ * result differs from the exact formulas by rounding (the tests check end
+ * joints to 1e-4 on unit-size chains). The aim solve uses 4-float vectors
+ * (SSE2 on x86; the same operations on floats elsewhere).
  *
  * Fading: the weight is any number in [0, 1] the caller picks each frame. To
  * fade IK in and out with the play list, take it from a slot's fade,
@@ -51,7 +84,8 @@
  * A bone the mixer does not drive keeps the IK result from one frame to the
  * next; with weight < 1 the next frame blends from that result. Put such bones
  * back to their rest (or a reference) rotation before the IK when this matters.
- * Threading: a job touches only its instance, which belongs to one thread. */
+ * Threading: a job touches only its instance, or its pose and matrices, which
+ * belong to one thread; the skeleton may be shared. */
 #ifndef AMX_IK_H
 #define AMX_IK_H
 

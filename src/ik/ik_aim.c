@@ -63,21 +63,23 @@ typedef struct params {
  * into *out; false (nothing to write, not reached) for a target at the
  * joint.
  *
+ * The solve runs in the frame P of the bone's parent: with D' = P^-1 D P and
+ * v' = P^-1 v, R_solved = P^-1 D2 D1 P R = D2' D1' R, where D1' takes
+ * p' = P^-1 p onto t' and D2' turns about u' (rotations preserve the
+ * geometry). Q v = P (R v), so in that frame the forward and up axes are
+ * R v and P is applied only to what does not depend on R (t, the offset
+ * o = M offset, the pole).
+ *
  * In a sequence of solves on one bone each starts from the rotation R the
- * previous one wrote, so a solve takes the latency of its chain of
- * dependent operations from R to the result; the solve is arranged to keep
- * that chain short (the operations are those of the formulas in ik.h):
- * - what does not depend on R is computed beside the chain: the joint, the
- *   joint-to-target axis u, the offset o = M offset (o.o, o.t, o x t), the
- *   frame P and P^-1 u, the unit up and pole;
+ * previous one wrote, so a solve takes the latency of its chain of dependent
+ * operations from R to the result; it is kept short:
  * - R is used as stored: R v R* / |R|^2 (the division runs beside the
  *   rotation) and the result is scaled once by 1 / |R|;
  * - with f the forward axis, p = o_p + s f = o + k f, k = s - o.f, so
  *   r^2 = o.o - (o.f)^2, p.t = o.t + k f.t, p x t = o x t + k (f x t) and
  *   |p|^2 = max(|t|^2, r^2): D1 = (p x t, |p||t| + p.t), unnormalised, of
  *   squared length 2 |p||t| (|p||t| + p.t), from dot products with f;
- * - P^-1 D P R = (P^-1 D2 P)(P^-1 D1 P) R: the last two factors are
- *   multiplied while the up angle is found, so one product follows it;
+ * - D1' R is multiplied while the up angle is found, so one product follows it;
  * - the up angle's half-angle pair stays unnormalised and the result is
  *   scaled by the product of the inverse lengths of its factors. */
 static bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved *out, bool *reached)
@@ -86,22 +88,22 @@ static bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved 
     const amx_mat34 *m = &rig->model[bone];
     ik4 m0 = amx__ik_col(m, 0), m1 = amx__ik_col(m, 1), m2 = amx__ik_col(m, 2);
     ik4 joint = ik4_add(ik4_combine3(m0, m1, m2, ik4_from_vec3(amx__ik_rig_pivot(rig, bone))), amx__ik_col(m, 3));
-    ik4 t = ik4_sub(ik4_from_vec3(job->target), joint);
-    float t2 = ik4_dot3(t, t);
+    ik4 t_m = ik4_sub(ik4_from_vec3(job->target), joint);
+    float t2 = ik4_dot3(t_m, t_m);
     *reached = false;
     if (t2 <= AMX__IK_TINY2)
         return false;
     amx__ik_raw4 b;
     amx__ik_raw4_read(rig, bone, &b);
     float t_length = sqrtf(t2);
-    ik4 u = ik4_scale(t, 1.0f / t_length);
-    ik4 o = ik4_combine3(m0, m1, m2, ik4_from_vec3(job->offset));
+    ik4 t = amx__ik_unapply4(&b.frame, t_m), u = ik4_scale(t, 1.0f / t_length);
+    ik4 o = amx__ik_unapply4(&b.frame, ik4_combine3(m0, m1, m2, ik4_from_vec3(job->offset)));
     float o2 = ik4_dot3(o, o), ot = ik4_dot3(o, t);
     ik4 o_cross_t = ik4_cross(o, t);
 
-    /* f = P (R forward) / |forward| (|Q v| = |v|, Q = P R) */
+    /* f = R forward / |forward| */
     ik4 forward = ik4_scale(ik4_from_vec3(job->forward), amx__ik_inv_length(job->forward));
-    ik4 f = ik4_scale(amx__ik_apply4(&b.frame, ik4_rotate_scaled(b.rotation, forward)), b.inv_norm2);
+    ik4 f = ik4_scale(ik4_rotate_scaled(b.rotation, forward), b.inv_norm2);
     float of = ik4_dot3(o, f), ft = ik4_dot3(f, t);
     float r2 = ik_maxf(o2 - of * of, 0.0f), p2 = ik_maxf(t2, r2);
     *reached = t2 >= r2;
@@ -115,17 +117,17 @@ static bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved 
         aim = ik4_with_w(ik4_add(o_cross_t, ik4_scale(ik4_cross(f, t), k)), w);
         n2 = 2.0f * lengths * w;
     }
-    ik4 aim_r = ik4_qmul(ik4_with_w(amx__ik_unapply4(&b.frame, aim), ik4_w(aim)), b.rotation);
+    ik4 aim_r = ik4_qmul(aim, b.rotation);
 
     float hc = 1.0f, hs = 0.0f; /* half the up angle, unnormalised */
     if (!amx__ik_is_zero3(job->up) && !amx__ik_is_zero3(job->pole)) {
         ik4 up = ik4_scale(ik4_from_vec3(job->up), amx__ik_inv_length(job->up));
-        ik4 up_m = ik4_scale(amx__ik_apply4(&b.frame, ik4_rotate_scaled(b.rotation, up)), b.inv_norm2);
-        ik4 pole = ik4_scale(ik4_from_vec3(job->pole), amx__ik_inv_length(job->pole));
-        (void)amx__ik_half_pair_about4(ik4_scale(ik4_rotate_scaled(aim, up_m), 1.0f / n2), pole, u, &hc, &hs);
+        ik4 up_r = ik4_scale(ik4_rotate_scaled(b.rotation, up), b.inv_norm2);
+        ik4 pole = amx__ik_unapply4(&b.frame, ik4_scale(ik4_from_vec3(job->pole), amx__ik_inv_length(job->pole)));
+        (void)amx__ik_half_pair_about4(ik4_scale(ik4_rotate_scaled(aim, up_r), 1.0f / n2), pole, u, &hc, &hs);
     }
     amx__ik_half_angle_add(job->twist, &hc, &hs);
-    ik4 turn = ik4_with_w(ik4_scale(amx__ik_unapply4(&b.frame, u), hs), hc); /* P^-1 D2 P */
+    ik4 turn = ik4_with_w(ik4_scale(u, hs), hc);
     float scale = b.inv_norm * (1.0f / sqrtf(n2 * (hc * hc + hs * hs)));
     out->local = ik4_to_quat(ik4_scale(b.rotation, b.inv_norm));
     out->solved = ik4_to_quat(ik4_scale(ik4_qmul(turn, aim_r), scale));
