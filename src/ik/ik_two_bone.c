@@ -186,18 +186,24 @@ static void canonical_half(float *c, float *s)
  * rotation being the one with the larger |cos(phi / 2)|. A near tie (|p1| and
  * |p2| within 1e-4: psi or the spread within 5e-5 of 0 or pi, i.e. |sin psi|
  * or |sin spread| below 5e-5) takes the larger (positive) angle. *feasible
- * when |k - lin| <= rho (the closest angle otherwise). */
-static amx_quat hinge_rotation(const chain3 *ch, const hinge *h, float d, bool *feasible)
+ * when |k - lin| <= rho (the closest angle otherwise). Returned unnormalised
+ * (|n| = 1), *norm2 its squared length: a caller rotating with it divides
+ * by *norm2 beside the rotation. *exact: the default axes' interior angle,
+ * which puts C' at distance d from A. */
+static amx_quat hinge_rotation(const chain3 *ch, const hinge *h, float d, bool *feasible, float *norm2,
+                               bool *exact)
 {
     float k = 0.5f * (ch->l1_2 + ch->l2_2 - d * d);
     float rho = sqrtf(h->b * h->b + h->c * h->c), scale = ch->l1_2 + ch->l2_2;
+    *norm2 = 1.0f;
+    *exact = false;
     if (rho <= 1e-7f * scale) {
         *feasible = fabsf(k - h->lin) <= 1e-6f * scale;
         return ik_qidentity();
     }
     float sc, ss; /* (cos, sin)(spread / 2), up to a positive factor */
     if (h->in_plane) {
-        *feasible = true;
+        *feasible = *exact = true;
         half_interior_angle(ch->l1, ch->l2, d, &sc, &ss);
     } else {
         float x = (k - h->lin) / rho;
@@ -214,32 +220,33 @@ static amx_quat hinge_rotation(const chain3 *ch, const hinge *h, float d, bool *
     canonical_half(&c2, &s2);
     bool tie = fabsf(h->c) < 5e-5f * rho || fabsf(2.0f * sc * ss) < 5e-5f * (sc * sc + ss * ss);
     bool first = tie ? s1 >= s2 : c1 >= c2;
-    float c = first ? c1 : c2, sn = first ? s1 : s2, inv = 1.0f / sqrtf(c * c + sn * sn);
-    return amx__ik_half_angle_quat(h->n, c * inv, sn * inv);
+    float c = first ? c1 : c2, sn = first ? s1 : s2;
+    *norm2 = c * c + sn * sn;
+    return amx__ik_half_angle_quat(h->n, c, sn);
 }
 
-/* Step 3: aim C' at T about A, then turn the mid joint toward the pole.
- * distance = |T - A| (> 0). Returned unnormalised, with the factor *scale
- * that makes it a unit quaternion: the shortest arc stays unnormalised (its
- * inverse squared length rescales B - A, which it turns), the pole angle is
- * an unnormalised half-angle pair of unit inputs, and both lengths are
+/* Step 3: aim C' at T about A, then turn the mid joint toward the pole:
+ * D = D2 D1, returned as D1 (*aim, unnormalised, squared length *aim_norm2),
+ * the axis *u and the unnormalised half-angle pair (*hc, *hs) of D2 (of unit
+ * inputs). distance = |T - A| (> 0); d = |C' - A| when known (the default
+ * axes: the hinge reaches d exactly), else negative. D1's inverse squared
+ * length rescales B - A, which it turns; its length and the pair's are
  * taken beside the chain of dependent operations. */
-static amx_quat start_rotation(const params *job, const chain3 *ch, amx_vec3 c1, float distance, float *scale)
+static void start_rotation(const params *job, const chain3 *ch, amx_vec3 c1, float distance, float d,
+                           amx_quat *aim, float *aim_norm2, amx_vec3 *u, float *hc, float *hs)
 {
-    amx_vec3 to_target = ik_sub(ch->t, ch->a), u = ik_scale(to_target, 1.0f / distance);
-    amx_vec3 from = ik_sub(c1, ch->a);
-    float from2 = ik_dot(from, from), n2;
-    amx_quat aim = amx__ik_arc(from, to_target, from2, distance * distance, sqrtf(from2) * distance, &n2);
-    float hc = 1.0f, hs = 0.0f; /* half the pole angle, unnormalised */
+    amx_vec3 to_target = ik_sub(ch->t, ch->a), from = ik_sub(c1, ch->a);
+    float from2 = d >= 0.0f ? d * d : ik_dot(from, from), from_length = d >= 0.0f ? d : sqrtf(from2);
+    *u = ik_scale(to_target, 1.0f / distance);
+    *aim = amx__ik_arc(from, to_target, from2, distance * distance, from_length * distance, aim_norm2);
+    *hc = 1.0f, *hs = 0.0f;
     if (!amx__ik_is_zero3(job->pole)) {
         float inv_l1 = ch->l1_2 > AMX__IK_TINY2 ? 1.0f / ch->l1 : 0.0f;
         amx_vec3 pole = ik_scale(job->pole, amx__ik_inv_length(job->pole));
-        amx_vec3 mid = ik_scale(ik_rotate_scaled(aim, ik_sub(ch->b, ch->a)), inv_l1 / n2); /* unit */
-        (void)amx__ik_half_pair_about(mid, pole, u, &hc, &hs);
+        amx_vec3 mid = ik_scale(ik_rotate_scaled(*aim, ik_sub(ch->b, ch->a)), inv_l1 / *aim_norm2); /* unit */
+        (void)amx__ik_half_pair_about(mid, pole, *u, hc, hs);
     }
-    amx__ik_half_angle_add(job->twist, &hc, &hs);
-    *scale = 1.0f / sqrtf(n2 * (hc * hc + hs * hs));
-    return ik_qmul(amx__ik_half_angle_quat(u, hc, hs), aim);
+    amx__ik_half_angle_add(job->twist, hc, hs);
 }
 
 /* The solver core of both forms: the start and mid bones' animated and
@@ -269,15 +276,28 @@ static bool two_bone_solve(const amx__ik_rig *rig, const params *job, amx__ik_so
     float d = reach_distance(&ch, distance, job->softness, &reach_ok);
     hinge h;
     hinge_setup(job, &ch, &mid, &h);
-    amx_quat bend = hinge_rotation(&ch, &h, d, &hinge_ok);
-    amx_vec3 c1 = ik_add(ch.b, ik_rotate(bend, ch.e2));
-    float aim_scale = 1.0f;
-    amx_quat aim = distance2 <= AMX__IK_TINY2 ? ik_qidentity() : start_rotation(job, &ch, c1, distance, &aim_scale);
-
-    out[0].local = ik_qscale(start.rotation, start.inv_norm);
-    out[0].solved = ik_qscale(amx__ik_basis_corrected_raw(&start.frame, start.rotation, aim), aim_scale * start.inv_norm);
+    float bend_norm2;
+    bool exact;
+    amx_quat bend = hinge_rotation(&ch, &h, d, &hinge_ok, &bend_norm2, &exact);
+    amx_vec3 c1 = ik_add(ch.b, ik_scale(ik_rotate_scaled(bend, ch.e2), 1.0f / bend_norm2));
     out[1].local = ik_qscale(mid.rotation, mid.inv_norm);
-    out[1].solved = ik_qscale(amx__ik_basis_corrected_raw(&mid.frame, mid.rotation, bend), mid.inv_norm);
+    out[1].solved = ik_qscale(amx__ik_basis_corrected_raw(&mid.frame, mid.rotation, bend),
+                              mid.inv_norm / sqrtf(bend_norm2));
+    out[0].local = ik_qscale(start.rotation, start.inv_norm);
+    if (distance2 <= AMX__IK_TINY2) {
+        out[0].solved = ik_qalign(out[0].local, out[0].local);
+        return reach_ok && hinge_ok;
+    }
+    /* P^-1 D2 D1 P R = (P^-1 D2 P)(P^-1 D1 P) R: the last two factors are
+     * multiplied while D2 is found */
+    amx_quat aim;
+    amx_vec3 u;
+    float aim_norm2, hc, hs;
+    start_rotation(job, &ch, c1, distance, exact ? d : -1.0f, &aim, &aim_norm2, &u, &hc, &hs);
+    amx_quat aim_r = amx__ik_basis_corrected_raw(&start.frame, start.rotation, aim);
+    amx_vec3 u_p = amx__ik_basis_unapply(&start.frame, u);
+    float scale = start.inv_norm / sqrtf(aim_norm2 * (hc * hc + hs * hs));
+    out[0].solved = ik_qscale(ik_qmul(amx__ik_half_angle_quat(u_p, hc, hs), aim_r), scale);
     return reach_ok && hinge_ok;
 }
 
