@@ -508,17 +508,20 @@ static inline ik4 amx__ik_arc4(ik4 from, ik4 to, float from2, float to2, float l
     *norm2 = w * w + ik4_dot3(c, c);
     return ik4_with_w(c, w);
 }
-/* amx__ik_half_pair_about on 4-float vectors. */
+/* amx__ik_half_pair_about on 4-float vectors, from dot products instead of
+ * the projections (a shorter chain of dependent operations): with
+ * pp = p - (p.u) u, qp likewise, pp.qp = p.q - (p.u)(q.u),
+ * u.(pp x qp) = p.(q x u) and |pp|^2 = p.p - (p.u)^2. */
 static inline bool amx__ik_half_pair_about4(ik4 p, ik4 q, ik4 u, float *c, float *s)
 {
-    ik4 pp = ik4_sub(p, ik4_scale(u, ik4_dot3(p, u))), qp = ik4_sub(q, ik4_scale(u, ik4_dot3(q, u)));
-    float p2 = ik4_dot3(pp, pp), q2 = ik4_dot3(qp, qp);
+    float pu = ik4_dot3(p, u), qu = ik4_dot3(q, u), pp = ik4_dot3(p, p), qq = ik4_dot3(q, q);
+    float d = ik4_dot3(p, q) - pu * qu, sn = ik4_dot3(p, ik4_cross(q, u));
+    float p2 = pp - pu * pu, q2 = qq - qu * qu;
     *c = 1.0f;
     *s = 0.0f;
-    if (!(p2 > AMX__IK_TINY2 && p2 > 1e-10f * ik4_dot3(p, p)) ||
-        !(q2 > AMX__IK_TINY2 && q2 > 1e-10f * ik4_dot3(q, q)))
+    if (!(p2 > AMX__IK_TINY2 && p2 > 1e-10f * pp) || !(q2 > AMX__IK_TINY2 && q2 > 1e-10f * qq))
         return false;
-    float d = ik4_dot3(pp, qp), sn = ik4_dot3(u, ik4_cross(pp, qp)), r = sqrtf(d * d + sn * sn);
+    float r = sqrtf(d * d + sn * sn);
     *c = d >= 0.0f ? r + d : fabsf(sn);
     *s = d >= 0.0f ? sn : copysignf(r - d, sn);
     return true;
