@@ -110,18 +110,6 @@ bool amx__ik_angle_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *angle)
     return true;
 }
 
-void amx__ik_half_angle_scaled(float d, float s, float *c_out, float *s_out)
-{
-    float m = fabsf(d) > fabsf(s) ? fabsf(d) : fabsf(s);
-    *c_out = 1.0f;
-    *s_out = 0.0f;
-    if (!(m > 0.0f) || !isfinite(m) || !isfinite(d) || !isfinite(s))
-        return;
-    d /= m; /* one of them +-1 */
-    s /= m;
-    amx__ik_half_angle_r(d, s, sqrtf(d * d + s * s), c_out, s_out);
-}
-
 /* ---- fading ---- */
 
 float amx_ik_playlist_weight(const amx_playlist *pl, uint32_t slot, double global_time)

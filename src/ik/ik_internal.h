@@ -1,9 +1,11 @@
-/* Internal helpers of the IK jobs: reading a bone's rotation frame and joint,
- * writing a weighted result, small vector geometry and the validators'
- * checks. The per-solve ones are inline and read the instance's arrays
- * directly (skeleton_internal.h), so a solve makes no call into the skeleton
- * or transform modules except amx_animatable_touch per written bone. Not
- * installed. */
+/* Internal helpers of the IK jobs: the rig a solver core reads (either
+ * form), reading a bone's rotation, frame and joint, writing a weighted
+ * result, small vector geometry (float, and 4-float vectors from
+ * ik_simd.h), the validators' checks and the pose form's sub-tree update.
+ * The per-solve ones are inline and read the skeleton's, the instance's or
+ * the pose's arrays directly (skeleton_internal.h), so an instance solve
+ * makes no call into the skeleton or transform modules except
+ * amx_animatable_touch per written bone. Not installed. */
 #ifndef AMX_IK_INTERNAL_H
 #define AMX_IK_INTERNAL_H
 
@@ -56,15 +58,6 @@ typedef struct amx__ik_bone {
     amx_vec3 joint;
 } amx__ik_bone;
 
-/* A bone as the two-bone and aim solvers see it: as amx__ik_bone, with the
- * frame P as its basis (P v and P^-1 v are 3 dot products, and P^-1 D P is D
- * with its vector part taken through P^-1: no quaternion of P is needed). */
-typedef struct amx__ik_basis_bone {
-    amx_quat local;
-    amx__ik_basis frame;
-    amx_vec3 joint;
-} amx__ik_basis_bone;
-
 /* Gram-Schmidt on the X and Y columns of a model matrix's 3x3 part, Z = X x Y;
  * false when they are degenerate (a zero, non-finite or parallel column). */
 static inline bool amx__ik_orthonormal(const amx_mat34 *m, amx__ik_basis *out)
@@ -108,27 +101,6 @@ static inline amx_vec3 amx__ik_joint(const amx__ik_rig *rig, uint32_t bone)
     return ik_transform_point(&rig->model[bone], amx__ik_rig_pivot(rig, bone));
 }
 
-/* Reads bone `bone` (valid index): its normalised local rotation and frame;
- * not its joint. */
-static inline void amx__ik_frame_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_basis_bone *out)
-{
-    int32_t parent = rig->bones[bone].parent;
-    out->local = amx__ik_rig_rotation(rig, bone);
-    if (parent < 0) {
-        out->frame.x = ik_v(1.0f, 0.0f, 0.0f);
-        out->frame.y = ik_v(0.0f, 1.0f, 0.0f);
-        out->frame.z = ik_v(0.0f, 0.0f, 1.0f);
-    } else if (!amx__ik_orthonormal(&rig->model[parent], &out->frame)) {
-        amx__ik_basis_fallback(&rig->model[parent], &out->frame);
-    }
-}
-/* The same with its joint. */
-static inline void amx__ik_basis_bone_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_basis_bone *out)
-{
-    amx__ik_frame_read(rig, bone, out);
-    out->joint = amx__ik_joint(rig, bone);
-}
-
 /* A bone as the latency-arranged solvers read it: its rotation R as stored
  * (any non-zero length; a zero or non-finite one reads as the identity) with
  * 1 / |R|^2 and 1 / |R|, its frame P and its joint. */
@@ -160,12 +132,6 @@ static inline void amx__ik_raw_frame_read(const amx__ik_rig *rig, uint32_t bone,
         amx__ik_basis_fallback(&rig->model[parent], &out->frame);
     }
 }
-static inline void amx__ik_raw_bone_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_raw_bone *out)
-{
-    amx__ik_raw_frame_read(rig, bone, out);
-    out->joint = amx__ik_joint(rig, bone);
-}
-
 /* Stores the rotation written for a solved bone, slerp(R, solved, weight)
  * (weight > 0), at dst: weight 1 gives solved in R's hemisphere, computed on
  * 4-float vectors and stored with one 16-byte store (a solve that reads it
@@ -244,11 +210,13 @@ static inline amx_quat amx__ik_arc(amx_vec3 from, amx_vec3 to, float from2, floa
     return ik_q(c.x, c.y, c.z, w);
 }
 
-/* The angle of amx__ik_half_angle_about as an unnormalised half-angle pair: a
- * positive multiple of (cos, sin)(angle / 2), of length sqrt(2 r (r + |d|))
- * with r = |pp| |qp| <= |p| |q| (pp, qp the projections, d = pp.qp; the
- * sign rule of amx__ik_half_angle_r, so no cancellation). For p and q of
- * length <= 1 with defined projections (longer than 1e-5 of their vector) the
+/* The signed angle about the unit axis u from p to q (both projected on the
+ * plane perpendicular to u, as amx__ik_angle_about) as an unnormalised
+ * half-angle pair: a positive multiple of (cos, sin)(angle / 2), of length
+ * sqrt(2 r (r + |d|)) with r = |pp| |qp| <= |p| |q| (pp, qp the projections,
+ * d = pp.qp, s = u.(pp x qp)): (r + d, s) for d >= 0, else
+ * (|s|, sign(s) (r - d)), each free of cancellation. For p and q of length
+ * <= 1 with defined projections (longer than 1e-5 of their vector) the
  * pair's squared length lies in [2e-20 |p|^2 |q|^2, 4]: the caller's final
  * normalisation then needs no range check. (1, 0) and false when a
  * projection is (nearly) zero. */
@@ -276,43 +244,6 @@ static inline float amx__ik_inv_length(amx_vec3 v)
 /* Signed angle about the unit axis u from p to q, both projected on the plane
  * perpendicular to u; false (angle 0) when a projection is (nearly) zero. */
 bool amx__ik_angle_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *angle);
-/* (cos, sin)(theta / 2) for theta = atan2(s, d) in [-pi, pi], (d, s) of length
- * r (> 0), without trigonometry: (r + d, s) = 2r cos(theta/2) (cos, sin)(theta/2)
- * for d >= 0, (|s|, sign(s) (r - d)) = 2r |sin(theta/2)| (cos, sin)(theta/2)
- * otherwise, each free of cancellation, then normalised. */
-static inline void amx__ik_half_angle_r(float d, float s, float r, float *c_out, float *s_out)
-{
-    float hc = d >= 0.0f ? r + d : fabsf(s), hs = d >= 0.0f ? s : copysignf(r - d, s);
-    float inv = 1.0f / sqrtf(hc * hc + hs * hs);
-    *c_out = hc * inv;
-    *s_out = hs * inv;
-}
-/* The same for any (d, s); (1, 0) for a zero or non-finite vector. A vector
- * whose squared length would under- or overflow is scaled first. */
-void amx__ik_half_angle_scaled(float d, float s, float *c, float *sn);
-static inline void amx__ik_half_angle(float d, float s, float *c, float *sn)
-{
-    float r2 = d * d + s * s, r = sqrtf(r2);
-    if (!(r2 > 1e-30f && r2 < 1e30f))
-        amx__ik_half_angle_scaled(d, s, c, sn);
-    else
-        amx__ik_half_angle_r(d, s, r, c, sn);
-}
-/* The angle of amx__ik_angle_about as (cos, sin)(angle / 2), without
- * trigonometry; (1, 0) and false when a projection is (nearly) zero. */
-static inline bool amx__ik_half_angle_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *c, float *s)
-{
-    amx_vec3 pp = ik_sub(p, ik_scale(u, ik_dot(p, u))), qp = ik_sub(q, ik_scale(u, ik_dot(q, u)));
-    float p2 = ik_dot(pp, pp), q2 = ik_dot(qp, qp);
-    *c = 1.0f;
-    *s = 0.0f;
-    /* a projection shorter than 1e-5 of its vector counts as zero (as amx__ik_angle_about) */
-    if (!(p2 > AMX__IK_TINY2 && p2 > 1e-10f * ik_dot(p, p)) || !(q2 > AMX__IK_TINY2 && q2 > 1e-10f * ik_dot(q, q)))
-        return false;
-    amx__ik_half_angle(ik_dot(pp, qp), ik_dot(u, ik_cross(pp, qp)), c, s);
-    return true;
-}
-
 /* P v and P^-1 v. */
 static inline amx_vec3 amx__ik_basis_apply(const amx__ik_basis *p, amx_vec3 v)
 {
@@ -321,14 +252,6 @@ static inline amx_vec3 amx__ik_basis_apply(const amx__ik_basis *p, amx_vec3 v)
 static inline amx_vec3 amx__ik_basis_unapply(const amx__ik_basis *p, amx_vec3 v)
 {
     return ik_v(ik_dot(p->x, v), ik_dot(p->y, v), ik_dot(p->z, v));
-}
-
-/* R_solved = P^-1 D P R for a model-space correction D about the joint:
- * P^-1 D P = (P^-1 D.xyz, D.w). */
-static inline amx_quat amx__ik_basis_corrected(const amx__ik_basis_bone *b, amx_quat d)
-{
-    amx_vec3 v = amx__ik_basis_unapply(&b->frame, ik_v(d.x, d.y, d.z));
-    return ik_qnormalize(ik_qmul(ik_q(v.x, v.y, v.z, d.w), b->local));
 }
 
 /* (P^-1 D.xyz, D.w) R, not normalised: R_solved up to its length. */
@@ -368,10 +291,6 @@ static inline bool amx__ik_finite3(amx_vec3 v) { return isfinite(v.x) && isfinit
  * without -ffinite-math-only): a sum of these checks many numbers with one
  * comparison. */
 static inline float amx__ik_nan_if_not_finite(float x) { return x - x; }
-static inline float amx__ik_nan_if_not_finite3(amx_vec3 v)
-{
-    return (v.x - v.x) + (v.y - v.y) + (v.z - v.z);
-}
 static inline bool amx__ik_is_zero3(amx_vec3 v) { return ik_dot(v, v) <= AMX__IK_TINY2; }
 
 /* Checks shared by the validators, inline on the skeleton's own arrays
@@ -419,12 +338,6 @@ typedef struct amx__ik_basis4 {
 
 /* Column c (0..3) of a 3x4 matrix (lane w 0). */
 static inline ik4 amx__ik_col(const amx_mat34 *m, int c) { return ik4_load3(&m->m[3 * c]); }
-/* M p for a point p. */
-static inline ik4 amx__ik_transform_point4(const amx_mat34 *m, ik4 p)
-{
-    return ik4_add(ik4_combine3(amx__ik_col(m, 0), amx__ik_col(m, 1), amx__ik_col(m, 2), p), amx__ik_col(m, 3));
-}
-
 /* amx__ik_orthonormal, the same operations on 4-float vectors. */
 static inline bool amx__ik_orthonormal4(const amx_mat34 *m, amx__ik_basis4 *out)
 {
@@ -475,38 +388,10 @@ static inline void amx__ik_raw4_read(const amx__ik_rig *rig, uint32_t bone, amx_
         out->frame.z = ik4_from_vec3(b.z);
     }
 }
-/* Joint of bone `bone`: M * pivot. */
-static inline ik4 amx__ik_joint4(const amx__ik_rig *rig, uint32_t bone)
-{
-    return amx__ik_transform_point4(&rig->model[bone], ik4_from_vec3(amx__ik_rig_pivot(rig, bone)));
-}
-/* P v. */
-static inline ik4 amx__ik_apply4(const amx__ik_basis4 *p, ik4 v) { return ik4_combine3(p->x, p->y, p->z, v); }
 /* P^-1 v (lane w 0). */
 static inline ik4 amx__ik_unapply4(const amx__ik_basis4 *p, ik4 v)
 {
     return ik4_set(ik4_dot3(p->x, v), ik4_dot3(p->y, v), ik4_dot3(p->z, v), 0.0f);
-}
-/* (P^-1 D.xyz, D.w) R, not normalised (amx__ik_basis_corrected_raw). */
-static inline ik4 amx__ik_corrected4(const amx__ik_basis4 *p, ik4 rotation, ik4 d)
-{
-    ik4 v = ik4_set(ik4_dot3(p->x, d), ik4_dot3(p->y, d), ik4_dot3(p->z, d), ik4_w(d));
-    return ik4_qmul(v, rotation);
-}
-/* amx__ik_arc on 4-float vectors. */
-static inline ik4 amx__ik_arc4(ik4 from, ik4 to, float from2, float to2, float lengths, float *norm2)
-{
-    *norm2 = 1.0f;
-    if (from2 <= AMX__IK_TINY2 || to2 <= AMX__IK_TINY2)
-        return ik4_set(0.0f, 0.0f, 0.0f, 1.0f);
-    float w = lengths + ik4_dot3(from, to);
-    if (w < 1e-6f * lengths) {
-        amx_vec3 axis = amx__ik_perpendicular(ik4_to_vec3(from));
-        return ik4_set(axis.x, axis.y, axis.z, 0.0f);
-    }
-    ik4 c = ik4_cross(from, to);
-    *norm2 = w * w + ik4_dot3(c, c);
-    return ik4_with_w(c, w);
 }
 /* amx__ik_half_pair_about on 4-float vectors, from dot products instead of
  * the projections (a shorter chain of dependent operations): with

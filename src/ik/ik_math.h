@@ -91,11 +91,4 @@ static inline amx_vec3 ik_transform_point(const amx_mat34 *m, amx_vec3 p)
     return ik_v(e[0] * p.x + e[3] * p.y + e[6] * p.z + e[9], e[1] * p.x + e[4] * p.y + e[7] * p.z + e[10],
                 e[2] * p.x + e[5] * p.y + e[8] * p.z + e[11]);
 }
-static inline amx_vec3 ik_transform_vector(const amx_mat34 *m, amx_vec3 v)
-{
-    const float *e = m->m;
-    return ik_v(e[0] * v.x + e[3] * v.y + e[6] * v.z, e[1] * v.x + e[4] * v.y + e[7] * v.z,
-                e[2] * v.x + e[5] * v.y + e[8] * v.z);
-}
-
 #endif /* AMX_IK_MATH_H */

@@ -212,7 +212,8 @@ static amx_quat hinge_rotation(const chain3 *ch, const hinge *h, float d, bool *
         sc = sqrtf(0.5f * (1.0f + x));
         ss = sqrtf(0.5f * (1.0f - x));
     }
-    /* (cos, sin)(psi / 2) up to a positive factor (amx__ik_half_angle_r unnormalised) */
+    /* (cos, sin)(psi / 2) up to a positive factor: (rho + b, c), or for b < 0
+     * (|c|, sign(c) (rho - b)), free of cancellation */
     float pc = h->b >= 0.0f ? rho + h->b : fabsf(h->c), ps = h->b >= 0.0f ? h->c : copysignf(rho - h->b, h->c);
     float c1 = pc * sc - ps * ss, s1 = ps * sc + pc * ss; /* psi + spread */
     float c2 = pc * sc + ps * ss, s2 = ps * sc - pc * ss; /* psi - spread */
