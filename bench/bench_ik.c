@@ -1,26 +1,30 @@
 /* bench_ik: nanoseconds per IK solve - two-bone (arm), aim (head), the
  * two-bone job followed by the skeleton's recompute of the touched bones, and
- * a 5-bone chain - as medians over repeated runs of many solves, targets
- * cycling through a fixed set (reachable and unreachable ones). Times are
- * process CPU time, so other load on the machine does not inflate them.
+ * a 5-bone chain, in the instance form (workloads 0-3) and in the pose form
+ * (4-8: the same jobs on an amx_pose and its model matrices) - as medians
+ * over repeated runs of many solves, targets cycling through a fixed set
+ * (reachable and unreachable ones). Times are process CPU time, so other load
+ * on the machine does not inflate them.
  *
  *   bench_ik [--runs 21] [--solves 100000] [--only 0..8]
  *
  * A timed two-bone or aim solve is one amx_ik_*_run call, all of it: the
- * job's validation (bone indices, parent order, rotation modes, finite
- * numbers), reading the instance's model matrices and animated local
- * rotations (and orthonormalising the parent frames), the solve, and writing
- * the rotations (value + touch, as amx_transform_set_rot_quat). The model
+ * job's validation (bone indices, parent order, rotation modes or the pose
+ * form's finite matrices and rotations, finite numbers), reading the model
+ * matrices and animated local rotations (and orthonormalising the parent
+ * frames), the solve, and writing the rotations (instance form: value +
+ * touch, as amx_transform_set_rot_quat; pose form: into the pose). The model
  * matrices are not recomputed between solves (except in the "+ recompute"
- * rows), so every solve starts from the same joints and the rotation the
- * previous one wrote.
+ * and "+ sub-tree matrices" rows: the pose form's own recompute of the
+ * solved bones' sub-tree, without AMX_IK_POSE_KEEP_MODEL), so every solve
+ * starts from the same joints and the rotation the previous one wrote.
  *
  * Reference: ozz-animation's two-bone and aim IK jobs, 133 ns and 64 ns on
  * this kind of machine (docs: /work/shared/reference/ecosystem.md). They take
- * model-space matrices and output correction quaternions: comparable to our
- * read + solve; our validation against the skeleton and the write into the
- * transforms have no counterpart there (about 6% + 6% of our two-bone solve
- * and 9% + 4% of our aim solve in instructions; docs/performance.md, "IK"). */
+ * model-space matrices and output correction quaternions: comparable to the
+ * pose form with AMX_IK_POSE_KEEP_MODEL (rows 4 and 5); our validation and
+ * write-back have no counterpart there, ozz's LocalToModelJob after the
+ * correction is our sub-tree recompute (rows 6 and 7). */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <math.h>
 #include <stdio.h>
