@@ -27,9 +27,11 @@ amx_result amx_ik_aim_validate(const amx_ik_aim_job *job)
     amx_result r = amx__ik_check_index(job->instance->skeleton, job->bone);
     if (r == AMX_OK)
         r = amx__ik_check_quat_mode(job->instance, job->bone);
-    return r == AMX_OK ? check_numbers(AMX__IK_FIELDS_NAN(job, amx_ik_aim_job, target, weight), job->forward,
-                                       job->weight)
-                       : r;
+    if (r != AMX_OK)
+        return r;
+    amx__ik_finite f = amx__ik_finite_start();
+    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_aim_job, target, weight);
+    return check_numbers(amx__ik_finite_end(&f), job->forward, job->weight);
 }
 
 amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job)
@@ -41,9 +43,11 @@ amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job)
         r = amx__ik_check_index(job->skeleton, job->bone);
     if (r != AMX_OK)
         return r;
-    float nan = AMX__IK_FIELDS_NAN(job, amx_ik_aim_pose_job, target, weight) +
-                amx__ik_nan_if_not_finite_quat(job->pose->rotations[job->bone]) +
-                amx__ik_nan_if_not_finite_frame(job->skeleton, job->model, job->bone);
+    amx__ik_finite f = amx__ik_finite_start();
+    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_aim_pose_job, target, weight);
+    amx__ik_finite_add_quat(&f, &job->pose->rotations[job->bone]);
+    amx__ik_finite_add_frame(&f, job->skeleton, job->model, job->bone);
+    float nan = amx__ik_finite_end(&f);
     return check_numbers(nan, job->forward, job->weight);
 }
 

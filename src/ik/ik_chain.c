@@ -115,13 +115,14 @@ amx_result amx_ik_chain_pose_validate(const amx_ik_chain_pose_job *job)
         r = check_chain_bones(s, job->bones, job->bone_count);
     if (r != AMX_OK)
         return r;
-    float nan = 0.0f;
+    amx__ik_finite f = amx__ik_finite_start();
     for (uint32_t j = 0; j < job->bone_count; j++) {
-        nan += amx__ik_nan_if_not_finite_frame(s, job->model, job->bones[j]);
+        amx__ik_finite_add_frame(&f, s, job->model, job->bones[j]);
         if (j + 1 < job->bone_count)
-            nan += amx__ik_nan_if_not_finite_quat(job->pose->rotations[job->bones[j]]);
+            amx__ik_finite_add_quat(&f, &job->pose->rotations[job->bones[j]]);
     }
-    return check_chain_numbers(job->target, job->effector_offset, job->tolerance, job->weight, limits, nan);
+    return check_chain_numbers(job->target, job->effector_offset, job->tolerance, job->weight, limits,
+                               amx__ik_finite_end(&f));
 }
 
 /* ---- limits ---- */

@@ -287,10 +287,6 @@ static inline amx_vec3 amx__ik_rotate_about(amx_quat q, amx_vec3 c, amx_vec3 p)
 }
 
 static inline bool amx__ik_finite3(amx_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
-/* 0 when x is finite, NaN when it is infinite or NaN (x - x is not folded
- * without -ffinite-math-only): a sum of these checks many numbers with one
- * comparison. */
-static inline float amx__ik_nan_if_not_finite(float x) { return x - x; }
 static inline bool amx__ik_is_zero3(amx_vec3 v) { return ik_dot(v, v) <= AMX__IK_TINY2; }
 
 /* Checks shared by the validators, inline on the skeleton's own arrays
@@ -424,67 +420,57 @@ static inline amx_result amx__ik_check_pose_form(const amx_skeleton *s, const am
         return AMX_ERR_INVALID_ARGUMENT;
     return AMX_OK;
 }
-/* 0 when every number of a matrix is finite, else NaN (see
- * amx__ik_nan_if_not_finite; 3 vectors of 4 on SSE2). */
-static inline float amx__ik_nan_if_not_finite_mat(const amx_mat34 *m)
+/* A running finiteness check of many floats, 4 at a time: the lanes of
+ * sum(x - x), 0 while every x is finite, NaN once one is NaN or infinite (x - x
+ * is not folded without -ffinite-math-only). One reduction at the end. */
+typedef struct amx__ik_finite {
+    ik4 sum;
+} amx__ik_finite;
+
+static inline amx__ik_finite amx__ik_finite_start(void)
 {
-    const float *e = m->m;
-#if defined(__SSE2__)
-    __m128 a = _mm_loadu_ps(e), b = _mm_loadu_ps(e + 4), c = _mm_loadu_ps(e + 8);
-    __m128 s = _mm_add_ps(_mm_add_ps(_mm_sub_ps(a, a), _mm_sub_ps(b, b)), _mm_sub_ps(c, c));
-    s = _mm_add_ps(s, _mm_movehl_ps(s, s));
-    return _mm_cvtss_f32(_mm_add_ss(s, _mm_shuffle_ps(s, s, 1)));
-#else
-    float s[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-    for (int k = 0; k < 12; k++)
-        s[k & 3] += e[k] - e[k];
-    return (s[0] + s[1]) + (s[2] + s[3]);
-#endif
+    amx__ik_finite f = {ik4_splat(0.0f)};
+    return f;
 }
-/* The same for `count` (>= 4) consecutive floats of a job struct, from byte
- * `offset` of it (fields of float and amx_vec3 only, so no padding): read in
- * place 4 at a time on SSE2 (the last 4 overlapping the previous ones). */
-static inline float amx__ik_nan_if_not_finite_fields(const void *job, size_t offset, size_t count)
+/* 4 floats at p (unaligned). */
+static inline void amx__ik_finite_add4(amx__ik_finite *f, const float *p)
 {
-    const char *base = (const char *)job + offset;
-#if defined(__SSE2__)
-    __m128 s = _mm_setzero_ps();
-    for (size_t k = 0; k + 4 <= count; k += 4) {
-        __m128 a = _mm_loadu_ps((const float *)(const void *)(base + sizeof(float) * k));
-        s = _mm_add_ps(s, _mm_sub_ps(a, a));
-    }
-    if (count % 4 != 0) {
-        __m128 a = _mm_loadu_ps((const float *)(const void *)(base + sizeof(float) * (count - 4)));
-        s = _mm_add_ps(s, _mm_sub_ps(a, a));
-    }
-    s = _mm_add_ps(s, _mm_movehl_ps(s, s));
-    return _mm_cvtss_f32(_mm_add_ss(s, _mm_shuffle_ps(s, s, 1)));
-#else
-    float s = 0.0f;
-    for (size_t k = 0; k < count; k++) {
-        float v;
-        memcpy(&v, base + sizeof(float) * k, sizeof v);
-        s += v - v;
-    }
-    return s;
-#endif
+    ik4 v = ik4_load4(p);
+    f->sum = ik4_add(f->sum, ik4_sub(v, v));
 }
-/* The floats of a job from field `first` to field `last` (float), inclusive. */
-#define AMX__IK_FIELDS_NAN(job, type, first, last)                                                               \
-    amx__ik_nan_if_not_finite_fields((job), offsetof(type, first),                                                \
-                                     (offsetof(type, last) + sizeof(float) - offsetof(type, first)) / sizeof(float))
-/* The same for the model matrix of `bone` and (when it has one) its parent's. */
-static inline float amx__ik_nan_if_not_finite_frame(const amx_skeleton *s, const amx_mat34 *model, uint32_t bone)
+static inline void amx__ik_finite_add_quat(amx__ik_finite *f, const amx_quat *q) { amx__ik_finite_add4(f, &q->x); }
+static inline void amx__ik_finite_add_mat(amx__ik_finite *f, const amx_mat34 *m)
+{
+    amx__ik_finite_add4(f, m->m);
+    amx__ik_finite_add4(f, m->m + 4);
+    amx__ik_finite_add4(f, m->m + 8);
+}
+/* The model matrix of `bone` and (when it has one) its parent's. */
+static inline void amx__ik_finite_add_frame(amx__ik_finite *f, const amx_skeleton *s, const amx_mat34 *model,
+                                            uint32_t bone)
 {
     int32_t parent = s->bones[bone].parent;
-    float nan = amx__ik_nan_if_not_finite_mat(&model[bone]);
-    return parent < 0 ? nan : nan + amx__ik_nan_if_not_finite_mat(&model[parent]);
+    amx__ik_finite_add_mat(f, &model[bone]);
+    if (parent >= 0)
+        amx__ik_finite_add_mat(f, &model[parent]);
 }
-/* The same for a quaternion. */
-static inline float amx__ik_nan_if_not_finite_quat(amx_quat q)
+/* `count` (>= 4) consecutive floats of a job struct from byte `offset` (fields
+ * of float and amx_vec3 only, so no padding), read in place (the last 4
+ * overlapping the previous ones). */
+static inline void amx__ik_finite_add_fields(amx__ik_finite *f, const void *job, size_t offset, size_t count)
 {
-    return (q.x - q.x) + (q.y - q.y) + (q.z - q.z) + (q.w - q.w);
+    const float *base = (const float *)(const void *)((const char *)job + offset);
+    for (size_t k = 0; k + 4 <= count; k += 4)
+        amx__ik_finite_add4(f, base + k);
+    if (count % 4 != 0)
+        amx__ik_finite_add4(f, base + count - 4);
 }
+/* The floats of a job from field `first` to field `last` (a float), inclusive. */
+#define AMX__IK_FINITE_ADD_FIELDS(f, job, type, first, last)                                                     \
+    amx__ik_finite_add_fields((f), (job), offsetof(type, first),                                                 \
+                              (offsetof(type, last) + sizeof(float) - offsetof(type, first)) / sizeof(float))
+/* 0 when every float added was finite, else NaN. */
+static inline float amx__ik_finite_end(const amx__ik_finite *f) { return ik4_dot4(f->sum, ik4_splat(1.0f)); }
 /* The pose form's rig. */
 static inline amx__ik_rig amx__ik_pose_rig(const amx_skeleton *s, const amx_pose *pose, const amx_mat34 *model)
 {

@@ -45,9 +45,11 @@ amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job)
         r = amx__ik_check_quat_mode(inst, job->start_bone);
     if (r == AMX_OK)
         r = amx__ik_check_quat_mode(inst, job->mid_bone);
-    return r == AMX_OK ? check_numbers(AMX__IK_FIELDS_NAN(job, amx_ik_two_bone_job, target, weight), job->softness,
-                                       job->weight)
-                       : r;
+    if (r != AMX_OK)
+        return r;
+    amx__ik_finite f = amx__ik_finite_start();
+    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_two_bone_job, target, weight);
+    return check_numbers(amx__ik_finite_end(&f), job->softness, job->weight);
 }
 
 amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job)
@@ -61,12 +63,14 @@ amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job)
     if (r != AMX_OK)
         return r;
     const amx_quat *rot = job->pose->rotations;
-    float nan = AMX__IK_FIELDS_NAN(job, amx_ik_two_bone_pose_job, target, weight) +
-                amx__ik_nan_if_not_finite_quat(rot[job->start_bone]) +
-                amx__ik_nan_if_not_finite_quat(rot[job->mid_bone]) +
-                amx__ik_nan_if_not_finite_frame(s, job->model, job->start_bone) +
-                amx__ik_nan_if_not_finite_frame(s, job->model, job->mid_bone) +
-                amx__ik_nan_if_not_finite_mat(&job->model[job->end_bone]);
+    amx__ik_finite f = amx__ik_finite_start();
+    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_two_bone_pose_job, target, weight);
+    amx__ik_finite_add_quat(&f, &rot[job->start_bone]);
+    amx__ik_finite_add_quat(&f, &rot[job->mid_bone]);
+    amx__ik_finite_add_frame(&f, s, job->model, job->start_bone);
+    amx__ik_finite_add_frame(&f, s, job->model, job->mid_bone);
+    amx__ik_finite_add_mat(&f, &job->model[job->end_bone]);
+    float nan = amx__ik_finite_end(&f);
     return check_numbers(nan, job->softness, job->weight);
 }
 
