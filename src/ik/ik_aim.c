@@ -148,6 +148,7 @@ amx_result amx_ik_aim_run(amx_ik_aim_job *job)
         job->reached = false;
         return AMX_OK;
     }
+    amx__ik_instance_sync(inst, job->bone);
     amx__ik_rig rig = amx__ik_instance_rig(inst);
     params p = JOB_PARAMS(job);
     amx__ik_solved out;

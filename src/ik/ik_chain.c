@@ -395,6 +395,8 @@ amx_result amx_ik_chain_run(amx_ik_chain_job *job)
         job->distance = 0.0f;
         return AMX_OK;
     }
+    for (uint32_t j = 0; j < job->bone_count; j++)
+        amx__ik_instance_sync(job->instance, job->bones[j]);
     amx__ik_rig rig = amx__ik_instance_rig(job->instance);
     params p = JOB_PARAMS(job);
     amx__ik_solved out[AMX_IK_CHAIN_MAX_BONES];

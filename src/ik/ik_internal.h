@@ -161,6 +161,15 @@ static inline void amx__ik_write(amx_transform *t, const amx__ik_solved *s, floa
     amx_animatable_touch(&t->animatable, AMX_TRANSFORM_ROTQUAT);
 }
 
+/* The instance form's rig: instance `inst`'s values and model matrices.
+ * The caller first reads every bone the solve reads through
+ * amx_skeleton_instance_bone (amx__ik_instance_sync), the accessor that
+ * brings a bone's transform up to date wherever the instance keeps newer
+ * values, so the rig may then read the transforms directly. */
+static inline void amx__ik_instance_sync(amx_skeleton_instance *inst, uint32_t bone)
+{
+    (void)amx_skeleton_instance_bone(inst, bone);
+}
 /* The instance form's rig: instance `inst`'s values and model matrices. */
 static inline amx__ik_rig amx__ik_instance_rig(const amx_skeleton_instance *inst)
 {

@@ -321,6 +321,9 @@ amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job)
         job->reached = false;
         return AMX_OK;
     }
+    amx__ik_instance_sync(inst, job->start_bone);
+    amx__ik_instance_sync(inst, job->mid_bone);
+    amx__ik_instance_sync(inst, job->end_bone);
     amx__ik_rig rig = amx__ik_instance_rig(inst);
     params p = JOB_PARAMS(job);
     amx__ik_solved out[2];
