@@ -4,7 +4,8 @@
  * Each job has two forms with one solver core: the pose form works on a
  * local pose and its model matrices, as the pose path does (pose.h), the
  * instance form on a skeleton instance's bone values. Both give the same
- * rotations from the same animated rotations and matrices, bit for bit.
+ * rotations from the same animated rotations, pivots and matrices, bit for
+ * bit.
  *
  * The pose form (amx_ik_*_pose_job): in, the skeleton, the pose (amx_pose:
  * SoA translations, rotations, scales) and its model matrices (bone_count
@@ -20,7 +21,8 @@
  *     into model (or blend into your own pose and amx_pose_to_model it)
  *     amx_ik_two_bone_pose_run(&left_leg);           reads model, writes pose
  *     amx_ik_two_bone_pose_run(&right_leg);          and the leg's matrices
- *     amx_ik_aim_pose_run(&head);                    sees the legs' matrices
+ *     amx_ik_chain_pose_run(&spine);                 then the head aim sees
+ *     amx_ik_aim_pose_run(&head);                    the spine's matrices
  *
  * A pose job's pivots are the skeleton's rest pivots (a pose has none).
  * Because each job recomputes its sub-tree, a later job sees the matrices of
