@@ -59,8 +59,9 @@ static amx_quat random_rotation(uint64_t *rng, double max_deg)
     return qaxis(a.x, a.y, a.z, (double)amx_test_rand_float(rng, -(float)max_deg, (float)max_deg));
 }
 
-/* ---- fixture: the arm of test_ik.c, with a finger below the hand and a
- * second branch off the shoulder (not below the chain) ---- */
+/* ---- fixture: the arm of test_ik.c, with a finger below the hand (a pivot,
+ * no scale inheritance, the hand scaled per axis) and a second branch off
+ * the shoulder (not below the chain) ---- */
 
 enum { ROOT, SHOULDER, UPPER, LOWER, HAND, OTHER, FINGER, BONES };
 
@@ -90,8 +91,10 @@ static void prig_open(prig *r)
     b[LOWER].rot = qaxis(0, 0, 1, 30);
     b[HAND].pos = amx_vec3_make(0.8f, 0.0f, 0.0f);
     b[OTHER].pos = amx_vec3_make(-0.2f, 0.1f, 0.0f);
+    b[HAND].scale = amx_vec3_make(1.1f, 0.9f, 1.0f); /* per axis: the finger's frame is scaled */
     b[FINGER].pos = amx_vec3_make(0.1f, 0.05f, 0.0f);
     b[FINGER].pivot = amx_vec3_make(0.02f, 0.0f, 0.01f);
+    b[FINGER].no_inherit_scale = true; /* the sub-tree recompute's other formula */
     memset(r, 0, sizeof *r);
     amx_error err;
     amx_result res = amx_skeleton_create(b, BONES, NULL, &r->skeleton, &err);
