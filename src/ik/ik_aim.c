@@ -1,39 +1,141 @@
 /* Aim / look-at IK for one bone (geometry in animix/ik.h): turn the offset
  * ray onto the target, then turn the up axis toward the pole about the
  * joint-to-target axis; the pole angle as a half-angle pair (no atan2 or
- * sin / cos unless there is a twist). */
+ * sin / cos unless there is a twist). One solver core, aim_solve, for the
+ * instance and the pose form. */
 #include <math.h>
 
 #include "ik/ik_internal.h"
+
+/* ---- validation ---- */
+
+/* The numbers, given the NaN-if-not-finite sum of the job's numbers and of
+ * the pose data it reads (0 in the instance form). */
+static amx_result check_numbers(float nan, amx_vec3 forward, float weight)
+{
+    if (nan != 0.0f)
+        return AMX_ERR_NON_FINITE;
+    if (amx__ik_is_zero3(forward))
+        return AMX_ERR_VALUE_RANGE;
+    return amx__ik_check_weight(weight);
+}
 
 amx_result amx_ik_aim_validate(const amx_ik_aim_job *job)
 {
     if (!job || !job->instance)
         return AMX_ERR_INVALID_ARGUMENT;
-    amx_result r = amx__ik_check_index(job->instance, job->bone);
+    amx_result r = amx__ik_check_index(job->instance->skeleton, job->bone);
     if (r == AMX_OK)
         r = amx__ik_check_quat_mode(job->instance, job->bone);
     if (r != AMX_OK)
         return r;
-    float nan = amx__ik_nan_if_not_finite3(job->target) + amx__ik_nan_if_not_finite3(job->forward) +
-                amx__ik_nan_if_not_finite3(job->up) + amx__ik_nan_if_not_finite3(job->pole) +
-                amx__ik_nan_if_not_finite3(job->offset) + amx__ik_nan_if_not_finite(job->twist) +
-                amx__ik_nan_if_not_finite(job->weight);
-    if (nan != 0.0f)
-        return AMX_ERR_NON_FINITE;
-    if (amx__ik_is_zero3(job->forward))
-        return AMX_ERR_VALUE_RANGE;
-    return amx__ik_check_weight(job->weight);
+    amx__ik_finite f = amx__ik_finite_start();
+    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_aim_job, target, weight);
+    return check_numbers(amx__ik_finite_end(&f), job->forward, job->weight);
 }
 
-/* D1: p = o_p + sqrt(max(|t|^2 - r^2, 0)) f onto t. *reached when |t| >= r. */
-static amx_quat ray_onto_target(amx_vec3 f, amx_vec3 o, amx_vec3 t, bool *reached)
+amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job)
 {
-    amx_vec3 o_p = ik_sub(o, ik_scale(f, ik_dot(o, f)));
-    float t2 = ik_dot(t, t), r2 = ik_dot(o_p, o_p);
+    if (!job)
+        return AMX_ERR_INVALID_ARGUMENT;
+    amx_result r = amx__ik_check_pose_form(job->skeleton, job->pose, job->model, job->flags);
+    if (r == AMX_OK)
+        r = amx__ik_check_index(job->skeleton, job->bone);
+    if (r != AMX_OK)
+        return r;
+    amx__ik_finite f = amx__ik_finite_start();
+    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_aim_pose_job, target, weight);
+    amx__ik_finite_add_quat(&f, &job->pose->rotations[job->bone]);
+    amx__ik_finite_add_frame(&f, job->skeleton, job->model, job->bone);
+    float nan = amx__ik_finite_end(&f);
+    return check_numbers(nan, job->forward, job->weight);
+}
+
+/* ---- solver ---- */
+
+/* What a solve reads besides the rig: the fields shared by both jobs. */
+typedef struct params {
+    uint32_t bone;
+    amx_vec3 target, forward, up, pole, offset;
+    float twist;
+} params;
+
+#define JOB_PARAMS(job)                                                                                          \
+    {(job)->bone, (job)->target, (job)->forward, (job)->up, (job)->pole, (job)->offset, (job)->twist}
+
+/* The solver core of both forms: the bone's animated and solved rotations
+ * into *out; false (nothing to write, not reached) for a target at the
+ * joint.
+ *
+ * The solve runs in the frame P of the bone's parent: with D' = P^-1 D P and
+ * v' = P^-1 v, R_solved = P^-1 D2 D1 P R = D2' D1' R, where D1' takes
+ * p' = P^-1 p onto t' and D2' turns about u' (rotations preserve the
+ * geometry). Q v = P (R v), so in that frame the forward and up axes are
+ * R v and P is applied only to what does not depend on R (t, the offset
+ * o = M offset, the pole).
+ *
+ * In a sequence of solves on one bone each starts from the rotation R the
+ * previous one wrote, so a solve takes the latency of its chain of dependent
+ * operations from R to the result; it is kept short:
+ * - R is used as stored: R v R* / |R|^2 (the division runs beside the
+ *   rotation) and the result is scaled once by 1 / |R|;
+ * - with f the forward axis, p = o_p + s f = o + k f, k = s - o.f, so
+ *   r^2 = o.o - (o.f)^2, p.t = o.t + k f.t, p x t = o x t + k (f x t) and
+ *   |p|^2 = max(|t|^2, r^2): D1 = (p x t, |p||t| + p.t), unnormalised, of
+ *   squared length 2 |p||t| (|p||t| + p.t), from dot products with f;
+ * - D1' R is multiplied while the up angle is found, so one product follows it;
+ * - the up angle's half-angle pair stays unnormalised and the result is
+ *   scaled by the product of the inverse lengths of its factors. */
+static bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved *out, bool *reached)
+{
+    uint32_t bone = job->bone;
+    const amx_mat34 *m = &rig->model[bone];
+    ik4 m0 = amx__ik_col(m, 0), m1 = amx__ik_col(m, 1), m2 = amx__ik_col(m, 2);
+    ik4 joint = ik4_add(ik4_combine3(m0, m1, m2, ik4_from_vec3(amx__ik_rig_pivot(rig, bone))), amx__ik_col(m, 3));
+    ik4 t_m = ik4_sub(ik4_from_vec3(job->target), joint);
+    float t2 = ik4_dot3(t_m, t_m);
+    *reached = false;
+    if (t2 <= AMX__IK_TINY2)
+        return false;
+    amx__ik_raw4 b;
+    amx__ik_raw4_read(rig, bone, &b);
+    float t_length = sqrtf(t2);
+    ik4 t = amx__ik_unapply4(&b.frame, t_m), u = ik4_scale(t, 1.0f / t_length);
+    ik4 o = amx__ik_unapply4(&b.frame, ik4_combine3(m0, m1, m2, ik4_from_vec3(job->offset)));
+    float o2 = ik4_dot3(o, o), ot = ik4_dot3(o, t);
+    ik4 o_cross_t = ik4_cross(o, t);
+
+    /* f = R forward / |forward| */
+    ik4 forward = ik4_scale(ik4_from_vec3(job->forward), amx__ik_inv_length(job->forward));
+    ik4 f = ik4_scale(ik4_rotate_scaled(b.rotation, forward), b.inv_norm2);
+    float of = ik4_dot3(o, f), ft = ik4_dot3(f, t);
+    float r2 = ik_maxf(o2 - of * of, 0.0f), p2 = ik_maxf(t2, r2);
     *reached = t2 >= r2;
-    amx_vec3 p = ik_add(o_p, ik_scale(f, sqrtf(ik_maxf(t2 - r2, 0.0f))));
-    return amx__ik_rotation_between(p, t);
+    float k = sqrtf(ik_maxf(t2 - r2, 0.0f)) - of, lengths = sqrtf(p2) * t_length;
+    float w = lengths + (ot + k * ft), n2 = 1.0f;
+    ik4 aim;
+    if (w < 1e-6f * lengths) { /* p opposite t: a half turn */
+        amx_vec3 axis = amx__ik_perpendicular(ik4_to_vec3(ik4_add(o, ik4_scale(f, k))));
+        aim = ik4_set(axis.x, axis.y, axis.z, 0.0f);
+    } else {
+        aim = ik4_with_w(ik4_add(o_cross_t, ik4_scale(ik4_cross(f, t), k)), w);
+        n2 = 2.0f * lengths * w;
+    }
+    ik4 aim_r = ik4_qmul(aim, b.rotation);
+
+    float hc = 1.0f, hs = 0.0f; /* half the up angle, unnormalised */
+    if (!amx__ik_is_zero3(job->up) && !amx__ik_is_zero3(job->pole)) {
+        ik4 up = ik4_scale(ik4_from_vec3(job->up), amx__ik_inv_length(job->up));
+        ik4 up_r = ik4_scale(ik4_rotate_scaled(b.rotation, up), b.inv_norm2);
+        ik4 pole = amx__ik_unapply4(&b.frame, ik4_scale(ik4_from_vec3(job->pole), amx__ik_inv_length(job->pole)));
+        (void)amx__ik_half_pair_about4(ik4_scale(ik4_rotate_scaled(aim, up_r), 1.0f / n2), pole, u, &hc, &hs);
+    }
+    amx__ik_half_angle_add(job->twist, &hc, &hs);
+    ik4 turn = ik4_with_w(ik4_scale(u, hs), hc);
+    float scale = b.inv_norm * (1.0f / sqrtf(n2 * (hc * hc + hs * hs)));
+    out->local = ik4_to_quat(ik4_scale(b.rotation, b.inv_norm));
+    out->solved = ik4_to_quat(ik4_scale(ik4_qmul(turn, aim_r), scale));
+    return true;
 }
 
 amx_result amx_ik_aim_run(amx_ik_aim_job *job)
@@ -46,27 +148,31 @@ amx_result amx_ik_aim_run(amx_ik_aim_job *job)
         job->reached = false;
         return AMX_OK;
     }
-    amx__ik_basis_bone b;
-    amx__ik_basis_bone_read(inst, job->bone, &b);
-    amx_vec3 t = ik_sub(job->target, b.joint);
-    if (amx__ik_is_zero3(t)) {
-        job->reached = false;
-        return AMX_OK;
-    }
-    /* Q v = P (R v), Q = P R the bone's model-space rotation */
-    amx_vec3 f = ik_normalize(amx__ik_basis_apply(&b.frame, ik_rotate(b.local, job->forward)));
+    amx__ik_instance_sync(inst, job->bone);
+    amx__ik_rig rig = amx__ik_instance_rig(inst);
+    params p = JOB_PARAMS(job);
+    amx__ik_solved out;
     bool reached;
-    amx_quat aim = ray_onto_target(f, ik_transform_vector(&inst->model[job->bone], job->offset), t, &reached);
+    if (aim_solve(&rig, &p, &out, &reached))
+        amx__ik_write(&inst->bones[job->bone], &out, job->weight);
+    job->reached = reached;
+    return AMX_OK;
+}
 
-    amx_vec3 u = ik_normalize(t);
-    float hc = 1.0f, hs = 0.0f; /* (cos, sin) of half the up angle */
-    if (!amx__ik_is_zero3(job->up) && !amx__ik_is_zero3(job->pole)) {
-        amx_vec3 up = ik_rotate(aim, amx__ik_basis_apply(&b.frame, ik_rotate(b.local, job->up)));
-        (void)amx__ik_half_angle_about(up, job->pole, u, &hc, &hs);
+amx_result amx_ik_aim_pose_run(amx_ik_aim_pose_job *job)
+{
+    amx_result r = amx_ik_aim_pose_validate(job);
+    if (r != AMX_OK)
+        return r;
+    amx__ik_rig rig = amx__ik_pose_rig(job->skeleton, job->pose, job->model);
+    params p = JOB_PARAMS(job);
+    amx__ik_solved out;
+    bool reached;
+    if (aim_solve(&rig, &p, &out, &reached) && job->weight > 0.0f) {
+        amx__ik_pose_write(job->pose, job->bone, &out, job->weight);
+        if (!(job->flags & AMX_IK_POSE_KEEP_MODEL))
+            amx__ik_pose_update_model(job->skeleton, job->pose, job->bone, job->model);
     }
-    amx__ik_half_angle_add(job->twist, &hc, &hs);
-    amx_quat turn = ik_qmul(amx__ik_half_angle_quat(u, hc, hs), aim);
-    amx__ik_write(b.transform, b.local, amx__ik_basis_corrected(&b, turn), job->weight);
     job->reached = reached;
     return AMX_OK;
 }

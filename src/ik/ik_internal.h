@@ -1,46 +1,62 @@
-/* Internal helpers of the IK jobs: reading a bone's rotation frame and joint,
- * writing a weighted result, small vector geometry and the validators'
- * checks. The per-solve ones are inline and read the instance's arrays
- * directly (skeleton_internal.h), so a solve makes no call into the skeleton
- * or transform modules except amx_animatable_touch per written bone. Not
- * installed. */
+/* Internal helpers of the IK jobs: the rig a solver core reads (either
+ * form), reading a bone's rotation, frame and joint, writing a weighted
+ * result, small vector geometry (float, and 4-float vectors from
+ * ik_simd.h), the validators' checks and the pose form's sub-tree update.
+ * The per-solve ones are inline and read the skeleton's, the instance's or
+ * the pose's arrays directly (skeleton_internal.h), so an instance solve
+ * makes no call into the skeleton or transform modules except
+ * amx_animatable_touch per written bone. Not installed. */
 #ifndef AMX_IK_INTERNAL_H
 #define AMX_IK_INTERNAL_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "animix/ik.h"
 #include "ik/ik_math.h"
+#include "ik/ik_simd.h"
 #include "skeleton/skeleton_internal.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 /* Squared lengths below this count as zero. */
 #define AMX__IK_TINY2 1e-24f
 
-/* A bone as the CCD chain sees it (ik.h): its transform, animated local
- * rotation R (normalised), the rotation P of the frame R acts in, and its
- * joint J. */
-typedef struct amx__ik_bone {
-    amx_transform *transform;
-    amx_quat local;
-    amx_quat frame;
-    amx_vec3 joint;
-} amx__ik_bone;
+/* Where a solve reads the animated pose, whichever form holds it: the model
+ * matrices, the skeleton's bones (parents; rest rotations for the chain's
+ * limits) and per bone its animated local rotation and pivot - from the
+ * transforms' rotquat and pivot values in the instance form, from the pose's
+ * rotations and the skeleton's rest pivots in the pose form. The solvers
+ * (amx__ik_*_solve) read only through this and return rotations; the forms
+ * differ in where they write them. */
+typedef struct amx__ik_rig {
+    const amx_bone_desc *bones;      /* [bone_count] the skeleton's */
+    const amx_mat34 *model;          /* [bone_count] model matrices of the animated pose */
+    const amx_transform *transforms; /* instance form, else NULL */
+    const amx_quat *rotations;       /* pose form: the pose's local rotations */
+} amx__ik_rig;
+
+/* A solved bone: its animated local rotation R (normalised) and the solution. */
+typedef struct amx__ik_solved {
+    amx_quat local, solved;
+} amx__ik_solved;
 
 /* An orthonormal right-handed basis: the columns of a rotation matrix. */
 typedef struct amx__ik_basis {
     amx_vec3 x, y, z;
 } amx__ik_basis;
 
-/* A bone as the two-bone and aim solvers see it: as amx__ik_bone, with the
- * frame P as its basis (P v and P^-1 v are 3 dot products, and P^-1 D P is D
- * with its vector part taken through P^-1: no quaternion of P is needed). */
-typedef struct amx__ik_basis_bone {
-    amx_transform *transform;
+/* A bone as the CCD chain sees it (ik.h): its animated local rotation R
+ * (normalised), the rotation P of the frame R acts in, and its joint J. */
+typedef struct amx__ik_bone {
     amx_quat local;
-    amx__ik_basis frame;
+    amx_quat frame;
     amx_vec3 joint;
-} amx__ik_basis_bone;
+} amx__ik_bone;
 
 /* Gram-Schmidt on the X and Y columns of a model matrix's 3x3 part, Z = X x Y;
  * false when they are degenerate (a zero, non-finite or parallel column). */
@@ -65,48 +81,100 @@ void amx__ik_basis_fallback(const amx_mat34 *m, amx__ik_basis *out);
 /* The rotation of a model matrix's orthonormalised 3x3 part, as a quaternion
  * (amx_quat_from_mat34 when degenerate). */
 amx_quat amx__ik_frame_of(const amx_mat34 *m);
-/* Reads bone `bone` of inst (valid index) from its values and model matrices. */
-void amx__ik_bone_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_bone *out);
+/* Reads bone `bone` (valid index) as the chain sees it. */
+void amx__ik_bone_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_bone *out);
 
-/* Joint of bone `bone` (valid index): M * pivot. */
-static inline amx_vec3 amx__ik_joint(const amx_skeleton_instance *inst, uint32_t bone)
+/* The animated local rotation of bone `bone` (valid index), normalised. */
+static inline amx_quat amx__ik_rig_rotation(const amx__ik_rig *rig, uint32_t bone)
 {
-    return ik_transform_point(&inst->model[bone], inst->bones[bone].values[AMX_TRANSFORM_PIVOT].as.v3);
+    return ik_qnormalize(rig->transforms ? rig->transforms[bone].values[AMX_TRANSFORM_ROTQUAT].as.q
+                                         : rig->rotations[bone]);
+}
+/* Its pivot: the transform's value, or the skeleton's rest pivot. */
+static inline amx_vec3 amx__ik_rig_pivot(const amx__ik_rig *rig, uint32_t bone)
+{
+    return rig->transforms ? rig->transforms[bone].values[AMX_TRANSFORM_PIVOT].as.v3 : rig->bones[bone].pivot;
+}
+/* Joint of bone `bone` (valid index): M * pivot. */
+static inline amx_vec3 amx__ik_joint(const amx__ik_rig *rig, uint32_t bone)
+{
+    return ik_transform_point(&rig->model[bone], amx__ik_rig_pivot(rig, bone));
 }
 
-/* Reads bone `bone` of inst (valid index): its transform, normalised local
- * rotation and frame; not its joint. */
-static inline void amx__ik_frame_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_basis_bone *out)
+/* A bone as the latency-arranged solvers read it: its rotation R as stored
+ * (any non-zero length; a zero or non-finite one reads as the identity) with
+ * 1 / |R|^2 and 1 / |R|, its frame P and its joint. */
+typedef struct amx__ik_raw_bone {
+    amx_quat rotation;
+    float inv_norm2, inv_norm;
+    amx__ik_basis frame;
+    amx_vec3 joint;
+} amx__ik_raw_bone;
+
+/* Reads bone `bone` (valid index) so, without its joint; _bone_read with it. */
+static inline void amx__ik_raw_frame_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_raw_bone *out)
 {
-    int32_t parent = inst->skeleton->bones[bone].parent;
-    out->transform = amx_skeleton_instance_bone(inst, bone); /* brought up to date from the pose */
-    out->local = ik_qnormalize(out->transform->values[AMX_TRANSFORM_ROTQUAT].as.q);
+    int32_t parent = rig->bones[bone].parent;
+    amx_quat q = rig->transforms ? rig->transforms[bone].values[AMX_TRANSFORM_ROTQUAT].as.q : rig->rotations[bone];
+    float n2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+    if (!(n2 > 1e-30f) || !isfinite(n2)) { /* as ik_qnormalize */
+        q = ik_qidentity();
+        n2 = 1.0f;
+    }
+    out->rotation = q;
+    out->inv_norm2 = 1.0f / n2;
+    out->inv_norm = 1.0f / sqrtf(n2);
     if (parent < 0) {
         out->frame.x = ik_v(1.0f, 0.0f, 0.0f);
         out->frame.y = ik_v(0.0f, 1.0f, 0.0f);
         out->frame.z = ik_v(0.0f, 0.0f, 1.0f);
-    } else if (!amx__ik_orthonormal(&inst->model[parent], &out->frame)) {
-        amx__ik_basis_fallback(&inst->model[parent], &out->frame);
+    } else if (!amx__ik_orthonormal(&rig->model[parent], &out->frame)) {
+        amx__ik_basis_fallback(&rig->model[parent], &out->frame);
     }
 }
-/* The same with its joint. */
-static inline void amx__ik_basis_bone_read(amx_skeleton_instance *inst, uint32_t bone, amx__ik_basis_bone *out)
+/* Stores the rotation written for a solved bone, slerp(R, solved, weight)
+ * (weight > 0), at dst: weight 1 gives solved in R's hemisphere, computed on
+ * 4-float vectors and stored with one 16-byte store (a solve that reads it
+ * back with one 16-byte load, as the next frame's or the next job's does,
+ * then has it forwarded from the store). */
+static inline void amx__ik_store_blend(amx_quat *dst, const amx__ik_solved *s, float weight)
 {
-    amx__ik_frame_read(inst, bone, out);
-    out->joint = amx__ik_joint(inst, bone);
+    if (weight < 1.0f) {
+        *dst = amx_quat_slerp(s->local, s->solved, weight);
+        return;
+    }
+    ik4 q = ik4_from_quat(s->solved);
+    if (ik4_dot4(q, ik4_from_quat(s->local)) < 0.0f)
+        q = ik4_sub(ik4_splat(0.0f), q);
+    ik4_store4(&dst->x, q);
 }
 
-/* Writes slerp(R, solved, weight) as the bone's rotquat (R = local), as
+/* Instance form: writes amx__ik_store_blend as the bone's rotquat, as
  * amx_transform_set_rot_quat does (value, then touch) without its finiteness
  * check: a solved or slerped unit quaternion is finite. Weight 0 writes
- * nothing; weight 1 writes solved in R's hemisphere. */
-static inline void amx__ik_write(amx_transform *t, amx_quat local, amx_quat solved, float weight)
+ * nothing. */
+static inline void amx__ik_write(amx_transform *t, const amx__ik_solved *s, float weight)
 {
     if (weight <= 0.0f)
         return;
-    t->values[AMX_TRANSFORM_ROTQUAT].as.q =
-        weight >= 1.0f ? ik_qalign(solved, local) : amx_quat_slerp(local, solved, weight);
+    amx__ik_store_blend(&t->values[AMX_TRANSFORM_ROTQUAT].as.q, s, weight);
     amx_animatable_touch(&t->animatable, AMX_TRANSFORM_ROTQUAT);
+}
+
+/* The instance form's rig: instance `inst`'s values and model matrices.
+ * The caller first reads every bone the solve reads through
+ * amx_skeleton_instance_bone (amx__ik_instance_sync), the accessor that
+ * brings a bone's transform up to date wherever the instance keeps newer
+ * values, so the rig may then read the transforms directly. */
+static inline void amx__ik_instance_sync(amx_skeleton_instance *inst, uint32_t bone)
+{
+    (void)amx_skeleton_instance_bone(inst, bone);
+}
+/* The instance form's rig: instance `inst`'s values and model matrices. */
+static inline amx__ik_rig amx__ik_instance_rig(const amx_skeleton_instance *inst)
+{
+    amx__ik_rig rig = {inst->skeleton->bones, inst->model, inst->bones, NULL};
+    return rig;
 }
 
 /* A unit vector perpendicular to the non-zero v. */
@@ -131,46 +199,60 @@ static inline amx_quat amx__ik_rotation_between(amx_vec3 from, amx_vec3 to)
     return ik_qnormalize(ik_q(c.x, c.y, c.z, w));
 }
 
-/* Signed angle about the unit axis u from p to q, both projected on the plane
- * perpendicular to u; false (angle 0) when a projection is (nearly) zero. */
-bool amx__ik_angle_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *angle);
-/* (cos, sin)(theta / 2) for theta = atan2(s, d) in [-pi, pi], (d, s) of length
- * r (> 0), without trigonometry: (r + d, s) = 2r cos(theta/2) (cos, sin)(theta/2)
- * for d >= 0, (|s|, sign(s) (r - d)) = 2r |sin(theta/2)| (cos, sin)(theta/2)
- * otherwise, each free of cancellation, then normalised. */
-static inline void amx__ik_half_angle_r(float d, float s, float r, float *c_out, float *s_out)
+/* The shortest rotation of amx__ik_rotation_between, unnormalised, from the
+ * squared lengths and lengths = |from||to| the caller has: q = (a x b,
+ * |a||b| + a.b), or the identity / the half turn as there; *norm2 = |q|^2
+ * (> 0). A caller rotating with it uses ik_rotate_scaled and divides by
+ * *norm2, or normalises q by 1 / sqrt(*norm2) off its critical path. */
+static inline amx_quat amx__ik_arc(amx_vec3 from, amx_vec3 to, float from2, float to2, float lengths, float *norm2)
 {
-    float hc = d >= 0.0f ? r + d : fabsf(s), hs = d >= 0.0f ? s : copysignf(r - d, s);
-    float inv = 1.0f / sqrtf(hc * hc + hs * hs);
-    *c_out = hc * inv;
-    *s_out = hs * inv;
+    *norm2 = 1.0f;
+    if (from2 <= AMX__IK_TINY2 || to2 <= AMX__IK_TINY2)
+        return ik_qidentity();
+    float w = lengths + ik_dot(from, to);
+    if (w < 1e-6f * lengths) {
+        amx_vec3 axis = amx__ik_perpendicular(from);
+        return ik_q(axis.x, axis.y, axis.z, 0.0f);
+    }
+    amx_vec3 c = ik_cross(from, to);
+    *norm2 = w * w + ik_dot(c, c);
+    return ik_q(c.x, c.y, c.z, w);
 }
-/* The same for any (d, s); (1, 0) for a zero or non-finite vector. A vector
- * whose squared length would under- or overflow is scaled first. */
-void amx__ik_half_angle_scaled(float d, float s, float *c, float *sn);
-static inline void amx__ik_half_angle(float d, float s, float *c, float *sn)
-{
-    float r2 = d * d + s * s, r = sqrtf(r2);
-    if (!(r2 > 1e-30f && r2 < 1e30f))
-        amx__ik_half_angle_scaled(d, s, c, sn);
-    else
-        amx__ik_half_angle_r(d, s, r, c, sn);
-}
-/* The angle of amx__ik_angle_about as (cos, sin)(angle / 2), without
- * trigonometry; (1, 0) and false when a projection is (nearly) zero. */
-static inline bool amx__ik_half_angle_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *c, float *s)
+
+/* The signed angle about the unit axis u from p to q (both projected on the
+ * plane perpendicular to u, as amx__ik_angle_about) as an unnormalised
+ * half-angle pair: a positive multiple of (cos, sin)(angle / 2), of length
+ * sqrt(2 r (r + |d|)) with r = |pp| |qp| <= |p| |q| (pp, qp the projections,
+ * d = pp.qp, s = u.(pp x qp)): (r + d, s) for d >= 0, else
+ * (|s|, sign(s) (r - d)), each free of cancellation. For p and q of length
+ * <= 1 with defined projections (longer than 1e-5 of their vector) the
+ * pair's squared length lies in [2e-20 |p|^2 |q|^2, 4]: the caller's final
+ * normalisation then needs no range check. (1, 0) and false when a
+ * projection is (nearly) zero. */
+static inline bool amx__ik_half_pair_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *c, float *s)
 {
     amx_vec3 pp = ik_sub(p, ik_scale(u, ik_dot(p, u))), qp = ik_sub(q, ik_scale(u, ik_dot(q, u)));
     float p2 = ik_dot(pp, pp), q2 = ik_dot(qp, qp);
     *c = 1.0f;
     *s = 0.0f;
-    /* a projection shorter than 1e-5 of its vector counts as zero (as amx__ik_angle_about) */
     if (!(p2 > AMX__IK_TINY2 && p2 > 1e-10f * ik_dot(p, p)) || !(q2 > AMX__IK_TINY2 && q2 > 1e-10f * ik_dot(q, q)))
         return false;
-    amx__ik_half_angle(ik_dot(pp, qp), ik_dot(u, ik_cross(pp, qp)), c, s);
+    float d = ik_dot(pp, qp), sn = ik_dot(u, ik_cross(pp, qp)), r = sqrtf(d * d + sn * sn);
+    *c = d >= 0.0f ? r + d : fabsf(sn);
+    *s = d >= 0.0f ? sn : copysignf(r - d, sn);
     return true;
 }
 
+/* 1 / |v| for a vector, 0 for a (nearly) zero one. */
+static inline float amx__ik_inv_length(amx_vec3 v)
+{
+    float l2 = ik_dot(v, v);
+    return l2 > AMX__IK_TINY2 ? 1.0f / sqrtf(l2) : 0.0f;
+}
+
+/* Signed angle about the unit axis u from p to q, both projected on the plane
+ * perpendicular to u; false (angle 0) when a projection is (nearly) zero. */
+bool amx__ik_angle_about(amx_vec3 p, amx_vec3 q, amx_vec3 u, float *angle);
 /* P v and P^-1 v. */
 static inline amx_vec3 amx__ik_basis_apply(const amx__ik_basis *p, amx_vec3 v)
 {
@@ -181,12 +263,11 @@ static inline amx_vec3 amx__ik_basis_unapply(const amx__ik_basis *p, amx_vec3 v)
     return ik_v(ik_dot(p->x, v), ik_dot(p->y, v), ik_dot(p->z, v));
 }
 
-/* R_solved = P^-1 D P R for a model-space correction D about the joint:
- * P^-1 D P = (P^-1 D.xyz, D.w). */
-static inline amx_quat amx__ik_basis_corrected(const amx__ik_basis_bone *b, amx_quat d)
+/* (P^-1 D.xyz, D.w) R, not normalised: R_solved up to its length. */
+static inline amx_quat amx__ik_basis_corrected_raw(const amx__ik_basis *frame, amx_quat rotation, amx_quat d)
 {
-    amx_vec3 v = amx__ik_basis_unapply(&b->frame, ik_v(d.x, d.y, d.z));
-    return ik_qnormalize(ik_qmul(ik_q(v.x, v.y, v.z, d.w), b->local));
+    amx_vec3 v = amx__ik_basis_unapply(frame, ik_v(d.x, d.y, d.z));
+    return ik_qmul(ik_q(v.x, v.y, v.z, d.w), rotation);
 }
 
 /* Rotation about the unit axis u by the angle of the unit half-angle pair
@@ -215,29 +296,21 @@ static inline amx_vec3 amx__ik_rotate_about(amx_quat q, amx_vec3 c, amx_vec3 p)
 }
 
 static inline bool amx__ik_finite3(amx_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
-/* 0 when x is finite, NaN when it is infinite or NaN (x - x is not folded
- * without -ffinite-math-only): a sum of these checks many numbers with one
- * comparison. */
-static inline float amx__ik_nan_if_not_finite(float x) { return x - x; }
-static inline float amx__ik_nan_if_not_finite3(amx_vec3 v)
-{
-    return (v.x - v.x) + (v.y - v.y) + (v.z - v.z);
-}
 static inline bool amx__ik_is_zero3(amx_vec3 v) { return ik_dot(v, v) <= AMX__IK_TINY2; }
 
-/* Checks shared by the validators, inline on the instance's own arrays
+/* Checks shared by the validators, inline on the skeleton's own arrays
  * (skeleton_internal.h): AMX_ERR_INDEX_RANGE for a bad index. */
-static inline amx_result amx__ik_check_index(const amx_skeleton_instance *inst, uint32_t bone)
+static inline amx_result amx__ik_check_index(const amx_skeleton *s, uint32_t bone)
 {
-    return bone < inst->skeleton->bone_count ? AMX_OK : AMX_ERR_INDEX_RANGE;
+    return bone < s->bone_count ? AMX_OK : AMX_ERR_INDEX_RANGE;
 }
 /* AMX_ERR_PARENT_ORDER unless `bone` is strictly below `ancestor` (valid
  * indices; parents precede children, so the walk up stops below the ancestor's index). */
-static inline amx_result amx__ik_check_below(const amx_skeleton_instance *inst, uint32_t bone, uint32_t ancestor)
+static inline amx_result amx__ik_check_below(const amx_skeleton *s, uint32_t bone, uint32_t ancestor)
 {
     if (bone <= ancestor)
         return AMX_ERR_PARENT_ORDER;
-    const amx_bone_desc *bones = inst->skeleton->bones;
+    const amx_bone_desc *bones = s->bones;
     int32_t b = (int32_t)bone;
     while (b > (int32_t)ancestor)
         b = bones[b].parent;
@@ -260,5 +333,169 @@ static inline bool amx__ik_computed(const amx_skeleton_instance *inst, uint32_t 
 {
     return (inst->state[bone] & AMX__BONE_COMPUTED) != 0;
 }
+
+/* ---- the solvers' 4-float forms (ik_simd.h) ---- */
+
+/* An orthonormal basis as 3 columns. */
+typedef struct amx__ik_basis4 {
+    ik4 x, y, z;
+} amx__ik_basis4;
+
+/* Column c (0..3) of a 3x4 matrix (lane w 0). */
+static inline ik4 amx__ik_col(const amx_mat34 *m, int c) { return ik4_load3(&m->m[3 * c]); }
+/* amx__ik_orthonormal, the same operations on 4-float vectors. */
+static inline bool amx__ik_orthonormal4(const amx_mat34 *m, amx__ik_basis4 *out)
+{
+    ik4 cx = amx__ik_col(m, 0), cy = amx__ik_col(m, 1);
+    float lx2 = ik4_dot3(cx, cx), ly2 = ik4_dot3(cy, cy);
+    if (!(lx2 > 1e-20f) || !(ly2 > 1e-20f) || !isfinite(lx2) || !isfinite(ly2))
+        return false;
+    ik4 x = ik4_scale(cx, 1.0f / sqrtf(lx2));
+    ik4 y = ik4_sub(cy, ik4_scale(x, ik4_dot3(cy, x)));
+    float oy2 = ik4_dot3(y, y);
+    if (!(oy2 > 1e-8f * ly2))
+        return false;
+    out->x = x;
+    out->y = ik4_scale(y, 1.0f / sqrtf(oy2));
+    out->z = ik4_cross(out->x, out->y);
+    return true;
+}
+
+/* amx__ik_raw_bone on 4-float vectors. */
+typedef struct amx__ik_raw4 {
+    ik4 rotation;
+    float inv_norm2, inv_norm;
+    amx__ik_basis4 frame;
+} amx__ik_raw4;
+
+static inline void amx__ik_raw4_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_raw4 *out)
+{
+    int32_t parent = rig->bones[bone].parent;
+    ik4 q = ik4_load4(rig->transforms ? &rig->transforms[bone].values[AMX_TRANSFORM_ROTQUAT].as.q.x
+                                      : &rig->rotations[bone].x);
+    float n2 = ik4_dot4(q, q);
+    if (!(n2 > 1e-30f) || !isfinite(n2)) { /* as ik_qnormalize */
+        q = ik4_set(0.0f, 0.0f, 0.0f, 1.0f);
+        n2 = 1.0f;
+    }
+    out->rotation = q;
+    out->inv_norm2 = 1.0f / n2;
+    out->inv_norm = 1.0f / sqrtf(n2);
+    if (parent < 0) {
+        out->frame.x = ik4_set(1.0f, 0.0f, 0.0f, 0.0f);
+        out->frame.y = ik4_set(0.0f, 1.0f, 0.0f, 0.0f);
+        out->frame.z = ik4_set(0.0f, 0.0f, 1.0f, 0.0f);
+    } else if (!amx__ik_orthonormal4(&rig->model[parent], &out->frame)) {
+        amx__ik_basis b;
+        amx__ik_basis_fallback(&rig->model[parent], &b);
+        out->frame.x = ik4_from_vec3(b.x);
+        out->frame.y = ik4_from_vec3(b.y);
+        out->frame.z = ik4_from_vec3(b.z);
+    }
+}
+/* P^-1 v (lane w 0). */
+static inline ik4 amx__ik_unapply4(const amx__ik_basis4 *p, ik4 v)
+{
+    return ik4_set(ik4_dot3(p->x, v), ik4_dot3(p->y, v), ik4_dot3(p->z, v), 0.0f);
+}
+/* amx__ik_half_pair_about on 4-float vectors, from dot products instead of
+ * the projections (a shorter chain of dependent operations): with
+ * pp = p - (p.u) u, qp likewise, pp.qp = p.q - (p.u)(q.u),
+ * u.(pp x qp) = p.(q x u) and |pp|^2 = p.p - (p.u)^2. */
+static inline bool amx__ik_half_pair_about4(ik4 p, ik4 q, ik4 u, float *c, float *s)
+{
+    float pu = ik4_dot3(p, u), qu = ik4_dot3(q, u), pp = ik4_dot3(p, p), qq = ik4_dot3(q, q);
+    float d = ik4_dot3(p, q) - pu * qu, sn = ik4_dot3(p, ik4_cross(q, u));
+    float p2 = pp - pu * pu, q2 = qq - qu * qu;
+    *c = 1.0f;
+    *s = 0.0f;
+    if (!(p2 > AMX__IK_TINY2 && p2 > 1e-10f * pp) || !(q2 > AMX__IK_TINY2 && q2 > 1e-10f * qq))
+        return false;
+    float r = sqrtf(d * d + sn * sn);
+    *c = d >= 0.0f ? r + d : fabsf(sn);
+    *s = d >= 0.0f ? sn : copysignf(r - d, sn);
+    return true;
+}
+
+/* ---- the pose form ---- */
+
+/* AMX_ERR_INVALID_ARGUMENT unless skeleton, pose and model are set, the pose
+ * has the skeleton's bone count and flags holds only AMX_IK_POSE_* bits. */
+static inline amx_result amx__ik_check_pose_form(const amx_skeleton *s, const amx_pose *pose,
+                                                 const amx_mat34 *model, uint32_t flags)
+{
+    if (!s || !pose || !model || !pose->rotations || pose->bone_count != s->bone_count ||
+        (flags & ~AMX_IK_POSE_KEEP_MODEL) != 0)
+        return AMX_ERR_INVALID_ARGUMENT;
+    return AMX_OK;
+}
+/* A running finiteness check of many floats, 4 at a time: the lanes of
+ * sum(x - x), 0 while every x is finite, NaN once one is NaN or infinite (x - x
+ * is not folded without -ffinite-math-only). One reduction at the end. */
+typedef struct amx__ik_finite {
+    ik4 sum;
+} amx__ik_finite;
+
+static inline amx__ik_finite amx__ik_finite_start(void)
+{
+    amx__ik_finite f = {ik4_splat(0.0f)};
+    return f;
+}
+/* 4 floats at p (unaligned). */
+static inline void amx__ik_finite_add4(amx__ik_finite *f, const float *p)
+{
+    ik4 v = ik4_load4(p);
+    f->sum = ik4_add(f->sum, ik4_sub(v, v));
+}
+static inline void amx__ik_finite_add_quat(amx__ik_finite *f, const amx_quat *q) { amx__ik_finite_add4(f, &q->x); }
+static inline void amx__ik_finite_add_mat(amx__ik_finite *f, const amx_mat34 *m)
+{
+    amx__ik_finite_add4(f, m->m);
+    amx__ik_finite_add4(f, m->m + 4);
+    amx__ik_finite_add4(f, m->m + 8);
+}
+/* The model matrix of `bone` and (when it has one) its parent's. */
+static inline void amx__ik_finite_add_frame(amx__ik_finite *f, const amx_skeleton *s, const amx_mat34 *model,
+                                            uint32_t bone)
+{
+    int32_t parent = s->bones[bone].parent;
+    amx__ik_finite_add_mat(f, &model[bone]);
+    if (parent >= 0)
+        amx__ik_finite_add_mat(f, &model[parent]);
+}
+/* `count` (>= 4) consecutive floats of a job struct from byte `offset` (fields
+ * of float and amx_vec3 only, so no padding), read in place (the last 4
+ * overlapping the previous ones). */
+static inline void amx__ik_finite_add_fields(amx__ik_finite *f, const void *job, size_t offset, size_t count)
+{
+    const float *base = (const float *)(const void *)((const char *)job + offset);
+    for (size_t k = 0; k + 4 <= count; k += 4)
+        amx__ik_finite_add4(f, base + k);
+    if (count % 4 != 0)
+        amx__ik_finite_add4(f, base + count - 4);
+}
+/* The floats of a job from field `first` to field `last` (a float), inclusive. */
+#define AMX__IK_FINITE_ADD_FIELDS(f, job, type, first, last)                                                     \
+    amx__ik_finite_add_fields((f), (job), offsetof(type, first),                                                 \
+                              (offsetof(type, last) + sizeof(float) - offsetof(type, first)) / sizeof(float))
+/* 0 when every float added was finite, else NaN. */
+static inline float amx__ik_finite_end(const amx__ik_finite *f) { return ik4_dot4(f->sum, ik4_splat(1.0f)); }
+/* The pose form's rig. */
+static inline amx__ik_rig amx__ik_pose_rig(const amx_skeleton *s, const amx_pose *pose, const amx_mat34 *model)
+{
+    amx__ik_rig rig = {s->bones, model, NULL, pose->rotations};
+    return rig;
+}
+/* Pose form: writes amx__ik_store_blend into the pose's rotation of `bone`
+ * (weight > 0). */
+static inline void amx__ik_pose_write(amx_pose *pose, uint32_t bone, const amx__ik_solved *s, float weight)
+{
+    amx__ik_store_blend(&pose->rotations[bone], s, weight);
+}
+/* Recomputes the model matrices of bone `first` and of every bone below it
+ * (amx__pose_bone_model in index order, a bone when its parent was
+ * recomputed): bit-identical to amx_pose_to_model for the sub-tree when the
+ * other matrices are current. */
+void amx__ik_pose_update_model(const amx_skeleton *s, const amx_pose *pose, uint32_t first, amx_mat34 *model);
 
 #endif /* AMX_IK_INTERNAL_H */

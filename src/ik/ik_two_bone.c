@@ -9,46 +9,79 @@
 
 /* ---- validation ---- */
 
-static amx_result check_bones(const amx_ik_two_bone_job *job)
+/* Bone indices and order, against the skeleton: both forms. */
+static amx_result check_bones(const amx_skeleton *s, uint32_t start, uint32_t mid, uint32_t end)
 {
-    amx_skeleton_instance *inst = job->instance;
-    amx_result r = amx__ik_check_index(inst, job->start_bone);
+    amx_result r = amx__ik_check_index(s, start);
     if (r == AMX_OK)
-        r = amx__ik_check_index(inst, job->mid_bone);
+        r = amx__ik_check_index(s, mid);
     if (r == AMX_OK)
-        r = amx__ik_check_index(inst, job->end_bone);
+        r = amx__ik_check_index(s, end);
     if (r == AMX_OK)
-        r = amx__ik_check_below(inst, job->mid_bone, job->start_bone);
+        r = amx__ik_check_below(s, mid, start);
     if (r == AMX_OK)
-        r = amx__ik_check_below(inst, job->end_bone, job->mid_bone);
-    if (r == AMX_OK)
-        r = amx__ik_check_quat_mode(inst, job->start_bone);
-    if (r == AMX_OK)
-        r = amx__ik_check_quat_mode(inst, job->mid_bone);
+        r = amx__ik_check_below(s, end, mid);
     return r;
 }
 
-static amx_result check_numbers(const amx_ik_two_bone_job *job)
+/* The numbers, given the NaN-if-not-finite sum of the job's numbers and of
+ * the pose data it reads (0 in the instance form). */
+static amx_result check_numbers(float nan, float softness, float weight)
 {
-    float nan = amx__ik_nan_if_not_finite3(job->target) + amx__ik_nan_if_not_finite3(job->pole) +
-                amx__ik_nan_if_not_finite3(job->mid_axis) + amx__ik_nan_if_not_finite(job->twist) +
-                amx__ik_nan_if_not_finite(job->softness) + amx__ik_nan_if_not_finite(job->weight);
     if (nan != 0.0f)
         return AMX_ERR_NON_FINITE;
-    if (job->softness < 0.0f || job->softness > 1.0f)
+    if (softness < 0.0f || softness > 1.0f)
         return AMX_ERR_VALUE_RANGE;
-    return amx__ik_check_weight(job->weight);
+    return amx__ik_check_weight(weight);
 }
 
 amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job)
 {
     if (!job || !job->instance)
         return AMX_ERR_INVALID_ARGUMENT;
-    amx_result r = check_bones(job);
-    return r == AMX_OK ? check_numbers(job) : r;
+    const amx_skeleton_instance *inst = job->instance;
+    amx_result r = check_bones(inst->skeleton, job->start_bone, job->mid_bone, job->end_bone);
+    if (r == AMX_OK)
+        r = amx__ik_check_quat_mode(inst, job->start_bone);
+    if (r == AMX_OK)
+        r = amx__ik_check_quat_mode(inst, job->mid_bone);
+    if (r != AMX_OK)
+        return r;
+    amx__ik_finite f = amx__ik_finite_start();
+    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_two_bone_job, target, weight);
+    return check_numbers(amx__ik_finite_end(&f), job->softness, job->weight);
+}
+
+amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job)
+{
+    if (!job)
+        return AMX_ERR_INVALID_ARGUMENT;
+    const amx_skeleton *s = job->skeleton;
+    amx_result r = amx__ik_check_pose_form(s, job->pose, job->model, job->flags);
+    if (r == AMX_OK)
+        r = check_bones(s, job->start_bone, job->mid_bone, job->end_bone);
+    if (r != AMX_OK)
+        return r;
+    const amx_quat *rot = job->pose->rotations;
+    amx__ik_finite f = amx__ik_finite_start();
+    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_two_bone_pose_job, target, weight);
+    amx__ik_finite_add_quat(&f, &rot[job->start_bone]);
+    amx__ik_finite_add_quat(&f, &rot[job->mid_bone]);
+    amx__ik_finite_add_frame(&f, s, job->model, job->start_bone);
+    amx__ik_finite_add_frame(&f, s, job->model, job->mid_bone);
+    amx__ik_finite_add_mat(&f, &job->model[job->end_bone]);
+    float nan = amx__ik_finite_end(&f);
+    return check_numbers(nan, job->softness, job->weight);
 }
 
 /* ---- solver ---- */
+
+/* What a solve reads besides the rig: the fields shared by both jobs. */
+typedef struct params {
+    uint32_t start, mid, end;
+    amx_vec3 target, pole, mid_axis;
+    float twist, softness;
+} params;
 
 /* Model-space joints, the bones e1 = A - B and e2 = C - B, their squared
  * lengths and lengths. */
@@ -94,12 +127,12 @@ static void hinge_terms(const chain3 *ch, hinge *h)
  * mid bone, read into *mid), else the bend-plane normal e1 x e2 / |e1 x e2|
  * (then e2.n = 0, b = e1.e2 and c = -|e1 x e2| exactly), else e1 x pole,
  * else any axis perpendicular to e1. */
-static void hinge_setup(const amx_ik_two_bone_job *job, const chain3 *ch, amx__ik_basis_bone *mid, hinge *h)
+static void hinge_setup(const params *job, const chain3 *ch, const amx__ik_raw_bone *mid, hinge *h)
 {
     h->in_plane = amx__ik_is_zero3(job->mid_axis);
     if (!h->in_plane) {
-        amx__ik_frame_read(job->instance, job->mid_bone, mid);
-        h->n = ik_normalize(amx__ik_basis_apply(&mid->frame, ik_rotate(mid->local, job->mid_axis)));
+        amx_vec3 axis = ik_rotate_scaled(mid->rotation, ik_scale(job->mid_axis, mid->inv_norm2));
+        h->n = ik_normalize(amx__ik_basis_apply(&mid->frame, axis));
         hinge_terms(ch, h);
         return;
     }
@@ -121,23 +154,21 @@ static void hinge_setup(const amx_ik_two_bone_job *job, const chain3 *ch, amx__i
     hinge_terms(ch, h);
 }
 
-/* Half of the interior angle theta at B of the triangle (l1, l2, d), as
- * (cos, sin)(theta / 2), from its stable half-angle form
+/* Half of the interior angle theta at B of the triangle (l1, l2, d), as a
+ * positive multiple of (cos, sin)(theta / 2), from its stable half-angle form
  * tan(theta / 2)^2 = (d - l1 + l2)(d + l1 - l2) / ((L - d)(L + d)): exact
  * (theta = pi) at full extension, where acos of the law of cosines loses half
- * the digits. d lies in [|l1 - l2|, L]. */
+ * the digits. d lies in [|l1 - l2|, L]. (1, 0) when degenerate. */
 static void half_interior_angle(float l1, float l2, float d, float *c, float *s)
 {
     float full = l1 + l2;
     float open = ik_maxf((d - l1 + l2) * (d + l1 - l2), 0.0f), closed = ik_maxf((full - d) * (full + d), 0.0f);
-    float sum = open + closed; /* 4 l1 l2 */
-    if (!(sum > 0.0f)) {
+    if (!(open + closed > 0.0f)) { /* 4 l1 l2 */
         *c = 1.0f, *s = 0.0f;
         return;
     }
-    float inv = 1.0f / sqrtf(sum);
-    *c = sqrtf(closed) * inv;
-    *s = sqrtf(open) * inv;
+    *c = sqrtf(closed);
+    *s = sqrtf(open);
 }
 
 /* A half-angle pair (c, s) with c >= 0 (the rotation's angle in [-pi, pi]);
@@ -159,18 +190,24 @@ static void canonical_half(float *c, float *s)
  * rotation being the one with the larger |cos(phi / 2)|. A near tie (|p1| and
  * |p2| within 1e-4: psi or the spread within 5e-5 of 0 or pi, i.e. |sin psi|
  * or |sin spread| below 5e-5) takes the larger (positive) angle. *feasible
- * when |k - lin| <= rho (the closest angle otherwise). */
-static amx_quat hinge_rotation(const chain3 *ch, const hinge *h, float d, bool *feasible)
+ * when |k - lin| <= rho (the closest angle otherwise). Returned unnormalised
+ * (|n| = 1), *norm2 its squared length: a caller rotating with it divides
+ * by *norm2 beside the rotation. *exact: the default axes' interior angle,
+ * which puts C' at distance d from A. */
+static amx_quat hinge_rotation(const chain3 *ch, const hinge *h, float d, bool *feasible, float *norm2,
+                               bool *exact)
 {
     float k = 0.5f * (ch->l1_2 + ch->l2_2 - d * d);
     float rho = sqrtf(h->b * h->b + h->c * h->c), scale = ch->l1_2 + ch->l2_2;
+    *norm2 = 1.0f;
+    *exact = false;
     if (rho <= 1e-7f * scale) {
         *feasible = fabsf(k - h->lin) <= 1e-6f * scale;
         return ik_qidentity();
     }
-    float sc, ss; /* (cos, sin)(spread / 2) */
+    float sc, ss; /* (cos, sin)(spread / 2), up to a positive factor */
     if (h->in_plane) {
-        *feasible = true;
+        *feasible = *exact = true;
         half_interior_angle(ch->l1, ch->l2, d, &sc, &ss);
     } else {
         float x = (k - h->lin) / rho;
@@ -179,30 +216,99 @@ static amx_quat hinge_rotation(const chain3 *ch, const hinge *h, float d, bool *
         sc = sqrtf(0.5f * (1.0f + x));
         ss = sqrtf(0.5f * (1.0f - x));
     }
-    float pc, ps; /* (cos, sin)(psi / 2) */
-    amx__ik_half_angle_r(h->b, h->c, rho, &pc, &ps);
+    /* (cos, sin)(psi / 2) up to a positive factor: (rho + b, c), or for b < 0
+     * (|c|, sign(c) (rho - b)), free of cancellation */
+    float pc = h->b >= 0.0f ? rho + h->b : fabsf(h->c), ps = h->b >= 0.0f ? h->c : copysignf(rho - h->b, h->c);
     float c1 = pc * sc - ps * ss, s1 = ps * sc + pc * ss; /* psi + spread */
     float c2 = pc * sc + ps * ss, s2 = ps * sc - pc * ss; /* psi - spread */
     canonical_half(&c1, &s1);
     canonical_half(&c2, &s2);
-    bool tie = fabsf(h->c) < 5e-5f * rho || fabsf(2.0f * sc * ss) < 5e-5f;
+    bool tie = fabsf(h->c) < 5e-5f * rho || fabsf(2.0f * sc * ss) < 5e-5f * (sc * sc + ss * ss);
     bool first = tie ? s1 >= s2 : c1 >= c2;
-    return first ? amx__ik_half_angle_quat(h->n, c1, s1) : amx__ik_half_angle_quat(h->n, c2, s2);
+    float c = first ? c1 : c2, sn = first ? s1 : s2;
+    *norm2 = c * c + sn * sn;
+    return amx__ik_half_angle_quat(h->n, c, sn);
 }
 
-/* Step 3: aim C' at T about A, then turn the mid joint toward the pole.
- * distance = |T - A| (> 0). Unit up to rounding (normalised with the bone's
- * result). */
-static amx_quat start_rotation(const amx_ik_two_bone_job *job, const chain3 *ch, amx_vec3 c1, float distance)
+/* Step 3: aim C' at T about A, then turn the mid joint toward the pole:
+ * D = D2 D1, returned as D1 (*aim, unnormalised, squared length *aim_norm2),
+ * the axis *u and the unnormalised half-angle pair (*hc, *hs) of D2 (of unit
+ * inputs). distance = |T - A| (> 0); d = |C' - A| when known (the default
+ * axes: the hinge reaches d exactly), else negative. D1's inverse squared
+ * length rescales B - A, which it turns; its length and the pair's are
+ * taken beside the chain of dependent operations. */
+static void start_rotation(const params *job, const chain3 *ch, amx_vec3 c1, float distance, float d,
+                           amx_quat *aim, float *aim_norm2, amx_vec3 *u, float *hc, float *hs)
 {
-    amx_vec3 to_target = ik_sub(ch->t, ch->a), u = ik_scale(to_target, 1.0f / distance);
-    amx_quat aim = amx__ik_rotation_between(ik_sub(c1, ch->a), to_target);
-    float hc = 1.0f, hs = 0.0f; /* (cos, sin) of half the pole angle */
-    if (!amx__ik_is_zero3(job->pole))
-        (void)amx__ik_half_angle_about(ik_rotate(aim, ik_sub(ch->b, ch->a)), job->pole, u, &hc, &hs);
-    amx__ik_half_angle_add(job->twist, &hc, &hs);
-    return ik_qmul(amx__ik_half_angle_quat(u, hc, hs), aim);
+    amx_vec3 to_target = ik_sub(ch->t, ch->a), from = ik_sub(c1, ch->a);
+    float from2 = d >= 0.0f ? d * d : ik_dot(from, from), from_length = d >= 0.0f ? d : sqrtf(from2);
+    *u = ik_scale(to_target, 1.0f / distance);
+    *aim = amx__ik_arc(from, to_target, from2, distance * distance, from_length * distance, aim_norm2);
+    *hc = 1.0f, *hs = 0.0f;
+    if (!amx__ik_is_zero3(job->pole)) {
+        float inv_l1 = ch->l1_2 > AMX__IK_TINY2 ? 1.0f / ch->l1 : 0.0f;
+        amx_vec3 pole = ik_scale(job->pole, amx__ik_inv_length(job->pole));
+        amx_vec3 mid = ik_scale(ik_rotate_scaled(*aim, ik_sub(ch->b, ch->a)), inv_l1 / *aim_norm2); /* unit */
+        (void)amx__ik_half_pair_about(mid, pole, *u, hc, hs);
+    }
+    amx__ik_half_angle_add(job->twist, hc, hs);
 }
+
+/* The solver core of both forms: the start and mid bones' animated and
+ * solved rotations into out[0], out[1]; returns `reached`. The bones'
+ * rotations are used as stored, the results scaled to unit length by the
+ * product of their factors' inverse lengths (as in ik_aim.c). */
+static bool two_bone_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved out[2])
+{
+    chain3 ch;
+    ch.a = amx__ik_joint(rig, job->start);
+    ch.b = amx__ik_joint(rig, job->mid);
+    ch.c = amx__ik_joint(rig, job->end);
+    ch.t = job->target;
+    ch.e1 = ik_sub(ch.a, ch.b);
+    ch.e2 = ik_sub(ch.c, ch.b);
+    ch.l1_2 = ik_dot(ch.e1, ch.e1);
+    ch.l2_2 = ik_dot(ch.e2, ch.e2);
+    ch.l1 = sqrtf(ch.l1_2);
+    ch.l2 = sqrtf(ch.l2_2);
+    amx__ik_raw_bone start, mid;
+    amx__ik_raw_frame_read(rig, job->start, &start);
+    amx__ik_raw_frame_read(rig, job->mid, &mid);
+
+    bool reach_ok, hinge_ok;
+    amx_vec3 to_target = ik_sub(ch.t, ch.a);
+    float distance2 = ik_dot(to_target, to_target), distance = sqrtf(distance2);
+    float d = reach_distance(&ch, distance, job->softness, &reach_ok);
+    hinge h;
+    hinge_setup(job, &ch, &mid, &h);
+    float bend_norm2;
+    bool exact;
+    amx_quat bend = hinge_rotation(&ch, &h, d, &hinge_ok, &bend_norm2, &exact);
+    amx_vec3 c1 = ik_add(ch.b, ik_scale(ik_rotate_scaled(bend, ch.e2), 1.0f / bend_norm2));
+    out[1].local = ik_qscale(mid.rotation, mid.inv_norm);
+    out[1].solved = ik_qscale(amx__ik_basis_corrected_raw(&mid.frame, mid.rotation, bend),
+                              mid.inv_norm / sqrtf(bend_norm2));
+    out[0].local = ik_qscale(start.rotation, start.inv_norm);
+    if (distance2 <= AMX__IK_TINY2) {
+        out[0].solved = ik_qalign(out[0].local, out[0].local);
+        return reach_ok && hinge_ok;
+    }
+    /* P^-1 D2 D1 P R = (P^-1 D2 P)(P^-1 D1 P) R: the last two factors are
+     * multiplied while D2 is found */
+    amx_quat aim;
+    amx_vec3 u;
+    float aim_norm2, hc, hs;
+    start_rotation(job, &ch, c1, distance, exact ? d : -1.0f, &aim, &aim_norm2, &u, &hc, &hs);
+    amx_quat aim_r = amx__ik_basis_corrected_raw(&start.frame, start.rotation, aim);
+    amx_vec3 u_p = amx__ik_basis_unapply(&start.frame, u);
+    float scale = start.inv_norm / sqrtf(aim_norm2 * (hc * hc + hs * hs));
+    out[0].solved = ik_qscale(ik_qmul(amx__ik_half_angle_quat(u_p, hc, hs), aim_r), scale);
+    return reach_ok && hinge_ok;
+}
+
+#define JOB_PARAMS(job)                                                                                          \
+    {(job)->start_bone, (job)->mid_bone, (job)->end_bone, (job)->target, (job)->pole, (job)->mid_axis,           \
+     (job)->twist, (job)->softness}
 
 amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job)
 {
@@ -215,35 +321,34 @@ amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job)
         job->reached = false;
         return AMX_OK;
     }
-    chain3 ch;
-    ch.a = amx__ik_joint(inst, job->start_bone);
-    ch.b = amx__ik_joint(inst, job->mid_bone);
-    ch.c = amx__ik_joint(inst, job->end_bone);
-    ch.t = job->target;
-    ch.e1 = ik_sub(ch.a, ch.b);
-    ch.e2 = ik_sub(ch.c, ch.b);
-    ch.l1_2 = ik_dot(ch.e1, ch.e1);
-    ch.l2_2 = ik_dot(ch.e2, ch.e2);
-    ch.l1 = sqrtf(ch.l1_2);
-    ch.l2 = sqrtf(ch.l2_2);
+    amx__ik_instance_sync(inst, job->start_bone);
+    amx__ik_instance_sync(inst, job->mid_bone);
+    amx__ik_instance_sync(inst, job->end_bone);
+    amx__ik_rig rig = amx__ik_instance_rig(inst);
+    params p = JOB_PARAMS(job);
+    amx__ik_solved out[2];
+    bool reached = two_bone_solve(&rig, &p, out);
+    amx__ik_write(&inst->bones[job->start_bone], &out[0], job->weight);
+    amx__ik_write(&inst->bones[job->mid_bone], &out[1], job->weight);
+    job->reached = reached;
+    return AMX_OK;
+}
 
-    bool reach_ok, hinge_ok;
-    amx_vec3 to_target = ik_sub(ch.t, ch.a);
-    float distance2 = ik_dot(to_target, to_target), distance = sqrtf(distance2);
-    float d = reach_distance(&ch, distance, job->softness, &reach_ok);
-    amx__ik_basis_bone start, mid;
-    hinge h;
-    hinge_setup(job, &ch, &mid, &h);
-    amx_quat bend = hinge_rotation(&ch, &h, d, &hinge_ok);
-    amx_vec3 c1 = ik_add(ch.b, ik_rotate(bend, ch.e2));
-    amx_quat aim = distance2 <= AMX__IK_TINY2 ? ik_qidentity() : start_rotation(job, &ch, c1, distance);
-
-    amx__ik_frame_read(inst, job->start_bone, &start);
-    if (h.in_plane)
-        amx__ik_frame_read(inst, job->mid_bone, &mid);
-    amx_quat start_solved = amx__ik_basis_corrected(&start, aim), mid_solved = amx__ik_basis_corrected(&mid, bend);
-    amx__ik_write(start.transform, start.local, start_solved, job->weight);
-    amx__ik_write(mid.transform, mid.local, mid_solved, job->weight);
-    job->reached = reach_ok && hinge_ok;
+amx_result amx_ik_two_bone_pose_run(amx_ik_two_bone_pose_job *job)
+{
+    amx_result r = amx_ik_two_bone_pose_validate(job);
+    if (r != AMX_OK)
+        return r;
+    amx__ik_rig rig = amx__ik_pose_rig(job->skeleton, job->pose, job->model);
+    params p = JOB_PARAMS(job);
+    amx__ik_solved out[2];
+    bool reached = two_bone_solve(&rig, &p, out);
+    if (job->weight > 0.0f) {
+        amx__ik_pose_write(job->pose, job->start_bone, &out[0], job->weight);
+        amx__ik_pose_write(job->pose, job->mid_bone, &out[1], job->weight);
+        if (!(job->flags & AMX_IK_POSE_KEEP_MODEL))
+            amx__ik_pose_update_model(job->skeleton, job->pose, job->start_bone, job->model);
+    }
+    job->reached = reached;
     return AMX_OK;
 }
