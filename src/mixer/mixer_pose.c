@@ -38,6 +38,7 @@ typedef struct amx__bone_write {
     uint32_t bone;
     uint32_t kinds;
     uint32_t owner_mask[3];
+    const amx_value *value[3]; /* per kind the channel's value (the transform's) */
 } amx__bone_write;
 
 struct amx__mixer_bones {
@@ -276,6 +277,7 @@ static void add_write(amx__mixer_bones *b, const amx__mixer_channel *ch)
     }
     w->kinds |= 1u << ch->kind;
     w->owner_mask[ch->kind] = 1u << amx__value_bit(ch->value_index);
+    w->value[ch->kind] = ch->value;
 }
 
 void amx__mixer_bones_refresh(amx_mixer *mixer)
@@ -554,6 +556,29 @@ static uint32_t write_full_kinds(const amx__mixer_bones *b, const amx_pose *pose
     return changed;
 }
 
+/* Of the kinds in `kinds` (whose pose value already is this frame's), those
+ * the transform wrote since the pose was gathered (its value bit set: a user
+ * setter, the generic path, a channel reset to rest) with a value other than
+ * the pose's: the pose is stale for the instance, which would gather the
+ * transform's older value over it, so they count as changed (the later write,
+ * this frame's, wins). A bit set with an equal value (amx_skeleton_instance_bone
+ * synced the transform) is not a change. Reads a transform only when its bit
+ * is set. */
+static uint32_t stale_kinds(const amx__bone_write *w, const amx_pose *pose, uint32_t kinds)
+{
+    uint32_t stale = 0, word = *w->owner_word, i = w->bone;
+    for (uint32_t k = 0; k < 3; k++) {
+        if (!(kinds & (1u << k)) || !(word & w->owner_mask[k]))
+            continue;
+        const amx_value *v = w->value[k];
+        bool same = k == AMX__POSE_POS     ? memcmp(&v->as.v3, &pose->translations[i], sizeof(amx_vec3)) == 0
+                    : k == AMX__POSE_ROT ? memcmp(&v->as.q, &pose->rotations[i], sizeof(amx_quat)) == 0
+                                         : memcmp(&v->as.v3, &pose->scales[i], sizeof(amx_vec3)) == 0;
+        stale |= same ? 0u : 1u << k;
+    }
+    return stale;
+}
+
 /* Writes the listed, enabled kinds of each bone that differ into the target
  * pose (amx__mixer_bones_target says what else is marked): kinds listed on
  * every bone as whole arrays (a bone then counts as changed when its kind's
@@ -573,6 +598,8 @@ static void write_channels(const amx__mixer_bones *b, const amx_pose *pose)
             changed |= 2u;
         if ((todo & 4u) && copy_if_changed(&dst->scales[i].x, &pose->scales[i].x, 3))
             changed |= 4u;
+        if (w->owner_word && (w->kinds & ~changed))
+            changed |= stale_kinds(w, dst, w->kinds & ~changed);
         if (!changed)
             continue;
         t->newer[i] = (uint8_t)(t->newer[i] | changed);

@@ -245,12 +245,21 @@ int32_t amx_skeleton_instance_channel(const amx_skeleton_instance *inst, uint32_
 
 /* Copies the kinds the mixer's bone path wrote into the pose into bone's
  * transform values, flagging them touched on the transform only (its own
- * lazy local matrix), not on the instance (nothing to rebuild). */
+ * lazy local matrix), not on the instance (nothing to rebuild). A kind whose
+ * value bit is already set was written to the transform after the mixer's
+ * write (the bone path clears the bit when it writes): that later value is
+ * kept (the next compute gathers it into the pose). */
 static void sync_bone(amx_skeleton_instance *inst, uint32_t bone)
 {
     uint8_t newer = inst->newer[bone];
     amx_transform *t = &inst->bones[bone];
     uint32_t *flags = t->animatable.flags;
+    if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_POS)))
+        newer &= (uint8_t)~AMX__NEWER_POS;
+    if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_ROTQUAT)))
+        newer &= (uint8_t)~AMX__NEWER_ROT;
+    if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_SCALE)))
+        newer &= (uint8_t)~AMX__NEWER_SCALE;
     if (newer & AMX__NEWER_POS) {
         t->values[AMX_TRANSFORM_POS].as.v3 = inst->pose.translations[bone];
         amx__bit_set(flags, amx__value_bit(AMX_TRANSFORM_POS));
