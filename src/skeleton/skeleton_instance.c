@@ -322,6 +322,7 @@ static void gather_bone(amx_skeleton_instance *inst, uint32_t i)
     amx_transform *t = &inst->bones[i];
     uint32_t *flags = t->animatable.flags;
     const amx_value *v = t->values;
+    set_state(inst, i, AMX__BONE_EULER, t->mode == AMX_ROTATION_MODE_EULER);
     if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_POS))) {
         inst->pose.translations[i] = v[AMX_TRANSFORM_POS].as.v3;
         inst->newer[i] &= (uint8_t)~AMX__NEWER_POS;
@@ -348,6 +349,18 @@ static void gather_bone(amx_skeleton_instance *inst, uint32_t i)
     (void)amx_transform_local_matrix(t); /* rebuilds the transform's own matrix, clears its flags */
 }
 
+/* A bone in Euler mode that only the mixer's bone path changed: its rotation
+ * comes from its angles, as in gather_bone (the quaternion the bone path
+ * wrote goes to its rotquat value, which Euler mode does not use). */
+static void euler_rotation(amx_skeleton_instance *inst, uint32_t i)
+{
+    amx_transform *t = &inst->bones[i];
+    if (inst->newer[i] & AMX__NEWER_ROT)
+        t->values[AMX_TRANSFORM_ROTQUAT].as.q = inst->pose.rotations[i];
+    inst->pose.rotations[i] = amx_quat_from_euler(t->values[AMX_TRANSFORM_ROTEULER].as.v3, t->order);
+    inst->newer[i] &= (uint8_t)~AMX__NEWER_ROT;
+}
+
 /* First pass: gathers the bones whose transform was touched into the pose and
  * sets TOUCHED on them and on the bones the mixer's bone path changed, and
  * MODEL_CHANGED on the computed bones whose model matrix changes (touched, or
@@ -363,6 +376,8 @@ static uint32_t mark_changed(amx_skeleton_instance *inst, bool any_touched, uint
         bool from_transform = any_touched && amx__animatable_child_touched(&inst->animatable, i);
         if (from_transform)
             gather_bone(inst, i);
+        else if (pose_changed && inst->changed[i] && (inst->state[i] & AMX__BONE_EULER))
+            euler_rotation(inst, i);
         bool touched = from_transform || (pose_changed && inst->changed[i]);
         inst->changed[i] = 0;
         uint8_t st = inst->state[i];

@@ -92,7 +92,8 @@ enum {
     AMX__BONE_SKIN_BLENDED = 4u,   /* skin[] holds a LOD blend, not model * inverse bind */
     AMX__BONE_MODEL_CHANGED = 8u,  /* model matrix rebuilt during the current pass */
     AMX__BONE_OUTPUT_CHANGED = 16u, /* model, world or skin changed during the current pass */
-    AMX__BONE_TOUCHED = 32u        /* a value was touched since the previous pass */
+    AMX__BONE_TOUCHED = 32u,       /* a value was touched since the previous pass */
+    AMX__BONE_EULER = 64u          /* the transform was in Euler mode when last gathered (a mode change touches it) */
 };
 
 /* The instance's local pose runs on the pose path (pose.h). `pose` (SoA) is
