@@ -543,6 +543,612 @@ TEST(frames_do_not_allocate)
     CHECK_EQ_INT(a.live_bytes, 0);
 }
 
+/* ==== the mixer's bone path: edge cases ====
+ * A "rich" fixture: the humanoid, animations animating pos, rotquat and
+ * scale under one or two prefixes, an additive delta animation, and helpers
+ * computing the expected values from the tracks (amx_track_eval) or from the
+ * generic path (a mixer with no skeleton registered, driving plain values). */
+
+static const float rich_times[3] = {0.0f, 0.5f, 1.0f};
+
+static amx_track *rich_track(amx_type type, const void *keys)
+{
+    amx_track_desc d;
+    memset(&d, 0, sizeof d);
+    d.kind = AMX_TRACK_KIND_LINEAR;
+    d.type = type;
+    d.key_count = 3;
+    d.times = rich_times;
+    if (type == AMX_TYPE_QUAT)
+        d.values.q = (const amx_quat *)keys;
+    else
+        d.values.v3 = (const amx_vec3 *)keys;
+    amx_track *t = NULL;
+    CHECK_RESULT(amx_track_create(&d, NULL, &t, NULL), AMX_OK);
+    return t;
+}
+
+/* Keys of bone i, value kind k (0 pos, 1 rotquat, 2 scale) in animation `variant`
+ * (0 walk, 1 wave, 2 delta: small deltas / scale ratios near 1). */
+static void rich_keys(int variant, int i, int k, amx_vec3 v[3], amx_quat q[3])
+{
+    for (int n = 0; n < 3; n++) {
+        double f = (double)(n + 1) * (variant == 1 ? -0.7 : 1.0) + 0.1 * i;
+        if (k == 0)
+            v[n] = variant == 2 ? amx_vec3_make((float)(0.01 * f), (float)(-0.02 * f), 0.005f)
+                                : amx_vec3_make((float)(0.1 * f), (float)(1.0 + 0.05 * f), (float)(-0.2 * f));
+        else if (k == 2)
+            v[n] = variant == 2 ? amx_vec3_make((float)(1.0 + 0.05 * f), 1.0f, (float)(1.0 - 0.03 * f))
+                                : amx_vec3_make((float)(1.0 + 0.1 * f), (float)(1.0 - 0.05 * f), 1.0f);
+        else
+            q[n] = variant == 2 ? axis_angle(0, 0, 1, 3.0 * f)
+                                : axis_angle(variant ? 0 : 1, variant ? 1 : 0, 0.3, 12.0 * f + 5.0 * i);
+    }
+}
+
+/* Animation `name` of the variant for the bones of `prefix` (and of prefix2 when non-NULL). */
+static amx_animation *rich_animation(const char *name, int variant, const char *prefix, const char *prefix2)
+{
+    static const char *const suffix[3] = {"pos", "rotquat", "scale"};
+    char names[2 * HUMANOID_BONES * 3][64];
+    const char *ptrs[2 * HUMANOID_BONES * 3];
+    amx_track *tracks[2 * HUMANOID_BONES * 3];
+    uint32_t n = 0;
+    for (int p = 0; p < (prefix2 ? 2 : 1); p++)
+        for (int i = 0; i < HUMANOID_BONES; i++)
+            for (int k = 0; k < 3; k++) {
+                if (variant == 1 && k != 1 && i != HIPS) /* wave: rotations, and the hips' pos / scale */
+                    continue;
+                if (variant == 2 && i % 3 != 0) /* delta: every third bone */
+                    continue;
+                amx_vec3 v[3];
+                amx_quat q[3];
+                rich_keys(variant, i + 7 * p, k, v, q);
+                tracks[n] = rich_track(k == 1 ? AMX_TYPE_QUAT : AMX_TYPE_VEC3, k == 1 ? (const void *)q : (const void *)v);
+                snprintf(names[n], sizeof names[n], "%s%s.%s", p ? prefix2 : prefix, humanoid_names[i], suffix[k]);
+                ptrs[n] = names[n];
+                n++;
+            }
+    amx_animation_desc d;
+    memset(&d, 0, sizeof d);
+    d.name = name;
+    d.track_names = ptrs;
+    d.tracks = tracks;
+    d.track_count = n;
+    amx_animation *anim = NULL;
+    CHECK_RESULT(amx_animation_create(&d, NULL, &anim, NULL), AMX_OK);
+    return anim;
+}
+
+typedef struct rich {
+    amx_skeleton *skeleton;
+    amx_animation_set *set;
+    uint32_t walk, wave, delta;
+} rich;
+
+/* prefix2 non-NULL: every animation animates both prefixes' bones. */
+static void rich_init(rich *r, const char *prefix, const char *prefix2)
+{
+    amx_bone_desc b[HUMANOID_BONES];
+    humanoid(b);
+    memset(r, 0, sizeof *r);
+    CHECK_RESULT(amx_skeleton_create(b, HUMANOID_BONES, NULL, &r->skeleton, NULL), AMX_OK);
+    amx_animation *anims[3] = {rich_animation("walk", 0, prefix, prefix2), rich_animation("wave", 1, prefix, prefix2),
+                               rich_animation("delta", 2, prefix, prefix2)};
+    amx_animation_set_desc sd = {anims, 3, NULL, 0};
+    CHECK_RESULT(amx_animation_set_create(&sd, NULL, &r->set, NULL), AMX_OK);
+    CHECK_RESULT(amx_animation_set_find_animation(r->set, "walk", &r->walk), AMX_OK);
+    CHECK_RESULT(amx_animation_set_find_animation(r->set, "wave", &r->wave), AMX_OK);
+    CHECK_RESULT(amx_animation_set_find_animation(r->set, "delta", &r->delta), AMX_OK);
+}
+
+static void rich_free(rich *r)
+{
+    amx_animation_set_free(r->set);
+    amx_skeleton_free(r->skeleton);
+}
+
+static const amx_transform_value bone_kinds[3] = {AMX_TRANSFORM_POS, AMX_TRANSFORM_ROTQUAT, AMX_TRANSFORM_SCALE};
+
+/* The generic path: plain values of the bones' channel names on a mixer with no skeleton. */
+typedef struct generic_rig {
+    amx_mixer *mixer;
+    amx_value values[HUMANOID_BONES][3];
+    uint32_t ids[HUMANOID_BONES][3];
+    bool present[HUMANOID_BONES][3];
+} generic_rig;
+
+static void generic_init(generic_rig *g, const rich *r, const char *prefix, const amx_mixer_desc *desc)
+{
+    static const char *const suffix[3] = {".pos", ".rotquat", ".scale"};
+    memset(g, 0, sizeof *g);
+    CHECK_RESULT(amx_mixer_create(desc, NULL, &g->mixer), AMX_OK);
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+        for (int k = 0; k < 3; k++) {
+            char name[64];
+            snprintf(name, sizeof name, "%s%s", humanoid_names[i], suffix[k]);
+            g->values[i][k].type = k == 1 ? AMX_TYPE_QUAT : AMX_TYPE_VEC3;
+            amx_channel_desc c = {prefix, name, &g->values[i][k], amx_skeleton_default_track(r->skeleton, i, bone_kinds[k]),
+                                  NULL, 0, true, AMX_DELTA_OP_AUTO};
+            amx_result res = amx_mixer_add_channel(g->mixer, &c, &g->ids[i][k]);
+            CHECK(res == AMX_OK || res == AMX_ERR_NOT_FOUND);
+            g->present[i][k] = res == AMX_OK;
+        }
+}
+
+/* Every bone value of inst within mixer.h's bound of the generic rig's; returns the worst error. */
+static double check_against_generic(amx_skeleton_instance *inst, const generic_rig *g, const char *what)
+{
+    double worst = 0.0;
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+        for (int k = 0; k < 3; k++) {
+            if (!g->present[i][k])
+                continue;
+            const amx_value *got = &amx_skeleton_instance_bone(inst, i)->values[bone_kinds[k]];
+            double err = 0.0;
+            CHECK_MSG(amx_test_within_mixer_bound(got, &g->values[i][k], &err), "%s: bone %s value %d: %g", what,
+                      humanoid_names[i], (int)bone_kinds[k], err);
+            worst = err > worst ? err : worst;
+        }
+    return worst;
+}
+
+/* The same slot setup on both mixers. */
+static void both_slot(amx_mixer *a, amx_mixer *b, uint32_t slot, uint32_t anim, float t, float w, bool additive)
+{
+    amx_mixer *m[2] = {a, b};
+    for (int n = 0; n < 2; n++) {
+        CHECK_RESULT(amx_mixer_set_slot_animation(m[n], slot, anim), AMX_OK);
+        CHECK_RESULT(amx_mixer_set_slot_time(m[n], slot, t), AMX_OK);
+        CHECK_RESULT(amx_mixer_set_slot_weight(m[n], slot, w), AMX_OK);
+        CHECK_RESULT(amx_mixer_set_slot_additive(m[n], slot, additive), AMX_OK);
+    }
+}
+
+static amx_mat34 local_of(amx_skeleton_instance *inst, uint32_t bone)
+{
+    return amx_skeleton_instance_local_matrices(inst)[bone];
+}
+
+/* LOD-disabled bones keep their values and are not written, whatever the frame. */
+TEST(bone_path_lod_disabled_bones_keep_values)
+{
+    rich r;
+    rich_init(&r, "", NULL);
+    amx_bone_desc b[HUMANOID_BONES];
+    lod_bones(b);
+    amx_skeleton *s = NULL;
+    CHECK_RESULT(amx_skeleton_create(b, HUMANOID_BONES, NULL, &s, NULL), AMX_OK);
+    amx_mixer *m = NULL;
+    amx_mixer_desc md = {r.set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0u};
+    CHECK_RESULT(amx_mixer_create(&md, NULL, &m), AMX_OK);
+    amx_skeleton_instance *inst = NULL;
+    amx_skeleton_instance_desc id = {-1.0f, 0u};
+    CHECK_RESULT(amx_skeleton_instance_create(s, &id, NULL, &inst), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_animation(m, 0, r.walk), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_animation(m, 1, r.wave), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_weight(m, 1, 0.4f), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.2f), AMX_OK);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    amx_skeleton_instance_compute(inst, NULL);
+    CHECK_RESULT(amx_skeleton_instance_set_distance(inst, 13.0f), AMX_OK); /* RARM, RHAND, RUPLEG, RLEG off */
+    amx_value before[HUMANOID_BONES][3];
+    for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+        for (int k = 0; k < 3; k++)
+            before[i][k] = amx_skeleton_instance_bone(inst, i)->values[bone_kinds[k]];
+    for (int frame = 1; frame <= 4; frame++) {
+        CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.2f + 0.15f * (float)frame), AMX_OK);
+        CHECK_RESULT(amx_mixer_set_slot_time(m, 1, 0.1f * (float)frame), AMX_OK);
+        amx_mixer_eval(m, AMX_EVAL_ALL);
+        amx_skeleton_instance_compute(inst, NULL);
+        for (uint32_t i = 0; i < HUMANOID_BONES; i++) {
+            bool computed = amx_skeleton_instance_bone_computed(inst, i);
+            CHECK(computed == expected_computed(i, 13.0f));
+            for (int k = 0; k < 3; k++) {
+                const amx_value *v = &amx_skeleton_instance_bone(inst, i)->values[bone_kinds[k]];
+                bool same = amx_value_equal(v, &before[i][k]);
+                CHECK_MSG(computed ? !same : same, "frame %d bone %s value %d: %s", frame, humanoid_names[i],
+                          (int)bone_kinds[k], computed ? "not evaluated" : "written while LOD-disabled");
+                before[i][k] = *v;
+            }
+        }
+    }
+    amx_mixer_free(m);
+    amx_skeleton_instance_free(inst);
+    amx_skeleton_free(s);
+    rich_free(&r);
+}
+
+/* The later write wins: a user's rotation set after the eval stays (through
+ * amx_skeleton_instance_bone and in the matrices), one set before the eval is
+ * overwritten - also when the mixer's value did not change since the last frame. */
+TEST(bone_path_later_write_wins)
+{
+    rich r;
+    rich_init(&r, "", NULL);
+    amx_mixer *m = NULL;
+    amx_mixer_desc md = {r.set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0u};
+    CHECK_RESULT(amx_mixer_create(&md, NULL, &m), AMX_OK);
+    amx_skeleton_instance *inst = NULL;
+    CHECK_RESULT(amx_skeleton_instance_create(r.skeleton, NULL, NULL, &inst), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_animation(m, 0, r.walk), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.3f), AMX_OK);
+    amx_transform *chest = amx_skeleton_instance_bone(inst, CHEST); /* a pointer kept across frames */
+    amx_quat user = axis_angle(0, 0, 1, 77.0);
+    amx_vec3 pos = chest->values[AMX_TRANSFORM_POS].as.v3, scale = chest->values[AMX_TRANSFORM_SCALE].as.v3;
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    pos = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_POS].as.v3;
+    scale = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_SCALE].as.v3;
+    hmat user_local = h_local(pos, user, scale, amx_vec3_make(0, 0, 0));
+    hmat mixed_local;
+
+    /* 1. After the eval, through the kept pointer (no amx_skeleton_instance_bone in between). */
+    amx_mixer_eval(m, AMX_EVAL_ALL); /* the same frame again: nothing new */
+    CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.3001f), AMX_OK);
+    amx_mixer_eval(m, AMX_EVAL_ALL); /* a new value, not synced into the transform yet */
+    (void)amx_skeleton_instance_bone(inst, HIPS); /* another bone read */
+    CHECK_RESULT(amx_transform_set_rot_quat(chest, user), AMX_OK);
+    amx_quat got = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    pos = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_POS].as.v3;
+    scale = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_SCALE].as.v3;
+    user_local = h_local(pos, user, scale, amx_vec3_make(0, 0, 0));
+    CHECK_MSG(memcmp(&got, &user, sizeof got) == 0, "user's write after the eval lost: (%g %g %g %g)", (double)got.x,
+              (double)got.y, (double)got.z, (double)got.w);
+    amx_skeleton_instance_compute(inst, NULL);
+    CHECK_MAT(&amx_skeleton_instance_local_matrices(inst)[CHEST], user_local, 1e-5);
+    got = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    CHECK(memcmp(&got, &user, sizeof got) == 0);
+
+    /* 2. Before the eval, with a new mixer value: the mixer's wins. */
+    CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.3f), AMX_OK);
+    CHECK_RESULT(amx_transform_set_rot_quat(chest, user), AMX_OK);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    amx_quat want = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    pos = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_POS].as.v3;
+    scale = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_SCALE].as.v3;
+    CHECK(memcmp(&want, &user, sizeof want) != 0);
+    amx_skeleton_instance_compute(inst, NULL);
+    mixed_local = h_local(pos, want, scale, amx_vec3_make(0, 0, 0));
+    CHECK_MAT(&amx_skeleton_instance_local_matrices(inst)[CHEST], mixed_local, 1e-5);
+
+    /* 3. Before the eval, the mixer's value unchanged since the last frame: still the mixer's. */
+    CHECK_RESULT(amx_transform_set_rot_quat(chest, user), AMX_OK);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    got = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    CHECK_MSG(memcmp(&got, &want, sizeof got) == 0, "a write before the eval survived it (unchanged mixer value)");
+    amx_skeleton_instance_compute(inst, NULL);
+    CHECK_MAT(&amx_skeleton_instance_local_matrices(inst)[CHEST], mixed_local, 1e-5);
+    /* 3b. The same without reading through amx_skeleton_instance_bone before the compute. */
+    CHECK_RESULT(amx_transform_set_rot_quat(chest, user), AMX_OK);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    amx_skeleton_instance_compute(inst, NULL);
+    CHECK_MAT(&amx_skeleton_instance_local_matrices(inst)[CHEST], mixed_local, 1e-5);
+    got = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    CHECK(memcmp(&got, &want, sizeof got) == 0);
+    amx_mixer_free(m);
+    amx_skeleton_instance_free(inst);
+    rich_free(&r);
+}
+
+/* A frame whose inputs change no bone value rebuilds no matrix (reads through
+ * amx_skeleton_instance_bone in between included). */
+TEST(bone_path_unchanged_frame_rebuilds_nothing)
+{
+    rich r;
+    rich_init(&r, "", NULL);
+    amx_mixer *m = NULL;
+    amx_mixer_desc md = {r.set, AMX_QUAT_BLEND_WEIGHTED_SUM, AMX_MIXER_FILL_REST};
+    CHECK_RESULT(amx_mixer_create(&md, NULL, &m), AMX_OK);
+    amx_skeleton_instance *inst = NULL;
+    CHECK_RESULT(amx_skeleton_instance_create(r.skeleton, NULL, NULL, &inst), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_animation(m, 0, r.walk), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_animation(m, 1, r.wave), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_animation(m, 2, r.delta), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_additive(m, 2, true), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_weight(m, 0, 0.5f), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_weight(m, 1, 0.3f), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.4f), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_time(m, 1, 0.7f), AMX_OK);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    amx_skeleton_instance_compute(inst, NULL);
+    CHECK(amx_skeleton_instance_rebuilt_count(inst) > 0);
+    for (int frame = 0; frame < 3; frame++) {
+        if (frame == 1)
+            for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+                (void)amx_skeleton_instance_bone(inst, i); /* syncs the transforms */
+        if (frame == 2) /* the same time set again, a channel weight set to its value */
+            CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.4f), AMX_OK);
+        amx_mixer_eval(m, AMX_EVAL_ALL);
+        amx_skeleton_instance_compute(inst, NULL);
+        CHECK_MSG(amx_skeleton_instance_rebuilt_count(inst) == 0, "frame %d: %u matrices rebuilt", frame,
+                  amx_skeleton_instance_rebuilt_count(inst));
+    }
+    /* One slot's time moves: only the bones it animates (wave: rotations, hips) change. */
+    CHECK_RESULT(amx_mixer_set_slot_time(m, 1, 0.71f), AMX_OK);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    amx_skeleton_instance_compute(inst, NULL);
+    CHECK(amx_skeleton_instance_rebuilt_count(inst) > 0);
+    amx_mixer_free(m);
+    amx_skeleton_instance_free(inst);
+    rich_free(&r);
+}
+
+/* Two instances with different prefixes on one mixer: each gets its own bones. */
+TEST(bone_path_two_instances_with_prefixes)
+{
+    rich r;
+    rich_init(&r, "A:", "B:");
+    amx_mixer_desc md = {r.set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0u};
+    amx_mixer *m = NULL;
+    CHECK_RESULT(amx_mixer_create(&md, NULL, &m), AMX_OK);
+    generic_rig ga, gb;
+    generic_init(&ga, &r, "A:", &md);
+    generic_init(&gb, &r, "B:", &md);
+    amx_skeleton_instance *a = NULL, *b = NULL;
+    CHECK_RESULT(amx_skeleton_instance_create(r.skeleton, NULL, NULL, &a), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_create(r.skeleton, NULL, NULL, &b), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_register(a, m, "A:"), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_register(b, m, "B:"), AMX_OK);
+    CHECK(amx_skeleton_instance_channel(a, HEAD, AMX_TRANSFORM_ROTQUAT) !=
+          amx_skeleton_instance_channel(b, HEAD, AMX_TRANSFORM_ROTQUAT));
+    for (int frame = 0; frame < 5; frame++) {
+        float t = 0.13f + 0.2f * (float)frame;
+        both_slot(m, ga.mixer, 0, r.walk, t, 0.7f, false);
+        both_slot(m, ga.mixer, 1, r.wave, 1.0f - t, 0.4f, false);
+        both_slot(gb.mixer, gb.mixer, 0, r.walk, t, 0.7f, false);
+        both_slot(gb.mixer, gb.mixer, 1, r.wave, 1.0f - t, 0.4f, false);
+        amx_mixer_eval(m, AMX_EVAL_ALL);
+        amx_mixer_eval(ga.mixer, AMX_EVAL_ALL);
+        amx_mixer_eval(gb.mixer, AMX_EVAL_ALL);
+        amx_skeleton_instance_compute(a, NULL);
+        amx_skeleton_instance_compute(b, NULL);
+        check_against_generic(a, &ga, "instance A:");
+        check_against_generic(b, &gb, "instance B:");
+    }
+    /* The two prefixes' keys differ: so do the instances. */
+    amx_quat qa = amx_skeleton_instance_bone(a, HEAD)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    amx_quat qb = amx_skeleton_instance_bone(b, HEAD)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    CHECK(fabs((double)qa.x - (double)qb.x) + fabs((double)qa.y - (double)qb.y) > 1e-3);
+    amx_mixer_free(m);
+    amx_mixer_free(ga.mixer);
+    amx_mixer_free(gb.mixer);
+    amx_skeleton_instance_free(a);
+    amx_skeleton_instance_free(b);
+    rich_free(&r);
+}
+
+/* Re-registering (same mixer, other prefix, back), amx_mixer_set_animation_set and
+ * amx_mixer_reset_channels after registering: no crash, no leak, the documented
+ * behaviour (the set / reset removes every channel: bones keep their values;
+ * registering again binds again and the values follow the mixer). */
+TEST(bone_path_rebinding)
+{
+    amx_test_allocator ta;
+    amx_test_allocator_init(&ta, 0);
+    rich r;
+    rich_init(&r, "", NULL);
+    amx_mixer_desc md = {r.set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0u};
+    amx_mixer *m = NULL;
+    CHECK_RESULT(amx_mixer_create(&md, &ta.allocator, &m), AMX_OK);
+    generic_rig g;
+    generic_init(&g, &r, "", &md);
+    amx_skeleton_instance *inst = NULL;
+    CHECK_RESULT(amx_skeleton_instance_create(r.skeleton, NULL, NULL, &inst), AMX_OK);
+    both_slot(m, g.mixer, 0, r.walk, 0.3f, 0.8f, false);
+    both_slot(m, g.mixer, 1, r.wave, 0.6f, 0.5f, false);
+    CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK);
+    long live = ta.live_blocks;
+    for (int round = 0; round < 3; round++) {
+        CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK); /* the same again */
+        CHECK_EQ_INT(ta.live_blocks, live);
+        CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.3f + 0.1f * (float)round), AMX_OK);
+        CHECK_RESULT(amx_mixer_set_slot_time(g.mixer, 0, 0.3f + 0.1f * (float)round), AMX_OK);
+        amx_mixer_eval(m, AMX_EVAL_ALL);
+        amx_mixer_eval(g.mixer, AMX_EVAL_ALL);
+        amx_skeleton_instance_compute(inst, NULL);
+        check_against_generic(inst, &g, "re-registered");
+    }
+    /* Another prefix: nothing matches, the bones are not channels any more. */
+    CHECK_RESULT(amx_skeleton_instance_register(inst, m, "Nobody:"), AMX_OK);
+    CHECK_EQ_INT(amx_skeleton_instance_channel(inst, HEAD, AMX_TRANSFORM_ROTQUAT), -1);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    amx_skeleton_instance_compute(inst, NULL);
+    check_against_generic(inst, &g, "registered again");
+
+    /* The set again: every channel and binding goes, slots empty; values stay. */
+    amx_value kept = amx_skeleton_instance_bone(inst, HEAD)->values[AMX_TRANSFORM_ROTQUAT];
+    CHECK_RESULT(amx_mixer_set_animation_set(m, r.set), AMX_OK);
+    CHECK(!amx_mixer_has_channel(m, (uint32_t)amx_skeleton_instance_channel(inst, HEAD, AMX_TRANSFORM_ROTQUAT)));
+    CHECK_RESULT(amx_mixer_set_slot_animation(m, 0, r.walk), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.9f), AMX_OK);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    amx_skeleton_instance_compute(inst, NULL);
+    CHECK(amx_value_equal(&amx_skeleton_instance_bone(inst, HEAD)->values[AMX_TRANSFORM_ROTQUAT], &kept));
+    CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK);
+    both_slot(m, g.mixer, 0, r.walk, 0.9f, 0.8f, false);
+    both_slot(m, g.mixer, 1, r.wave, 0.6f, 0.5f, false);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    amx_mixer_eval(g.mixer, AMX_EVAL_ALL);
+    amx_skeleton_instance_compute(inst, NULL);
+    check_against_generic(inst, &g, "after set_animation_set + register");
+
+    /* reset_channels: the same. */
+    kept = amx_skeleton_instance_bone(inst, HEAD)->values[AMX_TRANSFORM_ROTQUAT];
+    amx_mixer_reset_channels(m);
+    CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.1f), AMX_OK);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    amx_skeleton_instance_compute(inst, NULL);
+    CHECK(amx_value_equal(&amx_skeleton_instance_bone(inst, HEAD)->values[AMX_TRANSFORM_ROTQUAT], &kept));
+    CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_time(g.mixer, 0, 0.1f), AMX_OK);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    amx_mixer_eval(g.mixer, AMX_EVAL_ALL);
+    amx_skeleton_instance_compute(inst, NULL);
+    check_against_generic(inst, &g, "after reset_channels + register");
+    /* No set at all, then the set back. */
+    CHECK_RESULT(amx_mixer_set_animation_set(m, NULL), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_ERR_NO_ANIMATION_SET);
+    amx_mixer_eval(m, AMX_EVAL_ALL);
+    CHECK_RESULT(amx_mixer_set_animation_set(m, r.set), AMX_OK);
+    amx_mixer_free(m);
+    CHECK_EQ_INT(ta.live_blocks, 0);
+    amx_mixer_free(g.mixer);
+    amx_skeleton_instance_free(inst);
+    rich_free(&r);
+}
+
+/* A bone in Euler rotation mode: the mixer writes its rotquat value (as the
+ * generic path does), its matrices use its Euler angles (the transform's mode). */
+TEST(bone_path_euler_mode_bone)
+{
+    rich r;
+    rich_init(&r, "", NULL);
+    amx_mixer_desc md = {r.set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0u};
+    amx_mixer *m = NULL;
+    CHECK_RESULT(amx_mixer_create(&md, NULL, &m), AMX_OK);
+    generic_rig g;
+    generic_init(&g, &r, "", &md);
+    amx_skeleton_instance *inst = NULL;
+    CHECK_RESULT(amx_skeleton_instance_create(r.skeleton, NULL, NULL, &inst), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK);
+    amx_vec3 angles = amx_vec3_make(0.0f, 0.0f, 0.5f);
+    amx_transform *t = amx_skeleton_instance_bone(inst, NECK);
+    CHECK_RESULT(amx_transform_set_mode(t, AMX_ROTATION_MODE_EULER, AMX_EULER_ORDER_XYZ), AMX_OK);
+    CHECK_RESULT(amx_transform_set_rot_euler(t, angles), AMX_OK);
+    for (int frame = 0; frame < 3; frame++) {
+        both_slot(m, g.mixer, 0, r.walk, 0.2f + 0.3f * (float)frame, 1.0f, false);
+        amx_mixer_eval(m, AMX_EVAL_ALL);
+        amx_mixer_eval(g.mixer, AMX_EVAL_ALL);
+        amx_skeleton_instance_compute(inst, NULL);
+        check_against_generic(inst, &g, "euler bone");
+        const amx_value *v = amx_skeleton_instance_bone(inst, NECK)->values;
+        hmat want = h_local(v[AMX_TRANSFORM_POS].as.v3, amx_quat_from_euler(angles, AMX_EULER_ORDER_XYZ),
+                            v[AMX_TRANSFORM_SCALE].as.v3, amx_vec3_make(0, 0, 0));
+        amx_mat34 got = local_of(inst, NECK);
+        CHECK_MSG(h_max_diff(&got, want) < 1e-5, "frame %d: Euler bone's local matrix off by %g (rotquat used?)", frame,
+                  h_max_diff(&got, want));
+        /* its own matrix (the transform's) agrees */
+        CHECK(h_max_diff(amx_transform_local_matrix(amx_skeleton_instance_bone(inst, NECK)), want) < 1e-5);
+    }
+    amx_mixer_free(m);
+    amx_mixer_free(g.mixer);
+    amx_skeleton_instance_free(inst);
+    rich_free(&r);
+}
+
+/* Per-bone weights that differ between a bone's pos and rotquat: the generic
+ * fallback, still mixer.h's values (the generic rig has the same weights). */
+TEST(bone_path_weights_differ_per_kind)
+{
+    rich r;
+    rich_init(&r, "", NULL);
+    for (int mode = 0; mode < 2; mode++) {
+        amx_mixer_desc md = {r.set, mode ? AMX_QUAT_BLEND_CHAINED_SLERP : AMX_QUAT_BLEND_WEIGHTED_SUM,
+                             mode ? AMX_MIXER_FILL_REST : 0u};
+        amx_mixer *m = NULL;
+        CHECK_RESULT(amx_mixer_create(&md, NULL, &m), AMX_OK);
+        generic_rig g;
+        generic_init(&g, &r, "", &md);
+        amx_skeleton_instance *inst = NULL;
+        CHECK_RESULT(amx_skeleton_instance_create(r.skeleton, NULL, NULL, &inst), AMX_OK);
+        CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK);
+        both_slot(m, g.mixer, 0, r.walk, 0.35f, 0.6f, false);
+        both_slot(m, g.mixer, 3, r.wave, 0.8f, 0.3f, false);
+        for (int frame = 0; frame < 4; frame++) {
+            /* frame 0: uniform per bone (the bone path); 1, 2: pos and rotquat differ (the fallback); 3: uniform again */
+            for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+                for (int k = 0; k < 3; k++) {
+                    float w = frame == 1 || frame == 2 ? (k == 0 ? 0.25f : 0.9f) : 0.5f + 0.03f * (float)i;
+                    int32_t id = amx_skeleton_instance_channel(inst, i, bone_kinds[k]);
+                    if (id >= 0)
+                        CHECK_RESULT(amx_mixer_set_channel_weight(m, 3, (uint32_t)id, w), AMX_OK);
+                    if (g.present[i][k])
+                        CHECK_RESULT(amx_mixer_set_channel_weight(g.mixer, 3, g.ids[i][k], w), AMX_OK);
+                }
+            CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.35f + 0.1f * (float)frame), AMX_OK);
+            CHECK_RESULT(amx_mixer_set_slot_time(g.mixer, 0, 0.35f + 0.1f * (float)frame), AMX_OK);
+            amx_mixer_eval(m, AMX_EVAL_ALL);
+            amx_mixer_eval(g.mixer, AMX_EVAL_ALL);
+            amx_skeleton_instance_compute(inst, NULL);
+            char what[64];
+            snprintf(what, sizeof what, "mode %d frame %d", mode, frame);
+            check_against_generic(inst, &g, what);
+            /* the matrices follow the values */
+            hmat expected[HUMANOID_BONES];
+            hand_models(inst, expected);
+            for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+                CHECK_MAT(&amx_skeleton_instance_model_matrices(inst)[i], expected[i], 1e-5);
+        }
+        amx_mixer_free(m);
+        amx_mixer_free(g.mixer);
+        amx_skeleton_instance_free(inst);
+    }
+    rich_free(&r);
+}
+
+/* An additive slot on the bone path against the generic path (plain values of
+ * the same names on a mixer with no skeleton). */
+TEST(bone_path_additive_matches_generic)
+{
+    rich r;
+    rich_init(&r, "", NULL);
+    for (int mode = 0; mode < 3; mode++) {
+        amx_mixer_desc md = {r.set, mode == 1 ? AMX_QUAT_BLEND_CHAINED_SLERP : AMX_QUAT_BLEND_WEIGHTED_SUM,
+                             mode == 2 ? AMX_MIXER_FILL_REST : 0u};
+        amx_mixer *m = NULL;
+        CHECK_RESULT(amx_mixer_create(&md, NULL, &m), AMX_OK);
+        generic_rig g;
+        generic_init(&g, &r, "", &md);
+        amx_skeleton_instance *inst = NULL;
+        CHECK_RESULT(amx_skeleton_instance_create(r.skeleton, NULL, NULL, &inst), AMX_OK);
+        CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK);
+        double worst = 0.0;
+        for (int frame = 0; frame < 6; frame++) {
+            float t = 0.1f + 0.17f * (float)frame;
+            both_slot(m, g.mixer, 0, r.walk, t, mode == 2 ? 0.4f : 0.7f, false);
+            both_slot(m, g.mixer, 1, r.wave, 1.0f - t, 0.3f, false);
+            both_slot(m, g.mixer, 2, r.delta, t * 0.5f, frame == 5 ? 1.5f : 0.8f, true); /* 1.5: extrapolates */
+            if (frame >= 3) /* per-bone weights on the additive slot, uniform per bone */
+                for (uint32_t i = 0; i < HUMANOID_BONES; i++)
+                    for (int k = 0; k < 3; k++) {
+                        float w = i % 2 ? 0.0f : 0.6f;
+                        int32_t id = amx_skeleton_instance_channel(inst, i, bone_kinds[k]);
+                        if (id >= 0)
+                            CHECK_RESULT(amx_mixer_set_channel_weight(m, 2, (uint32_t)id, w), AMX_OK);
+                        if (g.present[i][k])
+                            CHECK_RESULT(amx_mixer_set_channel_weight(g.mixer, 2, g.ids[i][k], w), AMX_OK);
+                    }
+            if (frame == 4) { /* only the additive slot: it starts from the rest values */
+                CHECK_RESULT(amx_mixer_empty_slot(m, 0), AMX_OK);
+                CHECK_RESULT(amx_mixer_empty_slot(g.mixer, 0), AMX_OK);
+                CHECK_RESULT(amx_mixer_empty_slot(m, 1), AMX_OK);
+                CHECK_RESULT(amx_mixer_empty_slot(g.mixer, 1), AMX_OK);
+            }
+            amx_mixer_eval(m, AMX_EVAL_ALL);
+            amx_mixer_eval(g.mixer, AMX_EVAL_ALL);
+            amx_skeleton_instance_compute(inst, NULL);
+            char what[64];
+            snprintf(what, sizeof what, "additive, mode %d frame %d", mode, frame);
+            double e = check_against_generic(inst, &g, what);
+            worst = e > worst ? e : worst;
+        }
+        printf("  additive on the bone path vs generic, mode %d: worst %.3g\n", mode, worst);
+        amx_mixer_free(m);
+        amx_mixer_free(g.mixer);
+        amx_skeleton_instance_free(inst);
+    }
+    rich_free(&r);
+}
+
 TEST_MAIN(TEST_ENTRY(register_channels), TEST_ENTRY(upper_body_shoots_lower_body_runs), TEST_ENTRY(lod_disables_bones),
           TEST_ENTRY(lod_before_register), TEST_ENTRY(lod_blend_formula), TEST_ENTRY(lod_disabled_root),
-          TEST_ENTRY(lod_sweep_has_no_pop), TEST_ENTRY(frames_do_not_allocate))
+          TEST_ENTRY(lod_sweep_has_no_pop), TEST_ENTRY(frames_do_not_allocate),
+          TEST_ENTRY(bone_path_lod_disabled_bones_keep_values), TEST_ENTRY(bone_path_later_write_wins),
+          TEST_ENTRY(bone_path_unchanged_frame_rebuilds_nothing), TEST_ENTRY(bone_path_two_instances_with_prefixes),
+          TEST_ENTRY(bone_path_rebinding), TEST_ENTRY(bone_path_euler_mode_bone),
+          TEST_ENTRY(bone_path_weights_differ_per_kind), TEST_ENTRY(bone_path_additive_matches_generic))
