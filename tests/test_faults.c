@@ -865,6 +865,179 @@ TEST(faults_retarget_motion_pose)
     run_cases(cases, sizeof cases / sizeof cases[0], true);
 }
 
+/* ---- the mixer's bone path: registering a skeleton instance, a slot's first animation ----
+ * amx_skeleton_instance_register binds the instance's bones to the mixer (the
+ * binding, then a pose clip and cursors for every slot already playing) and
+ * amx_mixer_set_slot_animation makes the clip of an animation the first time it
+ * plays with a registered skeleton (and the slot's cursors). Clips are a cache
+ * kept until the mixer is freed, so these cases have their own loop: each
+ * failure must return AMX_ERR_OUT_OF_MEMORY, leave the slot as it was
+ * (set_slot_animation), leave the mixer working - its bone values equal to
+ * the generic path's (a second mixer of the same set driving plain transforms,
+ * on the system allocator) at two times - and the same call must then
+ * succeed and the values still agree; freeing everything leaves no block. */
+
+typedef struct bone_env {
+    amx_test_allocator ta;
+    amx_animation_set *set;
+    amx_skeleton *skeleton;
+    amx_mixer *mixer;
+    amx_skeleton_instance *inst;
+    amx_mixer *ref;                /* the generic path */
+    amx_transform plain[SD_BONES];
+    uint32_t walk, run;
+} bone_env;
+
+typedef struct bone_case {
+    const char *name;
+    bool register_first;           /* the instance is registered in setup (the call is set_slot_animation) */
+    int32_t slot_anim[2];          /* slots 0 and 1 before the call: 0 walk, 1 run, -1 empty */
+    uint32_t call_slot;            /* set_slot_animation's slot and animation (0 walk, 1 run) */
+    uint32_t call_anim;
+} bone_case;
+
+static void bone_set_slot(bone_env *e, amx_mixer *m, uint32_t slot, uint32_t anim)
+{
+    CHECK_RESULT(amx_mixer_set_slot_animation(m, slot, anim == 0 ? e->walk : e->run), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_weight(m, slot, slot == 0 ? 0.6f : 0.5f), AMX_OK);
+}
+
+static void bone_setup(bone_env *e, const bone_case *c)
+{
+    memset(e, 0, sizeof *e);
+    amx_test_allocator_init(&e->ta, 0);
+    const amx_allocator *a = &e->ta.allocator;
+    CHECK_RESULT(sd_set(a, &e->set, NULL), AMX_OK);
+    CHECK_RESULT(sd_skeleton(a, &e->skeleton, NULL), AMX_OK);
+    CHECK_RESULT(amx_animation_set_find_animation(e->set, "walk", &e->walk), AMX_OK);
+    CHECK_RESULT(amx_animation_set_find_animation(e->set, "run", &e->run), AMX_OK);
+    amx_mixer_desc d = {e->set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0u};
+    CHECK_RESULT(amx_mixer_create(&d, a, &e->mixer), AMX_OK);
+    CHECK_RESULT(amx_mixer_create(&d, NULL, &e->ref), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_create(e->skeleton, NULL, a, &e->inst), AMX_OK);
+    for (uint32_t b = 0; b < SD_BONES; b++) {
+        amx_transform_desc td;
+        memset(&td, 0, sizeof td);
+        for (uint32_t v = 0; v < AMX_TRANSFORM_VALUE_COUNT; v++)
+            td.default_tracks[v] = amx_skeleton_default_track(e->skeleton, b, (amx_transform_value)v);
+        CHECK_RESULT(amx_transform_init(&e->plain[b], &td, NULL), AMX_OK);
+        char prefix[64];
+        snprintf(prefix, sizeof prefix, "%s.", amx_skeleton_bone_name(e->skeleton, b));
+        amx_result r = amx_transform_register(&e->plain[b], e->ref, prefix, true, NULL);
+        CHECK(r == AMX_OK || r == AMX_ERR_NOT_FOUND);
+    }
+    if (c->register_first)
+        CHECK_RESULT(amx_skeleton_instance_register(e->inst, e->mixer, NULL), AMX_OK);
+    for (uint32_t s = 0; s < 2; s++)
+        if (c->slot_anim[s] >= 0) {
+            bone_set_slot(e, e->mixer, s, (uint32_t)c->slot_anim[s]);
+            bone_set_slot(e, e->ref, s, (uint32_t)c->slot_anim[s]);
+        }
+    amx_mixer_eval(e->mixer, AMX_EVAL_ALL);
+}
+
+/* The instance's bone values against the generic path's at two times. */
+static void bone_check_values(bone_env *e, const char *what)
+{
+    static const amx_transform_value kinds[3] = {AMX_TRANSFORM_POS, AMX_TRANSFORM_ROTQUAT, AMX_TRANSFORM_SCALE};
+    static const float times[2] = {0.35f, 1.7f};
+    for (int k = 0; k < 2; k++) {
+        for (uint32_t s = 0; s < 2; s++) {
+            CHECK_RESULT(amx_mixer_set_slot_time(e->mixer, s, times[k] + 0.2f * (float)s), AMX_OK);
+            CHECK_RESULT(amx_mixer_set_slot_time(e->ref, s, times[k] + 0.2f * (float)s), AMX_OK);
+        }
+        amx_mixer_eval(e->mixer, AMX_EVAL_ALL);
+        amx_mixer_eval(e->ref, AMX_EVAL_ALL);
+        amx_skeleton_instance_compute(e->inst, NULL);
+        for (uint32_t b = 0; b < SD_BONES; b++)
+            for (int v = 0; v < 3; v++) {
+                const amx_value *got = &amx_skeleton_instance_bone(e->inst, b)->values[kinds[v]];
+                double err = 0.0;
+                CHECK_MSG(amx_test_within_mixer_bound(got, &e->plain[b].values[kinds[v]], &err),
+                          "%s: bone %u value %d off the generic path by %g", what, b, (int)kinds[v], err);
+            }
+    }
+}
+
+static void bone_teardown(bone_env *e, const char *name)
+{
+    amx_mixer_free(e->mixer);
+    amx_mixer_free(e->ref);
+    amx_skeleton_instance_free(e->inst);
+    amx_animation_set_free(e->set);
+    amx_skeleton_free(e->skeleton);
+    CHECK_MSG(e->ta.live_blocks == 0, "%s: %ld blocks live after teardown", name, e->ta.live_blocks);
+}
+
+static amx_result bone_call(bone_env *e, const bone_case *c)
+{
+    if (!c->register_first)
+        return amx_skeleton_instance_register(e->inst, e->mixer, NULL);
+    return amx_mixer_set_slot_animation(e->mixer, c->call_slot, c->call_anim == 0 ? e->walk : e->run);
+}
+
+/* One failure at point n; true when the call succeeded instead. *cached counts
+ * failures after which blocks stayed allocated (freed with the mixer). */
+static bool bone_inject(const bone_case *c, long n, bool persistent, long *cached)
+{
+    bone_env *e = (bone_env *)calloc(1, sizeof *e);
+    bone_setup(e, c);
+    long baseline = e->ta.live_blocks;
+    int32_t before = amx_mixer_slot_animation(e->mixer, c->call_slot);
+    e->ta.attempts = 0;
+    e->ta.fail_at = n;
+    e->ta.persistent = persistent;
+    amx_result r = bone_call(e, c);
+    e->ta.fail_at = 0;
+    bool succeeded = r == AMX_OK;
+    char what[160];
+    snprintf(what, sizeof what, "%s: failure %ld (%s)", c->name, n, persistent ? "persistent" : "single");
+    if (!succeeded) {
+        CHECK_MSG(r == AMX_ERR_OUT_OF_MEMORY, "%s: got %s", what, amx_result_name(r));
+        if (c->register_first)
+            CHECK_MSG(amx_mixer_slot_animation(e->mixer, c->call_slot) == before, "%s: slot changed", what);
+        *cached += e->ta.live_blocks != baseline;
+        bone_check_values(e, what); /* the mixer keeps working (the generic path where it must) */
+        CHECK_RESULT(bone_call(e, c), AMX_OK);
+    }
+    if (c->register_first)
+        bone_set_slot(e, e->ref, c->call_slot, c->call_anim);
+    if (c->register_first && succeeded)
+        CHECK_RESULT(amx_mixer_set_slot_weight(e->mixer, c->call_slot, c->call_slot == 0 ? 0.6f : 0.5f), AMX_OK);
+    if (c->register_first && !succeeded)
+        CHECK_RESULT(amx_mixer_set_slot_weight(e->mixer, c->call_slot, c->call_slot == 0 ? 0.6f : 0.5f), AMX_OK);
+    bone_check_values(e, what);
+    bone_teardown(e, what);
+    free(e);
+    return succeeded;
+}
+
+TEST(faults_bone_path)
+{
+    static const bone_case cases[] = {
+        {"skeleton_instance_register (slots: walk, run)", false, {0, 1}, 0, 0},
+        {"skeleton_instance_register (slots: walk, walk)", false, {0, 0}, 0, 0},
+        {"skeleton_instance_register (no slot)", false, {-1, -1}, 0, 0},
+        {"mixer_set_slot_animation (run after walk)", true, {0, -1}, 1, 1},
+        {"mixer_set_slot_animation (walk again in slot 1)", true, {0, -1}, 1, 0},
+        {"mixer_set_slot_animation (run replaces walk)", true, {0, -1}, 0, 1},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        long points = 0, cached = 0;
+        for (int persistent = 0; persistent < 2; persistent++) {
+            long n = 1;
+            while (n < MAX_POINTS && !bone_inject(&cases[i], n, persistent != 0, &cached))
+                n++;
+            CHECK_MSG(n < MAX_POINTS, "%s: never succeeds", cases[i].name);
+            points += n - 1;
+        }
+        total_points += points;
+        printf("  %-48s %5ld failure points (%ld left cached blocks)\n", cases[i].name, points, cached);
+        if (i != 2 && i != 4)
+            CHECK_MSG(points > 0, "%s: no allocation to fail", cases[i].name);
+    }
+}
+
 TEST(faults_total)
 {
     /* Runs last: the figure the reliability report quotes. */
@@ -874,5 +1047,5 @@ TEST(faults_total)
 
 TEST_MAIN(TEST_ENTRY(faults_track_create), TEST_ENTRY(faults_animations_templates_sets),
           TEST_ENTRY(faults_skeletons_mixers_assets), TEST_ENTRY(faults_writers), TEST_ENTRY(faults_loaders),
-          TEST_ENTRY(faults_compress), TEST_ENTRY(faults_retarget_motion_pose),
+          TEST_ENTRY(faults_compress), TEST_ENTRY(faults_retarget_motion_pose), TEST_ENTRY(faults_bone_path),
           TEST_ENTRY(faults_total))

@@ -346,8 +346,13 @@ static bool slots_ready(const amx_mixer *mixer, amx__mixer_bones *b, const amx__
             resolve_weights(mixer, b, s);
         if (!b->uniform[s])
             return false;
+        /* A clip made while the slot's cursors could not be (out of memory
+         * in amx__mixer_bind_bones): the generic path plays the slot. */
+        if (b->cursor_capacity[s] < amx_pose_clip_cursor_count(b->clips[anim]))
+            return false;
         if (b->cursor_animation[s] != anim) {
-            memset(b->cursors[s], 0, (size_t)b->cursor_capacity[s] * sizeof(amx_track_cursor));
+            if (b->cursor_capacity[s] > 0) /* none for a clip without cursors (memset of NULL) */
+                memset(b->cursors[s], 0, (size_t)b->cursor_capacity[s] * sizeof(amx_track_cursor));
             b->cursor_animation[s] = anim;
         }
     }
