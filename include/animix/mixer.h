@@ -44,6 +44,18 @@
  * active slot (normal or additive): nothing is written (values keep their
  * last state).
  *
+ * Skeleton bones (amx_skeleton_instance_register) run on the pose path (the
+ * float kernels of pose.h); their values differ from the above evaluated
+ * exactly by rounding only: a rotation by at most 2e-6 rad of arc on the unit
+ * quaternion sphere (the angle between q and the exact +-q; the rotation angle
+ * between them is twice it, at most 4e-6 rad: amx_pose_slerp's bound on the
+ * samples plus the blend's rounding), a vec3 by at most 1e-6 times max(1, the
+ * largest |component| of the values blended: the slots' samples, and the rest
+ * value when it takes part). Where two contributions are rotations ~180
+ * degrees apart (quaternions within ~1e-5 of orthogonal) the hemisphere choice
+ * is ill-conditioned: either side may be taken, on either path.
+ * tests/test_mixer_reference_data.c checks this on every file of ../shared/data.
+ *
  * Weights: slot weights must be finite (negative or 0 means inactive); channel
  * weights must be finite and >= 0. Other values are rejected with an error and
  * leave the mixer unchanged.
