@@ -32,6 +32,12 @@ foreach(src IN LISTS AMX_TEST_SOURCES)
   set_tests_properties(${name} PROPERTIES TIMEOUT 300)
 endforeach()
 
+# 10 000 mixer frames per file of ../shared/data against a double-precision
+# reference: about 40 s of CPU under ASan + UBSan.
+if(TARGET test_mixer_reference_data)
+  set_tests_properties(test_mixer_reference_data PROPERTIES TIMEOUT 900)
+endif()
+
 # test_compress measures the embedded character of `animix demo`.
 if(TARGET test_compress)
   target_sources(test_compress PRIVATE ${PROJECT_SOURCE_DIR}/tools/animix/demo_character.c)

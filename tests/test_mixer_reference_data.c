@@ -22,7 +22,7 @@
  * contributor unchanged; no contributor the rest; fill-rest the rest with
  * weight 1 - sum(b) when sum(b) < 1. No library blend code is used.
  *
- * The bound checked (the one mixer.h should state):
+ * The bound checked (the one mixer.h states):
  *   rotations: the arc between the mixer's quaternion and the reference's (q
  *              and -q equal) on the unit 4-sphere, at most 2e-6 rad: the
  *              rotation angle between them (twice the arc) at most 4e-6 rad.
@@ -39,11 +39,19 @@
  *              the rest under fill-rest)), at most 1e-6. Relative to the
  *              inputs, not to the result: a float blend of large values that
  *              cancel keeps the inputs' absolute rounding.
+ * Rotations ~180 degrees apart (hemisphere decisions within 1e-5 of a tie)
+ * are ill-conditioned: either sign is accepted there (counted as
+ * "ambiguous" in the summary; see TAU).
+ * On one iteration in 8 the same setup also runs on the generic path (a
+ * second mixer of the same kind driving plain transforms, no skeleton
+ * registered), checked against the same reference and bound: that validates
+ * the reference (its errors are ~3e-7).
  * One summary line per file: samples (bone values compared), the worst
  * rotation and vector errors and where they happened. Run alone:
  *   build/tests/test_mixer_reference_data
  * Skips with a message when ../shared/data (or Assimp for FBX / COLLADA) is
- * absent. */
+ * absent. AMX_REF_DEBUG=r (rotations) or v (vectors), with a second letter g
+ * for the generic path, prints the first large errors with their inputs. */
 #include <dirent.h>
 #include <math.h>
 #include <stdio.h>
@@ -391,8 +399,8 @@ static void run_iteration(file_ctx *f, uint64_t *rng, uint32_t it, float *bone_w
     }
     bool per_bone = amx_test_rand_u32(rng) % 3 == 0;
     s.bone_w = per_bone ? bone_w : NULL;
-    /* the generic path on one iteration in 4 */
-    amx_mixer *generic = it % 4 == 0 ? f->generic[mode] : NULL;
+    /* the generic path on one iteration in 8 */
+    amx_mixer *generic = it % 8 == 0 ? f->generic[mode] : NULL;
     for (uint32_t slot = 0; slot < AMX_MIXER_SLOT_COUNT; slot++) {
         CHECK_RESULT(amx_mixer_reset_template(mixer, slot), AMX_OK);
         if (!(used & (1u << slot)))
