@@ -111,6 +111,7 @@ typedef struct amx__mixer_bones_target {
     uint8_t *newer;
     uint8_t *changed;
     bool *pose_changed;
+    const amx_animatable *touched; /* the instance's: child bit b = bone b's transform written since its last compute */
 } amx__mixer_bones_target;
 
 /* Binds the bone channels ids[bone * AMX_TRANSFORM_VALUE_COUNT + value] (-1:

@@ -567,8 +567,9 @@ static uint32_t write_full_kinds(const amx__mixer_bones *b, const amx_pose *pose
  * the pose's: the pose is stale for the instance, which would gather the
  * transform's older value over it, so they count as changed (the later write,
  * this frame's, wins). A bit set with an equal value (amx_skeleton_instance_bone
- * synced the transform) is not a change. Reads a transform only when its bit
- * is set. */
+ * synced the transform) is not a change. Called only for bones whose child
+ * bit is set on the instance (a transform write since its last compute), so
+ * a frame after a compute with no other writer reads no transform. */
 static uint32_t stale_kinds(const amx__bone_write *w, const amx_pose *pose, uint32_t kinds)
 {
     uint32_t stale = 0, word = *w->owner_word, i = w->bone;
@@ -593,7 +594,7 @@ static void write_channels(const amx__mixer_bones *b, const amx_pose *pose)
     const amx__mixer_bones_target *t = &b->target;
     amx_pose *dst = t->pose;
     uint32_t full_changed = write_full_kinds(b, pose), partial = 7u & ~b->full_kinds;
-    bool any = false;
+    bool any = false, written = t->touched && amx_animatable_any_touched(t->touched);
     for (uint32_t e = 0; e < b->write_count; e++) {
         const amx__bone_write *w = &b->writes[e];
         uint32_t i = w->bone, changed = w->kinds & full_changed, todo = w->kinds & partial;
@@ -603,7 +604,7 @@ static void write_channels(const amx__mixer_bones *b, const amx_pose *pose)
             changed |= 2u;
         if ((todo & 4u) && copy_if_changed(&dst->scales[i].x, &pose->scales[i].x, 3))
             changed |= 4u;
-        if (w->owner_word && (w->kinds & ~changed))
+        if (written && w->owner_word && (w->kinds & ~changed) && amx__animatable_child_touched(t->touched, i))
             changed |= stale_kinds(w, dst, w->kinds & ~changed);
         if (!changed)
             continue;

@@ -229,7 +229,7 @@ amx_result amx_skeleton_instance_register(amx_skeleton_instance *inst, amx_mixer
             return r;
     }
     inst->name_buffer[prefix_len] = '\0';
-    amx__mixer_bones_target target = {&inst->pose, inst->newer, inst->changed, &inst->pose_changed};
+    amx__mixer_bones_target target = {&inst->pose, inst->newer, inst->changed, &inst->pose_changed, &inst->animatable};
     return amx__mixer_bind_bones(mixer, inst, inst->skeleton, prefix_len ? inst->name_buffer : NULL, inst->channels,
                                  &target);
 }
