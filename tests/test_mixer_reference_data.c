@@ -91,7 +91,7 @@ typedef struct file_stats {
 
 /* ---- the reference, in double ---- */
 
-static dq dq_of(amx_quat q) { return (dq){q.x, q.y, q.z, q.w}; }
+static dq dq_of(amx_quat q) { return (dq){(double)q.x, (double)q.y, (double)q.z, (double)q.w}; }
 static double dq_dot(dq a, dq b) { return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w; }
 static dq dq_axpy(dq a, double sa, dq b, double sb)
 {
@@ -301,7 +301,7 @@ static bool ctx_init(file_ctx *f, const amx_asset *asset, const char *name)
             CHECK_RESULT(amx_track_eval(amx_skeleton_default_track(f->sk, b, kind_value[k]), 0.0f, NULL, &v), AMX_OK);
             const float *p = k == 1 ? &v.as.q.x : &v.as.v3.x;
             for (uint32_t d = 0; d < (k == 1 ? 4u : 3u); d++)
-                f->rest[b * 3u + k][d] = p[d];
+                f->rest[b * 3u + k][d] = (double)p[d];
         }
     for (uint32_t a = 0; a < f->anims; a++) {
         const amx_animation *anim = amx_animation_set_animation(f->set, a);
@@ -460,7 +460,7 @@ static void run_iteration(file_ctx *f, uint64_t *rng, uint32_t it, float *bone_w
                     CHECK_RESULT(amx_track_eval(t, s.time[i], NULL, &v), AMX_OK);
                     const float *p = k == 1 ? &v.as.q.x : &v.as.v3.x;
                     for (uint32_t d = 0; d < (k == 1 ? 4u : 3u); d++)
-                        c[n].v[d] = p[d];
+                        c[n].v[d] = (double)p[d];
                 } else {
                     memcpy(c[n].v, rest, sizeof c[n].v);
                 }
@@ -509,7 +509,7 @@ static void run_iteration(file_ctx *f, uint64_t *rng, uint32_t it, float *bone_w
                 for (uint32_t d = 0; d < 3; d++)
                     err = fmax(err, fabs((double)g[d] - want[d]) / scale);
                 if (isnan(g[0]) || isnan(g[1]) || isnan(g[2]))
-                    err = INFINITY;
+                    err = (double)INFINITY;
                 if (src == 1) {
                     note(&st->generic_vec, err, it, b, k, mode);
                 } else {
