@@ -39,6 +39,7 @@ typedef struct amx__bone_write {
     uint32_t bone;
     uint32_t kinds;
     uint32_t owner_mask[3];
+    const amx_value *value[3]; /* per kind the channel's value (the transform's) */
 } amx__bone_write;
 
 struct amx__mixer_bones {
@@ -345,6 +346,7 @@ static void add_write(amx__mixer_bones *b, const amx__mixer_channel *ch)
     }
     w->kinds |= 1u << ch->kind;
     w->owner_mask[ch->kind] = 1u << amx__value_bit(ch->value_index);
+    w->value[ch->kind] = ch->value;
 }
 
 void amx__mixer_bones_refresh(amx_mixer *mixer)
@@ -413,8 +415,13 @@ static bool slots_ready(const amx_mixer *mixer, amx__mixer_bones *b, const amx__
             resolve_weights(mixer, b, s);
         if (!b->uniform[s])
             return false;
+        /* A clip made while the slot's cursors could not be (out of memory
+         * in amx__mixer_bind_bones): the generic path plays the slot. */
+        if (b->cursor_capacity[s] < amx_pose_clip_cursor_count(b->clips[anim]))
+            return false;
         if (b->cursor_animation[s] != anim) {
-            memset(b->cursors[s], 0, (size_t)b->cursor_capacity[s] * sizeof(amx_track_cursor));
+            if (b->cursor_capacity[s] > 0) /* none for a clip without cursors (memset of NULL) */
+                memset(b->cursors[s], 0, (size_t)b->cursor_capacity[s] * sizeof(amx_track_cursor));
             b->cursor_animation[s] = anim;
         }
     }
@@ -626,6 +633,30 @@ static uint32_t write_full_kinds(const amx__mixer_bones *b, const amx_pose *pose
     return changed;
 }
 
+/* Of the kinds in `kinds` (whose pose value already is this frame's), those
+ * the transform wrote since the pose was gathered (its value bit set: a user
+ * setter, the generic path, a channel reset to rest) with a value other than
+ * the pose's: the pose is stale for the instance, which would gather the
+ * transform's older value over it, so they count as changed (the later write,
+ * this frame's, wins). A bit set with an equal value (amx_skeleton_instance_bone
+ * synced the transform) is not a change. Called only for bones whose child
+ * bit is set on the instance (a transform write since its last compute), so
+ * a frame after a compute with no other writer reads no transform. */
+static uint32_t stale_kinds(const amx__bone_write *w, const amx_pose *pose, uint32_t kinds)
+{
+    uint32_t stale = 0, word = *w->owner_word, i = w->bone;
+    for (uint32_t k = 0; k < 3; k++) {
+        if (!(kinds & (1u << k)) || !(word & w->owner_mask[k]))
+            continue;
+        const amx_value *v = w->value[k];
+        bool same = k == AMX__POSE_POS     ? memcmp(&v->as.v3, &pose->translations[i], sizeof(amx_vec3)) == 0
+                    : k == AMX__POSE_ROT ? memcmp(&v->as.q, &pose->rotations[i], sizeof(amx_quat)) == 0
+                                         : memcmp(&v->as.v3, &pose->scales[i], sizeof(amx_vec3)) == 0;
+        stale |= same ? 0u : 1u << k;
+    }
+    return stale;
+}
+
 /* Writes the listed, enabled kinds of each bone that differ into the target
  * pose (amx__mixer_bones_target says what else is marked): kinds listed on
  * every bone as whole arrays (a bone then counts as changed when its kind's
@@ -635,7 +666,7 @@ static void write_channels(const amx__mixer_bones *b, const amx_pose *pose)
     const amx__mixer_bones_target *t = &b->target;
     amx_pose *dst = t->pose;
     uint32_t full_changed = write_full_kinds(b, pose), partial = 7u & ~b->full_kinds;
-    bool any = false;
+    bool any = false, written = t->touched && amx_animatable_any_touched(t->touched);
     for (uint32_t e = 0; e < b->write_count; e++) {
         const amx__bone_write *w = &b->writes[e];
         uint32_t i = w->bone, changed = w->kinds & full_changed, todo = w->kinds & partial;
@@ -645,6 +676,8 @@ static void write_channels(const amx__mixer_bones *b, const amx_pose *pose)
             changed |= 2u;
         if ((todo & 4u) && copy_if_changed(&dst->scales[i].x, &pose->scales[i].x, 3))
             changed |= 4u;
+        if (written && w->owner_word && (w->kinds & ~changed) && amx__animatable_child_touched(t->touched, i))
+            changed |= stale_kinds(w, dst, w->kinds & ~changed);
         if (!changed)
             continue;
         t->newer[i] = (uint8_t)(t->newer[i] | changed);

@@ -230,7 +230,7 @@ amx_result amx_skeleton_instance_register(amx_skeleton_instance *inst, amx_mixer
             return r;
     }
     inst->name_buffer[prefix_len] = '\0';
-    amx__mixer_bones_target target = {&inst->pose, inst->newer, inst->changed, &inst->pose_changed};
+    amx__mixer_bones_target target = {&inst->pose, inst->newer, inst->changed, &inst->pose_changed, &inst->animatable};
     return amx__mixer_bind_bones(mixer, inst, inst->skeleton, prefix_len ? inst->name_buffer : NULL, inst->channels,
                                  &target);
 }
@@ -246,12 +246,21 @@ int32_t amx_skeleton_instance_channel(const amx_skeleton_instance *inst, uint32_
 
 /* Copies the kinds the mixer's bone path wrote into the pose into bone's
  * transform values, flagging them touched on the transform only (its own
- * lazy local matrix), not on the instance (nothing to rebuild). */
+ * lazy local matrix), not on the instance (nothing to rebuild). A kind whose
+ * value bit is already set was written to the transform after the mixer's
+ * write (the bone path clears the bit when it writes): that later value is
+ * kept (the next compute gathers it into the pose). */
 static void sync_bone(amx_skeleton_instance *inst, uint32_t bone)
 {
     uint8_t newer = inst->newer[bone];
     amx_transform *t = &inst->bones[bone];
     uint32_t *flags = t->animatable.flags;
+    if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_POS)))
+        newer &= (uint8_t)~AMX__NEWER_POS;
+    if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_ROTQUAT)))
+        newer &= (uint8_t)~AMX__NEWER_ROT;
+    if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_SCALE)))
+        newer &= (uint8_t)~AMX__NEWER_SCALE;
     if (newer & AMX__NEWER_POS) {
         t->values[AMX_TRANSFORM_POS].as.v3 = inst->pose.translations[bone];
         amx__bit_set(flags, amx__value_bit(AMX_TRANSFORM_POS));
@@ -314,6 +323,7 @@ static void gather_bone(amx_skeleton_instance *inst, uint32_t i)
     amx_transform *t = &inst->bones[i];
     uint32_t *flags = t->animatable.flags;
     const amx_value *v = t->values;
+    set_state(inst, i, AMX__BONE_EULER, t->mode == AMX_ROTATION_MODE_EULER);
     if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_POS))) {
         inst->pose.translations[i] = v[AMX_TRANSFORM_POS].as.v3;
         inst->newer[i] &= (uint8_t)~AMX__NEWER_POS;
@@ -340,6 +350,18 @@ static void gather_bone(amx_skeleton_instance *inst, uint32_t i)
     (void)amx_transform_local_matrix(t); /* rebuilds the transform's own matrix, clears its flags */
 }
 
+/* A bone in Euler mode that only the mixer's bone path changed: its rotation
+ * comes from its angles, as in gather_bone (the quaternion the bone path
+ * wrote goes to its rotquat value, which Euler mode does not use). */
+static void euler_rotation(amx_skeleton_instance *inst, uint32_t i)
+{
+    amx_transform *t = &inst->bones[i];
+    if (inst->newer[i] & AMX__NEWER_ROT)
+        t->values[AMX_TRANSFORM_ROTQUAT].as.q = inst->pose.rotations[i];
+    inst->pose.rotations[i] = amx_quat_from_euler(t->values[AMX_TRANSFORM_ROTEULER].as.v3, t->order);
+    inst->newer[i] &= (uint8_t)~AMX__NEWER_ROT;
+}
+
 /* First pass: gathers the bones whose transform was touched into the pose and
  * sets TOUCHED on them and on the bones the mixer's bone path changed, and
  * MODEL_CHANGED on the computed bones whose model matrix changes (touched, or
@@ -355,6 +377,8 @@ static uint32_t mark_changed(amx_skeleton_instance *inst, bool any_touched, uint
         bool from_transform = any_touched && amx__animatable_child_touched(&inst->animatable, i);
         if (from_transform)
             gather_bone(inst, i);
+        else if (pose_changed && inst->changed[i] && (inst->state[i] & AMX__BONE_EULER))
+            euler_rotation(inst, i);
         bool touched = from_transform || (pose_changed && inst->changed[i]);
         inst->changed[i] = 0;
         uint8_t st = inst->state[i];
