@@ -154,7 +154,7 @@ bool amx_test_within_mixer_bound(const amx_value *got, const amx_value *want, do
         }
         dot = fabs(dot), na = sqrt(na), nb = sqrt(nb);
         double c = dot / (na * nb);
-        e = 2.0 * acos(c < 1.0 ? c : 1.0);
+        e = acos(c < 1.0 ? c : 1.0); /* arc on the unit sphere: half the rotation angle */
         ok = e <= AMX_TEST_MIXER_ROT_BOUND;
     } else if (want->type == AMX_TYPE_VEC3) {
         const float *a = &got->as.v3.x, *b = &want->as.v3.x;

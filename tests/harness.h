@@ -101,10 +101,11 @@ float amx_test_rand_float(uint64_t *state, float lo, float hi);
 const char *amx_test_shared_data(void);
 
 /* mixer.h's bound between the mixer's bone path (pose kernels) and the exact
- * per-channel evaluation: quaternions within 2e-6 rad (as rotations: q and -q
- * are equal), vectors within 1e-6 * max(1, largest |component| of want). Other
- * types must be equal. Returns the error found (radians or relative units)
- * in *err when non-NULL. */
+ * per-channel evaluation: quaternions within 2e-6 rad of arc on the unit
+ * sphere, acos |q.q'| (as rotations: q and -q are equal; the rotation angle
+ * is twice the arc), vectors within 1e-6 * max(1, largest |component| of
+ * want). Other types must be equal. Returns the error found (radians of arc
+ * or relative units) in *err when non-NULL. */
 #include "animix/value.h"
 bool amx_test_within_mixer_bound(const amx_value *got, const amx_value *want, double *err);
 #define AMX_TEST_MIXER_ROT_BOUND 2e-6

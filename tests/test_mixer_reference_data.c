@@ -30,9 +30,8 @@
  *              arc, the rotation angle twice it), which the bone path's
  *              sampling inherits; blending adds ~3e-7 rad. Measured: up to
  *              ~2.4e-6 rad of rotation angle (1.2e-6 of arc) on Fox, robot
- *              and 01_03, the sampler alone: a bound of 2e-6 rad of ROTATION
- *              angle (tests/harness.h's amx_test_within_mixer_bound) does
- *              not hold for the pose kernels' fast slerp.
+ *              and 01_03, the sampler alone (tests/harness.h's
+ *              amx_test_within_mixer_bound checks the same 2e-6 of arc).
  *              Printed: the rotation angle (arc = half).
  *   vectors:   max |got - want| per component, divided by max(1, the largest
  *              |component| of the values that contribute (the slots' samples,

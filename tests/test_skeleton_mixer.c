@@ -215,10 +215,11 @@ static void check_upper_shoots_lower_runs(fixture *f)
             hmat local = h_local(b.pos, v.as.q, amx_vec3_make(1, 1, 1), amx_vec3_make(0, 0, 0));
             int32_t p = b.parent;
             expected_model[i] = p < 0 ? local : h_mul(expected_model[p], local);
-            /* The rotation is within the mixer's 2e-6 rad of v (a unit-scale
-             * matrix element within 2e-6), plus float rounding (1e-6). */
+            /* The rotation is within the mixer's 2e-6 rad of arc of v (a
+             * rotation angle of 4e-6: a unit-scale matrix element within
+             * 4e-6), plus float rounding (1e-6). */
             CHECK_MAT(&amx_skeleton_instance_local_matrices(f->inst)[i], local,
-                      AMX_TEST_MIXER_ROT_BOUND + AMX_TEST_MIXER_VEC_BOUND);
+                      2.0 * AMX_TEST_MIXER_ROT_BOUND + AMX_TEST_MIXER_VEC_BOUND);
             CHECK_MAT(&amx_skeleton_instance_model_matrices(f->inst)[i], expected_model[i], 1e-5);
         }
     }

@@ -78,19 +78,17 @@
  * whose bone weights differ between a bone's pos, rotquat and scale, or whose
  * animation could not be bound, makes that skeleton use the per-channel path
  * for the frame. Both paths follow the rules above; the bone path samples
- * LINEAR rotations with amx_pose_slerp and blends in float, so its values
- * differ from the per-channel path by rounding only: rotations within 2e-6
- * rad, vectors within 1e-6 times the largest |component| of the contributing
- * values (at least 1); a lone contributor, and LINEAR vectors at keys, are
- * bit-identical to their tracks (tests/test_mixer_reference_data.c measures
- * the bound on every real file of ../shared/data at 10 000 random times).
+ * LINEAR rotations with amx_pose_slerp and blends in float, within the bound
+ * stated above (measured at 10 000 random times on every real file of
+ * ../shared/data); a lone contributor, and LINEAR vectors at keys, are
+ * bit-identical to what their clips sample.
  *
  * Memory: selecting a set allocates per-channel state once; registering a
  * skeleton instance allocates its binding once, and a slot's animation its
  * clip the first time it plays with that skeleton (set_slot_animation then
  * returns AMX_ERR_OUT_OF_MEMORY when that fails, leaving the slot as it was);
- * adding channels, setting times and weights and evaluating never allocate. Threading: a mixer and the values
- * it drives belong to one thread at a time; the animation set it reads is
+ * adding channels, setting times and weights and evaluating never allocate.
+ * Threading: a mixer and the values it drives belong to one thread at a time; the animation set it reads is
  * immutable and may be shared by mixers on other threads.
  * Ownership: the mixer borrows the set, the values, the default tracks and the
  * animatables; they must outlive it (or be removed / the set replaced). */
