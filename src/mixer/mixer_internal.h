@@ -118,8 +118,10 @@ typedef struct amx__mixer_bones_target {
 
 /* Binds the bone channels ids[bone * AMX_TRANSFORM_VALUE_COUNT + value] (-1:
  * none) of `owner` (replacing an earlier binding of the same owner), writing
- * into target (borrowed, as the channels' values are). Allocates the binding;
- * AMX_ERR_OUT_OF_MEMORY leaves the channels on the generic path. */
+ * into target (borrowed, as the channels' values are). Allocates the binding
+ * and the clips of the slots' current animations; AMX_ERR_OUT_OF_MEMORY leaves
+ * the channels on the generic path (no binding), or, when a slot's clip could
+ * not be made, that slot on it until its animation changes. */
 amx_result amx__mixer_bind_bones(amx_mixer *mixer, const void *owner, const amx_skeleton *skeleton,
                                  const char *prefix, const int32_t *ids, const amx__mixer_bones_target *target);
 /* Makes the clips of animation `animation` for every binding (once) and sizes
