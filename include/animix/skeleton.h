@@ -223,7 +223,9 @@ const amx_mat34 *amx_skeleton_instance_local_matrices(const amx_skeleton_instanc
 const amx_mat34 *amx_skeleton_instance_model_matrices(const amx_skeleton_instance *inst);
 const amx_mat34 *amx_skeleton_instance_world_matrices(const amx_skeleton_instance *inst);
 const amx_mat34 *amx_skeleton_instance_skin_matrices(const amx_skeleton_instance *inst);
-/* Number of bones whose model matrix the last compute rebuilt (for tests and profiling). */
+/* Number of bones whose model matrix the last compute rebuilt because they
+ * or an ancestor changed (for tests and profiling; when most bones changed,
+ * compute may recompute the others too, in one SIMD pass, to the same values). */
 uint32_t amx_skeleton_instance_rebuilt_count(const amx_skeleton_instance *inst);
 
 #ifdef __cplusplus

@@ -400,12 +400,15 @@ static uint32_t mark_changed(amx_skeleton_instance *inst, bool any_touched, uint
 }
 
 /* Model matrices of the marked bones from the pose: amx_pose_to_model (SIMD)
- * when every bone is marked, computed and has its rest pivot, else
- * amx__pose_bone_model (the same operations, scalar) per marked bone. */
+ * when at least half the bones are marked and every bone is computed and has
+ * its rest pivot, else amx__pose_bone_model (the same operations, scalar) per
+ * marked bone. rebuilt_count counts the marked bones either way. */
 static void rebuild_models(amx_skeleton_instance *inst, uint32_t changed, uint32_t disabled)
 {
     const amx_skeleton *s = inst->skeleton;
-    if (changed == s->bone_count && disabled == 0 && inst->custom_pivots == 0) {
+    /* The SIMD pass recomputes the unchanged bones too, to the same bits (the
+     * same operations on the same pose): worth it from half the bones on. */
+    if (changed > 0 && 2u * changed >= s->bone_count && disabled == 0 && inst->custom_pivots == 0) {
         amx_pose_to_model(s, &inst->pose, inst->model);
     } else {
         for (uint32_t i = 0; i < s->bone_count; i++)
