@@ -10,11 +10,11 @@
 #include "animix/pose.h"
 #include "animix/pose_character.h"
 #include "harness.h"
-#include "pose/pose_internal.h" /* AMX__POSE_SIMD, AMX__POSE_SIMD_NAME: the SIMD path under test */
+#include "kernel/kernel_simd.h" /* AMX__SIMD_NAME: the SIMD path under test */
 
 /* Which SIMD path amx_pose_sample / _blend / _to_model take on this build
  * (SSE2 on x86, NEON on AArch64; else the scalar reference: nothing to compare). */
-static const char *simd_path(void) { return AMX__POSE_SIMD_NAME; }
+static const char *simd_path(void) { return AMX__SIMD_NAME; }
 
 /* Stated bound of amx_pose_slerp (pose.h): arc angle on the unit 4-sphere
  * between the result and amx_quat_slerp (the rotation angle error is twice it). */

@@ -1,6 +1,7 @@
 /* Pose buffers, per-bone weighted blending and TRS -> model matrices (pose.h). */
 #include <string.h>
 
+#include "kernel/kernel_matrix.h"
 #include "pose/pose_internal.h"
 #include "skeleton/skeleton_internal.h"
 
@@ -120,13 +121,12 @@ static inline float layer_bone_weight(float weight, const float *bone_weights, u
     return b > 0.0f ? b : 0.0f;
 }
 
-/* Rotation sums of bone i: acc += (dot(acc, q) < 0 ? -b : b) q, dot summed
- * x, y, z, w in that order (the SSE2 / NEON lanes do exactly the same). */
+/* Rotation sums of bone i: amx__kernel_quat_accumulate on the SoA sums. */
 static inline void accumulate_rotation(const blend_work *bw, uint32_t i, amx_quat q, float b)
 {
-    float d = bw->x[i] * q.x + bw->y[i] * q.y + bw->z[i] * q.z + bw->w[i] * q.w;
-    float bq = d < 0.0f ? -b : b;
-    bw->x[i] += bq * q.x, bw->y[i] += bq * q.y, bw->z[i] += bq * q.z, bw->w[i] += bq * q.w;
+    amx_quat acc = {bw->x[i], bw->y[i], bw->z[i], bw->w[i]};
+    acc = amx__kernel_quat_accumulate(acc, q, b);
+    bw->x[i] = acc.x, bw->y[i] = acc.y, bw->z[i] = acc.z, bw->w[i] = acc.w;
 }
 
 /* One layer's bones [from, n): weight sums, translation and scale sums (in
@@ -147,22 +147,19 @@ static void accumulate_scalar(const amx_pose *src, float weight, const float *bo
     }
 }
 
-#if AMX__POSE_SIMD
-/* Bones i..i+3: the 4 quaternions transposed to SoA, then accumulate_rotation per lane. */
+#if AMX__SIMD
+/* Bones i..i+3: the 4 quaternions transposed to SoA, then
+ * amx__kernel_quat_accumulate4 (accumulate_rotation per lane). */
 static inline void accumulate_rotations4_simd(const blend_work *bw, uint32_t i, const amx_quat *q, amx__v4 b)
 {
-    amx__v4 qx, qy, qz, qw;
-    amx__v4_load_quat4(q, &qx, &qy, &qz, &qw);
-    amx__v4 ax = amx__v4_load(bw->x + i), ay = amx__v4_load(bw->y + i), az = amx__v4_load(bw->z + i),
-            aw = amx__v4_load(bw->w + i);
-    amx__v4 d = amx__v4_add(amx__v4_add(amx__v4_add(amx__v4_mul(ax, qx), amx__v4_mul(ay, qy)), amx__v4_mul(az, qz)),
-                            amx__v4_mul(aw, qw));
-    amx__v4 flip = amx__v4_and(amx__v4_lt(d, amx__v4_zero()), amx__v4_set1(-0.0f));
-    amx__v4 bq = amx__v4_xor(b, flip);
-    amx__v4_store(bw->x + i, amx__v4_add(ax, amx__v4_mul(bq, qx)));
-    amx__v4_store(bw->y + i, amx__v4_add(ay, amx__v4_mul(bq, qy)));
-    amx__v4_store(bw->z + i, amx__v4_add(az, amx__v4_mul(bq, qz)));
-    amx__v4_store(bw->w + i, amx__v4_add(aw, amx__v4_mul(bq, qw)));
+    amx__v4 qv[4], a[4] = {amx__v4_load(bw->x + i), amx__v4_load(bw->y + i), amx__v4_load(bw->z + i),
+                           amx__v4_load(bw->w + i)};
+    amx__v4_load_quat4(q, &qv[0], &qv[1], &qv[2], &qv[3]);
+    amx__kernel_quat_accumulate4(a, qv, b);
+    amx__v4_store(bw->x + i, a[0]);
+    amx__v4_store(bw->y + i, a[1]);
+    amx__v4_store(bw->z + i, a[2]);
+    amx__v4_store(bw->w + i, a[3]);
 }
 
 /* accumulate_scalar for bones [0, n4), n4 a multiple of 4, 4 bones at a time
@@ -193,7 +190,7 @@ static void accumulate4_simd(const amx_pose *src, float weight, const float *bon
 }
 #endif
 
-/* Bone i's final values: sums / weight, rotation normalised (amx__pose_normalize);
+/* Bone i's final values: sums / weight, rotation normalised (amx__kernel_quat_normalize);
  * rest when no layer contributed. */
 static void finish_bone(const amx_pose *rest, const blend_work *bw, amx_pose *out, uint32_t i)
 {
@@ -209,10 +206,10 @@ static void finish_bone(const amx_pose *rest, const blend_work *bw, amx_pose *ou
     t->x *= inv, t->y *= inv, t->z *= inv;
     s->x *= inv, s->y *= inv, s->z *= inv;
     amx_quat q = {bw->x[i], bw->y[i], bw->z[i], bw->w[i]};
-    out->rotations[i] = amx__pose_normalize(q);
+    out->rotations[i] = amx__kernel_quat_normalize(q);
 }
 
-#if AMX__POSE_SIMD
+#if AMX__SIMD
 /* Bones i..i+3 as finish_bone, the same operations per lane; returns a mask of
  * the lanes finish_bone must redo (no weight, or a zero / non-finite sum). */
 static int finish4_simd(const blend_work *bw, amx_pose *out, uint32_t i)
@@ -226,13 +223,10 @@ static int finish4_simd(const blend_work *bw, amx_pose *out, uint32_t i)
         amx__v4_storeu(t + 4 * k, amx__v4_mul(amx__v4_loadu(t + 4 * k), w[k]));
         amx__v4_storeu(s + 4 * k, amx__v4_mul(amx__v4_loadu(s + 4 * k), w[k]));
     }
-    amx__v4 x = amx__v4_load(bw->x + i), y = amx__v4_load(bw->y + i), z = amx__v4_load(bw->z + i),
-            ww = amx__v4_load(bw->w + i);
-    amx__v4 n2 = amx__v4_add(amx__v4_add(amx__v4_add(amx__v4_mul(x, x), amx__v4_mul(y, y)), amx__v4_mul(z, z)),
-                             amx__v4_mul(ww, ww));
-    amx__v4 qinv = amx__v4_div(one, amx__v4_sqrt(n2));
-    x = amx__v4_mul(x, qinv), y = amx__v4_mul(y, qinv), z = amx__v4_mul(z, qinv), ww = amx__v4_mul(ww, qinv);
-    AMX__V4_STORE_QUAT4(out->rotations, i, x, y, z, ww);
+    amx__v4 q[4] = {amx__v4_load(bw->x + i), amx__v4_load(bw->y + i), amx__v4_load(bw->z + i),
+                    amx__v4_load(bw->w + i)};
+    amx__v4 n2 = amx__kernel_quat_normalize4(q);
+    AMX__V4_STORE_QUAT4(out->rotations, i, q[0], q[1], q[2], q[3]);
     amx__v4 good = amx__v4_and(amx__v4_gt(sum, amx__v4_zero()), amx__v4_and(amx__v4_gt(n2, amx__v4_zero()),
                                                                            amx__v4_lt(n2, amx__v4_set1(INFINITY))));
     return amx__v4_movemask(good) ^ 0xF;
@@ -244,7 +238,7 @@ static int finish4_simd(const blend_work *bw, amx_pose *out, uint32_t i)
 static void finish(const amx_pose *rest, const blend_work *bw, amx_pose *out, bool simd)
 {
     uint32_t i = 0, n = out->bone_count;
-#if AMX__POSE_SIMD
+#if AMX__SIMD
     for (; simd && i + 4 <= n; i += 4) {
         int redo = finish4_simd(bw, out, i);
         for (uint32_t lane = 0; redo && lane < 4; lane++)
@@ -257,7 +251,7 @@ static void finish(const amx_pose *rest, const blend_work *bw, amx_pose *out, bo
                     out->scales[b] = rest->scales[b];
                 } else {
                     amx_quat q = {bw->x[b], bw->y[b], bw->z[b], bw->w[b]};
-                    out->rotations[b] = amx__pose_normalize(q);
+                    out->rotations[b] = amx__kernel_quat_normalize(q);
                 }
             }
     }
@@ -282,7 +276,7 @@ static void blend(const amx_pose_layer *layers, uint32_t count, const amx_pose *
         if (!(layer->weight > 0.0f) || !layer->pose || layer->pose->bone_count != out->bone_count)
             continue;
         uint32_t from = 0;
-#if AMX__POSE_SIMD
+#if AMX__SIMD
         if (simd) {
             from = out->bone_count & ~3u;
             accumulate4_simd(layer->pose, layer->weight, layer->bone_weights, out, &bw, from);
@@ -305,70 +299,7 @@ void amx_pose_blend_scalar(const amx_pose_layer *layers, uint32_t count, const a
 
 /* ---- model matrices ---- */
 
-/* L = T(pos) T(pivot) R S T(-pivot) of bone i; R from q scaled by 2 / |q|^2, so
- * a non-unit q is normalised without a square root (zero q: identity). */
-static void local_matrix(const amx_pose *pose, amx_vec3 p, uint32_t i, amx_mat34 *out)
-{
-    amx_quat q = pose->rotations[i];
-    amx_vec3 s = pose->scales[i], t = pose->translations[i];
-    float n2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
-    float k = n2 > 0.0f ? 2.0f / n2 : 0.0f;
-    float xx = k * q.x * q.x, yy = k * q.y * q.y, zz = k * q.z * q.z;
-    float xy = k * q.x * q.y, xz = k * q.x * q.z, yz = k * q.y * q.z;
-    float wx = k * q.w * q.x, wy = k * q.w * q.y, wz = k * q.w * q.z;
-    float *m = out->m;
-    m[0] = (1.0f - yy - zz) * s.x, m[1] = (xy + wz) * s.x, m[2] = (xz - wy) * s.x;
-    m[3] = (xy - wz) * s.y, m[4] = (1.0f - xx - zz) * s.y, m[5] = (yz + wx) * s.y;
-    m[6] = (xz + wy) * s.z, m[7] = (yz - wx) * s.z, m[8] = (1.0f - xx - yy) * s.z;
-    m[9] = t.x, m[10] = t.y, m[11] = t.z;
-    if (p.x != 0.0f || p.y != 0.0f || p.z != 0.0f) {
-        m[9] += p.x - (m[0] * p.x + m[3] * p.y + m[6] * p.z);
-        m[10] += p.y - (m[1] * p.x + m[4] * p.y + m[7] * p.z);
-        m[11] += p.z - (m[2] * p.x + m[5] * p.y + m[8] * p.z);
-    }
-}
-
-/* out = a * b (scalar). */
-static void mul_scalar(const amx_mat34 *a, const amx_mat34 *b, amx_mat34 *out)
-{
-    for (int c = 0; c < 4; c++) {
-        const float *bc = &b->m[3 * c];
-        for (int r = 0; r < 3; r++) {
-            float v = a->m[r] * bc[0] + a->m[3 + r] * bc[1] + a->m[6 + r] * bc[2];
-            out->m[3 * c + r] = c == 3 ? v + a->m[9 + r] : v;
-        }
-    }
-}
-
-#if AMX__POSE_SIMD
-/* The rotation-scale part of the local matrices of 4 bones (q, s: 4 entries
- * each), structure of arrays: loc[4 e + lane] = local_matrix's m[e], e < 9, of
- * that lane's bone, computed with the same operations in the same order. */
-static void local_rs4_simd(const amx_quat *q, const amx_vec3 *s, float *loc)
-{
-    amx__v4 x, y, z, w, sx, sy, sz;
-    amx__v4_load_quat4(q, &x, &y, &z, &w);
-    amx__v4_load_vec3x4(s, &sx, &sy, &sz);
-    amx__v4 n2 = amx__v4_add(amx__v4_add(amx__v4_add(amx__v4_mul(x, x), amx__v4_mul(y, y)), amx__v4_mul(z, z)),
-                             amx__v4_mul(w, w));
-    amx__v4 zero = amx__v4_zero(), one = amx__v4_set1(1.0f);
-    /* n2 > 0 ? 2 / n2 : 0 */
-    amx__v4 k = amx__v4_and(amx__v4_div(amx__v4_set1(2.0f), n2), amx__v4_gt(n2, zero));
-    amx__v4 kx = amx__v4_mul(k, x), ky = amx__v4_mul(k, y), kz = amx__v4_mul(k, z), kw = amx__v4_mul(k, w);
-    amx__v4 xx = amx__v4_mul(kx, x), yy = amx__v4_mul(ky, y), zz = amx__v4_mul(kz, z);
-    amx__v4 xy = amx__v4_mul(kx, y), xz = amx__v4_mul(kx, z), yz = amx__v4_mul(ky, z);
-    amx__v4 wx = amx__v4_mul(kw, x), wy = amx__v4_mul(kw, y), wz = amx__v4_mul(kw, z);
-    amx__v4_storeu(loc + 0, amx__v4_mul(amx__v4_sub(amx__v4_sub(one, yy), zz), sx));
-    amx__v4_storeu(loc + 4, amx__v4_mul(amx__v4_add(xy, wz), sx));
-    amx__v4_storeu(loc + 8, amx__v4_mul(amx__v4_sub(xz, wy), sx));
-    amx__v4_storeu(loc + 12, amx__v4_mul(amx__v4_sub(xy, wz), sy));
-    amx__v4_storeu(loc + 16, amx__v4_mul(amx__v4_sub(amx__v4_sub(one, xx), zz), sy));
-    amx__v4_storeu(loc + 20, amx__v4_mul(amx__v4_add(yz, wx), sy));
-    amx__v4_storeu(loc + 24, amx__v4_mul(amx__v4_add(xz, wy), sz));
-    amx__v4_storeu(loc + 28, amx__v4_mul(amx__v4_sub(yz, wx), sz));
-    amx__v4_storeu(loc + 32, amx__v4_mul(amx__v4_sub(amx__v4_sub(one, xx), yy), sz));
-}
-
+#if AMX__SIMD
 /* A non-zero pivot (any component not +-0), from the bits: one test. */
 static inline bool has_pivot(const amx_bone_desc *bone)
 {
@@ -377,49 +308,23 @@ static inline bool has_pivot(const amx_bone_desc *bone)
     return ((x | y | z) & 0x7fffffffu) != 0;
 }
 
-/* The product step of a bone: parent columns a0..a3 (lanes 0-2), the local's
- * rotation-scale elements loc[4 e + lane] and translation t; c0..c3 = the
- * model matrix's columns, each element ((a0 b0 + a1 b1) + a2 b2) (+ a3) as
- * mul_scalar computes it (bit-identical; no FMA: -ffp-contract=off). */
-typedef struct cols4 {
-    amx__v4 c0, c1, c2, c3;
-} cols4;
-
-/* One model column: ((a0 b0 + a1 b1) + a2 b2), b0..b2 broadcast from memory. */
-static inline amx__v4 column_simd(cols4 a, const float *b0, const float *b1, const float *b2)
-{
-    return amx__v4_add(amx__v4_add(amx__v4_mul(a.c0, amx__v4_load1(b0)), amx__v4_mul(a.c1, amx__v4_load1(b1))),
-                       amx__v4_mul(a.c2, amx__v4_load1(b2)));
-}
-
-static inline cols4 product_simd(cols4 a, const float *loc, uint32_t lane, const float *t)
-{
-    const float *m = loc + lane;
-    cols4 r;
-    r.c0 = column_simd(a, m, m + 4, m + 8);
-    r.c1 = column_simd(a, m + 12, m + 16, m + 20);
-    r.c2 = column_simd(a, m + 24, m + 28, m + 32);
-    r.c3 = amx__v4_add(column_simd(a, t, t + 1, t + 2), a.c3);
-    return r;
-}
-
 /* Bone i's model matrix columns: from the registers when its parent is the
  * previous bone (chains), else loaded. The 4th float of each load is the next
  * column (for c3 the next bone's matrix, which exists: parent < i < n); it is
  * never used. */
-static inline cols4 parent_cols(const amx_mat34 *model, uint32_t parent, uint32_t prev, cols4 last)
+static inline amx__v4_cols parent_cols(const amx_mat34 *model, uint32_t parent, uint32_t prev, amx__v4_cols last)
 {
     if (parent == prev)
         return last;
     const float *m = model[parent].m;
-    cols4 a = {amx__v4_loadu(m), amx__v4_loadu(m + 3), amx__v4_loadu(m + 6), amx__v4_loadu(m + 9)};
+    amx__v4_cols a = {amx__v4_loadu(m), amx__v4_loadu(m + 3), amx__v4_loadu(m + 6), amx__v4_loadu(m + 9)};
     return a;
 }
 
 /* Stores columns with overlapping 4-float stores, each spilling one float into
  * the next column, the last into the next bone's matrix (written later); the
  * last matrix of the array gets (c2.z, c3.x, c3.y, c3.z) at m + 8 instead. */
-static inline void store_cols(float *m, cols4 c, bool last)
+static inline void store_cols(float *m, amx__v4_cols c, bool last)
 {
     amx__v4_storeu(m, c.c0);
     amx__v4_storeu(m + 3, c.c1);
@@ -441,11 +346,11 @@ static unsigned special_lanes(const amx_bone_desc *bones, uint32_t i, uint32_t c
     return mask;
 }
 
-/* A bone of the general path (lane of loc): local_matrix's pivot terms, then
+/* A bone of the general path (lane of loc): amx__kernel_local_matrix's pivot terms, then
  * M = L for a root, skeleton.h's formula without scale inheritance, else the
  * product. Returns bone i's columns when it went through the product. */
 static bool special_bone(const amx_skeleton *skeleton, const amx_pose *pose, const float *loc, uint32_t i,
-                         uint32_t lane, uint32_t prev, cols4 *cols, amx_mat34 *model)
+                         uint32_t lane, uint32_t prev, amx__v4_cols *cols, amx_mat34 *model)
 {
     const amx_bone_desc *bone = &skeleton->bones[i];
     amx_vec3 p = bone->pivot;
@@ -458,7 +363,7 @@ static bool special_bone(const amx_skeleton *skeleton, const amx_pose *pose, con
     }
     int32_t parent = bone->parent;
     if (parent >= 0 && !bone->no_inherit_scale) {
-        *cols = product_simd(parent_cols(model, (uint32_t)parent, prev, *cols), loc, lane, t);
+        *cols = amx__kernel_product4(parent_cols(model, (uint32_t)parent, prev, *cols), loc, lane, t);
         store_cols(model[i].m, *cols, i + 1 == pose->bone_count);
         return true;
     }
@@ -473,8 +378,8 @@ static bool special_bone(const amx_skeleton *skeleton, const amx_pose *pose, con
     return false;
 }
 
-/* Local matrices 4 bones at a time (local_rs4_simd; a last partial block
- * padded with identities), then per bone M = M_parent L (product_simd, the
+/* Local matrices 4 bones at a time (amx__kernel_local_rs4; a last partial block
+ * padded with identities), then per bone M = M_parent L (amx__kernel_product4, the
  * parent's columns from the registers along chains). Ordinary bones (a
  * parent, scale inherited, no pivot) take the straight path; the others go
  * through special_bone, the same operations. */
@@ -483,18 +388,18 @@ static void to_model_simd(const amx_skeleton *skeleton, const amx_pose *pose, am
     const amx_bone_desc *bones = skeleton->bones;
     uint32_t n = pose->bone_count, prev = UINT32_MAX;
     float loc[36];
-    cols4 cols = {amx__v4_zero(), amx__v4_zero(), amx__v4_zero(), amx__v4_zero()};
+    amx__v4_cols cols = {amx__v4_zero(), amx__v4_zero(), amx__v4_zero(), amx__v4_zero()};
     for (uint32_t i = 0; i < n; i += 4) {
         uint32_t count = n - i < 4 ? n - i : 4;
         if (count == 4) {
-            local_rs4_simd(&pose->rotations[i], &pose->scales[i], loc);
+            amx__kernel_local_rs4(&pose->rotations[i], &pose->scales[i], loc);
         } else {
             amx_quat q[4] = {{0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f},
                              {0.0f, 0.0f, 0.0f, 1.0f}};
             amx_vec3 s[4] = {{1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}};
             for (uint32_t j = 0; j < count; j++)
                 q[j] = pose->rotations[i + j], s[j] = pose->scales[i + j];
-            local_rs4_simd(q, s, loc);
+            amx__kernel_local_rs4(q, s, loc);
         }
         unsigned special = special_lanes(bones, i, count);
         for (uint32_t lane = 0; lane < count; lane++) {
@@ -503,7 +408,7 @@ static void to_model_simd(const amx_skeleton *skeleton, const amx_pose *pose, am
                 prev = special_bone(skeleton, pose, loc, b, lane, prev, &cols, model) ? b : UINT32_MAX;
                 continue;
             }
-            cols = product_simd(parent_cols(model, (uint32_t)bones[b].parent, prev, cols), loc, lane,
+            cols = amx__kernel_product4(parent_cols(model, (uint32_t)bones[b].parent, prev, cols), loc, lane,
                                 &pose->translations[b].x);
             store_cols(model[b].m, cols, b + 1 == n);
             prev = b;
@@ -526,21 +431,21 @@ void amx__pose_bone_model(const amx_skeleton *skeleton, const amx_pose *pose, ui
 {
     const amx_bone_desc *bone = &skeleton->bones[i];
     amx_mat34 local;
-    local_matrix(pose, pivot, i, &local);
+    amx__kernel_local_matrix(pose->rotations[i], pose->scales[i], pose->translations[i], pivot, &local);
     int32_t p = bone->parent;
     if (p < 0)
         model[i] = local;
     else if (bone->no_inherit_scale)
         amx__bone_model(&model[p], &pose->scales[p], &local, pose->translations[i], &model[i]);
     else
-        mul_scalar(&model[p], &local, &model[i]);
+        amx__kernel_mat34_mul(&model[p], &local, &model[i]);
 }
 
 void amx_pose_to_model(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
 {
     if (!skeleton || !pose || !model || pose->bone_count != skeleton->bone_count)
         return;
-#if AMX__POSE_SIMD
+#if AMX__SIMD
     to_model_simd(skeleton, pose, model);
 #else
     to_model_scalar(skeleton, pose, model);

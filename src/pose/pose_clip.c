@@ -17,6 +17,7 @@
 
 #include "pose/pose_internal.h"
 #include "skeleton/skeleton_internal.h"
+#include "kernel/kernel_segment.h"
 #include "track/track_internal.h"
 
 #define NAME_CAPACITY 256
@@ -399,36 +400,6 @@ size_t amx_pose_clip_size(const amx_pose_clip *clip) { return clip ? clip->block
 
 /* ---- sampling ---- */
 
-/* Segment k of the timeline with times[k] <= w < times[k + 1], for times[0] <=
- * w < times[last]: the cursor's segment or the next one, else a binary search
- * (as amx__track_find_segment, on the timeline's own times). */
-static uint32_t find_segment(const amx__pose_timeline *tl, double w, amx_track_cursor *cursor)
-{
-    const float *tm = tl->times;
-    uint32_t last_segment = tl->key_count - 2, k;
-    if (cursor && cursor->key <= last_segment && (double)tm[cursor->key] <= w) {
-        k = cursor->key;
-        if (w < (double)tm[k + 1])
-            return k;
-        if (k < last_segment && w < (double)tm[k + 2]) {
-            cursor->key = k + 1;
-            return k + 1;
-        }
-    }
-    uint32_t lo = 0, hi = tl->key_count;
-    while (lo < hi) {
-        uint32_t mid = lo + (hi - lo) / 2;
-        if ((double)tm[mid] <= w)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    k = lo - 1; /* the bound is in [1, last] */
-    if (cursor)
-        cursor->key = k;
-    return k;
-}
-
 /* Segment of a non-looping track at w (track_eval.c's locate): keys a, b and
  * parameter s; a hold of key k is a = b = k, s = 0. */
 static void locate(const amx__pose_timeline *tl, double w, amx_track_cursor *cursor, uint32_t *a, float *s)
@@ -443,10 +414,9 @@ static void locate(const amx__pose_timeline *tl, double w, amx_track_cursor *cur
         *a = last;
         return;
     }
-    uint32_t k = find_segment(tl, w, cursor);
-    double ta = (double)tl->times[k], d = (double)tl->times[k + 1] - ta, r = (w - ta) / d;
+    uint32_t k = amx__kernel_find_segment(tl->times, tl->key_count, w, cursor);
     *a = k;
-    *s = r <= 0.0 ? 0.0f : r >= 1.0 ? 1.0f : (float)r;
+    *s = amx__kernel_segment_param(tl->times, k, w);
 }
 
 /* dst[bones[j]] = lerp(row_a[j], row_b[j], s) for every channel of a kind
@@ -471,43 +441,10 @@ static void lerp_rows(const amx_vec3 *row_a, const amx_vec3 *row_b, float s, con
         return;
     }
     for (uint32_t j = 0; j < n; j++)
-        dst[bones[j]] = amx__pose_lerp3(row_a[j], row_b[j], s);
+        dst[bones[j]] = amx__kernel_lerp3(row_a[j], row_b[j], s);
 }
 
-#if AMX__POSE_SIMD
-/* Four nlerps at once, SoA inside registers (SSE2 or NEON, pose_internal.h);
- * the same operations as amx__pose_nlerp lane by lane. Returns a 4-bit mask
- * of the lanes whose |dot| is below the nlerp threshold (the caller redoes
- * them exactly). */
-static int nlerp4_simd(const amx_quat *a, const amx_quat *b, float t, float c, amx_quat *out)
-{
-    amx__v4 ax, ay, az, aw, bx, by, bz, bw;
-    amx__v4_load_quat4(a, &ax, &ay, &az, &aw);
-    amx__v4_load_quat4(b, &bx, &by, &bz, &bw);
-    amx__v4 d = amx__v4_add(amx__v4_add(amx__v4_add(amx__v4_mul(ax, bx), amx__v4_mul(ay, by)), amx__v4_mul(az, bz)),
-                            amx__v4_mul(aw, bw));
-    amx__v4 sign_bit = amx__v4_set1(-0.0f);
-    amx__v4 negative = amx__v4_lt(d, amx__v4_zero());
-    amx__v4 abs_d = amx__v4_andnot(sign_bit, d); /* fabsf */
-    amx__v4 e = amx__v4_sub(amx__v4_set1(1.0f), abs_d);
-    amx__v4 k = amx__v4_mul(e, amx__v4_add(amx__v4_set1(0.6666667f), amx__v4_mul(amx__v4_set1(0.19f), e)));
-    amx__v4 tc = amx__v4_add(amx__v4_set1(t), amx__v4_mul(amx__v4_set1(c), k));
-    amx__v4 kb = amx__v4_xor(tc, amx__v4_and(negative, sign_bit)); /* d < 0 ? -tc : tc */
-    amx__v4 ka = amx__v4_sub(amx__v4_set1(1.0f), tc);
-    amx__v4 rx = amx__v4_add(amx__v4_mul(ka, ax), amx__v4_mul(kb, bx));
-    amx__v4 ry = amx__v4_add(amx__v4_mul(ka, ay), amx__v4_mul(kb, by));
-    amx__v4 rz = amx__v4_add(amx__v4_mul(ka, az), amx__v4_mul(kb, bz));
-    amx__v4 rw = amx__v4_add(amx__v4_mul(ka, aw), amx__v4_mul(kb, bw));
-    amx__v4 n2 = amx__v4_add(amx__v4_add(amx__v4_add(amx__v4_mul(rx, rx), amx__v4_mul(ry, ry)), amx__v4_mul(rz, rz)),
-                             amx__v4_mul(rw, rw));
-    amx__v4 inv = amx__v4_div(amx__v4_set1(1.0f), amx__v4_sqrt(n2));
-    rx = amx__v4_mul(rx, inv), ry = amx__v4_mul(ry, inv), rz = amx__v4_mul(rz, inv), rw = amx__v4_mul(rw, inv);
-    AMX__V4_STORE_QUAT4(out, 0, rx, ry, rz, rw);
-    return amx__v4_movemask(amx__v4_lt(abs_d, amx__v4_set1(AMX__POSE_NLERP_DOT)));
-}
-#endif
-
-/* dst[bones[j]] = amx__pose_slerp(row_a[j], row_b[j], s); with simd, four
+/* dst[bones[j]] = amx__kernel_slerp(row_a[j], row_b[j], s); with simd, four
  * channels at a time through the SSE2 / NEON nlerp (identical results), written in
  * place for dense rows, else through a 4-entry buffer. */
 static void slerp_rows(const amx_quat *row_a, const amx_quat *row_b, float s, const uint32_t *bones, uint32_t n,
@@ -522,15 +459,15 @@ static void slerp_rows(const amx_quat *row_a, const amx_quat *row_b, float s, co
                 dst[bones[j]] = row_a[j];
         return;
     }
-#if AMX__POSE_SIMD
-    float c = amx__pose_nlerp_shape(s);
+#if AMX__SIMD
+    float c = amx__kernel_nlerp_shape(s);
     for (; simd && j + 4 <= n; j += 4) {
-        amx_quat four[4] = {{0.0f, 0.0f, 0.0f, 1.0f}}; /* written by nlerp4_simd; initialised for the analyzer */
+        amx_quat four[4] = {{0.0f, 0.0f, 0.0f, 1.0f}}; /* written by amx__kernel_nlerp4; initialised for the analyzer */
         amx_quat *out = dense ? &dst[j] : four;
-        int slow = nlerp4_simd(&row_a[j], &row_b[j], s, c, out);
+        int slow = amx__kernel_nlerp4(&row_a[j], &row_b[j], s, c, out);
         for (uint32_t lane = 0; slow && lane < 4; lane++)
             if (slow & (1 << lane))
-                out[lane] = amx__pose_slerp(row_a[j + lane], row_b[j + lane], s);
+                out[lane] = amx__kernel_slerp(row_a[j + lane], row_b[j + lane], s);
         if (!dense)
             for (uint32_t lane = 0; lane < 4; lane++)
                 dst[bones[j + lane]] = four[lane];
@@ -539,7 +476,7 @@ static void slerp_rows(const amx_quat *row_a, const amx_quat *row_b, float s, co
     (void)simd;
 #endif
     for (; j < n; j++)
-        dst[bones[j]] = amx__pose_slerp(row_a[j], row_b[j], s);
+        dst[bones[j]] = amx__kernel_slerp(row_a[j], row_b[j], s);
 }
 
 /* Every channel of one timeline at w. */
@@ -627,4 +564,4 @@ void amx_pose_sample_reference(const amx_pose_clip *clip, float time, amx_pose *
     }
 }
 
-amx_quat amx_pose_slerp(amx_quat a, amx_quat b, float t) { return amx__pose_slerp(a, b, t); }
+amx_quat amx_pose_slerp(amx_quat a, amx_quat b, float t) { return amx__kernel_slerp(a, b, t); }

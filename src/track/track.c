@@ -3,6 +3,7 @@
 #include <stdalign.h>
 #include <string.h>
 
+#include "kernel/kernel_segment.h"
 #include "track_internal.h"
 
 /* ---- stored quaternions ---- */
@@ -373,16 +374,7 @@ float amx_track_key_time(const amx_track *track, uint32_t k)
 /* First key index with time >= t (strict: time > t) in [0, key_count]. */
 static uint32_t bound(const amx_track *t, double w, bool strict)
 {
-    uint32_t lo = 0, hi = t->key_count;
-    while (lo < hi) {
-        uint32_t mid = lo + (hi - lo) / 2;
-        double tm = (double)t->times[mid];
-        if (strict ? tm <= w : tm < w)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo;
+    return amx__kernel_search(t->times, amx__key_times_floats, 0, t->key_count, w, strict);
 }
 
 void amx_track_keys_in_range(const amx_track *track, float t0, float t1, uint32_t *first, uint32_t *count)
@@ -481,23 +473,4 @@ void amx__track_neighbours(const amx_track *t, uint32_t k, amx__neighbours *out)
         out->next = gap ? 0 : 1;
         out->dt_out = gap ? (float)t->loop_gap : (float)((double)tm[1] - (double)tm[0]);
     }
-}
-
-uint32_t amx__track_find_segment(const amx_track *t, double w, amx_track_cursor *cursor)
-{
-    uint32_t last_segment = t->key_count - 2, k;
-    const float *tm = t->times;
-    if (cursor && cursor->key <= last_segment && (double)tm[cursor->key] <= w) {
-        k = cursor->key;
-        if (w < (double)tm[k + 1])
-            return k;
-        if (k < last_segment && w < (double)tm[k + 2]) {
-            cursor->key = k + 1;
-            return k + 1;
-        }
-    }
-    k = bound(t, w, true) - 1; /* t_0 <= w < t_(n-1): the bound is in [1, n-1] */
-    if (cursor)
-        cursor->key = k;
-    return k;
 }

@@ -2,9 +2,8 @@
  * search), and the per-kind interpolation dispatch. Never allocates. */
 #include <math.h>
 
+#include "kernel/kernel_segment.h"
 #include "track_internal.h"
-
-static float clamp01(double s) { return s <= 0.0 ? 0.0f : s >= 1.0 ? 1.0f : (float)s; }
 
 /* w wrapped into the loop interval [first key, first key + period), computed in
  * double; the first key time when rounding leaves the result outside. */
@@ -34,12 +33,13 @@ static amx__segment locate(const amx_track *t, float time, amx_track_cursor *cur
     if (w >= (double)t->times[last]) {
         if (!t->loop || !(t->loop_gap > 0.0))
             return hold_segment(last);
-        amx__segment gap = {last, 0, clamp01((w - (double)t->times[last]) / t->loop_gap), (float)t->loop_gap, false, true};
+        float s = amx__kernel_clamp01((w - (double)t->times[last]) / t->loop_gap);
+        amx__segment gap = {last, 0, s, (float)t->loop_gap, false, true};
         return gap;
     }
-    uint32_t k = amx__track_find_segment(t, w, cursor);
-    double ta = (double)t->times[k], d = (double)t->times[k + 1] - ta;
-    amx__segment seg = {k, k + 1, clamp01((w - ta) / d), (float)d, false, false};
+    uint32_t k = amx__kernel_find_segment(t->times, t->key_count, w, cursor);
+    double d = (double)t->times[k + 1] - (double)t->times[k];
+    amx__segment seg = {k, k + 1, amx__kernel_segment_param(t->times, k, w), (float)d, false, false};
     return seg;
 }
 

@@ -164,9 +164,6 @@ bool amx__quat_is_unit(amx_quat q);
  * built again, so files and copies round-trip exactly). */
 amx_quat amx__quat_canonical(amx_quat q);
 void amx__track_neighbours(const amx_track *t, uint32_t k, amx__neighbours *out);
-/* Index of the key segment containing w: t_k <= w < t_(k+1), for
- * times[0] <= w < times[n-1], n >= 2. Uses and updates cursor (may be NULL). */
-uint32_t amx__track_find_segment(const amx_track *t, double w, amx_track_cursor *cursor);
 
 /* ---- track_validate.c ---- */
 /* Every check of amx_track_create; AMX_OK or the specific code with err filled. */
