@@ -610,14 +610,11 @@ static void components_of(const build *w, const chan_work *cw, uint32_t f, doubl
             x[k] = (double)v[k];
         return;
     }
-    const double g[4] = {(double)cw->ref.x, (double)cw->ref.y, (double)cw->ref.z, (double)cw->ref.w};
-    const double q[4] = {(double)v[0], (double)v[1], (double)v[2], (double)v[3]};
     /* r = conj(g) q */
-    double r[4] = {g[3] * q[0] - g[0] * q[3] - g[1] * q[2] + g[2] * q[1],
-                   g[3] * q[1] + g[0] * q[2] - g[1] * q[3] - g[2] * q[0],
-                   g[3] * q[2] - g[0] * q[1] + g[1] * q[0] - g[2] * q[3],
-                   g[3] * q[3] + g[0] * q[0] + g[1] * q[1] + g[2] * q[2]};
-    double n = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]), sign = r[3] < 0.0 ? -1.0 : 1.0;
+    amx__dquat rq = amx__dquat_mul(amx__dquat_conj(amx__dquat_of(cw->ref)),
+                                   amx__dquat_make((double)v[0], (double)v[1], (double)v[2], (double)v[3]));
+    const double r[4] = {rq.x, rq.y, rq.z, rq.w};
+    double n = sqrt(amx__dquat_dot(rq, rq)), sign = r[3] < 0.0 ? -1.0 : 1.0;
     for (int k = 0; k < 4; k++)
         x[k] = sign * r[k] / n;
 }
@@ -686,13 +683,8 @@ static double encode_channel(build *w, uint32_t i)
         get_value(local_at(w->ref_local, w, f, cw->index / 3u), (int)(cw->index % 3u), src);
         double e;
         if (cw->ch.channel == AMX__CC_ROT) {
-            double a[4], b[4], na = 0.0;
-            for (int k = 0; k < 4; k++)
-                a[k] = (double)src[k], b[k] = (double)q[k], na += a[k] * a[k];
-            na = sqrt(na);
-            for (int k = 0; k < 4; k++)
-                a[k] /= na;
-            e = amx__cquat_angle(a, b);
+            amx__dquat b = amx__dquat_make((double)q[0], (double)q[1], (double)q[2], (double)q[3]);
+            e = amx__dquat_angle(amx__dquat_unit(amx_quat_make(src[0], src[1], src[2], src[3])), b);
         } else {
             double d0 = (double)q[0] - (double)src[0], d1 = (double)q[1] - (double)src[1],
                    d2 = (double)q[2] - (double)src[2];
@@ -955,7 +947,7 @@ static bool segment_ok(build *w, uint32_t i, uint32_t a, uint32_t b, double lp, 
         return true;
     if (w->chans[i].ch.channel == AMX__CC_ROT && !w->chans[i].ch.hold) { /* keep reduced segments on the sampler's fast path */
         const float *qa = qval_at(w, i, a), *qb = qval_at(w, i, b);
-        if (fabsf(qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3]) < AMX__C_NLERP_DOT)
+        if (fabsf(qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3]) < AMX__KERNEL_NLERP_DOT)
             return false;
     }
     segment_value(w, i, a, b, m, v);

@@ -4,6 +4,7 @@
 #include <stdio.h>
 
 #include "compress/compress_internal.h"
+#include "kernel/kernel_matrix.h"
 #include "skeleton/skeleton_internal.h"
 
 #define NAME_CAPACITY 256
@@ -16,49 +17,15 @@ static const amx_type channel_type[3] = {AMX_TYPE_VEC3, AMX_TYPE_QUAT, AMX_TYPE_
 
 /* ---- model frames ---- */
 
-static void quat_mul_d(const double *a, const double *b, double *r)
-{
-    double x = a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1];
-    double y = a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0];
-    double z = a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3];
-    double w = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
-    r[0] = x, r[1] = y, r[2] = z, r[3] = w;
-}
-
-/* r = a b for 3x4 column-major matrices (affine). */
-static void mat_mul_d(const double *a, const double *b, double *r)
-{
-    double out[12];
-    for (int c = 0; c < 4; c++)
-        for (int row = 0; row < 3; row++) {
-            double v = a[row] * b[3 * c] + a[3 + row] * b[3 * c + 1] + a[6 + row] * b[3 * c + 2];
-            out[3 * c + row] = c == 3 ? v + a[9 + row] : v;
-        }
-    memcpy(r, out, sizeof out);
-}
-
 void amx__cmodel_compute(const amx_bone_desc *bone, const amx__clocal *local, const amx__cmodel *parent,
                          const amx_vec3 *parent_scale, amx__cmodel *out)
 {
-    double q[4] = {(double)local->rot.x, (double)local->rot.y, (double)local->rot.z, (double)local->rot.w};
-    double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    if (n > 0.0)
-        q[0] /= n, q[1] /= n, q[2] /= n, q[3] /= n;
-    else
-        q[0] = q[1] = q[2] = 0.0, q[3] = 1.0;
-    double x = q[0], y = q[1], z = q[2], w = q[3];
-    double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y),
-                   2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x),
-                   2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)};
+    amx__dquat q = amx__dquat_unit(local->rot);
     const double s[3] = {(double)local->scale.x, (double)local->scale.y, (double)local->scale.z};
     const double pos[3] = {(double)local->pos.x, (double)local->pos.y, (double)local->pos.z};
     const double piv[3] = {(double)bone->pivot.x, (double)bone->pivot.y, (double)bone->pivot.z};
     double l[12];
-    for (int c = 0; c < 3; c++)
-        for (int row = 0; row < 3; row++)
-            l[3 * c + row] = r[3 * c + row] * s[c];
-    for (int row = 0; row < 3; row++)
-        l[9 + row] = pos[row] + piv[row] - (l[row] * piv[0] + l[3 + row] * piv[1] + l[6 + row] * piv[2]);
+    amx__kernel_dlocal_matrix(pos, q, s, piv, l);
     if (parent && bone->no_inherit_scale && parent_scale) {
         const double ps[3] = {(double)parent_scale->x, (double)parent_scale->y, (double)parent_scale->z};
         for (int row = 0; row < 3; row++) {
@@ -69,21 +36,12 @@ void amx__cmodel_compute(const amx_bone_desc *bone, const amx__clocal *local, co
         }
     }
     if (parent) {
-        mat_mul_d(parent->m, l, out->m);
-        quat_mul_d(parent->q, q, out->q);
+        amx__kernel_dmat34_mul(parent->m, l, out->m);
+        out->q = amx__dquat_mul(parent->q, q);
     } else {
         memcpy(out->m, l, sizeof l);
-        memcpy(out->q, q, sizeof q);
+        out->q = q;
     }
-}
-
-double amx__cquat_angle(const double *a, const double *b)
-{
-    const double ca[4] = {-a[0], -a[1], -a[2], a[3]};
-    double d[4];
-    quat_mul_d(ca, b, d);
-    double v = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    return 2.0 * atan2(v, fabs(d[3]));
 }
 
 void amx__cmodel_error(const amx__cmodel *ref, const amx__cmodel *got, double tip_distance, amx__cerror *out)
@@ -105,7 +63,7 @@ void amx__cmodel_error(const amx__cmodel *ref, const amx__cmodel *got, double ti
     }
     out->origin = sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
     out->tip = sqrt(tip);
-    out->angle = amx__cquat_angle(ref->q, got->q);
+    out->angle = amx__dquat_angle(ref->q, got->q);
 }
 
 /* ---- options and binding ---- */
@@ -252,14 +210,8 @@ static void measure_time(const amx_compressed_clip *clip, const amx__coptions *o
         }
         if (deg > rep->max_rotation_error_deg)
             rep->max_rotation_error_deg = deg, rep->rotation_bone = b, rep->rotation_time = t;
-        const double a[4] = {(double)w->ref_local[b].rot.x, (double)w->ref_local[b].rot.y,
-                             (double)w->ref_local[b].rot.z, (double)w->ref_local[b].rot.w};
-        const double g[4] = {(double)got.rot.x, (double)got.rot.y, (double)got.rot.z, (double)got.rot.w};
-        double na = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3]);
-        double ng = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2] + g[3] * g[3]);
-        const double an[4] = {a[0] / na, a[1] / na, a[2] / na, a[3] / na};
-        const double gn[4] = {g[0] / ng, g[1] / ng, g[2] / ng, g[3] / ng};
-        double local_deg = amx__cquat_angle(an, gn) * DEG_PER_RAD;
+        double local_deg =
+            amx__dquat_angle(amx__dquat_unit(w->ref_local[b].rot), amx__dquat_unit(got.rot)) * DEG_PER_RAD;
         if (local_deg > rep->max_local_rotation_error_deg)
             rep->max_local_rotation_error_deg = local_deg;
     }

@@ -17,6 +17,8 @@
 
 #include "animix/compress.h"
 #include "internal.h"
+#include "kernel/kernel_dquat.h"
+#include "kernel/kernel_quat.h"
 
 enum { AMX__CC_POS = 0, AMX__CC_ROT = 1, AMX__CC_SCALE = 2 };
 /* Encoding of an animated channel. */
@@ -126,14 +128,6 @@ static inline uint32_t amx__cread_bits(const unsigned char *stream, uint64_t pos
     return (uint32_t)(w & ((UINT64_C(1) << width) - 1u));
 }
 
-/* r = a b (Hamilton product, float). */
-static inline amx_quat amx__cquat_mul(amx_quat a, amx_quat b)
-{
-    amx_quat r = {a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y, a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-                  a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w, a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z};
-    return r;
-}
-
 /* The value of a key from its component codes (rotations: ref is the
  * channel's reference rotation): v[4], vectors with v[3] = 0. */
 static inline void amx__cdecode_codes(const amx__cchannel *ch, amx_quat ref, const uint32_t *codes, float *v)
@@ -147,7 +141,7 @@ static inline void amx__cdecode_codes(const amx__cchannel *ch, amx_quat ref, con
     if (ch->channel == AMX__CC_ROT && ch->mode == AMX__CM_QUANT) {
         float n2 = comp[0] * comp[0] + comp[1] * comp[1] + comp[2] * comp[2];
         amx_quat r = {comp[0], comp[1], comp[2], n2 < 1.0f ? sqrtf(1.0f - n2) : 0.0f};
-        amx_quat q = amx__cquat_mul(ref, r);
+        amx_quat q = amx__kernel_quat_mul(ref, r);
         float len2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
         float inv = len2 > 0.0f ? 1.0f / sqrtf(len2) : 0.0f;
         comp[0] = q.x * inv, comp[1] = q.y * inv, comp[2] = q.z * inv, comp[3] = q.w * inv;
@@ -178,42 +172,23 @@ static inline float amx__cparam(float t, float ta, float inv)
     return s > 0.0f ? (s < 1.0f ? s : 1.0f) : 0.0f;
 }
 
-/* Rotation interpolation of compressed clips: amx_pose_slerp's formula
- * (src/pose/pose_internal.h), inline. For unit a, b with d = dot(a, b),
- * e = 1 - |d|: when |d| >= AMX__C_NLERP_DOT (keys up to 36 degrees apart)
- *   t' = t + t (t - 1/2) (t - 1) e (2/3 + 0.19 e),
- *   q = normalise((1 - t') a + sign(d) t' b)     (within 2e-6 rad of slerp),
- * else a float slerp. The builder never joins two rotation keys farther
- * apart than that, so only source keys that far apart take the slow path. */
-#define AMX__C_NLERP_DOT 0.95f
-static inline amx_quat amx__cslerp(const float *a, const float *b, float t)
+/* Rotation interpolation of compressed clips: the kernels' fast slerp
+ * (amx__kernel_slerp, kernel_quat.h: within 2e-6 rad of slerp at any angle;
+ * keys up to 36 degrees apart take its corrected nlerp, farther ones halve
+ * the arc first), a itself at s = 0. The builder measures its errors with
+ * this same function. */
+static inline amx_quat amx__cslerp(const float *a, const float *b, float s)
 {
-    float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3], ad = fabsf(d), ka, kb;
-    if (ad >= AMX__C_NLERP_DOT) {
-        float e = 1.0f - ad, c = t * (t - 0.5f) * (t - 1.0f);
-        float tc = t + c * (e * (0.6666667f + 0.19f * e));
-        ka = 1.0f - tc, kb = tc;
-    } else {
-        float theta = acosf(ad), inv = 1.0f / sinf(theta);
-        ka = sinf((1.0f - t) * theta) * inv, kb = sinf(t * theta) * inv;
-    }
-    if (d < 0.0f)
-        kb = -kb;
-    float x = ka * a[0] + kb * b[0], y = ka * a[1] + kb * b[1], z = ka * a[2] + kb * b[2], w = ka * a[3] + kb * b[3];
-    float n2 = x * x + y * y + z * z + w * w;
-    float inv = n2 > 0.0f ? 1.0f / sqrtf(n2) : 0.0f;
-    amx_quat q = {x * inv, y * inv, z * inv, w * inv};
-    return q;
+    amx_quat qa = {a[0], a[1], a[2], a[3]}, qb = {b[0], b[1], b[2], b[3]};
+    return s == 0.0f ? qa : amx__kernel_slerp(qa, qb, s);
 }
 
 /* The interpolation of the sampler between decoded keys a and b at s in
- * [0, 1] (rotations: amx__cslerp, a itself at s = 0; vectors: a + (b - a) s). */
+ * [0, 1] (rotations: amx__cslerp; vectors: a + (b - a) s). */
 static inline void amx__cinterp(uint8_t channel, const float *a, const float *b, float s, float *out)
 {
     if (channel == AMX__CC_ROT) {
-        amx_quat q = {a[0], a[1], a[2], a[3]};
-        if (s != 0.0f)
-            q = amx__cslerp(a, b, s);
+        amx_quat q = amx__cslerp(a, b, s);
         out[0] = q.x, out[1] = q.y, out[2] = q.z, out[3] = q.w;
         return;
     }
@@ -256,7 +231,7 @@ uint32_t amx__cskeleton_fingerprint(const amx_skeleton *s);
  * the product of local rotations. */
 typedef struct amx__cmodel {
     double m[12];
-    double q[4]; /* x y z w */
+    amx__dquat q;
 } amx__cmodel;
 
 /* Local values of one bone. */
@@ -278,9 +253,6 @@ typedef struct amx__cerror {
     double origin, tip, angle;
 } amx__cerror;
 void amx__cmodel_error(const amx__cmodel *ref, const amx__cmodel *got, double tip_distance, amx__cerror *out);
-
-/* Angle (radians) between two unit quaternions as rotations. */
-double amx__cquat_angle(const double *a, const double *b);
 
 /* Resolved options: defaults applied, lengths in model units, angles in radians. */
 typedef struct amx__coptions {

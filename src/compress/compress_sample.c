@@ -4,6 +4,7 @@
  * short forward walk or a binary search), decoded and interpolated (step
  * channels: held, a segment whose interpolation parameter is always 0). */
 #include "compress/compress_internal.h"
+#include "kernel/kernel_segment.h"
 #include "skeleton/skeleton_internal.h"
 
 /* Forward steps tried before a binary search. */
@@ -154,43 +155,48 @@ static float key_time(const amx_compressed_clip *c, const amx__cchannel *ch, uin
     return amx__cframe_time(c, amx__ckey_frame(c, ch, k));
 }
 
-/* Largest key index k in [lo, hi] of channel ch with time(key k) <= t
- * (time(key lo) <= t): a binary search, or directly for a dense channel on a
- * uniform grid. */
-static uint32_t find_key(const amx_compressed_clip *c, const amx__cchannel *ch, uint32_t lo, uint32_t hi, float t)
+/* The key times of one channel, for the kernels' segment search. */
+typedef struct key_list {
+    const amx_compressed_clip *clip;
+    const amx__cchannel *ch;
+} key_list;
+
+static double key_list_time(const void *keys, uint32_t k)
+{
+    const key_list *l = (const key_list *)keys;
+    return (double)key_time(l->clip, l->ch, k);
+}
+
+/* Largest key index k in [0, last] of channel ch with time(key k) <= t
+ * (time(key 0) <= t): directly for a dense channel on a uniform grid, else
+ * the kernels' binary search. */
+static uint32_t find_key(const amx_compressed_clip *c, const amx__cchannel *ch, uint32_t last, float t)
 {
     if (ch->dense && c->delta > 0.0) {
         double u = ((double)t - (double)c->begin) / c->delta;
-        uint32_t k = u <= (double)lo ? lo : u >= (double)hi ? hi : (uint32_t)u;
-        while (k > lo && key_time(c, ch, k) > t)
+        uint32_t k = u <= 0.0 ? 0 : u >= (double)last ? last : (uint32_t)u;
+        while (k > 0 && key_time(c, ch, k) > t)
             k--;
-        while (k < hi && key_time(c, ch, k + 1u) <= t)
+        while (k < last && key_time(c, ch, k + 1u) <= t)
             k++;
         return k;
     }
-    while (lo < hi) {
-        uint32_t mid = lo + (hi - lo + 1u) / 2u;
-        if (key_time(c, ch, mid) <= t)
-            lo = mid;
-        else
-            hi = mid - 1u;
-    }
-    return lo;
+    key_list keys = {c, ch};
+    return amx__kernel_search(&keys, key_list_time, 1u, last + 1u, (double)t, true) - 1u;
 }
 
-/* Points slot at channel i's segment containing t (begin <= t <= end). */
+/* Points slot at channel i's segment containing t (begin <= t <= end): from
+ * the slot's segment when t is past it, FORWARD_STEPS forward steps then a
+ * binary search (amx__kernel_seek), else find_key. */
 static void seek(const amx_compressed_clip *c, uint32_t i, float t, amx__cslot *slot)
 {
     const amx__cchannel *ch = &c->channels[i];
     uint32_t last = ch->key_count - 1u, k, old = slot->key;
     if (old != UINT32_MAX && old < last && t >= slot->tb) {
-        k = old + 1u;
-        for (uint32_t step = 0; step < FORWARD_STEPS && k < last && key_time(c, ch, k + 1u) <= t; step++)
-            k++;
-        if (k < last && key_time(c, ch, k + 1u) <= t)
-            k = find_key(c, ch, k + 1u, last, t);
+        key_list keys = {c, ch};
+        k = amx__kernel_seek(&keys, key_list_time, old + 1u, last, (double)t, FORWARD_STEPS);
     } else {
-        k = find_key(c, ch, 0, last, t);
+        k = find_key(c, ch, last, t);
     }
     if (!ch->hold && old != UINT32_MAX && old + 1u == k && old < last)
         memcpy(slot->a, slot->b, sizeof slot->a); /* key k was the old segment's b */
@@ -258,8 +264,7 @@ void amx_compressed_clip_sample(const amx_compressed_clip *clip, float time, amx
     for (; i < clip->rot_count; i++) {
         const amx__cslot *slot = slot_at(clip, i, t, slots, &local);
         float s = amx__cparam(t, slot->ta, slot->inv);
-        amx_quat q = {slot->a[0], slot->a[1], slot->a[2], slot->a[3]};
-        pose->rotations[clip->channels[i].bone] = s == 0.0f ? q : amx__cslerp(slot->a, slot->b, s);
+        pose->rotations[clip->channels[i].bone] = amx__cslerp(slot->a, slot->b, s);
     }
     for (; i < clip->channel_count; i++) {
         const amx__cslot *slot = slot_at(clip, i, t, slots, &local);
