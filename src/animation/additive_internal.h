@@ -12,6 +12,7 @@
 #include "animix/additive.h"
 #include "animix/math.h"
 #include "animix/value.h"
+#include "kernel/kernel_dquat.h"
 
 /* Bias of the rgba deltas: byte = d + 128. */
 #define AMX__ADDITIVE_RGBA_BIAS 128
@@ -53,17 +54,11 @@ static inline amx_quat amx__additive_quat(amx_quat q, amx_quat dq, double b)
         double h = atan2(s, w) * b, k = sin(h) / s;
         px = x * k, py = y * k, pz = z * k, pw = cos(h);
     }
-    double qx = (double)q.x, qy = (double)q.y, qz = (double)q.z, qw = (double)q.w;
-    double rx = qw * px + qx * pw + qy * pz - qz * py;
-    double ry = qw * py - qx * pz + qy * pw + qz * px;
-    double rz = qw * pz + qx * py - qy * px + qz * pw;
-    double rw = qw * pw - qx * px - qy * py - qz * pz;
-    double n2 = rx * rx + ry * ry + rz * rz + rw * rw;
+    amx__dquat r = amx__dquat_mul(amx__dquat_of(q), amx__dquat_make(px, py, pz, pw));
+    double n2 = amx__dquat_dot(r, r);
     if (!(n2 > 0.0) || !isfinite(n2))
         return q;
-    double inv = 1.0 / sqrt(n2);
-    amx_quat r = {(float)(rx * inv), (float)(ry * inv), (float)(rz * inv), (float)(rw * inv)};
-    return r;
+    return amx__dquat_to_quat(amx__dquat_scale(r, 1.0 / sqrt(n2)));
 }
 
 /* floor(v + b d + 0.5) clamped to the int32 range. */

@@ -3,6 +3,8 @@
 #include <math.h>
 
 #include "animix/math.h"
+#include "kernel/kernel_dquat.h"
+#include "kernel/kernel_quat.h"
 
 amx_quat amx_quat_identity(void) { return amx_quat_make(0.0f, 0.0f, 0.0f, 1.0f); }
 
@@ -13,20 +15,14 @@ amx_quat amx_quat_make(float x, float y, float z, float w)
 }
 
 /* Hamilton product: (aw bv + bw av + av x bv, aw bw - av . bv). */
-amx_quat amx_quat_mul(amx_quat a, amx_quat b)
-{
-    return amx_quat_make(a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-                         a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-                         a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w,
-                         a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z);
-}
+amx_quat amx_quat_mul(amx_quat a, amx_quat b) { return amx__kernel_quat_mul(a, b); }
 
 amx_quat amx_quat_conjugate(amx_quat q) { return amx_quat_make(-q.x, -q.y, -q.z, q.w); }
 
 static double quat_norm2_d(amx_quat q)
 {
-    double x = (double)q.x, y = (double)q.y, z = (double)q.z, w = (double)q.w;
-    return x * x + y * y + z * z + w * w;
+    amx__dquat d = amx__dquat_of(q);
+    return amx__dquat_dot(d, d);
 }
 
 static bool usable_norm2(double n2) { return n2 > 0.0 && isfinite(n2); }
@@ -44,15 +40,7 @@ float amx_quat_dot(amx_quat a, amx_quat b) { return a.x * b.x + a.y * b.y + a.z 
 
 float amx_quat_length(amx_quat q) { return (float)sqrt(quat_norm2_d(q)); }
 
-amx_quat amx_quat_normalize(amx_quat q)
-{
-    double n2 = quat_norm2_d(q);
-    if (!usable_norm2(n2))
-        return amx_quat_identity();
-    double len = sqrt(n2);
-    return amx_quat_make((float)((double)q.x / len), (float)((double)q.y / len),
-                         (float)((double)q.z / len), (float)((double)q.w / len));
-}
+amx_quat amx_quat_normalize(amx_quat q) { return amx__dquat_to_quat(amx__dquat_unit(q)); }
 
 amx_quat amx_quat_align(amx_quat q, amx_quat ref)
 {
