@@ -41,24 +41,59 @@
 
 #if AMX__SIMD_SSE2
 typedef __m128 amx__v4;
-static inline amx__v4 amx__v4_set1(float a) { return _mm_set1_ps(a); }
-static inline amx__v4 amx__v4_zero(void) { return _mm_setzero_ps(); }
-static inline amx__v4 amx__v4_load(const float *p) { return _mm_load_ps(p); } /* 16-byte aligned */
-static inline amx__v4 amx__v4_loadu(const float *p) { return _mm_loadu_ps(p); }
-static inline amx__v4 amx__v4_load1(const float *p) { return _mm_load1_ps(p); } /* *p in every lane */
-static inline void amx__v4_store(float *p, amx__v4 a) { _mm_store_ps(p, a); }  /* 16-byte aligned */
-static inline void amx__v4_storeu(float *p, amx__v4 a) { _mm_storeu_ps(p, a); }
-static inline amx__v4 amx__v4_add(amx__v4 a, amx__v4 b) { return _mm_add_ps(a, b); }
-static inline amx__v4 amx__v4_sub(amx__v4 a, amx__v4 b) { return _mm_sub_ps(a, b); }
-static inline amx__v4 amx__v4_mul(amx__v4 a, amx__v4 b) { return _mm_mul_ps(a, b); }
-static inline amx__v4 amx__v4_div(amx__v4 a, amx__v4 b) { return _mm_div_ps(a, b); }
-static inline amx__v4 amx__v4_sqrt(amx__v4 a) { return _mm_sqrt_ps(a); }
-static inline amx__v4 amx__v4_max(amx__v4 a, amx__v4 b) { return _mm_max_ps(a, b); }
-static inline amx__v4 amx__v4_lt(amx__v4 a, amx__v4 b) { return _mm_cmplt_ps(a, b); }
-static inline amx__v4 amx__v4_gt(amx__v4 a, amx__v4 b) { return _mm_cmpgt_ps(a, b); }
-static inline amx__v4 amx__v4_and(amx__v4 a, amx__v4 b) { return _mm_and_ps(a, b); }
-static inline amx__v4 amx__v4_andnot(amx__v4 a, amx__v4 b) { return _mm_andnot_ps(a, b); } /* ~a & b */
-static inline amx__v4 amx__v4_xor(amx__v4 a, amx__v4 b) { return _mm_xor_ps(a, b); }
+/* AMX__V4_ISA(sse2, neon): the SSE2 or the NEON form of a primitive, so that
+ * each primitive is written once with both forms side by side. */
+#define AMX__V4_ISA(sse2, neon) sse2
+#elif AMX__SIMD_NEON
+typedef float32x4_t amx__v4;
+#define AMX__V4_ISA(sse2, neon) neon
+static inline uint32x4_t amx__v4_bits(amx__v4 a) { return vreinterpretq_u32_f32(a); }
+static inline amx__v4 amx__v4_of_bits(uint32x4_t a) { return vreinterpretq_f32_u32(a); }
+#endif
+
+#if AMX__SIMD
+static inline amx__v4 amx__v4_set1(float a) { return AMX__V4_ISA(_mm_set1_ps, vdupq_n_f32)(a); }
+static inline amx__v4 amx__v4_zero(void) { return AMX__V4_ISA(_mm_setzero_ps(), vdupq_n_f32(0.0f)); }
+/* p 16-byte aligned (load, store) or not (loadu, storeu); load1: *p in every lane. */
+static inline amx__v4 amx__v4_load(const float *p) { return AMX__V4_ISA(_mm_load_ps, vld1q_f32)(p); }
+static inline amx__v4 amx__v4_loadu(const float *p) { return AMX__V4_ISA(_mm_loadu_ps, vld1q_f32)(p); }
+static inline amx__v4 amx__v4_load1(const float *p) { return AMX__V4_ISA(_mm_load1_ps, vld1q_dup_f32)(p); }
+static inline void amx__v4_store(float *p, amx__v4 a) { AMX__V4_ISA(_mm_store_ps, vst1q_f32)(p, a); }
+static inline void amx__v4_storeu(float *p, amx__v4 a) { AMX__V4_ISA(_mm_storeu_ps, vst1q_f32)(p, a); }
+static inline amx__v4 amx__v4_add(amx__v4 a, amx__v4 b) { return AMX__V4_ISA(_mm_add_ps, vaddq_f32)(a, b); }
+static inline amx__v4 amx__v4_sub(amx__v4 a, amx__v4 b) { return AMX__V4_ISA(_mm_sub_ps, vsubq_f32)(a, b); }
+static inline amx__v4 amx__v4_mul(amx__v4 a, amx__v4 b) { return AMX__V4_ISA(_mm_mul_ps, vmulq_f32)(a, b); }
+static inline amx__v4 amx__v4_div(amx__v4 a, amx__v4 b) { return AMX__V4_ISA(_mm_div_ps, vdivq_f32)(a, b); }
+static inline amx__v4 amx__v4_sqrt(amx__v4 a) { return AMX__V4_ISA(_mm_sqrt_ps, vsqrtq_f32)(a); }
+/* maxps semantics (see above); on NEON a select, not vmaxq_f32. */
+static inline amx__v4 amx__v4_max(amx__v4 a, amx__v4 b)
+{
+    return AMX__V4_ISA(_mm_max_ps(a, b), vbslq_f32(vcgtq_f32(a, b), a, b));
+}
+static inline amx__v4 amx__v4_lt(amx__v4 a, amx__v4 b)
+{
+    return AMX__V4_ISA(_mm_cmplt_ps(a, b), amx__v4_of_bits(vcltq_f32(a, b)));
+}
+static inline amx__v4 amx__v4_gt(amx__v4 a, amx__v4 b)
+{
+    return AMX__V4_ISA(_mm_cmpgt_ps(a, b), amx__v4_of_bits(vcgtq_f32(a, b)));
+}
+static inline amx__v4 amx__v4_and(amx__v4 a, amx__v4 b)
+{
+    return AMX__V4_ISA(_mm_and_ps(a, b), amx__v4_of_bits(vandq_u32(amx__v4_bits(a), amx__v4_bits(b))));
+}
+static inline amx__v4 amx__v4_andnot(amx__v4 a, amx__v4 b) /* ~a & b */
+{
+    return AMX__V4_ISA(_mm_andnot_ps(a, b), amx__v4_of_bits(vbicq_u32(amx__v4_bits(b), amx__v4_bits(a))));
+}
+static inline amx__v4 amx__v4_xor(amx__v4 a, amx__v4 b)
+{
+    return AMX__V4_ISA(_mm_xor_ps(a, b), amx__v4_of_bits(veorq_u32(amx__v4_bits(a), amx__v4_bits(b))));
+}
+#endif
+
+/* The primitives whose two forms differ in shape. */
+#if AMX__SIMD_SSE2
 /* Bit l = the sign bit of lane l. */
 static inline int amx__v4_movemask(amx__v4 a) { return _mm_movemask_ps(a); }
 /* 4 consecutive quaternions as x, y, z, w of 4 lanes, and back. */
@@ -104,37 +139,6 @@ static inline amx__v4 amx__v4_tail(amx__v4 a, amx__v4 b)
     return _mm_shuffle_ps(z3, b, _MM_SHUFFLE(2, 1, 2, 0));
 }
 #elif AMX__SIMD_NEON
-typedef float32x4_t amx__v4;
-static inline uint32x4_t amx__v4_bits(amx__v4 a) { return vreinterpretq_u32_f32(a); }
-static inline amx__v4 amx__v4_of_bits(uint32x4_t a) { return vreinterpretq_f32_u32(a); }
-static inline amx__v4 amx__v4_set1(float a) { return vdupq_n_f32(a); }
-static inline amx__v4 amx__v4_zero(void) { return vdupq_n_f32(0.0f); }
-static inline amx__v4 amx__v4_load(const float *p) { return vld1q_f32(p); }
-static inline amx__v4 amx__v4_loadu(const float *p) { return vld1q_f32(p); }
-static inline amx__v4 amx__v4_load1(const float *p) { return vld1q_dup_f32(p); }
-static inline void amx__v4_store(float *p, amx__v4 a) { vst1q_f32(p, a); }
-static inline void amx__v4_storeu(float *p, amx__v4 a) { vst1q_f32(p, a); }
-static inline amx__v4 amx__v4_add(amx__v4 a, amx__v4 b) { return vaddq_f32(a, b); }
-static inline amx__v4 amx__v4_sub(amx__v4 a, amx__v4 b) { return vsubq_f32(a, b); }
-static inline amx__v4 amx__v4_mul(amx__v4 a, amx__v4 b) { return vmulq_f32(a, b); }
-static inline amx__v4 amx__v4_div(amx__v4 a, amx__v4 b) { return vdivq_f32(a, b); }
-static inline amx__v4 amx__v4_sqrt(amx__v4 a) { return vsqrtq_f32(a); }
-/* maxps semantics (see above): a select, not vmaxq_f32. */
-static inline amx__v4 amx__v4_max(amx__v4 a, amx__v4 b) { return vbslq_f32(vcgtq_f32(a, b), a, b); }
-static inline amx__v4 amx__v4_lt(amx__v4 a, amx__v4 b) { return amx__v4_of_bits(vcltq_f32(a, b)); }
-static inline amx__v4 amx__v4_gt(amx__v4 a, amx__v4 b) { return amx__v4_of_bits(vcgtq_f32(a, b)); }
-static inline amx__v4 amx__v4_and(amx__v4 a, amx__v4 b)
-{
-    return amx__v4_of_bits(vandq_u32(amx__v4_bits(a), amx__v4_bits(b)));
-}
-static inline amx__v4 amx__v4_andnot(amx__v4 a, amx__v4 b) /* ~a & b */
-{
-    return amx__v4_of_bits(vbicq_u32(amx__v4_bits(b), amx__v4_bits(a)));
-}
-static inline amx__v4 amx__v4_xor(amx__v4 a, amx__v4 b)
-{
-    return amx__v4_of_bits(veorq_u32(amx__v4_bits(a), amx__v4_bits(b)));
-}
 static inline int amx__v4_movemask(amx__v4 a)
 {
     static const int32_t lane_shift[4] = {0, 1, 2, 3};
