@@ -171,7 +171,7 @@ void amx_pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose
  * 0.95 (rotations up to 36 degrees apart: nearly every pair of adjacent keys),
  * else the same after halving the arc 1 to 3 times (exact midpoints; no
  * transcendental function). Angle error vs the exact amx_quat_slerp <= 2e-6
- * rad (formula and bound in src/pose/pose_internal.h, measured in
+ * rad (formula and bound in src/kernel/kernel_quat.h, measured in
  * tests/test_pose.c, docs/performance.md). Unit result. */
 amx_quat amx_pose_slerp(amx_quat a, amx_quat b, float t);
 

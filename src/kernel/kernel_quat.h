@@ -62,11 +62,15 @@ static inline amx_quat amx__kernel_quat_mul(amx_quat a, amx_quat b)
 /* t (t - 1/2) (t - 1), the shape of the time correction (one per sample). */
 static inline float amx__kernel_nlerp_shape(float t) { return t * (t - 0.5f) * (t - 1.0f); }
 
-/* The corrected nlerp of a, b at t with shape c = amx__kernel_nlerp_shape(t),
- * for |dot(a, b)| >= AMX__KERNEL_NLERP_DOT: |r|^2 >= 0.97, no zero check. */
-static inline amx_quat amx__kernel_nlerp(amx_quat a, amx_quat b, float t, float c)
+/* ((ax bx + ay by) + az bz) + aw bw */
+static inline float amx__kernel_quat_dot(amx_quat a, amx_quat b)
 {
-    float d = a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
+    return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
+}
+
+/* amx__kernel_nlerp with d = amx__kernel_quat_dot(a, b) already computed. */
+static inline amx_quat amx__kernel_nlerp_dot(amx_quat a, amx_quat b, float t, float c, float d)
+{
     float ad = fabsf(d), e = 1.0f - ad;
     float tc = t + c * (e * (0.6666667f + 0.19f * e));
     float ka = 1.0f - tc, kb = d < 0.0f ? -tc : tc;
@@ -77,6 +81,13 @@ static inline amx_quat amx__kernel_nlerp(amx_quat a, amx_quat b, float t, float 
     return u;
 }
 
+/* The corrected nlerp of a, b at t with shape c = amx__kernel_nlerp_shape(t),
+ * for |dot(a, b)| >= AMX__KERNEL_NLERP_DOT: |r|^2 >= 0.97, no zero check. */
+static inline amx_quat amx__kernel_nlerp(amx_quat a, amx_quat b, float t, float c)
+{
+    return amx__kernel_nlerp_dot(a, b, t, c, amx__kernel_quat_dot(a, b));
+}
+
 /* Shortest-arc slerp of unit a, b at t in [0, 1] (amx_pose_slerp). Below the
  * nlerp threshold the arc is halved until it is short enough: m = (a + b') /
  * |a + b'| is the arc's midpoint (exact up to rounding), t selects the half
@@ -84,10 +95,14 @@ static inline amx_quat amx__kernel_nlerp(amx_quat a, amx_quat b, float t, float 
  * cos = (1 + d) / |a + b'|; arcs of 90 degrees (d = 0) take 3 halvings to reach
  * d >= 0.95, then amx__kernel_nlerp. Each halving adds a rounding error of
  * about 1e-7 rad; the total stays within the 2e-6 bound. Opposite or
- * non-finite inputs (no defined arc) stop the halving. */
+ * non-finite inputs (no defined arc) stop the halving. Short arcs (the common
+ * case) compute the dot product once: amx__kernel_nlerp of a and the
+ * unflipped b is bit-identical to it on b' = -b (negations are exact). */
 static inline amx_quat amx__kernel_slerp(amx_quat a, amx_quat b, float t)
 {
-    float d = a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
+    float d = amx__kernel_quat_dot(a, b);
+    if (fabsf(d) >= AMX__KERNEL_NLERP_DOT)
+        return amx__kernel_nlerp_dot(a, b, t, amx__kernel_nlerp_shape(t), d);
     if (d < 0.0f) {
         b.x = -b.x, b.y = -b.y, b.z = -b.z, b.w = -b.w;
         d = -d;
