@@ -54,7 +54,7 @@ if(AMX_FUZZ)
 endif()
 
 # ---- the library: one folder per module ---------------------------------------
-set(AMX_MODULES base math value track animation mixer transform skeleton playlist io ik retarget pose motion compress)
+set(AMX_MODULES base kernel math value track animation mixer transform skeleton playlist io ik retarget pose motion compress)
 set(AMX_SOURCES "")
 foreach(module IN LISTS AMX_MODULES)
   file(GLOB module_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${module}/*.c)

@@ -179,8 +179,8 @@ static inline float amx__cparam(float t, float ta, float inv)
  * this same function. */
 static inline amx_quat amx__cslerp(const float *a, const float *b, float s)
 {
-    amx_quat qa = {a[0], a[1], a[2], a[3]}, qb = {b[0], b[1], b[2], b[3]};
-    return s == 0.0f ? qa : amx__kernel_slerp(qa, qb, s);
+    amx_quat qa = {a[0], a[1], a[2], a[3]};
+    return s == 0.0f ? qa : amx__kernel_slerp_at(a, b, s);
 }
 
 /* The interpolation of the sampler between decoded keys a and b at s in

@@ -88,42 +88,37 @@ static inline amx_quat amx__kernel_nlerp(amx_quat a, amx_quat b, float t, float 
     return amx__kernel_nlerp_dot(a, b, t, c, amx__kernel_quat_dot(a, b));
 }
 
-/* Shortest-arc slerp of unit a, b at t in [0, 1] (amx_pose_slerp). Below the
- * nlerp threshold the arc is halved until it is short enough: m = (a + b') /
- * |a + b'| is the arc's midpoint (exact up to rounding), t selects the half
- * ([a, m] at 2t or [m, b'] at 2t - 1, both exact in float) and the new
- * cos = (1 + d) / |a + b'|; arcs of 90 degrees (d = 0) take 3 halvings to reach
- * d >= 0.95, then amx__kernel_nlerp. Each halving adds a rounding error of
- * about 1e-7 rad; the total stays within the 2e-6 bound. Opposite or
- * non-finite inputs (no defined arc) stop the halving. Short arcs (the common
- * case) compute the dot product once: amx__kernel_nlerp of a and the
- * unflipped b is bit-identical to it on b' = -b (negations are exact). */
+/* The long-arc part of the fast slerp (|dot(a, b)| < AMX__KERNEL_NLERP_DOT or
+ * not finite; a, b: x y z w), kernel_quat.c: out of line, so that the
+ * short-arc path the samplers take for nearly every pair stays small and in
+ * registers in their loops. */
+amx_quat amx__kernel_slerp_long(const float *a, const float *b, float t);
+
+/* Shortest-arc slerp of unit a, b at t in [0, 1] (amx_pose_slerp), a and b
+ * read as x y z w from memory (the samplers' key rows and decoded keys).
+ * Below the nlerp threshold the arc is halved until it is short enough:
+ * m = (a + b') / |a + b'| is the arc's midpoint (exact up to rounding), t
+ * selects the half ([a, m] at 2t or [m, b'] at 2t - 1, both exact in float)
+ * and the new cos = (1 + d) / |a + b'|; arcs of 90 degrees (d = 0) take 3
+ * halvings to reach d >= 0.95, then amx__kernel_nlerp. Each halving adds a
+ * rounding error of about 1e-7 rad; the total stays within the 2e-6 bound.
+ * Opposite or non-finite inputs (no defined arc) stop the halving. Short
+ * arcs (the common case) compute the dot product once: amx__kernel_nlerp of
+ * a and the unflipped b is bit-identical to it on b' = -b (negations are
+ * exact). */
+static inline amx_quat amx__kernel_slerp_at(const float *a, const float *b, float t)
+{
+    amx_quat qa = {a[0], a[1], a[2], a[3]}, qb = {b[0], b[1], b[2], b[3]};
+    float d = amx__kernel_quat_dot(qa, qb);
+    if (fabsf(d) >= AMX__KERNEL_NLERP_DOT)
+        return amx__kernel_nlerp_dot(qa, qb, t, amx__kernel_nlerp_shape(t), d);
+    return amx__kernel_slerp_long(a, b, t);
+}
+
+/* amx__kernel_slerp_at on values. */
 static inline amx_quat amx__kernel_slerp(amx_quat a, amx_quat b, float t)
 {
-    float d = amx__kernel_quat_dot(a, b);
-    if (fabsf(d) >= AMX__KERNEL_NLERP_DOT)
-        return amx__kernel_nlerp_dot(a, b, t, amx__kernel_nlerp_shape(t), d);
-    if (d < 0.0f) {
-        b.x = -b.x, b.y = -b.y, b.z = -b.z, b.w = -b.w;
-        d = -d;
-    }
-    for (int halvings = 0; !(d >= AMX__KERNEL_NLERP_DOT) && halvings < 8; halvings++) {
-        amx_quat m = {a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w};
-        float len = sqrtf(m.x * m.x + m.y * m.y + m.z * m.z + m.w * m.w);
-        if (!(len > 1e-6f))
-            break;
-        float inv = 1.0f / len;
-        m.x *= inv, m.y *= inv, m.z *= inv, m.w *= inv;
-        d = (1.0f + d) * inv;
-        if (t < 0.5f) {
-            b = m;
-            t = 2.0f * t;
-        } else {
-            a = m;
-            t = 2.0f * t - 1.0f;
-        }
-    }
-    return amx__kernel_nlerp(a, b, t, amx__kernel_nlerp_shape(t));
+    return amx__kernel_slerp_at(&a.x, &b.x, t);
 }
 
 /* ---- weighted accumulate / finish (the pose blend, float) ----

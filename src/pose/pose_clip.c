@@ -467,7 +467,7 @@ static void slerp_rows(const amx_quat *row_a, const amx_quat *row_b, float s, co
         int slow = amx__kernel_nlerp4(&row_a[j], &row_b[j], s, c, out);
         for (uint32_t lane = 0; slow && lane < 4; lane++)
             if (slow & (1 << lane))
-                out[lane] = amx__kernel_slerp(row_a[j + lane], row_b[j + lane], s);
+                out[lane] = amx__kernel_slerp_at(&row_a[j + lane].x, &row_b[j + lane].x, s);
         if (!dense)
             for (uint32_t lane = 0; lane < 4; lane++)
                 dst[bones[j + lane]] = four[lane];
@@ -476,7 +476,7 @@ static void slerp_rows(const amx_quat *row_a, const amx_quat *row_b, float s, co
     (void)simd;
 #endif
     for (; j < n; j++)
-        dst[bones[j]] = amx__kernel_slerp(row_a[j], row_b[j], s);
+        dst[bones[j]] = amx__kernel_slerp_at(&row_a[j].x, &row_b[j].x, s);
 }
 
 /* Every channel of one timeline at w. */
