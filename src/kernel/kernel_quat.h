@@ -47,6 +47,19 @@ static inline amx_quat amx__kernel_quat_mul(amx_quat a, amx_quat b)
     return r;
 }
 
+/* v rotated by the unit q = (u, w), in float: v + ((2w) (u x v) + 2 (u x (u x v)))
+ * (amx_quat_rotate after its normalisation), cross products
+ * (a.y b.z - a.z b.y, a.z b.x - a.x b.z, a.x b.y - a.y b.x). */
+static inline amx_vec3 amx__kernel_quat_rotate(amx_quat q, amx_vec3 v)
+{
+    amx_vec3 uv = {q.y * v.z - q.z * v.y, q.z * v.x - q.x * v.z, q.x * v.y - q.y * v.x};
+    amx_vec3 uuv = {q.y * uv.z - q.z * uv.y, q.z * uv.x - q.x * uv.z, q.x * uv.y - q.y * uv.x};
+    float w2 = 2.0f * q.w;
+    amx_vec3 r = {v.x + (uv.x * w2 + uuv.x * 2.0f), v.y + (uv.y * w2 + uuv.y * 2.0f),
+                  v.z + (uv.z * w2 + uuv.z * 2.0f)};
+    return r;
+}
+
 /* ---- fast slerp ---- */
 
 /* Corrected nlerp ("onlerp"): for unit a, b' (b in a's hemisphere) with

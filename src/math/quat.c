@@ -83,14 +83,7 @@ void amx_quat_to_angle_axis(amx_quat q, amx_vec3 *axis, float *angle)
 }
 
 /* With q = (u, w) unit: v' = v + 2w (u x v) + 2 u x (u x v). */
-amx_vec3 amx_quat_rotate(amx_quat q, amx_vec3 v)
-{
-    amx_quat n = amx_quat_normalize(q);
-    amx_vec3 u = amx_vec3_make(n.x, n.y, n.z);
-    amx_vec3 uv = amx_vec3_cross(u, v);
-    amx_vec3 uuv = amx_vec3_cross(u, uv);
-    return amx_vec3_add(v, amx_vec3_add(amx_vec3_scale(uv, 2.0f * n.w), amx_vec3_scale(uuv, 2.0f)));
-}
+amx_vec3 amx_quat_rotate(amx_quat q, amx_vec3 v) { return amx__kernel_quat_rotate(amx_quat_normalize(q), v); }
 
 #define AMX_LOG_EXP_EPS 1e-6
 
