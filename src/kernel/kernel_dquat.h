@@ -64,8 +64,10 @@ static inline amx__dquat amx__dquat_conj(amx__dquat q) { return amx__dquat_make(
  * component summed in the order written. */
 static inline amx__dquat amx__dquat_mul(amx__dquat a, amx__dquat b)
 {
-    return amx__dquat_make(a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y, a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-                           a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w, a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z);
+    return amx__dquat_make(a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+                           a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+                           a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w,
+                           a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z);
 }
 
 /* q / |q| in double (each component divided by sqrt(n2)); a zero or

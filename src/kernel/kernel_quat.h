@@ -1,6 +1,8 @@
 /* Float quaternion kernels (internal, not installed): the one fast slerp of
- * every sampler (pose clips, compressed clips), its 4-wide form, and the
- * weighted accumulate / finish of the pose blend, scalar and 4-wide.
+ * every sampler (pose clips, compressed clips), its 4-wide form, the
+ * weighted accumulate / finish of the pose blend, scalar and 4-wide, and the
+ * float normalise, Hamilton product and rotation of a vector (math.h's
+ * amx_quat_mul and amx_quat_rotate are these).
  *
  * Contract: inputs are unit quaternions (keys, decoded keys) except where
  * stated; every function is pure. Each 4-wide kernel performs its scalar

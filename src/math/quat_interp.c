@@ -48,7 +48,10 @@ static amx_quat great_circle(amx__dquat a, amx__dquat b, double t)
 }
 
 /* b in a's hemisphere. */
-static amx__dquat dquat_align(amx__dquat b, amx__dquat a) { return amx__dquat_dot(a, b) < 0.0 ? amx__dquat_scale(b, -1.0) : b; }
+static amx__dquat dquat_align(amx__dquat b, amx__dquat a)
+{
+    return amx__dquat_dot(a, b) < 0.0 ? amx__dquat_scale(b, -1.0) : b;
+}
 
 amx_quat amx_quat_slerp(amx_quat a, amx_quat b, float t)
 {
