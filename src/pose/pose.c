@@ -378,7 +378,17 @@ static bool special_bone(const amx_skeleton *skeleton, const amx_pose *pose, con
     return false;
 }
 
-/* Local matrices 4 bones at a time (amx__kernel_local_rs4; a last partial block
+/* amx__kernel_local_rs4 as a function of its own (not inline): to_model_simd's
+ * loop stays as small as before the kernels moved (measured faster). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static void local_rs4(const amx_quat *q, const amx_vec3 *s, float *loc)
+{
+    amx__kernel_local_rs4(q, s, loc);
+}
+
+/* Local matrices 4 bones at a time (local_rs4; a last partial block
  * padded with identities), then per bone M = M_parent L (amx__kernel_product4, the
  * parent's columns from the registers along chains). Ordinary bones (a
  * parent, scale inherited, no pivot) take the straight path; the others go
@@ -392,14 +402,14 @@ static void to_model_simd(const amx_skeleton *skeleton, const amx_pose *pose, am
     for (uint32_t i = 0; i < n; i += 4) {
         uint32_t count = n - i < 4 ? n - i : 4;
         if (count == 4) {
-            amx__kernel_local_rs4(&pose->rotations[i], &pose->scales[i], loc);
+            local_rs4(&pose->rotations[i], &pose->scales[i], loc);
         } else {
             amx_quat q[4] = {{0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f},
                              {0.0f, 0.0f, 0.0f, 1.0f}};
             amx_vec3 s[4] = {{1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}};
             for (uint32_t j = 0; j < count; j++)
                 q[j] = pose->rotations[i + j], s[j] = pose->scales[i + j];
-            amx__kernel_local_rs4(q, s, loc);
+            local_rs4(q, s, loc);
         }
         unsigned special = special_lanes(bones, i, count);
         for (uint32_t lane = 0; lane < count; lane++) {
