@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "kernel/kernel_matrix.h"
 #include "pose/pose_internal.h"
 #include "mixer/mixer_internal.h"
 #include "skeleton/skeleton_internal.h"
@@ -451,7 +452,8 @@ static void finish_bone(amx_skeleton_instance *inst, uint32_t i, bool root_chang
 {
     bool model_changed = has_state(inst, i, AMX__BONE_MODEL_CHANGED);
     if (has_state(inst, i, AMX__BONE_TOUCHED) && !(inst->skip & AMX_SKELETON_SKIP_LOCAL))
-        amx__pose_local_matrix(&inst->pose, inst->pivots[i], i, &inst->local[i]);
+        amx__kernel_local_matrix(inst->pose.rotations[i], inst->pose.scales[i], inst->pose.translations[i],
+                                 inst->pivots[i], &inst->local[i]);
     if ((model_changed || root_changed) && !(inst->skip & AMX_SKELETON_SKIP_WORLD))
         inst->world[i] = inst->root_identity ? inst->model[i] : amx_mat34_mul(&inst->root_world, &inst->model[i]);
     bool skin_changed = update_skin(inst, i, model_changed);
