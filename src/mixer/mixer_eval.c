@@ -16,6 +16,7 @@
 
 #include "animation/additive_internal.h"
 #include "animation/animation_internal.h"
+#include "kernel/kernel_dquat.h"
 #include "mixer/mixer_internal.h"
 
 /* ---- used-channel lists ---- */
@@ -171,48 +172,10 @@ static void blend_chain(amx__mixer_channel *ch, const amx__slot_list *act, bool 
     *out = acc;
 }
 
-/* Running weighted quaternion sum, in double. */
-typedef struct quat_sum {
-    double x, y, z, w, weight;
-    amx_quat first;
-    uint32_t count;
-} quat_sum;
-
-/* Adds b * q, q moved to the hemisphere of the sum so far (of the first
- * contributor while the sum is ~zero). */
-static void quat_sum_add(quat_sum *acc, amx_quat q, double b)
-{
-    if (acc->count == 0)
-        acc->first = q;
-    double norm2 = acc->x * acc->x + acc->y * acc->y + acc->z * acc->z + acc->w * acc->w;
-    double dot = acc->x * (double)q.x + acc->y * (double)q.y + acc->z * (double)q.z + acc->w * (double)q.w;
-    if (!(norm2 > 1e-24 * acc->weight * acc->weight))
-        dot = (double)amx_quat_dot(acc->first, q);
-    if (dot < 0.0)
-        b = -b;
-    acc->x += b * (double)q.x;
-    acc->y += b * (double)q.y;
-    acc->z += b * (double)q.z;
-    acc->w += b * (double)q.w;
-    acc->weight += fabs(b);
-    acc->count++;
-}
-
-/* normalise(sum), in double; a zero sum (only zero quaternions) gives the identity. */
-static amx_quat quat_sum_result(const quat_sum *acc)
-{
-    double norm2 = acc->x * acc->x + acc->y * acc->y + acc->z * acc->z + acc->w * acc->w;
-    if (!(norm2 > 0.0) || !isfinite(norm2))
-        return amx_quat_identity();
-    double inv = 1.0 / sqrt(norm2);
-    amx_quat q = {(float)(acc->x * inv), (float)(acc->y * inv), (float)(acc->z * inv), (float)(acc->w * inv)};
-    return q;
-}
-
 /* Order-independent quaternion blend: normalised sum of hemisphere-aligned b * q, into *out. */
 static void blend_quat_sum(amx__mixer_channel *ch, const amx__slot_list *act, bool fill_rest, amx_value *out)
 {
-    quat_sum acc = {0.0, 0.0, 0.0, 0.0, 0.0, {0.0f, 0.0f, 0.0f, 1.0f}, 0u};
+    amx__dquat_sum acc = amx__dquat_sum_empty();
     amx_value sample;
     for (uint32_t i = 0; i < act->count; i++) {
         uint32_t s = act->slot[i];
@@ -220,16 +183,16 @@ static void blend_quat_sum(amx__mixer_channel *ch, const amx__slot_list *act, bo
         if (b == 0.0)
             continue;
         sample_slot(ch, s, act->time[i], &sample);
-        quat_sum_add(&acc, sample.as.q, b);
+        amx__dquat_sum_add(&acc, sample.as.q, b);
     }
     if (acc.count == 0) {
         *out = ch->rest;
         return;
     }
     if (fill_rest && acc.weight < 1.0)
-        quat_sum_add(&acc, ch->rest.as.q, 1.0 - acc.weight);
+        amx__dquat_sum_add(&acc, ch->rest.as.q, 1.0 - acc.weight);
     out->type = AMX_TYPE_QUAT;
-    out->as.q = acc.count == 1 ? acc.first : quat_sum_result(&acc);
+    out->as.q = amx__dquat_sum_result(&acc);
 }
 
 /* Applies the deltas of the additive slots to v, in slot order (additive.h):
