@@ -8,6 +8,7 @@
 #include <math.h>
 
 #include "animix/math.h"
+#include "kernel/kernel_quat.h"
 
 static inline amx_vec3 ik_v(float x, float y, float z)
 {
@@ -40,14 +41,10 @@ static inline amx_quat ik_q(float x, float y, float z, float w)
     return r;
 }
 static inline amx_quat ik_qidentity(void) { return ik_q(0.0f, 0.0f, 0.0f, 1.0f); }
-static inline amx_quat ik_qmul(amx_quat a, amx_quat b)
-{
-    return ik_q(a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y, a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-                a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w, a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z);
-}
+static inline amx_quat ik_qmul(amx_quat a, amx_quat b) { return amx__kernel_quat_mul(a, b); }
 static inline amx_quat ik_qscale(amx_quat q, float s) { return ik_q(q.x * s, q.y * s, q.z * s, q.w * s); }
 static inline amx_quat ik_qconj(amx_quat q) { return ik_q(-q.x, -q.y, -q.z, q.w); }
-/* q or -q, whichever is in ref's hemisphere (amx_quat_align). */
+/* q or -q, whichever is in ref's hemisphere (amx_quat_align's formula, inline). */
 static inline amx_quat ik_qalign(amx_quat q, amx_quat ref)
 {
     float d = q.x * ref.x + q.y * ref.y + q.z * ref.z + q.w * ref.w;
@@ -62,12 +59,8 @@ static inline amx_quat ik_qnormalize(amx_quat q)
     float s = 1.0f / sqrtf(n2);
     return ik_q(q.x * s, q.y * s, q.z * s, q.w * s);
 }
-/* v rotated by the unit q: v + 2w (u x v) + 2 u x (u x v). */
-static inline amx_vec3 ik_rotate(amx_quat q, amx_vec3 v)
-{
-    amx_vec3 u = ik_v(q.x, q.y, q.z), uv = ik_cross(u, v), uuv = ik_cross(u, uv);
-    return ik_add(v, ik_add(ik_scale(uv, 2.0f * q.w), ik_scale(uuv, 2.0f)));
-}
+/* v rotated by the unit q: v + 2w (u x v) + 2 u x (u x v) (the kernel's). */
+static inline amx_vec3 ik_rotate(amx_quat q, amx_vec3 v) { return amx__kernel_quat_rotate(q, v); }
 /* q v q* for any quaternion q: |q|^2 times v rotated by q / |q|,
  * (w^2 - u.u) v + 2 (u.v) u + 2w (u x v). */
 static inline amx_vec3 ik_rotate_scaled(amx_quat q, amx_vec3 v)
