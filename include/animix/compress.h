@@ -86,7 +86,8 @@
  * d = dot(a, b), e = 1 - |d|: when |d| >= 0.95 (keys up to 36 degrees apart)
  * t' = s + s (s - 1/2) (s - 1) e (2/3 + 0.19 e), q = normalise((1 - t') a +
  * sign(d) t' b) (amx_pose_slerp's corrected nlerp, within 2e-6 rad of slerp),
- * else a float slerp.
+ * else the same after amx_pose_slerp's arc halving (one kernel for both,
+ * src/kernel/kernel_quat.h).
  *
  * Error measure (build and report). For every joint j, with M_j its model
  * matrix (skeleton.h formulas, computed in double) and Q_j = Q_parent q_j its
