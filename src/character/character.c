@@ -153,13 +153,19 @@ static amx_result add_ik(amx_character *c, ik_entry *entry, uint32_t *out_index)
     return AMX_OK;
 }
 
+/* The entry of kind `kind` at index, or NULL. */
+static ik_entry *entry_of(amx_character *c, uint32_t index, ik_kind kind)
+{
+    return c && index < c->ik_count && c->ik[index].kind == kind ? &c->ik[index] : NULL;
+}
+
 amx_result amx_character_add_two_bone_ik(amx_character *character, const amx_ik_two_bone_job *job,
                                          uint32_t *out_index)
 {
-    if (!character || !job)
-        return AMX_ERR_INVALID_ARGUMENT;
     ik_entry e;
     memset(&e, 0, sizeof e);
+    if (!character || !job)
+        return AMX_ERR_INVALID_ARGUMENT;
     e.kind = IK_TWO_BONE;
     e.job.two_bone = *job;
     e.job.two_bone.instance = character->instance;
@@ -168,10 +174,10 @@ amx_result amx_character_add_two_bone_ik(amx_character *character, const amx_ik_
 
 amx_result amx_character_add_aim_ik(amx_character *character, const amx_ik_aim_job *job, uint32_t *out_index)
 {
-    if (!character || !job)
-        return AMX_ERR_INVALID_ARGUMENT;
     ik_entry e;
     memset(&e, 0, sizeof e);
+    if (!character || !job)
+        return AMX_ERR_INVALID_ARGUMENT;
     e.kind = IK_AIM;
     e.job.aim = *job;
     e.job.aim.instance = character->instance;
@@ -180,16 +186,14 @@ amx_result amx_character_add_aim_ik(amx_character *character, const amx_ik_aim_j
 
 amx_ik_two_bone_job *amx_character_two_bone_ik(amx_character *character, uint32_t index)
 {
-    if (!character || index >= character->ik_count || character->ik[index].kind != IK_TWO_BONE)
-        return NULL;
-    return &character->ik[index].job.two_bone;
+    ik_entry *e = entry_of(character, index, IK_TWO_BONE);
+    return e ? &e->job.two_bone : NULL;
 }
 
 amx_ik_aim_job *amx_character_aim_ik(amx_character *character, uint32_t index)
 {
-    if (!character || index >= character->ik_count || character->ik[index].kind != IK_AIM)
-        return NULL;
-    return &character->ik[index].job.aim;
+    ik_entry *e = entry_of(character, index, IK_AIM);
+    return e ? &e->job.aim : NULL;
 }
 
 void amx_character_clear_ik(amx_character *character)
