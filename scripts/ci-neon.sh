@@ -1,11 +1,12 @@
 #!/bin/sh
-# The NEON kernels of the pose path (src/pose/pose_internal.h: AArch64
-# Advanced SIMD) under emulation: cross-compiles the core library, its tests
+# The NEON kernels (src/kernel/kernel_simd.h: AArch64 Advanced SIMD, used by
+# the pose path, the mixer's bones, skeleton instances and compressed clips) under emulation: cross-compiles the core library, its tests
 # and the examples for aarch64 (AMX_CORE_ONLY: no animix_io, tool or fuzz
 # targets) with cmake/toolchain-aarch64.cmake and runs them under qemu-aarch64.
 # tests/test_pose compares the NEON sampling, blending and model matrices bit
 # for bit with the scalar reference and prints "NEON == scalar" lines, which
-# this script requires; the pose objects must contain no fused multiply-add.
+# this script requires; the objects of the modules that run the kernels must
+# contain no fused multiply-add.
 # Correctness only: emulated timings say nothing about ARM hardware.
 # Missing tools are installed with apt-get when run as root; otherwise (or if
 # that fails) the run is skipped with exit status 0, unless NEON_REQUIRED=1.
@@ -41,13 +42,16 @@ cmake -S . -B "$build" -DCMAKE_TOOLCHAIN_FILE=cmake/toolchain-aarch64.cmake -DAM
     -DCMAKE_BUILD_TYPE=Release -DAMX_WERROR=ON >/dev/null
 cmake --build "$build" -j "$jobs" >/dev/null
 
-# No fused multiply-add in the pose path (bit-identity with the scalar code).
-fused=$(for o in "$build"/CMakeFiles/animix_objects.dir/src/pose/*.o; do
-    "$triple-objdump" -d "$o"; done | grep -cE '\s(fmla|fmls|fmadd|fmsub|fnmadd|fnmsub)\s' || true)
-if [ "$fused" != 0 ]; then
-    echo "ci-neon: $fused fused multiply-add instructions in src/pose objects" >&2
-    exit 1
-fi
+# No fused multiply-add where the kernels run (bit-identity with the scalar code).
+modules="kernel pose compress mixer skeleton"
+fused=0
+for m in $modules; do
+    n=$(for o in "$build"/CMakeFiles/animix_objects.dir/src/$m/*.o; do
+        "$triple-objdump" -d "$o"; done | grep -cE '\s(fmla|fmls|fmadd|fmsub|fnmadd|fnmsub)\s' || true)
+    [ "$n" = 0 ] || echo "ci-neon: $n fused multiply-add instructions in src/$m objects" >&2
+    fused=$((fused + n))
+done
+[ "$fused" = 0 ] || exit 1
 
 log="$build/test_pose.log"
 qemu-aarch64 -L "$sysroot" "$build/tests/test_pose" >"$log" 2>&1 || { cat "$log"; echo "ci-neon: test_pose failed" >&2; exit 1; }

@@ -141,7 +141,7 @@ TEST(create_errors)
     CHECK_RESULT(amx_character_advance(NULL, 0.0, NULL), AMX_ERR_INVALID_ARGUMENT);
     d = desc_of(&s);
     CHECK_RESULT(amx_character_create(&d, NULL, &c, &err), AMX_OK);
-    CHECK_RESULT(amx_character_advance(c, NAN, NULL), AMX_ERR_NON_FINITE);
+    CHECK_RESULT(amx_character_advance(c, (double)NAN, NULL), AMX_ERR_NON_FINITE);
     CHECK_EQ_INT(amx_character_bone_count(c), BONES);
     amx_character_free(c);
     scene_free(&s);
