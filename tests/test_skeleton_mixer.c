@@ -1146,10 +1146,78 @@ TEST(bone_path_additive_matches_generic)
     rich_free(&r);
 }
 
+/* Bones "A" and "A.q": the set's sorted channel ids interleave them (A.pos,
+ * A.q.pos, A.q.rotquat, A.rotquat), so a bone's channels are not adjacent:
+ * the bone path's write list takes more entries than bones (a BVH the fuzzer
+ * made: fuzz/corpus/bvh/regress-split-bone-channels.bvh). Values exact. */
+TEST(bone_path_interleaved_channel_names)
+{
+    amx_bone_desc b[2];
+    memset(b, 0, sizeof b);
+    b[0].name = "A", b[0].parent = -1;
+    b[1].name = "A.q", b[1].parent = 0, b[1].pos = amx_vec3_make(0, 1, 0);
+    amx_skeleton *s = NULL;
+    CHECK_RESULT(amx_skeleton_create(b, 2, NULL, &s, NULL), AMX_OK);
+    static const float times[2] = {0.0f, 1.0f};
+    const char *names[4] = {"A.pos", "A.rotquat", "A.q.pos", "A.q.rotquat"};
+    amx_vec3 pos[2][2] = {{{0, 0, 0}, {1, 2, 3}}, {{0, 1, 0}, {0, 2, 0}}};
+    amx_quat rot[2][2] = {{axis_angle(1, 0, 0, 0), axis_angle(1, 0, 0, 30)},
+                          {axis_angle(0, 1, 0, 10), axis_angle(0, 1, 0, 50)}};
+    amx_track *tracks[4];
+    for (int k = 0; k < 4; k++) {
+        amx_track_desc d;
+        memset(&d, 0, sizeof d);
+        d.kind = AMX_TRACK_KIND_LINEAR;
+        d.key_count = 2;
+        d.times = times;
+        if (k % 2 == 0)
+            d.type = AMX_TYPE_VEC3, d.values.v3 = pos[k / 2];
+        else
+            d.type = AMX_TYPE_QUAT, d.values.q = rot[k / 2];
+        CHECK_RESULT(amx_track_create(&d, NULL, &tracks[k], NULL), AMX_OK);
+    }
+    amx_animation_desc ad;
+    memset(&ad, 0, sizeof ad);
+    ad.name = "both";
+    ad.track_names = names;
+    ad.tracks = tracks;
+    ad.track_count = 4;
+    amx_animation *anim = NULL;
+    CHECK_RESULT(amx_animation_create(&ad, NULL, &anim, NULL), AMX_OK);
+    amx_animation_set *set = NULL;
+    amx_animation_set_desc sd = {&anim, 1, NULL, 0};
+    CHECK_RESULT(amx_animation_set_create(&sd, NULL, &set, NULL), AMX_OK);
+    amx_mixer_desc md = {set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0u};
+    amx_mixer *mixer = NULL;
+    amx_skeleton_instance *inst = NULL;
+    CHECK_RESULT(amx_mixer_create(&md, NULL, &mixer), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_create(s, NULL, NULL, &inst), AMX_OK);
+    CHECK_RESULT(amx_skeleton_instance_register(inst, mixer, NULL), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_animation(mixer, 0, 0), AMX_OK);
+    for (int f = 0; f <= 4; f++) {
+        float t = 0.25f * (float)f;
+        CHECK_RESULT(amx_mixer_set_slot_time(mixer, 0, t), AMX_OK);
+        amx_mixer_eval(mixer, AMX_EVAL_ALL);
+        for (uint32_t bone = 0; bone < 2; bone++) {
+            const amx_value *v = amx_skeleton_instance_bone(inst, bone)->values;
+            amx_value want_pos, want_rot;
+            CHECK_RESULT(amx_track_eval(tracks[2 * bone], t, NULL, &want_pos), AMX_OK);
+            CHECK_RESULT(amx_track_eval(tracks[2 * bone + 1], t, NULL, &want_rot), AMX_OK);
+            CHECK(amx_value_equal(&v[AMX_TRANSFORM_POS], &want_pos)); /* LINEAR vectors: exact */
+            CHECK(amx_test_within_mixer_bound(&v[AMX_TRANSFORM_ROTQUAT], &want_rot, NULL));
+        }
+    }
+    amx_skeleton_instance_free(inst);
+    amx_mixer_free(mixer);
+    amx_animation_set_free(set);
+    amx_skeleton_free(s);
+}
+
 TEST_MAIN(TEST_ENTRY(register_channels), TEST_ENTRY(upper_body_shoots_lower_body_runs), TEST_ENTRY(lod_disables_bones),
           TEST_ENTRY(lod_before_register), TEST_ENTRY(lod_blend_formula), TEST_ENTRY(lod_disabled_root),
           TEST_ENTRY(lod_sweep_has_no_pop), TEST_ENTRY(frames_do_not_allocate),
           TEST_ENTRY(bone_path_lod_disabled_bones_keep_values), TEST_ENTRY(bone_path_later_write_wins),
           TEST_ENTRY(bone_path_unchanged_frame_rebuilds_nothing), TEST_ENTRY(bone_path_two_instances_with_prefixes),
           TEST_ENTRY(bone_path_rebinding), TEST_ENTRY(bone_path_euler_mode_bone),
-          TEST_ENTRY(bone_path_weights_differ_per_kind), TEST_ENTRY(bone_path_additive_matches_generic))
+          TEST_ENTRY(bone_path_weights_differ_per_kind), TEST_ENTRY(bone_path_additive_matches_generic),
+          TEST_ENTRY(bone_path_interleaved_channel_names))

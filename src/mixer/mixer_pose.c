@@ -52,7 +52,8 @@ struct amx__mixer_bones {
     size_t prefix_size;
     uint32_t *channel;                 /* [3 * bone_count] channel id per bone and kind, NO_CHANNEL */
     uint32_t *eval;                    /* [3 * bone_count] listed, enabled bone channels */
-    amx__bone_write *writes;           /* [bone_count] the same per bone, what a frame writes */
+    amx__bone_write *writes;           /* [3 * bone_count] the same per bone, what a frame writes (a bone
+                                          whose channels are not adjacent in id order takes several) */
     uint32_t eval_count, write_count;
     uint32_t full_kinds;               /* kinds listed on every bone: written as whole arrays */
     amx_pose_clip **clips;             /* [animation_count] */
@@ -97,7 +98,7 @@ static void free_binding(const amx_allocator *a, amx__mixer_bones *b)
     amx__free(a, b->clip_state, b->animation_count);
     amx__free(a, b->channel, 3u * n * sizeof(uint32_t));
     amx__free(a, b->eval, 3u * n * sizeof(uint32_t));
-    amx__free(a, b->writes, n * sizeof(amx__bone_write));
+    amx__free(a, b->writes, 3u * n * sizeof(amx__bone_write));
     amx__free(a, b->bone_weights, (AMX_MIXER_SLOT_COUNT + 1u) * n * sizeof(float));
     amx__free(a, b->prefix, b->prefix_size);
     amx__free(a, b, sizeof *b);
@@ -145,7 +146,7 @@ static bool allocate_binding(const amx_allocator *a, amx__mixer_bones *b, const 
         return false;
     b->channel = (uint32_t *)amx__alloc(a, bytes, _Alignof(uint32_t));
     b->eval = (uint32_t *)amx__alloc(a, bytes, _Alignof(uint32_t));
-    b->writes = (amx__bone_write *)amx__alloc(a, n * sizeof(amx__bone_write), _Alignof(amx__bone_write));
+    b->writes = (amx__bone_write *)amx__alloc(a, 3u * n * sizeof(amx__bone_write), _Alignof(amx__bone_write));
     b->bone_weights = (float *)amx__calloc(a, (AMX_MIXER_SLOT_COUNT + 1u) * n * sizeof(float), 16);
     b->clips = (amx_pose_clip **)amx__calloc(a, b->animation_count * sizeof *b->clips, _Alignof(amx_pose_clip *));
     b->clip_state = (uint8_t *)amx__calloc(a, b->animation_count, 1);
@@ -331,9 +332,9 @@ amx_result amx_mixer_set_compressed_clip(amx_mixer *mixer, uint32_t animation, c
 
 /* ---- lists ---- */
 
-/* Adds channel ch to b's per-bone write list (bones arrive in any order: the
- * entry of a bone is found through the last entries, channels of one bone
- * being adjacent in id order in practice; else a new entry). Values of a
+/* Adds channel ch to b's per-bone write list: to the last entry when it is
+ * the same bone's (its channels are adjacent in id order in practice), else
+ * a new entry (so at most one entry per channel: 3 * bone_count). Values of a
  * bone's transform are bits of its first flag word (5 values < 31 bits). */
 static void add_write(amx__mixer_bones *b, const amx__mixer_channel *ch)
 {
