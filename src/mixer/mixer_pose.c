@@ -74,6 +74,16 @@ struct amx__mixer_bones {
 /* The transform value of each pose kind (AMX__POSE_POS, _ROT, _SCALE). */
 static const amx_transform_value kind_value[3] = {AMX_TRANSFORM_POS, AMX_TRANSFORM_ROTQUAT, AMX_TRANSFORM_SCALE};
 
+/* Bone i's value of kind k in pose p (AMX__POSE_POS, _ROT, _SCALE) as floats, *n of them. */
+static float *bone_kind(const amx_pose *p, uint32_t k, uint32_t i, uint32_t *n)
+{
+    *n = k == AMX__POSE_ROT ? 4u : 3u;
+    return k == AMX__POSE_POS ? &p->translations[i].x : k == AMX__POSE_ROT ? &p->rotations[i].x : &p->scales[i].x;
+}
+
+/* The floats of a bone channel's value (vec3 or quat, as its kind). */
+static const float *value_floats(const amx_value *v, uint32_t k) { return k == AMX__POSE_ROT ? &v->as.q.x : &v->as.v3.x; }
+
 static float *slot_weights(const amx__mixer_bones *b, uint32_t slot)
 {
     return b->bone_weights + (size_t)slot * b->bone_count;
@@ -531,6 +541,13 @@ static const amx_pose *blend_sum(const amx__mixer_bones *b, const amx__slot_list
     return b->out;
 }
 
+/* Bone i's value of kind k in p as an amx_value. */
+static amx_value kind_value_of(const amx_pose *p, uint32_t k, uint32_t i)
+{
+    return k == AMX__POSE_ROT ? amx_value_quat(p->rotations[i])
+                              : amx_value_vec3(k == AMX__POSE_POS ? p->translations[i] : p->scales[i]);
+}
+
 /* One bone value through the seed's chain (mixer_eval.c's blend_chain, the
  * same amx_value_blend calls and weights). */
 static void chain_value(const amx__mixer_bones *b, const amx__slot_list *list, bool fill_rest, uint32_t i,
@@ -543,18 +560,14 @@ static void chain_value(const amx__mixer_bones *b, const amx__slot_list *list, b
         double bw = (b->ones[s] ? 1.0 : (double)slot_weights(b, s)[i]) * list->weight[k];
         if (bw == 0.0)
             continue;
-        const amx_pose *p = b->slot_pose[s];
-        v = kind == AMX__POSE_ROT ? amx_value_quat(p->rotations[i])
-                                  : amx_value_vec3(kind == AMX__POSE_POS ? p->translations[i] : p->scales[i]);
+        v = kind_value_of(b->slot_pose[s], kind, i);
         if (sum == 0.0)
             *acc = v;
         else
             (void)amx_value_blend(acc, &v, (float)(sum / (sum + bw)));
         sum += bw;
     }
-    const amx_pose *r = b->rest;
-    amx_value rest = kind == AMX__POSE_ROT ? amx_value_quat(r->rotations[i])
-                                           : amx_value_vec3(kind == AMX__POSE_POS ? r->translations[i] : r->scales[i]);
+    amx_value rest = kind_value_of(b->rest, kind, i);
     if (sum == 0.0)
         *acc = rest;
     else if (fill_rest && sum < 1.0)
@@ -612,8 +625,10 @@ static inline bool copy_if_changed(float *dst, const float *src, uint32_t n)
 /* The float array of kind k of a pose, and its length in floats. */
 static float *kind_array(const amx_pose *p, uint32_t k, size_t *floats)
 {
-    *floats = (size_t)p->bone_count * (k == AMX__POSE_ROT ? 4u : 3u);
-    return k == AMX__POSE_POS ? &p->translations[0].x : k == AMX__POSE_ROT ? &p->rotations[0].x : &p->scales[0].x;
+    uint32_t per_bone;
+    float *first = bone_kind(p, k, 0, &per_bone);
+    *floats = (size_t)p->bone_count * per_bone;
+    return first;
 }
 
 /* Kinds listed on every bone, as whole arrays: the kinds whose array changed. */
@@ -649,11 +664,9 @@ static uint32_t stale_kinds(const amx__bone_write *w, const amx_pose *pose, uint
     for (uint32_t k = 0; k < 3; k++) {
         if (!(kinds & (1u << k)) || !(word & w->owner_mask[k]))
             continue;
-        const amx_value *v = w->value[k];
-        bool same = k == AMX__POSE_POS     ? memcmp(&v->as.v3, &pose->translations[i], sizeof(amx_vec3)) == 0
-                    : k == AMX__POSE_ROT ? memcmp(&v->as.q, &pose->rotations[i], sizeof(amx_quat)) == 0
-                                         : memcmp(&v->as.v3, &pose->scales[i], sizeof(amx_vec3)) == 0;
-        stale |= same ? 0u : 1u << k;
+        uint32_t n;
+        const float *current = bone_kind(pose, k, i, &n);
+        stale |= memcmp(value_floats(w->value[k], k), current, n * sizeof(float)) == 0 ? 0u : 1u << k;
     }
     return stale;
 }
@@ -671,12 +684,15 @@ static void write_channels(const amx__mixer_bones *b, const amx_pose *pose)
     for (uint32_t e = 0; e < b->write_count; e++) {
         const amx__bone_write *w = &b->writes[e];
         uint32_t i = w->bone, changed = w->kinds & full_changed, todo = w->kinds & partial;
-        if ((todo & 1u) && copy_if_changed(&dst->translations[i].x, &pose->translations[i].x, 3))
-            changed |= 1u;
-        if ((todo & 2u) && copy_if_changed(&dst->rotations[i].x, &pose->rotations[i].x, 4))
-            changed |= 2u;
-        if ((todo & 4u) && copy_if_changed(&dst->scales[i].x, &pose->scales[i].x, 3))
-            changed |= 4u;
+        for (uint32_t k = 0; todo && k < 3; k++) {
+            if (!(todo & (1u << k)))
+                continue;
+            uint32_t n;
+            const float *src = bone_kind(pose, k, i, &n);
+            float *to = bone_kind(dst, k, i, &n);
+            if (copy_if_changed(to, src, n))
+                changed |= 1u << k;
+        }
         if (written && w->owner_word && (w->kinds & ~changed) && amx__animatable_child_touched(t->touched, i))
             changed |= stale_kinds(w, dst, w->kinds & ~changed);
         if (!changed)
@@ -684,9 +700,11 @@ static void write_channels(const amx__mixer_bones *b, const amx_pose *pose)
         t->newer[i] = (uint8_t)(t->newer[i] | changed);
         t->changed[i] = 1;
         any = true;
+        uint32_t superseded = 0;
+        for (uint32_t k = 0; k < 3; k++)
+            superseded |= changed & (1u << k) ? w->owner_mask[k] : 0u;
         if (w->owner_word)
-            *w->owner_word &= ~((changed & 1u ? w->owner_mask[0] : 0u) | (changed & 2u ? w->owner_mask[1] : 0u) |
-                                (changed & 4u ? w->owner_mask[2] : 0u));
+            *w->owner_word &= ~superseded;
     }
     if (any)
         *t->pose_changed = true;
