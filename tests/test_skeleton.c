@@ -2,6 +2,7 @@
  * matrices against hand formulas, incremental rebuilds, and weight templates
  * built from the hierarchy. Mixer, LOD and allocation-free frames are in
  * test_skeleton_mixer.c. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -544,6 +545,74 @@ TEST(only_touched_bones_rebuilt)
     amx_skeleton_free(s);
 }
 
+/* Incremental rebuilds (a few bones touched: their sub-trees only, four at a
+ * time) give the bits of a full amx_pose_to_model of the same values, and
+ * leave the other matrices as they were, on random trees with roots, chains,
+ * branches, rest pivots and bones without scale inheritance. */
+#define PARTIAL_BONES 37
+TEST(partial_rebuilds_match_full_pass)
+{
+    uint64_t rng = amx_test_seed();
+    amx_bone_desc bones[PARTIAL_BONES];
+    char names[PARTIAL_BONES][8];
+    int differ = 0, clobbered = 0, partial = 0;
+    for (int tree = 0; tree < 20; tree++) {
+        memset(bones, 0, sizeof bones);
+        for (uint32_t b = 0; b < PARTIAL_BONES; b++) {
+            snprintf(names[b], sizeof names[b], "p%u", (unsigned)b);
+            bones[b].name = names[b];
+            uint32_t r = amx_test_rand_u32(&rng) % 8;
+            bones[b].parent = b == 0 || r == 0 ? -1 : r < 5 ? (int32_t)b - 1 : (int32_t)(amx_test_rand_u32(&rng) % b);
+            bones[b].pos = amx_vec3_make(amx_test_rand_float(&rng, -1, 1), 0.5f, amx_test_rand_float(&rng, -1, 1));
+            bones[b].rot = amx_quat_identity();
+            bones[b].scale = amx_vec3_make(1.0f, amx_test_rand_float(&rng, 0.5f, 2), 1.0f);
+            if (amx_test_rand_u32(&rng) % 5 == 0)
+                bones[b].pivot = amx_vec3_make(amx_test_rand_float(&rng, -1, 1), 0.0f, 0.25f);
+            bones[b].no_inherit_scale = amx_test_rand_u32(&rng) % 6 == 0;
+        }
+        amx_skeleton *s = make_skeleton(bones, PARTIAL_BONES);
+        amx_skeleton_instance *inst = NULL;
+        amx_pose *ref = NULL;
+        CHECK_RESULT(amx_skeleton_instance_create(s, NULL, NULL, &inst), AMX_OK);
+        CHECK_RESULT(amx_pose_create(PARTIAL_BONES, s, NULL, &ref), AMX_OK);
+        amx_mat34 want[PARTIAL_BONES], before[PARTIAL_BONES];
+        for (int round = 0; round < 30; round++) {
+            memcpy(before, amx_skeleton_instance_model_matrices(inst), sizeof before);
+            uint32_t touched = 1u + amx_test_rand_u32(&rng) % 3;
+            for (uint32_t k = 0; k < touched; k++) {
+                uint32_t b = amx_test_rand_u32(&rng) % PARTIAL_BONES;
+                amx_quat q = amx_quat_normalize(amx_quat_make(amx_test_rand_float(&rng, -1, 1),
+                                                              amx_test_rand_float(&rng, -1, 1),
+                                                              amx_test_rand_float(&rng, -1, 1), 1.0f));
+                amx_vec3 sc = amx_vec3_make(amx_test_rand_float(&rng, 0.5f, 2), 1.0f, amx_test_rand_float(&rng, 0.5f, 2));
+                CHECK_RESULT(amx_transform_set_rot_quat(amx_skeleton_instance_bone(inst, b), q), AMX_OK);
+                CHECK_RESULT(amx_transform_set_scale(amx_skeleton_instance_bone(inst, b), sc), AMX_OK);
+                ref->rotations[b] = q;
+                ref->scales[b] = sc;
+            }
+            amx_skeleton_instance_compute(inst, NULL);
+            uint32_t rebuilt = amx_skeleton_instance_rebuilt_count(inst);
+            partial += 2u * rebuilt < PARTIAL_BONES;
+            const amx_mat34 *M = amx_skeleton_instance_model_matrices(inst);
+            amx_pose_to_model(s, ref, want);
+            differ += memcmp(M, want, sizeof want) != 0;
+            /* Bones outside the rebuilt sub-trees keep their bits (nothing spilled into them). */
+            uint32_t same = 0;
+            for (uint32_t b = 0; b < PARTIAL_BONES; b++)
+                same += memcmp(&M[b], &before[b], sizeof M[b]) == 0;
+            clobbered += same + rebuilt < PARTIAL_BONES;
+        }
+        amx_pose_free(ref);
+        amx_skeleton_instance_free(inst);
+        amx_skeleton_free(s);
+    }
+    printf("partial_rebuilds: 600 incremental computes (%d partial): %d differ from amx_pose_to_model, %d clobbered\n",
+           partial, differ, clobbered);
+    CHECK(partial > 300);
+    CHECK_EQ_INT(differ, 0);
+    CHECK_EQ_INT(clobbered, 0);
+}
+
 /* ---- weight templates ---- */
 
 /* Weight of a channel in a template, or -1 when absent. */
@@ -741,5 +810,6 @@ TEST_MAIN(TEST_ENTRY(validation_parents), TEST_ENTRY(validation_names), TEST_ENT
           TEST_ENTRY(instance_allocation_failures), TEST_ENTRY(lookups), TEST_ENTRY(stored_bones_and_default_tracks),
           TEST_ENTRY(lod_distances_clamped), TEST_ENTRY(chain_matrices), TEST_ENTRY(given_inverse_bind),
           TEST_ENTRY(inherit_scale_formulas), TEST_ENTRY(rest_skin_is_identity),
-          TEST_ENTRY(only_touched_bones_rebuilt), TEST_ENTRY(template_upper_body), TEST_ENTRY(template_falloff),
+          TEST_ENTRY(only_touched_bones_rebuilt), TEST_ENTRY(partial_rebuilds_match_full_pass),
+          TEST_ENTRY(template_upper_body), TEST_ENTRY(template_falloff),
           TEST_ENTRY(template_combine_invert), TEST_ENTRY(template_allocation_failures))

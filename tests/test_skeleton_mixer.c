@@ -764,7 +764,9 @@ TEST(bone_path_lod_disabled_bones_keep_values)
 /* The later write wins: a user's rotation set after the eval stays (through
  * amx_skeleton_instance_bone and in the matrices), one set before the eval is
  * overwritten - also when the mixer's value did not change since the last frame. */
-TEST(bone_path_later_write_wins)
+/* `wave` animates every bone's rotation but only the hips' pos and scale (a
+ * binding whose write list is partial), `walk` every kind of every bone. */
+static void later_write_wins(bool wave)
 {
     rich r;
     rich_init(&r, "", NULL);
@@ -774,7 +776,7 @@ TEST(bone_path_later_write_wins)
     amx_skeleton_instance *inst = NULL;
     CHECK_RESULT(amx_skeleton_instance_create(r.skeleton, NULL, NULL, &inst), AMX_OK);
     CHECK_RESULT(amx_skeleton_instance_register(inst, m, ""), AMX_OK);
-    CHECK_RESULT(amx_mixer_set_slot_animation(m, 0, r.walk), AMX_OK);
+    CHECK_RESULT(amx_mixer_set_slot_animation(m, 0, wave ? r.wave : r.walk), AMX_OK);
     CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.3f), AMX_OK);
     amx_transform *chest = amx_skeleton_instance_bone(inst, CHEST); /* a pointer kept across frames */
     amx_quat user = axis_angle(0, 0, 1, 77.0);
@@ -828,9 +830,30 @@ TEST(bone_path_later_write_wins)
     CHECK_MAT(&amx_skeleton_instance_local_matrices(inst)[CHEST], mixed_local, 1e-5);
     got = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
     CHECK(memcmp(&got, &want, sizeof got) == 0);
+    /* 4. Written and computed (the pose holds the user's value), then an eval
+     * whose mixer value is unchanged: the mixer's value again, as every eval
+     * writes its channels. */
+    user_local = h_local(pos, user, scale, amx_vec3_make(0, 0, 0)); /* pos and scale of case 2 */
+    for (int round = 0; round < 2; round++) {
+        CHECK_RESULT(amx_transform_set_rot_quat(chest, user), AMX_OK);
+        amx_skeleton_instance_compute(inst, NULL);
+        CHECK_MAT(&amx_skeleton_instance_local_matrices(inst)[CHEST], user_local, 1e-5);
+        amx_mixer_eval(m, AMX_EVAL_ALL);
+        amx_skeleton_instance_compute(inst, NULL);
+        CHECK_MSG(h_max_diff(&amx_skeleton_instance_local_matrices(inst)[CHEST], mixed_local) < 1e-5,
+                  "%s, round %d: the user's gathered value survived an eval", wave ? "wave" : "walk", round);
+        got = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        CHECK(memcmp(&got, &want, sizeof got) == 0);
+    }
     amx_mixer_free(m);
     amx_skeleton_instance_free(inst);
     rich_free(&r);
+}
+
+TEST(bone_path_later_write_wins)
+{
+    later_write_wins(false);
+    later_write_wins(true);
 }
 
 /* A frame whose inputs change no bone value rebuilds no matrix (reads through

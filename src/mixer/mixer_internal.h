@@ -113,6 +113,9 @@ typedef struct amx__mixer_bones_target {
     uint8_t *newer;
     uint8_t *changed;
     bool *pose_changed;
+    bool *all_changed;             /* set with pose_changed when every bone counts as changed */
+    uint8_t *gathered;             /* [bone count] 1: the instance wrote the bone's pose from its transform */
+    bool *any_gathered;            /* some gathered[] is set */
     const amx_animatable *touched; /* the instance's: child bit b = bone b's transform written since its last compute */
 } amx__mixer_bones_target;
 

@@ -15,8 +15,11 @@
  *            amx_value_blend per bone, in slot order (the generic formula);
  *   additive amx_pose_sample_additive + amx_pose_add per additive slot;
  *   write    the listed, enabled bone channels whose value changed, straight
- *            into the instance's pose (amx__mixer_bones_target), the bone's
- *            child bit set so the instance rebuilds its matrices.
+ *            into the instance's pose (amx__mixer_bones_target), marked so
+ *            the instance rebuilds their matrices: whole arrays against the
+ *            pose when every bone lists every kind, else arrays against the
+ *            last result (b->last) and bone by bone where the pose may hold
+ *            another value (a transform written or gathered since).
  * Differences from the generic path are rounding only (the bound is in
  * mixer.h). Nothing here allocates but binding and preparing slots. */
 #include <string.h>
@@ -56,10 +59,16 @@ struct amx__mixer_bones {
                                           whose channels are not adjacent in id order takes several) */
     uint32_t eval_count, write_count;
     uint32_t full_kinds;               /* kinds listed on every bone: written as whole arrays */
+    bool uniform_masks;                /* every write has an owner, all with the same owner_mask */
+    uint32_t superseded[8];            /* uniform_masks: owner bits cleared per set of changed kinds */
+    bool complete;                     /* uniform_masks, one write per bone with every kind */
+    uint32_t listed_kinds;             /* kinds of any write */
     amx_pose_clip **clips;             /* [animation_count] */
     uint8_t *clip_state;               /* [animation_count] CLIP_* */
     amx_pose *slot_pose[AMX_MIXER_SLOT_COUNT];
     amx_pose *out, *rest;
+    amx_pose *last;                    /* the blend result written last (write_listed) */
+    bool last_valid;                   /* the target holds last's values of the listed kinds */
     amx_track_cursor *cursors[AMX_MIXER_SLOT_COUNT];
     amx_compressed_context *contexts[AMX_MIXER_SLOT_COUNT]; /* a compressed clip's, per slot */
     const amx_compressed_clip *context_clip[AMX_MIXER_SLOT_COUNT]; /* the clip contexts[s] belongs to */
@@ -99,6 +108,7 @@ static void free_binding(const amx_allocator *a, amx__mixer_bones *b)
         amx_compressed_context_free(b->contexts[s]);
     }
     amx_pose_free(b->out);
+    amx_pose_free(b->last);
     amx_pose_free(b->rest);
     if (b->clips)
         for (uint32_t i = 0; i < b->animation_count; i++)
@@ -165,7 +175,8 @@ static bool allocate_binding(const amx_allocator *a, amx__mixer_bones *b, const 
     bool ok = b->channel && b->eval && b->writes && b->bone_weights && (b->animation_count == 0 || (b->clips && b->clip_state)) &&
               (!prefix || !*prefix || b->prefix);
     ok = ok && amx_pose_create(b->bone_count, b->skeleton, a, &b->out) == AMX_OK &&
-         amx_pose_create(b->bone_count, b->skeleton, a, &b->rest) == AMX_OK;
+         amx_pose_create(b->bone_count, b->skeleton, a, &b->rest) == AMX_OK &&
+         amx_pose_create(b->bone_count, b->skeleton, a, &b->last) == AMX_OK;
     for (uint32_t s = 0; ok && s < AMX_MIXER_SLOT_COUNT; s++)
         ok = amx_pose_create(b->bone_count, b->skeleton, a, &b->slot_pose[s]) == AMX_OK;
     return ok;
@@ -360,6 +371,35 @@ static void add_write(amx__mixer_bones *b, const amx__mixer_channel *ch)
     w->value[ch->kind] = ch->value;
 }
 
+/* b->uniform_masks (every write has an owner and each kind's value bit at
+ * the same place in it, as every bone transform has) with its table, and
+ * b->complete (besides, the write list is every bone once with every kind:
+ * a frame then marks all bones at once, write_all_bones). */
+static void find_uniform(amx__mixer_bones *b)
+{
+    uint32_t mask[3] = {0, 0, 0};
+    bool uniform = b->write_count > 0, complete = b->full_kinds == 7u && b->write_count == b->bone_count;
+    for (uint32_t e = 0; uniform && e < b->write_count; e++) {
+        const amx__bone_write *w = &b->writes[e];
+        uniform = w->owner_word != NULL;
+        for (uint32_t k = 0; k < 3; k++) {
+            if (!(w->kinds & (1u << k)))
+                continue;
+            mask[k] = mask[k] ? mask[k] : w->owner_mask[k];
+            uniform = uniform && w->owner_mask[k] == mask[k];
+        }
+        complete = complete && w->kinds == 7u;
+    }
+    b->uniform_masks = uniform;
+    b->complete = uniform && complete;
+    for (uint32_t kinds = 0; uniform && kinds < 8; kinds++) {
+        uint32_t bits = 0;
+        for (uint32_t k = 0; k < 3; k++)
+            bits |= kinds & (1u << k) ? mask[k] : 0u;
+        b->superseded[kinds] = bits;
+    }
+}
+
 void amx__mixer_bones_refresh(amx_mixer *mixer)
 {
     const uint32_t enabled = AMX__CHANNEL_ENABLED | AMX__CHANNEL_LOD | AMX__CHANNEL_BONE;
@@ -379,9 +419,13 @@ void amx__mixer_bones_refresh(amx_mixer *mixer)
         for (uint32_t e = 0; e < b->write_count; e++)
             for (uint32_t k = 0; k < 3; k++)
                 per_kind[k] += (b->writes[e].kinds >> k) & 1u;
-        b->full_kinds = 0;
-        for (uint32_t k = 0; k < 3; k++)
+        b->full_kinds = b->listed_kinds = 0;
+        for (uint32_t k = 0; k < 3; k++) {
             b->full_kinds |= per_kind[k] == b->bone_count ? 1u << k : 0u;
+            b->listed_kinds |= per_kind[k] > 0 ? 1u << k : 0u;
+        }
+        find_uniform(b);
+        b->last_valid = false;
     }
 }
 
@@ -607,19 +651,46 @@ static void sample_slots(const amx_mixer *mixer, amx__mixer_bones *b, const amx_
     }
 }
 
-/* Copies n floats of src over dst when their bits differ; true when they did. */
-static inline bool copy_if_changed(float *dst, const float *src, uint32_t n)
+/* Copies a bone's value of one kind from src over dst when their bits
+ * differ: the kind's bit (1 << AMX__POSE_*) when they did, else 0. */
+static inline uint32_t copy_vec3_if_changed(amx_vec3 *dst, const amx_vec3 *src, uint32_t bit)
 {
-    uint32_t diff = 0;
-    for (uint32_t k = 0; k < n; k++) {
-        uint32_t x, y;
-        memcpy(&x, &dst[k], 4), memcpy(&y, &src[k], 4);
-        diff |= x ^ y;
-    }
-    if (diff == 0)
-        return false;
-    memcpy(dst, src, n * sizeof(float));
-    return true;
+    if (memcmp(dst, src, sizeof *dst) == 0)
+        return 0u;
+    *dst = *src;
+    return bit;
+}
+
+static inline uint32_t copy_quat_if_changed(amx_quat *dst, const amx_quat *src, uint32_t bit)
+{
+    if (memcmp(dst, src, sizeof *dst) == 0)
+        return 0u;
+    *dst = *src;
+    return bit;
+}
+
+/* The kinds of `todo` whose value of bone i in src differs from dst's, copied. */
+static uint32_t write_bone_kinds(amx_pose *dst, const amx_pose *src, uint32_t i, uint32_t todo)
+{
+    uint32_t changed = 0;
+    if (todo & (1u << AMX__POSE_POS))
+        changed |= copy_vec3_if_changed(&dst->translations[i], &src->translations[i], 1u << AMX__POSE_POS);
+    if (todo & (1u << AMX__POSE_ROT))
+        changed |= copy_quat_if_changed(&dst->rotations[i], &src->rotations[i], 1u << AMX__POSE_ROT);
+    if (todo & (1u << AMX__POSE_SCALE))
+        changed |= copy_vec3_if_changed(&dst->scales[i], &src->scales[i], 1u << AMX__POSE_SCALE);
+    return changed;
+}
+
+/* The owner bits of write w's values of the kinds in `changed`. */
+static uint32_t superseded_bits(const amx__mixer_bones *b, const amx__bone_write *w, uint32_t changed)
+{
+    if (b->uniform_masks)
+        return b->superseded[changed];
+    uint32_t bits = 0;
+    for (uint32_t k = 0; k < 3; k++)
+        bits |= changed & (1u << k) ? w->owner_mask[k] : 0u;
+    return bits;
 }
 
 /* The float array of kind k of a pose, and its length in floats. */
@@ -671,28 +742,121 @@ static uint32_t stale_kinds(const amx__bone_write *w, const amx_pose *pose, uint
     return stale;
 }
 
+/* A complete binding (find_uniform) with no transform written since the
+ * instance's last compute: the kinds whose array changed mark every bone at
+ * once (all_changed instead of changed[] bone by bone). */
+static void write_all_bones(const amx__mixer_bones *b, const amx_pose *pose)
+{
+    const amx__mixer_bones_target *t = &b->target;
+    uint32_t changed = write_full_kinds(b, pose);
+    if (!changed)
+        return;
+    uint32_t superseded = b->superseded[changed];
+    for (uint32_t e = 0; e < b->write_count; e++) {
+        const amx__bone_write *w = &b->writes[e];
+        t->newer[w->bone] = (uint8_t)(t->newer[w->bone] | changed);
+        *w->owner_word &= ~superseded;
+    }
+    *t->all_changed = true;
+    *t->pose_changed = true;
+}
+
+/* The kinds of `kinds` whose array in pose differs from b->last's (all of
+ * them when last is not valid), copied into last. */
+static uint32_t changed_since_last(amx__mixer_bones *b, const amx_pose *pose, uint32_t kinds)
+{
+    uint32_t changed = 0;
+    for (uint32_t k = 0; k < 3; k++) {
+        if (!(kinds & (1u << k)))
+            continue;
+        size_t n;
+        float *dst = kind_array(b->last, k, &n);
+        const float *src = kind_array(pose, k, &n);
+        if (!b->last_valid || memcmp(dst, src, n * sizeof(float)) != 0) {
+            memcpy(dst, src, n * sizeof(float));
+            changed |= 1u << k;
+        }
+    }
+    b->last_valid = true;
+    return changed;
+}
+
+/* Bone i's values of `kinds` from src into dst. */
+static void copy_bone_kinds(amx_pose *dst, const amx_pose *src, uint32_t i, uint32_t kinds)
+{
+    if (kinds & (1u << AMX__POSE_POS))
+        dst->translations[i] = src->translations[i];
+    if (kinds & (1u << AMX__POSE_ROT))
+        dst->rotations[i] = src->rotations[i];
+    if (kinds & (1u << AMX__POSE_SCALE))
+        dst->scales[i] = src->scales[i];
+}
+
+/* Forgets the instance's gathered marks: the target holds this frame's
+ * result for every listed kind. */
+static void clear_gathered(const amx__mixer_bones_target *t, uint32_t bone_count)
+{
+    if (!*t->any_gathered)
+        return;
+    memset(t->gathered, 0, bone_count);
+    *t->any_gathered = false;
+}
+
+/* A binding with uniform masks whose target holds the previous result
+ * (b->last), except on the bones the instance gathered from their transforms
+ * since: the kinds whose array changed since that result are written on
+ * every bone that lists them, and every listed kind of a gathered bone. Each
+ * such bone is marked; every bone at once when that is at least half of them
+ * (the instance's whole-pose pass then runs anyway). */
+static void write_listed(amx__mixer_bones *b, const amx_pose *pose)
+{
+    const amx__mixer_bones_target *t = &b->target;
+    uint32_t changed = changed_since_last(b, pose, b->listed_kinds), marked = 0;
+    bool foreign = *t->any_gathered;
+    if (!changed && !foreign)
+        return;
+    for (uint32_t e = 0; e < b->write_count; e++) {
+        const amx__bone_write *w = &b->writes[e];
+        uint32_t i = w->bone, kinds = w->kinds & (foreign && t->gathered[i] ? 7u : changed);
+        if (!kinds)
+            continue;
+        copy_bone_kinds(t->pose, pose, i, kinds);
+        t->newer[i] = (uint8_t)(t->newer[i] | kinds);
+        t->changed[i] = 1;
+        *w->owner_word &= ~b->superseded[kinds];
+        marked++;
+    }
+    clear_gathered(t, b->bone_count);
+    if (!marked)
+        return;
+    *t->pose_changed = true;
+    *t->all_changed = *t->all_changed || 2u * marked >= b->bone_count;
+}
+
 /* Writes the listed, enabled kinds of each bone that differ into the target
  * pose (amx__mixer_bones_target says what else is marked): kinds listed on
  * every bone as whole arrays (a bone then counts as changed when its kind's
  * array changed), the others bone by bone. */
-static void write_channels(const amx__mixer_bones *b, const amx_pose *pose)
+static void write_channels(amx__mixer_bones *b, const amx_pose *pose)
 {
     const amx__mixer_bones_target *t = &b->target;
+    bool written = t->touched && amx_animatable_any_touched(t->touched);
+    if (b->complete && !written) {
+        write_all_bones(b, pose);
+        return;
+    }
+    if (b->uniform_masks && !written && b->last_valid) {
+        write_listed(b, pose);
+        return;
+    }
     amx_pose *dst = t->pose;
     uint32_t full_changed = write_full_kinds(b, pose), partial = 7u & ~b->full_kinds;
-    bool any = false, written = t->touched && amx_animatable_any_touched(t->touched);
+    bool any = false;
     for (uint32_t e = 0; e < b->write_count; e++) {
         const amx__bone_write *w = &b->writes[e];
         uint32_t i = w->bone, changed = w->kinds & full_changed, todo = w->kinds & partial;
-        for (uint32_t k = 0; todo && k < 3; k++) {
-            if (!(todo & (1u << k)))
-                continue;
-            uint32_t n;
-            const float *src = bone_kind(pose, k, i, &n);
-            float *to = bone_kind(dst, k, i, &n);
-            if (copy_if_changed(to, src, n))
-                changed |= 1u << k;
-        }
+        if (todo)
+            changed |= write_bone_kinds(dst, pose, i, todo);
         if (written && w->owner_word && (w->kinds & ~changed) && amx__animatable_child_touched(t->touched, i))
             changed |= stale_kinds(w, dst, w->kinds & ~changed);
         if (!changed)
@@ -700,14 +864,15 @@ static void write_channels(const amx__mixer_bones *b, const amx_pose *pose)
         t->newer[i] = (uint8_t)(t->newer[i] | changed);
         t->changed[i] = 1;
         any = true;
-        uint32_t superseded = 0;
-        for (uint32_t k = 0; k < 3; k++)
-            superseded |= changed & (1u << k) ? w->owner_mask[k] : 0u;
         if (w->owner_word)
-            *w->owner_word &= ~superseded;
+            *w->owner_word &= ~superseded_bits(b, w, changed);
     }
     if (any)
         *t->pose_changed = true;
+    if (!b->complete) { /* the target now holds this result: write_listed compares with it */
+        (void)changed_since_last(b, pose, b->listed_kinds);
+        clear_gathered(t, b->bone_count);
+    }
 }
 
 /* The fast frame of one binding; false (nothing done) when a slot needs the generic path. */

@@ -335,22 +335,11 @@ static inline void store_cols(float *m, amx__v4_cols c, bool last)
         amx__v4_storeu(m + 8, amx__v4_tail(c.c2, c.c3));
 }
 
-/* Mask of the bones of i..i+count-1 needing the general path: a root, no
- * scale inheritance or a pivot. */
-static unsigned special_lanes(const amx_bone_desc *bones, uint32_t i, uint32_t count)
-{
-    unsigned mask = 0;
-    for (uint32_t j = 0; j < count; j++)
-        if (bones[i + j].parent < 0 || bones[i + j].no_inherit_scale || has_pivot(&bones[i + j]))
-            mask |= 1u << j;
-    return mask;
-}
-
 /* A bone of the general path (lane of loc): amx__kernel_local_matrix's pivot terms, then
  * M = L for a root, skeleton.h's formula without scale inheritance, else the
  * product. Returns bone i's columns when it went through the product. */
 static bool special_bone(const amx_skeleton *skeleton, const amx_pose *pose, const float *loc, uint32_t i,
-                         uint32_t lane, uint32_t prev, amx__v4_cols *cols, amx_mat34 *model)
+                         uint32_t lane, bool spill, uint32_t prev, amx__v4_cols *cols, amx_mat34 *model)
 {
     const amx_bone_desc *bone = &skeleton->bones[i];
     amx_vec3 p = bone->pivot;
@@ -364,7 +353,7 @@ static bool special_bone(const amx_skeleton *skeleton, const amx_pose *pose, con
     int32_t parent = bone->parent;
     if (parent >= 0 && !bone->no_inherit_scale) {
         *cols = amx__kernel_product4(parent_cols(model, (uint32_t)parent, prev, *cols), loc, lane, t);
-        store_cols(model[i].m, *cols, i + 1 == pose->bone_count);
+        store_cols(model[i].m, *cols, !spill || i + 1 == pose->bone_count);
         return true;
     }
     amx_mat34 local;
@@ -388,41 +377,59 @@ static void local_rs4(const amx_quat *q, const amx_vec3 *s, float *loc)
     amx__kernel_local_rs4(q, s, loc);
 }
 
-/* Local matrices 4 bones at a time (local_rs4; a last partial block
- * padded with identities), then per bone M = M_parent L (amx__kernel_product4, the
- * parent's columns from the registers along chains). Ordinary bones (a
- * parent, scale inherited, no pivot) take the straight path; the others go
- * through special_bone, the same operations. */
-static void to_model_simd(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
+/* Model matrices of bones b[0..count) (count <= 4) from their lanes of loc:
+ * ordinary bones (a parent, scale inherited, no pivot) take the straight
+ * path, the others go through special_bone (the same operations). `spill`:
+ * store_cols may write one float into the next bone's matrix (which the
+ * caller writes later). *prev / *cols: the last bone made and its columns. */
+static void model_lanes(const amx_skeleton *skeleton, const amx_pose *pose, const uint32_t *b, uint32_t count,
+                        const float *loc, bool spill, uint32_t *prev, amx__v4_cols *cols, amx_mat34 *model)
 {
     const amx_bone_desc *bones = skeleton->bones;
+    uint32_t n = pose->bone_count;
+    for (uint32_t lane = 0; lane < count; lane++) {
+        uint32_t i = b[lane];
+        const amx_bone_desc *bone = &bones[i];
+        if (bone->parent < 0 || bone->no_inherit_scale || has_pivot(bone)) {
+            *prev = special_bone(skeleton, pose, loc, i, lane, spill, *prev, cols, model) ? i : UINT32_MAX;
+            continue;
+        }
+        *cols = amx__kernel_product4(parent_cols(model, (uint32_t)bone->parent, *prev, *cols), loc, lane,
+                                     &pose->translations[i].x);
+        store_cols(model[i].m, *cols, !spill || i + 1 == n);
+        *prev = i;
+    }
+}
+
+/* Rotations and scales of bones b[0..count) (count <= 4) into 4-entry
+ * arrays, the lanes past count identities. */
+static void gather_rs4(const amx_pose *pose, const uint32_t *b, uint32_t count, amx_quat q[4], amx_vec3 s[4])
+{
+    for (uint32_t j = 0; j < 4; j++) {
+        q[j] = j < count ? pose->rotations[b[j]] : (amx_quat){0.0f, 0.0f, 0.0f, 1.0f};
+        s[j] = j < count ? pose->scales[b[j]] : (amx_vec3){1.0f, 1.0f, 1.0f};
+    }
+}
+
+/* Local matrices 4 bones at a time (local_rs4; a last partial block padded
+ * with identities), then per bone M = M_parent L (model_lanes: the parent's
+ * columns from the registers along chains). */
+static void to_model_simd(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
+{
     uint32_t n = pose->bone_count, prev = UINT32_MAX;
     float loc[36];
     amx__v4_cols cols = {amx__v4_zero(), amx__v4_zero(), amx__v4_zero(), amx__v4_zero()};
     for (uint32_t i = 0; i < n; i += 4) {
-        uint32_t count = n - i < 4 ? n - i : 4;
+        uint32_t count = n - i < 4 ? n - i : 4, b[4] = {i, i + 1, i + 2, i + 3};
         if (count == 4) {
             local_rs4(&pose->rotations[i], &pose->scales[i], loc);
         } else {
-            amx_quat q[4] = {{0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 1.0f},
-                             {0.0f, 0.0f, 0.0f, 1.0f}};
-            amx_vec3 s[4] = {{1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}, {1.0f, 1.0f, 1.0f}};
-            for (uint32_t j = 0; j < count; j++)
-                q[j] = pose->rotations[i + j], s[j] = pose->scales[i + j];
+            amx_quat q[4];
+            amx_vec3 s[4];
+            gather_rs4(pose, b, count, q, s);
             local_rs4(q, s, loc);
         }
-        unsigned special = special_lanes(bones, i, count);
-        for (uint32_t lane = 0; lane < count; lane++) {
-            uint32_t b = i + lane;
-            if (special & (1u << lane)) {
-                prev = special_bone(skeleton, pose, loc, b, lane, prev, &cols, model) ? b : UINT32_MAX;
-                continue;
-            }
-            cols = amx__kernel_product4(parent_cols(model, (uint32_t)bones[b].parent, prev, cols), loc, lane,
-                                &pose->translations[b].x);
-            store_cols(model[b].m, cols, b + 1 == n);
-            prev = b;
-        }
+        model_lanes(skeleton, pose, b, count, loc, true, &prev, &cols, model);
     }
 }
 #endif
@@ -449,6 +456,27 @@ void amx__pose_bone_model(const amx_skeleton *skeleton, const amx_pose *pose, ui
         amx__bone_model(&model[p], &pose->scales[p], &local, pose->translations[i], &model[i]);
     else
         amx__kernel_mat34_mul(&model[p], &local, &model[i]);
+}
+
+void amx__pose_to_model_bones(const amx_skeleton *skeleton, const amx_pose *pose, const uint32_t *bones,
+                              uint32_t count, amx_mat34 *model)
+{
+#if AMX__SIMD
+    uint32_t prev = UINT32_MAX;
+    float loc[36];
+    amx__v4_cols cols = {amx__v4_zero(), amx__v4_zero(), amx__v4_zero(), amx__v4_zero()};
+    for (uint32_t k = 0; k < count; k += 4) {
+        uint32_t block = count - k < 4 ? count - k : 4;
+        amx_quat q[4];
+        amx_vec3 s[4];
+        gather_rs4(pose, bones + k, block, q, s);
+        local_rs4(q, s, loc);
+        model_lanes(skeleton, pose, bones + k, block, loc, false, &prev, &cols, model);
+    }
+#else
+    for (uint32_t k = 0; k < count; k++)
+        amx__pose_bone_model(skeleton, pose, bones[k], skeleton->bones[bones[k]].pivot, model);
+#endif
 }
 
 void amx_pose_to_model(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)

@@ -77,5 +77,10 @@ struct amx_pose_clip {
  * rest pivot. For incremental updates (skeleton instances, IK sub-trees). */
 void amx__pose_bone_model(const amx_skeleton *skeleton, const amx_pose *pose, uint32_t i, amx_vec3 pivot,
                           amx_mat34 *model);
+/* Model matrices of bones[0..count) (ascending; each parent either earlier in
+ * the list or current in model), with the bones' rest pivots: the kernels of
+ * amx_pose_to_model four bones at a time, bit-identical to it. */
+void amx__pose_to_model_bones(const amx_skeleton *skeleton, const amx_pose *pose, const uint32_t *bones,
+                              uint32_t count, amx_mat34 *model);
 
 #endif /* AMX_POSE_INTERNAL_H */

@@ -15,7 +15,7 @@
 /* ---- layout ---- */
 
 typedef struct instance_layout {
-    size_t flags, bones, translations, rotations, scales, work, pivots, newer, changed;
+    size_t flags, bones, translations, rotations, scales, work, pivots, newer, changed, gathered, marked;
     size_t local, model, world, skin, channels, state, name_buffer, total;
     size_t flag_words, name_capacity;
 } instance_layout;
@@ -44,9 +44,11 @@ static bool compute_layout(const amx_skeleton *s, instance_layout *l)
               carve_array(&offset, n, sizeof(amx_mat34), _Alignof(amx_mat34), &l->skin) &&
               carve_array(&offset, n * AMX_TRANSFORM_VALUE_COUNT, sizeof(int32_t), _Alignof(int32_t),
                           &l->channels) &&
+              carve_array(&offset, n, sizeof(uint32_t), _Alignof(uint32_t), &l->marked) &&
               carve_array(&offset, n, sizeof(uint8_t), 1, &l->state) &&
               carve_array(&offset, n, sizeof(uint8_t), 1, &l->newer) &&
               carve_array(&offset, n, sizeof(uint8_t), 1, &l->changed) &&
+              carve_array(&offset, n, sizeof(uint8_t), 1, &l->gathered) &&
               amx__size_carve(&offset, l->name_capacity, 1, &l->name_buffer);
     l->total = offset;
     return ok;
@@ -74,8 +76,10 @@ static amx_skeleton_instance *carve_instance(unsigned char *block, const instanc
     inst->skin = (amx_mat34 *)(block + l->skin);
     inst->channels = (int32_t *)(block + l->channels);
     inst->state = (uint8_t *)(block + l->state);
+    inst->marked = (uint32_t *)(void *)(block + l->marked);
     inst->newer = (uint8_t *)(block + l->newer);
     inst->changed = (uint8_t *)(block + l->changed);
+    inst->gathered = (uint8_t *)(block + l->gathered);
     inst->name_buffer = (char *)(block + l->name_buffer);
     inst->name_capacity = l->name_capacity;
     inst->root_world = amx_mat34_identity();
@@ -112,6 +116,7 @@ static amx_result init_bone(amx_skeleton_instance *inst, uint32_t i)
     inst->state[i] = AMX__BONE_COMPUTED;
     inst->newer[i] = 0;
     inst->changed[i] = 0;
+    inst->gathered[i] = 0;
     inst->local[i] = inst->model[i] = inst->world[i] = inst->skin[i] = amx_mat34_identity();
     inst->pose.translations[i] = s->bones[i].pos;
     inst->pose.rotations[i] = s->bones[i].rot;
@@ -231,7 +236,9 @@ amx_result amx_skeleton_instance_register(amx_skeleton_instance *inst, amx_mixer
             return r;
     }
     inst->name_buffer[prefix_len] = '\0';
-    amx__mixer_bones_target target = {&inst->pose, inst->newer, inst->changed, &inst->pose_changed, &inst->animatable};
+    amx__mixer_bones_target target = {&inst->pose,         inst->newer,           inst->changed,
+                                      &inst->pose_changed, &inst->pose_all_changed, inst->gathered,
+                                      &inst->any_gathered, &inst->animatable};
     return amx__mixer_bind_bones(mixer, inst, inst->skeleton, prefix_len ? inst->name_buffer : NULL, inst->channels,
                                  &target);
 }
@@ -316,15 +323,25 @@ static void set_state(amx_skeleton_instance *inst, uint32_t bone, unsigned bit, 
 
 static bool same_vec3(amx_vec3 a, amx_vec3 b) { return memcmp(&a, &b, sizeof a) == 0; }
 
-/* The transform's touched values (bits in its flags) into the pose, then its
- * own local matrix rebuilt (which clears the bits). An Euler-mode bone's rotation comes from its angles;
- * a quaternion the mixer's bone path wrote for it goes to its rotquat value. */
+/* The bits of a transform's values in its first flag word. */
+static uint32_t gathered_value_bits(void)
+{
+    return ((1u << AMX_TRANSFORM_VALUE_COUNT) - 1u) << amx__value_bit(0);
+}
+
+/* The transform's touched values (bits in its flags) into the pose, their
+ * bits cleared. An Euler-mode bone's rotation comes from its angles; a
+ * quaternion the mixer's bone path wrote for it goes to its rotquat value. */
 static void gather_bone(amx_skeleton_instance *inst, uint32_t i)
 {
     amx_transform *t = &inst->bones[i];
     uint32_t *flags = t->animatable.flags;
     const amx_value *v = t->values;
-    set_state(inst, i, AMX__BONE_EULER, t->mode == AMX_ROTATION_MODE_EULER);
+    inst->gathered[i] = 1;
+    inst->any_gathered = true;
+    bool euler = t->mode == AMX_ROTATION_MODE_EULER;
+    inst->euler_bones = inst->euler_bones + (uint32_t)euler - (uint32_t)has_state(inst, i, AMX__BONE_EULER);
+    set_state(inst, i, AMX__BONE_EULER, euler);
     if (amx__bit_test(flags, amx__value_bit(AMX_TRANSFORM_POS))) {
         inst->pose.translations[i] = v[AMX_TRANSFORM_POS].as.v3;
         inst->newer[i] &= (uint8_t)~AMX__NEWER_POS;
@@ -348,7 +365,9 @@ static void gather_bone(amx_skeleton_instance *inst, uint32_t i)
         inst->custom_pivots = inst->custom_pivots + (uint32_t)is_custom - (uint32_t)was_custom;
         inst->pivots[i] = pivot;
     }
-    (void)amx_transform_local_matrix(t); /* rebuilds the transform's own matrix, clears its flags */
+    /* The values are in the pose: their bits cleared; the owner bit stays so
+     * the transform's own local matrix is rebuilt when it is read. */
+    flags[0] = (flags[0] & ~gathered_value_bits()) | (1u << AMX__OWNER_BIT);
 }
 
 /* A bone in Euler mode that only the mixer's bone path changed: its rotation
@@ -369,8 +388,32 @@ static void euler_rotation(amx_skeleton_instance *inst, uint32_t i)
  * the parent's changed; a computed bone's parent is computed). Returns the
  * number of computed bones marked; *disabled receives the number of
  * LOD-disabled bones. */
+/* mark_changed when the bone path changed every bone and no transform was
+ * written: every bone TOUCHED, every computed one MODEL_CHANGED (a byte
+ * loop the compiler vectorises when no bone is in Euler mode). */
+static uint32_t mark_all_changed(amx_skeleton_instance *inst, uint32_t *disabled)
+{
+    uint32_t n = inst->skeleton->bone_count, computed = 0;
+    uint8_t *state = inst->state;
+    for (uint32_t i = 0; inst->euler_bones > 0 && i < n; i++)
+        if (state[i] & AMX__BONE_EULER)
+            euler_rotation(inst, i);
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t st = state[i], on = st & AMX__BONE_COMPUTED;
+        state[i] = (uint8_t)((st & ~(uint32_t)AMX__BONE_MODEL_CHANGED) | AMX__BONE_TOUCHED | (on * AMX__BONE_MODEL_CHANGED));
+        computed += on;
+    }
+    memset(inst->changed, 0, n);
+    inst->pose_changed = false;
+    inst->pose_all_changed = false;
+    *disabled = n - computed;
+    return computed;
+}
+
 static uint32_t mark_changed(amx_skeleton_instance *inst, bool any_touched, uint32_t *disabled)
 {
+    if (inst->pose_all_changed && !any_touched)
+        return mark_all_changed(inst, disabled);
     const amx_bone_desc *bones = inst->skeleton->bones;
     uint32_t n = inst->skeleton->bone_count, changed_count = 0, off = 0;
     bool pose_changed = inst->pose_changed;
@@ -378,9 +421,9 @@ static uint32_t mark_changed(amx_skeleton_instance *inst, bool any_touched, uint
         bool from_transform = any_touched && amx__animatable_child_touched(&inst->animatable, i);
         if (from_transform)
             gather_bone(inst, i);
-        else if (pose_changed && inst->changed[i] && (inst->state[i] & AMX__BONE_EULER))
+        else if (pose_changed && (inst->pose_all_changed || inst->changed[i]) && (inst->state[i] & AMX__BONE_EULER))
             euler_rotation(inst, i);
-        bool touched = from_transform || (pose_changed && inst->changed[i]);
+        bool touched = from_transform || (pose_changed && (inst->pose_all_changed || inst->changed[i]));
         inst->changed[i] = 0;
         uint8_t st = inst->state[i];
         if (!(st & AMX__BONE_COMPUTED)) {
@@ -396,27 +439,37 @@ static uint32_t mark_changed(amx_skeleton_instance *inst, bool any_touched, uint
         changed_count += changed;
     }
     inst->pose_changed = false;
+    inst->pose_all_changed = false;
     *disabled = off;
     return changed_count;
 }
 
 /* Model matrices of the marked bones from the pose: amx_pose_to_model (SIMD)
  * when at least half the bones are marked and every bone is computed and has
- * its rest pivot, else amx__pose_bone_model (the same operations, scalar) per
- * marked bone. rebuilt_count counts the marked bones either way. */
+ * its rest pivot; else the marked bones only, with the same kernels four at a
+ * time (amx__pose_to_model_bones) when no pivot is custom, or one by one with
+ * their pivots (amx__pose_bone_model, the scalar reference). The results are
+ * the same bits either way. rebuilt_count counts the marked bones. */
 static void rebuild_models(amx_skeleton_instance *inst, uint32_t changed, uint32_t disabled)
 {
     const amx_skeleton *s = inst->skeleton;
-    /* The SIMD pass recomputes the unchanged bones too, to the same bits (the
-     * same operations on the same pose): worth it from half the bones on. */
-    if (changed > 0 && 2u * changed >= s->bone_count && disabled == 0 && inst->custom_pivots == 0) {
-        amx_pose_to_model(s, &inst->pose, inst->model);
-    } else {
-        for (uint32_t i = 0; i < s->bone_count; i++)
-            if (has_state(inst, i, AMX__BONE_MODEL_CHANGED))
-                amx__pose_bone_model(s, &inst->pose, i, inst->pivots[i], inst->model);
-    }
     inst->rebuilt_count = changed;
+    if (changed == 0)
+        return;
+    if (2u * changed >= s->bone_count && disabled == 0 && inst->custom_pivots == 0) {
+        amx_pose_to_model(s, &inst->pose, inst->model);
+        return;
+    }
+    uint32_t count = 0;
+    for (uint32_t i = 0; i < s->bone_count; i++)
+        if (has_state(inst, i, AMX__BONE_MODEL_CHANGED))
+            inst->marked[count++] = i;
+    if (inst->custom_pivots == 0) {
+        amx__pose_to_model_bones(s, &inst->pose, inst->marked, count, inst->model);
+        return;
+    }
+    for (uint32_t k = 0; k < count; k++)
+        amx__pose_bone_model(s, &inst->pose, inst->marked[k], inst->pivots[inst->marked[k]], inst->model);
 }
 
 /* Per element: a * (1 - k) + b * k (NeL's interpolateBoneSkinMatrix, not re-orthonormalised). */

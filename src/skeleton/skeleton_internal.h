@@ -106,7 +106,8 @@ enum {
  *   path): a touched value (its bit in the bone's flags) is gathered into the
  *   pose at compute, and its bit cleared;
  * - the mixer's bone path, which writes pos / rotation / scale straight into
- *   the pose, sets changed[bone] and pose_changed, and marks the kind in
+ *   the pose, sets changed[bone] (or pose_all_changed for every bone at once)
+ *   and pose_changed, and marks the kind in
  *   newer[bone] (the transform does not hold it yet), clearing that value's
  *   bit in the bone's flags (the later write wins). It never touches the
  *   transforms' memory, so a frame driven by the mixer alone reads none.
@@ -123,7 +124,11 @@ struct amx_skeleton_instance {
     amx_pose pose;               /* the local pose (arrays in the block) */
     uint8_t *newer;              /* [bone_count] AMX__NEWER_* kinds the transform lacks */
     uint8_t *changed;            /* [bone_count] 1: the mixer's bone path changed the bone's pose */
-    bool pose_changed;           /* some changed[] is set */
+    bool pose_changed;           /* some changed[] is set, or pose_all_changed */
+    bool pose_all_changed;       /* every bone counts as changed by the bone path (changed[] aside) */
+    uint8_t *gathered;           /* [bone_count] 1: a compute wrote the bone's pose from its transform (for the
+                                    bone path, which then writes it again; it clears them) */
+    bool any_gathered;           /* some gathered[] is set */
     amx_vec3 *pivots;            /* [bone_count] current pivot values */
     uint32_t custom_pivots;      /* bones whose pivot differs from the rest pivot */
     amx_mat34 *local, *model, *world, *skin; /* [bone_count] each */
@@ -131,6 +136,8 @@ struct amx_skeleton_instance {
     bool root_identity;          /* root_world is the identity: world = model */
     int32_t *channels;           /* [bone_count * AMX_TRANSFORM_VALUE_COUNT], -1 = none */
     uint8_t *state;              /* [bone_count] AMX__BONE_* bits */
+    uint32_t euler_bones;        /* bones with AMX__BONE_EULER */
+    uint32_t *marked;            /* [bone_count] scratch: the bones whose model matrix a compute rebuilds */
     char *name_buffer;           /* prefix + bone name + "." while registering */
     size_t name_capacity;
     float lod_blend_distance;    /* <= 0: no blend */
