@@ -6,7 +6,7 @@
  * (reachable and unreachable ones). Times are process CPU time, so other load
  * on the machine does not inflate them.
  *
- *   bench_ik [--runs 21] [--solves 100000] [--only 0..8]
+ *   bench_ik [--runs 21] [--solves 100000] [--only 0..10]
  *
  * A timed two-bone or aim solve is one amx_ik_*_run call, all of it: the
  * job's validation (bone indices, parent order, rotation modes or the pose
@@ -166,7 +166,9 @@ static double time_chain(bench_state *b)
 
 /* ---- the pose form: the same jobs on an amx_pose and its matrices ---- */
 
-static double time_two_bone_pose(bench_state *b, uint32_t flags)
+/* fresh: each solve starts from the animated (rest) rotations, restored
+ * before it as a frame's animation writes them, so solves do not chain. */
+static double time_two_bone_pose(bench_state *b, uint32_t flags, bool fresh)
 {
     amx_ik_two_bone_pose_job job;
     memset(&job, 0, sizeof job);
@@ -180,15 +182,18 @@ static double time_two_bone_pose(bench_state *b, uint32_t flags)
     job.softness = 0.05f;
     job.weight = 1.0f;
     job.flags = flags;
+    amx_quat start = b->pose->rotations[2], mid = b->pose->rotations[3];
     double t0 = now_seconds();
     for (unsigned i = 0; i < b->solves; i++) {
         job.target = b->targets[i % TARGETS];
+        if (fresh)
+            b->pose->rotations[2] = start, b->pose->rotations[3] = mid;
         (void)amx_ik_two_bone_pose_run(&job);
     }
     return now_seconds() - t0;
 }
 
-static double time_aim_pose(bench_state *b, uint32_t flags)
+static double time_aim_pose(bench_state *b, uint32_t flags, bool fresh)
 {
     amx_ik_aim_pose_job job;
     memset(&job, 0, sizeof job);
@@ -202,9 +207,12 @@ static double time_aim_pose(bench_state *b, uint32_t flags)
     job.offset = amx_vec3_make(0.05f, 0.1f, 0.0f);
     job.weight = 1.0f;
     job.flags = flags;
+    amx_quat animated = b->pose->rotations[5];
     double t0 = now_seconds();
     for (unsigned i = 0; i < b->solves; i++) {
         job.target = b->targets[i % TARGETS];
+        if (fresh)
+            b->pose->rotations[5] = animated;
         (void)amx_ik_aim_pose_run(&job);
     }
     return now_seconds() - t0;
@@ -232,25 +240,6 @@ static double time_chain_pose(bench_state *b)
 
 /* ---- main ---- */
 
-static options parse(int argc, char **argv)
-{
-    options o = {21u, 100000u, -1};
-    for (int i = 1; i + 1 < argc; i += 2) {
-        unsigned long v = strtoul(argv[i + 1], NULL, 10);
-        if (strcmp(argv[i], "--runs") == 0 && v > 0)
-            o.runs = (unsigned)v;
-        else if (strcmp(argv[i], "--solves") == 0 && v > 0)
-            o.solves = (unsigned)v;
-        else if (strcmp(argv[i], "--only") == 0 && v < 9)
-            o.only = (int)v;
-        else {
-            fprintf(stderr, "usage: bench_ik [--runs 21] [--solves 100000] [--only 0..8]\n");
-            exit(2);
-        }
-    }
-    return o;
-}
-
 typedef enum which {
     TWO_BONE,
     AIM,
@@ -261,8 +250,30 @@ typedef enum which {
     POSE_TWO_BONE_MODEL,
     POSE_AIM_MODEL,
     POSE_CHAIN_MODEL,
+    POSE_TWO_BONE_FRESH,
+    POSE_AIM_FRESH,
     WHICH_COUNT
 } which;
+
+static options parse(int argc, char **argv)
+{
+    options o = {21u, 100000u, -1};
+    for (int i = 1; i + 1 < argc; i += 2) {
+        unsigned long v = strtoul(argv[i + 1], NULL, 10);
+        if (strcmp(argv[i], "--runs") == 0 && v > 0)
+            o.runs = (unsigned)v;
+        else if (strcmp(argv[i], "--solves") == 0 && v > 0)
+            o.solves = (unsigned)v;
+        else if (strcmp(argv[i], "--only") == 0 && v < (unsigned long)WHICH_COUNT)
+            o.only = (int)v;
+        else {
+            fprintf(stderr, "usage: bench_ik [--runs 21] [--solves 100000] [--only 0..%d]\n", (int)WHICH_COUNT - 1);
+            exit(2);
+        }
+    }
+    return o;
+}
+
 
 static double run_once(bench_state *b, which w)
 {
@@ -275,10 +286,12 @@ static double run_once(bench_state *b, which w)
     case AIM: return time_aim(b);
     case TWO_BONE_COMPUTE: return time_two_bone(b, true);
     case CHAIN: return time_chain(b);
-    case POSE_TWO_BONE: return time_two_bone_pose(b, AMX_IK_POSE_KEEP_MODEL);
-    case POSE_AIM: return time_aim_pose(b, AMX_IK_POSE_KEEP_MODEL);
-    case POSE_TWO_BONE_MODEL: return time_two_bone_pose(b, 0u);
-    case POSE_AIM_MODEL: return time_aim_pose(b, 0u);
+    case POSE_TWO_BONE: return time_two_bone_pose(b, AMX_IK_POSE_KEEP_MODEL, false);
+    case POSE_AIM: return time_aim_pose(b, AMX_IK_POSE_KEEP_MODEL, false);
+    case POSE_TWO_BONE_MODEL: return time_two_bone_pose(b, 0u, false);
+    case POSE_AIM_MODEL: return time_aim_pose(b, 0u, false);
+    case POSE_TWO_BONE_FRESH: return time_two_bone_pose(b, AMX_IK_POSE_KEEP_MODEL, true);
+    case POSE_AIM_FRESH: return time_aim_pose(b, AMX_IK_POSE_KEEP_MODEL, true);
     case POSE_CHAIN_MODEL: return time_chain_pose(b);
     case WHICH_COUNT: break;
     }
@@ -304,9 +317,10 @@ int main(int argc, char **argv)
         "two-bone IK + skeleton recompute", "5-bone chain (FABRIK+CCD, tol 1e-4) + recompute",
         "pose two-bone IK (solve + write 2 bones)", "pose aim IK (solve + write 1 bone)",
         "pose two-bone IK + sub-tree matrices (4 bones)", "pose aim IK + sub-tree matrices (1 bone)",
-        "pose 5-bone chain + sub-tree matrices (5 bones)"};
-    static const char *const reference[WHICH_COUNT] = {"ozz 133 ns", "ozz 64 ns", "", "", "ozz 133 ns",
-                                                       "ozz 64 ns", "", "", ""};
+        "pose 5-bone chain + sub-tree matrices (5 bones)", "pose two-bone IK, from the animated pose",
+        "pose aim IK, from the animated pose"};
+    static const char *const reference[WHICH_COUNT] = {"ozz 133 ns", "ozz 64 ns", "", "",          "ozz 133 ns",
+                                                       "ozz 64 ns",  "",          "", "", "ozz 133 ns", "ozz 64 ns"};
     double *times = (double *)malloc(sizeof(double) * o.runs);
     if (!times)
         return 1;

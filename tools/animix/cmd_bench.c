@@ -43,6 +43,7 @@ typedef struct bench_job {
     cli_mix mix;
     uint32_t frames, characters, threads, repeat;
     cli_rig **rigs; /* [characters] */
+    amx_character **library; /* [characters] the rigs' library characters, or NULL when one has none */
     size_t channels;
     double *mix_ns, *total_ns; /* [repeat], per frame */
 } bench_job;
@@ -61,11 +62,18 @@ static double now_ns(void)
     return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
 }
 
+/* A frame of a worker's characters: the library's crowd hook
+ * (amx_character_advance_range) for mix + matrices when every rig is a
+ * library character without IK, else rig by rig. */
 static void *run_worker(void *arg)
 {
     bench_worker *w = arg;
     for (uint32_t f = 0; f < w->job->frames && w->result == AMX_OK; f++) {
         double t = f / 30.0;
+        if (w->compute && w->job->library) {
+            w->result = amx_character_advance_range(w->job->library, w->first, w->first + w->count, t, NULL);
+            continue;
+        }
         for (uint32_t c = w->first; c < w->first + w->count && w->result == AMX_OK; c++) {
             cli_rig *rig = w->job->rigs[c];
             w->result = cli_rig_mix(rig, t);
@@ -134,6 +142,14 @@ static int create_rigs(bench_job *job)
             r = cli_rig_set_mix(job->rigs[c], &job->mix);
         if (r != AMX_OK)
             return cli_library_error(job->path, "mixer", r, NULL);
+    }
+    job->library = calloc(job->characters, sizeof *job->library);
+    for (uint32_t c = 0; job->library && c < job->characters; c++) {
+        job->library[c] = job->rigs[c]->ik_count == 0 ? job->rigs[c]->character : NULL;
+        if (!job->library[c]) { /* a rig without a skeleton, or with IK targets to follow: rig by rig */
+            free(job->library);
+            job->library = NULL;
+        }
     }
     const uint32_t *used;
     if (cli_rig_eval(job->rigs[0], 0.0) == AMX_OK)
@@ -215,6 +231,7 @@ static int run_bench(const char *command, bench_job *job, const cli_opts *opts, 
     for (uint32_t c = 0; job->rigs && c < job->characters; c++)
         cli_rig_free(job->rigs[c]);
     free(job->rigs);
+    free(job->library);
     free(job->mix_ns);
     free(job->total_ns);
     cli_mix_masks_free(&masks);
