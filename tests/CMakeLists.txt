@@ -48,6 +48,29 @@ if(AMX_CORE_ONLY)
   return()
 endif()
 
+# test_gltf_write leaves its outputs for the readers of tests/node (below).
+set(AMX_GLTF_OUT ${CMAKE_CURRENT_BINARY_DIR}/gltf_write_out)
+file(MAKE_DIRECTORY ${AMX_GLTF_OUT})
+target_compile_definitions(test_gltf_write PRIVATE AMX_GLTF_OUT="${AMX_GLTF_OUT}")
+
+# Independent readers of those outputs (tests/node): the Khronos glTF validator
+# and three.js's GLTFLoader + AnimationMixer, installed by node_checks_install
+# from the committed lockfile into the build folder. They skip (exit 77) when
+# the packages could not be installed; without node they are not added.
+find_program(AMX_NODE node)
+if(AMX_NODE)
+  set(AMX_NODE_DIR ${CMAKE_BINARY_DIR}/node-checks)
+  add_test(NAME node_checks_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/node/install.sh ${AMX_NODE_DIR})
+  set_tests_properties(node_checks_install PROPERTIES FIXTURES_SETUP node_packages TIMEOUT 600)
+  set_tests_properties(test_gltf_write PROPERTIES FIXTURES_SETUP gltf_outputs)
+  add_test(NAME gltf_validator COMMAND ${AMX_NODE} ${AMX_NODE_DIR}/validate.mjs ${AMX_GLTF_OUT})
+  add_test(NAME gltf_three_readback COMMAND ${AMX_NODE} ${AMX_NODE_DIR}/three_readback.mjs ${AMX_GLTF_OUT})
+  set_tests_properties(gltf_validator gltf_three_readback PROPERTIES FIXTURES_REQUIRED "node_packages;gltf_outputs"
+    SKIP_RETURN_CODE 77 TIMEOUT 300)
+else()
+  message(STATUS "animix: node not found: the glTF validator and three.js checks are skipped")
+endif()
+
 # Each public header compiles alone, as C11 and as C++11.
 set(AMX_HEADER_CHECK_SOURCES "")
 foreach(header IN LISTS AMX_PUBLIC_HEADERS)

@@ -294,13 +294,33 @@ check_ok "convert hand-written json"
 run sample "$TMP/box.amx" --at 0,0.5,1
 check_same "$TMP/expected.csv" "converted file samples the same"
 run convert "$CHAR" "$TMP/c.bin"
-check_error 2 "OUT must end in .amx or .json" "convert bad extension"
+check_error 2 "OUT must end in .amx, .json, .gltf or .glb" "convert bad extension"
 run convert "$CHAR"
 check_error 2 "missing IN and OUT" "convert one argument"
 run convert "$TMP/missing.amx" "$TMP/x.amx"
 check_error 1 "missing.amx: cannot read" "convert missing input"
 run convert "$CHAR" "$TMP/no/such/dir/x.amx"
 check_error 1 "x.amx: cannot write" "convert unwritable output"
+
+# ---- convert to glTF: what glTF cannot hold is refused, or dropped on request ----
+run convert "$BOX" "$TMP/box.glb"
+check_error 1 "box.glb: cannot write glTF: .*'slide' track 'Box\.[a-z]+': .*drop_unsupported" "convert to glTF: unsupported track"
+if [ -e "$TMP/box.glb" ] || [ -e "$TMP/box.glb.partial" ]; then fail "convert to glTF: a failed write left a file"; else pass; fi
+run convert "$BOX" "$TMP/box.glb" --drop-unsupported
+check_ok "convert to glTF --drop-unsupported"
+check_contains "^wrote .*box.glb: 1 nodes, 0 skins, 1 animations, 2 channels \(2 key for key\)$" "convert to glTF: summary"
+check_contains "^  6 tracks left out \(--drop-unsupported\), the first: slide: Box\." "convert to glTF: dropped tracks"
+check_contains "^  1 animations left out: no track glTF can hold$" "convert to glTF: empty animation"
+if [ "$(head -c 4 "$TMP/box.glb")" = "glTF" ]; then pass; else fail "convert to glTF: no GLB magic"; fi
+run convert "$TMP/box.glb" "$TMP/box2.gltf"
+check_ok "convert glb -> gltf"
+if [ -s "$TMP/box2.bin" ]; then pass; else fail "convert to .gltf: no .bin beside it"; fi
+run sample "$TMP/box2.gltf" --at 0,0.25,0.5,1 --channel "Box.pos"
+check_contains "^0.25,Box.pos,vec3,0.25 0.5 -1$" "glTF output samples as the source"
+run convert "$BOX" "$TMP/box.glb" --rate 0
+check_error 2 "--rate must be a number of Hz" "convert --rate 0"
+run convert "$BOX" "$TMP/box.amx" --drop-unsupported
+check_error 2 "apply to glTF output" "convert --drop-unsupported to .amx"
 
 # ---- additive: deltas from a reference pose, worked out by hand ----
 # slide against itself at 0.5 (weight 5, pos (0.5, 1, -2), rotation (0, 1, 0, 0),

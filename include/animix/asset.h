@@ -70,6 +70,12 @@ void amx_buffer_free(amx_buffer *buffer);
 amx_result amx_read_file(const char *path, size_t max_size, const amx_allocator *allocator, amx_buffer *out,
                          amx_error *err);
 
+/* Writes size bytes to path through a temporary file "<path>.partial" renamed
+ * over path at the end, so that a failure leaves path as it was and no
+ * partial file (AMX_ERR_IO with the path and the system's reason;
+ * AMX_ERR_INVALID_ARGUMENT for NULL path, or NULL data with size > 0). */
+amx_result amx_write_file(const char *path, const void *data, size_t size, amx_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,4 +1,5 @@
-/* animix/gltf.h - glTF 2.0 importer (.gltf with embedded or external buffers, .glb).
+/* animix/gltf.h - glTF 2.0 importer (.gltf with embedded or external buffers, .glb)
+ * and writer (below: amx_gltf_write).
  *
  * Reads the animations and skins of a glTF document into an amx_asset:
  * - each animation becomes an animation of the same name ("animation<i>" when
@@ -51,6 +52,7 @@
 #ifndef AMX_GLTF_H
 #define AMX_GLTF_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -88,6 +90,75 @@ amx_result amx_gltf_load(const void *data, size_t size, const amx_gltf_options *
  * still takes precedence). Messages are prefixed with the path. */
 amx_result amx_gltf_load_file(const char *path, const amx_gltf_options *options, const amx_allocator *allocator,
                               amx_asset **out, amx_error *err);
+
+/* ---- writing (glTF 2.0: .gltf + .bin, or .glb) ----
+ *
+ * amx_gltf_write turns an asset into a glTF document:
+ * - every bone of every skeleton becomes a node (named like the bone; a bone
+ *   name shared by several skeletons is one node) with its rest translation,
+ *   rotation and scale, children under their parents; each skeleton becomes a
+ *   skin (named like the skeleton) with its bones as joints, in bone order,
+ *   and its inverse bind matrices (a skeleton with several roots gets a
+ *   common parent node "<skeleton>.root", as glTF wants skins to have one);
+ * - every animation with at least one written channel becomes an animation
+ *   of the same name; a track "<node>.pos" / ".rotquat" / ".scale" animates
+ *   the node's translation / rotation / scale (a node that is no bone is
+ *   added as a root node with the identity rest pose). Exact samplers, key
+ *   for key: CONSTANT -> STEP, LINEAR -> LINEAR, BEZIER without step keys (a
+ *   rotation: with tangents) -> CUBICSPLINE with the same tangents, DEFAULT
+ *   -> one LINEAR key, BEZIER with one key -> one LINEAR key. Other tracks
+ *   (TCB, BEZIER with step keys, rotation BEZIER without tangents) are sampled
+ *   every 1 / sample_rate seconds from the track's first to its last key
+ *   (both included) into LINEAR samplers; the report gives the largest
+ *   difference between track and sampler at the quarter points of every
+ *   sampled segment. Loop flags and explicit ranges are not kept (glTF holds
+ *   the first and last values outside the keys); an animation whose first
+ *   key is before 0 has all its times shifted so that it starts at 0 (glTF
+ *   key times are >= 0), counted in the report.
+ * - what glTF cannot hold is refused with AMX_ERR_UNSUPPORTED and a message
+ *   naming it, unless drop_unsupported leaves it out (counted in the report):
+ *   tracks of other values or types (".roteuler", colours, strings, ...),
+ *   ".morph<i>" weights (glTF puts them on a mesh, which an asset has none
+ *   of), bones with a pivot or without scale inheritance (never dropped).
+ * The output is deterministic: writing an asset read from amx_gltf_write's
+ * own output gives the same bytes. Errors: AMX_ERR_INVALID_ARGUMENT (NULL
+ * asset or out, a half-set allocator, a non-finite or negative sample_rate),
+ * AMX_ERR_UNSUPPORTED, AMX_ERR_LIMIT (more than 2^32 - 1 bytes of buffer or
+ * document), AMX_ERR_OUT_OF_MEMORY; outputs untouched on failure. */
+typedef struct amx_gltf_write_options {
+    bool binary;             /* one GLB container in *out; else the JSON text in *out, the buffer in *bin */
+    const char *bin_uri;     /* JSON form: buffers[0].uri, stored as given (NULL: "buffer.bin") */
+    float sample_rate;       /* Hz for the sampled tracks (0: 30) */
+    bool drop_unsupported;   /* leave out the tracks glTF cannot hold instead of failing */
+    const char *generator;   /* asset.generator (NULL: "animix <AMX_VERSION_STRING>") */
+} amx_gltf_write_options;
+
+typedef struct amx_gltf_write_report {
+    uint32_t nodes, skins, animations, channels; /* written */
+    uint32_t exact_channels;    /* written key for key */
+    uint32_t sampled_channels;  /* sampled at sample_rate */
+    uint32_t dropped_tracks;    /* left out by drop_unsupported */
+    uint32_t empty_animations;  /* left out: no track could be written */
+    uint32_t shifted_animations; /* started before 0, shifted */
+    double max_vector_error;    /* sampled translations and scales, largest component difference */
+    double max_rotation_error;  /* sampled rotations, radians of rotation angle */
+    char first_dropped[128];    /* "<animation>: <track>" of the first dropped track, else "" */
+} amx_gltf_write_report;
+
+/* Writes the asset as glTF into *out (and, without options->binary, its
+ * buffer into *bin, which may then not be NULL): buffers owned by the caller
+ * (amx_buffer_free). options, report and err may be NULL. */
+amx_result amx_gltf_write(const amx_asset *asset, const amx_gltf_write_options *options,
+                          const amx_allocator *allocator, amx_buffer *out, amx_buffer *bin,
+                          amx_gltf_write_report *report, amx_error *err);
+/* amx_gltf_write to path: a .glb path (case-insensitive) gets the GLB form;
+ * any other gets the JSON form and its buffer beside it, named like path with
+ * its extension replaced by ".bin" (options->bin_uri ignored: the buffer's
+ * file name, percent-encoded). Each file is
+ * written to "<file>.partial" and renamed at the end: a failure leaves no
+ * file behind (AMX_ERR_IO naming the path and the system's reason). */
+amx_result amx_gltf_write_file(const amx_asset *asset, const char *path, const amx_gltf_write_options *options,
+                               const amx_allocator *allocator, amx_gltf_write_report *report, amx_error *err);
 
 #ifdef __cplusplus
 }

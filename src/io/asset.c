@@ -197,3 +197,43 @@ amx_result amx_read_file(const char *path, size_t max_size, const amx_allocator 
     out->allocator = a;
     return AMX_OK;
 }
+
+/* Writes data to an open file and closes it: false with errno's reason on failure. */
+static bool write_and_close(FILE *f, const void *data, size_t size, int *reason)
+{
+    bool ok = size == 0 || fwrite(data, 1, size, f) == size;
+    *reason = ok ? 0 : errno;
+    if (fclose(f) != 0 && ok) {
+        ok = false;
+        *reason = errno;
+    }
+    return ok;
+}
+
+amx_result amx_write_file(const char *path, const void *data, size_t size, amx_error *err)
+{
+    static const char suffix[] = ".partial";
+    if (!path || (!data && size > 0))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "write: NULL path or data");
+    amx_allocator a;
+    (void)amx__allocator_resolve(NULL, &a);
+    size_t length = strlen(path), bytes = length + sizeof suffix;
+    char *partial = (char *)amx__alloc(&a, bytes, 1);
+    if (!partial)
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
+    memcpy(partial, path, length);
+    memcpy(partial + length, suffix, sizeof suffix);
+    amx_result r = AMX_OK;
+    int reason = 0;
+    FILE *f = fopen(partial, "wb");
+    if (!f)
+        r = amx__fail(err, AMX_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
+    else if (!write_and_close(f, data, size, &reason))
+        r = amx__fail(err, AMX_ERR_IO, "%s: cannot write: %s", path, strerror(reason ? reason : EIO));
+    else if (rename(partial, path) != 0)
+        r = amx__fail(err, AMX_ERR_IO, "%s: cannot replace: %s", path, strerror(errno));
+    if (r != AMX_OK && f)
+        (void)remove(partial);
+    amx__free(&a, partial, bytes);
+    return r;
+}

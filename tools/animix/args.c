@@ -51,6 +51,7 @@ static const option_info option_table[CLI_OPT_COUNT] = {
     [CLI_OPT_NO_REDUCTION] = {"no-reduction", 0, false, false},
     [CLI_OPT_IK] = {"ik", 0, true, true},
     [CLI_OPT_ADDITIVE] = {"additive", 0, true, true},
+    [CLI_OPT_DROP_UNSUPPORTED] = {"drop-unsupported", 0, false, false},
 };
 
 /* ---- numbers ---- */
@@ -312,6 +313,7 @@ static int store_option(const char *command, cli_opt_id id, const char *value, c
     case CLI_OPT_TIP_MM: return parse_double(command, "tip-mm", value, &o->tip_mm);
     case CLI_OPT_RATE: return parse_double(command, "rate", value, &o->rate);
     case CLI_OPT_NO_REDUCTION: return CLI_EXIT_OK; /* a flag */
+    case CLI_OPT_DROP_UNSUPPORTED: return CLI_EXIT_OK;
     case CLI_OPT_COUNT:
         break;
     }

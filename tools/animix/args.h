@@ -50,6 +50,7 @@ typedef enum cli_opt_id {
     CLI_OPT_NO_REDUCTION,
     CLI_OPT_IK,
     CLI_OPT_ADDITIVE,
+    CLI_OPT_DROP_UNSUPPORTED, /* animix convert to glTF */
     CLI_OPT_COUNT
 } cli_opt_id;
 

@@ -1,7 +1,9 @@
-/* animix convert: any readable file to the native .amx or JSON format. */
+/* animix convert: any readable file to the native .amx or JSON format, or to glTF 2.0. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "animix/gltf.h"
 #include "args.h"
 #include "cli.h"
 #include "load.h"
@@ -9,18 +11,81 @@
 #include "progress.h"
 
 static const char usage[] =
-    "usage: animix convert IN OUT\n"
+    "usage: animix convert IN OUT [--rate HZ] [--drop-unsupported]\n"
     "\n"
     "Reads IN (.amx, .json, .gltf, .glb, .bvh, or a format Assimp reads) and writes its\n"
-    "animations, weight templates and skeletons to OUT in the native binary format\n"
-    "(OUT ending in .amx) or the native JSON format (OUT ending in .json). Conversions\n"
-    "between .amx and .json are lossless.\n"
+    "animations and skeletons to OUT:\n"
+    "  OUT.amx   the native binary format (templates included; lossless with .json)\n"
+    "  OUT.json  the native JSON format\n"
+    "  OUT.glb   glTF 2.0, one binary file\n"
+    "  OUT.gltf  glTF 2.0, JSON with its buffer beside it in OUT.bin\n"
+    "glTF gets one node per bone (rest pose), one skin per skeleton and one animation per\n"
+    "animation; key for key where glTF has the track's interpolation (step, linear, cubic),\n"
+    "else sampled (the largest error is printed).\n"
     "\n"
-    "  -h, --help  show this help\n";
+    "  --rate HZ            glTF: sampling rate of the tracks glTF cannot hold exactly (30)\n"
+    "  --drop-unsupported   glTF: leave out the tracks glTF cannot hold (other values than\n"
+    "                       translation, rotation and scale) instead of failing\n"
+    "  -h, --help           show this help\n";
+
+typedef enum out_kind { OUT_AMX, OUT_JSON, OUT_GLTF } out_kind;
+
+static bool out_kind_of(const char *path, out_kind *kind)
+{
+    if (cli_has_suffix(path, ".amx"))
+        *kind = OUT_AMX;
+    else if (cli_has_suffix(path, ".json"))
+        *kind = OUT_JSON;
+    else if (cli_has_suffix(path, ".gltf") || cli_has_suffix(path, ".glb"))
+        *kind = OUT_GLTF;
+    else
+        return false;
+    return true;
+}
+
+static void print_report(const char *path, const amx_gltf_write_report *r, double rate)
+{
+    printf("wrote %s: %u nodes, %u skins, %u animations, %u channels (%u key for key", path, r->nodes, r->skins,
+           r->animations, r->channels, r->exact_channels);
+    if (r->sampled_channels)
+        printf(", %u sampled at %g Hz: largest error %.3g units, %.3g degrees", r->sampled_channels, rate,
+               r->max_vector_error, r->max_rotation_error * 180.0 / 3.14159265358979323846);
+    printf(")\n");
+    if (r->dropped_tracks)
+        printf("  %u tracks left out (--drop-unsupported), the first: %s\n", r->dropped_tracks, r->first_dropped);
+    if (r->empty_animations)
+        printf("  %u animations left out: no track glTF can hold\n", r->empty_animations);
+    if (r->shifted_animations)
+        printf("  %u animations shifted to start at time 0\n", r->shifted_animations);
+}
+
+static int save_gltf(const char *path, const cli_opts *opts, const amx_asset *asset)
+{
+    amx_gltf_write_options o;
+    memset(&o, 0, sizeof o);
+    o.drop_unsupported = opts->seen[CLI_OPT_DROP_UNSUPPORTED];
+    o.sample_rate = opts->seen[CLI_OPT_RATE] ? (float)opts->rate : 0.0f;
+    amx_gltf_write_report report;
+    amx_error err = {0};
+    amx_result r = amx_gltf_write_file(asset, path, &o, NULL, &report, &err);
+    if (r != AMX_OK)
+        return cli_library_error(path, "cannot write glTF", r, &err);
+    print_report(path, &report, o.sample_rate > 0.0f ? (double)o.sample_rate : 30.0);
+    return CLI_EXIT_OK;
+}
+
+static int check_options(const char *command, const cli_opts *opts, out_kind kind)
+{
+    if (kind != OUT_GLTF && (opts->seen[CLI_OPT_RATE] || opts->seen[CLI_OPT_DROP_UNSUPPORTED]))
+        return cli_usage_error(command, "--rate and --drop-unsupported apply to glTF output (.gltf, .glb) only");
+    if (opts->seen[CLI_OPT_RATE] && !(opts->rate > 0.0 && opts->rate <= 1e6 && isfinite(opts->rate)))
+        return cli_usage_error(command, "--rate must be a number of Hz in (0, 1e6], got %g", opts->rate);
+    return CLI_EXIT_OK;
+}
 
 int cmd_convert(int argc, char **argv)
 {
-    static const cli_opt_id accepted[] = {CLI_OPT_HELP};
+    static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_RATE, CLI_OPT_DROP_UNSUPPORTED};
     const char *command = argv[0];
     cli_opts opts;
     int status = cli_parse_command(argc, argv, usage, accepted, sizeof accepted / sizeof accepted[0], &opts);
@@ -29,10 +94,12 @@ int cmd_convert(int argc, char **argv)
         return status;
     }
     status = cli_expect_positional(command, &opts, 2, 2, "IN and OUT");
-    const char *in = opts.positional[0], *out = opts.positional[1];
-    bool to_json = status == CLI_EXIT_OK && cli_has_suffix(out, ".json");
-    if (status == CLI_EXIT_OK && !to_json && !cli_has_suffix(out, ".amx"))
-        status = cli_usage_error(command, "OUT must end in .amx or .json, got '%s'", out);
+    const char *in = status == CLI_EXIT_OK ? opts.positional[0] : NULL, *out = status == CLI_EXIT_OK ? opts.positional[1] : NULL;
+    out_kind kind = OUT_AMX;
+    if (status == CLI_EXIT_OK && !out_kind_of(out, &kind))
+        status = cli_usage_error(command, "OUT must end in .amx, .json, .gltf or .glb, got '%s'", out);
+    if (status == CLI_EXIT_OK)
+        status = check_options(command, &opts, kind);
     amx_asset *asset = NULL;
     cli_progress bar;
     cli_progress_begin(&bar, "converting", 2);
@@ -40,7 +107,7 @@ int cmd_convert(int argc, char **argv)
         status = cli_load_asset(in, &asset, NULL);
     cli_progress_update(&bar, 1);
     if (status == CLI_EXIT_OK)
-        status = cli_save_asset(out, to_json, asset);
+        status = kind == OUT_GLTF ? save_gltf(out, &opts, asset) : cli_save_asset(out, kind == OUT_JSON, asset);
     cli_progress_end(&bar);
     amx_asset_free(asset);
     cli_opts_free(&opts);

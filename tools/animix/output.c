@@ -245,19 +245,9 @@ void cli_table_end(cli_table_writer *w)
 
 int cli_write_file(const char *path, const void *data, size_t size)
 {
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        return cli_data_error(path, "cannot write: %s", strerror(errno));
-    bool ok = fwrite(data, 1, size, f) == size;
-    int saved = errno;
-    if (fclose(f) != 0 && ok) {
-        ok = false;
-        saved = errno;
-    }
-    if (ok)
-        return CLI_EXIT_OK;
-    remove(path);
-    return cli_data_error(path, "cannot write: %s", strerror(saved ? saved : EIO));
+    amx_error err = {0};
+    amx_result r = amx_write_file(path, data, size, &err); /* through "<path>.partial": no half-written file */
+    return r == AMX_OK ? CLI_EXIT_OK : cli_library_error(path, "cannot write", r, &err);
 }
 
 int cli_save_asset(const char *path, bool to_json, const amx_asset *asset)
