@@ -52,6 +52,9 @@ endif()
 set(AMX_GLTF_OUT ${CMAKE_CURRENT_BINARY_DIR}/gltf_write_out)
 file(MAKE_DIRECTORY ${AMX_GLTF_OUT})
 target_compile_definitions(test_gltf_write PRIVATE AMX_GLTF_OUT="${AMX_GLTF_OUT}")
+set(AMX_BVH_OUT ${CMAKE_CURRENT_BINARY_DIR}/bvh_write_out)
+file(MAKE_DIRECTORY ${AMX_BVH_OUT})
+target_compile_definitions(test_bvh_write PRIVATE AMX_BVH_OUT="${AMX_BVH_OUT}")
 
 # Independent readers of those outputs (tests/node): the Khronos glTF validator
 # and three.js's GLTFLoader + AnimationMixer, installed by node_checks_install
@@ -66,6 +69,10 @@ if(AMX_NODE)
   add_test(NAME gltf_validator COMMAND ${AMX_NODE} ${AMX_NODE_DIR}/validate.mjs ${AMX_GLTF_OUT})
   add_test(NAME gltf_three_readback COMMAND ${AMX_NODE} ${AMX_NODE_DIR}/three_readback.mjs ${AMX_GLTF_OUT})
   set_tests_properties(gltf_validator gltf_three_readback PROPERTIES FIXTURES_REQUIRED "node_packages;gltf_outputs"
+    SKIP_RETURN_CODE 77 TIMEOUT 300)
+  set_tests_properties(test_bvh_write PROPERTIES FIXTURES_SETUP bvh_outputs)
+  add_test(NAME bvh_three_readback COMMAND ${AMX_NODE} ${AMX_NODE_DIR}/three_bvh.mjs ${AMX_BVH_OUT})
+  set_tests_properties(bvh_three_readback PROPERTIES FIXTURES_REQUIRED "node_packages;bvh_outputs"
     SKIP_RETURN_CODE 77 TIMEOUT 300)
 else()
   message(STATUS "animix: node not found: the glTF validator and three.js checks are skipped")

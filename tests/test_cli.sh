@@ -294,7 +294,7 @@ check_ok "convert hand-written json"
 run sample "$TMP/box.amx" --at 0,0.5,1
 check_same "$TMP/expected.csv" "converted file samples the same"
 run convert "$CHAR" "$TMP/c.bin"
-check_error 2 "OUT must end in .amx, .json, .gltf or .glb" "convert bad extension"
+check_error 2 "OUT must end in .amx, .json, .gltf, .glb or .bvh" "convert bad extension"
 run convert "$CHAR"
 check_error 2 "missing IN and OUT" "convert one argument"
 run convert "$TMP/missing.amx" "$TMP/x.amx"
@@ -320,7 +320,11 @@ check_contains "^0.25,Box.pos,vec3,0.25 0.5 -1$" "glTF output samples as the sou
 run convert "$BOX" "$TMP/box.glb" --rate 0
 check_error 2 "--rate must be a number of Hz" "convert --rate 0"
 run convert "$BOX" "$TMP/box.amx" --drop-unsupported
-check_error 2 "apply to glTF output" "convert --drop-unsupported to .amx"
+check_error 2 "apply to glTF and BVH output only" "convert --drop-unsupported to .amx"
+run convert "$BOX" "$TMP/box.bvh"
+check_error 1 "box.bvh: cannot write BVH: BVH write: the asset has no skeleton" "convert to BVH without a skeleton"
+run convert "$BOX" "$TMP/box.glb" --euler XYZ
+check_error 2 "apply to BVH output" "convert --euler to .glb"
 
 # ---- additive: deltas from a reference pose, worked out by hand ----
 # slide against itself at 0.5 (weight 5, pos (0.5, 1, -2), rotation (0, 1, 0, 0),
@@ -747,6 +751,15 @@ if [ -f "$FOX" ]; then
     cp "$OUT" "$TMP/fox-glb.csv"
     run sample "$TMP/fox.json" --anim Run --from 0 --to 1 --step 0.1
     check_same "$TMP/fox-glb.csv" "converted Fox samples the same"
+    run convert "$FOX" "$TMP/fox-out.glb"
+    check_ok "convert glb -> glb"
+    check_contains "^wrote .*fox-out.glb: 24 nodes, 1 skins, 3 animations, 63 channels \(63 key for key\)$" "Fox to glTF: summary"
+    run sample "$TMP/fox-out.glb" --anim Run --from 0 --to 1 --step 0.1
+    check_same "$TMP/fox-glb.csv" "Fox written as glTF samples the same"
+    run convert "$FOX" "$TMP/fox-run.bvh" --anim Run --rate 30 --euler XYZ
+    check_ok "convert glb -> bvh"
+    check_contains "^wrote .*fox-run.bvh: 24 joints, 36 frames at 0.0333333333 s \(30 Hz\)$" "Fox to BVH: summary"
+    if grep -q "CHANNELS 3 Xrotation Yrotation Zrotation" "$TMP/fox-run.bvh"; then pass; else fail "Fox to BVH: --euler XYZ"; fi
     run plot "$FOX" --anim Walk --channel 'b_Hip_01.*' -o "$TMP/fox-plot.png"
     check_ok "plot Fox"
     run render "$FOX" --anim Walk -o "$TMP/fox-render.png"

@@ -1,4 +1,4 @@
-/* animix/bvh.h - BVH (Biovision hierarchy, motion capture) importer.
+/* animix/bvh.h - BVH (Biovision hierarchy, motion capture) importer and writer.
  *
  * Reads the HIERARCHY (joints, offsets, per-joint channel lists and their
  * order) and the MOTION block (frame count, frame time, one line per frame)
@@ -46,6 +46,7 @@
 #ifndef AMX_BVH_H
 #define AMX_BVH_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -72,6 +73,69 @@ amx_result amx_bvh_load(const void *data, size_t size, const char *name, const a
  * leading dot does not start an extension). */
 amx_result amx_bvh_load_file(const char *path, const amx_bvh_options *options, const amx_allocator *allocator,
                              amx_asset **out, amx_error *err);
+
+/* ---- writing ----
+ *
+ * amx_bvh_write writes one skeleton and one animation of an asset as BVH:
+ * - HIERARCHY: the bones in skeleton order as ROOT / JOINT blocks (one ROOT
+ *   per root bone), OFFSET = the rest translation; every joint has the three
+ *   rotation channels in euler_order (first listed = outermost, as the
+ *   importer reads them), roots and joints with a ".pos" track also the
+ *   three position channels (Xposition Yposition Zposition) before them.
+ *   Leaves get no End Site.
+ * - Channel order: euler_order for every joint; NULL: the order of the six
+ *   whose angles read back exactly most often on test frames, ZXY first (a
+ *   BVH source's own order wins; other sources' rotations get ZXY).
+ * - MOTION: frames at frame_time = 1 / frame_rate, or, when frame_rate is 0,
+ *   the animation's own spacing when all its bone tracks share uniformly
+ *   spaced keys (the shortest decimal spacing whose multiples give the key
+ *   times exactly), else 30 Hz; frame k is the animation at begin +
+ *   float(k * frame_time), k = 0 .. round((end - begin) / frame_time). Per
+ *   joint: its ".pos" track's value (else the rest translation) and Euler
+ *   angles in degrees of its ".rotquat" track's value (else the rest
+ *   rotation), chosen (among the float angles next to the exact conversion)
+ *   so that reading them back gives the same float quaternion (up to sign);
+ *   rotations for which no such angles were found are counted in the report.
+ * A BVH -> BVH round trip therefore reads back the same positions and
+ * rotations at every frame (all but a few near gimbal lock, counted). BVH
+ * holds no scale, pivot or other value: a uniform positive rest scale is
+ * baked into the offsets and positions of the bone's descendants (scales
+ * within 1e-5 of 1 count as 1); bones with a pivot or another scale are
+ * refused (AMX_ERR_UNSUPPORTED), and so are tracks other than "<bone>.pos"
+ * (vec3), "<bone>.rotquat" (quat) and ".scale" tracks that hold the rest
+ * scale, unless drop_unsupported leaves them out (counted).
+ * Numbers are written with 9 significant digits (floats exactly), in the C
+ * locale's format whatever the locale. Errors: AMX_ERR_INVALID_ARGUMENT (NULL
+ * asset or out, a half-set allocator, an euler_order that is not a
+ * permutation of X, Y, Z, a frame_rate not in (0, 1e6]), AMX_ERR_NOT_FOUND
+ * (no skeleton, or no skeleton / animation of the given name),
+ * AMX_ERR_UNSUPPORTED, AMX_ERR_LIMIT (more than 2^24 frames),
+ * AMX_ERR_OUT_OF_MEMORY; *out untouched on failure. An asset without
+ * animations gives one frame of the rest pose. */
+typedef struct amx_bvh_write_options {
+    const char *animation;   /* NULL: the asset's first animation */
+    const char *skeleton;    /* NULL: the asset's first skeleton */
+    const char *euler_order; /* e.g. "ZXY" (Z outermost); NULL: chosen (see above) */
+    double frame_rate;       /* Hz; 0: from the keys (see above) */
+    bool drop_unsupported;   /* leave out the tracks BVH cannot hold instead of failing */
+} amx_bvh_write_options;
+
+typedef struct amx_bvh_write_report {
+    uint32_t joints, frames;
+    double frame_time;           /* seconds */
+    uint32_t dropped_tracks;     /* left out by drop_unsupported */
+    uint32_t ignored_bones;      /* pivots and non-uniform or negative scales left out (drop_unsupported) */
+    uint32_t inexact_rotations;  /* joint-frames whose angles read back to another float quaternion */
+    char first_dropped[128];     /* the first dropped track's name, else "" */
+} amx_bvh_write_report;
+
+/* Writes the BVH text into *out (owned by the caller: amx_buffer_free).
+ * options, report and err may be NULL. */
+amx_result amx_bvh_write(const amx_asset *asset, const amx_bvh_write_options *options, const amx_allocator *allocator,
+                         amx_buffer *out, amx_bvh_write_report *report, amx_error *err);
+/* amx_bvh_write to path, through amx_write_file (no partial file on failure). */
+amx_result amx_bvh_write_file(const amx_asset *asset, const char *path, const amx_bvh_write_options *options,
+                              const amx_allocator *allocator, amx_bvh_write_report *report, amx_error *err);
 
 #ifdef __cplusplus
 }

@@ -52,6 +52,7 @@ static const option_info option_table[CLI_OPT_COUNT] = {
     [CLI_OPT_IK] = {"ik", 0, true, true},
     [CLI_OPT_ADDITIVE] = {"additive", 0, true, true},
     [CLI_OPT_DROP_UNSUPPORTED] = {"drop-unsupported", 0, false, false},
+    [CLI_OPT_EULER] = {"euler", 0, true, false},
 };
 
 /* ---- numbers ---- */
@@ -314,6 +315,9 @@ static int store_option(const char *command, cli_opt_id id, const char *value, c
     case CLI_OPT_RATE: return parse_double(command, "rate", value, &o->rate);
     case CLI_OPT_NO_REDUCTION: return CLI_EXIT_OK; /* a flag */
     case CLI_OPT_DROP_UNSUPPORTED: return CLI_EXIT_OK;
+    case CLI_OPT_EULER:
+        o->euler = value;
+        return CLI_EXIT_OK;
     case CLI_OPT_COUNT:
         break;
     }

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "animix/bvh.h"
 #include "animix/gltf.h"
 #include "args.h"
 #include "cli.h"
@@ -11,7 +12,8 @@
 #include "progress.h"
 
 static const char usage[] =
-    "usage: animix convert IN OUT [--rate HZ] [--drop-unsupported]\n"
+    "usage: animix convert IN OUT [--rate HZ] [--drop-unsupported] [--euler ORDER] [--anim NAME]\n"
+    "                     [--skeleton NAME]\n"
     "\n"
     "Reads IN (.amx, .json, .gltf, .glb, .bvh, or a format Assimp reads) and writes its\n"
     "animations and skeletons to OUT:\n"
@@ -19,16 +21,22 @@ static const char usage[] =
     "  OUT.json  the native JSON format\n"
     "  OUT.glb   glTF 2.0, one binary file\n"
     "  OUT.gltf  glTF 2.0, JSON with its buffer beside it in OUT.bin\n"
+    "  OUT.bvh   BVH: one skeleton and one animation, frames at the keys' own rate\n"
     "glTF gets one node per bone (rest pose), one skin per skeleton and one animation per\n"
     "animation; key for key where glTF has the track's interpolation (step, linear, cubic),\n"
-    "else sampled (the largest error is printed).\n"
+    "else sampled (the largest error is printed). BVH gets the rotations as Euler angles\n"
+    "that read back to the same quaternions.\n"
     "\n"
-    "  --rate HZ            glTF: sampling rate of the tracks glTF cannot hold exactly (30)\n"
-    "  --drop-unsupported   glTF: leave out the tracks glTF cannot hold (other values than\n"
-    "                       translation, rotation and scale) instead of failing\n"
+    "  --rate HZ            glTF: sampling rate of the tracks glTF cannot hold exactly (30);\n"
+    "                       BVH: the frame rate (default: the keys' spacing when uniform, else 30)\n"
+    "  --drop-unsupported   glTF, BVH: leave out the tracks the format cannot hold (other\n"
+    "                       values than translation, rotation and, for glTF, scale)\n"
+    "  --euler ORDER        BVH: the rotation channels' order, e.g. XYZ (default ZXY: Z outermost)\n"
+    "  --anim NAME          BVH: the animation to write (default: the first)\n"
+    "  --skeleton NAME      BVH: the skeleton to write (default: the first)\n"
     "  -h, --help           show this help\n";
 
-typedef enum out_kind { OUT_AMX, OUT_JSON, OUT_GLTF } out_kind;
+typedef enum out_kind { OUT_AMX, OUT_JSON, OUT_GLTF, OUT_BVH } out_kind;
 
 static bool out_kind_of(const char *path, out_kind *kind)
 {
@@ -38,6 +46,8 @@ static bool out_kind_of(const char *path, out_kind *kind)
         *kind = OUT_JSON;
     else if (cli_has_suffix(path, ".gltf") || cli_has_suffix(path, ".glb"))
         *kind = OUT_GLTF;
+    else if (cli_has_suffix(path, ".bvh"))
+        *kind = OUT_BVH;
     else
         return false;
     return true;
@@ -74,10 +84,37 @@ static int save_gltf(const char *path, const cli_opts *opts, const amx_asset *as
     return CLI_EXIT_OK;
 }
 
+static int save_bvh(const char *path, const cli_opts *opts, const amx_asset *asset)
+{
+    amx_bvh_write_options o;
+    memset(&o, 0, sizeof o);
+    o.drop_unsupported = opts->seen[CLI_OPT_DROP_UNSUPPORTED];
+    o.frame_rate = opts->seen[CLI_OPT_RATE] ? opts->rate : 0.0;
+    o.euler_order = opts->euler;
+    o.animation = opts->anim;
+    o.skeleton = opts->skeleton;
+    amx_bvh_write_report report;
+    amx_error err = {0};
+    amx_result r = amx_bvh_write_file(asset, path, &o, NULL, &report, &err);
+    if (r != AMX_OK)
+        return cli_library_error(path, "cannot write BVH", r, &err);
+    printf("wrote %s: %u joints, %u frames at %.9g s (%.6g Hz)\n", path, report.joints, report.frames,
+           report.frame_time, 1.0 / report.frame_time);
+    if (report.dropped_tracks)
+        printf("  %u tracks left out (--drop-unsupported), the first: %s\n", report.dropped_tracks,
+               report.first_dropped);
+    if (report.inexact_rotations)
+        printf("  %u joint rotations read back 1 float step away\n", report.inexact_rotations);
+    return CLI_EXIT_OK;
+}
+
 static int check_options(const char *command, const cli_opts *opts, out_kind kind)
 {
-    if (kind != OUT_GLTF && (opts->seen[CLI_OPT_RATE] || opts->seen[CLI_OPT_DROP_UNSUPPORTED]))
-        return cli_usage_error(command, "--rate and --drop-unsupported apply to glTF output (.gltf, .glb) only");
+    bool formats = kind == OUT_GLTF || kind == OUT_BVH;
+    if (!formats && (opts->seen[CLI_OPT_RATE] || opts->seen[CLI_OPT_DROP_UNSUPPORTED]))
+        return cli_usage_error(command, "--rate and --drop-unsupported apply to glTF and BVH output only");
+    if (kind != OUT_BVH && (opts->seen[CLI_OPT_EULER] || opts->seen[CLI_OPT_ANIM] || opts->seen[CLI_OPT_SKELETON]))
+        return cli_usage_error(command, "--euler, --anim and --skeleton apply to BVH output (.bvh) only");
     if (opts->seen[CLI_OPT_RATE] && !(opts->rate > 0.0 && opts->rate <= 1e6 && isfinite(opts->rate)))
         return cli_usage_error(command, "--rate must be a number of Hz in (0, 1e6], got %g", opts->rate);
     return CLI_EXIT_OK;
@@ -85,7 +122,8 @@ static int check_options(const char *command, const cli_opts *opts, out_kind kin
 
 int cmd_convert(int argc, char **argv)
 {
-    static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_RATE, CLI_OPT_DROP_UNSUPPORTED};
+    static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_RATE,  CLI_OPT_DROP_UNSUPPORTED,
+                                          CLI_OPT_EULER, CLI_OPT_ANIM, CLI_OPT_SKELETON};
     const char *command = argv[0];
     cli_opts opts;
     int status = cli_parse_command(argc, argv, usage, accepted, sizeof accepted / sizeof accepted[0], &opts);
@@ -97,7 +135,7 @@ int cmd_convert(int argc, char **argv)
     const char *in = status == CLI_EXIT_OK ? opts.positional[0] : NULL, *out = status == CLI_EXIT_OK ? opts.positional[1] : NULL;
     out_kind kind = OUT_AMX;
     if (status == CLI_EXIT_OK && !out_kind_of(out, &kind))
-        status = cli_usage_error(command, "OUT must end in .amx, .json, .gltf or .glb, got '%s'", out);
+        status = cli_usage_error(command, "OUT must end in .amx, .json, .gltf, .glb or .bvh, got '%s'", out);
     if (status == CLI_EXIT_OK)
         status = check_options(command, &opts, kind);
     amx_asset *asset = NULL;
@@ -107,7 +145,9 @@ int cmd_convert(int argc, char **argv)
         status = cli_load_asset(in, &asset, NULL);
     cli_progress_update(&bar, 1);
     if (status == CLI_EXIT_OK)
-        status = kind == OUT_GLTF ? save_gltf(out, &opts, asset) : cli_save_asset(out, kind == OUT_JSON, asset);
+        status = kind == OUT_GLTF  ? save_gltf(out, &opts, asset)
+                 : kind == OUT_BVH ? save_bvh(out, &opts, asset)
+                                   : cli_save_asset(out, kind == OUT_JSON, asset);
     cli_progress_end(&bar);
     amx_asset_free(asset);
     cli_opts_free(&opts);

@@ -16,26 +16,11 @@
 #include "bvh_internal.h"
 #include "internal.h"
 
-typedef struct dquat {
-    double x, y, z, w;
-} dquat;
-
-static dquat dquat_mul(dquat a, dquat b)
-{
-    dquat r;
-    r.x = a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y;
-    r.y = a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x;
-    r.z = a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w;
-    r.w = a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z;
-    return r;
-}
-
-/* Rotation of `degrees` about the channel's axis (X, Y or Z). */
-static dquat channel_rotation(uint8_t channel, double degrees)
+amx__dquat amx__bvh_channel_rotation(uint8_t channel, double degrees)
 {
     const double half = degrees * (3.14159265358979323846 / 360.0);
     const double s = sin(half);
-    dquat q = {0.0, 0.0, 0.0, cos(half)};
+    amx__dquat q = amx__dquat_make(0.0, 0.0, 0.0, cos(half));
     if (channel == BVH_CHANNEL_XROT)
         q.x = s;
     else if (channel == BVH_CHANNEL_YROT)
@@ -55,17 +40,20 @@ static bool joint_has(const bvh_joint *joint, bool position)
     return false;
 }
 
+amx_quat amx__bvh_rotation(const uint8_t *channels, uint8_t count, const float *values)
+{
+    amx__dquat q = amx__dquat_make(0.0, 0.0, 0.0, 1.0);
+    for (uint8_t c = 0; c < count; c++)
+        if (!is_position(channels[c]))
+            q = amx__dquat_mul(q, amx__bvh_channel_rotation(channels[c], (double)values[c]));
+    double n = sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    return amx_quat_make((float)(q.x / n), (float)(q.y / n), (float)(q.z / n), (float)(q.w / n));
+}
+
 /* The joint's rotation at one frame from its values. */
 static amx_quat frame_rotation(const bvh_joint *joint, const float *frame_values)
 {
-    dquat q = {0.0, 0.0, 0.0, 1.0};
-    for (uint8_t c = 0; c < joint->channel_count; c++) {
-        uint8_t channel = joint->channels[c];
-        if (!is_position(channel))
-            q = dquat_mul(q, channel_rotation(channel, (double)frame_values[joint->first_value + c]));
-    }
-    double n = sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
-    return amx_quat_make((float)(q.x / n), (float)(q.y / n), (float)(q.z / n), (float)(q.w / n));
+    return amx__bvh_rotation(joint->channels, joint->channel_count, frame_values + joint->first_value);
 }
 
 static amx_vec3 frame_position(const bvh_joint *joint, const float *frame_values)

@@ -13,7 +13,9 @@
 
 #include "animix/alloc.h"
 #include "animix/asset.h"
+#include "animix/math.h"
 #include "animix/result.h"
+#include "kernel/kernel_dquat.h"
 
 /* ---- lexer ---- */
 
@@ -99,6 +101,14 @@ void bvh_document_free(bvh_document *doc);
 amx_result bvh_parse_hierarchy(bvh_document *doc, bvh_lexer *lx, amx_error *err);
 /* Parses the frame count, the frame time and the frames that follow MOTION. */
 amx_result bvh_parse_motion(bvh_document *doc, bvh_lexer *lx, amx_error *err);
+/* The rotation of `degrees` about a rotation channel's axis (X, Y or Z), in double. */
+amx__dquat amx__bvh_channel_rotation(uint8_t channel, double degrees);
+/* The rotation of channels[count] (position channels skipped) at values
+ * (degrees, one per channel): R = R_c1(v1) R_c2(v2) ..., first listed =
+ * outermost, composed in double, normalised, rounded to float. The importer's
+ * and the writer's (which checks that its angles read back to the same
+ * quaternion) one formula. */
+amx_quat amx__bvh_rotation(const uint8_t *channels, uint8_t count, const float *values);
 /* Builds the skeleton, the animation, the set and the asset named `name`. */
 amx_result bvh_build_asset(const bvh_document *doc, const char *name, amx_asset **out, amx_error *err);
 
