@@ -86,28 +86,32 @@ typedef struct params {
  * - D1' R is multiplied while the up angle is found, so one product follows it;
  * - the up angle's half-angle pair stays unnormalised and the result is
  *   scaled by the product of the inverse lengths of its factors. */
-static bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved *out, bool *reached)
+AMX__IK_CORE bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved *out, bool *reached)
 {
     uint32_t bone = job->bone;
     const amx_mat34 *m = &rig->model[bone];
     ik4 m0 = amx__ik_col(m, 0), m1 = amx__ik_col(m, 1), m2 = amx__ik_col(m, 2);
     ik4 joint = ik4_add(ik4_combine3(m0, m1, m2, ik4_from_vec3(amx__ik_rig_pivot(rig, bone))), amx__ik_col(m, 3));
     ik4 t_m = ik4_sub(ik4_from_vec3(job->target), joint);
-    float t2 = ik4_dot3(t_m, t_m);
+    ik4 forward = ik4_from_vec3(job->forward), up = ik4_from_vec3(job->up), pole = ik4_from_vec3(job->pole);
+    ik4 l2 = ik4_lengths2(t_m, forward, up, pole), tiny2 = ik4_splat(AMX__IK_TINY2);
+    float t2 = ik4_x(l2);
     *reached = false;
     if (t2 <= AMX__IK_TINY2)
         return false;
+    /* |t|, and 1 / |v| of t and the axes (0 for a zero axis: amx__ik_inv_length) */
+    ik4 roots = ik4_sqrt(l2), inv = ik4_keep_gt(ik4_div(ik4_splat(1.0f), roots), l2, tiny2);
+    bool turn_up = (ik4_gt_bits(l2, tiny2) & 12) == 12; /* up and pole not zero */
     amx__ik_raw4 b;
     amx__ik_raw4_read(rig, bone, &b);
-    float t_length = sqrtf(t2);
-    ik4 t = amx__ik_unapply4(&b.frame, t_m), u = ik4_scale(t, 1.0f / t_length);
-    ik4 o = amx__ik_unapply4(&b.frame, ik4_combine3(m0, m1, m2, ik4_from_vec3(job->offset)));
+    float t_length = ik4_x(roots);
+    ik4 t = amx__ik_unapply4(&b.frame_inverse, t_m), u = ik4_mul(t, IK4_LANE(inv, 0));
+    ik4 o = amx__ik_unapply4(&b.frame_inverse, ik4_combine3(m0, m1, m2, ik4_from_vec3(job->offset)));
     float o2 = ik4_dot3(o, o), ot = ik4_dot3(o, t);
     ik4 o_cross_t = ik4_cross(o, t);
 
     /* f = R forward / |forward| */
-    ik4 forward = ik4_scale(ik4_from_vec3(job->forward), amx__ik_inv_length(job->forward));
-    ik4 f = ik4_scale(ik4_rotate_scaled(b.rotation, forward), b.inv_norm2);
+    ik4 f = ik4_scale(ik4_rotate_scaled(b.rotation, ik4_mul(forward, IK4_LANE(inv, 1))), b.inv_norm2);
     float of = ik4_dot3(o, f), ft = ik4_dot3(f, t);
     float r2 = ik_maxf(o2 - of * of, 0.0f), p2 = ik_maxf(t2, r2);
     *reached = t2 >= r2;
@@ -124,11 +128,10 @@ static bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved 
     ik4 aim_r = ik4_qmul(aim, b.rotation);
 
     float hc = 1.0f, hs = 0.0f; /* half the up angle, unnormalised */
-    if (!amx__ik_is_zero3(job->up) && !amx__ik_is_zero3(job->pole)) {
-        ik4 up = ik4_scale(ik4_from_vec3(job->up), amx__ik_inv_length(job->up));
-        ik4 up_r = ik4_scale(ik4_rotate_scaled(b.rotation, up), b.inv_norm2);
-        ik4 pole = amx__ik_unapply4(&b.frame, ik4_scale(ik4_from_vec3(job->pole), amx__ik_inv_length(job->pole)));
-        (void)amx__ik_half_pair_about4(ik4_scale(ik4_rotate_scaled(aim, up_r), 1.0f / n2), pole, u, &hc, &hs);
+    if (turn_up) {
+        ik4 up_r = ik4_scale(ik4_rotate_scaled(b.rotation, ik4_mul(up, IK4_LANE(inv, 2))), b.inv_norm2);
+        ik4 pole_p = amx__ik_unapply4(&b.frame_inverse, ik4_mul(pole, IK4_LANE(inv, 3)));
+        (void)amx__ik_half_pair_about4(ik4_scale(ik4_rotate_scaled(aim, up_r), 1.0f / n2), pole_p, u, &hc, &hs);
     }
     amx__ik_half_angle_add(job->twist, &hc, &hs);
     ik4 turn = ik4_with_w(ik4_scale(u, hs), hc);

@@ -23,6 +23,15 @@
 #include <emmintrin.h>
 #endif
 
+/* A solver core shared by the instance and the pose form: inlined into each
+ * form's run function (GCC / Clang), so the form's rig is known there and the
+ * job's fields are read in place rather than copied for a call. */
+#if defined(__GNUC__)
+#define AMX__IK_CORE static inline __attribute__((always_inline))
+#else
+#define AMX__IK_CORE static inline
+#endif
+
 /* Squared lengths below this count as zero. */
 #define AMX__IK_TINY2 1e-24f
 
@@ -361,11 +370,12 @@ static inline bool amx__ik_orthonormal4(const amx_mat34 *m, amx__ik_basis4 *out)
     return true;
 }
 
-/* amx__ik_raw_bone on 4-float vectors. */
+/* amx__ik_raw_bone on 4-float vectors, the frame as its inverse: the
+ * columns of P^-1 = P^T (P's rows, lane w 0), for amx__ik_unapply4. */
 typedef struct amx__ik_raw4 {
     ik4 rotation;
     float inv_norm2, inv_norm;
-    amx__ik_basis4 frame;
+    amx__ik_basis4 frame_inverse;
 } amx__ik_raw4;
 
 static inline void amx__ik_raw4_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_raw4 *out)
@@ -381,22 +391,26 @@ static inline void amx__ik_raw4_read(const amx__ik_rig *rig, uint32_t bone, amx_
     out->rotation = q;
     out->inv_norm2 = 1.0f / n2;
     out->inv_norm = 1.0f / sqrtf(n2);
+    amx__ik_basis4 p;
     if (parent < 0) {
-        out->frame.x = ik4_set(1.0f, 0.0f, 0.0f, 0.0f);
-        out->frame.y = ik4_set(0.0f, 1.0f, 0.0f, 0.0f);
-        out->frame.z = ik4_set(0.0f, 0.0f, 1.0f, 0.0f);
-    } else if (!amx__ik_orthonormal4(&rig->model[parent], &out->frame)) {
+        p.x = ik4_set(1.0f, 0.0f, 0.0f, 0.0f);
+        p.y = ik4_set(0.0f, 1.0f, 0.0f, 0.0f);
+        p.z = ik4_set(0.0f, 0.0f, 1.0f, 0.0f);
+    } else if (!amx__ik_orthonormal4(&rig->model[parent], &p)) {
         amx__ik_basis b;
         amx__ik_basis_fallback(&rig->model[parent], &b);
-        out->frame.x = ik4_from_vec3(b.x);
-        out->frame.y = ik4_from_vec3(b.y);
-        out->frame.z = ik4_from_vec3(b.z);
+        p.x = ik4_from_vec3(b.x);
+        p.y = ik4_from_vec3(b.y);
+        p.z = ik4_from_vec3(b.z);
     }
+    amx__ik_basis4 *inv = &out->frame_inverse;
+    ik4_transpose3(p.x, p.y, p.z, &inv->x, &inv->y, &inv->z);
 }
-/* P^-1 v (lane w 0). */
-static inline ik4 amx__ik_unapply4(const amx__ik_basis4 *p, ik4 v)
+/* P^-1 v from the columns of P^-1 (amx__ik_raw4's frame_inverse): lane l is
+ * (P's column l).v, summed in ik4_dot3's order ((x + y) + z). */
+static inline ik4 amx__ik_unapply4(const amx__ik_basis4 *inverse, ik4 v)
 {
-    return ik4_set(ik4_dot3(p->x, v), ik4_dot3(p->y, v), ik4_dot3(p->z, v), 0.0f);
+    return ik4_combine3(inverse->x, inverse->y, inverse->z, v);
 }
 /* amx__ik_half_pair_about on 4-float vectors, from dot products instead of
  * the projections (a shorter chain of dependent operations): with

@@ -34,6 +34,12 @@ static inline ik4 ik4_add(ik4 a, ik4 b) { return _mm_add_ps(a, b); }
 static inline ik4 ik4_sub(ik4 a, ik4 b) { return _mm_sub_ps(a, b); }
 static inline ik4 ik4_mul(ik4 a, ik4 b) { return _mm_mul_ps(a, b); }
 static inline ik4 ik4_scale(ik4 a, float s) { return _mm_mul_ps(a, _mm_set1_ps(s)); }
+static inline ik4 ik4_div(ik4 a, ik4 b) { return _mm_div_ps(a, b); }
+static inline ik4 ik4_sqrt(ik4 a) { return _mm_sqrt_ps(a); }
+/* Bit l set when lane l of a > b (false for NaN). */
+static inline int ik4_gt_bits(ik4 a, ik4 b) { return _mm_movemask_ps(_mm_cmpgt_ps(a, b)); }
+/* Lane l of a where lane l of c > d, else 0. */
+static inline ik4 ik4_keep_gt(ik4 a, ik4 c, ik4 d) { return _mm_and_ps(a, _mm_cmpgt_ps(c, d)); }
 /* Lane l of a in every lane. */
 #define IK4_LANE(a, l) _mm_shuffle_ps((a), (a), _MM_SHUFFLE(l, l, l, l))
 /* (a.x b.x + a.y b.y) + a.z b.z. */
@@ -75,6 +81,26 @@ static inline ik4 ik4_with_w(ik4 v, float w)
     __m128 zw = _mm_unpacklo_ps(_mm_movehl_ps(v, v), _mm_set_ss(w)); /* (z, w, ., .) */
     return _mm_movelh_ps(v, zw);
 }
+/* The 3x3 transpose of the columns a, b, c (lanes x, y, z): *r0 = (a.x, b.x, c.x, 0),
+ * *r1 = (a.y, b.y, c.y, 0), *r2 = (a.z, b.z, c.z, 0). */
+static inline void ik4_transpose3(ik4 a, ik4 b, ik4 c, ik4 *r0, ik4 *r1, ik4 *r2)
+{
+    __m128 zero = _mm_setzero_ps();
+    __m128 ab_lo = _mm_unpacklo_ps(a, b), c_lo = _mm_unpacklo_ps(c, zero); /* (a.x, b.x, a.y, b.y), (c.x, 0, c.y, 0) */
+    __m128 ab_hi = _mm_unpackhi_ps(a, b), c_hi = _mm_unpackhi_ps(c, zero); /* (a.z, b.z, ., .), (c.z, 0, ., .) */
+    *r0 = _mm_movelh_ps(ab_lo, c_lo);
+    *r1 = _mm_movehl_ps(c_lo, ab_lo);
+    *r2 = _mm_movelh_ps(ab_hi, c_hi);
+}
+/* (a.a, b.b, c.c, d.d), each summed as ik4_dot3 ((x + y) + z): the 3 x 4
+ * transpose, then lane-wise products. */
+static inline ik4 ik4_lengths2(ik4 a, ik4 b, ik4 c, ik4 d)
+{
+    __m128 ab_lo = _mm_unpacklo_ps(a, b), cd_lo = _mm_unpacklo_ps(c, d); /* (a.x, b.x, a.y, b.y), (c.x, d.x, ...) */
+    __m128 ab_hi = _mm_unpackhi_ps(a, b), cd_hi = _mm_unpackhi_ps(c, d); /* (a.z, b.z, ., .), (c.z, d.z, ., .) */
+    __m128 x = _mm_movelh_ps(ab_lo, cd_lo), y = _mm_movehl_ps(cd_lo, ab_lo), z = _mm_movelh_ps(ab_hi, cd_hi);
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z));
+}
 #else
 #define AMX__IK_SSE2 0
 typedef struct ik4 {
@@ -102,6 +128,21 @@ static inline ik4 ik4_add(ik4 a, ik4 b) { return ik4_set(a.v[0] + b.v[0], a.v[1]
 static inline ik4 ik4_sub(ik4 a, ik4 b) { return ik4_set(a.v[0] - b.v[0], a.v[1] - b.v[1], a.v[2] - b.v[2], a.v[3] - b.v[3]); }
 static inline ik4 ik4_mul(ik4 a, ik4 b) { return ik4_set(a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]); }
 static inline ik4 ik4_scale(ik4 a, float s) { return ik4_mul(a, ik4_splat(s)); }
+static inline ik4 ik4_div(ik4 a, ik4 b) { return ik4_set(a.v[0] / b.v[0], a.v[1] / b.v[1], a.v[2] / b.v[2], a.v[3] / b.v[3]); }
+static inline ik4 ik4_sqrt(ik4 a) { return ik4_set(sqrtf(a.v[0]), sqrtf(a.v[1]), sqrtf(a.v[2]), sqrtf(a.v[3])); }
+static inline int ik4_gt_bits(ik4 a, ik4 b)
+{
+    int bits = 0;
+    for (int l = 0; l < 4; l++)
+        bits |= (a.v[l] > b.v[l]) << l;
+    return bits;
+}
+static inline ik4 ik4_keep_gt(ik4 a, ik4 c, ik4 d)
+{
+    for (int l = 0; l < 4; l++)
+        a.v[l] = c.v[l] > d.v[l] ? a.v[l] : 0.0f;
+    return a;
+}
 #define IK4_LANE(a, l) ik4_splat((a).v[l])
 static inline float ik4_dot3(ik4 a, ik4 b) { return a.v[0] * b.v[0] + a.v[1] * b.v[1] + a.v[2] * b.v[2]; }
 static inline float ik4_dot4(ik4 a, ik4 b) { return a.v[0] * b.v[0] + a.v[1] * b.v[1] + a.v[2] * b.v[2] + a.v[3] * b.v[3]; }
@@ -117,6 +158,16 @@ static inline ik4 ik4_qmul(ik4 a, ik4 b)
                    aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz);
 }
 static inline ik4 ik4_with_w(ik4 v, float w) { return ik4_set(v.v[0], v.v[1], v.v[2], w); }
+static inline void ik4_transpose3(ik4 a, ik4 b, ik4 c, ik4 *r0, ik4 *r1, ik4 *r2)
+{
+    *r0 = ik4_set(a.v[0], b.v[0], c.v[0], 0.0f);
+    *r1 = ik4_set(a.v[1], b.v[1], c.v[1], 0.0f);
+    *r2 = ik4_set(a.v[2], b.v[2], c.v[2], 0.0f);
+}
+static inline ik4 ik4_lengths2(ik4 a, ik4 b, ik4 c, ik4 d)
+{
+    return ik4_set(ik4_dot3(a, a), ik4_dot3(b, b), ik4_dot3(c, c), ik4_dot3(d, d));
+}
 #endif
 
 /* ---- shared compositions ---- */
