@@ -9,18 +9,19 @@
 
 /* ---- validation ---- */
 
-/* The numbers, given the NaN-if-not-finite sum of the job's numbers and of
- * the pose data it reads (0 in the instance form). */
-static amx_result check_numbers(float nan, amx_vec3 forward, float weight)
+/* The numbers, given whether the job's numbers and the pose data it reads
+ * (none in the instance form) are finite. */
+static inline amx_result check_numbers(bool finite, amx_vec3 forward, float weight)
 {
-    if (nan != 0.0f)
+    if (!finite)
         return AMX_ERR_NON_FINITE;
     if (amx__ik_is_zero3(forward))
         return AMX_ERR_VALUE_RANGE;
     return amx__ik_check_weight(weight);
 }
 
-amx_result amx_ik_aim_validate(const amx_ik_aim_job *job)
+/* The validators, inlined into the run functions too. */
+AMX__IK_CORE amx_result validate(const amx_ik_aim_job *job)
 {
     if (!job || !job->instance)
         return AMX_ERR_INVALID_ARGUMENT;
@@ -31,10 +32,10 @@ amx_result amx_ik_aim_validate(const amx_ik_aim_job *job)
         return r;
     amx__ik_finite f = amx__ik_finite_start();
     AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_aim_job, target, weight);
-    return check_numbers(amx__ik_finite_end(&f), job->forward, job->weight);
+    return check_numbers(amx__ik_finite_ok(&f), job->forward, job->weight);
 }
 
-amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job)
+AMX__IK_CORE amx_result validate_pose(const amx_ik_aim_pose_job *job)
 {
     if (!job)
         return AMX_ERR_INVALID_ARGUMENT;
@@ -47,9 +48,12 @@ amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job)
     AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_aim_pose_job, target, weight);
     amx__ik_finite_add_quat(&f, &job->pose->rotations[job->bone]);
     amx__ik_finite_add_frame(&f, job->skeleton, job->model, job->bone);
-    float nan = amx__ik_finite_end(&f);
-    return check_numbers(nan, job->forward, job->weight);
+    return check_numbers(amx__ik_finite_ok(&f), job->forward, job->weight);
 }
+
+amx_result amx_ik_aim_validate(const amx_ik_aim_job *job) { return validate(job); }
+
+amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job) { return validate_pose(job); }
 
 /* ---- solver ---- */
 
@@ -143,7 +147,7 @@ AMX__IK_CORE bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_s
 
 amx_result amx_ik_aim_run(amx_ik_aim_job *job)
 {
-    amx_result r = amx_ik_aim_validate(job);
+    amx_result r = validate(job);
     if (r != AMX_OK)
         return r;
     amx_skeleton_instance *inst = job->instance;
@@ -164,7 +168,7 @@ amx_result amx_ik_aim_run(amx_ik_aim_job *job)
 
 amx_result amx_ik_aim_pose_run(amx_ik_aim_pose_job *job)
 {
-    amx_result r = amx_ik_aim_pose_validate(job);
+    amx_result r = validate_pose(job);
     if (r != AMX_OK)
         return r;
     amx__ik_rig rig = amx__ik_pose_rig(job->skeleton, job->pose, job->model);

@@ -492,8 +492,10 @@ static inline void amx__ik_finite_add_fields(amx__ik_finite *f, const void *job,
 #define AMX__IK_FINITE_ADD_FIELDS(f, job, type, first, last)                                                     \
     amx__ik_finite_add_fields((f), (job), offsetof(type, first),                                                 \
                               (offsetof(type, last) + sizeof(float) - offsetof(type, first)) / sizeof(float))
+/* Every float added was finite. */
+static inline bool amx__ik_finite_ok(const amx__ik_finite *f) { return !ik4_any_nan(f->sum); }
 /* 0 when every float added was finite, else NaN. */
-static inline float amx__ik_finite_end(const amx__ik_finite *f) { return ik4_dot4(f->sum, ik4_splat(1.0f)); }
+static inline float amx__ik_finite_end(const amx__ik_finite *f) { return amx__ik_finite_ok(f) ? 0.0f : NAN; }
 /* The pose form's rig. */
 static inline amx__ik_rig amx__ik_pose_rig(const amx_skeleton *s, const amx_pose *pose, const amx_mat34 *model)
 {

@@ -9,6 +9,7 @@
 #define AMX_IK_SIMD_H
 
 #include <math.h>
+#include <stdbool.h>
 
 #include "animix/math.h"
 
@@ -40,6 +41,8 @@ static inline ik4 ik4_sqrt(ik4 a) { return _mm_sqrt_ps(a); }
 static inline int ik4_gt_bits(ik4 a, ik4 b) { return _mm_movemask_ps(_mm_cmpgt_ps(a, b)); }
 /* Lane l of a where lane l of c > d, else 0. */
 static inline ik4 ik4_keep_gt(ik4 a, ik4 c, ik4 d) { return _mm_and_ps(a, _mm_cmpgt_ps(c, d)); }
+/* Some lane of a is NaN. */
+static inline bool ik4_any_nan(ik4 a) { return _mm_movemask_ps(_mm_cmpunord_ps(a, a)) != 0; }
 /* Lane l of a in every lane. */
 #define IK4_LANE(a, l) _mm_shuffle_ps((a), (a), _MM_SHUFFLE(l, l, l, l))
 /* (a.x b.x + a.y b.y) + a.z b.z. */
@@ -143,6 +146,7 @@ static inline ik4 ik4_keep_gt(ik4 a, ik4 c, ik4 d)
         a.v[l] = c.v[l] > d.v[l] ? a.v[l] : 0.0f;
     return a;
 }
+static inline bool ik4_any_nan(ik4 a) { return isnan(a.v[0]) || isnan(a.v[1]) || isnan(a.v[2]) || isnan(a.v[3]); }
 #define IK4_LANE(a, l) ik4_splat((a).v[l])
 static inline float ik4_dot3(ik4 a, ik4 b) { return a.v[0] * b.v[0] + a.v[1] * b.v[1] + a.v[2] * b.v[2]; }
 static inline float ik4_dot4(ik4 a, ik4 b) { return a.v[0] * b.v[0] + a.v[1] * b.v[1] + a.v[2] * b.v[2] + a.v[3] * b.v[3]; }
