@@ -345,37 +345,45 @@ static inline bool amx__ik_computed(const amx_skeleton_instance *inst, uint32_t 
 
 /* ---- the solvers' 4-float forms (ik_simd.h) ---- */
 
-/* An orthonormal basis as 3 columns. */
-typedef struct amx__ik_basis4 {
-    ik4 x, y, z;
-} amx__ik_basis4;
-
 /* Column c (0..3) of a 3x4 matrix (lane w 0). */
 static inline ik4 amx__ik_col(const amx_mat34 *m, int c) { return ik4_load3(&m->m[3 * c]); }
-/* amx__ik_orthonormal, the same operations on 4-float vectors. */
-static inline bool amx__ik_orthonormal4(const amx_mat34 *m, amx__ik_basis4 *out)
+
+/* The inverse of a parent frame P = [x y z] (amx__ik_orthonormal's basis)
+ * in a form that needs no normalisation before use: P^-1 = S B^T with
+ * B = [c_x, y', c_x x y'] unnormalised and S = diag(1 / |c_x|, 1 / |y'|,
+ * 1 / (|c_x| |y'|)). col0..col2 hold B^T's columns (B's rows, lane w 0),
+ * scale the diagonal of S (lane w 1). */
+typedef struct amx__ik_inverse4 {
+    ik4 col0, col1, col2, scale;
+} amx__ik_inverse4;
+
+/* amx__ik_orthonormal's Gram-Schmidt as an amx__ik_inverse4: with
+ * a = (c_y.c_x) / |c_x|^2, y' = c_y - a c_x (= c_y - (c_y.x) x for
+ * x = c_x / |c_x|) and z' = c_x x y', so P^-1 v needs only the one
+ * normalisation S after the products with B^T, which do not wait for the
+ * square roots. false when the columns are degenerate (amx__ik_orthonormal's
+ * tests: a zero, non-finite or parallel column). */
+static inline bool amx__ik_frame_inverse4(const amx_mat34 *m, amx__ik_inverse4 *out)
 {
     ik4 cx = amx__ik_col(m, 0), cy = amx__ik_col(m, 1);
-    float lx2 = ik4_dot3(cx, cx), ly2 = ik4_dot3(cy, cy);
+    float lx2 = ik4_dot3(cx, cx), ly2 = ik4_dot3(cy, cy), xy = ik4_dot3(cx, cy);
     if (!(lx2 > 1e-20f) || !(ly2 > 1e-20f) || !isfinite(lx2) || !isfinite(ly2))
         return false;
-    ik4 x = ik4_scale(cx, 1.0f / sqrtf(lx2));
-    ik4 y = ik4_sub(cy, ik4_scale(x, ik4_dot3(cy, x)));
+    ik4 y = ik4_sub(cy, ik4_scale(cx, xy / lx2));
     float oy2 = ik4_dot3(y, y);
     if (!(oy2 > 1e-8f * ly2))
         return false;
-    out->x = x;
-    out->y = ik4_scale(y, 1.0f / sqrtf(oy2));
-    out->z = ik4_cross(out->x, out->y);
+    ik4 inv = ik4_div(ik4_splat(1.0f), ik4_sqrt(ik4_set(lx2, oy2, lx2, 1.0f))); /* 1 / |c_x|, 1 / |y'|, 1 / |c_x|, 1 */
+    out->scale = ik4_mul(inv, IK4_SWIZZLE(inv, 3, 3, 1, 3));                        /* lane w 1 */
+    ik4_transpose3(cx, y, ik4_cross(cx, y), &out->col0, &out->col1, &out->col2);
     return true;
 }
 
-/* amx__ik_raw_bone on 4-float vectors, the frame as its inverse: the
- * columns of P^-1 = P^T (P's rows, lane w 0), for amx__ik_unapply4. */
+/* amx__ik_raw_bone on 4-float vectors, the frame as its inverse. */
 typedef struct amx__ik_raw4 {
     ik4 rotation;
     float inv_norm2, inv_norm;
-    amx__ik_basis4 frame_inverse;
+    amx__ik_inverse4 frame_inverse;
 } amx__ik_raw4;
 
 static inline void amx__ik_raw4_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_raw4 *out)
@@ -391,26 +399,19 @@ static inline void amx__ik_raw4_read(const amx__ik_rig *rig, uint32_t bone, amx_
     out->rotation = q;
     out->inv_norm2 = 1.0f / n2;
     out->inv_norm = 1.0f / sqrtf(n2);
-    amx__ik_basis4 p;
-    if (parent < 0) {
-        p.x = ik4_set(1.0f, 0.0f, 0.0f, 0.0f);
-        p.y = ik4_set(0.0f, 1.0f, 0.0f, 0.0f);
-        p.z = ik4_set(0.0f, 0.0f, 1.0f, 0.0f);
-    } else if (!amx__ik_orthonormal4(&rig->model[parent], &p)) {
-        amx__ik_basis b;
+    amx__ik_inverse4 *inv = &out->frame_inverse;
+    if (parent >= 0 && amx__ik_frame_inverse4(&rig->model[parent], inv))
+        return;
+    amx__ik_basis b = {{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}};
+    if (parent >= 0)
         amx__ik_basis_fallback(&rig->model[parent], &b);
-        p.x = ik4_from_vec3(b.x);
-        p.y = ik4_from_vec3(b.y);
-        p.z = ik4_from_vec3(b.z);
-    }
-    amx__ik_basis4 *inv = &out->frame_inverse;
-    ik4_transpose3(p.x, p.y, p.z, &inv->x, &inv->y, &inv->z);
+    ik4_transpose3(ik4_from_vec3(b.x), ik4_from_vec3(b.y), ik4_from_vec3(b.z), &inv->col0, &inv->col1, &inv->col2);
+    inv->scale = ik4_splat(1.0f);
 }
-/* P^-1 v from the columns of P^-1 (amx__ik_raw4's frame_inverse): lane l is
- * (P's column l).v, summed in ik4_dot3's order ((x + y) + z). */
-static inline ik4 amx__ik_unapply4(const amx__ik_basis4 *inverse, ik4 v)
+/* P^-1 v = S (B^T v) (amx__ik_inverse4; lane w +-0 for finite v). */
+static inline ik4 amx__ik_unapply4(const amx__ik_inverse4 *p, ik4 v)
 {
-    return ik4_combine3(inverse->x, inverse->y, inverse->z, v);
+    return ik4_mul(p->scale, ik4_combine3(p->col0, p->col1, p->col2, v));
 }
 /* amx__ik_half_pair_about on 4-float vectors, from dot products instead of
  * the projections (a shorter chain of dependent operations): with

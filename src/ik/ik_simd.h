@@ -43,8 +43,9 @@ static inline int ik4_gt_bits(ik4 a, ik4 b) { return _mm_movemask_ps(_mm_cmpgt_p
 static inline ik4 ik4_keep_gt(ik4 a, ik4 c, ik4 d) { return _mm_and_ps(a, _mm_cmpgt_ps(c, d)); }
 /* Some lane of a is NaN. */
 static inline bool ik4_any_nan(ik4 a) { return _mm_movemask_ps(_mm_cmpunord_ps(a, a)) != 0; }
-/* Lane l of a in every lane. */
+/* Lane l of a in every lane; lanes x, y, z, w of a in lanes 0..3. */
 #define IK4_LANE(a, l) _mm_shuffle_ps((a), (a), _MM_SHUFFLE(l, l, l, l))
+#define IK4_SWIZZLE(a, x, y, z, w) _mm_shuffle_ps((a), (a), _MM_SHUFFLE(w, z, y, x))
 /* (a.x b.x + a.y b.y) + a.z b.z. */
 static inline float ik4_dot3(ik4 a, ik4 b)
 {
@@ -148,6 +149,7 @@ static inline ik4 ik4_keep_gt(ik4 a, ik4 c, ik4 d)
 }
 static inline bool ik4_any_nan(ik4 a) { return isnan(a.v[0]) || isnan(a.v[1]) || isnan(a.v[2]) || isnan(a.v[3]); }
 #define IK4_LANE(a, l) ik4_splat((a).v[l])
+#define IK4_SWIZZLE(a, x, y, z, w) ik4_set((a).v[x], (a).v[y], (a).v[z], (a).v[w])
 static inline float ik4_dot3(ik4 a, ik4 b) { return a.v[0] * b.v[0] + a.v[1] * b.v[1] + a.v[2] * b.v[2]; }
 static inline float ik4_dot4(ik4 a, ik4 b) { return a.v[0] * b.v[0] + a.v[1] * b.v[1] + a.v[2] * b.v[2] + a.v[3] * b.v[3]; }
 static inline ik4 ik4_cross(ik4 a, ik4 b)
