@@ -114,8 +114,10 @@ AMX__IK_CORE bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_s
     float o2 = ik4_dot3(o, o), ot = ik4_dot3(o, t);
     ik4 o_cross_t = ik4_cross(o, t);
 
-    /* f = R forward / |forward| */
-    ik4 f = ik4_scale(ik4_rotate_scaled(b.rotation, ik4_mul(forward, IK4_LANE(inv, 1))), b.inv_norm2);
+    /* f = R forward / |forward|, up_r likewise: rotated, then scaled by
+     * 1 / (|R|^2 |axis|), which runs beside the rotation */
+    ik4 factors = ik4_scale(inv, b.inv_norm2), local = ik4_scale(b.rotation, b.inv_norm);
+    ik4 f = ik4_mul(ik4_rotate_scaled(b.rotation, forward), IK4_LANE(factors, 1));
     float of = ik4_dot3(o, f), ft = ik4_dot3(f, t);
     float r2 = ik_maxf(o2 - of * of, 0.0f), p2 = ik_maxf(t2, r2);
     *reached = t2 >= r2;
@@ -129,19 +131,18 @@ AMX__IK_CORE bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_s
         aim = ik4_with_w(ik4_add(o_cross_t, ik4_scale(ik4_cross(f, t), k)), w);
         n2 = 2.0f * lengths * w;
     }
-    ik4 aim_r = ik4_qmul(aim, b.rotation);
+    ik4 aim_r = ik4_qmul(aim, local);
 
     float hc = 1.0f, hs = 0.0f; /* half the up angle, unnormalised */
     if (turn_up) {
-        ik4 up_r = ik4_scale(ik4_rotate_scaled(b.rotation, ik4_mul(up, IK4_LANE(inv, 2))), b.inv_norm2);
+        ik4 up_r = ik4_mul(ik4_rotate_scaled(b.rotation, up), IK4_LANE(factors, 2));
         ik4 pole_p = amx__ik_unapply4(&b.frame_inverse, ik4_mul(pole, IK4_LANE(inv, 3)));
         (void)amx__ik_half_pair_about4(ik4_scale(ik4_rotate_scaled(aim, up_r), 1.0f / n2), pole_p, u, &hc, &hs);
     }
     amx__ik_half_angle_add(job->twist, &hc, &hs);
     ik4 turn = ik4_with_w(ik4_scale(u, hs), hc);
-    float scale = b.inv_norm * (1.0f / sqrtf(n2 * (hc * hc + hs * hs)));
-    out->local = ik4_to_quat(ik4_scale(b.rotation, b.inv_norm));
-    out->solved = ik4_to_quat(ik4_scale(ik4_qmul(turn, aim_r), scale));
+    out->local = ik4_to_quat(local);
+    out->solved = ik4_to_quat(ik4_div(ik4_qmul(turn, aim_r), ik4_splat(sqrtf(n2 * (hc * hc + hs * hs)))));
     return true;
 }
 
