@@ -24,18 +24,19 @@ static amx_result check_bones(const amx_skeleton *s, uint32_t start, uint32_t mi
     return r;
 }
 
-/* The numbers, given the NaN-if-not-finite sum of the job's numbers and of
- * the pose data it reads (0 in the instance form). */
-static amx_result check_numbers(float nan, float softness, float weight)
+/* The numbers, given whether the job's numbers and the pose data it reads
+ * (none in the instance form) are finite. */
+static inline amx_result check_numbers(bool finite, float softness, float weight)
 {
-    if (nan != 0.0f)
+    if (!finite)
         return AMX_ERR_NON_FINITE;
     if (softness < 0.0f || softness > 1.0f)
         return AMX_ERR_VALUE_RANGE;
     return amx__ik_check_weight(weight);
 }
 
-amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job)
+/* The validators, inlined into the run functions too. */
+AMX__IK_CORE amx_result validate(const amx_ik_two_bone_job *job)
 {
     if (!job || !job->instance)
         return AMX_ERR_INVALID_ARGUMENT;
@@ -49,10 +50,10 @@ amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job)
         return r;
     amx__ik_finite f = amx__ik_finite_start();
     AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_two_bone_job, target, weight);
-    return check_numbers(amx__ik_finite_end(&f), job->softness, job->weight);
+    return check_numbers(amx__ik_finite_ok(&f), job->softness, job->weight);
 }
 
-amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job)
+AMX__IK_CORE amx_result validate_pose(const amx_ik_two_bone_pose_job *job)
 {
     if (!job)
         return AMX_ERR_INVALID_ARGUMENT;
@@ -70,9 +71,12 @@ amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job)
     amx__ik_finite_add_frame(&f, s, job->model, job->start_bone);
     amx__ik_finite_add_frame(&f, s, job->model, job->mid_bone);
     amx__ik_finite_add_mat(&f, &job->model[job->end_bone]);
-    float nan = amx__ik_finite_end(&f);
-    return check_numbers(nan, job->softness, job->weight);
+    return check_numbers(amx__ik_finite_ok(&f), job->softness, job->weight);
 }
+
+amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job) { return validate(job); }
+
+amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job) { return validate_pose(job); }
 
 /* ---- solver ---- */
 
@@ -312,7 +316,7 @@ static bool two_bone_solve(const amx__ik_rig *rig, const params *job, amx__ik_so
 
 amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job)
 {
-    amx_result r = amx_ik_two_bone_validate(job);
+    amx_result r = validate(job);
     if (r != AMX_OK)
         return r;
     amx_skeleton_instance *inst = job->instance;
@@ -336,7 +340,7 @@ amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job)
 
 amx_result amx_ik_two_bone_pose_run(amx_ik_two_bone_pose_job *job)
 {
-    amx_result r = amx_ik_two_bone_pose_validate(job);
+    amx_result r = validate_pose(job);
     if (r != AMX_OK)
         return r;
     amx__ik_rig rig = amx__ik_pose_rig(job->skeleton, job->pose, job->model);
