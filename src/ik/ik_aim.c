@@ -121,8 +121,8 @@ AMX__IK_CORE bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_s
     float of = ik4_dot3(o, f), ft = ik4_dot3(f, t);
     float r2 = ik_maxf(o2 - of * of, 0.0f), p2 = ik_maxf(t2, r2);
     *reached = t2 >= r2;
-    float k = sqrtf(ik_maxf(t2 - r2, 0.0f)) - of, lengths = sqrtf(p2) * t_length;
-    float w = lengths + (ot + k * ft), n2 = 1.0f;
+    float k = sqrtf(ik_maxf((t2 - o2) + of * of, 0.0f)) - of, lengths = sqrtf(p2) * t_length; /* t2 - r2 */
+    float w = (lengths + ot) + k * ft, n2 = 1.0f;
     ik4 aim;
     if (w < 1e-6f * lengths) { /* p opposite t: a half turn */
         amx_vec3 axis = amx__ik_perpendicular(ik4_to_vec3(ik4_add(o, ik4_scale(f, k))));
@@ -137,7 +137,8 @@ AMX__IK_CORE bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_s
     if (turn_up) {
         ik4 up_r = ik4_mul(ik4_rotate_scaled(b.rotation, up), IK4_LANE(factors, 2));
         ik4 pole_p = amx__ik_unapply4(&b.frame_inverse, ik4_mul(pole, IK4_LANE(inv, 3)));
-        (void)amx__ik_half_pair_about4(ik4_scale(ik4_rotate_scaled(aim, up_r), 1.0f / n2), pole_p, u, &hc, &hs);
+        ik4 aim_up = ik4_rotate_scaled_uu(aim, n2 - ik4_w(aim) * ik4_w(aim), up_r); /* |D1|^2 = n2 */
+        (void)amx__ik_half_pair_about4(ik4_scale(aim_up, 1.0f / n2), pole_p, u, &hc, &hs);
     }
     amx__ik_half_angle_add(job->twist, &hc, &hs);
     ik4 turn = ik4_with_w(ik4_scale(u, hs), hc);

@@ -422,7 +422,7 @@ static inline ik4 amx__ik_unapply4(const amx__ik_inverse4 *p, ik4 v)
 static inline bool amx__ik_half_pair_about4(ik4 p, ik4 q, ik4 u, float *c, float *s)
 {
     float pu = ik4_dot3(p, u), qu = ik4_dot3(q, u), pp = ik4_dot3(p, p), qq = ik4_dot3(q, q);
-    float d = ik4_dot3(p, q) - pu * qu, sn = ik4_dot3(p, ik4_cross(q, u));
+    float d = ik4_dot3(p, ik4_sub(q, ik4_scale(u, qu))), sn = ik4_dot3(p, ik4_cross(q, u)); /* p.q - (p.u)(q.u) */
     float p2 = pp - pu * pu, q2 = qq - qu * qu;
     *c = 1.0f;
     *s = 0.0f;
