@@ -20,6 +20,13 @@ static inline amx_result check_numbers(bool finite, amx_vec3 forward, float weig
     return amx__ik_check_weight(weight);
 }
 
+/* The job's numbers (either job type): target, forward, up, pole, offset,
+ * twist and weight. */
+#define ADD_JOB_NUMBERS(f, job)                                                                                  \
+    (amx__ik_finite_add_vec3((f), &(job)->target), amx__ik_finite_add_vec3((f), &(job)->forward),                \
+     amx__ik_finite_add_vec3((f), &(job)->up), amx__ik_finite_add_vec3((f), &(job)->pole),                       \
+     amx__ik_finite_add_vec3((f), &(job)->offset), amx__ik_finite_add_floats((f), (job)->twist, (job)->weight, 0.0f))
+
 /* The validators, inlined into the run functions too. */
 AMX__IK_CORE amx_result validate(const amx_ik_aim_job *job)
 {
@@ -31,7 +38,7 @@ AMX__IK_CORE amx_result validate(const amx_ik_aim_job *job)
     if (r != AMX_OK)
         return r;
     amx__ik_finite f = amx__ik_finite_start();
-    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_aim_job, target, weight);
+    ADD_JOB_NUMBERS(&f, job);
     return check_numbers(amx__ik_finite_ok(&f), job->forward, job->weight);
 }
 
@@ -45,7 +52,7 @@ AMX__IK_CORE amx_result validate_pose(const amx_ik_aim_pose_job *job)
     if (r != AMX_OK)
         return r;
     amx__ik_finite f = amx__ik_finite_start();
-    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_aim_pose_job, target, weight);
+    ADD_JOB_NUMBERS(&f, job);
     amx__ik_finite_add_quat(&f, &job->pose->rotations[job->bone]);
     amx__ik_finite_add_frame(&f, job->skeleton, job->model, job->bone);
     return check_numbers(amx__ik_finite_ok(&f), job->forward, job->weight);

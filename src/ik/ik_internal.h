@@ -480,21 +480,21 @@ static inline void amx__ik_finite_add_frame(amx__ik_finite *f, const amx_skeleto
     if (parent >= 0)
         amx__ik_finite_add_mat(f, &model[parent]);
 }
-/* `count` (>= 4) consecutive floats of a job struct from byte `offset` (fields
- * of float and amx_vec3 only, so no padding), read in place (the last 4
- * overlapping the previous ones). */
-static inline void amx__ik_finite_add_fields(amx__ik_finite *f, const void *job, size_t offset, size_t count)
+/* The vec3 fields and float fields of a job, each read as it is typically
+ * written (a vec3 by an 8- and a 4-byte access, a float by a 4-byte one):
+ * a caller that has just stored them then has the loads forwarded from its
+ * stores, where 16-byte reads across several fields would wait for them to
+ * reach the cache. */
+static inline void amx__ik_finite_add_vec3(amx__ik_finite *f, const amx_vec3 *v)
 {
-    const float *base = (const float *)(const void *)((const char *)job + offset);
-    for (size_t k = 0; k + 4 <= count; k += 4)
-        amx__ik_finite_add4(f, base + k);
-    if (count % 4 != 0)
-        amx__ik_finite_add4(f, base + count - 4);
+    ik4 a = ik4_load3(&v->x);
+    f->sum = ik4_add(f->sum, ik4_sub(a, a));
 }
-/* The floats of a job from field `first` to field `last` (a float), inclusive. */
-#define AMX__IK_FINITE_ADD_FIELDS(f, job, type, first, last)                                                     \
-    amx__ik_finite_add_fields((f), (job), offsetof(type, first),                                                 \
-                              (offsetof(type, last) + sizeof(float) - offsetof(type, first)) / sizeof(float))
+static inline void amx__ik_finite_add_floats(amx__ik_finite *f, float a, float b, float c)
+{
+    ik4 v = ik4_set(a, b, c, 0.0f);
+    f->sum = ik4_add(f->sum, ik4_sub(v, v));
+}
 /* Every float added was finite. */
 static inline bool amx__ik_finite_ok(const amx__ik_finite *f) { return !ik4_any_nan(f->sum); }
 /* 0 when every float added was finite, else NaN. */

@@ -35,6 +35,13 @@ static inline amx_result check_numbers(bool finite, float softness, float weight
     return amx__ik_check_weight(weight);
 }
 
+/* The job's numbers (either job type): target, pole, mid_axis, twist,
+ * softness and weight. */
+#define ADD_JOB_NUMBERS(f, job)                                                                                  \
+    (amx__ik_finite_add_vec3((f), &(job)->target), amx__ik_finite_add_vec3((f), &(job)->pole),                   \
+     amx__ik_finite_add_vec3((f), &(job)->mid_axis),                                                             \
+     amx__ik_finite_add_floats((f), (job)->twist, (job)->softness, (job)->weight))
+
 /* The validators, inlined into the run functions too. */
 AMX__IK_CORE amx_result validate(const amx_ik_two_bone_job *job)
 {
@@ -49,7 +56,7 @@ AMX__IK_CORE amx_result validate(const amx_ik_two_bone_job *job)
     if (r != AMX_OK)
         return r;
     amx__ik_finite f = amx__ik_finite_start();
-    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_two_bone_job, target, weight);
+    ADD_JOB_NUMBERS(&f, job);
     return check_numbers(amx__ik_finite_ok(&f), job->softness, job->weight);
 }
 
@@ -65,7 +72,7 @@ AMX__IK_CORE amx_result validate_pose(const amx_ik_two_bone_pose_job *job)
         return r;
     const amx_quat *rot = job->pose->rotations;
     amx__ik_finite f = amx__ik_finite_start();
-    AMX__IK_FINITE_ADD_FIELDS(&f, job, amx_ik_two_bone_pose_job, target, weight);
+    ADD_JOB_NUMBERS(&f, job);
     amx__ik_finite_add_quat(&f, &rot[job->start_bone]);
     amx__ik_finite_add_quat(&f, &rot[job->mid_bone]);
     amx__ik_finite_add_frame(&f, s, job->model, job->start_bone);
