@@ -85,18 +85,22 @@ typedef struct params {
  * R v and P is applied only to what does not depend on R (t, the offset
  * o = M offset, the pole).
  *
- * In a sequence of solves on one bone each starts from the rotation R the
- * previous one wrote, so a solve takes the latency of its chain of dependent
- * operations from R to the result; it is kept short:
- * - R is used as stored: R v R* / |R|^2 (the division runs beside the
- *   rotation) and the result is scaled once by 1 / |R|;
+ * A solve takes about the latency of its chain of dependent operations
+ * (consecutive solves overlap little, and in a sequence of solves on one bone
+ * each starts from the rotation R the previous one wrote); it is kept short:
+ * - P^-1 is S B^T (amx__ik_frame_inverse4): t, o and the pole are multiplied
+ *   by the unnormalised B^T while S's square roots are taken;
+ * - |t| and the inverse lengths of forward, up and pole come from one
+ *   sqrtps / divps; the axes are rotated as given, R v R*, and scaled after
+ *   by 1 / (|R|^2 |v|), which is found beside the rotation;
  * - with f the forward axis, p = o_p + s f = o + k f, k = s - o.f, so
  *   r^2 = o.o - (o.f)^2, p.t = o.t + k f.t, p x t = o x t + k (f x t) and
  *   |p|^2 = max(|t|^2, r^2): D1 = (p x t, |p||t| + p.t), unnormalised, of
- *   squared length 2 |p||t| (|p||t| + p.t), from dot products with f;
- * - D1' R is multiplied while the up angle is found, so one product follows it;
+ *   squared length n2 = 2 |p||t| (|p||t| + p.t), from dot products with f;
+ * - D1' (R / |R|) is multiplied while the up angle is found, so one product
+ *   follows it;
  * - the up angle's half-angle pair stays unnormalised and the result is
- *   scaled by the product of the inverse lengths of its factors. */
+ *   divided once by the product of its length and |D1|. */
 AMX__IK_CORE bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_solved *out, bool *reached)
 {
     uint32_t bone = job->bone;
