@@ -197,11 +197,12 @@ static inline ik4 ik4_combine3(ik4 c0, ik4 c1, ik4 c2, ik4 v)
     return ik4_add(ik4_add(ik4_mul(c0, IK4_LANE(v, 0)), ik4_mul(c1, IK4_LANE(v, 1))), ik4_mul(c2, IK4_LANE(v, 2)));
 }
 /* v rotated by q = (u, w) times |q|^2 given uu = u.u (ik_rotate_scaled):
- * (w^2 - u.u) v + 2 (u.v) u + 2w (u x v). */
+ * (w^2 - u.u) v + 2w (u x v) + 2 (u.v) u, the dot product's term (the last
+ * one ready) added last. */
 static inline ik4 ik4_rotate_scaled_uu(ik4 q, float uu, ik4 v)
 {
     float w = ik4_w(q), uv = ik4_dot3(q, v);
-    return ik4_add(ik4_add(ik4_scale(v, w * w - uu), ik4_scale(q, 2.0f * uv)), ik4_scale(ik4_cross(q, v), 2.0f * w));
+    return ik4_add(ik4_add(ik4_scale(v, w * w - uu), ik4_scale(ik4_cross(q, v), 2.0f * w)), ik4_scale(q, 2.0f * uv));
 }
 static inline ik4 ik4_rotate_scaled(ik4 q, ik4 v) { return ik4_rotate_scaled_uu(q, ik4_dot3(q, q), v); }
 
