@@ -147,9 +147,19 @@ AMX__IK_CORE bool aim_solve(const amx__ik_rig *rig, const params *job, amx__ik_s
     float hc = 1.0f, hs = 0.0f; /* half the up angle, unnormalised */
     if (turn_up) {
         ik4 up_r = ik4_mul(ik4_rotate_scaled(b.rotation, up), IK4_LANE(factors, 2));
-        ik4 pole_p = amx__ik_unapply4(&b.frame_inverse, ik4_mul(pole, IK4_LANE(inv, 3)));
-        ik4 aim_up = ik4_rotate_scaled_uu(aim, n2 - ik4_w(aim) * ik4_w(aim), up_r); /* |D1|^2 = n2 */
-        (void)amx__ik_half_pair_about4(ik4_scale(aim_up, 1.0f / n2), pole_p, u, &hc, &hs);
+        ik4 q = amx__ik_unapply4(&b.frame_inverse, ik4_mul(pole, IK4_LANE(inv, 3)));
+        float qu = ik4_dot3(q, u), qq = ik4_dot3(q, q), ww = ik4_w(aim) * ik4_w(aim);
+        /* p = D1' up_r / n2 = ((w^2 - a.a) up_r + 2w (a x up_r) + 2 (a.up_r) a) / n2
+         * (D1 = (a, w), a.a = n2 - w^2), dotted with v = u, q - (q.u) u, q x u
+         * and up_r: p.v from a.v and (a x up_r).v, the fixed v transposed once */
+        ik4 vx, vy, vz;
+        ik4_transpose4x3(u, ik4_sub(q, ik4_scale(u, qu)), ik4_cross(q, u), up_r, &vx, &vy, &vz);
+        ik4 up_v = ik4_combine3(vx, vy, vz, up_r), a_v = ik4_combine3(vx, vy, vz, aim);
+        ik4 c_v = ik4_combine3(vx, vy, vz, ik4_cross(aim, up_r));
+        ik4 p_v = ik4_add(ik4_add(ik4_scale(up_v, ww - (n2 - ww)), ik4_scale(c_v, 2.0f * ik4_w(aim))),
+                          ik4_mul(a_v, ik4_scale(IK4_LANE(a_v, 3), 2.0f)));
+        p_v = ik4_scale(p_v, 1.0f / n2); /* (p.u, d, sn, .) */
+        (void)amx__ik_half_pair_of_dots(ik4_x(p_v), ik4_w(up_v), qu, qq, ik4_y(p_v), ik4_z(p_v), &hc, &hs);
     }
     amx__ik_half_angle_add(job->twist, &hc, &hs);
     ik4 turn = ik4_with_w(ik4_scale(u, hs), hc);

@@ -413,16 +413,15 @@ static inline ik4 amx__ik_unapply4(const amx__ik_inverse4 *p, ik4 v)
 {
     return ik4_mul(p->scale, ik4_combine3(p->col0, p->col1, p->col2, v));
 }
-/* amx__ik_half_pair_about on 4-float vectors, from dot products instead of the
- * projections (a shorter chain of dependent operations; the projections'
- * lengths then cancel, so the 1e-5 test is only as fine as the rounding of
- * |p|^2 - (p.u)^2 allows): with
- * pp = p - (p.u) u, qp likewise, pp.qp = p.q - (p.u)(q.u),
- * u.(pp x qp) = p.(q x u) and |pp|^2 = p.p - (p.u)^2. */
-static inline bool amx__ik_half_pair_about4(ik4 p, ik4 q, ik4 u, float *c, float *s)
+/* amx__ik_half_pair_about from dot products instead of the projections (a
+ * shorter chain of dependent operations; the projections' lengths then
+ * cancel, so the 1e-5 test is only as fine as the rounding of
+ * |p|^2 - (p.u)^2 allows): with pp = p - (p.u) u, qp likewise,
+ * |pp|^2 = p.p - (p.u)^2, |qp|^2 likewise, and the caller's
+ * d = pp.qp = p.(q - (q.u) u) and sn = u.(pp x qp) = p.(q x u). */
+static inline bool amx__ik_half_pair_of_dots(float pu, float pp, float qu, float qq, float d, float sn, float *c,
+                                             float *s)
 {
-    float pu = ik4_dot3(p, u), qu = ik4_dot3(q, u), pp = ik4_dot3(p, p), qq = ik4_dot3(q, q);
-    float d = ik4_dot3(p, ik4_sub(q, ik4_scale(u, qu))), sn = ik4_dot3(p, ik4_cross(q, u)); /* p.q - (p.u)(q.u) */
     float p2 = pp - pu * pu, q2 = qq - qu * qu;
     *c = 1.0f;
     *s = 0.0f;

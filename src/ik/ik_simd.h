@@ -85,25 +85,15 @@ static inline ik4 ik4_with_w(ik4 v, float w)
     __m128 zw = _mm_unpacklo_ps(_mm_movehl_ps(v, v), _mm_set_ss(w)); /* (z, w, ., .) */
     return _mm_movelh_ps(v, zw);
 }
-/* The 3x3 transpose of the columns a, b, c (lanes x, y, z): *r0 = (a.x, b.x, c.x, 0),
- * *r1 = (a.y, b.y, c.y, 0), *r2 = (a.z, b.z, c.z, 0). */
-static inline void ik4_transpose3(ik4 a, ik4 b, ik4 c, ik4 *r0, ik4 *r1, ik4 *r2)
-{
-    __m128 zero = _mm_setzero_ps();
-    __m128 ab_lo = _mm_unpacklo_ps(a, b), c_lo = _mm_unpacklo_ps(c, zero); /* (a.x, b.x, a.y, b.y), (c.x, 0, c.y, 0) */
-    __m128 ab_hi = _mm_unpackhi_ps(a, b), c_hi = _mm_unpackhi_ps(c, zero); /* (a.z, b.z, ., .), (c.z, 0, ., .) */
-    *r0 = _mm_movelh_ps(ab_lo, c_lo);
-    *r1 = _mm_movehl_ps(c_lo, ab_lo);
-    *r2 = _mm_movelh_ps(ab_hi, c_hi);
-}
-/* (a.a, b.b, c.c, d.d), each summed as ik4_dot3 ((x + y) + z): the 3 x 4
- * transpose, then lane-wise products. */
-static inline ik4 ik4_lengths2(ik4 a, ik4 b, ik4 c, ik4 d)
+/* Lanes x, y, z of a, b, c, d as rows: *x = (a.x, b.x, c.x, d.x), *y likewise,
+ * *z likewise. */
+static inline void ik4_transpose4x3(ik4 a, ik4 b, ik4 c, ik4 d, ik4 *x, ik4 *y, ik4 *z)
 {
     __m128 ab_lo = _mm_unpacklo_ps(a, b), cd_lo = _mm_unpacklo_ps(c, d); /* (a.x, b.x, a.y, b.y), (c.x, d.x, ...) */
     __m128 ab_hi = _mm_unpackhi_ps(a, b), cd_hi = _mm_unpackhi_ps(c, d); /* (a.z, b.z, ., .), (c.z, d.z, ., .) */
-    __m128 x = _mm_movelh_ps(ab_lo, cd_lo), y = _mm_movehl_ps(cd_lo, ab_lo), z = _mm_movelh_ps(ab_hi, cd_hi);
-    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z));
+    *x = _mm_movelh_ps(ab_lo, cd_lo);
+    *y = _mm_movehl_ps(cd_lo, ab_lo);
+    *z = _mm_movelh_ps(ab_hi, cd_hi);
 }
 #else
 #define AMX__IK_SSE2 0
@@ -164,19 +154,30 @@ static inline ik4 ik4_qmul(ik4 a, ik4 b)
                    aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz);
 }
 static inline ik4 ik4_with_w(ik4 v, float w) { return ik4_set(v.v[0], v.v[1], v.v[2], w); }
-static inline void ik4_transpose3(ik4 a, ik4 b, ik4 c, ik4 *r0, ik4 *r1, ik4 *r2)
+static inline void ik4_transpose4x3(ik4 a, ik4 b, ik4 c, ik4 d, ik4 *x, ik4 *y, ik4 *z)
 {
-    *r0 = ik4_set(a.v[0], b.v[0], c.v[0], 0.0f);
-    *r1 = ik4_set(a.v[1], b.v[1], c.v[1], 0.0f);
-    *r2 = ik4_set(a.v[2], b.v[2], c.v[2], 0.0f);
-}
-static inline ik4 ik4_lengths2(ik4 a, ik4 b, ik4 c, ik4 d)
-{
-    return ik4_set(ik4_dot3(a, a), ik4_dot3(b, b), ik4_dot3(c, c), ik4_dot3(d, d));
+    *x = ik4_set(a.v[0], b.v[0], c.v[0], d.v[0]);
+    *y = ik4_set(a.v[1], b.v[1], c.v[1], d.v[1]);
+    *z = ik4_set(a.v[2], b.v[2], c.v[2], d.v[2]);
 }
 #endif
 
 /* ---- shared compositions ---- */
+
+/* The 3x3 transpose of the columns a, b, c (lanes x, y, z): *r0 = (a.x, b.x, c.x, 0),
+ * *r1 = (a.y, b.y, c.y, 0), *r2 = (a.z, b.z, c.z, 0). */
+static inline void ik4_transpose3(ik4 a, ik4 b, ik4 c, ik4 *r0, ik4 *r1, ik4 *r2)
+{
+    ik4_transpose4x3(a, b, c, ik4_splat(0.0f), r0, r1, r2);
+}
+/* (a.a, b.b, c.c, d.d), each summed as ik4_dot3 ((x + y) + z): the 3 x 4
+ * transpose, then lane-wise products. */
+static inline ik4 ik4_lengths2(ik4 a, ik4 b, ik4 c, ik4 d)
+{
+    ik4 x, y, z;
+    ik4_transpose4x3(a, b, c, d, &x, &y, &z);
+    return ik4_add(ik4_add(ik4_mul(x, x), ik4_mul(y, y)), ik4_mul(z, z));
+}
 
 static inline ik4 ik4_from_vec3(amx_vec3 v) { return ik4_load3(&v.x); }
 static inline ik4 ik4_from_quat(amx_quat q) { return ik4_load4(&q.x); }
@@ -196,14 +197,13 @@ static inline ik4 ik4_combine3(ik4 c0, ik4 c1, ik4 c2, ik4 v)
 {
     return ik4_add(ik4_add(ik4_mul(c0, IK4_LANE(v, 0)), ik4_mul(c1, IK4_LANE(v, 1))), ik4_mul(c2, IK4_LANE(v, 2)));
 }
-/* v rotated by q = (u, w) times |q|^2 given uu = u.u (ik_rotate_scaled):
- * (w^2 - u.u) v + 2w (u x v) + 2 (u.v) u, the dot product's term (the last
- * one ready) added last. */
-static inline ik4 ik4_rotate_scaled_uu(ik4 q, float uu, ik4 v)
+/* v rotated by q = (u, w) times |q|^2 (ik_rotate_scaled):
+ * (w^2 - u.u) v + 2w (u x v) + 2 (u.v) u, the last term (the last one
+ * ready) added last. */
+static inline ik4 ik4_rotate_scaled(ik4 q, ik4 v)
 {
-    float w = ik4_w(q), uv = ik4_dot3(q, v);
+    float w = ik4_w(q), uu = ik4_dot3(q, q), uv = ik4_dot3(q, v);
     return ik4_add(ik4_add(ik4_scale(v, w * w - uu), ik4_scale(ik4_cross(q, v), 2.0f * w)), ik4_scale(q, 2.0f * uv));
 }
-static inline ik4 ik4_rotate_scaled(ik4 q, ik4 v) { return ik4_rotate_scaled_uu(q, ik4_dot3(q, q), v); }
 
 #endif /* AMX_IK_SIMD_H */
