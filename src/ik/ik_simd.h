@@ -197,9 +197,9 @@ static inline ik4 ik4_combine3(ik4 c0, ik4 c1, ik4 c2, ik4 v)
 {
     return ik4_add(ik4_add(ik4_mul(c0, IK4_LANE(v, 0)), ik4_mul(c1, IK4_LANE(v, 1))), ik4_mul(c2, IK4_LANE(v, 2)));
 }
-/* v rotated by q = (u, w) times |q|^2 (ik_rotate_scaled):
- * (w^2 - u.u) v + 2w (u x v) + 2 (u.v) u, the last term (the last one
- * ready) added last. */
+/* v rotated by q = (u, w) times |q|^2 (ik_rotate_scaled's formula, summed in
+ * another order): (w^2 - u.u) v + 2w (u x v) + 2 (u.v) u, the last term (the
+ * last one ready) added last. */
 static inline ik4 ik4_rotate_scaled(ik4 q, ik4 v)
 {
     float w = ik4_w(q), uu = ik4_dot3(q, q), uv = ik4_dot3(q, v);
