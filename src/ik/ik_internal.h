@@ -23,6 +23,15 @@
 #include <emmintrin.h>
 #endif
 
+/* A solver core shared by the instance and the pose form: inlined into each
+ * form's run function (GCC / Clang), so the form's rig is known there and the
+ * job's fields are read in place rather than copied for a call. */
+#if defined(__GNUC__)
+#define AMX__IK_CORE static inline __attribute__((always_inline))
+#else
+#define AMX__IK_CORE static inline
+#endif
+
 /* Squared lengths below this count as zero. */
 #define AMX__IK_TINY2 1e-24f
 
@@ -336,36 +345,45 @@ static inline bool amx__ik_computed(const amx_skeleton_instance *inst, uint32_t 
 
 /* ---- the solvers' 4-float forms (ik_simd.h) ---- */
 
-/* An orthonormal basis as 3 columns. */
-typedef struct amx__ik_basis4 {
-    ik4 x, y, z;
-} amx__ik_basis4;
-
 /* Column c (0..3) of a 3x4 matrix (lane w 0). */
 static inline ik4 amx__ik_col(const amx_mat34 *m, int c) { return ik4_load3(&m->m[3 * c]); }
-/* amx__ik_orthonormal, the same operations on 4-float vectors. */
-static inline bool amx__ik_orthonormal4(const amx_mat34 *m, amx__ik_basis4 *out)
+
+/* The inverse of a parent frame P = [x y z] (amx__ik_orthonormal's basis)
+ * in a form that needs no normalisation before use: P^-1 = S B^T with
+ * B = [c_x, y', c_x x y'] unnormalised and S = diag(1 / |c_x|, 1 / |y'|,
+ * 1 / (|c_x| |y'|)). col0..col2 hold B^T's columns (B's rows, lane w 0),
+ * scale the diagonal of S (lane w 1). */
+typedef struct amx__ik_inverse4 {
+    ik4 col0, col1, col2, scale;
+} amx__ik_inverse4;
+
+/* amx__ik_orthonormal's Gram-Schmidt as an amx__ik_inverse4: with
+ * a = (c_y.c_x) / |c_x|^2, y' = c_y - a c_x (= c_y - (c_y.x) x for
+ * x = c_x / |c_x|) and z' = c_x x y', so P^-1 v needs only the one
+ * normalisation S after the products with B^T, which do not wait for the
+ * square roots. false when the columns are degenerate (amx__ik_orthonormal's
+ * tests: a zero, non-finite or parallel column). */
+static inline bool amx__ik_frame_inverse4(const amx_mat34 *m, amx__ik_inverse4 *out)
 {
     ik4 cx = amx__ik_col(m, 0), cy = amx__ik_col(m, 1);
-    float lx2 = ik4_dot3(cx, cx), ly2 = ik4_dot3(cy, cy);
+    float lx2 = ik4_dot3(cx, cx), ly2 = ik4_dot3(cy, cy), xy = ik4_dot3(cx, cy);
     if (!(lx2 > 1e-20f) || !(ly2 > 1e-20f) || !isfinite(lx2) || !isfinite(ly2))
         return false;
-    ik4 x = ik4_scale(cx, 1.0f / sqrtf(lx2));
-    ik4 y = ik4_sub(cy, ik4_scale(x, ik4_dot3(cy, x)));
+    ik4 y = ik4_sub(cy, ik4_scale(cx, xy / lx2));
     float oy2 = ik4_dot3(y, y);
     if (!(oy2 > 1e-8f * ly2))
         return false;
-    out->x = x;
-    out->y = ik4_scale(y, 1.0f / sqrtf(oy2));
-    out->z = ik4_cross(out->x, out->y);
+    ik4 inv = ik4_div(ik4_splat(1.0f), ik4_sqrt(ik4_set(lx2, oy2, lx2, 1.0f))); /* 1 / |c_x|, 1 / |y'|, 1 / |c_x|, 1 */
+    out->scale = ik4_mul(inv, IK4_SWIZZLE(inv, 3, 3, 1, 3));                        /* lane w 1 */
+    ik4_transpose3(cx, y, ik4_cross(cx, y), &out->col0, &out->col1, &out->col2);
     return true;
 }
 
-/* amx__ik_raw_bone on 4-float vectors. */
+/* amx__ik_raw_bone on 4-float vectors, the frame as its inverse. */
 typedef struct amx__ik_raw4 {
     ik4 rotation;
     float inv_norm2, inv_norm;
-    amx__ik_basis4 frame;
+    amx__ik_inverse4 frame_inverse;
 } amx__ik_raw4;
 
 static inline void amx__ik_raw4_read(const amx__ik_rig *rig, uint32_t bone, amx__ik_raw4 *out)
@@ -381,31 +399,29 @@ static inline void amx__ik_raw4_read(const amx__ik_rig *rig, uint32_t bone, amx_
     out->rotation = q;
     out->inv_norm2 = 1.0f / n2;
     out->inv_norm = 1.0f / sqrtf(n2);
-    if (parent < 0) {
-        out->frame.x = ik4_set(1.0f, 0.0f, 0.0f, 0.0f);
-        out->frame.y = ik4_set(0.0f, 1.0f, 0.0f, 0.0f);
-        out->frame.z = ik4_set(0.0f, 0.0f, 1.0f, 0.0f);
-    } else if (!amx__ik_orthonormal4(&rig->model[parent], &out->frame)) {
-        amx__ik_basis b;
+    amx__ik_inverse4 *inv = &out->frame_inverse;
+    if (parent >= 0 && amx__ik_frame_inverse4(&rig->model[parent], inv))
+        return;
+    amx__ik_basis b = {{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}};
+    if (parent >= 0)
         amx__ik_basis_fallback(&rig->model[parent], &b);
-        out->frame.x = ik4_from_vec3(b.x);
-        out->frame.y = ik4_from_vec3(b.y);
-        out->frame.z = ik4_from_vec3(b.z);
-    }
+    ik4_transpose3(ik4_from_vec3(b.x), ik4_from_vec3(b.y), ik4_from_vec3(b.z), &inv->col0, &inv->col1, &inv->col2);
+    inv->scale = ik4_splat(1.0f);
 }
-/* P^-1 v (lane w 0). */
-static inline ik4 amx__ik_unapply4(const amx__ik_basis4 *p, ik4 v)
+/* P^-1 v = S (B^T v) (amx__ik_inverse4; lane w +-0 for finite v). */
+static inline ik4 amx__ik_unapply4(const amx__ik_inverse4 *p, ik4 v)
 {
-    return ik4_set(ik4_dot3(p->x, v), ik4_dot3(p->y, v), ik4_dot3(p->z, v), 0.0f);
+    return ik4_mul(p->scale, ik4_combine3(p->col0, p->col1, p->col2, v));
 }
-/* amx__ik_half_pair_about on 4-float vectors, from dot products instead of
- * the projections (a shorter chain of dependent operations): with
- * pp = p - (p.u) u, qp likewise, pp.qp = p.q - (p.u)(q.u),
- * u.(pp x qp) = p.(q x u) and |pp|^2 = p.p - (p.u)^2. */
-static inline bool amx__ik_half_pair_about4(ik4 p, ik4 q, ik4 u, float *c, float *s)
+/* amx__ik_half_pair_about from dot products instead of the projections (a
+ * shorter chain of dependent operations; the projections' lengths then
+ * cancel, so the 1e-5 test is only as fine as the rounding of
+ * |p|^2 - (p.u)^2 allows): with pp = p - (p.u) u, qp likewise,
+ * |pp|^2 = p.p - (p.u)^2, |qp|^2 likewise, and the caller's
+ * d = pp.qp = p.(q - (q.u) u) and sn = u.(pp x qp) = p.(q x u). */
+static inline bool amx__ik_half_pair_of_dots(float pu, float pp, float qu, float qq, float d, float sn, float *c,
+                                             float *s)
 {
-    float pu = ik4_dot3(p, u), qu = ik4_dot3(q, u), pp = ik4_dot3(p, p), qq = ik4_dot3(q, q);
-    float d = ik4_dot3(p, q) - pu * qu, sn = ik4_dot3(p, ik4_cross(q, u));
     float p2 = pp - pu * pu, q2 = qq - qu * qu;
     *c = 1.0f;
     *s = 0.0f;
@@ -463,23 +479,25 @@ static inline void amx__ik_finite_add_frame(amx__ik_finite *f, const amx_skeleto
     if (parent >= 0)
         amx__ik_finite_add_mat(f, &model[parent]);
 }
-/* `count` (>= 4) consecutive floats of a job struct from byte `offset` (fields
- * of float and amx_vec3 only, so no padding), read in place (the last 4
- * overlapping the previous ones). */
-static inline void amx__ik_finite_add_fields(amx__ik_finite *f, const void *job, size_t offset, size_t count)
+/* The vec3 fields and float fields of a job, each read as it is typically
+ * written (a vec3 by an 8- and a 4-byte access, a float by a 4-byte one):
+ * a caller that has just stored them then has the loads forwarded from its
+ * stores, where 16-byte reads across several fields would wait for them to
+ * reach the cache. */
+static inline void amx__ik_finite_add_vec3(amx__ik_finite *f, const amx_vec3 *v)
 {
-    const float *base = (const float *)(const void *)((const char *)job + offset);
-    for (size_t k = 0; k + 4 <= count; k += 4)
-        amx__ik_finite_add4(f, base + k);
-    if (count % 4 != 0)
-        amx__ik_finite_add4(f, base + count - 4);
+    ik4 a = ik4_load3(&v->x);
+    f->sum = ik4_add(f->sum, ik4_sub(a, a));
 }
-/* The floats of a job from field `first` to field `last` (a float), inclusive. */
-#define AMX__IK_FINITE_ADD_FIELDS(f, job, type, first, last)                                                     \
-    amx__ik_finite_add_fields((f), (job), offsetof(type, first),                                                 \
-                              (offsetof(type, last) + sizeof(float) - offsetof(type, first)) / sizeof(float))
+static inline void amx__ik_finite_add_floats(amx__ik_finite *f, float a, float b, float c)
+{
+    ik4 v = ik4_set(a, b, c, 0.0f);
+    f->sum = ik4_add(f->sum, ik4_sub(v, v));
+}
+/* Every float added was finite. */
+static inline bool amx__ik_finite_ok(const amx__ik_finite *f) { return !ik4_any_nan(f->sum); }
 /* 0 when every float added was finite, else NaN. */
-static inline float amx__ik_finite_end(const amx__ik_finite *f) { return ik4_dot4(f->sum, ik4_splat(1.0f)); }
+static inline float amx__ik_finite_end(const amx__ik_finite *f) { return amx__ik_finite_ok(f) ? 0.0f : NAN; }
 /* The pose form's rig. */
 static inline amx__ik_rig amx__ik_pose_rig(const amx_skeleton *s, const amx_pose *pose, const amx_mat34 *model)
 {
