@@ -1,5 +1,6 @@
 #include "harness.h"
 
+#include <dirent.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -176,4 +177,44 @@ bool amx_test_within_mixer_bound(const amx_value *got, const amx_value *want, do
     if (err)
         *err = e;
     return ok;
+}
+
+static bool has_suffix(const char *name, const char *suffix)
+{
+    size_t n = strlen(name), m = suffix ? strlen(suffix) : 0u;
+    return suffix && n >= m && strcmp(name + n - m, suffix) == 0;
+}
+
+static int compare_names(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+int amx_test_each_data_file(const char *folder, const char *suffix1, const char *suffix2, amx_test_file_fn fn,
+                            void *user)
+{
+    const char *data = amx_test_shared_data();
+    if (!data) {
+        printf("  skipped: ../shared/data not found (set AMX_SHARED_DATA)\n");
+        return 0;
+    }
+    char dir[4096], path[4352];
+    snprintf(dir, sizeof dir, "%s/%s", data, folder);
+    DIR *d = opendir(dir);
+    CHECK_MSG(d != NULL, "cannot open %s", dir);
+    if (!d)
+        return 0;
+    char *names[256];
+    size_t count = 0;
+    for (struct dirent *e; (e = readdir(d)) != NULL && count < 256;) {
+        size_t len = strlen(e->d_name) + 1;
+        if ((has_suffix(e->d_name, suffix1) || has_suffix(e->d_name, suffix2)) && (names[count] = malloc(len)))
+            memcpy(names[count++], e->d_name, len);
+    }
+    closedir(d);
+    qsort(names, count, sizeof *names, compare_names);
+    for (size_t i = 0; i < count; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        fn(path, names[i], user);
+        free(names[i]);
+    }
+    CHECK_MSG(count > 0, "no %s%s%s file in %s", suffix1 ? suffix1 : "", suffix2 ? " or " : "", suffix2 ? suffix2 : "", dir);
+    return (int)count;
 }

@@ -100,6 +100,14 @@ float amx_test_rand_float(uint64_t *state, float lo, float hi);
 /* Path of ../shared/data (from AMX_SHARED_DATA or the source tree), NULL if absent. */
 const char *amx_test_shared_data(void);
 
+/* fn(path, name, user) on every file of ../shared/data/<folder> whose name
+ * ends in suffix1 or suffix2 (NULL: none), in name order (at most 256).
+ * Without the data: prints "skipped" and returns 0; else returns the number
+ * of files, a failed check when the folder cannot be read or has none. */
+typedef void (*amx_test_file_fn)(const char *path, const char *name, void *user);
+int amx_test_each_data_file(const char *folder, const char *suffix1, const char *suffix2, amx_test_file_fn fn,
+                            void *user);
+
 /* mixer.h's bound between the mixer's bone path (pose kernels) and the exact
  * per-channel evaluation: quaternions within 2e-6 rad of arc on the unit
  * sphere, acos |q.q'| (as rotations: q and -q are equal; the rotation angle

@@ -6,7 +6,6 @@
  * rotations, channel orders, baked uniform scales, frame rates, refusals and
  * dropping. The outputs stay in AMX_BVH_OUT for three.js's BVHLoader
  * (tests/node/three_bvh.mjs) with <name>.expect.json. */
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -144,29 +143,13 @@ static void round_trip_file(const char *path, const char *name)
     amx_asset_free(back);
 }
 
-TEST(bvh_files_round_trip)
+static void round_trip_entry(const char *path, const char *name, void *user)
 {
-    const char *data = amx_test_shared_data();
-    if (!data) {
-        printf("  skipped: ../shared/data not found (set AMX_SHARED_DATA)\n");
-        return;
-    }
-    char dir[4096], path[4352];
-    snprintf(dir, sizeof dir, "%s/bvh", data);
-    DIR *d = opendir(dir);
-    CHECK_MSG(d != NULL, "cannot open %s", dir);
-    int files = 0;
-    for (struct dirent *e; d && (e = readdir(d)) != NULL;) {
-        if (!has_suffix(e->d_name, ".bvh"))
-            continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        round_trip_file(path, e->d_name);
-        files++;
-    }
-    if (d)
-        closedir(d);
-    CHECK(files > 0);
+    (void)user;
+    round_trip_file(path, name);
 }
+
+TEST(bvh_files_round_trip) { (void)amx_test_each_data_file("bvh", ".bvh", NULL, round_trip_entry, NULL); }
 
 /* ---- hand-made assets ---- */
 

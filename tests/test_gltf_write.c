@@ -10,7 +10,6 @@
  * GLTFLoader + AnimationMixer). Then the writer's rules on hand-made assets:
  * sampled tracks and their reported error, shifted animations, multi-root
  * skeletons, refusals, dropping, names, failures that leave no file. */
-#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -41,12 +40,6 @@ static amx_asset *import(const char *path)
                                                                  : amx_assimp_load_file(path, NULL, &asset, &err);
     CHECK_MSG(r == AMX_OK, "%s: %s", path, err.message);
     return r == AMX_OK ? asset : NULL;
-}
-
-static bool has_suffix(const char *name, const char *suffix)
-{
-    size_t n = strlen(name), m = strlen(suffix);
-    return n >= m && strcmp(name + n - m, suffix) == 0;
 }
 
 static bool same_bits(const void *a, const void *b, size_t n) { return memcmp(a, b, n) == 0; }
@@ -360,29 +353,15 @@ static void write_file_checks(const char *path, const char *name)
     amx_asset_free(src), amx_asset_free(back), amx_asset_free(again);
 }
 
+static void write_entry(const char *path, const char *name, void *user)
+{
+    (void)user;
+    write_file_checks(path, name);
+}
+
 static void write_folder(const char *folder, const char *suffix1, const char *suffix2)
 {
-    const char *data = amx_test_shared_data();
-    if (!data) {
-        printf("  skipped: ../shared/data not found (set AMX_SHARED_DATA)\n");
-        return;
-    }
-    char dir[4096], path[4352];
-    snprintf(dir, sizeof dir, "%s/%s", data, folder);
-    DIR *d = opendir(dir);
-    CHECK_MSG(d != NULL, "cannot open %s", dir);
-    if (!d)
-        return;
-    int files = 0;
-    for (struct dirent *e; (e = readdir(d)) != NULL;) {
-        if (!has_suffix(e->d_name, suffix1) && !(suffix2 && has_suffix(e->d_name, suffix2)))
-            continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        write_file_checks(path, e->d_name);
-        files++;
-    }
-    closedir(d);
-    CHECK(files > 0);
+    (void)amx_test_each_data_file(folder, suffix1, suffix2, write_entry, NULL);
 }
 
 TEST(gltf_files_write_key_for_key) { write_folder("gltf", ".gltf", ".glb"); }

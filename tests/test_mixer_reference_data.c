@@ -51,7 +51,6 @@
  * Skips with a message when ../shared/data (or Assimp for FBX / COLLADA) is
  * absent. AMX_REF_DEBUG=r (rotations) or v (vectors), with a second letter g
  * for the generic path, prints the first large errors with their inputs. */
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -601,46 +600,16 @@ static void check_file(const char *path, const char *name)
     amx_asset_free(asset);
 }
 
-static bool has_suffix(const char *name, const char *suffix)
+static void check_entry(const char *path, const char *name, void *user)
 {
-    size_t n = strlen(name), m = strlen(suffix);
-    return n >= m && strcmp(name + n - m, suffix) == 0;
+    (void)user;
+    check_file(path, name);
 }
-
-static int compare_names(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
 
 /* check_file on every file of data/<folder> with one of the suffixes, in name order. */
 static void check_folder(const char *folder, const char *suffix1, const char *suffix2)
 {
-    const char *data = amx_test_shared_data();
-    if (!data) {
-        printf("  skipped: ../shared/data not found (set AMX_SHARED_DATA)\n");
-        return;
-    }
-    char dir[4096], path[4352];
-    snprintf(dir, sizeof dir, "%s/%s", data, folder);
-    DIR *d = opendir(dir);
-    CHECK_MSG(d != NULL, "cannot open %s", dir);
-    if (!d)
-        return;
-    char *names[256];
-    size_t count = 0;
-    for (struct dirent *e; (e = readdir(d)) != NULL && count < 256;)
-        if (has_suffix(e->d_name, suffix1) || (suffix2 && has_suffix(e->d_name, suffix2)))
-            {
-            size_t len = strlen(e->d_name) + 1;
-            names[count] = malloc(len);
-            if (names[count])
-                memcpy(names[count++], e->d_name, len);
-        }
-    closedir(d);
-    qsort(names, count, sizeof *names, compare_names);
-    for (size_t i = 0; i < count; i++) {
-        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
-        check_file(path, names[i]);
-        free(names[i]);
-    }
-    CHECK(count > 0);
+    (void)amx_test_each_data_file(folder, suffix1, suffix2, check_entry, NULL);
 }
 
 TEST(gltf_files_match_the_reference) { check_folder("gltf", ".gltf", ".glb"); }

@@ -3,7 +3,6 @@
  * The two .amx files must be byte-identical, the JSON text must survive its
  * own round trip, and every track of the final asset must sample bit-identically
  * to the imported one. Skips (with a message) when ../shared/data is absent. */
-#include <dirent.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -82,36 +81,16 @@ static void round_trip(const char *path)
     amx_asset_free(imported), amx_asset_free(from_bin), amx_asset_free(from_json);
 }
 
-static bool has_suffix(const char *name, const char *suffix)
+static void round_trip_entry(const char *path, const char *name, void *user)
 {
-    size_t n = strlen(name), m = strlen(suffix);
-    return n >= m && strcmp(name + n - m, suffix) == 0;
+    (void)name, (void)user;
+    round_trip(path);
 }
 
 /* Runs round_trip on every file of data/<folder> with one of the suffixes. */
 static void round_trip_folder(const char *folder, const char *suffix1, const char *suffix2)
 {
-    const char *data = amx_test_shared_data();
-    if (!data) {
-        printf("  skipped: ../shared/data not found (set AMX_SHARED_DATA)\n");
-        return;
-    }
-    char dir[4096], path[4352];
-    snprintf(dir, sizeof dir, "%s/%s", data, folder);
-    DIR *d = opendir(dir);
-    CHECK_MSG(d != NULL, "cannot open %s", dir);
-    if (!d)
-        return;
-    int files = 0;
-    for (struct dirent *e; (e = readdir(d)) != NULL;) {
-        if (!has_suffix(e->d_name, suffix1) && !(suffix2 && has_suffix(e->d_name, suffix2)))
-            continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        round_trip(path);
-        files++;
-    }
-    closedir(d);
-    CHECK(files > 0);
+    (void)amx_test_each_data_file(folder, suffix1, suffix2, round_trip_entry, NULL);
 }
 
 TEST(gltf_files_round_trip_exactly) { round_trip_folder("gltf", ".gltf", ".glb"); }

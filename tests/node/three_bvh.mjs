@@ -4,27 +4,17 @@
 // listed times must be the source's within 1e-6 (rotations up to sign;
 // positions relative to their size). Exit 77 (CTest: skipped) when three is
 // not installed or there is nothing to read.
-import { readFileSync, readdirSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { difference, expectations, loadThree } from './common.mjs';
 
-let THREE, BVHLoader;
-try {
-  THREE = await import('three');
-  ({ BVHLoader } = await import('three/addons/loaders/BVHLoader.js'));
-} catch (e) {
-  console.log(`skipped: three is not installed (${e.code ?? e.message}); see tests/node/install.sh`);
-  process.exit(77);
-}
+const { THREE, addon } = await loadThree('BVHLoader');
+const { BVHLoader } = addon;
 const TOLERANCE = 1e-6;
 const dir = process.argv[2];
-const expectations = readdirSync(dir).filter((f) => f.endsWith('.expect.json')).sort();
-if (expectations.length === 0) {
-  console.log(`skipped: no .expect.json in ${dir}`);
-  process.exit(77);
-}
+const expected = expectations(dir);
 let failures = 0, compared = 0;
-for (const name of expectations) {
-  const expect = JSON.parse(readFileSync(join(dir, name), 'utf8'));
+for (const expect of expected) {
   const result = new BVHLoader().parse(readFileSync(join(dir, expect.file), 'utf8'));
   const root = new THREE.Object3D();
   root.skeleton = result.skeleton;
@@ -47,8 +37,7 @@ for (const name of expectations) {
       mixer.setTime(t);
       const want = track.values[j];
       const got = track.path === 'quaternion' ? bone.quaternion.toArray() : bone.position.toArray();
-      const diff = (sign) => Math.max(...want.map((w, i) => Math.abs(sign * got[i] - w) / Math.max(1, Math.abs(w))));
-      const d = track.path === 'quaternion' ? Math.min(diff(1), diff(-1)) : diff(1);
+      const d = difference(got, want, track.path === 'quaternion');
       count++;
       if (d > worst) worst = d;
       if (d > TOLERANCE && failures++ < 10)
@@ -58,5 +47,5 @@ for (const name of expectations) {
   compared += count;
   console.log(`${expect.file}: ${count} values compared, largest difference ${worst.toExponential(2)}`);
 }
-console.log(`${expectations.length} files, ${compared} values, ${failures} beyond ${TOLERANCE}`);
+console.log(`${expected.length} files, ${compared} values, ${failures} beyond ${TOLERANCE}`);
 process.exit(failures ? 1 : 0);

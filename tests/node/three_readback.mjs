@@ -5,25 +5,15 @@
 // the values animix gave for the source file there, within 1e-6 (relative
 // to the value's size for vectors; rotations up to sign). Exit 77 (CTest:
 // skipped) when three is not installed or there is nothing to read.
-import { readFileSync, readdirSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { difference, expectations, loadThree } from './common.mjs';
 
-let THREE, GLTFLoader;
-try {
-  THREE = await import('three');
-  ({ GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js'));
-} catch (e) {
-  console.log(`skipped: three is not installed (${e.code ?? e.message}); see tests/node/install.sh`);
-  process.exit(77);
-}
-
+const { THREE, addon } = await loadThree('GLTFLoader');
+const { GLTFLoader } = addon;
 const TOLERANCE = 1e-6;
 const dir = process.argv[2];
-const expectations = readdirSync(dir).filter((f) => f.endsWith('.expect.json')).sort();
-if (expectations.length === 0) {
-  console.log(`skipped: no .expect.json in ${dir}`);
-  process.exit(77);
-}
+const expected = expectations(dir);
 
 function parse(path) {
   const bytes = readFileSync(path);
@@ -37,15 +27,8 @@ function value(object, path) {
   return object.scale.toArray();
 }
 
-// Largest difference, relative to max(1, |expected|) per component; rotations up to sign.
-function difference(got, want, path) {
-  const one = (sign) => Math.max(...want.map((w, i) => Math.abs(sign * got[i] - w) / Math.max(1, Math.abs(w))));
-  return path === 'rotation' ? Math.min(one(1), one(-1)) : one(1);
-}
-
 let failures = 0, compared = 0;
-for (const name of expectations) {
-  const expect = JSON.parse(readFileSync(join(dir, name), 'utf8'));
+for (const expect of expected) {
   const gltf = await parse(join(dir, expect.file));
   const json = gltf.parser.json;
   let worst = 0, count = 0;
@@ -73,7 +56,7 @@ for (const name of expectations) {
           failures++;
           return;
         }
-        const d = difference(value(targets[k], track.path), track.values[j], track.path);
+        const d = difference(value(targets[k], track.path), track.values[j], track.path === 'rotation');
         count++;
         if (d > worst) worst = d;
         if (d > TOLERANCE && failures++ < 10)
@@ -86,5 +69,5 @@ for (const name of expectations) {
   compared += count;
   console.log(`${expect.file}: ${count} values compared, largest difference ${worst.toExponential(2)}`);
 }
-console.log(`${expectations.length} files, ${compared} values, ${failures} beyond ${TOLERANCE}`);
+console.log(`${expected.length} files, ${compared} values, ${failures} beyond ${TOLERANCE}`);
 process.exit(failures ? 1 : 0);
