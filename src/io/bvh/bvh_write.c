@@ -14,49 +14,16 @@
 #include "animix/track.h"
 #include "bvh_internal.h"
 #include "internal.h"
+#include "io/text_out.h"
 
 #define DEFAULT_FRAME_RATE 30.0
 #define MAX_FRAME_RATE 1e6
 
 /* ---- text ---- */
 
-typedef struct text {
-    amx_allocator alloc;
-    char *data;
-    size_t size, capacity;
-    bool failed; /* out of memory: the rest is not written */
-} text;
+typedef amx__text text;
 
-static bool reserve(text *t, size_t more)
-{
-    if (t->failed)
-        return false;
-    if (t->size + more < t->capacity)
-        return true;
-    size_t capacity = t->capacity ? t->capacity : 65536u;
-    while (capacity <= t->size + more)
-        capacity *= 2u;
-    char *grown = (char *)amx__alloc(&t->alloc, capacity, 1);
-    if (!grown) {
-        t->failed = true;
-        return false;
-    }
-    if (t->size)
-        memcpy(grown, t->data, t->size);
-    amx__free(&t->alloc, t->data, t->capacity);
-    t->data = grown;
-    t->capacity = capacity;
-    return true;
-}
-
-static void put(text *t, const char *s)
-{
-    size_t n = strlen(s);
-    if (reserve(t, n)) {
-        memcpy(t->data + t->size, s, n);
-        t->size += n;
-    }
-}
+static void put(text *t, const char *s) { amx__text_puts(t, s); }
 
 /* v with `digits` significant digits into buf, '.' as the decimal point
  * whatever the locale, "0" for -0. */

@@ -7,51 +7,14 @@
 #include <string.h>
 
 #include "io/json/json_internal.h"
+#include "io/text_out.h"
 #include "track/track_internal.h"
 
-typedef struct json_out {
-    amx_allocator alloc;
-    char *data;
-    size_t size, capacity; /* capacity > size: room for the final NUL */
-    bool failed;           /* out of memory: everything after is dropped */
-} json_out;
+typedef amx__text json_out;
 
 /* ---- text ---- */
 
-static bool reserve(json_out *o, size_t n)
-{
-    if (o->failed)
-        return false;
-    if (n < o->capacity - o->size)
-        return true;
-    size_t capacity = o->capacity ? o->capacity : 4096;
-    while (n >= capacity - o->size) {
-        if (capacity > SIZE_MAX / 2) {
-            o->failed = true;
-            return false;
-        }
-        capacity *= 2;
-    }
-    char *grown = (char *)amx__alloc(&o->alloc, capacity, 1);
-    if (!grown) {
-        o->failed = true;
-        return false;
-    }
-    if (o->size)
-        memcpy(grown, o->data, o->size);
-    amx__free(&o->alloc, o->data, o->capacity);
-    o->data = grown;
-    o->capacity = capacity;
-    return true;
-}
-
-static void put(json_out *o, const char *s, size_t n)
-{
-    if (reserve(o, n)) {
-        memcpy(o->data + o->size, s, n);
-        o->size += n;
-    }
-}
+static void put(json_out *o, const char *s, size_t n) { amx__text_put(o, s, n); }
 
 static void text(json_out *o, const char *s) { put(o, s, strlen(s)); }
 
