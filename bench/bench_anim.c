@@ -6,7 +6,15 @@
  * longer clip), mix3_model, mix8_perbone_model, playlist_ik (mixer path: a
  * play list cross-fading between two animations in a sync group every 2 s,
  * two-bone IK on both legs, model matrices), model_only (20..1000 bones),
- * crowd (1000 characters x mix3_model on 1 and 2 threads), size.
+ * crowd (1000 characters x mix3_model on 1 and 2 threads), size; and on
+ * compressed clips (compress.h, the pose path's poses, blend and matrices):
+ * csample_forward, csample_random (one clip, with a context) and cmix3_model
+ * (three clips at mix3_model's times and weights, amx_pose_blend and
+ * amx_pose_to_model), each at two tolerances: "0.1mm" (the defaults: 0.1 mm
+ * at joints and tips 100 mm away, 0.01 degree) and "1mm" (ozz-like: 1 mm at
+ * joints and tips 100 mm away, rotations limited only through the tips:
+ * max_rotation_error_deg = atan(1 / 100) in degrees, 0.573). Rig lengths:
+ * pab and fox in cm, robot and the synthetic rigs in metres.
  * Rigs: "pab" = ProAnimationBank walk/jog/run (FBX through Assimp, the Hips
  * subtree) or "synthetic" (67 bones, 30 fps keys) when the data or Assimp is
  * absent; "robot" (robot.glb) and "fox" (Fox.glb).
@@ -22,7 +30,7 @@
  *
  *   bench_anim [--runs 21] [--frames 2000] [--characters 1000] [--threads 2]
  *              [--only WORKLOAD] [--path mixer|pose] [--rig pab|synth40|synth400|robot|fox]
- *              [--data DIR]
+ *              [--data DIR] [--tol 0.1|1]   (--tol: only that compressed tolerance)
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -34,6 +42,7 @@
 
 #include "animix/animix.h"
 #include "animix/assimp.h"
+#include "animix/compress.h"
 #include "animix/gltf.h"
 #include "animix/pose.h"
 #include "animix/pose_character.h"
@@ -46,10 +55,10 @@
 
 typedef struct options {
     unsigned runs, frames, characters, threads;
-    const char *only, *data, *path, *rig;
+    const char *only, *data, *path, *rig, *tol;
 } options;
 
-static options g_opt = {21, 2000, 1000, 2, NULL, AMX_SOURCE_DIR "/../shared/data", NULL, NULL};
+static options g_opt = {21, 2000, 1000, 2, NULL, AMX_SOURCE_DIR "/../shared/data", NULL, NULL, NULL};
 
 /* ---- timing and statistics ---- */
 
@@ -86,6 +95,7 @@ typedef struct rig {
     uint32_t anims[3];
     float weights[3];
     float durations[3];
+    float units_per_meter; /* the skeleton's length unit, for the compressed clips' tolerances */
     float (*inputs)[2][FRAME_TABLE]; /* [8 slots][time, weight][frame % FRAME_TABLE] (frame_time, frame_weight) */
     amx_skeleton *own_skeleton;
     amx_animation_set *own_set;
@@ -205,6 +215,7 @@ static void synthetic_rig(rig *r, const char *name, unsigned bones, unsigned key
     for (uint32_t i = 0; i < 3; i++)
         r->anims[i] = i;
     r->weights[0] = 0.5f, r->weights[1] = 0.3f, r->weights[2] = 0.2f;
+    r->units_per_meter = 1.0f;
     finish_rig(r);
 }
 
@@ -285,11 +296,13 @@ static bool pab_rig(rig *r)
     for (uint32_t i = 0; i < 3; i++)
         r->anims[i] = i;
     r->weights[0] = 0.5f, r->weights[1] = 0.3f, r->weights[2] = 0.2f;
+    r->units_per_meter = 100.0f; /* ProAnimationBank: centimetres */
     finish_rig(r);
     return true;
 }
 
-static bool gltf_rig(rig *r, const char *name, const char *file, const char *const clips[3], const float w[3])
+static bool gltf_rig(rig *r, const char *name, const char *file, const char *const clips[3], const float w[3],
+                     float units_per_meter)
 {
     char path[512];
     amx_error e;
@@ -306,6 +319,7 @@ static bool gltf_rig(rig *r, const char *name, const char *file, const char *con
         r->weights[i] = w[i];
     }
     snprintf(r->name, sizeof r->name, "%s", name);
+    r->units_per_meter = units_per_meter;
     snprintf(r->source, sizeof r->source, "gltf/%s: %s/%s/%s at %.1f/%.1f/%.1f", file, clips[0], clips[1],
              clips[2], (double)w[0], (double)w[1], (double)w[2]);
     finish_rig(r);
@@ -383,6 +397,56 @@ static void pose_rig_free(pose_rig *p)
 {
     for (int i = 0; i < 3; i++)
         amx_pose_clip_free(p->clips[i]);
+}
+
+/* Compressed path: the rig's three clips compressed at one tolerance. */
+typedef struct comp_rig {
+    const char *label; /* "0.1mm" or "1mm" (the rows' path column) */
+    amx_compressed_clip *clips[3];
+} comp_rig;
+
+/* The two tolerances of the compressed workloads (see the top comment). */
+static const struct comp_tolerance {
+    const char *label, *tol;
+    float mm, deg;
+} g_comp_tolerances[2] = {{"0.1mm", "0.1", 0.0f, 0.0f}, {"1mm", "1", 1.0f, 0.5729387f /* atan(1/100) */}};
+
+static bool comp_tolerance_wanted(int k) { return !g_opt.tol || strcmp(g_opt.tol, g_comp_tolerances[k].tol) == 0; }
+
+/* Builds the three clips at tolerance k; prints their figures. */
+static void comp_rig_init(comp_rig *p, const rig *r, int k)
+{
+    const struct comp_tolerance *tol = &g_comp_tolerances[k];
+    amx_compress_options o;
+    memset(&o, 0, sizeof o);
+    o.units_per_meter = r->units_per_meter;
+    o.max_position_error_mm = tol->mm;
+    o.max_rotation_error_deg = tol->deg;
+    p->label = tol->label;
+    printf("# rig %s compressed at %s (options: units_per_meter %g, max_position_error_mm %g, "
+           "max_rotation_error_deg %g, tip_distance_mm 0 = 100):",
+           r->name, tol->label, (double)o.units_per_meter, (double)o.max_position_error_mm,
+           (double)o.max_rotation_error_deg);
+    for (int i = 0; i < 3; i++) {
+        amx_error e;
+        amx_compress_report rep;
+        amx_compressed_stats st;
+        double t0 = now_seconds();
+        must(amx_compressed_clip_create(r->skeleton, amx_animation_set_animation(r->set, r->anims[i]), NULL, &o, NULL,
+                                        &p->clips[i], &rep, &e),
+             &e, "compressed clip");
+        amx_compressed_clip_stats(p->clips[i], &st);
+        printf(" [%zu bytes, %.2f B/src key, %u+%u+%u anim/const/rest, max %.4f mm %.4f deg, %.0f ms]", st.bytes,
+               st.bytes_per_source_key, st.animated_channels, st.constant_channels, st.rest_channels,
+               rep.max_position_error_mm, rep.max_rotation_error_deg, (now_seconds() - t0) * 1e3);
+    }
+    printf("\n");
+}
+
+static void comp_rig_free(comp_rig *p)
+{
+    for (int i = 0; i < 3; i++)
+        amx_compressed_clip_free(p->clips[i]);
 }
 
 static void pose_character_init(pose_character *c, const rig *r, const pose_rig *p, unsigned slots, bool per_bone)
@@ -465,7 +529,7 @@ static void init_random_times(void)
     }
 }
 
-typedef enum path { PATH_MIXER, PATH_POSE } path;
+typedef enum path { PATH_MIXER, PATH_POSE, PATH_COMPRESSED } path;
 
 typedef struct frame_ctx {
     const rig *r;
@@ -475,6 +539,8 @@ typedef struct frame_ctx {
     mixer_character mc;
     pose_character pc;
     const pose_rig *pr;
+    const comp_rig *cr;                /* PATH_COMPRESSED: the clips */
+    amx_compressed_context *cctx[8];   /* PATH_COMPRESSED: one context per slot */
     double checksum;
 } frame_ctx;
 
@@ -502,7 +568,10 @@ static void pose_frame(frame_ctx *c, unsigned f)
     amx_pose_layer layers[8];
     for (unsigned s = 0; s < c->slots; s++) {
         float t = c->random ? g_random_u[f % RANDOM_TIMES] * c->r->durations[s % 3] : frame_time(c->r, s, f);
-        amx_pose_sample(c->pr->clips[s % 3], t, pc->cursors[s], pc->slot_pose[s]);
+        if (c->p == PATH_COMPRESSED)
+            amx_compressed_clip_sample(c->cr->clips[s % 3], t, c->cctx[s], pc->slot_pose[s]);
+        else
+            amx_pose_sample(c->pr->clips[s % 3], t, pc->cursors[s], pc->slot_pose[s]);
         layers[s].pose = pc->slot_pose[s];
         layers[s].weight = frame_weight(c->r, s, f);
         layers[s].bone_weights = pc->bone_weights[s];
@@ -524,7 +593,10 @@ static void run_frame(frame_ctx *c, unsigned f)
         pose_frame(c, f);
 }
 
-static const char *path_name(path p) { return p == PATH_MIXER ? "mixer" : "pose"; }
+static const char *path_name(const frame_ctx *c)
+{
+    return c->p == PATH_MIXER ? "mixer" : c->p == PATH_POSE ? "pose" : c->cr->label;
+}
 
 static void print_header(void)
 {
@@ -554,7 +626,7 @@ static void measure_frames(const char *workload, frame_ctx *c)
             run_frame(c, frame++);
         per[r] = (now_seconds() - t0) * 1e9 / (double)g_opt.frames;
     }
-    print_row(workload, c->r->name, path_name(c->p), amx_skeleton_bone_count(c->r->skeleton),
+    print_row(workload, c->r->name, path_name(c), amx_skeleton_bone_count(c->r->skeleton),
               stats_of(per, g_opt.runs), c->checksum);
     free(per);
 }
@@ -577,6 +649,45 @@ static void frame_workload(const char *workload, const rig *r, const pose_rig *p
             mixer_character_free(&c.mc);
         else
             pose_character_free(&c.pc);
+    }
+}
+
+/* The compressed form of a frame workload: the pose path's frames with
+ * amx_compressed_clip_sample (one context per slot) instead of amx_pose_sample. */
+static void comp_workload(const char *workload, const rig *r, const pose_rig *pr, const comp_rig *cr, unsigned slots,
+                          bool random, bool model)
+{
+    frame_ctx c;
+    memset(&c, 0, sizeof c);
+    c.r = r, c.p = PATH_COMPRESSED, c.slots = slots, c.random = random, c.model = model, c.pr = pr, c.cr = cr;
+    pose_character_init(&c.pc, r, pr, slots, false);
+    for (unsigned s = 0; s < slots; s++)
+        must(amx_compressed_context_create(cr->clips[s % 3], NULL, &c.cctx[s]), NULL, "compressed context");
+    measure_frames(workload, &c);
+    for (unsigned s = 0; s < slots; s++)
+        amx_compressed_context_free(c.cctx[s]);
+    pose_character_free(&c.pc);
+}
+
+/* csample_forward, csample_random, cmix3_model at both tolerances (not on --path mixer). */
+static void comp_workloads(const rig *r, const pose_rig *pr)
+{
+    if (g_opt.path && strcmp(g_opt.path, "mixer") == 0)
+        return;
+    if (!wanted("csample_forward") && !wanted("csample_random") && !wanted("cmix3_model"))
+        return;
+    for (int k = 0; k < 2; k++) {
+        if (!comp_tolerance_wanted(k))
+            continue;
+        comp_rig cr;
+        comp_rig_init(&cr, r, k);
+        if (wanted("csample_forward"))
+            comp_workload("csample_forward", r, pr, &cr, 1, false, false);
+        if (wanted("csample_random"))
+            comp_workload("csample_random", r, pr, &cr, 1, true, false);
+        if (wanted("cmix3_model"))
+            comp_workload("cmix3_model", r, pr, &cr, 3, false, true);
+        comp_rig_free(&cr);
     }
 }
 
@@ -608,14 +719,16 @@ static void rig_workloads(const rig *r, bool all)
            (unsigned)amx_pose_clip_timeline_count(pr.clips[1]), (unsigned)amx_pose_clip_timeline_count(pr.clips[2]),
            separate[0], separate[1], separate[2], amx_pose_clip_size(pr.clips[0]), amx_pose_clip_size(pr.clips[1]),
            amx_pose_clip_size(pr.clips[2]), separate_bytes[0], separate_bytes[1], separate_bytes[2]);
-    if (all && wanted("sample_forward"))
+    /* robot and fox (all false) sample alone only when asked (--only), as the compressed workloads' reference */
+    if ((all || g_opt.only) && wanted("sample_forward"))
         frame_workload("sample_forward", r, &pr, 1, false, false, false);
-    if (all && wanted("sample_random"))
+    if ((all || g_opt.only) && wanted("sample_random"))
         frame_workload("sample_random", r, &pr, 1, true, false, false);
     if (wanted("mix3_model"))
         frame_workload("mix3_model", r, &pr, 3, false, true, false);
     if (all && wanted("mix8_perbone_model"))
         frame_workload("mix8_perbone_model", r, &pr, 8, false, true, true);
+    comp_workloads(r, &pr);
     playlist_ik(r);
     pose_rig_free(&pr);
 }
@@ -898,12 +1011,12 @@ static void crowd(const rig *r)
             stats st = stats_of(per, g_opt.runs);
             char label[48];
             snprintf(label, sizeof label, "crowd_%ut", threads);
-            print_row(label, r->name, path_name((path)p), n, st, checksum);
+            print_row(label, r->name, p == PATH_MIXER ? "mixer" : "pose", n, st, checksum);
             if (threads == 1)
                 single = st.median;
             else
                 printf("#   %s %u threads: %.2fx the 1-thread throughput (%u characters, ns per character-frame)\n",
-                       path_name((path)p), threads, single / st.median, count);
+                       p == PATH_MIXER ? "mixer" : "pose", threads, single / st.median, count);
             free(per);
         }
         for (unsigned i = 0; i < count; i++) {
@@ -964,7 +1077,7 @@ static void parse(int argc, char **argv)
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!v) {
             fprintf(stderr, "usage: bench_anim [--runs N] [--frames N] [--characters N] [--threads N] "
-                            "[--only WORKLOAD] [--path mixer|pose] [--rig NAME] [--data DIR]\n");
+                            "[--only WORKLOAD] [--path mixer|pose] [--rig NAME] [--data DIR] [--tol 0.1|1]\n");
             exit(2);
         }
         i++;
@@ -984,6 +1097,8 @@ static void parse(int argc, char **argv)
             g_opt.path = v;
         else if (strcmp(a, "--rig") == 0)
             g_opt.rig = v;
+        else if (strcmp(a, "--tol") == 0)
+            g_opt.tol = v;
     }
     if (g_opt.runs == 0)
         g_opt.runs = 1;
@@ -1008,7 +1123,8 @@ int main(int argc, char **argv)
     if (!pab_rig(&main_rig))
         synthetic_rig(&main_rig, "synthetic", 67, 40);
     rig_workloads(&main_rig, true);
-    if (wanted("sample_forward") || wanted("sample_random") || wanted("mix3_model") || wanted("mix8_perbone_model")) {
+    if (wanted("sample_forward") || wanted("sample_random") || wanted("mix3_model") || wanted("mix8_perbone_model") ||
+        wanted("csample_forward") || wanted("csample_random") || wanted("cmix3_model")) {
         rig short_synth;
         synthetic_rig(&short_synth, "synth40", 67, 40);
         rig_workloads(&short_synth, true);
@@ -1020,13 +1136,13 @@ int main(int argc, char **argv)
     static const char *const robot_clips[3] = {"Robot_Walking", "Robot_Running", "Robot_Idle"};
     static const char *const fox_clips[3] = {"Walk", "Run", "Survey"};
     static const float robot_w[3] = {0.5f, 0.3f, 0.2f}, fox_w[3] = {0.5f, 0.3f, 0.2f};
-    if (gltf_rig(&robot, "robot", "robot.glb", robot_clips, robot_w)) {
+    if (gltf_rig(&robot, "robot", "robot.glb", robot_clips, robot_w, 1.0f)) {
         rig_workloads(&robot, false);
         if (wanted("size") && rig_wanted(robot.name))
             size_report(&robot);
         free_rig(&robot);
     }
-    if (gltf_rig(&fox, "fox", "Fox.glb", fox_clips, fox_w)) {
+    if (gltf_rig(&fox, "fox", "Fox.glb", fox_clips, fox_w, 100.0f /* cm, see bench_compress.c */)) {
         rig_workloads(&fox, false);
         if (wanted("size") && rig_wanted(fox.name))
             size_report(&fox);
