@@ -79,19 +79,36 @@ struct amx_compressed_clip {
     size_t stream_bytes;         /* padding included */
 };
 
-/* Decoded segment of one channel (a context entry). */
-typedef struct amx__cslot {
-    float ta, tb;   /* key times; tb = INFINITY after the last key (hold) */
-    float inv;      /* 1 / (tb - ta), 0 for a hold (after the last key, or a step channel) */
-    uint32_t key;   /* index of key a; UINT32_MAX: empty */
-    float a[4], b[4]; /* decoded keys (rotations absolute, b in a's hemisphere) */
-} amx__cslot;
+/* Decoded segments of channels, structure of arrays (a context's, or one
+ * local entry): entry j holds key a's time ta[j], key b's time tb[j]
+ * (INFINITY after the last key: a hold), inv[j] = 1 / (tb - ta) (0 for a
+ * hold: after the last key, or a step channel), key[j] = index of key a
+ * (UINT32_MAX: empty, with ta = INFINITY, tb = -INFINITY so that no time is
+ * inside), a[j], b[j] the decoded keys (rotations absolute; vectors x y z 0). */
+typedef struct amx__cslots {
+    float *ta, *tb, *inv;
+    uint32_t *key;
+    amx_quat *a, *b;
+} amx__cslots;
 
+/* A context: the slots of the clip's animated channels (entry i = channel
+ * i), padded to a multiple of 4 entries (padding: ta = -INFINITY,
+ * tb = INFINITY, inv = 0, always inside, s = 0), the interpolation
+ * parameters of the last sample s[], each channel's destination target[]
+ * (rotations: the bone; vectors: 2 bone + 1 for a scale, 2 bone for a
+ * position) and the static image: every bone's REST and CONSTANT values (the
+ * animated channels at their rest values), copied whole before the animated
+ * channels are written. The arrays are 16-byte aligned. */
 struct amx_compressed_context {
     amx_allocator allocator;
     size_t size;
     const amx_compressed_clip *clip;
-    amx__cslot *slots; /* [clip->channel_count] */
+    uint32_t padded;    /* channel_count rounded up to a multiple of 4 */
+    amx__cslots slots;  /* [padded] */
+    float *s;           /* [padded] */
+    uint32_t *target;   /* [channel_count] */
+    amx_vec3 *image_translations, *image_scales; /* [bone_count] */
+    amx_quat *image_rotations;                   /* [bone_count] */
 };
 
 /* Time of frame f (the builder and the sampler use this one formula). */
@@ -171,6 +188,17 @@ static inline float amx__cparam(float t, float ta, float inv)
     float s = (t - ta) * inv;
     return s > 0.0f ? (s < 1.0f ? s : 1.0f) : 0.0f;
 }
+
+#if AMX__SIMD
+/* amx__cparam of 4 lanes (t - ta) inv, the same comparisons: s > 0 ? (s < 1 ? s : 1) : 0. */
+static inline amx__v4 amx__cparam4(amx__v4 t, amx__v4 ta, amx__v4 inv)
+{
+    amx__v4 s = amx__v4_mul(amx__v4_sub(t, ta), inv), one = amx__v4_set1(1.0f);
+    amx__v4 below = amx__v4_lt(s, one);
+    amx__v4 s1 = amx__v4_xor(amx__v4_and(below, s), amx__v4_andnot(below, one)); /* disjoint: an or */
+    return amx__v4_and(amx__v4_gt(s, amx__v4_zero()), s1);
+}
+#endif
 
 /* Rotation interpolation of compressed clips: the kernels' fast slerp
  * (amx__kernel_slerp, kernel_quat.h: within 2e-6 rad of slerp at any angle;

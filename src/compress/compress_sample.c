@@ -2,7 +2,18 @@
  * static channels written, then per animated channel its segment of kept keys
  * (the context's decoded segment when the time is still inside it, else a
  * short forward walk or a binary search), decoded and interpolated (step
- * channels: held, a segment whose interpolation parameter is always 0). */
+ * channels: held, a segment whose interpolation parameter is always 0).
+ *
+ * With a context (sample_context): the static image copied whole, one pass
+ * over the segment times 4 channels at a time seeking only the channels whose
+ * segment does not contain the time and computing every parameter, then the
+ * rotations 4 at a time through the kernels' nlerp (amx__kernel_nlerp4_lanes,
+ * a time per lane) and the vectors in one loop, each channel written to its
+ * precomputed destination: no branch on a channel's kind or mode outside the
+ * seeks. Without one (sample_alone): every channel searched and decoded, the
+ * same scalar formulas. Both give the same bits (the 4-wide kernels do the
+ * scalar operations in the same order; lanes at s = 0 or on a long arc are
+ * redone with amx__cslerp). */
 #include "compress/compress_internal.h"
 #include "kernel/kernel_segment.h"
 #include "skeleton/skeleton_internal.h"
@@ -89,12 +100,70 @@ void amx__clayout_apply(amx_compressed_clip *clip, const amx__clayout *l, bool t
 
 /* ---- contexts ---- */
 
-static void reset_slots(amx__cslot *slots, uint32_t count)
+static void reset_slots(const amx__cslots *x, uint32_t from, uint32_t to)
 {
-    for (uint32_t i = 0; i < count; i++) {
-        slots[i].key = UINT32_MAX;
-        slots[i].ta = INFINITY; /* never contains a time */
-        slots[i].tb = -INFINITY;
+    for (uint32_t i = from; i < to; i++) {
+        x->key[i] = UINT32_MAX;
+        x->ta[i] = INFINITY; /* never contains a time */
+        x->tb[i] = -INFINITY;
+        x->inv[i] = 0.0f;
+    }
+}
+
+/* Padding entries [from, to): always inside, parameter 0. */
+static void pad_slots(const amx__cslots *x, uint32_t from, uint32_t to)
+{
+    amx_quat identity = {0.0f, 0.0f, 0.0f, 1.0f};
+    for (uint32_t i = from; i < to; i++) {
+        x->key[i] = UINT32_MAX;
+        x->ta[i] = -INFINITY, x->tb[i] = INFINITY, x->inv[i] = 0.0f;
+        x->a[i] = identity, x->b[i] = identity;
+    }
+}
+
+/* Offsets of a context's arrays in its block. */
+typedef struct context_layout {
+    size_t ta, tb, inv, s, key, a, b, target, image_t, image_r, image_s, size;
+} context_layout;
+
+static bool context_layout_of(uint32_t padded, uint32_t channels, uint32_t bones, context_layout *l)
+{
+    size_t off = sizeof(amx_compressed_context);
+    size_t *floats[4] = {&l->ta, &l->tb, &l->inv, &l->s};
+    for (int k = 0; k < 4; k++)
+        if (!amx__size_carve(&off, (size_t)padded * sizeof(float), 16, floats[k]))
+            return false;
+    return amx__size_carve(&off, (size_t)padded * sizeof(uint32_t), 16, &l->key) &&
+           amx__size_carve(&off, (size_t)padded * sizeof(amx_quat), 16, &l->a) &&
+           amx__size_carve(&off, (size_t)padded * sizeof(amx_quat), 16, &l->b) &&
+           amx__size_carve(&off, (size_t)channels * sizeof(uint32_t), 16, &l->target) &&
+           amx__size_carve(&off, (size_t)bones * sizeof(amx_vec3), 16, &l->image_t) &&
+           amx__size_carve(&off, (size_t)bones * sizeof(amx_quat), 16, &l->image_r) &&
+           amx__size_carve(&off, (size_t)bones * sizeof(amx_vec3), 16, &l->image_s) && (l->size = off, true);
+}
+
+static void write_static(const amx_compressed_clip *c, amx_pose *pose);
+
+/* The static image: the rest pose, then the clip's REST and CONSTANT values
+ * written over it (write_static), so that it holds what write_static writes. */
+static void fill_image(const amx_compressed_clip *c, amx_compressed_context *ctx)
+{
+    const amx_bone_desc *bones = c->skeleton->bones;
+    for (uint32_t b = 0; b < c->bone_count; b++) {
+        ctx->image_translations[b] = bones[b].pos;
+        ctx->image_rotations[b] = bones[b].rot;
+        ctx->image_scales[b] = bones[b].scale;
+    }
+    amx_pose image;
+    memset(&image, 0, sizeof image);
+    image.bone_count = c->bone_count;
+    image.translations = ctx->image_translations;
+    image.rotations = ctx->image_rotations;
+    image.scales = ctx->image_scales;
+    write_static(c, &image);
+    for (uint32_t i = 0; i < c->channel_count; i++) {
+        const amx__cchannel *ch = &c->channels[i];
+        ctx->target[i] = i < c->rot_count ? ch->bone : 2u * ch->bone + (ch->channel == AMX__CC_SCALE ? 1u : 0u);
     }
 }
 
@@ -104,19 +173,33 @@ amx_result amx_compressed_context_create(const amx_compressed_clip *clip, const 
     amx_allocator alloc;
     if (!clip || !out || !amx__allocator_resolve(allocator, &alloc))
         return AMX_ERR_INVALID_ARGUMENT;
-    size_t off = sizeof(amx_compressed_context), start, bytes;
-    if (!amx__size_mad(clip->channel_count, sizeof(amx__cslot), 0, &bytes) ||
-        !amx__size_carve(&off, bytes, _Alignof(amx__cslot), &start))
+    uint32_t padded = (clip->channel_count + 3u) & ~3u;
+    context_layout l;
+    if (padded < clip->channel_count || !context_layout_of(padded, clip->channel_count, clip->bone_count, &l))
         return AMX_ERR_OUT_OF_MEMORY;
-    unsigned char *block = (unsigned char *)amx__alloc(&alloc, off, _Alignof(max_align_t));
+    unsigned char *block = (unsigned char *)amx__alloc(&alloc, l.size, 16);
     if (!block)
         return AMX_ERR_OUT_OF_MEMORY;
     amx_compressed_context *ctx = (amx_compressed_context *)(void *)block;
     ctx->allocator = alloc;
-    ctx->size = off;
+    ctx->size = l.size;
     ctx->clip = clip;
-    ctx->slots = (amx__cslot *)(void *)(block + start);
-    reset_slots(ctx->slots, clip->channel_count);
+    ctx->padded = padded;
+    ctx->slots.ta = (float *)(void *)(block + l.ta);
+    ctx->slots.tb = (float *)(void *)(block + l.tb);
+    ctx->slots.inv = (float *)(void *)(block + l.inv);
+    ctx->s = (float *)(void *)(block + l.s);
+    ctx->slots.key = (uint32_t *)(void *)(block + l.key);
+    ctx->slots.a = (amx_quat *)(void *)(block + l.a);
+    ctx->slots.b = (amx_quat *)(void *)(block + l.b);
+    ctx->target = (uint32_t *)(void *)(block + l.target);
+    ctx->image_translations = (amx_vec3 *)(void *)(block + l.image_t);
+    ctx->image_rotations = (amx_quat *)(void *)(block + l.image_r);
+    ctx->image_scales = (amx_vec3 *)(void *)(block + l.image_s);
+    memset(ctx->s, 0, padded * sizeof(float));
+    reset_slots(&ctx->slots, 0, clip->channel_count);
+    pad_slots(&ctx->slots, clip->channel_count, padded);
+    fill_image(clip, ctx);
     *out = ctx;
     return AMX_OK;
 }
@@ -132,7 +215,7 @@ void amx_compressed_context_free(amx_compressed_context *ctx)
 void amx_compressed_context_reset(amx_compressed_context *ctx)
 {
     if (ctx)
-        reset_slots(ctx->slots, ctx->clip->channel_count);
+        reset_slots(&ctx->slots, 0, ctx->clip->channel_count);
 }
 
 /* ---- sampling ---- */
@@ -188,34 +271,35 @@ static uint32_t find_key(const amx_compressed_clip *c, const amx__cchannel *ch, 
     return amx__kernel_search(&keys, key_list_time, 1u, last + 1u, (double)t, true) - 1u;
 }
 
-/* Points slot at channel i's segment containing t (begin <= t <= end): from
- * the slot's segment when t is past it, FORWARD_STEPS forward steps then a
- * binary search (amx__kernel_seek), else find_key. */
-static void seek(const amx_compressed_clip *c, uint32_t i, float t, amx__cslot *slot)
+/* Points entry j of x at channel i's segment containing t (begin <= t <=
+ * end): from the entry's segment when t is past it, FORWARD_STEPS forward
+ * steps then a binary search (amx__kernel_seek), else find_key. Key a is the
+ * old key b when the segment is the next one (not decoded again). */
+static void seek(const amx_compressed_clip *c, uint32_t i, float t, const amx__cslots *x, uint32_t j)
 {
     const amx__cchannel *ch = &c->channels[i];
-    uint32_t last = ch->key_count - 1u, k, old = slot->key;
-    if (old != UINT32_MAX && old < last && t >= slot->tb) {
+    uint32_t last = ch->key_count - 1u, k, old = x->key[j];
+    if (old != UINT32_MAX && old < last && t >= x->tb[j]) {
         key_list keys = {c, ch};
         k = amx__kernel_seek(&keys, key_list_time, old + 1u, last, (double)t, FORWARD_STEPS);
     } else {
         k = find_key(c, ch, last, t);
     }
     if (!ch->hold && old != UINT32_MAX && old + 1u == k && old < last)
-        memcpy(slot->a, slot->b, sizeof slot->a); /* key k was the old segment's b */
+        x->a[j] = x->b[j]; /* key k was the old segment's b */
     else
-        amx__cdecode(c, i, k, slot->a);
-    slot->key = k;
-    slot->ta = key_time(c, ch, k);
+        amx__cdecode(c, i, k, &x->a[j].x);
+    x->key[j] = k;
+    x->ta[j] = key_time(c, ch, k);
     if (k == last || ch->hold) { /* a hold: s = 0, key a until tb */
-        memcpy(slot->b, slot->a, sizeof slot->b);
-        slot->tb = k == last ? INFINITY : key_time(c, ch, k + 1u);
-        slot->inv = 0.0f;
+        x->b[j] = x->a[j];
+        x->tb[j] = k == last ? INFINITY : key_time(c, ch, k + 1u);
+        x->inv[j] = 0.0f;
         return;
     }
-    amx__cdecode(c, i, k + 1u, slot->b);
-    slot->tb = key_time(c, ch, k + 1u);
-    slot->inv = 1.0f / (slot->tb - slot->ta);
+    amx__cdecode(c, i, k + 1u, &x->b[j].x);
+    x->tb[j] = key_time(c, ch, k + 1u);
+    x->inv[j] = 1.0f / (x->tb[j] - x->ta[j]);
 }
 
 static void write_value(amx_pose *pose, uint32_t bone, uint8_t channel, const float *v)
@@ -243,16 +327,98 @@ static void write_static(const amx_compressed_clip *c, amx_pose *pose)
         write_value(pose, c->consts[i].channel / 3u, (uint8_t)(c->consts[i].channel % 3u), c->consts[i].v);
 }
 
-/* The slot of channel i at t (seeking when t left its segment). */
-static const amx__cslot *slot_at(const amx_compressed_clip *c, uint32_t i, float t, amx__cslot *slots,
-                                 amx__cslot *local)
+/* Without a context: the static channels, then every animated channel
+ * searched, decoded and interpolated on its own (one local entry). */
+static void sample_alone(const amx_compressed_clip *c, float t, amx_pose *pose)
 {
-    amx__cslot *slot = slots ? &slots[i] : local;
-    if (!slots)
-        reset_slots(local, 1);
-    if (!(t >= slot->ta && t < slot->tb))
-        seek(c, i, t, slot);
-    return slot;
+    float ta, tb, inv;
+    uint32_t key;
+    amx_quat a, b;
+    amx__cslots local = {&ta, &tb, &inv, &key, &a, &b};
+    write_static(c, pose);
+    for (uint32_t i = 0; i < c->channel_count; i++) {
+        reset_slots(&local, 0, 1);
+        seek(c, i, t, &local, 0);
+        float s = amx__cparam(t, ta, inv), v[4];
+        amx__cinterp(c->channels[i].channel, &a.x, &b.x, s, v);
+        write_value(pose, c->channels[i].bone, c->channels[i].channel, v);
+    }
+}
+
+/* Every entry's segment made to contain t (seek where it does not: forward
+ * playback touches only the channels whose segment ended) and its parameter
+ * into ctx->s. */
+static void seek_and_params(const amx_compressed_clip *c, float t, amx_compressed_context *ctx)
+{
+    const amx__cslots *x = &ctx->slots;
+#if AMX__SIMD
+    amx__v4 t4 = amx__v4_set1(t);
+    for (uint32_t i = 0; i < ctx->padded; i += 4) {
+        amx__v4 inside = amx__v4_andnot(amx__v4_lt(t4, amx__v4_load(&x->ta[i])), amx__v4_lt(t4, amx__v4_load(&x->tb[i])));
+        int outside = amx__v4_movemask(inside) ^ 0xF;
+        for (uint32_t lane = 0; outside; lane++, outside >>= 1)
+            if (outside & 1)
+                seek(c, i + lane, t, x, i + lane); /* padding lanes are always inside */
+        amx__v4_store(&ctx->s[i], amx__cparam4(t4, amx__v4_load(&x->ta[i]), amx__v4_load(&x->inv[i])));
+    }
+#else
+    for (uint32_t i = 0; i < c->channel_count; i++) {
+        if (!(t >= x->ta[i] && t < x->tb[i]))
+            seek(c, i, t, x, i);
+        ctx->s[i] = amx__cparam(t, x->ta[i], x->inv[i]);
+    }
+#endif
+}
+
+/* The rotation channels [0, rot_count) at their parameters, 4 at a time;
+ * lanes at s = 0 (key a itself) or on a long arc are amx__cslerp's. */
+static void sample_rotations(const amx_compressed_clip *c, const amx_compressed_context *ctx, amx_pose *pose)
+{
+    const amx_quat *a = ctx->slots.a, *b = ctx->slots.b;
+    const float *s = ctx->s;
+    const uint32_t *bone = ctx->target;
+    uint32_t i = 0;
+#if AMX__SIMD
+    for (; i + 4u <= c->rot_count; i += 4) {
+        amx_quat four[4] = {{0.0f, 0.0f, 0.0f, 1.0f}}; /* written by the kernel; initialised for the analyzer */
+        amx__v4 s4 = amx__v4_load(&s[i]);
+        int redo = amx__kernel_nlerp4_lanes(&a[i], &b[i], s4, amx__kernel_nlerp_shape4(s4), four) |
+                   (amx__v4_movemask(amx__v4_gt(s4, amx__v4_zero())) ^ 0xF);
+        for (uint32_t lane = 0; redo; lane++, redo >>= 1)
+            if (redo & 1)
+                four[lane] = amx__cslerp(&a[i + lane].x, &b[i + lane].x, s[i + lane]);
+        for (uint32_t lane = 0; lane < 4; lane++)
+            pose->rotations[bone[i + lane]] = four[lane];
+    }
+#endif
+    for (; i < c->rot_count; i++)
+        pose->rotations[bone[i]] = amx__cslerp(&a[i].x, &b[i].x, s[i]);
+}
+
+/* The vector channels [rot_count, channel_count): a + (b - a) s to
+ * translations or scales (target[i] = 2 bone + 1 for a scale). */
+static void sample_vectors(const amx_compressed_clip *c, const amx_compressed_context *ctx, amx_pose *pose)
+{
+    const amx_quat *a = ctx->slots.a, *b = ctx->slots.b;
+    const float *s = ctx->s;
+    amx_vec3 *const dst[2] = {pose->translations, pose->scales};
+    for (uint32_t i = c->rot_count; i < c->channel_count; i++) {
+        uint32_t target = ctx->target[i];
+        amx_vec3 *v = &dst[target & 1u][target >> 1];
+        v->x = a[i].x + (b[i].x - a[i].x) * s[i];
+        v->y = a[i].y + (b[i].y - a[i].y) * s[i];
+        v->z = a[i].z + (b[i].z - a[i].z) * s[i];
+    }
+}
+
+static void sample_context(const amx_compressed_clip *c, float t, amx_compressed_context *ctx, amx_pose *pose)
+{
+    memcpy(pose->translations, ctx->image_translations, c->bone_count * sizeof(amx_vec3));
+    memcpy(pose->rotations, ctx->image_rotations, c->bone_count * sizeof(amx_quat));
+    memcpy(pose->scales, ctx->image_scales, c->bone_count * sizeof(amx_vec3));
+    seek_and_params(c, t, ctx);
+    sample_rotations(c, ctx, pose);
+    sample_vectors(c, ctx, pose);
 }
 
 void amx_compressed_clip_sample(const amx_compressed_clip *clip, float time, amx_compressed_context *ctx,
@@ -261,18 +427,8 @@ void amx_compressed_clip_sample(const amx_compressed_clip *clip, float time, amx
     if (!clip || !pose || pose->bone_count != clip->bone_count || !isfinite(time))
         return;
     float t = clip_time(clip, time);
-    write_static(clip, pose);
-    amx__cslot *slots = ctx && ctx->clip == clip ? ctx->slots : NULL, local;
-    uint32_t i = 0;
-    for (; i < clip->rot_count; i++) {
-        const amx__cslot *slot = slot_at(clip, i, t, slots, &local);
-        float s = amx__cparam(t, slot->ta, slot->inv);
-        pose->rotations[clip->channels[i].bone] = amx__cslerp(slot->a, slot->b, s);
-    }
-    for (; i < clip->channel_count; i++) {
-        const amx__cslot *slot = slot_at(clip, i, t, slots, &local);
-        float s = amx__cparam(t, slot->ta, slot->inv), v[4];
-        amx__cinterp(AMX__CC_POS, slot->a, slot->b, s, v);
-        write_value(pose, clip->channels[i].bone, clip->channels[i].channel, v);
-    }
+    if (ctx && ctx->clip == clip)
+        sample_context(clip, t, ctx, pose);
+    else
+        sample_alone(clip, t, pose);
 }

@@ -175,11 +175,19 @@ static inline amx__v4 amx__kernel_quat_normalize4(amx__v4 q[4])
     return n2;
 }
 
-/* Four amx__kernel_nlerp at once: a[0..3], b[0..3] consecutive quaternions,
- * the results into out[0..3]. Returns a 4-bit mask of the lanes whose |dot|
- * is below AMX__KERNEL_NLERP_DOT: the caller redoes them with
- * amx__kernel_slerp (exact same result as the scalar path). */
-static inline int amx__kernel_nlerp4(const amx_quat *a, const amx_quat *b, float t, float c, amx_quat *out)
+/* amx__kernel_nlerp_shape of 4 lanes: (t (t - 1/2)) (t - 1), the scalar's order. */
+static inline amx__v4 amx__kernel_nlerp_shape4(amx__v4 t)
+{
+    return amx__v4_mul(amx__v4_mul(t, amx__v4_sub(t, amx__v4_set1(0.5f))), amx__v4_sub(t, amx__v4_set1(1.0f)));
+}
+
+/* Four amx__kernel_nlerp at once, lane l at its own time: a[0..3], b[0..3]
+ * consecutive quaternions, t and c = amx__kernel_nlerp_shape4(t) per lane, the
+ * results into out[0..3]. Returns a 4-bit mask of the lanes whose |dot| is
+ * below AMX__KERNEL_NLERP_DOT: the caller redoes them with amx__kernel_slerp
+ * (exact same result as the scalar path). */
+static inline int amx__kernel_nlerp4_lanes(const amx_quat *a, const amx_quat *b, amx__v4 t, amx__v4 c,
+                                           amx_quat *out)
 {
     amx__v4 ax, ay, az, aw, bx, by, bz, bw;
     amx__v4_load_quat4(a, &ax, &ay, &az, &aw);
@@ -190,7 +198,7 @@ static inline int amx__kernel_nlerp4(const amx_quat *a, const amx_quat *b, float
     amx__v4 abs_d = amx__v4_andnot(sign_bit, d); /* fabsf */
     amx__v4 e = amx__v4_sub(amx__v4_set1(1.0f), abs_d);
     amx__v4 k = amx__v4_mul(e, amx__v4_add(amx__v4_set1(0.6666667f), amx__v4_mul(amx__v4_set1(0.19f), e)));
-    amx__v4 tc = amx__v4_add(amx__v4_set1(t), amx__v4_mul(amx__v4_set1(c), k));
+    amx__v4 tc = amx__v4_add(t, amx__v4_mul(c, k));
     amx__v4 kb = amx__v4_xor(tc, amx__v4_and(negative, sign_bit)); /* d < 0 ? -tc : tc */
     amx__v4 ka = amx__v4_sub(amx__v4_set1(1.0f), tc);
     amx__v4 rx = amx__v4_add(amx__v4_mul(ka, ax), amx__v4_mul(kb, bx));
@@ -202,6 +210,12 @@ static inline int amx__kernel_nlerp4(const amx_quat *a, const amx_quat *b, float
     rx = amx__v4_mul(rx, inv), ry = amx__v4_mul(ry, inv), rz = amx__v4_mul(rz, inv), rw = amx__v4_mul(rw, inv);
     AMX__V4_STORE_QUAT4(out, 0, rx, ry, rz, rw);
     return amx__v4_movemask(amx__v4_lt(abs_d, amx__v4_set1(AMX__KERNEL_NLERP_DOT)));
+}
+
+/* amx__kernel_nlerp4_lanes with one t (and c = amx__kernel_nlerp_shape(t)) for the 4 lanes. */
+static inline int amx__kernel_nlerp4(const amx_quat *a, const amx_quat *b, float t, float c, amx_quat *out)
+{
+    return amx__kernel_nlerp4_lanes(a, b, amx__v4_set1(t), amx__v4_set1(c), out);
 }
 #endif
 
