@@ -91,6 +91,14 @@ typedef struct amx__cslots {
     amx_quat *a, *b;
 } amx__cslots;
 
+/* A key whose decoding a sample defers until every segment is found (so
+ * that the quantised rotations decode 4 at a time): key `key` of channel
+ * `channel` into *dst. */
+typedef struct amx__cpending {
+    uint32_t channel, key;
+    amx_quat *dst;
+} amx__cpending;
+
 /* A context: the slots of the clip's animated channels (entry i = channel
  * i), padded to a multiple of 4 entries (padding: ta = -INFINITY,
  * tb = INFINITY, inv = 0, always inside, s = 0), the interpolation
@@ -109,6 +117,8 @@ struct amx_compressed_context {
     uint32_t *target;   /* [channel_count] */
     amx_vec3 *image_translations, *image_scales; /* [bone_count] */
     amx_quat *image_rotations;                   /* [bone_count] */
+    amx__cpending *pending_rot;   /* [2 channel_count]: keys to decode, quantised rotations */
+    amx__cpending *pending_other; /* [2 channel_count]: the others */
 };
 
 /* Time of frame f (the builder and the sampler use this one formula). */
@@ -166,16 +176,23 @@ static inline void amx__cdecode_codes(const amx__cchannel *ch, amx_quat ref, con
     memcpy(v, comp, sizeof comp);
 }
 
-/* Key k of animated channel i, read from the stream and decoded into v[4]. */
-static inline void amx__cdecode(const amx_compressed_clip *c, uint32_t i, uint32_t k, float *v)
+/* The component codes of key k of channel ch (codes[components..3] = 0). */
+static inline void amx__ccodes(const amx_compressed_clip *c, const amx__cchannel *ch, uint32_t k, uint32_t *codes)
 {
-    const amx__cchannel *ch = &c->channels[i];
     uint64_t pos = (uint64_t)ch->bit_offset + (uint64_t)k * ch->key_bits;
-    uint32_t codes[4] = {0, 0, 0, 0};
+    codes[3] = 0;
     for (unsigned j = 0; j < ch->components; j++) {
         codes[j] = amx__cread_bits(c->stream, pos, ch->bits[j]);
         pos += ch->bits[j];
     }
+}
+
+/* Key k of animated channel i, read from the stream and decoded into v[4]. */
+static inline void amx__cdecode(const amx_compressed_clip *c, uint32_t i, uint32_t k, float *v)
+{
+    const amx__cchannel *ch = &c->channels[i];
+    uint32_t codes[4] = {0, 0, 0, 0};
+    amx__ccodes(c, ch, k, codes);
     amx_quat identity = {0.0f, 0.0f, 0.0f, 1.0f};
     amx__cdecode_codes(ch, i < c->rot_count ? c->refs[i] : identity, codes, v);
 }

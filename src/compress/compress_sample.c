@@ -123,7 +123,7 @@ static void pad_slots(const amx__cslots *x, uint32_t from, uint32_t to)
 
 /* Offsets of a context's arrays in its block. */
 typedef struct context_layout {
-    size_t ta, tb, inv, s, key, a, b, target, image_t, image_r, image_s, size;
+    size_t ta, tb, inv, s, key, a, b, target, image_t, image_r, image_s, pending_rot, pending_other, size;
 } context_layout;
 
 static bool context_layout_of(uint32_t padded, uint32_t channels, uint32_t bones, context_layout *l)
@@ -139,7 +139,10 @@ static bool context_layout_of(uint32_t padded, uint32_t channels, uint32_t bones
            amx__size_carve(&off, (size_t)channels * sizeof(uint32_t), 16, &l->target) &&
            amx__size_carve(&off, (size_t)bones * sizeof(amx_vec3), 16, &l->image_t) &&
            amx__size_carve(&off, (size_t)bones * sizeof(amx_quat), 16, &l->image_r) &&
-           amx__size_carve(&off, (size_t)bones * sizeof(amx_vec3), 16, &l->image_s) && (l->size = off, true);
+           amx__size_carve(&off, (size_t)bones * sizeof(amx_vec3), 16, &l->image_s) &&
+           amx__size_carve(&off, 2u * (size_t)channels * sizeof(amx__cpending), 16, &l->pending_rot) &&
+           amx__size_carve(&off, 2u * (size_t)channels * sizeof(amx__cpending), 16, &l->pending_other) &&
+           (l->size = off, true);
 }
 
 static void write_static(const amx_compressed_clip *c, amx_pose *pose);
@@ -196,6 +199,8 @@ amx_result amx_compressed_context_create(const amx_compressed_clip *clip, const 
     ctx->image_translations = (amx_vec3 *)(void *)(block + l.image_t);
     ctx->image_rotations = (amx_quat *)(void *)(block + l.image_r);
     ctx->image_scales = (amx_vec3 *)(void *)(block + l.image_s);
+    ctx->pending_rot = (amx__cpending *)(void *)(block + l.pending_rot);
+    ctx->pending_other = (amx__cpending *)(void *)(block + l.pending_other);
     memset(ctx->s, 0, padded * sizeof(float));
     reset_slots(&ctx->slots, 0, clip->channel_count);
     pad_slots(&ctx->slots, clip->channel_count, padded);
@@ -271,35 +276,130 @@ static uint32_t find_key(const amx_compressed_clip *c, const amx__cchannel *ch, 
     return amx__kernel_search(&keys, key_list_time, 1u, last + 1u, (double)t, true) - 1u;
 }
 
+/* Keys waiting to be decoded (the context's lists); NULL: decode at once. */
+typedef struct queue {
+    amx__cpending *rot, *other;
+    uint32_t rot_count, other_count;
+} queue;
+
+/* Key k of channel i into *dst, now (q NULL) or queued: quantised rotations
+ * on q->rot (decode_rotations4), the others on q->other. */
+static void decode_key(const amx_compressed_clip *c, uint32_t i, uint32_t k, amx_quat *dst, queue *q)
+{
+    if (!q) {
+        amx__cdecode(c, i, k, &dst->x);
+        return;
+    }
+    amx__cpending p = {i, k, dst};
+    if (i < c->rot_count && c->channels[i].mode == AMX__CM_QUANT)
+        q->rot[q->rot_count++] = p;
+    else
+        q->other[q->other_count++] = p;
+}
+
 /* Points entry j of x at channel i's segment containing t (begin <= t <=
  * end): from the entry's segment when t is past it, FORWARD_STEPS forward
  * steps then a binary search (amx__kernel_seek), else find_key. Key a is the
- * old key b when the segment is the next one (not decoded again). */
-static void seek(const amx_compressed_clip *c, uint32_t i, float t, const amx__cslots *x, uint32_t j)
+ * old key b when the segment is the next one (not decoded again); the keys
+ * to decode go through decode_key (q). */
+static void seek(const amx_compressed_clip *c, uint32_t i, float t, const amx__cslots *x, uint32_t j, queue *q)
 {
     const amx__cchannel *ch = &c->channels[i];
     uint32_t last = ch->key_count - 1u, k, old = x->key[j];
+    if (old != UINT32_MAX && old + 1u < last && !ch->hold && t >= x->tb[j]) {
+        /* Forward playback's common case, t in the next segment: what the
+         * general path below does then (amx__kernel_seek stops at old + 1,
+         * whose time the entry holds as tb), without its searches. */
+        float next = key_time(c, ch, old + 2u);
+        if (t < next) {
+            x->a[j] = x->b[j];
+            x->key[j] = old + 1u;
+            x->ta[j] = x->tb[j];
+            x->tb[j] = next;
+            x->inv[j] = 1.0f / (next - x->ta[j]);
+            decode_key(c, i, old + 2u, &x->b[j], q);
+            return;
+        }
+    }
     if (old != UINT32_MAX && old < last && t >= x->tb[j]) {
         key_list keys = {c, ch};
         k = amx__kernel_seek(&keys, key_list_time, old + 1u, last, (double)t, FORWARD_STEPS);
     } else {
         k = find_key(c, ch, last, t);
     }
+    bool hold = k == last || ch->hold; /* s = 0: key a until tb */
     if (!ch->hold && old != UINT32_MAX && old + 1u == k && old < last)
-        x->a[j] = x->b[j]; /* key k was the old segment's b */
+        x->a[j] = x->b[j]; /* key k was the old segment's b (decoded, or queued before it) */
     else
-        amx__cdecode(c, i, k, &x->a[j].x);
+        decode_key(c, i, k, &x->a[j], hold ? NULL : q); /* a hold copies key a to b below */
     x->key[j] = k;
     x->ta[j] = key_time(c, ch, k);
-    if (k == last || ch->hold) { /* a hold: s = 0, key a until tb */
+    if (hold) {
         x->b[j] = x->a[j];
         x->tb[j] = k == last ? INFINITY : key_time(c, ch, k + 1u);
         x->inv[j] = 0.0f;
         return;
     }
-    amx__cdecode(c, i, k + 1u, &x->b[j].x);
+    decode_key(c, i, k + 1u, &x->b[j], q);
     x->tb[j] = key_time(c, ch, k + 1u);
     x->inv[j] = 1.0f / (x->tb[j] - x->ta[j]);
+}
+
+/* Decodes the queued keys: quantised rotations 4 at a time (the scalar
+ * decode's operations lane by lane, amx__cdecode_codes: relative x, y, z =
+ * min + code step, w = sqrt(1 - n2) when n2 < 1 else 0, q = ref r, q / |q|;
+ * a lane with |q|^2 not > 0 is decoded again by the scalar), the others with
+ * amx__cdecode. */
+static void decode_queue(const amx_compressed_clip *c, const queue *q)
+{
+    uint32_t n = 0;
+#if AMX__SIMD
+    for (; n + 4u <= q->rot_count; n += 4) {
+        const amx__cpending *p = &q->rot[n];
+        float rel[3][4];
+        amx_quat refs[4];
+        for (uint32_t lane = 0; lane < 4; lane++) {
+            const amx__cchannel *ch = &c->channels[p[lane].channel];
+            uint32_t codes[4];
+            amx__ccodes(c, ch, p[lane].key, codes);
+            for (unsigned m = 0; m < 3; m++)
+                rel[m][lane] = ch->min[m] + (float)codes[m] * ch->step[m];
+            refs[lane] = c->refs[p[lane].channel];
+        }
+        amx__v4 g[4], r[4], out[4];
+        r[0] = amx__v4_loadu(rel[0]), r[1] = amx__v4_loadu(rel[1]), r[2] = amx__v4_loadu(rel[2]);
+        amx__v4 n2 = amx__v4_add(amx__v4_add(amx__v4_mul(r[0], r[0]), amx__v4_mul(r[1], r[1])), amx__v4_mul(r[2], r[2]));
+        amx__v4 one = amx__v4_set1(1.0f);
+        r[3] = amx__v4_and(amx__v4_lt(n2, one), amx__v4_sqrt(amx__v4_sub(one, n2))); /* NaN lanes masked to 0 */
+        amx__v4_load_quat4(refs, &g[0], &g[1], &g[2], &g[3]);
+        amx__kernel_quat_mul4(g, r, out);
+        int redo = amx__v4_movemask(amx__v4_gt(amx__kernel_quat_normalize4(out), amx__v4_zero())) ^ 0xF;
+        amx_quat four[4] = {{0.0f, 0.0f, 0.0f, 1.0f}}; /* written by the store; initialised for the analyzer */
+        AMX__V4_STORE_QUAT4(four, 0, out[0], out[1], out[2], out[3]);
+        for (uint32_t lane = 0; lane < 4; lane++)
+            *p[lane].dst = four[lane];
+        for (uint32_t lane = 0; redo; lane++, redo >>= 1)
+            if (redo & 1)
+                amx__cdecode(c, p[lane].channel, p[lane].key, &p[lane].dst->x);
+    }
+#endif
+    for (; n < q->rot_count; n++)
+        amx__cdecode(c, q->rot[n].channel, q->rot[n].key, &q->rot[n].dst->x);
+    for (uint32_t m = 0; m < q->other_count; m++) {
+        const amx__cpending *p = &q->other[m];
+        const amx__cchannel *ch = &c->channels[p->channel];
+        if (ch->mode != AMX__CM_QUANT || p->channel < c->rot_count) {
+            amx__cdecode(c, p->channel, p->key, &p->dst->x);
+            continue;
+        }
+        /* a quantised vector: amx__cdecode_codes' min + code step, written whole
+         * (not through a buffer of partial writes: no store-forwarding stall) */
+        uint32_t codes[4];
+        amx__ccodes(c, ch, p->key, codes);
+        amx_quat v = {ch->min[0] + (float)codes[0] * ch->step[0], ch->min[1] + (float)codes[1] * ch->step[1],
+                      ch->min[2] + (float)codes[2] * ch->step[2], 0.0f};
+        *p->dst = v;
+    }
 }
 
 static void write_value(amx_pose *pose, uint32_t bone, uint8_t channel, const float *v)
@@ -338,7 +438,7 @@ static void sample_alone(const amx_compressed_clip *c, float t, amx_pose *pose)
     write_static(c, pose);
     for (uint32_t i = 0; i < c->channel_count; i++) {
         reset_slots(&local, 0, 1);
-        seek(c, i, t, &local, 0);
+        seek(c, i, t, &local, 0, NULL);
         float s = amx__cparam(t, ta, inv), v[4];
         amx__cinterp(c->channels[i].channel, &a.x, &b.x, s, v);
         write_value(pose, c->channels[i].bone, c->channels[i].channel, v);
@@ -346,11 +446,12 @@ static void sample_alone(const amx_compressed_clip *c, float t, amx_pose *pose)
 }
 
 /* Every entry's segment made to contain t (seek where it does not: forward
- * playback touches only the channels whose segment ended) and its parameter
- * into ctx->s. */
+ * playback touches only the channels whose segment ended), the new keys
+ * decoded (decode_queue), and the parameters into ctx->s. */
 static void seek_and_params(const amx_compressed_clip *c, float t, amx_compressed_context *ctx)
 {
     const amx__cslots *x = &ctx->slots;
+    queue q = {ctx->pending_rot, ctx->pending_other, 0, 0};
 #if AMX__SIMD
     amx__v4 t4 = amx__v4_set1(t);
     for (uint32_t i = 0; i < ctx->padded; i += 4) {
@@ -358,16 +459,17 @@ static void seek_and_params(const amx_compressed_clip *c, float t, amx_compresse
         int outside = amx__v4_movemask(inside) ^ 0xF;
         for (uint32_t lane = 0; outside; lane++, outside >>= 1)
             if (outside & 1)
-                seek(c, i + lane, t, x, i + lane); /* padding lanes are always inside */
+                seek(c, i + lane, t, x, i + lane, &q); /* padding lanes are always inside */
         amx__v4_store(&ctx->s[i], amx__cparam4(t4, amx__v4_load(&x->ta[i]), amx__v4_load(&x->inv[i])));
     }
 #else
     for (uint32_t i = 0; i < c->channel_count; i++) {
         if (!(t >= x->ta[i] && t < x->tb[i]))
-            seek(c, i, t, x, i);
+            seek(c, i, t, x, i, &q);
         ctx->s[i] = amx__cparam(t, x->ta[i], x->inv[i]);
     }
 #endif
+    decode_queue(c, &q);
 }
 
 /* The rotation channels [0, rot_count) at their parameters, 4 at a time;

@@ -164,6 +164,25 @@ static inline void amx__kernel_quat_accumulate4(amx__v4 a[4], const amx__v4 q[4]
         a[c] = amx__v4_add(a[c], amx__v4_mul(bq, q[c]));
 }
 
+/* 4 lanes of amx__kernel_quat_mul: out = a b, a[0..3], b[0..3] and out[0..3]
+ * x, y, z, w of 4 quaternions (SoA), each component summed in the scalar's order. */
+static inline void amx__kernel_quat_mul4(const amx__v4 a[4], const amx__v4 b[4], amx__v4 out[4])
+{
+    amx__v4 x = amx__v4_sub(
+        amx__v4_add(amx__v4_add(amx__v4_mul(a[3], b[0]), amx__v4_mul(a[0], b[3])), amx__v4_mul(a[1], b[2])),
+        amx__v4_mul(a[2], b[1]));
+    amx__v4 y = amx__v4_add(
+        amx__v4_add(amx__v4_sub(amx__v4_mul(a[3], b[1]), amx__v4_mul(a[0], b[2])), amx__v4_mul(a[1], b[3])),
+        amx__v4_mul(a[2], b[0]));
+    amx__v4 z = amx__v4_add(
+        amx__v4_sub(amx__v4_add(amx__v4_mul(a[3], b[2]), amx__v4_mul(a[0], b[1])), amx__v4_mul(a[1], b[0])),
+        amx__v4_mul(a[2], b[3]));
+    amx__v4 w = amx__v4_sub(
+        amx__v4_sub(amx__v4_sub(amx__v4_mul(a[3], b[3]), amx__v4_mul(a[0], b[0])), amx__v4_mul(a[1], b[1])),
+        amx__v4_mul(a[2], b[2]));
+    out[0] = x, out[1] = y, out[2] = z, out[3] = w;
+}
+
 /* 4 lanes of amx__kernel_quat_normalize's arithmetic (q in place, SoA);
  * returns n2: the caller redoes the lanes where !(n2 > 0) or !(n2 < inf). */
 static inline amx__v4 amx__kernel_quat_normalize4(amx__v4 q[4])
