@@ -356,18 +356,19 @@ static void decode_queue(const amx_compressed_clip *c, const queue *q)
 #if AMX__SIMD
     for (; n + 4u <= q->rot_count; n += 4) {
         const amx__cpending *p = &q->rot[n];
-        float rel[3][4];
+        float rel[4][3];
         amx_quat refs[4];
         for (uint32_t lane = 0; lane < 4; lane++) {
             const amx__cchannel *ch = &c->channels[p[lane].channel];
             uint32_t codes[4];
             amx__ccodes(c, ch, p[lane].key, codes);
             for (unsigned m = 0; m < 3; m++)
-                rel[m][lane] = ch->min[m] + (float)codes[m] * ch->step[m];
+                rel[lane][m] = ch->min[m] + (float)codes[m] * ch->step[m];
             refs[lane] = c->refs[p[lane].channel];
         }
         amx__v4 g[4], r[4], out[4];
-        r[0] = amx__v4_loadu(rel[0]), r[1] = amx__v4_loadu(rel[1]), r[2] = amx__v4_loadu(rel[2]);
+        for (unsigned m = 0; m < 3; m++) /* in registers: no store-forwarding stall */
+            r[m] = amx__v4_set4(rel[0][m], rel[1][m], rel[2][m], rel[3][m]);
         amx__v4 n2 = amx__v4_add(amx__v4_add(amx__v4_mul(r[0], r[0]), amx__v4_mul(r[1], r[1])), amx__v4_mul(r[2], r[2]));
         amx__v4 one = amx__v4_set1(1.0f);
         r[3] = amx__v4_and(amx__v4_lt(n2, one), amx__v4_sqrt(amx__v4_sub(one, n2))); /* NaN lanes masked to 0 */

@@ -54,6 +54,12 @@ static inline amx__v4 amx__v4_of_bits(uint32x4_t a) { return vreinterpretq_f32_u
 #if AMX__SIMD
 static inline amx__v4 amx__v4_set1(float a) { return AMX__V4_ISA(_mm_set1_ps, vdupq_n_f32)(a); }
 static inline amx__v4 amx__v4_zero(void) { return AMX__V4_ISA(_mm_setzero_ps(), vdupq_n_f32(0.0f)); }
+/* (a, b, c, d) in lanes 0..3, built in registers (4 scalar stores read back as one vector would stall
+ * store forwarding). */
+static inline amx__v4 amx__v4_set4(float a, float b, float c, float d)
+{
+    return AMX__V4_ISA(_mm_setr_ps(a, b, c, d), ((float32x4_t){a, b, c, d}));
+}
 /* p 16-byte aligned (load, store) or not (loadu, storeu); load1: *p in every lane. */
 static inline amx__v4 amx__v4_load(const float *p) { return AMX__V4_ISA(_mm_load_ps, vld1q_f32)(p); }
 static inline amx__v4 amx__v4_loadu(const float *p) { return AMX__V4_ISA(_mm_loadu_ps, vld1q_f32)(p); }
