@@ -101,8 +101,7 @@ typedef struct amx__cpending {
 
 /* A context: the slots of the clip's animated channels (entry i = channel
  * i), padded to a multiple of 4 entries (padding: ta = -INFINITY,
- * tb = INFINITY, inv = 0, always inside, s = 0), the interpolation
- * parameters of the last sample s[], each channel's destination target[]
+ * tb = INFINITY, inv = 0, always inside), each channel's destination target[]
  * (rotations: the bone; vectors: 2 bone + 1 for a scale, 2 bone for a
  * position) and the static image: every bone's REST and CONSTANT values (the
  * animated channels at their rest values), copied whole before the animated
@@ -113,7 +112,6 @@ struct amx_compressed_context {
     const amx_compressed_clip *clip;
     uint32_t padded;    /* channel_count rounded up to a multiple of 4 */
     amx__cslots slots;  /* [padded] */
-    float *s;           /* [padded] */
     uint32_t *target;   /* [channel_count] */
     amx_vec3 *image_translations, *image_scales; /* [bone_count] */
     amx_quat *image_rotations;                   /* [bone_count] */

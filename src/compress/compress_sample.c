@@ -6,11 +6,11 @@
  *
  * With a context (sample_context): the static image copied whole, one pass
  * over the segment times 4 channels at a time seeking only the channels whose
- * segment does not contain the time and computing every parameter, then the
- * rotations 4 at a time through the kernels' nlerp (amx__kernel_nlerp4_lanes,
- * a time per lane) and the vectors in one loop, each channel written to its
- * precomputed destination: no branch on a channel's kind or mode outside the
- * seeks. Without one (sample_alone): every channel searched and decoded, the
+ * segment does not contain the time, the keys they need decoded together
+ * (quantised rotations 4 at a time), then the rotations 4 at a time through
+ * the kernels' nlerp (amx__kernel_nlerp4_lanes, a time per lane) and the
+ * vectors in one loop, each channel written to its precomputed destination:
+ * no branch on a channel's kind or mode outside the seeks. Without one (sample_alone): every channel searched and decoded, the
  * same scalar formulas. Both give the same bits (the 4-wide kernels do the
  * scalar operations in the same order; lanes at s = 0 or on a long arc are
  * redone with amx__cslerp). */
@@ -123,14 +123,14 @@ static void pad_slots(const amx__cslots *x, uint32_t from, uint32_t to)
 
 /* Offsets of a context's arrays in its block. */
 typedef struct context_layout {
-    size_t ta, tb, inv, s, key, a, b, target, image_t, image_r, image_s, pending_rot, pending_other, size;
+    size_t ta, tb, inv, key, a, b, target, image_t, image_r, image_s, pending_rot, pending_other, size;
 } context_layout;
 
 static bool context_layout_of(uint32_t padded, uint32_t channels, uint32_t bones, context_layout *l)
 {
     size_t off = sizeof(amx_compressed_context);
-    size_t *floats[4] = {&l->ta, &l->tb, &l->inv, &l->s};
-    for (int k = 0; k < 4; k++)
+    size_t *floats[3] = {&l->ta, &l->tb, &l->inv};
+    for (int k = 0; k < 3; k++)
         if (!amx__size_carve(&off, (size_t)padded * sizeof(float), 16, floats[k]))
             return false;
     return amx__size_carve(&off, (size_t)padded * sizeof(uint32_t), 16, &l->key) &&
@@ -191,7 +191,6 @@ amx_result amx_compressed_context_create(const amx_compressed_clip *clip, const 
     ctx->slots.ta = (float *)(void *)(block + l.ta);
     ctx->slots.tb = (float *)(void *)(block + l.tb);
     ctx->slots.inv = (float *)(void *)(block + l.inv);
-    ctx->s = (float *)(void *)(block + l.s);
     ctx->slots.key = (uint32_t *)(void *)(block + l.key);
     ctx->slots.a = (amx_quat *)(void *)(block + l.a);
     ctx->slots.b = (amx_quat *)(void *)(block + l.b);
@@ -201,7 +200,6 @@ amx_result amx_compressed_context_create(const amx_compressed_clip *clip, const 
     ctx->image_scales = (amx_vec3 *)(void *)(block + l.image_s);
     ctx->pending_rot = (amx__cpending *)(void *)(block + l.pending_rot);
     ctx->pending_other = (amx__cpending *)(void *)(block + l.pending_other);
-    memset(ctx->s, 0, padded * sizeof(float));
     reset_slots(&ctx->slots, 0, clip->channel_count);
     pad_slots(&ctx->slots, clip->channel_count, padded);
     fill_image(clip, ctx);
@@ -447,9 +445,9 @@ static void sample_alone(const amx_compressed_clip *c, float t, amx_pose *pose)
 }
 
 /* Every entry's segment made to contain t (seek where it does not: forward
- * playback touches only the channels whose segment ended), the new keys
- * decoded (decode_queue), and the parameters into ctx->s. */
-static void seek_and_params(const amx_compressed_clip *c, float t, amx_compressed_context *ctx)
+ * playback touches only the channels whose segment ended), then the new keys
+ * decoded (decode_queue). */
+static void seek_all(const amx_compressed_clip *c, float t, amx_compressed_context *ctx)
 {
     const amx__cslots *x = &ctx->slots;
     queue q = {ctx->pending_rot, ctx->pending_other, 0, 0};
@@ -461,56 +459,60 @@ static void seek_and_params(const amx_compressed_clip *c, float t, amx_compresse
         for (uint32_t lane = 0; outside; lane++, outside >>= 1)
             if (outside & 1)
                 seek(c, i + lane, t, x, i + lane, &q); /* padding lanes are always inside */
-        amx__v4_store(&ctx->s[i], amx__cparam4(t4, amx__v4_load(&x->ta[i]), amx__v4_load(&x->inv[i])));
     }
 #else
-    for (uint32_t i = 0; i < c->channel_count; i++) {
+    for (uint32_t i = 0; i < c->channel_count; i++)
         if (!(t >= x->ta[i] && t < x->tb[i]))
             seek(c, i, t, x, i, &q);
-        ctx->s[i] = amx__cparam(t, x->ta[i], x->inv[i]);
-    }
 #endif
     decode_queue(c, &q);
 }
 
-/* The rotation channels [0, rot_count) at their parameters, 4 at a time;
- * lanes at s = 0 (key a itself) or on a long arc are amx__cslerp's. */
-static void sample_rotations(const amx_compressed_clip *c, const amx_compressed_context *ctx, amx_pose *pose)
+/* The rotation channels [0, rot_count) at t, 4 at a time (parameters
+ * amx__cparam4, the kernels' nlerp with a time per lane); lanes at s = 0
+ * (key a itself) or on a long arc are amx__cslerp's. The parameters are
+ * computed here, not stored by seek_all: vector loads of the times a seek has
+ * just written one by one would stall store forwarding. */
+static void sample_rotations(const amx_compressed_clip *c, const amx_compressed_context *ctx, float t,
+                             amx_pose *pose)
 {
-    const amx_quat *a = ctx->slots.a, *b = ctx->slots.b;
-    const float *s = ctx->s;
+    const amx__cslots *x = &ctx->slots;
+    const amx_quat *a = x->a, *b = x->b;
     const uint32_t *bone = ctx->target;
     uint32_t i = 0;
 #if AMX__SIMD
+    amx__v4 t4 = amx__v4_set1(t);
     for (; i + 4u <= c->rot_count; i += 4) {
         amx_quat four[4] = {{0.0f, 0.0f, 0.0f, 1.0f}}; /* written by the kernel; initialised for the analyzer */
-        amx__v4 s4 = amx__v4_load(&s[i]);
+        amx__v4 s4 = amx__cparam4(t4, amx__v4_load(&x->ta[i]), amx__v4_load(&x->inv[i]));
         int redo = amx__kernel_nlerp4_lanes(&a[i], &b[i], s4, amx__kernel_nlerp_shape4(s4), four) |
                    (amx__v4_movemask(amx__v4_gt(s4, amx__v4_zero())) ^ 0xF);
         for (uint32_t lane = 0; redo; lane++, redo >>= 1)
             if (redo & 1)
-                four[lane] = amx__cslerp(&a[i + lane].x, &b[i + lane].x, s[i + lane]);
+                four[lane] = amx__cslerp(&a[i + lane].x, &b[i + lane].x, amx__cparam(t, x->ta[i + lane], x->inv[i + lane]));
         for (uint32_t lane = 0; lane < 4; lane++)
             pose->rotations[bone[i + lane]] = four[lane];
     }
 #endif
     for (; i < c->rot_count; i++)
-        pose->rotations[bone[i]] = amx__cslerp(&a[i].x, &b[i].x, s[i]);
+        pose->rotations[bone[i]] = amx__cslerp(&a[i].x, &b[i].x, amx__cparam(t, x->ta[i], x->inv[i]));
 }
 
-/* The vector channels [rot_count, channel_count): a + (b - a) s to
+/* The vector channels [rot_count, channel_count) at t: a + (b - a) s to
  * translations or scales (target[i] = 2 bone + 1 for a scale). */
-static void sample_vectors(const amx_compressed_clip *c, const amx_compressed_context *ctx, amx_pose *pose)
+static void sample_vectors(const amx_compressed_clip *c, const amx_compressed_context *ctx, float t,
+                           amx_pose *pose)
 {
-    const amx_quat *a = ctx->slots.a, *b = ctx->slots.b;
-    const float *s = ctx->s;
+    const amx__cslots *x = &ctx->slots;
+    const amx_quat *a = x->a, *b = x->b;
     amx_vec3 *const dst[2] = {pose->translations, pose->scales};
     for (uint32_t i = c->rot_count; i < c->channel_count; i++) {
         uint32_t target = ctx->target[i];
         amx_vec3 *v = &dst[target & 1u][target >> 1];
-        v->x = a[i].x + (b[i].x - a[i].x) * s[i];
-        v->y = a[i].y + (b[i].y - a[i].y) * s[i];
-        v->z = a[i].z + (b[i].z - a[i].z) * s[i];
+        float s = amx__cparam(t, x->ta[i], x->inv[i]);
+        v->x = a[i].x + (b[i].x - a[i].x) * s;
+        v->y = a[i].y + (b[i].y - a[i].y) * s;
+        v->z = a[i].z + (b[i].z - a[i].z) * s;
     }
 }
 
@@ -519,9 +521,9 @@ static void sample_context(const amx_compressed_clip *c, float t, amx_compressed
     memcpy(pose->translations, ctx->image_translations, c->bone_count * sizeof(amx_vec3));
     memcpy(pose->rotations, ctx->image_rotations, c->bone_count * sizeof(amx_quat));
     memcpy(pose->scales, ctx->image_scales, c->bone_count * sizeof(amx_vec3));
-    seek_and_params(c, t, ctx);
-    sample_rotations(c, ctx, pose);
-    sample_vectors(c, ctx, pose);
+    seek_all(c, t, ctx);
+    sample_rotations(c, ctx, t, pose);
+    sample_vectors(c, ctx, t, pose);
 }
 
 void amx_compressed_clip_sample(const amx_compressed_clip *clip, float time, amx_compressed_context *ctx,
