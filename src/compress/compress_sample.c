@@ -300,25 +300,14 @@ static void decode_key(const amx_compressed_clip *c, uint32_t i, uint32_t k, amx
  * steps then a binary search (amx__kernel_seek), else find_key. Key a is the
  * old key b when the segment is the next one (not decoded again); the keys
  * to decode go through decode_key (q). */
-static void seek(const amx_compressed_clip *c, uint32_t i, float t, const amx__cslots *x, uint32_t j, queue *q)
+#if defined(__GNUC__)
+__attribute__((noinline)) /* off the forward path's code (seek) */
+#endif
+static void seek_search(const amx_compressed_clip *c, uint32_t i, float t, const amx__cslots *x, uint32_t j,
+                        queue *q)
 {
     const amx__cchannel *ch = &c->channels[i];
     uint32_t last = ch->key_count - 1u, k, old = x->key[j];
-    if (old != UINT32_MAX && old + 1u < last && !ch->hold && t >= x->tb[j]) {
-        /* Forward playback's common case, t in the next segment: what the
-         * general path below does then (amx__kernel_seek stops at old + 1,
-         * whose time the entry holds as tb), without its searches. */
-        float next = key_time(c, ch, old + 2u);
-        if (t < next) {
-            x->a[j] = x->b[j];
-            x->key[j] = old + 1u;
-            x->ta[j] = x->tb[j];
-            x->tb[j] = next;
-            x->inv[j] = 1.0f / (next - x->ta[j]);
-            decode_key(c, i, old + 2u, &x->b[j], q);
-            return;
-        }
-    }
     if (old != UINT32_MAX && old < last && t >= x->tb[j]) {
         key_list keys = {c, ch};
         k = amx__kernel_seek(&keys, key_list_time, old + 1u, last, (double)t, FORWARD_STEPS);
@@ -341,6 +330,28 @@ static void seek(const amx_compressed_clip *c, uint32_t i, float t, const amx__c
     decode_key(c, i, k + 1u, &x->b[j], q);
     x->tb[j] = key_time(c, ch, k + 1u);
     x->inv[j] = 1.0f / (x->tb[j] - x->ta[j]);
+}
+
+/* seek_search, with forward playback's common case first: t in the next
+ * segment, what seek_search does then (amx__kernel_seek stops at old + 1,
+ * whose time the entry holds as tb) without its searches. */
+static inline void seek(const amx_compressed_clip *c, uint32_t i, float t, const amx__cslots *x, uint32_t j, queue *q)
+{
+    const amx__cchannel *ch = &c->channels[i];
+    uint32_t old = x->key[j];
+    if (old != UINT32_MAX && old + 2u < ch->key_count && !ch->hold && t >= x->tb[j]) {
+        float next = key_time(c, ch, old + 2u);
+        if (t < next) {
+            x->a[j] = x->b[j];
+            x->key[j] = old + 1u;
+            x->ta[j] = x->tb[j];
+            x->tb[j] = next;
+            x->inv[j] = 1.0f / (next - x->ta[j]);
+            decode_key(c, i, old + 2u, &x->b[j], q);
+            return;
+        }
+    }
+    seek_search(c, i, t, x, j, q);
 }
 
 /* Decodes the queued keys: quantised rotations 4 at a time (the scalar
