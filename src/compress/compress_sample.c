@@ -241,37 +241,51 @@ static float key_time(const amx_compressed_clip *c, const amx__cchannel *ch, uin
     return amx__cframe_time(c, amx__ckey_frame(c, ch, k));
 }
 
-/* The key times of one channel, for the kernels' segment search. */
+/* The key frames of one channel, for the kernels' segment search. */
 typedef struct key_list {
     const amx_compressed_clip *clip;
     const amx__cchannel *ch;
 } key_list;
 
-static double key_list_time(const void *keys, uint32_t k)
+static double key_list_frame(const void *keys, uint32_t k)
 {
     const key_list *l = (const key_list *)keys;
-    return (double)key_time(l->clip, l->ch, k);
+    return (double)amx__ckey_frame(l->clip, l->ch, k);
 }
 
-/* Largest key index k in [0, last] of channel ch with time(key k) <= t
- * (time(key 0) <= t): directly for a dense channel on a uniform grid, else
- * the kernels' binary search. */
-#if defined(__GNUC__)
-__attribute__((noinline)) /* off the forward path's code (measured: 1% faster forward sampling) */
-#endif
-static uint32_t find_key(const amx_compressed_clip *c, const amx__cchannel *ch, uint32_t last, float t)
+/* The last frame f of the grid with time(f) <= t (begin <= t; time(0) =
+ * begin): directly on a uniform grid (then corrected against the frame
+ * times), else the kernels' binary search of the time table. Frame times do
+ * not decrease, so for any key, time(key) <= t exactly when frame(key) <= f:
+ * the channels search their frame numbers (integers) for this f, once per
+ * sample, instead of comparing times. */
+static uint32_t frame_at(const amx_compressed_clip *c, float t)
 {
-    if (ch->dense && c->delta > 0.0) {
-        double u = ((double)t - (double)c->begin) / c->delta;
-        uint32_t k = u <= 0.0 ? 0 : u >= (double)last ? last : (uint32_t)u;
-        while (k > 0 && key_time(c, ch, k) > t)
-            k--;
-        while (k < last && key_time(c, ch, k + 1u) <= t)
-            k++;
-        return k;
-    }
-    key_list keys = {c, ch};
-    return amx__kernel_search(&keys, key_list_time, 1u, last + 1u, (double)t, true) - 1u;
+    uint32_t last = c->frame_count - 1u;
+    if (c->times)
+        return amx__kernel_search(c->times, amx__key_times_floats, 1u, c->frame_count, (double)t, true) - 1u;
+    if (last == 0 || !(c->delta > 0.0))
+        return 0;
+    double u = ((double)t - (double)c->begin) / c->delta;
+    uint32_t f = u <= 0.0 ? 0 : u >= (double)last ? last : (uint32_t)u;
+    while (f > 0 && amx__cframe_time(c, f) > t)
+        f--;
+    while (f < last && amx__cframe_time(c, f + 1u) <= t)
+        f++;
+    return f;
+}
+
+/* frame_at(t), computed by the first seek_search of a sample that needs it. */
+typedef struct frame_cache {
+    float t;
+    uint32_t frame; /* UINT32_MAX: not yet */
+} frame_cache;
+
+static uint32_t cached_frame(const amx_compressed_clip *c, frame_cache *fc)
+{
+    if (fc->frame == UINT32_MAX)
+        fc->frame = frame_at(c, fc->t);
+    return fc->frame;
 }
 
 /* Keys waiting to be decoded (the context's lists); NULL: decode at once. */
@@ -295,25 +309,30 @@ static void decode_key(const amx_compressed_clip *c, uint32_t i, uint32_t k, amx
         q->other[q->other_count++] = p;
 }
 
-/* Points entry j of x at channel i's segment containing t (begin <= t <=
- * end): from the entry's segment when t is past it, FORWARD_STEPS forward
- * steps then a binary search (amx__kernel_seek), else find_key. Key a is the
- * old key b when the segment is the next one (not decoded again); the keys
- * to decode go through decode_key (q). */
+/* Points entry j of x at channel i's segment containing t = fc->t (begin <=
+ * t <= end): its last key k with frame(k) <= f = frame_at(t) (the same key
+ * as time(k) <= t): directly for a dense channel (key k at frame k), else
+ * from the entry's segment when t is past it, FORWARD_STEPS forward steps
+ * then a binary search (amx__kernel_seek), or a binary search of every key
+ * (amx__kernel_search), on the frame numbers. Key a is the old key b when the
+ * segment is the next one (not decoded again); the keys to decode go through
+ * decode_key (q). */
 #if defined(__GNUC__)
 __attribute__((noinline)) /* off the forward path's code (seek) */
 #endif
-static void seek_search(const amx_compressed_clip *c, uint32_t i, float t, const amx__cslots *x, uint32_t j,
-                        queue *q)
+static void seek_search(const amx_compressed_clip *c, uint32_t i, frame_cache *fc, const amx__cslots *x,
+                        uint32_t j, queue *q)
 {
     const amx__cchannel *ch = &c->channels[i];
-    uint32_t last = ch->key_count - 1u, k, old = x->key[j];
-    if (old != UINT32_MAX && old < last && t >= x->tb[j]) {
-        key_list keys = {c, ch};
-        k = amx__kernel_seek(&keys, key_list_time, old + 1u, last, (double)t, FORWARD_STEPS);
-    } else {
-        k = find_key(c, ch, last, t);
-    }
+    uint32_t last = ch->key_count - 1u, k, old = x->key[j], f = cached_frame(c, fc);
+    float t = fc->t;
+    key_list keys = {c, ch};
+    if (ch->dense)
+        k = f < last ? f : last;
+    else if (old != UINT32_MAX && old < last && t >= x->tb[j])
+        k = amx__kernel_seek(&keys, key_list_frame, old + 1u, last, (double)f, FORWARD_STEPS);
+    else
+        k = amx__kernel_search(&keys, key_list_frame, 1u, last + 1u, (double)f, true) - 1u;
     bool hold = k == last || ch->hold; /* s = 0: key a until tb */
     if (!ch->hold && old != UINT32_MAX && old + 1u == k && old < last)
         x->a[j] = x->b[j]; /* key k was the old segment's b (decoded, or queued before it) */
@@ -335,8 +354,10 @@ static void seek_search(const amx_compressed_clip *c, uint32_t i, float t, const
 /* seek_search, with forward playback's common case first: t in the next
  * segment, what seek_search does then (amx__kernel_seek stops at old + 1,
  * whose time the entry holds as tb) without its searches. */
-static inline void seek(const amx_compressed_clip *c, uint32_t i, float t, const amx__cslots *x, uint32_t j, queue *q)
+static inline void seek(const amx_compressed_clip *c, uint32_t i, frame_cache *fc, const amx__cslots *x, uint32_t j,
+                        queue *q)
 {
+    float t = fc->t;
     const amx__cchannel *ch = &c->channels[i];
     uint32_t old = x->key[j];
     if (old != UINT32_MAX && old + 2u < ch->key_count && !ch->hold && t >= x->tb[j]) {
@@ -351,7 +372,7 @@ static inline void seek(const amx_compressed_clip *c, uint32_t i, float t, const
             return;
         }
     }
-    seek_search(c, i, t, x, j, q);
+    seek_search(c, i, fc, x, j, q);
 }
 
 /* Decodes the queued keys: quantised rotations 4 at a time (the scalar
@@ -445,10 +466,11 @@ static void sample_alone(const amx_compressed_clip *c, float t, amx_pose *pose)
     uint32_t key;
     amx_quat a, b;
     amx__cslots local = {&ta, &tb, &inv, &key, &a, &b};
+    frame_cache fc = {t, UINT32_MAX};
     write_static(c, pose);
     for (uint32_t i = 0; i < c->channel_count; i++) {
         reset_slots(&local, 0, 1);
-        seek(c, i, t, &local, 0, NULL);
+        seek_search(c, i, &fc, &local, 0, NULL);
         float s = amx__cparam(t, ta, inv), v[4];
         amx__cinterp(c->channels[i].channel, &a.x, &b.x, s, v);
         write_value(pose, c->channels[i].bone, c->channels[i].channel, v);
@@ -462,6 +484,7 @@ static void seek_all(const amx_compressed_clip *c, float t, amx_compressed_conte
 {
     const amx__cslots *x = &ctx->slots;
     queue q = {ctx->pending_rot, ctx->pending_other, 0, 0};
+    frame_cache fc = {t, UINT32_MAX};
 #if AMX__SIMD
     amx__v4 t4 = amx__v4_set1(t);
     for (uint32_t i = 0; i < ctx->padded; i += 4) {
@@ -469,12 +492,12 @@ static void seek_all(const amx_compressed_clip *c, float t, amx_compressed_conte
         int outside = amx__v4_movemask(inside) ^ 0xF;
         for (uint32_t lane = 0; outside; lane++, outside >>= 1)
             if (outside & 1)
-                seek(c, i + lane, t, x, i + lane, &q); /* padding lanes are always inside */
+                seek(c, i + lane, &fc, x, i + lane, &q); /* padding lanes are always inside */
     }
 #else
     for (uint32_t i = 0; i < c->channel_count; i++)
         if (!(t >= x->ta[i] && t < x->tb[i]))
-            seek(c, i, t, x, i, &q);
+            seek(c, i, &fc, x, i, &q);
 #endif
     decode_queue(c, &q);
 }
