@@ -99,12 +99,17 @@
  *
  * Sampling (amx_compressed_clip_sample): time clamped to [begin, end] (a
  * looping clip wraps it into [begin, end) as looping tracks do); per animated
- * channel the segment of kept keys containing the time (binary search on its
- * key frames, O(log keys); direct for dense channels on a uniform grid), its
- * two keys decoded and interpolated (a step channel decodes key a only). A caller-owned context keeps each
- * channel's decoded segment: forward playback decodes only when a key is
- * passed (O(1) amortised), random access costs a search per channel. Never
- * allocates.
+ * channel the segment of kept keys containing the time (the time's frame
+ * found once, then a binary search on each channel's key frames, O(log keys);
+ * direct for dense channels), its two keys decoded and interpolated (a step
+ * channel decodes key a only). A caller-owned context keeps each channel's
+ * decoded segment: forward playback seeks and decodes only the channels whose
+ * segment the time has left (O(1) amortised), random access costs a search
+ * per channel. With a context the static channels are one copy of the
+ * context's image of them, the new keys are decoded together (quantised
+ * rotations 4 at a time) and the rotations interpolated 4 at a time with the
+ * pose path's SIMD kernels (src/kernel/), with the same results bit for bit
+ * as without one. Never allocates.
  *
  * Bytes: the clip is one allocation; amx_compressed_clip_size() is its size,
  * everything included (header, channel descriptors and ranges, reference
@@ -150,7 +155,10 @@ typedef struct amx_compressed_context amx_compressed_context;
 typedef struct amx_compress_options {
     float units_per_meter;        /* length of 1 m in the skeleton's units; 0: 1 (metres); 100: centimetres */
     float max_position_error_mm;  /* model-space joints and tips; 0: 0.1 mm */
-    float max_rotation_error_deg; /* model-space rotations; 0: 0.01 degree */
+    float max_rotation_error_deg; /* model-space rotations; 0: 0.01 degree. A tolerance like ozz's
+                                     (1 mm at joints and at tips 100 mm away, nothing else):
+                                     max_position_error_mm 1 and this atan(1 / 100) = 0.573 degree, the
+                                     angle that moves a tip 1 mm, so that only the tips limit rotations */
     float tip_distance_mm;        /* virtual tips' distance from each joint; 0: 100 mm */
     float sample_rate;            /* frames per second (<= AMX_COMPRESS_MAX_SAMPLE_RATE); 0: see step 1 above */
     bool no_reduction;            /* keep every frame (quantisation only); default false */
@@ -217,7 +225,8 @@ double amx_compressed_clip_sample_rate(const amx_compressed_clip *clip);
 void amx_compressed_clip_stats(const amx_compressed_clip *clip, amx_compressed_stats *out);
 
 /* Forward-playback state of one clip for one user: the decoded segment of
- * every animated channel. One allocation (48 bytes per animated channel).
+ * every animated channel and an image of the static channels. One allocation
+ * (about 116 bytes per animated channel and 40 per bone).
  * AMX_ERR_INVALID_ARGUMENT (NULL clip or out, half-set allocator),
  * AMX_ERR_OUT_OF_MEMORY. The context borrows the clip. */
 amx_result amx_compressed_context_create(const amx_compressed_clip *clip, const amx_allocator *allocator,
