@@ -15,6 +15,7 @@
 #include "animix/compress.h"
 #include "compress/compress_internal.h"
 #include "harness.h"
+#include "track_helpers.h"
 
 #define BONES 11u
 
@@ -136,19 +137,12 @@ static void key_times(float *times, unsigned n, bool irregular)
 
 static amx_track *make_track(amx_type type, amx_track_kind kind, const float *times, unsigned n, const void *values)
 {
-    amx_track_desc d;
-    memset(&d, 0, sizeof d);
-    d.kind = kind;
-    d.type = type;
-    d.key_count = n;
-    d.times = times;
+    amx_track_desc d = keyed(kind, type, n, times);
     if (type == AMX_TYPE_QUAT)
         d.values.q = (const amx_quat *)values;
     else
         d.values.v3 = (const amx_vec3 *)values;
-    amx_track *t = NULL;
-    CHECK_RESULT(amx_track_create(&d, NULL, &t, NULL), AMX_OK);
-    return t;
+    return make(&d);
 }
 
 /* Tracks of every kind of channel: rotations of most bones (one spinning a
@@ -360,23 +354,20 @@ TEST(context_edges)
         amx_compressed_clip_free(c);
         amx_animation_free(a);
     }
-    /* No track at all: every channel REST, no animated channel. */
-    amx_animation_desc ad = {"empty", NULL, NULL, 0, false, 0.0f};
-    amx_animation *empty = NULL;
-    CHECK_RESULT(amx_animation_create(&ad, NULL, &empty, NULL), AMX_OK);
+    /* A prefix no track has: every channel REST, no animated channel. */
+    amx_animation *a = test_animation(s, false, false);
     amx_compressed_clip *c = NULL;
-    if (amx_compressed_clip_create(s, empty, NULL, NULL, NULL, &c, NULL, NULL) == AMX_OK) {
-        amx_compressed_context *ctx = NULL;
-        CHECK_RESULT(amx_compressed_context_create(c, NULL, &ctx), AMX_OK);
-        CHECK_EQ_INT(c->channel_count, 0);
-        memset(p->rotations, 0, BONES * sizeof(amx_quat));
-        amx_compressed_clip_sample(c, 0.0f, ctx, p);
-        amx_pose_set_rest(q, s);
-        CHECK(poses_equal(p, q));
-        amx_compressed_context_free(ctx);
-        amx_compressed_clip_free(c);
-    }
-    amx_animation_free(empty);
+    amx_compressed_context *ctx = NULL;
+    CHECK_RESULT(amx_compressed_clip_create(s, a, "none_", NULL, NULL, &c, NULL, NULL), AMX_OK);
+    CHECK_RESULT(amx_compressed_context_create(c, NULL, &ctx), AMX_OK);
+    CHECK_EQ_INT(c->channel_count, 0);
+    memset(p->rotations, 0, BONES * sizeof(amx_quat));
+    amx_compressed_clip_sample(c, 0.5f, ctx, p);
+    amx_pose_set_rest(q, s);
+    CHECK(poses_equal(p, q));
+    amx_compressed_context_free(ctx);
+    amx_compressed_clip_free(c);
+    amx_animation_free(a);
     amx_pose_free(p), amx_pose_free(q);
     amx_skeleton_free(s);
 }

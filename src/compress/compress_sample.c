@@ -151,18 +151,8 @@ static void write_static(const amx_compressed_clip *c, amx_pose *pose);
  * written over it (write_static), so that it holds what write_static writes. */
 static void fill_image(const amx_compressed_clip *c, amx_compressed_context *ctx)
 {
-    const amx_bone_desc *bones = c->skeleton->bones;
-    for (uint32_t b = 0; b < c->bone_count; b++) {
-        ctx->image_translations[b] = bones[b].pos;
-        ctx->image_rotations[b] = bones[b].rot;
-        ctx->image_scales[b] = bones[b].scale;
-    }
-    amx_pose image;
-    memset(&image, 0, sizeof image);
-    image.bone_count = c->bone_count;
-    image.translations = ctx->image_translations;
-    image.rotations = ctx->image_rotations;
-    image.scales = ctx->image_scales;
+    amx_pose image = {c->bone_count, ctx->image_translations, ctx->image_rotations, ctx->image_scales, NULL};
+    amx_pose_set_rest(&image, c->skeleton);
     write_static(c, &image);
     for (uint32_t i = 0; i < c->channel_count; i++) {
         const amx__cchannel *ch = &c->channels[i];
