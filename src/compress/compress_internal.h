@@ -174,15 +174,23 @@ static inline void amx__cdecode_codes(const amx__cchannel *ch, amx_quat ref, con
     memcpy(v, comp, sizeof comp);
 }
 
-/* The component codes of key k of channel ch (codes[components..3] = 0). */
-static inline void amx__ccodes(const amx_compressed_clip *c, const amx__cchannel *ch, uint32_t k, uint32_t *codes)
+/* The first n (<= ch->components) component codes of key k of channel ch;
+ * with a constant n the reads unroll. */
+static inline void amx__ccodes_n(const amx_compressed_clip *c, const amx__cchannel *ch, uint32_t k, unsigned n,
+                                 uint32_t *codes)
 {
     uint64_t pos = (uint64_t)ch->bit_offset + (uint64_t)k * ch->key_bits;
-    codes[3] = 0;
-    for (unsigned j = 0; j < ch->components; j++) {
+    for (unsigned j = 0; j < n; j++) {
         codes[j] = amx__cread_bits(c->stream, pos, ch->bits[j]);
         pos += ch->bits[j];
     }
+}
+
+/* The component codes of key k of channel ch (codes[components..3] = 0). */
+static inline void amx__ccodes(const amx_compressed_clip *c, const amx__cchannel *ch, uint32_t k, uint32_t *codes)
+{
+    codes[3] = 0;
+    amx__ccodes_n(c, ch, k, ch->components, codes);
 }
 
 /* Key k of animated channel i, read from the stream and decoded into v[4]. */

@@ -351,13 +351,13 @@ static inline void seek(const amx_compressed_clip *c, uint32_t i, frame_cache *f
     const amx__cchannel *ch = &c->channels[i];
     uint32_t old = x->key[j];
     if (old != UINT32_MAX && old + 2u < ch->key_count && !ch->hold && t >= x->tb[j]) {
-        float next = key_time(c, ch, old + 2u);
+        float next = key_time(c, ch, old + 2u), ta = x->tb[j];
         if (t < next) {
             x->a[j] = x->b[j];
             x->key[j] = old + 1u;
-            x->ta[j] = x->tb[j];
+            x->ta[j] = ta;
             x->tb[j] = next;
-            x->inv[j] = 1.0f / (next - x->ta[j]);
+            x->inv[j] = 1.0f / (next - ta);
             decode_key(c, i, old + 2u, &x->b[j], q);
             return;
         }
@@ -380,8 +380,8 @@ static void decode_queue(const amx_compressed_clip *c, const queue *q)
         amx_quat refs[4];
         for (uint32_t lane = 0; lane < 4; lane++) {
             const amx__cchannel *ch = &c->channels[p[lane].channel];
-            uint32_t codes[4];
-            amx__ccodes(c, ch, p[lane].key, codes);
+            uint32_t codes[3];
+            amx__ccodes_n(c, ch, p[lane].key, 3, codes); /* quantised rotations: 3 components */
             for (unsigned m = 0; m < 3; m++)
                 rel[lane][m] = ch->min[m] + (float)codes[m] * ch->step[m];
             refs[lane] = c->refs[p[lane].channel];
@@ -415,8 +415,8 @@ static void decode_queue(const amx_compressed_clip *c, const queue *q)
         }
         /* a quantised vector: amx__cdecode_codes' min + code step, written whole
          * (not through a buffer of partial writes: no store-forwarding stall) */
-        uint32_t codes[4];
-        amx__ccodes(c, ch, p->key, codes);
+        uint32_t codes[3];
+        amx__ccodes_n(c, ch, p->key, 3, codes);
         amx_quat v = {ch->min[0] + (float)codes[0] * ch->step[0], ch->min[1] + (float)codes[1] * ch->step[1],
                       ch->min[2] + (float)codes[2] * ch->step[2], 0.0f};
         *p->dst = v;
