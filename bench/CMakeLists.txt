@@ -11,8 +11,9 @@ add_executable(bench_ik bench_ik.c)
 target_link_libraries(bench_ik PRIVATE animix m)
 target_compile_options(bench_ik PRIVATE ${AMX_C_WARNINGS})
 
-#   bench/bench_anim [--runs 21] [--frames 2000] [--characters 1000] [--threads 2] [--only WORKLOAD]
-#   (issue 6 workloads, generic mixer vs the pose path; results in docs/performance.md)
+#   bench/bench_anim [--runs 21] [--frames 2000] [--characters 1000] [--threads 2] [--only WORKLOAD] [--tol 0.1|1]
+#   (issue 6 workloads, generic mixer vs the pose path, and compressed clips on the pose path at 0.1 mm and
+#   1 mm: csample_forward, csample_random, cmix3_model; results in docs/performance.md)
 find_package(Threads REQUIRED)
 add_executable(bench_anim bench_anim.c)
 target_link_libraries(bench_anim PRIVATE animix_io animix Threads::Threads m)
