@@ -27,17 +27,22 @@ static inline double amx__key_times_floats(const void *keys, uint32_t k)
 }
 
 /* Binary search: the first k in [lo, hi) with time(k) > w (strict) or
- * time(k) >= w (not strict); hi when there is none. O(log(hi - lo)). */
+ * time(k) >= w (not strict); hi when there is none. O(log(hi - lo)). The
+ * remaining count halves whatever the comparisons give, and each comparison
+ * only moves the start by arithmetic (no branch for random times to
+ * mispredict at every step): with b = 1 when key lo + half is before the
+ * answer, lo += b (half + 1), count = half + b (count - 2 half - 1) (unsigned
+ * wrap-around: count - half - 1 when b = 1). */
 static inline uint32_t amx__kernel_search(const void *keys, amx__key_time_fn time, uint32_t lo, uint32_t hi,
                                           double w, bool strict)
 {
-    while (lo < hi) {
-        uint32_t mid = lo + (hi - lo) / 2;
-        double tm = time(keys, mid);
-        if (strict ? tm <= w : tm < w)
-            lo = mid + 1;
-        else
-            hi = mid;
+    uint32_t count = hi > lo ? hi - lo : 0;
+    while (count > 0) {
+        uint32_t half = count / 2;
+        double tm = time(keys, lo + half);
+        uint32_t before = (uint32_t)(strict ? tm <= w : tm < w);
+        lo += before * (half + 1u);
+        count = half + before * (count - 2u * half - 1u);
     }
     return lo;
 }
