@@ -299,12 +299,42 @@ static void decode_key(const amx_compressed_clip *c, uint32_t i, uint32_t k, amx
         q->other[q->other_count++] = p;
 }
 
+/* The last key k of non-dense channel ch with frame(k) <= f (frame(0) = 0,
+ * frame(last) = F - 1): from the guess g = f last / (F - 1) (keys spread
+ * evenly), steps of 1, 2, 4, ... away from it until [lo, hi) brackets the
+ * answer (frame(lo) <= f, hi = last + 1 or frame(hi) > f), then the kernels'
+ * binary search of the bracket. The same key as a search of every key, in
+ * O(log distance from the guess) reads of nearby frame numbers, so random
+ * access stays about flat in clip length. */
+static uint32_t key_near_guess(const amx_compressed_clip *c, const amx__cchannel *ch, uint32_t f)
+{
+    uint32_t last = ch->key_count - 1u, frames = c->frame_count - 1u, step = 1u, lo, hi;
+    uint32_t g = frames > 0 ? (uint32_t)((uint64_t)(f < frames ? f : frames) * last / frames) : 0u;
+    if (amx__ckey_frame(c, ch, g) <= f) {
+        lo = g, hi = g + 1u;
+        while (hi <= last && amx__ckey_frame(c, ch, hi) <= f) {
+            lo = hi;
+            hi = last + 1u - hi > step ? hi + step : last + 1u;
+            step *= 2u;
+        }
+    } else { /* g >= 1: frame(0) = 0 <= f */
+        hi = g, lo = g - 1u;
+        while (amx__ckey_frame(c, ch, lo) > f) {
+            hi = lo;
+            lo = lo > step ? lo - step : 0u;
+            step *= 2u;
+        }
+    }
+    key_list keys = {c, ch};
+    return amx__kernel_search(&keys, key_list_frame, lo + 1u, hi, (double)f, true) - 1u;
+}
+
 /* Points entry j of x at channel i's segment containing t = fc->t (begin <=
  * t <= end): its last key k with frame(k) <= f = frame_at(t) (the same key
  * as time(k) <= t): directly for a dense channel (key k at frame k), else
  * from the entry's segment when t is past it, FORWARD_STEPS forward steps
- * then a binary search (amx__kernel_seek), or a binary search of every key
- * (amx__kernel_search), on the frame numbers. Key a is the old key b when the
+ * then a binary search (amx__kernel_seek), or key_near_guess, on the frame
+ * numbers. Key a is the old key b when the
  * segment is the next one (not decoded again); the keys to decode go through
  * decode_key (q). */
 #if defined(__GNUC__)
@@ -322,7 +352,7 @@ static void seek_search(const amx_compressed_clip *c, uint32_t i, frame_cache *f
     else if (old != UINT32_MAX && old < last && t >= x->tb[j])
         k = amx__kernel_seek(&keys, key_list_frame, old + 1u, last, (double)f, FORWARD_STEPS);
     else
-        k = amx__kernel_search(&keys, key_list_frame, 1u, last + 1u, (double)f, true) - 1u;
+        k = key_near_guess(c, ch, f);
     bool hold = k == last || ch->hold; /* s = 0: key a until tb */
     if (!ch->hold && old != UINT32_MAX && old + 1u == k && old < last)
         x->a[j] = x->b[j]; /* key k was the old segment's b (decoded, or queued before it) */
