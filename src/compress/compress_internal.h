@@ -79,19 +79,44 @@ struct amx_compressed_clip {
     size_t stream_bytes;         /* padding included */
 };
 
-/* Decoded segment of one channel (a context entry). */
-typedef struct amx__cslot {
-    float ta, tb;   /* key times; tb = INFINITY after the last key (hold) */
-    float inv;      /* 1 / (tb - ta), 0 for a hold (after the last key, or a step channel) */
-    uint32_t key;   /* index of key a; UINT32_MAX: empty */
-    float a[4], b[4]; /* decoded keys (rotations absolute, b in a's hemisphere) */
-} amx__cslot;
+/* Decoded segments of channels, structure of arrays (a context's, or one
+ * local entry): entry j holds key a's time ta[j], key b's time tb[j]
+ * (INFINITY after the last key: a hold), inv[j] = 1 / (tb - ta) (0 for a
+ * hold: after the last key, or a step channel), key[j] = index of key a
+ * (UINT32_MAX: empty, with ta = INFINITY, tb = -INFINITY so that no time is
+ * inside), a[j], b[j] the decoded keys (rotations absolute; vectors x y z 0). */
+typedef struct amx__cslots {
+    float *ta, *tb, *inv;
+    uint32_t *key;
+    amx_quat *a, *b;
+} amx__cslots;
 
+/* A key whose decoding a sample defers until every segment is found (so
+ * that the quantised rotations decode 4 at a time): key `key` of channel
+ * `channel` into *dst. */
+typedef struct amx__cpending {
+    uint32_t channel, key;
+    amx_quat *dst;
+} amx__cpending;
+
+/* A context: the slots of the clip's animated channels (entry i = channel
+ * i), padded to a multiple of 4 entries (padding: ta = -INFINITY,
+ * tb = INFINITY, inv = 0, always inside), each channel's destination target[]
+ * (rotations: the bone; vectors: 2 bone + 1 for a scale, 2 bone for a
+ * position) and the static image: every bone's REST and CONSTANT values (the
+ * animated channels at their rest values), copied whole before the animated
+ * channels are written. The arrays are 16-byte aligned. */
 struct amx_compressed_context {
     amx_allocator allocator;
     size_t size;
     const amx_compressed_clip *clip;
-    amx__cslot *slots; /* [clip->channel_count] */
+    uint32_t padded;    /* channel_count rounded up to a multiple of 4 */
+    amx__cslots slots;  /* [padded] */
+    uint32_t *target;   /* [channel_count] */
+    amx_vec3 *image_translations, *image_scales; /* [bone_count] */
+    amx_quat *image_rotations;                   /* [bone_count] */
+    amx__cpending *pending_rot;   /* [2 channel_count]: keys to decode, quantised rotations */
+    amx__cpending *pending_other; /* [2 channel_count]: the others */
 };
 
 /* Time of frame f (the builder and the sampler use this one formula). */
@@ -149,16 +174,31 @@ static inline void amx__cdecode_codes(const amx__cchannel *ch, amx_quat ref, con
     memcpy(v, comp, sizeof comp);
 }
 
+/* The first n (<= ch->components) component codes of key k of channel ch;
+ * with a constant n the reads unroll. */
+static inline void amx__ccodes_n(const amx_compressed_clip *c, const amx__cchannel *ch, uint32_t k, unsigned n,
+                                 uint32_t *codes)
+{
+    uint64_t pos = (uint64_t)ch->bit_offset + (uint64_t)k * ch->key_bits;
+    for (unsigned j = 0; j < n; j++) {
+        codes[j] = amx__cread_bits(c->stream, pos, ch->bits[j]);
+        pos += ch->bits[j];
+    }
+}
+
+/* The component codes of key k of channel ch (codes[components..3] = 0). */
+static inline void amx__ccodes(const amx_compressed_clip *c, const amx__cchannel *ch, uint32_t k, uint32_t *codes)
+{
+    codes[3] = 0;
+    amx__ccodes_n(c, ch, k, ch->components, codes);
+}
+
 /* Key k of animated channel i, read from the stream and decoded into v[4]. */
 static inline void amx__cdecode(const amx_compressed_clip *c, uint32_t i, uint32_t k, float *v)
 {
     const amx__cchannel *ch = &c->channels[i];
-    uint64_t pos = (uint64_t)ch->bit_offset + (uint64_t)k * ch->key_bits;
     uint32_t codes[4] = {0, 0, 0, 0};
-    for (unsigned j = 0; j < ch->components; j++) {
-        codes[j] = amx__cread_bits(c->stream, pos, ch->bits[j]);
-        pos += ch->bits[j];
-    }
+    amx__ccodes(c, ch, k, codes);
     amx_quat identity = {0.0f, 0.0f, 0.0f, 1.0f};
     amx__cdecode_codes(ch, i < c->rot_count ? c->refs[i] : identity, codes, v);
 }
@@ -171,6 +211,17 @@ static inline float amx__cparam(float t, float ta, float inv)
     float s = (t - ta) * inv;
     return s > 0.0f ? (s < 1.0f ? s : 1.0f) : 0.0f;
 }
+
+#if AMX__SIMD
+/* amx__cparam of 4 lanes (t - ta) inv, the same comparisons: s > 0 ? (s < 1 ? s : 1) : 0. */
+static inline amx__v4 amx__cparam4(amx__v4 t, amx__v4 ta, amx__v4 inv)
+{
+    amx__v4 s = amx__v4_mul(amx__v4_sub(t, ta), inv), one = amx__v4_set1(1.0f);
+    amx__v4 below = amx__v4_lt(s, one);
+    amx__v4 s1 = amx__v4_xor(amx__v4_and(below, s), amx__v4_andnot(below, one)); /* disjoint: an or */
+    return amx__v4_and(amx__v4_gt(s, amx__v4_zero()), s1);
+}
+#endif
 
 /* Rotation interpolation of compressed clips: the kernels' fast slerp
  * (amx__kernel_slerp, kernel_quat.h: within 2e-6 rad of slerp at any angle;
