@@ -195,9 +195,9 @@ int amx_test_each_data_file(const char *folder, const char *suffix1, const char 
         printf("  skipped: ../shared/data not found (set AMX_SHARED_DATA)\n");
         return 0;
     }
-    char dir[4096], path[4352];
-    snprintf(dir, sizeof dir, "%s/%s", data, folder);
-    DIR *d = opendir(dir);
+    char dir[4096], path[4096 + 512];
+    int n = snprintf(dir, sizeof dir, "%s/%s", data, folder);
+    DIR *d = n > 0 && (size_t)n < sizeof dir ? opendir(dir) : NULL;
     CHECK_MSG(d != NULL, "cannot open %s", dir);
     if (!d)
         return 0;
