@@ -28,7 +28,8 @@ static bool has_suffix(const char *name, const char *suffix)
 /* Rotation angle between two quaternions (as rotations), degrees, in double. */
 static double angle_degrees(amx_quat pf, amx_quat qf)
 {
-    const double p[4] = {pf.x, pf.y, pf.z, pf.w}, q[4] = {qf.x, qf.y, qf.z, qf.w};
+    const double p[4] = {(double)pf.x, (double)pf.y, (double)pf.z, (double)pf.w},
+                 q[4] = {(double)qf.x, (double)qf.y, (double)qf.z, (double)qf.w};
     double np = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]);
     double nq = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     double c = (p[3] * q[3] + p[0] * q[0] + p[1] * q[1] + p[2] * q[2]) / (np * nq);

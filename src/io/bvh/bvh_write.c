@@ -196,7 +196,7 @@ static bool fit_angle(const euler_order *o, int which, float a[3], amx_quat q)
     const double v[4] = {Q.x, Q.y, Q.z, Q.w}, d[4] = {dQ.x, dQ.y, dQ.z, dQ.w};
     double sign = v[0] * (double)f[0] + v[1] * (double)f[1] + v[2] * (double)f[2] + v[3] * (double)f[3] < 0.0 ? -1.0
                                                                                                             : 1.0;
-    double lo = -INFINITY, hi = INFINITY;
+    double lo = -HUGE_VAL, hi = HUGE_VAL;
     for (int c = 0; c < 4; c++) {
         double up = (double)nextafterf(f[c], INFINITY) - (double)f[c];
         double down = (double)f[c] - (double)nextafterf(f[c], -INFINITY);
