@@ -756,6 +756,13 @@ if [ -f "$FOX" ]; then
     check_contains "^wrote .*fox-out.glb: 24 nodes, 1 skins, 3 animations, 63 channels \(63 key for key\)$" "Fox to glTF: summary"
     run sample "$TMP/fox-out.glb" --anim Run --from 0 --to 1 --step 0.1
     check_same "$TMP/fox-glb.csv" "Fox written as glTF samples the same"
+    run convert "$TMP/fox.amx" --onto "$FOX" -o "$TMP/fox-onto.glb"
+    check_ok "convert --onto a character"
+    check_contains "^wrote .*fox-onto.glb: 26 nodes, 0 skins, 3 animations, 63 channels \(63 key for key\)$" "onto: summary"
+    run info "$TMP/fox-onto.glb"
+    check_contains "^animations: 6$" "onto: the character's animations and the added ones"
+    run convert "$TMP/fox.amx" --onto "$FOX" -o "$TMP/fox-onto.gltf"
+    check_error 2 "--onto writes a .glb" "convert --onto to .gltf"
     run convert "$FOX" "$TMP/fox-run.bvh" --anim Run --rate 30 --euler XYZ
     check_ok "convert glb -> bvh"
     check_contains "^wrote .*fox-run.bvh: 24 joints, 36 frames at 0.0333333333 s \(30 Hz\)$" "Fox to BVH: summary"

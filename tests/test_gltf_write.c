@@ -18,6 +18,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+
 #include "animix/animix.h"
 #include "animix/assimp.h"
 #include "animix/bvh.h"
@@ -725,7 +727,123 @@ TEST(files_are_whole_or_absent)
     amx_asset_free(asset);
 }
 
-TEST_MAIN(TEST_ENTRY(gltf_files_write_key_for_key), TEST_ENTRY(bvh_files_write_key_for_key),
+/* ---- onto a character ---- */
+
+static uint32_t u32le(const unsigned char *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+/* A GLB's JSON (parsed) and BIN chunk, by the GLB layout (12-byte header,
+ * then chunks of length, type and data). */
+static cJSON *glb_parts(const amx_buffer *b, const unsigned char **bin, size_t *bin_size)
+{
+    const unsigned char *p = (const unsigned char *)b->data;
+    *bin = NULL, *bin_size = 0;
+    if (b->size < 20 || u32le(p) != 0x46546C67u)
+        return NULL;
+    size_t json_size = u32le(p + 12), next = 20 + json_size;
+    cJSON *json = cJSON_ParseWithLength((const char *)p + 20, json_size);
+    if (next + 8 <= b->size && u32le(p + next + 4) == 0x004E4942u) {
+        *bin = p + next + 8;
+        *bin_size = u32le(p + next);
+    }
+    return json;
+}
+
+/* Fox.glb gets its own animations again (from its import): the output keeps
+ * the character's JSON objects (every array but the ones that grow), its BIN
+ * chunk as the start of the new one, its animations, and adds the three,
+ * key for key; a track of a node Fox does not have is refused or dropped; a
+ * character that is no GLB is refused. */
+TEST(animations_onto_a_character)
+{
+    const char *data = amx_test_shared_data();
+    if (!data) {
+        printf("  skipped: ../shared/data not found (set AMX_SHARED_DATA)\n");
+        return;
+    }
+    char fox[4352], out_path[4352];
+    snprintf(fox, sizeof fox, "%s/gltf/Fox.glb", data);
+    amx_buffer character = {0}, out = {0};
+    amx_error err = {0};
+    CHECK_MSG(amx_read_file(fox, 0, NULL, &character, &err) == AMX_OK, "%s", err.message);
+    amx_asset *anims = import(fox), *back = NULL;
+    if (!anims || !character.data)
+        return;
+    amx_gltf_write_report rep;
+    CHECK_MSG(amx_gltf_write_onto(anims, character.data, character.size, NULL, NULL, &out, &rep, &err) == AMX_OK,
+              "onto: %s", err.message);
+    CHECK_EQ_INT(rep.animations, 3);
+    CHECK_EQ_INT(rep.exact_channels, 63);
+    const unsigned char *bin_a, *bin_b;
+    size_t size_a, size_b;
+    cJSON *a = glb_parts(&character, &bin_a, &size_a), *b = glb_parts(&out, &bin_b, &size_b);
+    CHECK(a && b && bin_a && bin_b);
+    if (a && b && bin_a && bin_b) {
+        CHECK_MSG(size_b > size_a && memcmp(bin_a, bin_b, size_a) == 0, "the character's buffer bytes changed");
+        static const char *const kept[] = {"asset", "scene", "scenes", "nodes", "meshes", "materials", "textures",
+                                           "images", "samplers", "skins"};
+        for (size_t k = 0; k < sizeof kept / sizeof kept[0]; k++)
+            CHECK_MSG(cJSON_Compare(cJSON_GetObjectItem(a, kept[k]), cJSON_GetObjectItem(b, kept[k]), true),
+                      "'%s' changed", kept[k]);
+        static const char *const grown[] = {"accessors", "bufferViews", "animations"};
+        for (size_t k = 0; k < sizeof grown / sizeof grown[0]; k++) {
+            const cJSON *x = cJSON_GetObjectItem(a, grown[k]), *y = cJSON_GetObjectItem(b, grown[k]);
+            int n = cJSON_GetArraySize(x);
+            CHECK(cJSON_GetArraySize(y) > n);
+            for (int i = 0; i < n; i++)
+                CHECK_MSG(cJSON_Compare(cJSON_GetArrayItem(x, i), cJSON_GetArrayItem(y, i), true), "%s[%d] changed",
+                          grown[k], i);
+        }
+    }
+    cJSON_Delete(a);
+    cJSON_Delete(b);
+    back = load_memory(&out, "onto");
+    if (back) {
+        const amx_animation_set *sa = amx_asset_animation_set(anims), *sb = amx_asset_animation_set(back);
+        CHECK_EQ_INT(amx_animation_set_animation_count(sb), 6);
+        for (uint32_t i = 0; i < 3 && amx_animation_set_animation_count(sb) == 6; i++) {
+            const amx_animation *x = amx_animation_set_animation(sa, i), *y = amx_animation_set_animation(sb, 3 + i);
+            uint32_t differ = 0;
+            for (uint32_t k = 0; k < amx_animation_track_count(x); k++) {
+                uint32_t j;
+                const char *name = amx_animation_track_name(x, k);
+                differ += amx_animation_find_track(y, name, &j) != AMX_OK ||
+                          !same_keys(amx_animation_track(x, k), amx_animation_track(y, j),
+                                     gltf_dim(name, amx_animation_track(x, k)), 0.0f);
+            }
+            CHECK_MSG(differ == 0, "added animation %u: %u tracks differ", i, differ);
+        }
+    }
+    snprintf(out_path, sizeof out_path, "%s/made_onto_fox.glb", AMX_GLTF_OUT); /* for the validator */
+    CHECK_MSG(amx_gltf_write_onto_file(anims, fox, out_path, NULL, NULL, NULL, &err) == AMX_OK, "%s", err.message);
+    amx_buffer_free(&out);
+    amx_asset_free(back);
+    amx_asset_free(anims);
+    /* a node Fox does not have */
+    amx_vec3 v[3] = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+    amx_track *track = vec3_track(AMX_TRACK_KIND_LINEAR, times3, 3, v);
+    const char *name = "no_such_bone.pos";
+    amx_asset *stray = make_asset(&name, &track, 1, NULL, 0);
+    CHECK_RESULT(amx_gltf_write_onto(stray, character.data, character.size, NULL, NULL, &out, NULL, &err),
+                 AMX_ERR_UNSUPPORTED);
+    CHECK_MSG(strstr(err.message, "no_such_bone.pos") != NULL, "message: %s", err.message);
+    amx_gltf_write_options o = {0};
+    o.drop_unsupported = true;
+    CHECK_RESULT(amx_gltf_write_onto(stray, character.data, character.size, &o, NULL, &out, &rep, &err), AMX_OK);
+    CHECK_EQ_INT(rep.dropped_tracks, 1);
+    CHECK_EQ_INT(rep.animations, 0);
+    amx_buffer_free(&out);
+    /* a character that is not a GLB */
+    CHECK_RESULT(amx_gltf_write_onto(stray, "{\"asset\":{\"version\":\"2.0\"}}", 27, NULL, NULL, &out, NULL, &err),
+                 AMX_ERR_UNSUPPORTED);
+    CHECK(out.data == NULL);
+    amx_asset_free(stray);
+    amx_buffer_free(&character);
+}
+
+TEST_MAIN(TEST_ENTRY(animations_onto_a_character), TEST_ENTRY(gltf_files_write_key_for_key), TEST_ENTRY(bvh_files_write_key_for_key),
           TEST_ENTRY(assimp_files_write_key_for_key), TEST_ENTRY(tcb_tracks_are_sampled_with_their_error),
           TEST_ENTRY(track_kinds_map_to_samplers), TEST_ENTRY(negative_times_are_shifted),
           TEST_ENTRY(unsupported_tracks_refused_or_dropped), TEST_ENTRY(bones_glTF_cannot_hold_are_refused),

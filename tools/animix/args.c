@@ -53,6 +53,7 @@ static const option_info option_table[CLI_OPT_COUNT] = {
     [CLI_OPT_ADDITIVE] = {"additive", 0, true, true},
     [CLI_OPT_DROP_UNSUPPORTED] = {"drop-unsupported", 0, false, false},
     [CLI_OPT_EULER] = {"euler", 0, true, false},
+    [CLI_OPT_ONTO] = {"onto", 0, true, false},
 };
 
 /* ---- numbers ---- */
@@ -317,6 +318,9 @@ static int store_option(const char *command, cli_opt_id id, const char *value, c
     case CLI_OPT_DROP_UNSUPPORTED: return CLI_EXIT_OK;
     case CLI_OPT_EULER:
         o->euler = value;
+        return CLI_EXIT_OK;
+    case CLI_OPT_ONTO:
+        o->onto = value;
         return CLI_EXIT_OK;
     case CLI_OPT_COUNT:
         break;

@@ -14,6 +14,7 @@
 static const char usage[] =
     "usage: animix convert IN OUT [--rate HZ] [--drop-unsupported] [--euler ORDER] [--anim NAME]\n"
     "                     [--skeleton NAME]\n"
+    "       animix convert ANIMS --onto CHARACTER.glb -o OUT.glb [--rate HZ] [--drop-unsupported]\n"
     "\n"
     "Reads IN (.amx, .json, .gltf, .glb, .bvh, or a format Assimp reads) and writes its\n"
     "animations and skeletons to OUT:\n"
@@ -26,6 +27,8 @@ static const char usage[] =
     "animation; key for key where glTF has the track's interpolation (step, linear, cubic),\n"
     "else sampled (the largest error is printed). BVH gets the rotations as Euler angles\n"
     "that read back to the same quaternions.\n"
+    "With --onto, OUT is CHARACTER (its meshes, materials, skins and animations kept, its\n"
+    "buffer byte for byte) with the animations of ANIMS added, bound to its nodes by name.\n"
     "\n"
     "  --rate HZ            glTF: sampling rate of the tracks glTF cannot hold exactly (30);\n"
     "                       BVH: the frame rate (default: the keys' spacing when uniform, else 30)\n"
@@ -34,6 +37,8 @@ static const char usage[] =
     "  --euler ORDER        BVH: the rotation channels' order, e.g. XYZ (default ZXY: Z outermost)\n"
     "  --anim NAME          BVH: the animation to write (default: the first)\n"
     "  --skeleton NAME      BVH: the skeleton to write (default: the first)\n"
+    "  --onto CHARACTER.glb add the animations to this glTF character (OUT: -o or the second\n"
+    "                       argument, a .glb)\n"
     "  -h, --help           show this help\n";
 
 typedef enum out_kind { OUT_AMX, OUT_JSON, OUT_GLTF, OUT_BVH } out_kind;
@@ -108,8 +113,25 @@ static int save_bvh(const char *path, const cli_opts *opts, const amx_asset *ass
     return CLI_EXIT_OK;
 }
 
-static int check_options(const char *command, const cli_opts *opts, out_kind kind)
+static int save_onto(const char *path, const cli_opts *opts, const amx_asset *asset)
 {
+    amx_gltf_write_options o;
+    memset(&o, 0, sizeof o);
+    o.drop_unsupported = opts->seen[CLI_OPT_DROP_UNSUPPORTED];
+    o.sample_rate = opts->seen[CLI_OPT_RATE] ? (float)opts->rate : 0.0f;
+    amx_gltf_write_report report;
+    amx_error err = {0};
+    amx_result r = amx_gltf_write_onto_file(asset, opts->onto, path, &o, NULL, &report, &err);
+    if (r != AMX_OK)
+        return cli_library_error(path, "cannot write glTF", r, &err);
+    print_report(path, &report, o.sample_rate > 0.0f ? (double)o.sample_rate : 30.0);
+    return CLI_EXIT_OK;
+}
+
+static int check_options(const char *command, const cli_opts *opts, out_kind kind, const char *out)
+{
+    if (opts->onto && !cli_has_suffix(out, ".glb"))
+        return cli_usage_error(command, "--onto writes a .glb: give OUT.glb");
     bool formats = kind == OUT_GLTF || kind == OUT_BVH;
     if (!formats && (opts->seen[CLI_OPT_RATE] || opts->seen[CLI_OPT_DROP_UNSUPPORTED]))
         return cli_usage_error(command, "--rate and --drop-unsupported apply to glTF and BVH output only");
@@ -122,8 +144,8 @@ static int check_options(const char *command, const cli_opts *opts, out_kind kin
 
 int cmd_convert(int argc, char **argv)
 {
-    static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_RATE,  CLI_OPT_DROP_UNSUPPORTED,
-                                          CLI_OPT_EULER, CLI_OPT_ANIM, CLI_OPT_SKELETON};
+    static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_RATE,     CLI_OPT_DROP_UNSUPPORTED, CLI_OPT_EULER,
+                                          CLI_OPT_ANIM, CLI_OPT_SKELETON, CLI_OPT_ONTO,             CLI_OPT_OUTPUT};
     const char *command = argv[0];
     cli_opts opts;
     int status = cli_parse_command(argc, argv, usage, accepted, sizeof accepted / sizeof accepted[0], &opts);
@@ -131,13 +153,15 @@ int cmd_convert(int argc, char **argv)
         cli_opts_free(&opts);
         return status;
     }
-    status = cli_expect_positional(command, &opts, 2, 2, "IN and OUT");
-    const char *in = status == CLI_EXIT_OK ? opts.positional[0] : NULL, *out = status == CLI_EXIT_OK ? opts.positional[1] : NULL;
+    uint32_t positional = opts.output ? 1u : 2u; /* OUT: -o or the second argument */
+    status = cli_expect_positional(command, &opts, positional, positional, positional == 1 ? "IN" : "IN and OUT");
+    const char *in = status == CLI_EXIT_OK ? opts.positional[0] : NULL;
+    const char *out = status != CLI_EXIT_OK ? NULL : opts.output ? opts.output : opts.positional[1];
     out_kind kind = OUT_AMX;
     if (status == CLI_EXIT_OK && !out_kind_of(out, &kind))
         status = cli_usage_error(command, "OUT must end in .amx, .json, .gltf, .glb or .bvh, got '%s'", out);
     if (status == CLI_EXIT_OK)
-        status = check_options(command, &opts, kind);
+        status = check_options(command, &opts, kind, out);
     amx_asset *asset = NULL;
     cli_progress bar;
     cli_progress_begin(&bar, "converting", 2);
@@ -145,9 +169,10 @@ int cmd_convert(int argc, char **argv)
         status = cli_load_asset(in, &asset, NULL);
     cli_progress_update(&bar, 1);
     if (status == CLI_EXIT_OK)
-        status = kind == OUT_GLTF  ? save_gltf(out, &opts, asset)
-                 : kind == OUT_BVH ? save_bvh(out, &opts, asset)
-                                   : cli_save_asset(out, kind == OUT_JSON, asset);
+        status = opts.onto         ? save_onto(out, &opts, asset)
+                 : kind == OUT_GLTF ? save_gltf(out, &opts, asset)
+                 : kind == OUT_BVH  ? save_bvh(out, &opts, asset)
+                                    : cli_save_asset(out, kind == OUT_JSON, asset);
     cli_progress_end(&bar);
     amx_asset_free(asset);
     cli_opts_free(&opts);

@@ -126,6 +126,18 @@ typedef struct amx_gltf_doc {
     uint32_t node_count;
 } amx_gltf_doc;
 
+/* ---- the document (gltf_load.c) ---- */
+
+/* Options with their limits resolved to the defaults (options may be NULL). */
+void amx__gltf_resolve_options(const amx_gltf_options *options, amx_gltf_options *out);
+/* Opens a document for reading (d->alloc, d->err and d->opt set): the
+ * container and JSON, the asset version, the accessor / view / mesh tables,
+ * the buffers (not loaded) and the nodes with their unique names. Closed
+ * with amx__gltf_doc_close whatever the result (which frees d->root unless
+ * the caller took it: set it to NULL). */
+amx_result amx__gltf_doc_open(amx_gltf_doc *d, const unsigned char *data, size_t size);
+void amx__gltf_doc_close(amx_gltf_doc *d);
+
 /* ---- JSON helpers (gltf_json.c) ---- */
 
 /* The array obj[key] and its length (NULL, 0 when absent, and on failure);

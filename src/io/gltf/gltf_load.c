@@ -7,7 +7,7 @@
 
 #include "gltf_internal.h"
 
-static void resolve_options(const amx_gltf_options *in, amx_gltf_options *out)
+void amx__gltf_resolve_options(const amx_gltf_options *in, amx_gltf_options *out)
 {
     memset(out, 0, sizeof *out);
     if (in)
@@ -101,7 +101,7 @@ static amx_result open_container(amx_gltf_doc *d, const unsigned char *data, siz
     return parse_json(d, data, size);
 }
 
-static amx_result open_document(amx_gltf_doc *d, const unsigned char *data, size_t size)
+amx_result amx__gltf_doc_open(amx_gltf_doc *d, const unsigned char *data, size_t size)
 {
     amx_result r = open_container(d, data, size);
     if (r == AMX_OK)
@@ -119,7 +119,7 @@ static amx_result open_document(amx_gltf_doc *d, const unsigned char *data, size
     return r;
 }
 
-static void close_document(amx_gltf_doc *d)
+void amx__gltf_doc_close(amx_gltf_doc *d)
 {
     amx__gltf_nodes_free(d);
     amx__gltf_buffers_free(d);
@@ -206,15 +206,15 @@ amx_result amx_gltf_load(const void *data, size_t size, const amx_gltf_options *
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF: NULL data or out");
     if (!amx__allocator_resolve(allocator, &d.alloc))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF: allocator needs both alloc and free");
-    resolve_options(options, &d.opt);
+    amx__gltf_resolve_options(options, &d.opt);
     if (size > d.opt.max_file_size)
         return amx__fail(err, AMX_ERR_LIMIT, "glTF: %zu bytes, more than max_file_size %zu", size,
                          d.opt.max_file_size);
     amx_asset *asset = NULL;
-    amx_result r = open_document(&d, (const unsigned char *)data, size);
+    amx_result r = amx__gltf_doc_open(&d, (const unsigned char *)data, size);
     if (r == AMX_OK)
         r = build_asset(&d, &asset);
-    close_document(&d);
+    amx__gltf_doc_close(&d);
     if (r == AMX_OK)
         *out = asset;
     return r;
@@ -246,7 +246,7 @@ amx_result amx_gltf_load_file(const char *path, const amx_gltf_options *options,
     if (!amx__allocator_resolve(allocator, &a))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF: allocator needs both alloc and free");
     amx_gltf_options opt;
-    resolve_options(options, &opt);
+    amx__gltf_resolve_options(options, &opt);
     amx_buffer file = {0};
     amx_result r = amx_read_file(path, opt.max_file_size, &a, &file, err);
     if (r != AMX_OK)

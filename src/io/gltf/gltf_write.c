@@ -663,3 +663,123 @@ amx_result amx_gltf_write_file(const amx_asset *asset, const char *path, const a
     amx__free(&a, uri, uri_size);
     return r;
 }
+
+/* ---- onto a character ---- */
+
+/* obj[key] as an array, added when absent. */
+static cJSON *array_of(cJSON *obj, const char *key)
+{
+    cJSON *a = cJSON_GetObjectItemCaseSensitive(obj, key);
+    return cJSON_IsArray(a) ? a : cJSON_AddArrayToObject(obj, key);
+}
+
+/* The character's document as the writer's: its arrays (the missing ones
+ * added), its BIN chunk as the start of the buffer, its nodes' unique names
+ * (borrowed from d, open until the end) as the name table. */
+static amx_result onto_setup(amx_gltf_writer *w, amx_gltf_doc *d)
+{
+    const cJSON *buffers = cJSON_GetObjectItemCaseSensitive(d->root, "buffers");
+    const cJSON *first = cJSON_GetArrayItem(buffers, 0);
+    if (!d->is_glb || (first && cJSON_GetObjectItemCaseSensitive(first, "uri")))
+        return amx__fail(w->err, AMX_ERR_UNSUPPORTED, "glTF write onto a character: the character must be a GLB "
+                         "whose first buffer is its BIN chunk");
+    w->root = d->root;
+    d->root = NULL; /* the writer's now: freed with it */
+    w->nodes = array_of(w->root, "nodes");
+    w->animations = array_of(w->root, "animations");
+    w->accessors = array_of(w->root, "accessors");
+    w->views = array_of(w->root, "bufferViews");
+    if (!w->nodes || !w->animations || !w->accessors || !w->views)
+        return oom(w, "document");
+    size_t at = 0;
+    amx_result r = d->bin_size ? bin_append(w, d->bin, d->bin_size, &at) : AMX_OK;
+    for (uint32_t i = 0; r == AMX_OK && i < d->node_count; i++) {
+        r = reserve_node(w);
+        if (r == AMX_OK)
+            index_node(w, d->node_names[i], i);
+    }
+    return r;
+}
+
+/* buffers[0].byteLength: the BIN chunk with the new keys (added when the
+ * character had no buffer). */
+static amx_result onto_buffer(amx_gltf_writer *w)
+{
+    cJSON *buffers = array_of(w->root, "buffers"), *first = cJSON_GetArrayItem(buffers, 0);
+    if (!buffers)
+        return oom(w, "buffers");
+    if (!first) {
+        if (w->bin_size == 0)
+            return AMX_OK;
+        first = cJSON_CreateObject();
+        if (!first || !cJSON_AddItemToArray(buffers, first)) {
+            cJSON_Delete(first);
+            return oom(w, "buffers");
+        }
+    }
+    cJSON *length = cJSON_CreateNumber((double)w->bin_size);
+    if (!length || !(cJSON_GetObjectItemCaseSensitive(first, "byteLength")
+                         ? cJSON_ReplaceItemInObjectCaseSensitive(first, "byteLength", length)
+                         : cJSON_AddItemToObject(first, "byteLength", length))) {
+        cJSON_Delete(length);
+        return oom(w, "buffers");
+    }
+    return AMX_OK;
+}
+
+amx_result amx_gltf_write_onto(const amx_asset *asset, const void *character, size_t size,
+                               const amx_gltf_write_options *options, const amx_allocator *allocator, amx_buffer *out,
+                               amx_gltf_write_report *report, amx_error *err)
+{
+    amx_gltf_writer w;
+    memset(&w, 0, sizeof w);
+    if (!asset || !out || !character)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF write onto a character: NULL asset, character or output");
+    if (!amx__allocator_resolve(allocator, &w.alloc))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF write: allocator with only one of alloc / free");
+    amx_result r = check_options(options, err);
+    if (r != AMX_OK)
+        return r;
+    if (options)
+        w.options = *options;
+    w.options.binary = true;
+    if (!(w.options.sample_rate > 0.0f))
+        w.options.sample_rate = DEFAULT_SAMPLE_RATE;
+    w.err = err, w.asset = asset, w.onto = true;
+    amx_gltf_doc d;
+    memset(&d, 0, sizeof d);
+    d.alloc = w.alloc, d.err = err;
+    amx__gltf_resolve_options(NULL, &d.opt);
+    r = amx__gltf_doc_open(&d, (const unsigned char *)character, size);
+    if (r == AMX_OK)
+        r = onto_setup(&w, &d);
+    if (r == AMX_OK)
+        r = amx__gltf_write_animations(&w);
+    if (r == AMX_OK)
+        r = onto_buffer(&w);
+    w.report.nodes = (uint32_t)cJSON_GetArraySize(w.nodes);
+    if (r == AMX_OK)
+        r = emit(&w, out, NULL);
+    if (r == AMX_OK && report)
+        *report = w.report;
+    writer_free(&w); /* before the doc: the name table borrows its names */
+    amx__gltf_doc_close(&d);
+    return r;
+}
+
+amx_result amx_gltf_write_onto_file(const amx_asset *asset, const char *character_path, const char *out_path,
+                                    const amx_gltf_write_options *options, const amx_allocator *allocator,
+                                    amx_gltf_write_report *report, amx_error *err)
+{
+    if (!character_path || !out_path)
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF write onto a character: NULL path");
+    amx_buffer in = {0}, out = {0};
+    amx_result r = amx_read_file(character_path, 0, allocator, &in, err);
+    if (r == AMX_OK)
+        r = amx_gltf_write_onto(asset, in.data, in.size, options, allocator, &out, report, err);
+    if (r == AMX_OK)
+        r = amx_write_file(out_path, out.data, out.size, err);
+    amx_buffer_free(&in);
+    amx_buffer_free(&out);
+    return r;
+}

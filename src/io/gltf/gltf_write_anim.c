@@ -365,7 +365,7 @@ static amx_result unsupported(anim_scope *s, const char *track, const char *reas
 }
 
 /* The node a track animates (by the node part of its name), added as a root
- * node when no bone has that name. */
+ * node when no bone has that name (onto a character: AMX_GLTF_NONE). */
 static amx_result node_of(anim_scope *s, const char *track, size_t length, uint32_t *out)
 {
     char stack[256], *name = stack;
@@ -375,7 +375,7 @@ static amx_result node_of(anim_scope *s, const char *track, size_t length, uint3
     memcpy(name, track, length);
     name[length] = '\0';
     *out = amx__gltf_wnode_find(w, name);
-    amx_result r = *out == AMX_GLTF_NONE ? amx__gltf_wnode_add_root(w, name, out) : AMX_OK;
+    amx_result r = *out == AMX_GLTF_NONE && !w->onto ? amx__gltf_wnode_add_root(w, name, out) : AMX_OK;
     if (name != stack)
         amx__free(&w->alloc, name, length + 1u);
     return r;
@@ -392,6 +392,8 @@ static amx_result write_track(anim_scope *s, uint32_t index)
         return unsupported(s, name, reason);
     uint32_t node;
     amx_result r = node_of(s, name, node_length, &node);
+    if (r == AMX_OK && node == AMX_GLTF_NONE)
+        return unsupported(s, name, "the character has no node of that name");
     keys k;
     memset(&k, 0, sizeof k);
     if (r == AMX_OK)

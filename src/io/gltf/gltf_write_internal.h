@@ -18,7 +18,7 @@
 
 /* A node's name and index, sorted by name for lookups. */
 typedef struct amx_gltf_wnode {
-    const char *name; /* the node object's copy (in the cJSON tree) */
+    const char *name; /* the node object's copy (in the cJSON tree), or the character doc's unique name */
     uint32_t index;
 } amx_gltf_wnode;
 
@@ -34,6 +34,7 @@ typedef struct amx_gltf_writer {
     amx_gltf_wnode *by_name; /* [node_count], sorted by name */
     uint32_t *parent;        /* [node_count] by node index, AMX_GLTF_NONE for a root */
     uint32_t node_count, node_capacity;
+    bool onto; /* writing onto a character's document: its nodes only, names borrowed from its doc */
 } amx_gltf_writer;
 
 /* ---- gltf_write.c ---- */
