@@ -60,7 +60,7 @@ static uint32_t gltf_dim(const char *name, const amx_track *t)
 
 static const float *key_floats(const amx_track_desc *d, uint32_t k, uint32_t dim)
 {
-    return dim == 4 ? &d->values.q[k].x : &d->values.v3[k].x;
+    return dim == 4 ? &d->values.q[k].x : dim == 3 ? &d->values.v3[k].x : &d->values.f[k];
 }
 
 /* The written track `got` is the source track `want` key for key: the
@@ -843,7 +843,62 @@ TEST(animations_onto_a_character)
     amx_buffer_free(&character);
 }
 
-TEST_MAIN(TEST_ENTRY(animations_onto_a_character), TEST_ENTRY(gltf_files_write_key_for_key), TEST_ENTRY(bvh_files_write_key_for_key),
+/* Morph weights onto the character that has the meshes: every ".morph<i>"
+ * track of the file's animations comes back key for key from the "weights"
+ * channels written onto the file itself (a .gltf with its buffer in a file;
+ * the output is a GLB, left for the validator). */
+static void morph_onto(const char *path, const char *name, void *user)
+{
+    (void)user;
+    if (!strstr(name, "Morph"))
+        return;
+    amx_asset *anims = import(path), *back = NULL;
+    if (!anims)
+        return;
+    char out[4352], stem[256];
+    snprintf(stem, sizeof stem, "%s", name);
+    *strrchr(stem, '.') = '\0';
+    snprintf(out, sizeof out, "%s/made_onto_%s.glb", AMX_GLTF_OUT, stem);
+    amx_gltf_write_report rep;
+    amx_error err = {0};
+    amx_result r = amx_gltf_write_onto_file(anims, path, out, NULL, NULL, &rep, &err);
+    if (r == AMX_ERR_UNSUPPORTED && strstr(err.message, "buffers")) {
+        printf("  %s: %s (skipped)\n", name, err.message);
+        amx_asset_free(anims);
+        return;
+    }
+    CHECK_MSG(r == AMX_OK, "%s: %s", name, err.message);
+    CHECK_MSG(r != AMX_OK || amx_gltf_load_file(out, NULL, NULL, &back, &err) == AMX_OK, "%s", err.message);
+    uint32_t compared = 0, differ = 0;
+    const amx_animation_set *sa = amx_asset_animation_set(anims), *sb = back ? amx_asset_animation_set(back) : NULL;
+    uint32_t n = amx_animation_set_animation_count(sa);
+    for (uint32_t i = 0; sb && i < n && amx_animation_set_animation_count(sb) == 2 * n; i++) {
+        const amx_animation *x = amx_animation_set_animation(sa, i), *y = amx_animation_set_animation(sb, n + i);
+        for (uint32_t k = 0; k < amx_animation_track_count(x); k++) {
+            const char *track = amx_animation_track_name(x, k);
+            uint32_t j;
+            if (!strstr(track, ".morph"))
+                continue;
+            compared++;
+            differ += amx_animation_find_track(y, track, &j) != AMX_OK ||
+                      !same_keys(amx_animation_track(x, k), amx_animation_track(y, j), 1, 0.0f);
+        }
+    }
+    printf("  %s onto itself: %u weights channels, %u morph tracks compared, %u differ\n", name, rep.channels,
+           compared, differ);
+    CHECK(back && amx_animation_set_animation_count(sb) == 2 * n);
+    CHECK(compared > 0);
+    CHECK_EQ_INT(differ, 0);
+    amx_asset_free(back);
+    amx_asset_free(anims);
+}
+
+TEST(morph_weights_onto_a_character)
+{
+    (void)amx_test_each_data_file("gltf", ".gltf", NULL, morph_onto, NULL); /* the files with "Morph" in their names */
+}
+
+TEST_MAIN(TEST_ENTRY(animations_onto_a_character), TEST_ENTRY(morph_weights_onto_a_character), TEST_ENTRY(gltf_files_write_key_for_key), TEST_ENTRY(bvh_files_write_key_for_key),
           TEST_ENTRY(assimp_files_write_key_for_key), TEST_ENTRY(tcb_tracks_are_sampled_with_their_error),
           TEST_ENTRY(track_kinds_map_to_samplers), TEST_ENTRY(negative_times_are_shifted),
           TEST_ENTRY(unsupported_tracks_refused_or_dropped), TEST_ENTRY(bones_glTF_cannot_hold_are_refused),

@@ -220,8 +220,7 @@ amx_result amx_gltf_load(const void *data, size_t size, const amx_gltf_options *
     return r;
 }
 
-/* The directory part of path ("." when there is none), allocated. */
-static char *directory_of(const amx_allocator *a, const char *path, size_t *size)
+char *amx__gltf_directory_of(const amx_allocator *a, const char *path, size_t *size)
 {
     const char *slash = strrchr(path, '/');
     size_t len = !slash ? 0 : slash == path ? 1 : (size_t)(slash - path);
@@ -252,7 +251,7 @@ amx_result amx_gltf_load_file(const char *path, const amx_gltf_options *options,
     if (r != AMX_OK)
         return r;
     size_t dir_size = 0;
-    char *dir = directory_of(&a, path, &dir_size);
+    char *dir = amx__gltf_directory_of(&a, path, &dir_size);
     amx_error inner = {AMX_OK, ""};
     if (!dir) {
         r = amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s: out of memory", path);

@@ -674,15 +674,21 @@ static cJSON *array_of(cJSON *obj, const char *key)
 }
 
 /* The character's document as the writer's: its arrays (the missing ones
- * added), its BIN chunk as the start of the buffer, its nodes' unique names
- * (borrowed from d, open until the end) as the name table. */
+ * added), its one buffer (a GLB's BIN chunk, a data URI or a file) as the
+ * start of the output's BIN chunk, its nodes' unique names (borrowed from d,
+ * open until the end) as the name table. */
 static amx_result onto_setup(amx_gltf_writer *w, amx_gltf_doc *d)
 {
-    const cJSON *buffers = cJSON_GetObjectItemCaseSensitive(d->root, "buffers");
-    const cJSON *first = cJSON_GetArrayItem(buffers, 0);
-    if (!d->is_glb || (first && cJSON_GetObjectItemCaseSensitive(first, "uri")))
-        return amx__fail(w->err, AMX_ERR_UNSUPPORTED, "glTF write onto a character: the character must be a GLB "
-                         "whose first buffer is its BIN chunk");
+    cJSON *buffers = cJSON_GetObjectItemCaseSensitive(d->root, "buffers");
+    if (cJSON_GetArraySize(buffers) > 1)
+        return amx__fail(w->err, AMX_ERR_UNSUPPORTED, "glTF write onto a character: the character has %d buffers "
+                         "(one is supported: it becomes the output's BIN chunk)", cJSON_GetArraySize(buffers));
+    const unsigned char *bytes = NULL;
+    size_t size = 0;
+    amx_result r = d->buffer_count > 0 ? amx__gltf_buffer_get(d, 0, &bytes, &size) : AMX_OK;
+    if (r != AMX_OK)
+        return r;
+    cJSON_DeleteItemFromObjectCaseSensitive(cJSON_GetArrayItem(buffers, 0), "uri"); /* now the BIN chunk */
     w->root = d->root;
     d->root = NULL; /* the writer's now: freed with it */
     w->nodes = array_of(w->root, "nodes");
@@ -692,7 +698,7 @@ static amx_result onto_setup(amx_gltf_writer *w, amx_gltf_doc *d)
     if (!w->nodes || !w->animations || !w->accessors || !w->views)
         return oom(w, "document");
     size_t at = 0;
-    amx_result r = d->bin_size ? bin_append(w, d->bin, d->bin_size, &at) : AMX_OK;
+    r = size ? bin_append(w, bytes, size, &at) : AMX_OK;
     for (uint32_t i = 0; r == AMX_OK && i < d->node_count; i++) {
         r = reserve_node(w);
         if (r == AMX_OK)
@@ -727,9 +733,10 @@ static amx_result onto_buffer(amx_gltf_writer *w)
     return AMX_OK;
 }
 
-amx_result amx_gltf_write_onto(const amx_asset *asset, const void *character, size_t size,
-                               const amx_gltf_write_options *options, const amx_allocator *allocator, amx_buffer *out,
-                               amx_gltf_write_report *report, amx_error *err)
+/* amx_gltf_write_onto with the character's external buffer under base_dir (NULL: none). */
+static amx_result write_onto(const amx_asset *asset, const void *character, size_t size, const char *base_dir,
+                             const amx_gltf_write_options *options, const amx_allocator *allocator, amx_buffer *out,
+                             amx_gltf_write_report *report, amx_error *err)
 {
     amx_gltf_writer w;
     memset(&w, 0, sizeof w);
@@ -749,7 +756,9 @@ amx_result amx_gltf_write_onto(const amx_asset *asset, const void *character, si
     amx_gltf_doc d;
     memset(&d, 0, sizeof d);
     d.alloc = w.alloc, d.err = err;
-    amx__gltf_resolve_options(NULL, &d.opt);
+    amx_gltf_options load = {0};
+    load.base_dir = base_dir;
+    amx__gltf_resolve_options(&load, &d.opt);
     r = amx__gltf_doc_open(&d, (const unsigned char *)character, size);
     if (r == AMX_OK)
         r = onto_setup(&w, &d);
@@ -767,19 +776,34 @@ amx_result amx_gltf_write_onto(const amx_asset *asset, const void *character, si
     return r;
 }
 
+amx_result amx_gltf_write_onto(const amx_asset *asset, const void *character, size_t size,
+                               const amx_gltf_write_options *options, const amx_allocator *allocator, amx_buffer *out,
+                               amx_gltf_write_report *report, amx_error *err)
+{
+    return write_onto(asset, character, size, NULL, options, allocator, out, report, err);
+}
+
 amx_result amx_gltf_write_onto_file(const amx_asset *asset, const char *character_path, const char *out_path,
                                     const amx_gltf_write_options *options, const amx_allocator *allocator,
                                     amx_gltf_write_report *report, amx_error *err)
 {
     if (!character_path || !out_path)
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF write onto a character: NULL path");
+    amx_allocator a;
+    if (!amx__allocator_resolve(allocator, &a))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF write: allocator with only one of alloc / free");
+    size_t dir_size = 0;
+    char *dir = amx__gltf_directory_of(&a, character_path, &dir_size);
+    if (!dir)
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s: out of memory", character_path);
     amx_buffer in = {0}, out = {0};
-    amx_result r = amx_read_file(character_path, 0, allocator, &in, err);
+    amx_result r = amx_read_file(character_path, 0, &a, &in, err);
     if (r == AMX_OK)
-        r = amx_gltf_write_onto(asset, in.data, in.size, options, allocator, &out, report, err);
+        r = write_onto(asset, in.data, in.size, dir, options, &a, &out, report, err);
     if (r == AMX_OK)
         r = amx_write_file(out_path, out.data, out.size, err);
     amx_buffer_free(&in);
     amx_buffer_free(&out);
+    amx__free(&a, dir, dir_size);
     return r;
 }

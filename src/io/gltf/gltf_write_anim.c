@@ -13,13 +13,14 @@
  * against glTF's interpolation (lerp, slerp for rotations). */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "gltf_write_internal.h"
 
-typedef enum wpath { WPATH_TRANSLATION, WPATH_ROTATION, WPATH_SCALE, WPATH_COUNT } wpath;
+typedef enum wpath { WPATH_TRANSLATION, WPATH_ROTATION, WPATH_SCALE, WPATH_COUNT, WPATH_WEIGHTS = WPATH_COUNT } wpath;
 
-static const char *const path_names[WPATH_COUNT] = {"translation", "rotation", "scale"};
+static const char *const path_names[WPATH_COUNT + 1] = {"translation", "rotation", "scale", "weights"};
 static const char *const value_suffix[WPATH_COUNT] = {"pos", "rotquat", "scale"};
 static const amx_type path_types[WPATH_COUNT] = {AMX_TYPE_VEC3, AMX_TYPE_QUAT, AMX_TYPE_VEC3};
 
@@ -37,6 +38,7 @@ typedef struct anim_scope {
     const char *name;
     cJSON *samplers, *channels;
     float shift; /* added to every key time */
+    bool *done;  /* [track count] written with an earlier track (morph weights) */
     input_entry *inputs;
     uint32_t input_count, input_capacity;
 } anim_scope;
@@ -44,7 +46,7 @@ typedef struct anim_scope {
 /* Keys of one sampler, owned by the scope's caller (freed with keys_free). */
 typedef struct keys {
     float *times, *values; /* [capacity], [capacity * per_key * dim]; count used */
-    uint32_t count, capacity, dim, per_key;
+    uint32_t count, capacity, dim, per_key; /* weights: dim = the mesh's targets, one float each */
     const char *interpolation;
     bool sampled;
 } keys;
@@ -68,12 +70,23 @@ static wpath path_of(const char *track, size_t *node_length)
     return WPATH_COUNT;
 }
 
+/* The target index of a ".morph<i>" track, else -1. */
+static long morph_index(const char *name)
+{
+    const char *dot = strrchr(name, '.');
+    if (!dot || strncmp(dot + 1, "morph", 5) != 0 || dot[6] < '0' || dot[6] > '9')
+        return -1;
+    char *end;
+    long i = strtol(dot + 6, &end, 10);
+    return *end == '\0' && i >= 0 && i < (1L << 20) ? i : -1;
+}
+
 /* Why glTF cannot hold track `name` of type `type` (NULL: it can). */
 static const char *unsupported_reason(const char *name, amx_type type, wpath path)
 {
     const char *dot = strrchr(name, '.');
     if (dot && strncmp(dot + 1, "morph", 5) == 0)
-        return "morph target weights belong to a mesh, which the asset does not have";
+        return "morph target weights belong to a mesh, which the asset does not have (write it onto a character)";
     if (path == WPATH_COUNT)
         return "glTF animates only the translation, rotation and scale of nodes";
     if (type != path_types[path])
@@ -326,8 +339,10 @@ static amx_result add_channel(anim_scope *s, uint32_t node, wpath path, const ke
     uint32_t input = 0, output = 0;
     amx_result r = input_accessor(s, k->times, k->count, &input);
     if (r == AMX_OK)
-        r = amx__gltf_waccessor(s->w, k->values, k->count * k->per_key, k->dim, k->dim == 4 ? "VEC4" : "VEC3", false,
-                                &output);
+        r = path == WPATH_WEIGHTS
+                ? amx__gltf_waccessor(s->w, k->values, k->count * k->per_key * k->dim, 1, "SCALAR", false, &output)
+                : amx__gltf_waccessor(s->w, k->values, k->count * k->per_key, k->dim, k->dim == 4 ? "VEC4" : "VEC3",
+                                      false, &output);
     if (r != AMX_OK)
         return r;
     cJSON *sampler = cJSON_CreateObject(), *channel = cJSON_CreateObject();
@@ -381,9 +396,143 @@ static amx_result node_of(anim_scope *s, const char *track, size_t length, uint3
     return r;
 }
 
+/* ---- morph weights (onto a character) ---- */
+
+/* The number of morph targets of node `node`'s mesh (0: none) and its
+ * default weights (mesh.weights, else 0) into defaults[targets] when non-NULL. */
+static uint32_t morph_targets(const amx_gltf_writer *w, uint32_t node, float *defaults, uint32_t capacity)
+{
+    const cJSON *n = cJSON_GetArrayItem(w->nodes, (int)node), *mesh_index = cJSON_GetObjectItem(n, "mesh");
+    const cJSON *mesh = cJSON_IsNumber(mesh_index)
+                            ? cJSON_GetArrayItem(cJSON_GetObjectItem(w->root, "meshes"), mesh_index->valueint)
+                            : NULL;
+    const cJSON *prim = cJSON_GetArrayItem(cJSON_GetObjectItem(mesh, "primitives"), 0);
+    int targets = cJSON_GetArraySize(cJSON_GetObjectItem(prim, "targets"));
+    const cJSON *weights = cJSON_GetObjectItem(mesh, "weights");
+    for (int t = 0; defaults && t < targets && (uint32_t)t < capacity; t++) {
+        const cJSON *v = cJSON_GetArrayItem(weights, t);
+        defaults[t] = cJSON_IsNumber(v) ? (float)v->valuedouble : 0.0f;
+    }
+    return targets > 0 ? (uint32_t)targets : 0u;
+}
+
+/* The node's morph tracks of the animation, by target (NULL where none),
+ * each marked done; tracks for targets the mesh does not have are dropped
+ * or refused. */
+static amx_result morph_group(anim_scope *s, const char *name, size_t node_length, uint32_t targets,
+                              const amx_track **tracks)
+{
+    amx_result r = AMX_OK;
+    for (uint32_t j = 0; r == AMX_OK && j < amx_animation_track_count(s->anim); j++) {
+        const char *other = amx_animation_track_name(s->anim, j);
+        long t = morph_index(other);
+        if (t < 0 || strncmp(other, name, node_length) != 0 || other[node_length] != '.')
+            continue;
+        s->done[j] = true;
+        if ((uint32_t)t >= targets || amx_track_get_type(amx_animation_track(s->anim, j)) != AMX_TYPE_FLOAT)
+            r = unsupported(s, other, "the character's mesh has no such morph target (or it is no float)");
+        else
+            tracks[t] = amx_animation_track(s->anim, j);
+    }
+    return r;
+}
+
+/* The group's shared keys when every track is CONSTANT or LINEAR of one
+ * kind with the same key times (written key for key), else NULL. */
+static const amx_track *shared_keys(const amx_track *const *tracks, uint32_t targets)
+{
+    const amx_track *first = NULL;
+    for (uint32_t t = 0; t < targets; t++) {
+        const amx_track *x = tracks[t];
+        if (!x)
+            continue;
+        amx_track_kind kind = amx_track_get_kind(x);
+        if (kind != AMX_TRACK_KIND_CONSTANT && kind != AMX_TRACK_KIND_LINEAR)
+            return NULL;
+        if (!first) {
+            first = x;
+            continue;
+        }
+        if (kind != amx_track_get_kind(first) || amx_track_key_count(x) != amx_track_key_count(first))
+            return NULL;
+        for (uint32_t k = 0; k < amx_track_key_count(x); k++)
+            if (amx_track_key_time(x, k) != amx_track_key_time(first, k))
+                return NULL;
+    }
+    return first;
+}
+
+/* Weights keys: at the shared keys, or sampled over the group's span. */
+static amx_result weight_keys(anim_scope *s, const amx_track *const *tracks, const float *defaults,
+                              uint32_t targets, keys *out)
+{
+    const amx_track *shared = shared_keys(tracks, targets);
+    float first = INFINITY, last = -INFINITY, rate = s->w->options.sample_rate;
+    for (uint32_t t = 0; t < targets; t++)
+        if (tracks[t] && amx_track_get_kind(tracks[t]) != AMX_TRACK_KIND_DEFAULT) {
+            first = fminf(first, amx_track_key_time(tracks[t], 0));
+            last = fmaxf(last, amx_track_key_time(tracks[t], amx_track_key_count(tracks[t]) - 1));
+        }
+    uint32_t count = shared ? amx_track_key_count(shared) : first < last ? sample_count(first, last, rate) : 1u;
+    if (count == 0)
+        return amx__fail(s->w->err, AMX_ERR_LIMIT, "glTF write: animation '%s': too many weight samples", s->name);
+    amx_result r = keys_alloc(s, out, count, targets, 1);
+    if (r != AMX_OK)
+        return r;
+    out->interpolation = shared && amx_track_get_kind(shared) == AMX_TRACK_KIND_CONSTANT ? "STEP" : "LINEAR";
+    out->sampled = !shared;
+    for (uint32_t k = 0; k < count; k++) {
+        float t = shared           ? amx_track_key_time(shared, k)
+                  : k + 1 == count ? (first < last ? last : -s->shift)
+                                   : (float)((double)first + (double)k / (double)rate);
+        out->times[k] = t;
+        for (uint32_t i = 0; i < targets; i++) {
+            amx_value v;
+            float *dst = out->values + (size_t)k * targets + i;
+            *dst = tracks[i] && amx_track_eval(tracks[i], t, NULL, &v) == AMX_OK ? v.as.f : defaults[i];
+        }
+    }
+    return AMX_OK;
+}
+
+/* A node's ".morph<i>" tracks as one "weights" channel of its mesh's targets. */
+static amx_result write_morph(anim_scope *s, uint32_t index)
+{
+    const char *name = amx_animation_track_name(s->anim, index);
+    size_t node_length = (size_t)(strrchr(name, '.') - name);
+    uint32_t node;
+    amx_result r = node_of(s, name, node_length, &node);
+    if (r != AMX_OK)
+        return r;
+    uint32_t targets = node == AMX_GLTF_NONE ? 0u : morph_targets(s->w, node, NULL, 0);
+    if (targets == 0) {
+        s->done[index] = true;
+        return unsupported(s, name, "the character's node has no mesh with morph targets");
+    }
+    const amx_track **tracks = (const amx_track **)amx__calloc(&s->w->alloc, targets * sizeof *tracks, _Alignof(void *));
+    float *defaults = (float *)amx__calloc(&s->w->alloc, targets * sizeof(float), 4);
+    keys k;
+    memset(&k, 0, sizeof k);
+    r = tracks && defaults ? morph_group(s, name, node_length, targets, tracks) : oom(s, "morph weights");
+    if (r == AMX_OK) {
+        (void)morph_targets(s->w, node, defaults, targets);
+        r = weight_keys(s, tracks, defaults, targets, &k);
+    }
+    if (r == AMX_OK)
+        r = add_channel(s, node, WPATH_WEIGHTS, &k);
+    keys_free(s->w, &k);
+    amx__free(&s->w->alloc, (void *)tracks, targets * sizeof *tracks);
+    amx__free(&s->w->alloc, defaults, targets * sizeof(float));
+    return r;
+}
+
 static amx_result write_track(anim_scope *s, uint32_t index)
 {
     const char *name = amx_animation_track_name(s->anim, index);
+    if (s->done[index])
+        return AMX_OK;
+    if (s->w->onto && morph_index(name) >= 0)
+        return write_morph(s, index);
     const amx_track *track = amx_animation_track(s->anim, index);
     size_t node_length;
     wpath path = path_of(name, &node_length);
@@ -422,6 +571,10 @@ static amx_result write_animation(amx_gltf_writer *w, const amx_animation *anim)
     anim_scope s;
     memset(&s, 0, sizeof s);
     s.w = w, s.anim = anim, s.name = amx_animation_name(anim), s.shift = start_shift(anim);
+    uint32_t track_count = amx_animation_track_count(anim);
+    s.done = (bool *)amx__calloc(&w->alloc, track_count ? track_count : 1u, 1);
+    if (!s.done)
+        return oom(&s, "tracks");
     cJSON *object = cJSON_CreateObject();
     s.samplers = cJSON_CreateArray(), s.channels = cJSON_CreateArray();
     amx_result r = object && s.samplers && s.channels && cJSON_AddStringToObject(object, "name", s.name) ? AMX_OK
@@ -445,6 +598,7 @@ static amx_result write_animation(amx_gltf_writer *w, const amx_animation *anim)
     cJSON_Delete(s.samplers);
     cJSON_Delete(s.channels);
     amx__free(&w->alloc, s.inputs, s.input_capacity * sizeof *s.inputs);
+    amx__free(&w->alloc, s.done, track_count ? track_count : 1u);
     return r;
 }
 
