@@ -160,17 +160,22 @@ amx_result amx_gltf_write(const amx_asset *asset, const amx_gltf_write_options *
 amx_result amx_gltf_write_file(const amx_asset *asset, const char *path, const amx_gltf_write_options *options,
                                const amx_allocator *allocator, amx_gltf_write_report *report, amx_error *err);
 
-/* Onto a character: the GLB `character` (size bytes) with the asset's
- * animations added, as one GLB in *out. The character's JSON is kept (nodes,
- * meshes, materials, textures, skins, scenes, its animations), its binary
- * buffer byte for byte with the new keys appended after it; the asset's
+/* Onto a character: the glTF document `character` (size bytes, a GLB or a
+ * .gltf with one buffer) with the asset's animations added, as one GLB in
+ * *out. The character's JSON is kept (nodes, meshes, materials, textures,
+ * skins, scenes, its animations) and its buffer byte for byte, the new keys
+ * appended after it (a .gltf's buffer becomes the BIN chunk). The asset's
  * tracks bind to the character's nodes by name (the names amx_gltf_load gives
- * them, "<node>.pos" etc.) and its skeletons are not written. A track whose
- * node the character does not have is unsupported (refused, or left out with
+ * them, "<node>.pos" etc.); a node's ".morph<i>" tracks become one "weights"
+ * channel over its mesh's morph targets (key for key when they share LINEAR
+ * or CONSTANT keys, else sampled at sample_rate; the mesh's default weight
+ * where a target has no track). The asset's skeletons are not written. A
+ * track whose node the character does not have, or a morph target its mesh
+ * does not have, is unsupported (refused, or left out with
  * drop_unsupported). options->binary and bin_uri are ignored. Errors besides
- * amx_gltf_write's: the character's, as amx_gltf_load reports them;
- * AMX_ERR_UNSUPPORTED for a character that is not a GLB or whose first
- * buffer is external. */
+ * amx_gltf_write's: the character's, as amx_gltf_load reports them (an
+ * external buffer needs amx_gltf_write_onto_file); AMX_ERR_UNSUPPORTED for a
+ * character with several buffers. */
 amx_result amx_gltf_write_onto(const amx_asset *asset, const void *character, size_t size,
                                const amx_gltf_write_options *options, const amx_allocator *allocator, amx_buffer *out,
                                amx_gltf_write_report *report, amx_error *err);

@@ -520,11 +520,12 @@ static amx_result emit(amx_gltf_writer *w, amx_buffer *out, amx_buffer *bin)
             if (r == AMX_OK && w->bin_size)
                 memcpy(p, w->bin, w->bin_size);
         }
-        if (r == AMX_OK) {
+        if (r == AMX_OK && bin) { /* bin is set whenever the form is JSON (amx_gltf_write checks) */
             *out = text;
             *bin = data;
         } else {
             amx_buffer_free(&text);
+            amx_buffer_free(&data);
         }
     }
     cJSON_free(json);

@@ -500,7 +500,7 @@ static amx_result write_morph(anim_scope *s, uint32_t index)
 {
     const char *name = amx_animation_track_name(s->anim, index);
     size_t node_length = (size_t)(strrchr(name, '.') - name);
-    uint32_t node;
+    uint32_t node = AMX_GLTF_NONE;
     amx_result r = node_of(s, name, node_length, &node);
     if (r != AMX_OK)
         return r;
@@ -539,7 +539,7 @@ static amx_result write_track(anim_scope *s, uint32_t index)
     const char *reason = unsupported_reason(name, amx_track_get_type(track), path);
     if (reason)
         return unsupported(s, name, reason);
-    uint32_t node;
+    uint32_t node = AMX_GLTF_NONE;
     amx_result r = node_of(s, name, node_length, &node);
     if (r == AMX_OK && node == AMX_GLTF_NONE)
         return unsupported(s, name, "the character has no node of that name");
