@@ -74,6 +74,7 @@ static void print_report(const char *path, const amx_gltf_write_report *r, doubl
         printf("  %u animations shifted to start at time 0\n", r->shifted_animations);
 }
 
+/* glTF to path: plain, or onto the --onto character. */
 static int save_gltf(const char *path, const cli_opts *opts, const amx_asset *asset)
 {
     amx_gltf_write_options o;
@@ -82,7 +83,8 @@ static int save_gltf(const char *path, const cli_opts *opts, const amx_asset *as
     o.sample_rate = opts->seen[CLI_OPT_RATE] ? (float)opts->rate : 0.0f;
     amx_gltf_write_report report;
     amx_error err = {0};
-    amx_result r = amx_gltf_write_file(asset, path, &o, NULL, &report, &err);
+    amx_result r = opts->onto ? amx_gltf_write_onto_file(asset, opts->onto, path, &o, NULL, &report, &err)
+                              : amx_gltf_write_file(asset, path, &o, NULL, &report, &err);
     if (r != AMX_OK)
         return cli_library_error(path, "cannot write glTF", r, &err);
     print_report(path, &report, o.sample_rate > 0.0f ? (double)o.sample_rate : 30.0);
@@ -110,21 +112,6 @@ static int save_bvh(const char *path, const cli_opts *opts, const amx_asset *ass
                report.first_dropped);
     if (report.inexact_rotations)
         printf("  %u joint rotations read back 1 float step away\n", report.inexact_rotations);
-    return CLI_EXIT_OK;
-}
-
-static int save_onto(const char *path, const cli_opts *opts, const amx_asset *asset)
-{
-    amx_gltf_write_options o;
-    memset(&o, 0, sizeof o);
-    o.drop_unsupported = opts->seen[CLI_OPT_DROP_UNSUPPORTED];
-    o.sample_rate = opts->seen[CLI_OPT_RATE] ? (float)opts->rate : 0.0f;
-    amx_gltf_write_report report;
-    amx_error err = {0};
-    amx_result r = amx_gltf_write_onto_file(asset, opts->onto, path, &o, NULL, &report, &err);
-    if (r != AMX_OK)
-        return cli_library_error(path, "cannot write glTF", r, &err);
-    print_report(path, &report, o.sample_rate > 0.0f ? (double)o.sample_rate : 30.0);
     return CLI_EXIT_OK;
 }
 
@@ -169,10 +156,9 @@ int cmd_convert(int argc, char **argv)
         status = cli_load_asset(in, &asset, NULL);
     cli_progress_update(&bar, 1);
     if (status == CLI_EXIT_OK)
-        status = opts.onto         ? save_onto(out, &opts, asset)
-                 : kind == OUT_GLTF ? save_gltf(out, &opts, asset)
-                 : kind == OUT_BVH  ? save_bvh(out, &opts, asset)
-                                    : cli_save_asset(out, kind == OUT_JSON, asset);
+        status = kind == OUT_GLTF  ? save_gltf(out, &opts, asset)
+                 : kind == OUT_BVH ? save_bvh(out, &opts, asset)
+                                   : cli_save_asset(out, kind == OUT_JSON, asset);
     cli_progress_end(&bar);
     amx_asset_free(asset);
     cli_opts_free(&opts);

@@ -548,25 +548,36 @@ static amx_result check_options(const amx_gltf_write_options *o, amx_error *err)
     return AMX_OK;
 }
 
-amx_result amx_gltf_write(const amx_asset *asset, const amx_gltf_write_options *options,
-                          const amx_allocator *allocator, amx_buffer *out, amx_buffer *bin,
-                          amx_gltf_write_report *report, amx_error *err)
+/* A zeroed writer with the allocator, the options (defaults resolved) and
+ * the asset; AMX_ERR_INVALID_ARGUMENT for a half-set allocator or bad options. */
+static amx_result writer_init(amx_gltf_writer *w, const amx_asset *asset, const amx_gltf_write_options *options,
+                              const amx_allocator *allocator, amx_error *err)
 {
-    amx_gltf_writer w;
-    memset(&w, 0, sizeof w);
-    if (!asset || !out || (!(options && options->binary) && !bin))
-        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF write: NULL asset or output buffer");
-    if (!amx__allocator_resolve(allocator, &w.alloc))
+    memset(w, 0, sizeof *w);
+    if (!amx__allocator_resolve(allocator, &w->alloc))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF write: allocator with only one of alloc / free");
     amx_result r = check_options(options, err);
     if (r != AMX_OK)
         return r;
     if (options)
-        w.options = *options;
-    if (!(w.options.sample_rate > 0.0f))
-        w.options.sample_rate = DEFAULT_SAMPLE_RATE;
-    w.err = err;
-    w.asset = asset;
+        w->options = *options;
+    if (!(w->options.sample_rate > 0.0f))
+        w->options.sample_rate = DEFAULT_SAMPLE_RATE;
+    w->err = err;
+    w->asset = asset;
+    return AMX_OK;
+}
+
+amx_result amx_gltf_write(const amx_asset *asset, const amx_gltf_write_options *options,
+                          const amx_allocator *allocator, amx_buffer *out, amx_buffer *bin,
+                          amx_gltf_write_report *report, amx_error *err)
+{
+    amx_gltf_writer w;
+    if (!asset || !out || (!(options && options->binary) && !bin))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF write: NULL asset or output buffer");
+    amx_result r = writer_init(&w, asset, options, allocator, err);
+    if (r != AMX_OK)
+        return r;
     r = build(&w);
     if (r == AMX_OK)
         r = emit(&w, out, bin);
@@ -740,20 +751,13 @@ static amx_result write_onto(const amx_asset *asset, const void *character, size
                              amx_gltf_write_report *report, amx_error *err)
 {
     amx_gltf_writer w;
-    memset(&w, 0, sizeof w);
     if (!asset || !out || !character)
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF write onto a character: NULL asset, character or output");
-    if (!amx__allocator_resolve(allocator, &w.alloc))
-        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF write: allocator with only one of alloc / free");
-    amx_result r = check_options(options, err);
+    amx_result r = writer_init(&w, asset, options, allocator, err);
     if (r != AMX_OK)
         return r;
-    if (options)
-        w.options = *options;
     w.options.binary = true;
-    if (!(w.options.sample_rate > 0.0f))
-        w.options.sample_rate = DEFAULT_SAMPLE_RATE;
-    w.err = err, w.asset = asset, w.onto = true;
+    w.onto = true;
     amx_gltf_doc d;
     memset(&d, 0, sizeof d);
     d.alloc = w.alloc, d.err = err;
