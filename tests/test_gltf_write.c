@@ -303,7 +303,7 @@ static bool same_buffer(const amx_buffer *a, const amx_buffer *b)
 }
 
 /* The .gltf + .bin form of the same asset reads back to the same tracks. */
-static void check_gltf_form(const amx_asset *src, const char *stem, const char *what)
+static void check_gltf_form(const amx_asset *src, const char *stem)
 {
     char path[4352];
     snprintf(path, sizeof path, "%s/%s.gltf", AMX_GLTF_OUT, stem);
@@ -316,7 +316,6 @@ static void check_gltf_form(const amx_asset *src, const char *stem, const char *
     if (back)
         (void)check_tracks(src, back, path);
     amx_asset_free(back);
-    (void)what;
 }
 
 static void write_file_checks(const char *path, const char *name)
@@ -344,7 +343,7 @@ static void write_file_checks(const char *path, const char *name)
         CHECK_MSG(amx_write_file(out, first.data, first.size, &err) == AMX_OK, "%s", err.message);
         snprintf(expect, sizeof expect, "%s/%s.expect.json", AMX_GLTF_OUT, stem);
         write_expectations(src, strrchr(out, '/') + 1, expect);
-        check_gltf_form(src, stem, name);
+        check_gltf_form(src, stem);
     }
     printf("  %s: %zu bytes, %u nodes, %u skins, %u animations, %u channels (%u exact), %u tracks compared, "
            "%u dropped%s%s\n",

@@ -154,19 +154,22 @@ static bool reads_back(const euler_order *o, const float a[3], amx_quat q)
     return same_rotation(amx__bvh_rotation(o->channels, 3, a), q);
 }
 
-/* The rotation R_o(which)(angle) and its derivative per degree, between the
- * rotations of the other two slots of a: Q(angle) = before R(angle) after. */
-static void slot_rotation(const euler_order *o, int which, const float a[3], double angle, amx__dquat *q,
-                          amx__dquat *dq)
+/* The rotations of the slots before and after slot `which` at angles a:
+ * R_o0(a0) R_o1(a1) R_o2(a2) = before R_which(a_which) after. */
+static void slot_neighbours(const euler_order *o, int which, const float a[3], amx__dquat *before, amx__dquat *after)
 {
-    amx__dquat before = amx__dquat_make(0.0, 0.0, 0.0, 1.0), after = before;
+    *before = *after = amx__dquat_make(0.0, 0.0, 0.0, 1.0);
     for (int c = 0; c < which; c++)
-        before = amx__dquat_mul(before, amx__bvh_channel_rotation(o->channels[c], (double)a[c]));
+        *before = amx__dquat_mul(*before, amx__bvh_channel_rotation(o->channels[c], (double)a[c]));
     for (int c = which + 1; c < 3; c++)
-        after = amx__dquat_mul(after, amx__bvh_channel_rotation(o->channels[c], (double)a[c]));
+        *after = amx__dquat_mul(*after, amx__bvh_channel_rotation(o->channels[c], (double)a[c]));
+}
+
+/* Q(angle) = before R_axis(angle) after and its derivative per degree. */
+static void slot_rotation(amx__dquat before, amx__dquat after, int axis, double angle, amx__dquat *q, amx__dquat *dq)
+{
     const double k = 3.14159265358979323846 / 360.0; /* half angle per degree */
     double h = angle * k, c = cos(h), s = sin(h);
-    int axis = o->axis[which];
     amx__dquat r = amx__dquat_make(axis == 0 ? s : 0.0, axis == 1 ? s : 0.0, axis == 2 ? s : 0.0, c);
     amx__dquat dr = amx__dquat_make(axis == 0 ? k * c : 0.0, axis == 1 ? k * c : 0.0, axis == 2 ? k * c : 0.0, -k * s);
     *q = amx__dquat_mul(amx__dquat_mul(before, r), after);
@@ -180,18 +183,14 @@ static void slot_rotation(const euler_order *o, int which, const float a[3], dou
  * the floats in it tried. true with the angle in a[which]. */
 static bool fit_angle(const euler_order *o, int which, float a[3], amx_quat q)
 {
-    amx__dquat target = amx__dquat_unit(q), Q, dQ;
-    amx__dquat before = amx__dquat_make(0.0, 0.0, 0.0, 1.0), after = before;
-    for (int c = 0; c < which; c++)
-        before = amx__dquat_mul(before, amx__bvh_channel_rotation(o->channels[c], (double)a[c]));
-    for (int c = which + 1; c < 3; c++)
-        after = amx__dquat_mul(after, amx__bvh_channel_rotation(o->channels[c], (double)a[c]));
+    amx__dquat target = amx__dquat_unit(q), Q, dQ, before, after;
+    slot_neighbours(o, which, a, &before, &after);
     amx__dquat rr = amx__dquat_mul(amx__dquat_mul(amx__dquat_conj(before), target), amx__dquat_conj(after));
     int axis = o->axis[which];
     double comp = axis == 0 ? rr.x : axis == 1 ? rr.y : rr.z;
     double angle0 = 2.0 * atan2(comp, rr.w) * (180.0 / 3.14159265358979323846); /* (-360, 360] */
     angle0 = angle0 > 180.0 ? angle0 - 360.0 : angle0 <= -180.0 ? angle0 + 360.0 : angle0; /* -R is R */
-    slot_rotation(o, which, a, angle0, &Q, &dQ);
+    slot_rotation(before, after, axis, angle0, &Q, &dQ);
     const float f[4] = {q.x, q.y, q.z, q.w};
     const double v[4] = {Q.x, Q.y, Q.z, Q.w}, d[4] = {dQ.x, dQ.y, dQ.z, dQ.w};
     double sign = v[0] * (double)f[0] + v[1] * (double)f[1] + v[2] * (double)f[2] + v[3] * (double)f[3] < 0.0 ? -1.0
@@ -287,9 +286,8 @@ typedef struct writer {
     amx_error *err;
     amx_bvh_write_options options;
     amx_bvh_write_report report;
-    euler_order order;           /* the options' (ZXY when none) */
-    bool choose_orders;          /* no order given: the one that reads back best (choose_orders()) */
-    euler_order *orders;         /* [bones] each joint's rotation channels (all the same today) */
+    euler_order order;           /* every joint's rotation channels: the options', or chosen (choose_order) */
+    bool choose_order;           /* no order given: the one that reads back best */
     bool *search;                /* [bones] search for angles that read back exactly */
     const amx_skeleton *skeleton;
     const amx_animation *anim; /* NULL: the rest pose */
@@ -510,12 +508,12 @@ static uint32_t exact_frames(const writer *w, uint32_t bone, const euler_order *
  * exactly; other sources' rotations rarely do in any order). The exact
  * search stays on for the joints where that order read back at least half
  * of their test frames. */
-static void choose_orders(writer *w)
+static void choose_order(writer *w)
 {
     static const char *const candidates[6] = {"ZXY", "ZYX", "XYZ", "XZY", "YXZ", "YZX"};
     euler_order best = w->order;
     uint32_t best_exact = 0, tested = 0;
-    for (int c = 0; w->choose_orders && c < 6; c++) {
+    for (int c = 0; w->choose_order && c < 6; c++) {
         euler_order o;
         (void)parse_order(candidates[c], &o);
         uint32_t exact = 0, all = 0;
@@ -528,10 +526,9 @@ static void choose_orders(writer *w)
         if (best_exact == all)
             break;
     }
-    for (uint32_t bone = 0; bone < w->bones; bone++) {
-        w->orders[bone] = best;
+    w->order = best;
+    for (uint32_t bone = 0; bone < w->bones; bone++)
         w->search[bone] = 2u * exact_frames(w, bone, &best, &tested) >= tested;
-    }
 }
 
 /* ---- output ---- */
@@ -557,7 +554,7 @@ static void put_joint_header(writer *w, text *t, uint32_t bone, uint32_t depth)
     put(t, w->has_position[bone] ? "CHANNELS 6 Xposition Yposition Zposition" : "CHANNELS 3");
     for (int c = 0; c < 3; c++) {
         put(t, " ");
-        put(t, axis_names[w->orders[bone].axis[c]]);
+        put(t, axis_names[w->order.axis[c]]);
         put(t, "rotation");
     }
     put(t, "\n");
@@ -610,7 +607,7 @@ static void put_frame(writer *w, text *t, const uint32_t *order, uint32_t k)
             put_number(t, (double)(p.z * f)), put(t, " ");
         }
         float a[3];
-        w->report.inexact_rotations += !angles_of(q, &w->orders[bone], w->search[bone], a);
+        w->report.inexact_rotations += !angles_of(q, &w->order, w->search[bone], a);
         put_number(t, (double)a[0]), put(t, " "), put_number(t, (double)a[1]), put(t, " ");
         put_number(t, (double)a[2]);
         put(t, j + 1 < w->bones ? " " : "\n");
@@ -665,11 +662,10 @@ static amx_result check_options(const amx_bvh_write_options *o, euler_order *ord
     return AMX_OK;
 }
 
-/* Bytes of the per-bone arrays (one block: pos, rot, orders, has_position, search). */
+/* Bytes of the per-bone arrays (one block: pos, rot, own_scale, factor, has_position, search). */
 static size_t bone_bytes(uint32_t bones)
 {
-    return (size_t)bones * (2u * sizeof(const amx_track *) + 2u * sizeof(float) + sizeof(euler_order) +
-                            2u * sizeof(bool));
+    return (size_t)bones * (2u * sizeof(const amx_track *) + 2u * sizeof(float) + 2u * sizeof(bool));
 }
 
 static amx_result bind_animation(writer *w)
@@ -680,8 +676,7 @@ static amx_result bind_animation(writer *w)
     w->rot = w->pos + w->bones;
     w->own_scale = (float *)(void *)(w->rot + w->bones);
     w->factor = w->own_scale + w->bones;
-    w->orders = (euler_order *)(void *)(w->factor + w->bones);
-    w->has_position = (bool *)(void *)(w->orders + w->bones);
+    w->has_position = (bool *)(void *)(w->factor + w->bones);
     w->search = w->has_position + w->bones;
     amx_result r = AMX_OK;
     for (uint32_t i = 0; w->anim && r == AMX_OK && i < amx_animation_track_count(w->anim); i++)
@@ -705,7 +700,7 @@ amx_result amx_bvh_write(const amx_asset *asset, const amx_bvh_write_options *op
         return r;
     if (options)
         w.options = *options;
-    w.choose_orders = !w.options.euler_order;
+    w.choose_order = !w.options.euler_order;
     w.err = err;
     r = find_inputs(&w, asset);
     if (r == AMX_OK)
@@ -715,7 +710,7 @@ amx_result amx_bvh_write(const amx_asset *asset, const amx_bvh_write_options *op
     if (r == AMX_OK)
         r = plan_frames(&w);
     if (r == AMX_OK)
-        choose_orders(&w);
+        choose_order(&w);
     text t = {w.alloc, NULL, 0, 0, false};
     uint32_t *order = r == AMX_OK ? (uint32_t *)amx__alloc(&w.alloc, (size_t)w.bones * sizeof *order, 4) : NULL;
     if (r == AMX_OK && !order)
