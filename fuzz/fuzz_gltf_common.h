@@ -14,9 +14,10 @@
 
 /* Every external URI reads as 256 increasing floats (0, 1/32, 2/32, ...),
  * except names starting with "missing", which fail like an absent file. */
-static inline amx_result fz_gltf_read_file(void *user, const char *uri, amx_buffer *out)
+static inline amx_result fz_gltf_read_file(void *user, const char *uri, size_t byte_length, amx_buffer *out)
 {
     (void)user;
+    (void)byte_length;
     if (strncmp(uri, "missing", 7) == 0)
         return AMX_ERR_IO;
     float *values = (float *)malloc(FZ_EXTERNAL_FLOATS * sizeof(float));

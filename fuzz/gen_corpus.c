@@ -101,10 +101,11 @@ static void hand_built_assets(void)
     amx_asset_free(asset);
 }
 
-static amx_result serve_pattern(void *user, const char *uri, amx_buffer *out)
+static amx_result serve_pattern(void *user, const char *uri, size_t byte_length, amx_buffer *out)
 {
     (void)user;
     (void)uri;
+    (void)byte_length;
     float *values = (float *)malloc(256 * sizeof(float));
     if (!values)
         return AMX_ERR_OUT_OF_MEMORY;

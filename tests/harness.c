@@ -68,6 +68,8 @@ static void *test_alloc(void *user, size_t size, size_t align)
     a->allocations++;
     a->live_blocks++;
     a->live_bytes += (long long)size;
+    if (a->live_bytes > a->peak_bytes)
+        a->peak_bytes = a->live_bytes;
     return raw + 64;
 }
 

@@ -84,6 +84,7 @@ typedef struct amx_test_allocator {
     long frees;
     long live_blocks;
     long long live_bytes;
+    long long peak_bytes; /* the largest live_bytes so far */
     long attempts;
     long fail_at;
     int persistent;

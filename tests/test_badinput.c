@@ -2414,7 +2414,7 @@ static const bad_case catalogue[] = {
     E("gltf", "JSON syntax error", PARSE, gltf_syntax_error),
     E("gltf", "neither JSON nor GLB", BAD_MAGIC, gltf_not_gltf),
     E("gltf", "no asset object", INVALID_DATA, gltf_no_asset),
-    E("gltf", "http:// buffer URI", UNSUPPORTED, gltf_http_uri),
+    E("gltf", "http:// buffer URI", INVALID_DATA, gltf_http_uri),
     E("gltf", "external buffer without base_dir or reader", IO, gltf_external_without_reader),
     E("gltf", "skin joint index out of range", INDEX_RANGE, gltf_skin_joint_out_of_range),
     E("gltf", "skin listing one joint twice", INVALID_DATA, gltf_skin_duplicate_joint),

@@ -588,10 +588,11 @@ static void write_temp(const loader_input *in)
         fclose(f);
 }
 
-static amx_result serve_character_bin(void *user, const char *uri, amx_buffer *out)
+static amx_result serve_character_bin(void *user, const char *uri, size_t byte_length, amx_buffer *out)
 {
     (void)user;
     (void)uri;
+    (void)byte_length;
     size_t size;
     unsigned char *glb = sd_gltf_character(SD_GLB, &size);
     uint32_t json_len = (uint32_t)glb[12] | (uint32_t)glb[13] << 8 | (uint32_t)glb[14] << 16 |

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <stdlib.h>
+#include <unistd.h> /* symlink, alarm */
 
 #include "test_gltf_common.h"
 
@@ -597,13 +598,15 @@ typedef struct reader {
     int calls;
     char last_uri[128];
     amx_result fail_with;
+    size_t last_length;
 } reader;
 
-static amx_result read_cb(void *user, const char *uri, amx_buffer *out)
+static amx_result read_cb(void *user, const char *uri, size_t byte_length, amx_buffer *out)
 {
     reader *r = (reader *)user;
     r->calls++;
     snprintf(r->last_uri, sizeof r->last_uri, "%s", uri);
+    r->last_length = byte_length;
     if (r->fail_with != AMX_OK)
         return r->fail_with;
     void *p = r->ta->allocator.alloc(r->ta->allocator.user, r->size, 16);
@@ -637,7 +640,7 @@ TEST(gltf_external_buffer_read_file)
     char *json = external_doc(&b, "sub/my%20data.bin");
     amx_test_allocator ta;
     amx_test_allocator_init(&ta, 0);
-    reader rd = {&ta, b.bin, b.bin_size, 0, "", AMX_OK};
+    reader rd = {&ta, b.bin, b.bin_size, 0, "", AMX_OK, 0};
     amx_gltf_options opt;
     memset(&opt, 0, sizeof opt);
     opt.read_file = read_cb;
@@ -645,6 +648,7 @@ TEST(gltf_external_buffer_read_file)
     amx_asset *asset = load_ok(json, strlen(json), &opt, &ta, __LINE__);
     CHECK_EQ_INT(rd.calls, 1);
     CHECK(strcmp(rd.last_uri, "sub/my data.bin") == 0); /* percent-decoded */
+    CHECK_EQ_INT((long long)rd.last_length, (long long)b.bin_size); /* the buffer's byteLength */
     if (asset) {
         CHECK(eval_vec3(asset, "A", "N.pos", 0.5f).z == 3.0f);
         amx_asset_free(asset);
@@ -716,6 +720,134 @@ TEST(gltf_external_buffer_files)
     free(json);
 }
 
+/* A folder <root>/doc holding the documents, a secret file beside it. */
+typedef struct policy_dirs {
+    char root[64], doc[128], secret[160];
+} policy_dirs;
+
+static bool write_bytes(const char *path, const void *data, size_t size)
+{
+    FILE *f = fopen(path, "wb");
+    bool ok = f && fwrite(data, 1, size, f) == size;
+    return f && fclose(f) == 0 && ok;
+}
+
+/* Writes <doc>/<name> as a document whose buffer uri is `uri` and loads it. */
+static amx_result load_with_uri(const policy_dirs *p, doc_builder *b, const char *uri, const amx_gltf_options *opt,
+                                amx_test_allocator *ta, amx_error *err)
+{
+    char path[200];
+    snprintf(path, sizeof path, "%s/model.gltf", p->doc);
+    char *json = external_doc(b, uri);
+    bool written = write_bytes(path, json, strlen(json));
+    free(json);
+    CHECK(written);
+    amx_asset *asset = UNTOUCHED_ASSET;
+    amx_result r = amx_gltf_load_file(path, opt, &ta->allocator, &asset, err);
+    if (r == AMX_OK) {
+        CHECK(eval_vec3(asset, "A", "N.pos", 1.0f).y == 4.0f);
+        amx_asset_free(asset);
+    } else {
+        CHECK(asset == UNTOUCHED_ASSET);
+    }
+    CHECK_EQ_INT(ta->live_blocks, 0);
+    remove(path);
+    return r;
+}
+
+#define EXPECT_URI(uri, opt, code, part)                                                   \
+    do {                                                                                   \
+        amx_error uri_err = {AMX_OK, ""};                                                    \
+        CHECK_RESULT(load_with_uri(&dirs, &b, (uri), (opt), &ta, &uri_err), (code));          \
+        CHECK_MSG(strstr(uri_err.message, (part)) != NULL, "'%s': message '%s' lacks '%s'", (uri), \
+                  uri_err.message, (part));                                                   \
+    } while (0)
+
+TEST(gltf_external_buffer_policy)
+{
+    policy_dirs dirs;
+    snprintf(dirs.root, sizeof dirs.root, "/tmp/amx_policy_XXXXXX");
+    if (!mkdtemp(dirs.root)) {
+        CHECK_MSG(0, "mkdtemp failed");
+        return;
+    }
+    snprintf(dirs.doc, sizeof dirs.doc, "%s/doc", dirs.root);
+    snprintf(dirs.secret, sizeof dirs.secret, "%s/secret.bin", dirs.root);
+    char inside[200], link[200], fifo[200], big[200], sub[200];
+    snprintf(inside, sizeof inside, "%s/inside.bin", dirs.doc);
+    snprintf(link, sizeof link, "%s/link.bin", dirs.doc);
+    snprintf(fifo, sizeof fifo, "%s/fifo.bin", dirs.doc);
+    snprintf(big, sizeof big, "%s/big.bin", dirs.doc);
+    snprintf(sub, sizeof sub, "%s/sub", dirs.doc);
+    static doc_builder b;
+    free(external_doc(&b, "x")); /* fills b.bin */
+    CHECK(mkdir(dirs.doc, 0700) == 0 && mkdir(sub, 0700) == 0);
+    CHECK(write_bytes(dirs.secret, b.bin, b.bin_size) && write_bytes(inside, b.bin, b.bin_size));
+    CHECK(symlink("../secret.bin", link) == 0);
+    CHECK(mkfifo(fifo, 0600) == 0);
+    /* A 4 MiB file of which the buffer declares the first bin_size bytes. */
+    size_t big_size = (size_t)4 << 20;
+    unsigned char *big_bytes = (unsigned char *)calloc(big_size, 1);
+    CHECK(big_bytes != NULL);
+    if (big_bytes) {
+        memcpy(big_bytes, b.bin, b.bin_size);
+        CHECK(write_bytes(big, big_bytes, big_size));
+        free(big_bytes);
+    }
+    amx_test_allocator ta;
+    amx_test_allocator_init(&ta, 0);
+    char absolute[200];
+    snprintf(absolute, sizeof absolute, "%s", dirs.secret);
+    alarm(20); /* a FIFO that blocked would hang here: fail loudly instead */
+    /* Refused by default, naming the uri. */
+    EXPECT_URI("../secret.bin", NULL, AMX_ERR_INVALID_DATA, "'../secret.bin' leads outside the folder");
+    EXPECT_URI("..%2Fsecret.bin", NULL, AMX_ERR_INVALID_DATA, "'..%2Fsecret.bin' leads outside");
+    EXPECT_URI("sub/../../secret.bin", NULL, AMX_ERR_INVALID_DATA, "outside");
+    EXPECT_URI(absolute, NULL, AMX_ERR_INVALID_DATA, "absolute path");
+    EXPECT_URI("%2Ftmp%2Fx.bin", NULL, AMX_ERR_INVALID_DATA, "absolute path");
+    EXPECT_URI("link.bin", NULL, AMX_ERR_INVALID_DATA, "symbolic link");
+    EXPECT_URI("fifo.bin", NULL, AMX_ERR_IO, "not a regular file");
+    EXPECT_URI("sub", NULL, AMX_ERR_IO, "directory");
+    EXPECT_URI("file:///etc/passwd", NULL, AMX_ERR_INVALID_DATA, "scheme");
+    /* Inside the folder: ".." that stays inside is fine. */
+    EXPECT_URI("sub/../inside.bin", NULL, AMX_OK, "");
+    EXPECT_URI("./sub/..//inside.bin", NULL, AMX_OK, "");
+    /* Only byteLength bytes of a larger file are read. */
+    ta.peak_bytes = 0;
+    EXPECT_URI("big.bin", NULL, AMX_OK, "");
+    CHECK_MSG(ta.peak_bytes < (long long)big_size / 4, "peak %lld bytes for a %zu-byte buffer of a 4 MiB file",
+              ta.peak_bytes, b.bin_size);
+    /* allow_outside_paths lifts the policy (but a FIFO is still no file). */
+    amx_gltf_options allow;
+    memset(&allow, 0, sizeof allow);
+    allow.allow_outside_paths = true;
+    EXPECT_URI("../secret.bin", &allow, AMX_OK, "");
+    EXPECT_URI("..%2Fsecret.bin", &allow, AMX_OK, "");
+    EXPECT_URI(absolute, &allow, AMX_OK, "");
+    EXPECT_URI("link.bin", &allow, AMX_OK, "");
+    EXPECT_URI("fifo.bin", &allow, AMX_ERR_IO, "not a regular file");
+    alarm(0);
+    /* read_file gets the normalised path, after the same checks. */
+    reader rd = {&ta, b.bin, b.bin_size, 0, "", AMX_OK, 0};
+    amx_gltf_options cb;
+    memset(&cb, 0, sizeof cb);
+    cb.read_file = read_cb;
+    cb.user = &rd;
+    EXPECT_URI("sub/./..//inside.bin", &cb, AMX_OK, "");
+    CHECK(strcmp(rd.last_uri, "inside.bin") == 0);
+    EXPECT_URI("../secret.bin", &cb, AMX_ERR_INVALID_DATA, "outside");
+    EXPECT_URI("/etc/passwd", &cb, AMX_ERR_INVALID_DATA, "absolute");
+    CHECK_EQ_INT(rd.calls, 1);
+    remove(big);
+    remove(fifo);
+    remove(link);
+    remove(inside);
+    remove(sub);
+    remove(dirs.doc);
+    remove(dirs.secret);
+    remove(dirs.root);
+}
+
 /* ---- GLB ---- */
 
 TEST(gltf_glb_container)
@@ -758,4 +890,5 @@ TEST_MAIN(TEST_ENTRY(gltf_step_linear_cubic_by_hand), TEST_ENTRY(gltf_rotation_s
           TEST_ENTRY(gltf_sparse_accessors), TEST_ENTRY(gltf_node_and_animation_names),
           TEST_ENTRY(gltf_morph_weights_targets), TEST_ENTRY(gltf_no_animations), TEST_ENTRY(gltf_channels_skipped),
           TEST_ENTRY(gltf_skin_to_skeleton), TEST_ENTRY(gltf_skin_errors), TEST_ENTRY(gltf_external_buffer_read_file),
-          TEST_ENTRY(gltf_external_buffer_files), TEST_ENTRY(gltf_glb_container))
+          TEST_ENTRY(gltf_external_buffer_files), TEST_ENTRY(gltf_external_buffer_policy),
+          TEST_ENTRY(gltf_glb_container))

@@ -279,9 +279,10 @@ static char *buffer_doc(const char *buffer_json)
     return doc_json(&b, buffer_json, rest);
 }
 
-static amx_result never_called(void *user, const char *uri, amx_buffer *out)
+static amx_result never_called(void *user, const char *uri, size_t byte_length, amx_buffer *out)
 {
     (void)uri;
+    (void)byte_length;
     (void)out;
     ++*(int *)user;
     return AMX_ERR_IO;
@@ -289,10 +290,10 @@ static amx_result never_called(void *user, const char *uri, amx_buffer *out)
 
 TEST(gltf_bad_uris)
 {
-    EXPECT_DOC(buffer_doc("{\"byteLength\":32,\"uri\":\"http://example.com/a.bin\"}"), AMX_ERR_UNSUPPORTED, "scheme");
-    EXPECT_DOC(buffer_doc("{\"byteLength\":32,\"uri\":\"file:///tmp/a.bin\"}"), AMX_ERR_UNSUPPORTED, "scheme");
-    EXPECT_DOC(buffer_doc("{\"byteLength\":32,\"uri\":\"C:/models/a.bin\"}"), AMX_ERR_UNSUPPORTED, "buffer 0");
-    EXPECT_DOC(buffer_doc("{\"byteLength\":32,\"uri\":\"/tmp/a.bin\"}"), AMX_ERR_UNSUPPORTED, "absolute");
+    EXPECT_DOC(buffer_doc("{\"byteLength\":32,\"uri\":\"http://example.com/a.bin\"}"), AMX_ERR_INVALID_DATA, "scheme");
+    EXPECT_DOC(buffer_doc("{\"byteLength\":32,\"uri\":\"file:///tmp/a.bin\"}"), AMX_ERR_INVALID_DATA, "scheme");
+    EXPECT_DOC(buffer_doc("{\"byteLength\":32,\"uri\":\"C:/models/a.bin\"}"), AMX_ERR_INVALID_DATA, "buffer 0");
+    EXPECT_DOC(buffer_doc("{\"byteLength\":32,\"uri\":\"/tmp/a.bin\"}"), AMX_ERR_INVALID_DATA, "absolute");
     EXPECT_DOC(buffer_doc("{\"byteLength\":3,\"uri\":\"data:application/octet-stream,abc\"}"), AMX_ERR_UNSUPPORTED,
                "base64");
     EXPECT_DOC(buffer_doc("{\"byteLength\":3,\"uri\":\"data:application/octet-stream;base64,AB$D\"}"),

@@ -64,9 +64,11 @@ typedef struct amx_buffer {
 
 void amx_buffer_free(amx_buffer *buffer);
 
-/* Reads a whole file into a buffer (one NUL byte follows the content, not
- * counted in size, so text parsers may rely on it) (AMX_ERR_IO with the path and errno text,
- * AMX_ERR_LIMIT when larger than max_size; 0 = no limit). */
+/* Reads a whole regular file into a buffer (one NUL byte follows the
+ * content, not counted in size, so text parsers may rely on it). The file is
+ * opened without blocking; a directory, FIFO, socket or device is refused
+ * with AMX_ERR_IO before any byte is read. AMX_ERR_IO with the path and the
+ * system's reason; AMX_ERR_LIMIT when larger than max_size (0 = no limit). */
 amx_result amx_read_file(const char *path, size_t max_size, const amx_allocator *allocator, amx_buffer *out,
                          amx_error *err);
 

@@ -26,10 +26,12 @@
  * integers (c/255, max(c/127, -1), c/65535, max(c/32767, -1)), plus plain
  * 8/16-bit integers for translation and scale (KHR_mesh_quantization); inverse
  * bind matrices FLOAT MAT4. Buffer URIs: base64 data: URIs, or relative paths
- * (percent-decoded, subdirectories and ".." allowed) read through
- * options->read_file, else under options->base_dir; other schemes and
- * absolute paths are refused (AMX_ERR_UNSUPPORTED), and so is meshopt
- * compression. Buffers are loaded only when an animation or a skin uses them.
+ * (percent-decoded, subdirectories and ".." inside the folder allowed) read
+ * through options->read_file, else under options->base_dir, by the access
+ * policy of amx_gltf_options; other schemes are refused (AMX_ERR_INVALID_DATA),
+ * and meshopt compression (AMX_ERR_UNSUPPORTED). Buffers are loaded only when
+ * an animation or a skin uses them, and only their byteLength bytes are read,
+ * from regular files only (a FIFO or a device is refused, AMX_ERR_IO).
  *
  * Validation, with its codes: GLB header and chunks (AMX_ERR_BAD_MAGIC, _BAD_VERSION,
  * _TRUNCATED for a cut file or a chunk longer than the file, _INVALID_DATA for
@@ -68,15 +70,24 @@ typedef struct amx_gltf_options {
     /* Directory against which relative buffer URIs are resolved (NULL: external
      * buffers are refused with AMX_ERR_IO unless read_file is set). */
     const char *base_dir;
-    /* Optional reader for external URIs, used instead of base_dir when set: gets
-     * the percent-decoded relative URI and returns AMX_OK and a buffer the
-     * importer releases with amx_buffer_free (a zero allocator in it means the
-     * C library's), or an error code that the load returns. */
-    amx_result (*read_file)(void *user, const char *uri, amx_buffer *out);
+    /* Optional resolver for external URIs, used instead of base_dir when set:
+     * gets the percent-decoded, normalised relative path (after the policy's
+     * checks below) and the byteLength the document declares for it, and
+     * returns AMX_OK and a buffer of at least that many bytes, which the
+     * importer releases with amx_buffer_free (a zero allocator in it means
+     * the C library's), or an error code that the load returns. */
+    amx_result (*read_file)(void *user, const char *path, size_t byte_length, amx_buffer *out);
     void *user;
+    /* The file-access policy, off by default: an external uri is refused
+     * (AMX_ERR_INVALID_DATA naming it) when it is an absolute path, when its
+     * ".." segments lead out of base_dir, or when, symbolic links resolved,
+     * the file lies outside base_dir. true lifts the three checks. */
+    bool allow_outside_paths;
     uint32_t max_nodes;     /* default (0) 65536 */
     uint32_t max_keys;      /* keys per sampler, default (0) 2^24 */
-    size_t max_file_size;   /* per file and per accessor's data, default (0) 1 GiB */
+    size_t max_file_size;   /* per file and per accessor's data, default (0) 4 GiB */
+    uint32_t max_json_depth; /* nesting of JSON arrays and objects, default (0) 128 */
+    size_t max_extras_size;  /* bytes of one "extras" value kept, default (0) 1 MiB; larger ones are skipped */
 } amx_gltf_options;
 
 /* Loads a .gltf (JSON) or .glb (binary) document from memory (size bytes;

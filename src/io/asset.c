@@ -1,13 +1,6 @@
-/* amx_asset: an animation set plus named skeletons; file and buffer helpers.
- * An asset is one block (the struct, the skeleton arrays, the names), or the
- * last object of a loaded .amx file's block, which it then frees. */
-#if defined(__unix__) || defined(__APPLE__)
-#define _POSIX_C_SOURCE 200809L
-#include <sys/stat.h>
-#define AMX_HAVE_STAT 1
-#endif
-#include <errno.h>
-#include <stdio.h>
+/* amx_asset: an animation set plus named skeletons. An asset is one block
+ * (the struct, the skeleton arrays, the names), or the last object of a
+ * loaded .amx file's block, which it then frees. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -145,95 +138,4 @@ amx_result amx_asset_find_skeleton(const amx_asset *asset, const char *name, uin
         }
     }
     return AMX_ERR_NOT_FOUND;
-}
-
-void amx_buffer_free(amx_buffer *buffer)
-{
-    if (!buffer || !buffer->data)
-        return;
-    amx_allocator a = buffer->allocator;
-    amx__free(&a, buffer->data, buffer->capacity);
-    buffer->data = NULL;
-    buffer->size = 0;
-    buffer->capacity = 0;
-}
-
-amx_result amx_read_file(const char *path, size_t max_size, const amx_allocator *allocator, amx_buffer *out,
-                         amx_error *err)
-{
-    amx_allocator a;
-    if (!amx__allocator_resolve(allocator, &a))
-        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "%s: allocator needs both alloc and free", path);
-#ifdef AMX_HAVE_STAT
-    struct stat st;
-    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
-        return amx__fail(err, AMX_ERR_IO, "%s: is a directory", path);
-#endif
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return amx__fail(err, AMX_ERR_IO, "%s: %s", path, strerror(errno));
-    amx_result r = AMX_OK;
-    long end = -1;
-    if (fseek(f, 0, SEEK_END) != 0 || (end = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0)
-        r = amx__fail(err, AMX_ERR_IO, "%s: cannot determine the size: %s", path, strerror(errno));
-    else if (max_size && (unsigned long)end > max_size)
-        r = amx__fail(err, AMX_ERR_LIMIT, "%s: %ld bytes, more than the limit of %zu", path, end, max_size);
-    size_t size = end > 0 ? (size_t)end : 0;
-    /* One spare byte so text readers may NUL-terminate; never counted in size. */
-    void *data = r == AMX_OK ? amx__alloc(&a, size + 1, 16) : NULL;
-    if (r == AMX_OK && !data)
-        r = amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s: out of memory (%zu bytes)", path, size);
-    if (r == AMX_OK && size && fread(data, 1, size, f) != size)
-        r = amx__fail(err, AMX_ERR_IO, "%s: read error", path);
-    fclose(f);
-    if (r != AMX_OK) {
-        amx__free(&a, data, size + 1);
-        return r;
-    }
-    ((unsigned char *)data)[size] = 0;
-    out->data = data;
-    out->size = size;
-    out->capacity = size + 1;
-    out->allocator = a;
-    return AMX_OK;
-}
-
-/* Writes data to an open file and closes it: false with errno's reason on failure. */
-static bool write_and_close(FILE *f, const void *data, size_t size, int *reason)
-{
-    bool ok = size == 0 || fwrite(data, 1, size, f) == size;
-    *reason = ok ? 0 : errno;
-    if (fclose(f) != 0 && ok) {
-        ok = false;
-        *reason = errno;
-    }
-    return ok;
-}
-
-amx_result amx_write_file(const char *path, const void *data, size_t size, amx_error *err)
-{
-    static const char suffix[] = ".partial";
-    if (!path || (!data && size > 0))
-        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "write: NULL path or data");
-    amx_allocator a;
-    (void)amx__allocator_resolve(NULL, &a);
-    size_t length = strlen(path), bytes = length + sizeof suffix;
-    char *partial = (char *)amx__alloc(&a, bytes, 1);
-    if (!partial)
-        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s: out of memory", path);
-    memcpy(partial, path, length);
-    memcpy(partial + length, suffix, sizeof suffix);
-    amx_result r = AMX_OK;
-    int reason = 0;
-    FILE *f = fopen(partial, "wb");
-    if (!f)
-        r = amx__fail(err, AMX_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
-    else if (!write_and_close(f, data, size, &reason))
-        r = amx__fail(err, AMX_ERR_IO, "%s: cannot write: %s", path, strerror(reason ? reason : EIO));
-    else if (rename(partial, path) != 0)
-        r = amx__fail(err, AMX_ERR_IO, "%s: cannot replace: %s", path, strerror(errno));
-    if (r != AMX_OK && f)
-        (void)remove(partial);
-    amx__free(&a, partial, bytes);
-    return r;
 }

@@ -28,7 +28,8 @@
 
 #define AMX_GLTF_DEFAULT_MAX_NODES 65536u
 #define AMX_GLTF_DEFAULT_MAX_KEYS (1u << 24)
-#define AMX_GLTF_DEFAULT_MAX_FILE_SIZE ((size_t)1 << 30)
+/* 4 GiB where size_t holds it, else the largest size_t / 2. */
+#define AMX_GLTF_DEFAULT_MAX_FILE_SIZE (SIZE_MAX > 0xFFFFFFFFu ? (size_t)0xFFFFFFFFu + 1u : SIZE_MAX / 2)
 
 /* Component types (glTF accessor.componentType). */
 enum {
@@ -86,6 +87,11 @@ bool amx__gltf_data_uri_payload(const char *uri, const char **payload, size_t *l
 /* Percent-decodes uri into out (capacity strlen(uri) + 1 suffices); false for a
  * malformed escape or an escaped NUL. */
 bool amx__gltf_percent_decode(const char *uri, char *out);
+/* Normalises a relative path lexically into out (capacity strlen(path) + 1):
+ * empty and "." segments dropped, ".." removes the segment before it. False
+ * when a ".." would climb above the folder the path starts in ("a/../../b").
+ * "" results for a path naming the folder itself. */
+bool amx__gltf_normalize_relative(const char *path, char *out);
 
 /* ---- the document ---- */
 

@@ -90,3 +90,29 @@ bool amx__gltf_percent_decode(const char *uri, char *out)
     out[o] = 0;
     return true;
 }
+
+bool amx__gltf_normalize_relative(const char *path, char *out)
+{
+    size_t o = 0;
+    const char *p = path;
+    while (*p) {
+        const char *end = strchr(p, '/');
+        size_t len = end ? (size_t)(end - p) : strlen(p);
+        if (len == 2 && p[0] == '.' && p[1] == '.') {
+            if (o == 0)
+                return false; /* climbs above the folder */
+            while (o > 0 && out[o - 1] != '/')
+                o--;
+            if (o > 0)
+                o--; /* the separator before the removed segment */
+        } else if (len > 0 && !(len == 1 && p[0] == '.')) {
+            if (o > 0)
+                out[o++] = '/';
+            memmove(out + o, p, len); /* out may be path itself */
+            o += len;
+        }
+        p += len + (end ? 1 : 0);
+    }
+    out[o] = 0;
+    return true;
+}
