@@ -20,6 +20,7 @@
 #include "animix/math.h"
 #include "animix/skeleton.h"
 #include "internal.h"
+#include "io/json/json_guard.h"
 
 /* Index value meaning "absent" (optional glTF ids). */
 #define AMX_GLTF_NONE UINT32_MAX
@@ -28,6 +29,8 @@
 
 #define AMX_GLTF_DEFAULT_MAX_NODES 65536u
 #define AMX_GLTF_DEFAULT_MAX_KEYS (1u << 24)
+#define AMX_GLTF_DEFAULT_MAX_EXTRAS ((size_t)1 << 20)
+#define AMX_GLTF_TREE_FACTOR 8u /* cJSON's tree may take 8 x the JSON text + 64 MiB */
 /* 4 GiB where size_t holds it, else the largest size_t / 2. */
 #define AMX_GLTF_DEFAULT_MAX_FILE_SIZE (SIZE_MAX > 0xFFFFFFFFu ? (size_t)0xFFFFFFFFu + 1u : SIZE_MAX / 2)
 

@@ -18,6 +18,12 @@ void amx__gltf_resolve_options(const amx_gltf_options *in, amx_gltf_options *out
         out->max_keys = AMX_GLTF_DEFAULT_MAX_KEYS;
     if (out->max_file_size == 0)
         out->max_file_size = AMX_GLTF_DEFAULT_MAX_FILE_SIZE;
+    if (out->max_json_depth == 0)
+        out->max_json_depth = AMX__JSON_DEFAULT_DEPTH;
+    if (out->max_json_depth > AMX__JSON_MAX_DEPTH)
+        out->max_json_depth = AMX__JSON_MAX_DEPTH;
+    if (out->max_extras_size == 0)
+        out->max_extras_size = AMX_GLTF_DEFAULT_MAX_EXTRAS;
 }
 
 /* Offset of the first byte after a UTF-8 byte order mark and blanks. */
@@ -29,15 +35,29 @@ static size_t text_start(const unsigned char *p, size_t size)
     return i;
 }
 
+/* The JSON through the guard (json_guard.h) and cJSON; oversized extras are
+ * blanked in a copy of the text, which lives only while cJSON parses it. */
 static amx_result parse_json(amx_gltf_doc *d, const unsigned char *text, size_t size)
 {
-    size_t start = text_start(text, size);
-    const char *json = (const char *)text + start, *end = NULL;
-    d->root = cJSON_ParseWithLengthOpts(json, size - start, &end, 0);
-    if (!d->root) {
-        size_t at = end && end >= json ? (size_t)(end - json) + start : start;
-        return amx__fail(d->err, AMX_ERR_PARSE, "JSON syntax error at byte %zu", at);
+    size_t start = text_start(text, size), n = size - start;
+    const char *json = (const char *)text + start;
+    amx__json_guard_limits limits = {d->opt.max_json_depth, d->opt.max_extras_size, AMX_GLTF_TREE_FACTOR, "JSON",
+                                     false, false};
+    amx__json_guard_report report;
+    amx_result r = amx__json_guard(json, n, NULL, &limits, &report, d->err);
+    if (r != AMX_OK)
+        return r;
+    char *copy = NULL;
+    if (report.extras_skipped) {
+        if (!(copy = (char *)amx__alloc(&d->alloc, n, 1)))
+            return amx__gltf_oom(d, "JSON text without its large extras");
+        memcpy(copy, json, n);
+        (void)amx__json_guard(json, n, copy, &limits, &report, NULL);
     }
+    d->root = cJSON_ParseWithLengthOpts(copy ? copy : json, n, NULL, 0);
+    amx__free(&d->alloc, copy, n);
+    if (!d->root)
+        return amx__json_parser_failed(&limits, &report, d->err);
     if (!cJSON_IsObject(d->root))
         return amx__fail(d->err, AMX_ERR_INVALID_DATA, "document: the JSON root is not an object");
     return AMX_OK;

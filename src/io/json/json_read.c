@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "io/json/json_guard.h"
 #include "io/json/json_internal.h"
 
 #define TRY(expr)                                                                                            \
@@ -374,29 +375,6 @@ static amx_result build_asset(amx__json_reader *jr, const cJSON *root, built *b,
     return amx__json_rethrow(jr, amx_asset_create(&ad, &jr->alloc, out, &inner), &inner);
 }
 
-/* ---- parsing ---- */
-
-static amx_result parse_error(amx_error *err, const char *text, size_t size, const char *at)
-{
-    size_t offset = at && at >= text && at <= text + size ? (size_t)(at - text) : 0;
-    unsigned line = 1, column = 1;
-    for (size_t i = 0; i < offset; i++) {
-        if (text[i] == '\n')
-            line++, column = 1;
-        else
-            column++;
-    }
-    return amx__fail(err, AMX_ERR_PARSE, "json: syntax error at line %u, column %u", line, column);
-}
-
-static bool only_whitespace(const char *p, const char *end)
-{
-    for (; p < end; p++)
-        if (*p != ' ' && *p != '\t' && *p != '\r' && *p != '\n')
-            return false;
-    return true;
-}
-
 amx_result amx_asset_load_json(const char *text, size_t size, const amx_allocator *allocator, amx_asset **out,
                                amx_error *err)
 {
@@ -407,18 +385,18 @@ amx_result amx_asset_load_json(const char *text, size_t size, const amx_allocato
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "json: NULL text or out");
     if (!amx__allocator_resolve(allocator, &jr.alloc))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "json: allocator needs both alloc and free");
-    const char *end = NULL;
-    cJSON *root = cJSON_ParseWithLengthOpts(text, size, &end, 0);
+    static const amx__json_guard_limits limits = {AMX__JSON_DEFAULT_DEPTH, 0, 16, "json:", true, true};
+    amx__json_guard_report report;
+    amx_result r = amx__json_guard(text, size, NULL, &limits, &report, err);
+    if (r != AMX_OK)
+        return r;
+    cJSON *root = cJSON_ParseWithLength(text, size);
     if (!root)
-        return parse_error(err, text, size, end);
-    if (!only_whitespace(end, text + size)) {
-        cJSON_Delete(root);
-        return parse_error(err, text, size, end);
-    }
+        return amx__json_parser_failed(&limits, &report, err);
     built b;
     memset(&b, 0, sizeof b);
     amx_asset *asset = NULL;
-    amx_result r = build_asset(&jr, root, &b, &asset);
+    r = build_asset(&jr, root, &b, &asset);
     built_free(&jr, &b, r == AMX_OK);
     cJSON_Delete(root);
     if (r == AMX_OK)
