@@ -232,7 +232,8 @@ TEST(gltf_normalized_integers)
     int a_r = doc_accessor(&b, doc_view(&b, rot, sizeof rot, 0), 0, 5122, "VEC4", 3, norm);
     char rest[2048];
     snprintf(rest, sizeof rest,
-             "\"nodes\":[{\"name\":\"US\"},{\"name\":\"SB\"},{\"name\":\"UB\"},{\"name\":\"SS\"}],"
+             "\"meshes\":[{\"weights\":[0]}],\"nodes\":[{\"name\":\"US\",\"mesh\":0},{\"name\":\"SB\",\"mesh\":0},"
+             "{\"name\":\"UB\",\"mesh\":0},{\"name\":\"SS\",\"mesh\":0}],"
              "\"animations\":[{\"name\":\"A\",\"samplers\":[{\"input\":%d,\"output\":%d,\"interpolation\":\"STEP\"},"
              "{\"input\":%d,\"output\":%d,\"interpolation\":\"STEP\"},"
              "{\"input\":%d,\"output\":%d,\"interpolation\":\"STEP\"},"
@@ -402,13 +403,13 @@ TEST(gltf_morph_weights_targets)
     doc_init(&b);
     /* 2 keys x 3 targets; the mesh declares 3 targets. */
     const float w[] = {0, 0.5f, 1, 1, 0.25f, 0};
-    const float wc[] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 2, 0, 0}; /* CUBICSPLINE, 2 targets, no mesh */
+    const float wc[] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 2, 0, 0}; /* CUBICSPLINE, 2 targets from the mesh's weights */
     int in = doc_floats(&b, T01, 2, "SCALAR", 1), out = doc_floats(&b, w, 6, "SCALAR", 1);
     int outc = doc_floats(&b, wc, 12, "SCALAR", 1);
     char rest[1024];
     snprintf(rest, sizeof rest,
-             "\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[{},{},{}]}]}],"
-             "\"nodes\":[{\"name\":\"M\",\"mesh\":0},{\"name\":\"K\"}],\"animations\":[{\"name\":\"A\",\"samplers\":["
+             "\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[{},{},{}]}]},{\"weights\":[0,0]}],"
+             "\"nodes\":[{\"name\":\"M\",\"mesh\":0},{\"name\":\"K\",\"mesh\":1}],\"animations\":[{\"name\":\"A\",\"samplers\":["
              "{\"input\":%d,\"output\":%d},{\"input\":%d,\"output\":%d,\"interpolation\":\"CUBICSPLINE\"}],"
              "\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}},"
              "{\"sampler\":1,\"target\":{\"node\":1,\"path\":\"weights\"}}]}]",

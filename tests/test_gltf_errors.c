@@ -152,10 +152,11 @@ TEST(gltf_bad_samplers)
                         "{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"scale\"}},"
                         "{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"scale\"}}"),
                AMX_ERR_INVALID_DATA, "animation 0 channel 1");
-    /* Weights without a mesh: 3 values for 2 keys do not divide into targets. */
+    /* Weights need a mesh with morph targets: their count is the mesh's, not
+     * what the output count implies (2^20 tracks from a 600-byte file). */
     const float w3[] = {0, 1, 2};
     EXPECT_DOC(keys_doc(T2, 2, w3, 3, "SCALAR", 1, "", "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}"),
-               AMX_ERR_INVALID_DATA, "expected");
+               AMX_ERR_INVALID_DATA, "weights of node 0, which has no mesh");
     const float quats[] = {0, 0, 0, 1, 0, 0, 0, 0};
     EXPECT_DOC(keys_doc(T2, 2, quats, 2, "VEC4", 4, "",
                         "{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"rotation\"}}"),
@@ -178,6 +179,42 @@ TEST(gltf_bad_key_times)
     EXPECT_DOC(keys_doc(same, 3, v, 3, "VEC3", 3, "", two), AMX_ERR_KEYS_NOT_INCREASING, "at key 2");
     const float nan_v[] = {0, 0, 0, 1, NAN, 1, 2, 2, 2}, t3[] = {0, 1, 2};
     EXPECT_DOC(keys_doc(t3, 3, nan_v, 3, "VEC3", 3, "", NULL), AMX_ERR_NON_FINITE, "output element 1");
+    const float negative[] = {-0.5f, 0, 1};
+    EXPECT_DOC(keys_doc(negative, 3, v, 3, "VEC3", 3, "", NULL), AMX_ERR_INVALID_DATA,
+               "animation 0 channel 0: key time 0 is negative (-0.5)");
+    /* Accessors without data: zeros, so 16 M key times cannot increase; the
+     * 700-byte file is refused before its 64 MB (and 192 MB of outputs) are
+     * allocated. Weights: the output count is checked against the mesh's
+     * targets before the output is read. */
+    static const char *const dataless[] = {
+        "{\"asset\":{\"version\":\"2.0\"},\"accessors\":[{\"componentType\":5126,\"type\":\"SCALAR\","
+        "\"count\":16000000},{\"componentType\":5126,\"type\":\"VEC3\",\"count\":16000000}],\"nodes\":[{}],"
+        "\"animations\":[{\"samplers\":[{\"input\":0,\"output\":1}],\"channels\":[{\"sampler\":0,"
+        "\"target\":{\"node\":0,\"path\":\"translation\"}}]}]}",
+        "{\"asset\":{\"version\":\"2.0\"},\"accessors\":[{\"componentType\":5126,\"type\":\"SCALAR\","
+        "\"count\":1},{\"componentType\":5126,\"type\":\"SCALAR\",\"count\":268435456}],"
+        "\"meshes\":[{\"weights\":[0]}],\"nodes\":[{\"mesh\":0}],"
+        "\"animations\":[{\"samplers\":[{\"input\":0,\"output\":1}],\"channels\":[{\"sampler\":0,"
+        "\"target\":{\"node\":0,\"path\":\"weights\"}}]}]}",
+        "{\"asset\":{\"version\":\"2.0\"},\"accessors\":[{\"componentType\":5126,\"type\":\"SCALAR\","
+        "\"count\":1}],\"meshes\":[{\"primitives\":[{\"attributes\":{}}]}],\"nodes\":[{\"mesh\":0}],"
+        "\"animations\":[{\"samplers\":[{\"input\":0,\"output\":0}],\"channels\":[{\"sampler\":0,"
+        "\"target\":{\"node\":0,\"path\":\"weights\"}}]}]}",
+    };
+    static const amx_result dataless_codes[] = {AMX_ERR_KEYS_NOT_INCREASING, AMX_ERR_INVALID_DATA,
+                                                AMX_ERR_INVALID_DATA};
+    static const char *const dataless_parts[] = {"16000000 elements without a bufferView", "expected 1 (1 keys",
+                                                 "mesh 0 has no morph targets"};
+    for (size_t i = 0; i < 3; i++) {
+        amx_test_allocator small;
+        amx_test_allocator_init(&small, 0);
+        amx_asset *none = NULL;
+        amx_error err = {AMX_OK, ""};
+        CHECK_RESULT(amx_gltf_load(dataless[i], strlen(dataless[i]), NULL, &small.allocator, &none, &err),
+                     dataless_codes[i]);
+        CHECK_MSG(strstr(err.message, dataless_parts[i]) != NULL, "'%s' lacks '%s'", err.message, dataless_parts[i]);
+        CHECK_MSG(small.peak_bytes < (1 << 20), "case %zu: peak %lld bytes", i, small.peak_bytes);
+    }
     /* max_keys */
     char *json = keys_doc(t3, 3, v, 3, "VEC3", 3, "", NULL);
     amx_gltf_options opt;
@@ -363,7 +400,8 @@ static void two_buffers_json(char *text, size_t size, int buffer)
     snprintf(text, size,
              "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":4},{\"byteLength\":4}],"
              "\"bufferViews\":[{\"buffer\":%d,\"byteLength\":4}],\"accessors\":[{\"bufferView\":0,"
-             "\"componentType\":5126,\"type\":\"SCALAR\",\"count\":1}],\"nodes\":[{}],\"animations\":[{"
+             "\"componentType\":5126,\"type\":\"SCALAR\",\"count\":1}],\"nodes\":[{\"mesh\":0}],"
+             "\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[{}]}]}],\"animations\":[{"
              "\"samplers\":[{\"input\":0,\"output\":0}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,"
              "\"path\":\"weights\"}}]}]}",
              buffer);
@@ -488,7 +526,8 @@ static char *rich_doc(void)
     int a_ibm = doc_floats(&b, ibm, 2, "MAT4", 16);
     char rest[2048];
     snprintf(rest, sizeof rest,
-             "\"nodes\":[{\"name\":\"Root\",\"children\":[1,2]},{\"name\":\"Dup\",\"children\":[3]},{\"name\":\"Dup\"},"
+             "\"meshes\":[{\"weights\":[0,0]}],"
+             "\"nodes\":[{\"name\":\"Root\",\"children\":[1,2]},{\"name\":\"Dup\",\"children\":[3]},{\"name\":\"Dup\",\"mesh\":0},"
              "{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,1,2,3,1]}],"
              "\"skins\":[{\"joints\":[3,1],\"inverseBindMatrices\":%d},{\"name\":\"S\",\"joints\":[0,2]}],"
              "\"animations\":[{\"name\":\"Go\",\"samplers\":["

@@ -144,7 +144,7 @@ static amx_result parse_layout(amx_gltf_doc *d, const cJSON *acc, gltf_layout *l
 }
 
 static amx_result check_rule(amx_gltf_doc *d, const gltf_layout *l, amx_gltf_type type, uint64_t count,
-                             const amx_gltf_accessor_rule *rule, const char *what)
+                             uint64_t backed, const amx_gltf_accessor_rule *rule, const char *what)
 {
     if (type != rule->type)
         return amx__fail(d->err, AMX_ERR_INVALID_DATA, "%s: type %s, expected %s", what, type_table[type].name,
@@ -158,10 +158,29 @@ static amx_result check_rule(amx_gltf_doc *d, const gltf_layout *l, amx_gltf_typ
         return amx__fail(d->err, AMX_ERR_LIMIT, "%s: %llu elements, more than the limit of %u", what,
                          (unsigned long long)count, rule->max_count);
     size_t bytes;
+    if (rule->distinct && count > 1 + backed)
+        return amx__fail(d->err, AMX_ERR_KEYS_NOT_INCREASING,
+                         "%s: %llu elements without a bufferView and %llu sparse ones: zeros repeat", what,
+                         (unsigned long long)count, (unsigned long long)backed);
     if (!amx__size_mad((size_t)count, l->element_size, 0, &bytes) || bytes > d->opt.max_file_size)
         return amx__fail(d->err, AMX_ERR_LIMIT, "%s: %llu elements of %zu bytes, more than max_file_size", what,
                          (unsigned long long)count, l->element_size);
     return AMX_OK;
+}
+
+/* Elements the data of the accessor gives: all with a bufferView, else the
+ * sparse ones (their count as written, checked when the sparse part is read;
+ * a malformed count counts as all, leaving the error to that check). */
+static uint64_t backed_elements(const cJSON *acc, uint64_t count)
+{
+    if (cJSON_GetObjectItemCaseSensitive(acc, "bufferView"))
+        return count;
+    const cJSON *sparse = cJSON_GetObjectItemCaseSensitive(acc, "sparse");
+    if (!sparse)
+        return 0;
+    const cJSON *n = cJSON_GetObjectItemCaseSensitive(sparse, "count");
+    return cJSON_IsNumber(n) && n->valuedouble >= 0 && n->valuedouble < (double)count ? (uint64_t)n->valuedouble
+                                                                                        : count;
 }
 
 static bool has_meshopt(const cJSON *view)
@@ -360,7 +379,7 @@ amx_result amx__gltf_accessor_read(amx_gltf_doc *d, uint32_t index, const amx_gl
     if (r == AMX_OK)
         r = amx__gltf_uint(d, acc, "count", true, 0, 1, UINT32_MAX, &count, acc_what);
     if (r == AMX_OK)
-        r = check_rule(d, &l, type, count, rule, acc_what);
+        r = check_rule(d, &l, type, count, backed_elements(acc, count), rule, acc_what);
     if (r != AMX_OK)
         return r;
     uint32_t components = l.rows * l.columns;

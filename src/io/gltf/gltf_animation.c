@@ -220,13 +220,16 @@ static amx_result read_times(anim_scope *s, const gltf_channel *ch, amx_gltf_flo
 {
     char what[AMX_GLTF_WHAT_SIZE + 8];
     snprintf(what, sizeof what, "%s input", s->what);
-    amx_gltf_accessor_rule rule = {AMX_GLTF_SCALAR, false, false, s->d->opt.max_keys};
+    amx_gltf_accessor_rule rule = {AMX_GLTF_SCALAR, false, false, s->d->opt.max_keys, true};
     amx_result r = amx__gltf_accessor_read(s->d, ch->input, &rule, times, what);
     if (r != AMX_OK)
         return r;
     for (uint32_t k = 0; k < times->count && r == AMX_OK; k++) {
         if (!isfinite(times->v[k]))
             r = amx__fail(s->d->err, AMX_ERR_NON_FINITE, "%s: key time %u is not finite", s->what, k);
+        else if (times->v[k] < 0.0f) /* glTF: animations start at t = 0 */
+            r = amx__fail(s->d->err, AMX_ERR_INVALID_DATA, "%s: key time %u is negative (%.9g)", s->what, k,
+                          (double)times->v[k]);
         else if (k > 0 && !(times->v[k] > times->v[k - 1]))
             r = amx__fail(s->d->err, AMX_ERR_KEYS_NOT_INCREASING,
                           "%s: key times not strictly increasing at key %u", s->what, k);
@@ -238,7 +241,7 @@ static amx_result read_times(anim_scope *s, const gltf_channel *ch, amx_gltf_flo
 
 static amx_gltf_accessor_rule output_rule(gltf_path path)
 {
-    amx_gltf_accessor_rule rule = {AMX_GLTF_VEC3, true, true, 0};
+    amx_gltf_accessor_rule rule = {AMX_GLTF_VEC3, true, true, 0, false};
     if (path == GLTF_PATH_ROTATION || path == GLTF_PATH_WEIGHTS) {
         rule.type = path == GLTF_PATH_ROTATION ? AMX_GLTF_VEC4 : AMX_GLTF_SCALAR;
         rule.allow_integers = false; /* normalised integers only */
@@ -246,19 +249,22 @@ static amx_gltf_accessor_rule output_rule(gltf_path path)
     return rule;
 }
 
-/* Morph targets: the node's mesh's count, else what the output count implies. */
+/* Morph targets: the count of the node's mesh (a weights channel needs a
+ * mesh with targets, as the glTF validator says), so that the output count
+ * is checked against the document's own structure before it is read. */
 static amx_result target_count(anim_scope *s, gltf_channel *ch, uint32_t keys, uint32_t outputs)
 {
     uint64_t per_key = ch->interp == GLTF_INTERP_CUBICSPLINE ? 3u : 1u;
     uint64_t targets = 1;
     if (ch->path == GLTF_PATH_WEIGHTS) {
         uint32_t mesh = s->d->nodes[ch->node].mesh;
-        targets = mesh == AMX_GLTF_NONE ? 0 : amx__gltf_mesh_target_count(s->d, mesh);
+        if (mesh == AMX_GLTF_NONE)
+            return amx__fail(s->d->err, AMX_ERR_INVALID_DATA, "%s: weights of node %u, which has no mesh", s->what,
+                             ch->node);
+        targets = amx__gltf_mesh_target_count(s->d, mesh);
         if (targets == 0)
-            targets = outputs / (keys * per_key);
-        if (targets == 0)
-            return amx__fail(s->d->err, AMX_ERR_INVALID_DATA, "%s: output has %u elements for %u keys", s->what,
-                             outputs, keys);
+            return amx__fail(s->d->err, AMX_ERR_INVALID_DATA, "%s: weights of node %u, whose mesh %u has no morph targets",
+                             s->what, ch->node, mesh);
     }
     if ((uint64_t)outputs != (uint64_t)keys * per_key * targets)
         return amx__fail(s->d->err, AMX_ERR_INVALID_DATA,

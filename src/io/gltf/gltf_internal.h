@@ -218,6 +218,11 @@ typedef struct amx_gltf_accessor_rule {
     bool allow_normalized;   /* 8/16-bit normalised integers */
     bool allow_integers;     /* 8/16-bit integers as their value */
     uint32_t max_count;      /* 0: no limit beyond max_file_size */
+    /* Elements must all differ (key times): an accessor without a bufferView
+     * holds zeros except where its sparse part writes, so more than
+     * 1 + sparse.count elements are refused (AMX_ERR_KEYS_NOT_INCREASING)
+     * before anything is allocated. */
+    bool distinct;
 } amx_gltf_accessor_rule;
 
 /* An accessor read as floats: count elements of `components` floats each. */

@@ -149,7 +149,7 @@ static amx_result read_inverse_binds(amx_gltf_doc *d, const cJSON *skin, skin_jo
         return AMX_OK;
     char acc_what[AMX_GLTF_WHAT_SIZE + 24];
     snprintf(acc_what, sizeof acc_what, "%s inverseBindMatrices", what);
-    amx_gltf_accessor_rule rule = {AMX_GLTF_MAT4, false, false, 0};
+    amx_gltf_accessor_rule rule = {AMX_GLTF_MAT4, false, false, 0, false};
     amx_gltf_floats m = {0};
     r = amx__gltf_accessor_read(d, index, &rule, &m, acc_what);
     if (r == AMX_OK && m.count < j->count)
