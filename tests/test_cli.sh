@@ -326,6 +326,72 @@ check_error 1 "box.bvh: cannot write BVH: BVH write: the asset has no skeleton" 
 run convert "$BOX" "$TMP/box.glb" --euler XYZ
 check_error 2 "apply to BVH output" "convert --euler to .glb"
 
+# ---- hostile files: buffers outside the folder, FIFOs, names that are terminal escapes ----
+# One translation channel of 2 keys: times 0 and 1, values (0,0,0) and (1,2,3),
+# little-endian floats in a 32-byte buffer.
+H=$TMP/hostile
+mkdir -p "$H/doc/sub"
+printf '\000\000\000\000\000\000\200\077\000\000\000\000\000\000\000\000\000\000\000\000\000\000\200\077\000\000\000\100\000\000\100\100' >"$H/secret.bin"
+cp "$H/secret.bin" "$H/doc/inside.bin"
+# hostile_gltf FILE URI NODE_NAME ANIMATION_NAME: the document (names as JSON string contents).
+hostile_gltf() {
+    printf '{"asset":{"version":"2.0"},"buffers":[{"byteLength":32,"uri":"%s"}],"bufferViews":[{"buffer":0,"byteLength":8},{"buffer":0,"byteOffset":8,"byteLength":24}],"accessors":[{"bufferView":0,"componentType":5126,"type":"SCALAR","count":2,"min":[0],"max":[1]},{"bufferView":1,"componentType":5126,"type":"VEC3","count":2}],"nodes":[{"name":"%s"}],"animations":[{"name":"%s","samplers":[{"input":0,"output":1}],"channels":[{"sampler":0,"target":{"node":0,"path":"translation"}}]}]}' "$2" "$3" "$4" >"$1"
+}
+hostile_gltf "$H/doc/out.gltf" "../secret.bin" N A
+run info "$H/doc/out.gltf"
+check_error 1 "out.gltf: .*buffer 0: uri '../secret.bin' leads outside the folder of the file, refused" "info: a buffer outside the file's folder"
+run info "$H/doc/out.gltf" --allow-outside-paths
+check_ok "info --allow-outside-paths"
+hostile_gltf "$H/doc/enc.gltf" "..%2Fsecret.bin" N A
+run sample "$H/doc/enc.gltf" --anim A --at 0.5
+check_error 1 "uri '..%2Fsecret.bin' leads outside" "sample: a percent-encoded '..'"
+hostile_gltf "$H/doc/abs.gltf" "$H/secret.bin" N A
+run convert "$H/doc/abs.gltf" "$TMP/abs.glb"
+check_error 1 "is an absolute path, refused" "convert: an absolute buffer path"
+if [ -e "$TMP/abs.glb" ]; then fail "convert: output written for a refused input"; else pass; fi
+ln -s ../secret.bin "$H/doc/link.bin"
+hostile_gltf "$H/doc/link.gltf" "link.bin" N A
+run info "$H/doc/link.gltf"
+check_error 1 "through a symbolic link, refused" "info: a symbolic link out of the folder"
+hostile_gltf "$H/doc/ok.gltf" "sub/../inside.bin" N A
+run sample "$H/doc/ok.gltf" --anim A --at 0.5
+check_ok "sample: '..' that stays inside the folder"
+check_contains "^0.5,N.pos,vec3,0.5 1 1.5$" "sample: the buffer inside the folder read"
+if mkfifo "$H/doc/fifo.bin" 2>/dev/null; then
+    hostile_gltf "$H/doc/fifo.gltf" "fifo.bin" N A
+    # A reader that opened the FIFO would block forever: timeout turns that into a failure.
+    if command -v timeout >/dev/null 2>&1; then T="timeout 20"; else T=""; fi
+    $T "$ANIMIX" info "$H/doc/fifo.gltf" >"$OUT" 2>"$ERR"
+    rc=$?
+    check_error 1 "fifo.bin.*not a regular file" "info: a FIFO as buffer"
+    $T "$ANIMIX" info "$H/doc/fifo.bin" >"$OUT" 2>"$ERR"
+    rc=$?
+    check_error 1 "not a regular file" "info: a FIFO as input"
+fi
+# Names: ESC sequences, a C1 control (U+009B, 8-bit CSI) and invalid UTF-8 (raw 0xFF).
+ESC=$(printf '\033')
+CSI=$(printf '\302\233')
+hostile_gltf "$H/doc/names.gltf" "inside.bin" 'N\u001b[2J\u001b]0;owned\u0007' "$(printf 'A\377')${CSI}31m"
+run info "$H/doc/names.gltf"
+check_ok "info: hostile names"
+if grep -q "$ESC" "$OUT" || grep -q "$CSI" "$OUT" || LC_ALL=C grep -q "$(printf '\377')" "$OUT"; then
+    fail "info: raw control bytes reach the terminal"
+else pass; fi
+check_contains 'N\\x1b\[2J\\x1b\]0;owned\\x07\.pos' "info: channel name escaped"
+check_contains 'A\\xff\\xc2\\x9b31m' "info: animation name escaped (invalid byte, C1 control)"
+run info "$H/doc/names.gltf" --format json
+check_ok "info --format json: hostile names"
+check_json "info --format json: hostile names"
+check_contains '"N\\u001b\[2J\\u001b\]0;owned\\u0007\.pos"' "info json: control characters as \\u escapes"
+check_contains '"A\\ufffd\\u009b31m"' "info json: invalid UTF-8 as U+FFFD, C1 as \\u009b"
+run sample "$H/doc/names.gltf" --at 0.5
+check_ok "sample: hostile names"
+if grep -q "$ESC" "$OUT"; then fail "sample: raw ESC in CSV"; else pass; fi
+check_contains '^0.5,N\\x1b\[2J\\x1b\]0;owned\\x07\.pos,vec3,0.5 1 1.5$' "sample: CSV channel name escaped"
+hostile_gltf "$H/doc/bad.gltf" 'missing\u001b[2J.bin' N A
+run info "$H/doc/bad.gltf"
+check_error 1 "missing\\\\x1b\[2J\.bin" "info: a control character in an error message escaped"
+
 # ---- additive: deltas from a reference pose, worked out by hand ----
 # slide against itself at 0.5 (weight 5, pos (0.5, 1, -2), rotation (0, 1, 0, 0),
 # count 50, colour (128, 64, 0, 255)): values minus the reference, rotations

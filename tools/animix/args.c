@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "load.h"
 
 typedef struct option_info {
     const char *name; /* without "--" */
@@ -18,6 +19,7 @@ typedef struct option_info {
 
 static const option_info option_table[CLI_OPT_COUNT] = {
     [CLI_OPT_HELP] = {"help", 'h', false, true},
+    [CLI_OPT_ALLOW_OUTSIDE_PATHS] = {"allow-outside-paths", 0, false, false},
     [CLI_OPT_FORMAT] = {"format", 0, true, false},
     [CLI_OPT_OUTPUT] = {"output", 'o', true, false},
     [CLI_OPT_ANIM] = {"anim", 0, true, false},
@@ -280,6 +282,9 @@ static int store_option(const char *command, cli_opt_id id, const char *value, c
     case CLI_OPT_HELP:
     case CLI_OPT_SYNC:
         return CLI_EXIT_OK; /* flags: o->seen says it all */
+    case CLI_OPT_ALLOW_OUTSIDE_PATHS:
+        cli_load_allow_outside_paths(true);
+        return CLI_EXIT_OK;
     case CLI_OPT_FORMAT: o->format = value; return CLI_EXIT_OK;
     case CLI_OPT_OUTPUT: o->output = value; return CLI_EXIT_OK;
     case CLI_OPT_ANIM: o->anim = value; return CLI_EXIT_OK;
@@ -369,7 +374,7 @@ static int parse_one_option(const char *command, int argc, char **argv, int *i, 
     size_t name_len = eq ? (size_t)(eq - name) : strlen(name);
     cli_opt_id id = is_long ? find_option(name, name_len, 0)
                             : (name_len == 1 ? find_option(NULL, 0, name[0]) : CLI_OPT_COUNT);
-    if (id == CLI_OPT_COUNT || !accepts(accepted, count, id))
+    if (id == CLI_OPT_COUNT || (id != CLI_OPT_ALLOW_OUTSIDE_PATHS && !accepts(accepted, count, id)))
         return cli_usage_error(command, "unknown option '%.*s'", (int)(name_len + (size_t)(name - arg)), arg);
     const option_info *info = &option_table[id];
     if (o->seen[id] && !info->repeatable)

@@ -53,6 +53,7 @@ typedef enum cli_opt_id {
     CLI_OPT_DROP_UNSUPPORTED, /* animix convert to glTF or BVH */
     CLI_OPT_EULER,            /* animix convert to BVH */
     CLI_OPT_ONTO,             /* animix convert --onto CHARACTER.glb */
+    CLI_OPT_ALLOW_OUTSIDE_PATHS, /* every command: glTF buffers outside the file's folder */
     CLI_OPT_COUNT
 } cli_opt_id;
 
@@ -109,7 +110,8 @@ typedef struct cli_opts {
 } cli_opts;
 
 /* Parses argv[1..argc-1] of `command` accepting only the options in
- * accepted[count]. Returns CLI_EXIT_OK, or CLI_EXIT_USAGE after printing the
+ * accepted[count], and --allow-outside-paths, which every command accepts
+ * (it sets the loader's policy: cli_load_allow_outside_paths). Returns CLI_EXIT_OK, or CLI_EXIT_USAGE after printing the
  * message. Call cli_opts_free afterwards in both cases. */
 int cli_parse_options(const char *command, int argc, char **argv, const cli_opt_id *accepted, size_t count,
                       cli_opts *out);

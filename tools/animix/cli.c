@@ -6,12 +6,72 @@
 #include <stdio.h>
 #include <string.h>
 
-/* Replaces control characters so that a message stays on one line. */
-static void flatten(char *text)
+/* Length of the valid UTF-8 sequence at p (1..4), 0 when the bytes are not
+ * one (overlong forms, surrogates and code points above U+10FFFF included). */
+size_t cli_utf8_length(const unsigned char *p)
 {
-    for (char *p = text; *p; p++)
-        if ((unsigned char)*p < 0x20 || *p == 0x7f)
-            *p = ' ';
+    unsigned char c = p[0];
+    if (c < 0x80)
+        return 1;
+    size_t n = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    /* The second byte's range narrows for E0, ED, F0 and F4. */
+    unsigned char lo = c == 0xE0 ? 0xA0 : c == 0xF0 ? 0x90 : 0x80;
+    unsigned char hi = c == 0xED ? 0x9F : c == 0xF4 ? 0x8F : 0xBF;
+    if (n == 0 || p[1] < lo || p[1] > hi)
+        return 0;
+    for (size_t i = 2; i < n; i++)
+        if (p[i] < 0x80 || p[i] > 0xBF)
+            return 0;
+    return n;
+}
+
+/* True for the code point of a valid sequence that is a control character:
+ * C0, DEL or C1 (U+0080..U+009F, bytes C2 80..C2 9F). */
+bool cli_utf8_is_control(const unsigned char *p, size_t length)
+{
+    if (length == 1)
+        return p[0] < 0x20 || p[0] == 0x7F;
+    return length == 2 && p[0] == 0xC2 && p[1] <= 0x9F;
+}
+
+size_t cli_safe_piece(const unsigned char **p, char piece[CLI_PIECE_SIZE])
+{
+    static const char hex[] = "0123456789abcdef";
+    const unsigned char *c = *p;
+    size_t n = cli_utf8_length(c), bytes = n ? n : 1, o = 0;
+    bool escape = n == 0 || cli_utf8_is_control(c, n);
+    for (size_t i = 0; i < bytes; i++) {
+        if (!escape) {
+            piece[o++] = (char)c[i];
+            continue;
+        }
+        piece[o++] = '\\';
+        piece[o++] = 'x';
+        piece[o++] = hex[c[i] >> 4];
+        piece[o++] = hex[c[i] & 15];
+    }
+    piece[o] = 0;
+    *p = c + bytes;
+    return o;
+}
+
+const char *cli_safe(const char *raw, cli_text *out)
+{
+    const size_t room = sizeof out->s - 4; /* "..." and the NUL */
+    size_t o = 0;
+    const unsigned char *p = (const unsigned char *)(raw ? raw : "");
+    while (*p) {
+        char piece[CLI_PIECE_SIZE];
+        size_t n = cli_safe_piece(&p, piece);
+        if (o + n > room) {
+            memcpy(out->s + o, "...", 4);
+            return out->s;
+        }
+        memcpy(out->s + o, piece, n);
+        o += n;
+    }
+    out->s[o] = 0;
+    return out->s;
 }
 
 static void print_line(const char *subject, const char *fmt, va_list args, const char *suffix) CLI_PRINTF(2, 0);
@@ -20,12 +80,9 @@ static void print_line(const char *subject, const char *fmt, va_list args, const
 {
     char message[1024];
     vsnprintf(message, sizeof message, fmt, args);
-    flatten(message);
-    char name[512];
-    snprintf(name, sizeof name, "%s", subject);
-    flatten(name);
+    cli_text safe_message, safe_subject;
     cli_progress_interrupt();
-    fprintf(stderr, "animix: %s: %s%s\n", name, message, suffix);
+    fprintf(stderr, "animix: %s: %s%s\n", cli_safe(subject, &safe_subject), cli_safe(message, &safe_message), suffix);
 }
 
 int cli_data_error(const char *subject, const char *fmt, ...)

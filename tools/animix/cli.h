@@ -22,7 +22,26 @@
 #define CLI_PRINTF(fmt, args)
 #endif
 
-/* Prints "animix: <subject>: <message>" (control characters replaced, so it
+/* Names and messages from files are printed in their display form (cli_safe):
+ * a file cannot move the cursor, recolour or retitle the user's terminal. */
+typedef struct cli_text {
+    char s[1024];
+} cli_text;
+/* The display form of raw (NULL: ""): valid UTF-8 kept, except control
+ * characters (C0, DEL, C1), which, like every byte of invalid UTF-8, become
+ * "\xNN" per byte; a backslash stays itself. Longer than fits in out: cut
+ * at a character boundary and ended with "...". Returns out->s. */
+const char *cli_safe(const char *raw, cli_text *out);
+/* One character of the display form: the next character at *p (advanced
+ * past it) into piece, NUL-terminated; returns its length. */
+#define CLI_PIECE_SIZE 17
+size_t cli_safe_piece(const unsigned char **p, char piece[CLI_PIECE_SIZE]);
+/* UTF-8 helpers of cli_safe and the JSON writer: the length of the valid
+ * sequence at p (1..4; 0 when invalid), and whether it is a control. */
+size_t cli_utf8_length(const unsigned char *p);
+bool cli_utf8_is_control(const unsigned char *p, size_t length);
+
+/* Prints "animix: <subject>: <message>" (both in their display form, so it
  * stays one line) and returns CLI_EXIT_DATA. */
 int cli_data_error(const char *subject, const char *fmt, ...) CLI_PRINTF(2, 3);
 /* Prints "animix: <command>: <message> (see 'animix <command> --help')" and

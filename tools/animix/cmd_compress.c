@@ -153,8 +153,9 @@ static void print_report(const compress_job *job)
     double rate = amx_compressed_clip_sample_rate(job->loaded);
     double mm = o->max_position_error_mm > 0.0f ? (double)o->max_position_error_mm : 0.1;
     double deg = o->max_rotation_error_deg > 0.0f ? (double)o->max_rotation_error_deg : 0.01;
-    printf("animation '%s' of %s, skeleton '%s' (%u bones)\n", amx_animation_name(job->anim),
-           cli_basename(job->in), job->skel_name, amx_skeleton_bone_count(job->skel));
+    cli_text anim_name, skel_name, bone_name;
+    printf("animation '%s' of %s, skeleton '%s' (%u bones)\n", cli_safe(amx_animation_name(job->anim), &anim_name),
+           cli_basename(job->in), cli_safe(job->skel_name, &skel_name), amx_skeleton_bone_count(job->skel));
     printf("tolerances: %.6g mm, %.6g deg (tips at %.6g mm, %.6g units per metre%s)\n", mm, deg,
            o->tip_distance_mm > 0.0f ? (double)o->tip_distance_mm : 100.0,
            o->units_per_meter > 0.0f ? (double)o->units_per_meter : 1.0, o->no_reduction ? ", no reduction" : "");
@@ -170,11 +171,11 @@ static void print_report(const compress_job *job)
     printf("bytes per source key: %.2f\n", st.bytes_per_source_key);
     printf("bytes per stored key: %.2f\n", st.bytes_per_stored_key);
     printf("max position error: %.5f mm (bone '%s', %s, at %.6g s)\n", r->max_position_error_mm,
-           amx_skeleton_bone_name(job->skel, r->position_bone), r->position_at_tip ? "tip" : "origin",
+           cli_safe(amx_skeleton_bone_name(job->skel, r->position_bone), &bone_name), r->position_at_tip ? "tip" : "origin",
            (double)r->position_time);
     printf("mean position error: %.5f mm (joint origins, %u times)\n", r->mean_position_error_mm, r->samples);
     printf("max rotation error: %.6f deg (bone '%s', at %.6g s)\n", r->max_rotation_error_deg,
-           amx_skeleton_bone_name(job->skel, r->rotation_bone), (double)r->rotation_time);
+           cli_safe(amx_skeleton_bone_name(job->skel, r->rotation_bone), &bone_name), (double)r->rotation_time);
     if (r->within_tolerance)
         printf("within tolerances: yes\n");
     else

@@ -60,6 +60,7 @@ static bool out_kind_of(const char *path, out_kind *kind)
 
 static void print_report(const char *path, const amx_gltf_write_report *r, double rate)
 {
+    cli_text first;
     printf("wrote %s: %u nodes, %u skins, %u animations, %u channels (%u key for key", path, r->nodes, r->skins,
            r->animations, r->channels, r->exact_channels);
     if (r->sampled_channels)
@@ -67,7 +68,8 @@ static void print_report(const char *path, const amx_gltf_write_report *r, doubl
                r->max_vector_error, r->max_rotation_error * 180.0 / 3.14159265358979323846);
     printf(")\n");
     if (r->dropped_tracks)
-        printf("  %u tracks left out (--drop-unsupported), the first: %s\n", r->dropped_tracks, r->first_dropped);
+        printf("  %u tracks left out (--drop-unsupported), the first: %s\n", r->dropped_tracks,
+               cli_safe(r->first_dropped, &first));
     if (r->empty_animations)
         printf("  %u animations left out: no track glTF can hold\n", r->empty_animations);
     if (r->shifted_animations)
@@ -102,6 +104,7 @@ static int save_bvh(const char *path, const cli_opts *opts, const amx_asset *ass
     o.skeleton = opts->skeleton;
     amx_bvh_write_report report;
     amx_error err = {0};
+    cli_text first;
     amx_result r = amx_bvh_write_file(asset, path, &o, NULL, &report, &err);
     if (r != AMX_OK)
         return cli_library_error(path, "cannot write BVH", r, &err);
@@ -109,7 +112,7 @@ static int save_bvh(const char *path, const cli_opts *opts, const amx_asset *ass
            report.frame_time, 1.0 / report.frame_time);
     if (report.dropped_tracks)
         printf("  %u tracks left out (--drop-unsupported), the first: %s\n", report.dropped_tracks,
-               report.first_dropped);
+               cli_safe(report.first_dropped, &first));
     if (report.inexact_rotations)
         printf("  %u joint rotations read back 1 float step away\n", report.inexact_rotations);
     return CLI_EXIT_OK;

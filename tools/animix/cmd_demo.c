@@ -230,10 +230,13 @@ static void print_intro(const demo_scene *s)
     const amx_animation_set *set = amx_asset_animation_set(s->asset);
     uint32_t anims[3] = {s->a, s->b, s->c};
     printf("animix demo: %s, %u bones; animations", s->source, s->bone_count);
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < 3; i++) {
+        cli_text name;
         if (i == 0 || anims[i] != anims[i - 1])
-            printf("%s %s (%.3g s)", i ? "," : "", amx_animation_name(amx_animation_set_animation(set, anims[i])),
+            printf("%s %s (%.3g s)", i ? "," : "",
+                   cli_safe(amx_animation_name(amx_animation_set_animation(set, anims[i])), &name),
                    demo_length(s, anims[i]));
+    }
     printf("\n\n");
 }
 

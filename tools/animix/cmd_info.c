@@ -61,7 +61,8 @@ static const char *kinds_text(unsigned kinds, char *buf, size_t size)
 
 static int name_width(int width, const char *name)
 {
-    int n = (int)strlen(name);
+    cli_text safe;
+    int n = (int)strlen(cli_safe(name, &safe));
     return n > width ? (n > 48 ? 48 : n) : width;
 }
 
@@ -78,7 +79,8 @@ static void text_animations(const info_job *job)
         fprintf(job->out, "  %-*s %12s %12s %7s %9s  loop\n", w, "name", "begin", "end", "tracks", "keys");
     for (uint32_t a = 0; a < n; a++) {
         const amx_animation *anim = amx_animation_set_animation(job->set, a);
-        fprintf(job->out, "  %-*s %12.9g %12.9g %7u %9llu  %s\n", w, amx_animation_name(anim),
+        cli_text name;
+        fprintf(job->out, "  %-*s %12.9g %12.9g %7u %9llu  %s\n", w, cli_safe(amx_animation_name(anim), &name),
                 (double)amx_animation_begin(anim), (double)amx_animation_end(anim), amx_animation_track_count(anim),
                 (unsigned long long)animation_key_count(anim), amx_animation_loops(anim) ? "yes" : "no");
     }
@@ -95,7 +97,8 @@ static void text_channels(const info_job *job)
         fprintf(job->out, "  %-*s %-6s  kinds\n", w, "name", "type");
     for (uint32_t c = 0; c < n; c++) {
         char kinds[96];
-        fprintf(job->out, "  %-*s %-6s  %s\n", w, amx_animation_set_channel_name(job->set, c),
+        cli_text name;
+        fprintf(job->out, "  %-*s %-6s  %s\n", w, cli_safe(amx_animation_set_channel_name(job->set, c), &name),
                 amx_type_name(amx_animation_set_channel_type(job->set, c)),
                 kinds_text(channel_kinds(job->set, c), kinds, sizeof kinds));
     }
@@ -111,12 +114,13 @@ static void text_skeletons(const info_job *job)
         int w = 4;
         for (uint32_t b = 0; b < bones; b++)
             w = name_width(w, amx_skeleton_bone_name(skel, b));
-        fprintf(job->out, "  %s: %u bones\n  %5s  %-*s  parent\n", amx_asset_skeleton_name(job->asset, s), bones,
+        cli_text name, parent_name;
+        fprintf(job->out, "  %s: %u bones\n  %5s  %-*s  parent\n", cli_safe(amx_asset_skeleton_name(job->asset, s), &name), bones,
                 "index", w, "bone");
         for (uint32_t b = 0; b < bones; b++) {
             int32_t parent = amx_skeleton_bone_parent(skel, b);
-            fprintf(job->out, "  %5u  %-*s  %s\n", b, w, amx_skeleton_bone_name(skel, b),
-                    parent < 0 ? "-" : amx_skeleton_bone_name(skel, (uint32_t)parent));
+            fprintf(job->out, "  %5u  %-*s  %s\n", b, w, cli_safe(amx_skeleton_bone_name(skel, b), &name),
+                    parent < 0 ? "-" : cli_safe(amx_skeleton_bone_name(skel, (uint32_t)parent), &parent_name));
         }
     }
 }
@@ -127,7 +131,9 @@ static void text_templates(const info_job *job)
     fprintf(job->out, "templates: %u\n", n);
     for (uint32_t t = 0; t < n; t++) {
         const amx_weight_template *tpl = amx_animation_set_template(job->set, t);
-        fprintf(job->out, "  %s: %u channels\n", amx_weight_template_name(tpl), amx_weight_template_count(tpl));
+        cli_text name;
+        fprintf(job->out, "  %s: %u channels\n", cli_safe(amx_weight_template_name(tpl), &name),
+                amx_weight_template_count(tpl));
     }
 }
 

@@ -13,6 +13,10 @@
 #include "animix/json_format.h"
 #include "cli.h"
 
+static bool allow_outside_paths; /* cli_load_allow_outside_paths */
+
+void cli_load_allow_outside_paths(bool allow) { allow_outside_paths = allow; }
+
 /* The directory part of path ("." when it has none), in a malloc'd string. */
 static char *directory_of(const char *path)
 {
@@ -49,6 +53,7 @@ static amx_result load_gltf(const char *path, const amx_buffer *file, amx_asset 
         return AMX_ERR_OUT_OF_MEMORY;
     amx_gltf_options options = {0};
     options.base_dir = dir;
+    options.allow_outside_paths = allow_outside_paths;
     amx_result r = amx_gltf_load(file->data, file->size, &options, NULL, out, err);
     free(dir);
     return r;

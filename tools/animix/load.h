@@ -2,6 +2,8 @@
 #ifndef ANIMIX_LOAD_H
 #define ANIMIX_LOAD_H
 
+#include <stdbool.h>
+
 #include "animix/animix.h"
 
 /* Largest input file read, in bytes. */
@@ -12,5 +14,11 @@
  * asset (amx_asset_free) and *format (may be NULL) tells the format read.
  * Returns CLI_EXIT_OK, or CLI_EXIT_DATA after printing "animix: path: ...". */
 int cli_load_asset(const char *path, amx_asset **out, amx_format *format);
+
+/* The file-access policy of the glTF buffers cli_load_asset reads (see
+ * amx_gltf_options.allow_outside_paths): refused outside the file's folder
+ * unless --allow-outside-paths, which sets it before any file is loaded.
+ * The tool's one process-wide setting. */
+void cli_load_allow_outside_paths(bool allow);
 
 #endif /* ANIMIX_LOAD_H */

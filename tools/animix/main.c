@@ -32,6 +32,7 @@ static void print_usage(FILE *f)
         fprintf(f, "  %-8s %s\n", commands[i].name, commands[i].summary);
     fprintf(f,
             "\nInput formats: .amx, .json, .gltf, .glb, .bvh%s.\n"
+            "glTF buffers are read from the file's folder only (every command: --allow-outside-paths).\n"
             "Exit status: 0 success, 1 data or I/O error, 2 usage error.\n"
             "Run 'animix <command> --help' for a command's options; see also animix(1).\n",
             amx_assimp_available() ? ", and every format Assimp reads (.fbx, .dae, ...)" : "");

@@ -49,17 +49,24 @@ int cli_output_close(cli_output *out)
 void cli_write_json_string(FILE *f, const char *s)
 {
     fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    for (const unsigned char *p = (const unsigned char *)s; *p;) {
+        size_t n = cli_utf8_length(p);
+        if (n == 0) {
+            fputs("\\ufffd", f); /* a byte of invalid UTF-8: the replacement character */
+            p++;
+            continue;
+        }
         if (*p == '"' || *p == '\\')
             fprintf(f, "\\%c", *p);
         else if (*p == '\n')
             fputs("\\n", f);
         else if (*p == '\t')
             fputs("\\t", f);
-        else if (*p < 0x20 || *p == 0x7f)
-            fprintf(f, "\\u%04x", *p);
+        else if (cli_utf8_is_control(p, n))
+            fprintf(f, "\\u%04x", n == 1 ? *p : p[1]); /* C1: U+0080..U+009F is C2 80..C2 9F */
         else
-            fputc(*p, f);
+            fwrite(p, 1, n, f);
+        p += n;
     }
     fputc('"', f);
 }
@@ -72,19 +79,20 @@ void cli_write_json_number(FILE *f, double v)
         fputs("null", f);
 }
 
+/* A field in its display form (cli_safe), quoted when it holds a comma or a
+ * quote (line breaks are escaped by then). */
 static void write_csv_field(FILE *f, const char *s)
 {
-    if (!strpbrk(s, ",\"\r\n")) {
-        fputs(s, f);
-        return;
+    bool quote = strpbrk(s, ",\"") != NULL;
+    if (quote)
+        fputc('"', f);
+    for (const unsigned char *p = (const unsigned char *)s; *p;) {
+        char piece[CLI_PIECE_SIZE];
+        cli_safe_piece(&p, piece);
+        fputs(piece[0] == '"' ? "\"\"" : piece, f);
     }
-    fputc('"', f);
-    for (const char *p = s; *p; p++) {
-        if (*p == '"')
-            fputc('"', f);
-        fputc(*p, f);
-    }
-    fputc('"', f);
+    if (quote)
+        fputc('"', f);
 }
 
 /* The numeric components of a value (rgba as 0..255), or 0 for bool/string. */

@@ -4,11 +4,14 @@
  * and channel (in the order given: sorted by time, then channel name); type is
  * amx_type_name(); value holds the components separated by single spaces
  * ("x y z w" for quaternions, "r g b a" for colours), numbers printed with
- * %.9g, bools as true/false; a field containing a comma, a quote or a line
- * break is quoted, with quotes doubled (RFC 4180).
+ * %.9g, bools as true/false; fields in their display form (cli_safe: control
+ * characters and invalid UTF-8 as \xNN), a field containing a comma or a
+ * quote quoted, with quotes doubled (RFC 4180).
  * JSON: {"file", "slots": [{"animation", "weight", "offset"}], "wrap",
  * "channels": [{"name", "type"}], "samples": [{"time", "values": {name: value}}]}
- * with numbers as %.9g (null when not finite), vectors as arrays. */
+ * with numbers as %.9g (null when not finite), vectors as arrays; in strings
+ * control characters as \u00XX (C1 too) and bytes of invalid UTF-8 as
+ * \ufffd, so the output is valid JSON in valid UTF-8. */
 #ifndef ANIMIX_OUTPUT_H
 #define ANIMIX_OUTPUT_H
 
