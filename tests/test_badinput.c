@@ -19,10 +19,12 @@
  *
  * `test_badinput --list` prints the catalogue as the Markdown table of
  * docs/errors.md; the test checks that the document lists every case. */
+#define _POSIX_C_SOURCE 200809L /* mkdtemp, mkfifo */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "../fuzz/seed_docs.h"
 #include "animix/amx_format.h"
@@ -2024,6 +2026,22 @@ static void try_read_file(bad_ctx *c, const char *path, size_t max_size)
 }
 
 static void read_file_missing(bad_ctx *c) { try_read_file(c, "/nonexistent/animix/badinput.amx", 0); }
+static void read_file_device(bad_ctx *c) { try_read_file(c, "/dev/zero", 0); }
+static void read_file_fifo(bad_ctx *c)
+{
+    char dir[] = "/tmp/amx_fifo_XXXXXX", path[64];
+    if (!mkdtemp(dir)) {
+        c->result = AMX_ERR_IO; /* no FIFO to try: the case still expects IO */
+        return;
+    }
+    snprintf(path, sizeof path, "%s/fifo", dir);
+    if (mkfifo(path, 0600) == 0)
+        try_read_file(c, path, 0); /* opening it for reading would block: it must not */
+    else
+        c->result = AMX_ERR_IO;
+    remove(path);
+    remove(dir);
+}
 static void read_file_over_max(bad_ctx *c)
 {
     char path[4096];
@@ -2131,6 +2149,84 @@ DOC_CASE(gltf_external_without_reader, READER_GLTF,
                    "\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}]}]}")
 DOC_CASE(gltf_skin_joint_out_of_range, READER_GLTF, GLTF_HEAD "\"nodes\":[{}],\"skins\":[{\"joints\":[0,3]}]}")
 DOC_CASE(gltf_skin_duplicate_joint, READER_GLTF, GLTF_HEAD "\"nodes\":[{}],\"skins\":[{\"joints\":[0,0]}]}")
+
+/* ---- hostile documents: traversal, blow-ups from tiny files, limits ---- */
+
+#define WEIGHTS_DOC(meshes, node)                                                                      \
+    GLTF_HEAD ONE_SAMPLER "\"accessors\":[" TIMES_ACC "," TIMES_ACC "]," meshes "\"nodes\":[" node "]," \
+                          "\"animations\":[{\"samplers\":[{\"input\":0,\"output\":1}],\"channels\":[{"    \
+                          "\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}]}]}"
+DOC_CASE(gltf_weights_without_mesh, READER_GLTF, WEIGHTS_DOC("", "{}"))
+DOC_CASE(gltf_weights_mesh_without_targets, READER_GLTF,
+         WEIGHTS_DOC("\"meshes\":[{\"primitives\":[{\"attributes\":{}}]}],", "{\"mesh\":0}"))
+/* Buffer bytes: floats -0.5, 1, 0, 0, 0, 1 - times (-0.5, 1). */
+DOC_CASE(gltf_negative_time, READER_GLTF,
+         GLTF_HEAD "\"buffers\":[{\"byteLength\":24,\"uri\":\"data:application/octet-stream;base64,"
+                   "AAAAvwAAgD8AAAAAAAAAAAAAAAAAAIA/\"}],\"bufferViews\":[{\"buffer\":0,\"byteLength\":8},"
+                   "{\"buffer\":0,\"byteOffset\":0,\"byteLength\":24}],\"accessors\":[" TIMES_ACC "," VEC3_ACC "],"
+                   "\"nodes\":[{}],\"animations\":[{\"samplers\":[{\"input\":0,\"output\":1}],\"channels\":[{"
+                   "\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}}]}]}")
+DOC_CASE(gltf_dataless_times, READER_GLTF,
+         GLTF_ANIMATED("{\"componentType\":5126,\"type\":\"SCALAR\",\"count\":16000000},"
+                       "{\"componentType\":5126,\"type\":\"VEC3\",\"count\":16000000}",
+                       "{}", "0"))
+
+/* A document of `head`, `depth` nested arrays (or `numbers` zeros in one
+ * array) and `tail`, built for the call. */
+static void try_nested(bad_ctx *c, reader rd, const char *head, size_t depth, size_t numbers, const char *tail)
+{
+    size_t h = strlen(head), t = strlen(tail), n = h + 2 * depth + 2 * numbers + 2 + t;
+    char *text = (char *)malloc(n + 1);
+    if (!text) {
+        c->result = AMX_ERR_OUT_OF_MEMORY;
+        return;
+    }
+    char *p = text;
+    memcpy(p, head, h), p += h;
+    memset(p, '[', depth + 1), p += depth + 1;
+    for (size_t i = 0; i < numbers; i++)
+        *p++ = '0', *p++ = i + 1 < numbers ? ',' : ' ';
+    memset(p, ']', depth + 1), p += depth + 1;
+    memcpy(p, tail, t + 1);
+    try_load(c, rd, text, strlen(text));
+    free(text);
+}
+
+static void gltf_deep_json(bad_ctx *c) { try_nested(c, READER_GLTF, GLTF_HEAD "\"extras\":", 200, 0, "}"); }
+static void gltf_json_tree_budget(bad_ctx *c)
+{
+    try_nested(c, READER_GLTF, GLTF_HEAD "\"numbers\":", 0, 2000000, "}");
+}
+static void json_deep(bad_ctx *c)
+{
+    try_nested(c, READER_JSON, "{\"format\": \"animix\", \"version\": 1, \"x\": ", 200, 0, "}");
+}
+
+/* A document whose buffer `uri` is resolved against base_dir "/tmp". */
+static void try_uri(bad_ctx *c, const char *uri)
+{
+    char text[1024];
+    snprintf(text, sizeof text,
+             GLTF_HEAD "\"buffers\":[{\"byteLength\":8,\"uri\":\"%s\"}],\"bufferViews\":[{\"buffer\":0,"
+                       "\"byteLength\":8}],\"accessors\":[" TIMES_ACC "],\"nodes\":[{}],\"animations\":[{"
+                       "\"samplers\":[{\"input\":0,\"output\":0}],\"channels\":[{\"sampler\":0,\"target\":{"
+                       "\"node\":0,\"path\":\"translation\"}}]}]}",
+             uri);
+    amx_gltf_options opt;
+    memset(&opt, 0, sizeof opt);
+    opt.base_dir = "/tmp";
+    amx_asset *out = (amx_asset *)SENTINEL;
+    c->takes_err = true;
+    c->result = amx_gltf_load(text, strlen(text), &opt, A(c), &out, &c->err);
+    c->untouched = c->result == AMX_OK ? out != (amx_asset *)SENTINEL : out == (amx_asset *)SENTINEL;
+    if (c->result == AMX_OK)
+        amx_asset_free(out);
+}
+
+static void gltf_uri_dotdot(bad_ctx *c) { try_uri(c, "../etc/passwd"); }
+static void gltf_uri_encoded_dotdot(bad_ctx *c) { try_uri(c, "..%2F..%2Fetc%2Fpasswd"); }
+static void gltf_uri_absolute(bad_ctx *c) { try_uri(c, "/etc/passwd"); }
+static void gltf_uri_encoded_absolute(bad_ctx *c) { try_uri(c, "%2Fetc%2Fpasswd"); }
 
 static void glb_case(bad_ctx *c, size_t offset, uint32_t value, size_t cut)
 {
@@ -2706,6 +2802,19 @@ static const bad_case catalogue[] = {
     E("ik chain pose", "NaN in a rotating joint's pose rotation", NON_FINITE, ikpc_nan_joint_rotation),
     E("ik chain pose", "tolerance -0.001 (pose form)", VALUE_RANGE, ikpc_negative_tolerance),
     E("ik chain pose", "weight 1.5 (pose form)", INVALID_WEIGHT, ikpc_weight_above_one),
+    E("gltf", "weights channel on a node without a mesh", INVALID_DATA, gltf_weights_without_mesh),
+    E("gltf", "weights channel on a mesh without morph targets", INVALID_DATA, gltf_weights_mesh_without_targets),
+    E("gltf", "negative key time", INVALID_DATA, gltf_negative_time),
+    E("gltf", "16 M key times without a bufferView (zeros)", KEYS_NOT_INCREASING, gltf_dataless_times),
+    E("gltf", "JSON nested 200 deep (limit 128)", LIMIT, gltf_deep_json),
+    E("gltf", "JSON of two million numbers: parse tree over its budget", LIMIT, gltf_json_tree_budget),
+    E("gltf", "buffer uri '../etc/passwd'", INVALID_DATA, gltf_uri_dotdot),
+    E("gltf", "buffer uri '..%2F..%2Fetc%2Fpasswd'", INVALID_DATA, gltf_uri_encoded_dotdot),
+    E("gltf", "buffer uri '/etc/passwd'", INVALID_DATA, gltf_uri_absolute),
+    E("gltf", "buffer uri '%2Fetc%2Fpasswd'", INVALID_DATA, gltf_uri_encoded_absolute),
+    E("json", "JSON nested 200 deep (limit 128)", LIMIT, json_deep),
+    E("file", "read_file of /dev/zero (a device)", IO, read_file_device),
+    E("file", "read_file of a FIFO (must not block)", IO, read_file_fifo),
 };
 #define CATALOGUE_SIZE (sizeof catalogue / sizeof catalogue[0])
 
