@@ -160,7 +160,7 @@ TEST(guard_tree_budget)
     /* ...but not 1 x 2 000 001 + 64 MiB = 69 108 865 (80 000 080 B = 76.3 MiB). */
     tight.tree_factor = 1;
     CHECK_RESULT(amx__json_guard(t, 2 * n + 1, NULL, &tight, &report, &err), AMX_ERR_LIMIT);
-    CHECK_MSG(strstr(err.message, "1000001 values would take about 76 MiB") != NULL, "%s", err.message);
+    CHECK_MSG(strstr(err.message, "text of 1000001 values would take about 76 MiB") != NULL, "%s", err.message);
     free(t);
 }
 
@@ -276,7 +276,7 @@ TEST(cjson_allocation_failure_is_out_of_memory)
     amx_error err = {AMX_OK, ""};
     cjson_budget = 3;
     CHECK_RESULT(amx_gltf_load(gltf, strlen(gltf), NULL, NULL, &asset, &err), AMX_ERR_OUT_OF_MEMORY);
-    CHECK_MSG(strstr(err.message, "out of memory while building the parse tree") != NULL, "%s", err.message);
+    CHECK_MSG(strstr(err.message, "parser out of memory while building the tree") != NULL, "%s", err.message);
     cjson_budget = 2;
     CHECK_RESULT(amx_asset_load_json(native, strlen(native), NULL, &asset, &err), AMX_ERR_OUT_OF_MEMORY);
     CHECK(asset == NULL);

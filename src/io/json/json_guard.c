@@ -312,7 +312,7 @@ static amx_result check_tree(scanner *s)
     if (fits && bytes <= budget)
         return AMX_OK;
     return amx__fail(s->err, AMX_ERR_LIMIT,
-                     "%s %zu values would take about %zu MiB to parse, more than the %zu MiB allowed "
+                     "%s text of %zu values would take about %zu MiB to parse, more than the %zu MiB allowed "
                      "(%zu x the text + %zu MiB)",
                      s->lim->label, s->n.values, fits ? bytes >> 20 : (size_t)-1 >> 20, budget >> 20,
                      s->lim->tree_factor, AMX__JSON_TREE_SLACK >> 20);
@@ -358,6 +358,6 @@ amx_result amx__json_guard(const char *text, size_t size, char *blank, const amx
 amx_result amx__json_parser_failed(const amx__json_guard_limits *limits, const amx__json_guard_report *report,
                                    amx_error *err)
 {
-    return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s out of memory while building the parse tree of %zu values",
+    return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s parser out of memory while building the tree of %zu values",
                      limits->label, report->values);
 }
