@@ -1,6 +1,7 @@
 # animix - the README's commands.
 #   make test      build everything with -Werror and run the whole test suite
-#   make demo      build and run the main job
+#                  (REQUIRE_ALL=1: a skipped test is a failure, as in CI)
+#   make demo      build the library and the tool (build/tools/animix) and run the main job
 #   make sanitize  the test suite built with ASan + UBSan
 #   make install   install headers, libraries, CMake package and pkg-config file (PREFIX=/usr/local)
 #   make bench     build the benchmarks in Release and run them (docs/performance.md)
@@ -30,9 +31,12 @@ build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
 test: build
-	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --output-log ctest.log
+	@if [ -n "$(REQUIRE_ALL)" ] && grep -q '\*\*\*Skipped' $(BUILD)/ctest.log; then \
+	    echo "animix: tests were skipped, which REQUIRE_ALL forbids:"; grep '\*\*\*Skipped' $(BUILD)/ctest.log; exit 1; fi
 
-demo: build
+demo: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target animix_cli
 	@$(BUILD)/tools/animix demo
 
 sanitize: deps

@@ -14,15 +14,15 @@ seconds=${1:-20}
 build=${FUZZ_BUILD:-build-fuzz}
 jobs=$(nproc 2>/dev/null || echo 2)
 
-if ! command -v clang >/dev/null 2>&1; then
-    echo "ci-fuzz-smoke: clang not installed, fuzzing skipped"
+# Without clang or its libFuzzer: skipped (exit 0), or a failure with FUZZ_REQUIRED=1 (CI).
+skip() {
+    echo "ci-fuzz-smoke: $1, fuzzing skipped"
+    [ "${FUZZ_REQUIRED:-0}" = 1 ] && exit 1
     exit 0
-fi
+}
+command -v clang >/dev/null 2>&1 || skip "clang not installed (apt-get install clang)"
 libfuzzer=$(clang -print-file-name=libclang_rt.fuzzer-x86_64.a)
-if [ ! -f "$libfuzzer" ]; then
-    echo "ci-fuzz-smoke: clang has no libFuzzer ($libfuzzer), fuzzing skipped"
-    exit 0
-fi
+[ -f "$libfuzzer" ] || skip "clang has no libFuzzer ($libfuzzer)"
 
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAMX_WERROR=ON -DAMX_FUZZ=ON >/dev/null
 targets=${FUZZ_TARGETS:-$(cat "$build/fuzz/targets.txt")}

@@ -29,7 +29,8 @@ foreach(src IN LISTS AMX_TEST_SOURCES)
   target_compile_options(${name} PRIVATE ${AMX_C_WARNINGS})
   target_compile_definitions(${name} PRIVATE AMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  # 77: a case was skipped (../shared/data or Assimp absent): CTest says so.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
 
 # 10 000 mixer frames per file of ../shared/data against a double-precision

@@ -11,6 +11,14 @@
 int amx_test_checks;
 static int current_failures;
 static const char *current_name;
+static bool current_skipped;
+
+void amx_test_skip(const char *reason)
+{
+    if (!current_skipped)
+        printf("skip %s: %s\n", current_name ? current_name : "?", reason);
+    current_skipped = true;
+}
 
 void amx_test_fail(const char *file, int line, const char *fmt, ...)
 {
@@ -27,18 +35,21 @@ void amx_test_fail(const char *file, int line, const char *fmt, ...)
 
 int amx_test_run(int argc, char **argv, const amx_test_case *cases, size_t count)
 {
-    int passed = 0, failed = 0, ran = 0;
+    int passed = 0, failed = 0, ran = 0, skipped = 0;
     printf("seed %llu (set AMX_TEST_SEED to repeat)\n", (unsigned long long)amx_test_seed());
     for (size_t i = 0; i < count; i++) {
         if (argc > 1 && strcmp(argv[1], cases[i].name) != 0)
             continue;
         current_name = cases[i].name;
         current_failures = 0;
+        current_skipped = false;
         cases[i].fn();
         ran++;
         if (current_failures) {
             failed++;
             printf("FAIL %s (%d failed checks)\n", cases[i].name, current_failures);
+        } else if (current_skipped) {
+            skipped++;
         } else {
             passed++;
             printf("ok   %s\n", cases[i].name);
@@ -48,8 +59,8 @@ int amx_test_run(int argc, char **argv, const amx_test_case *cases, size_t count
         fprintf(stderr, "no test named %s\n", argv[1]);
         return 2;
     }
-    printf("%d checks\n%d passed, %d failed\n", amx_test_checks, passed, failed);
-    return failed ? 1 : 0;
+    printf("%d checks\n%d passed, %d failed, %d skipped\n", amx_test_checks, passed, failed, skipped);
+    return failed ? 1 : skipped ? AMX_TEST_SKIPPED : 0;
 }
 
 static void *test_alloc(void *user, size_t size, size_t align)
@@ -138,6 +149,7 @@ const char *amx_test_shared_data(void)
     if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
         return path;
 #endif
+    amx_test_skip("../shared/data not found (set AMX_SHARED_DATA)");
     return NULL;
 }
 
@@ -193,10 +205,8 @@ int amx_test_each_data_file(const char *folder, const char *suffix1, const char 
                             void *user)
 {
     const char *data = amx_test_shared_data();
-    if (!data) {
-        printf("  skipped: ../shared/data not found (set AMX_SHARED_DATA)\n");
+    if (!data)
         return 0;
-    }
     char dir[4096], path[4096 + 512];
     int n = snprintf(dir, sizeof dir, "%s/%s", data, folder);
     DIR *d = n > 0 && (size_t)n < sizeof dir ? opendir(dir) : NULL;

@@ -98,12 +98,19 @@ uint32_t amx_test_rand_u32(uint64_t *state);
 /* Uniform in [lo, hi). */
 float amx_test_rand_float(uint64_t *state, float lo, float hi);
 
-/* Path of ../shared/data (from AMX_SHARED_DATA or the source tree), NULL if absent. */
+/* Marks the running case skipped, printing why ("skip <case>: <reason>").
+ * A program in which a case was skipped and none failed exits with
+ * AMX_TEST_SKIPPED, which CTest reports as skipped (SKIP_RETURN_CODE). */
+#define AMX_TEST_SKIPPED 77
+void amx_test_skip(const char *reason);
+
+/* Path of ../shared/data (from AMX_SHARED_DATA or the source tree); NULL if
+ * absent, after amx_test_skip: the caller returns. */
 const char *amx_test_shared_data(void);
 
 /* fn(path, name, user) on every file of ../shared/data/<folder> whose name
  * ends in suffix1 or suffix2 (NULL: none), in name order (at most 256).
- * Without the data: prints "skipped" and returns 0; else returns the number
+ * Without the data: skips the case (amx_test_skip) and returns 0; else returns the number
  * of files, a failed check when the folder cannot be read or has none. */
 typedef void (*amx_test_file_fn)(const char *path, const char *name, void *user);
 int amx_test_each_data_file(const char *folder, const char *suffix1, const char *suffix2, amx_test_file_fn fn,

@@ -30,16 +30,13 @@ static bool assimp_missing(void)
 {
     if (amx_assimp_available())
         return false;
-    printf("  SKIP: animix was built without Assimp\n");
+    amx_test_skip("built without Assimp");
     return true;
 }
 
 static const char *shared_data_or_skip(void)
 {
-    const char *data = amx_test_shared_data();
-    if (!data)
-        printf("  SKIP: ../shared/data not found\n");
-    return data;
+    return amx_test_shared_data();
 }
 
 static const amx_track *find_track(const amx_animation *anim, const char *name)

@@ -1392,7 +1392,7 @@ static void check_file(const char *dir, const real_file *rf)
     else if (strcmp(path + n - 4, ".glb") == 0 || strcmp(path + n - 5, ".gltf") == 0)
         r = amx_gltf_load_file(path, NULL, NULL, &asset, &e);
     else if (!amx_assimp_available()) {
-        printf("%s: skipped (no Assimp)\n", rf->path);
+        amx_test_skip("built without Assimp (FBX / COLLADA files)");
         return;
     } else
         r = amx_assimp_load_file(path, NULL, &asset, &e);
@@ -1437,10 +1437,8 @@ static void check_file(const char *dir, const real_file *rf)
 TEST(real_files_within_tolerance)
 {
     const char *dir = amx_test_shared_data();
-    if (!dir) {
-        printf("../shared/data absent: skipped\n");
+    if (!dir)
         return;
-    }
     static const real_file files[] = {
         {"gltf/Fox.glb", 100.0f, -1},   {"gltf/robot.glb", 1.0f, 10},     {"gltf/cesium_man.gltf", 1.0f, -1},
         {"bvh/01_01.bvh", 17.7165f, -1}, {"fbx/walk.fbx", 100.0f, -1},     {"fbx/jog.fbx", 100.0f, -1},

@@ -372,7 +372,7 @@ TEST(bvh_files_write_key_for_key) { write_folder("bvh", ".bvh", NULL); }
 TEST(assimp_files_write_key_for_key)
 {
     if (!amx_assimp_available()) {
-        printf("  skipped: built without Assimp\n");
+        amx_test_skip("built without Assimp");
         return;
     }
     write_folder("fbx", ".fbx", NULL);
@@ -758,10 +758,8 @@ static cJSON *glb_parts(const amx_buffer *b, const unsigned char **bin, size_t *
 TEST(animations_onto_a_character)
 {
     const char *data = amx_test_shared_data();
-    if (!data) {
-        printf("  skipped: ../shared/data not found (set AMX_SHARED_DATA)\n");
+    if (!data)
         return;
-    }
     char fox[4352], out_path[4352];
     snprintf(fox, sizeof fox, "%s/gltf/Fox.glb", data);
     amx_buffer character = {0}, out = {0};

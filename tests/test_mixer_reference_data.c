@@ -619,7 +619,7 @@ TEST(bvh_files_match_the_reference) { check_folder("bvh", ".bvh", NULL); }
 TEST(assimp_files_match_the_reference)
 {
     if (!amx_assimp_available()) {
-        printf("  skipped: built without Assimp\n");
+        amx_test_skip("built without Assimp");
         return;
     }
     check_folder("fbx", ".fbx", NULL);

@@ -100,7 +100,7 @@ TEST(bvh_files_round_trip_exactly) { round_trip_folder("bvh", ".bvh", NULL); }
 TEST(assimp_files_round_trip_exactly)
 {
     if (!amx_assimp_available()) {
-        printf("  skipped: built without Assimp\n");
+        amx_test_skip("built without Assimp");
         return;
     }
     round_trip_folder("fbx", ".fbx", NULL);
