@@ -138,6 +138,33 @@ TEST(asset_add_allocation_failures)
     amx_asset_free(base);
 }
 
+TEST(animation_copy_renames_tracks)
+{
+    amx_asset *asset = ff_small_asset(NULL);
+    const amx_animation *src = amx_animation_set_animation(amx_asset_animation_set(asset), 0);
+    /* the tracks in name order: a.const b.default c.linear d.bezier e.tcb f.bool */
+    const char *names[6] = {NULL, NULL, "z.linear", NULL, "a.tcb", NULL};
+    amx_animation *out = NULL;
+    CHECK_RESULT(amx_animation_copy_renamed(src, "moved", names, NULL, &out, NULL), AMX_OK);
+    CHECK(strcmp(amx_animation_name(out), "moved") == 0);
+    static const char *const expected[6] = {"a.const", "a.tcb", "b.default", "d.bezier", "f.bool", "z.linear"};
+    static const uint32_t from[6] = {0, 4, 1, 3, 5, 2}; /* the source track of each */
+    CHECK_EQ_INT(amx_animation_track_count(out), 6);
+    for (uint32_t i = 0; i < 6 && amx_animation_track_count(out) == 6; i++) {
+        CHECK(strcmp(amx_animation_track_name(out, i), expected[i]) == 0);
+        ff_check_track_desc(amx_animation_track(src, from[i]), amx_animation_track(out, i));
+        ff_check_track_samples(amx_animation_track(src, from[i]), amx_animation_track(out, i), 101);
+    }
+    amx_animation_free(out);
+    const char *clash[6] = {"b.default", NULL, NULL, NULL, NULL, NULL};
+    out = (amx_animation *)&out;
+    amx_animation *const untouched = out;
+    CHECK_RESULT(amx_animation_copy_renamed(src, NULL, clash, NULL, &out, NULL), AMX_ERR_DUPLICATE_NAME);
+    CHECK(out == untouched);
+    amx_asset_free(asset);
+}
+
 TEST_MAIN(TEST_ENTRY(animation_copy_evaluates_like_the_original), TEST_ENTRY(animation_copy_rejects_bad_arguments),
+          TEST_ENTRY(animation_copy_renames_tracks),
           TEST_ENTRY(asset_copy_serialises_byte_for_byte), TEST_ENTRY(asset_gets_the_extra_animations),
           TEST_ENTRY(asset_add_rejects_bad_inputs), TEST_ENTRY(asset_add_allocation_failures))

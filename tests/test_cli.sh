@@ -763,6 +763,38 @@ if [ -f "$FOX" ]; then
     check_contains "^animations: 6$" "onto: the character's animations and the added ones"
     run convert "$TMP/fox.amx" --onto "$FOX" -o "$TMP/fox-onto.gltf"
     check_error 2 "--onto writes a .glb" "convert --onto to .gltf"
+    # --map: other bone names bound to Fox's nodes. Expected: the 22.5 degree
+    # half-way slerp of a 45 degree turn about X (sin, cos of 11.25 degrees)
+    # and half of the 10-unit rise.
+    cat >"$TMP/nod.json" <<'EOF2'
+{"format": "animix", "version": 1,
+ "animations": [{"name": "nod", "tracks": {
+   "Head.rotquat": {"kind": "linear", "type": "quat", "keys": [{"t": 0, "v": [0, 0, 0, 1]}, {"t": 1, "v": [0.38268343, 0, 0, 0.92387953]}]},
+   "Hip.pos": {"kind": "linear", "type": "vec3", "keys": [{"t": 0, "v": [0, 0, 0]}, {"t": 1, "v": [0, 10, 0]}]}}}]}
+EOF2
+    printf '# Fox bones\nHead b_Head_05\n\n  Hip\tb_Hip_01\n' >"$TMP/nod.map"
+    run convert "$TMP/nod.json" --onto "$FOX" --map "$TMP/nod.map" -o "$TMP/nod.glb"
+    check_ok "onto --map"
+    check_contains "^wrote .*nod.glb: 26 nodes, 0 skins, 1 animations, 2 channels \(2 key for key\)$" "onto --map: summary"
+    run sample "$TMP/nod.glb" --anim nod --at 0.5 --channel 'b_H*'
+    check_contains "^0.5,b_Head_05.rotquat,quat,0.1950903[0-9]* 0 0 0.980785[0-9]*$" "onto --map: the head turns"
+    check_contains "^0.5,b_Hip_01.pos,vec3,0 5 0$" "onto --map: the hip rises"
+    bad_map() { # bad_map TEXT REGEX WHAT: refused with the line's message, nothing written
+        printf "$1" >"$TMP/bad.map"
+        run convert "$TMP/nod.json" --onto "$FOX" --map "$TMP/bad.map" -o "$TMP/map-out.glb"
+        check_error 1 "^animix: $TMP/bad.map$2" "$3"
+        if [ -e "$TMP/map-out.glb" ] || [ -e "$TMP/map-out.glb.partial" ]; then fail "$3: left a file"; else pass; fi
+    }
+    bad_map 'Head b_Head_05 x\n' ":1: expected 'SOURCE TARGET' \(two names\), got more$" "map: three words"
+    bad_map '# c\nHead\n' ":2: expected 'SOURCE TARGET' \(two names\), got one$" "map: one word"
+    bad_map 'Head b_Head_05\nHead b_Hip_01\n' ":2: 'Head' is mapped twice \(also on line 1\)$" "map: source twice"
+    bad_map 'Head b_Head_05\nHip b_Head_05\n' ":2: two bones onto 'b_Head_05' \('Head' on line 1, 'Hip' here\)$" "map: target twice"
+    bad_map 'Neck b_Head_05\n' ":1: 'Neck' is no bone or animated node of the animations' file$" "map: unknown source"
+    bad_map 'Head b_Nose\n' ":1: the character has no node 'b_Nose'$" "map: unknown target"
+    run convert "$TMP/nod.json" --onto "$FOX" --map "$TMP/no.map" -o "$TMP/map-out.glb"
+    check_error 1 "^animix: $TMP/no.map: cannot read the bone map: No such file or directory$" "map: missing file"
+    run convert "$TMP/nod.json" "$TMP/map-out.glb" --map "$TMP/nod.map"
+    check_error 2 "--map and --retarget apply to --onto CHARACTER.glb only" "map without --onto"
     run convert "$FOX" "$TMP/fox-run.bvh" --anim Run --rate 30 --euler XYZ
     check_ok "convert glb -> bvh"
     check_contains "^wrote .*fox-run.bvh: 24 joints, 36 frames at 0.0333333333 s \(30 Hz\)$" "Fox to BVH: summary"

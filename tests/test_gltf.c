@@ -372,6 +372,16 @@ TEST(gltf_node_and_animation_names)
     char *json = doc_gltf(&b, rest);
     amx_test_allocator ta;
     amx_test_allocator_init(&ta, 0);
+    /* amx_gltf_node_names gives the same names, in node order, NUL after each */
+    static const char listed[] = "A#0\0node1\0A#2\0B\0node4\0node6#5\0node6#6\0";
+    amx_buffer names = {0};
+    uint32_t count = 0;
+    CHECK_RESULT(amx_gltf_node_names(json, strlen(json), &ta.allocator, &names, &count, NULL), AMX_OK);
+    CHECK_EQ_INT(count, 7);
+    CHECK(names.size == sizeof listed - 1 && memcmp(names.data, listed, sizeof listed - 1) == 0);
+    amx_buffer_free(&names);
+    CHECK_RESULT(amx_gltf_node_names("{", 1, NULL, &names, &count, NULL), AMX_ERR_PARSE);
+    CHECK_RESULT(amx_gltf_node_names(json, strlen(json), NULL, NULL, &count, NULL), AMX_ERR_INVALID_ARGUMENT);
     amx_asset *asset = LOAD_OK(json, &ta);
     free(json);
     if (!asset)

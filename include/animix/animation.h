@@ -55,6 +55,12 @@ amx_result amx_animation_create(const amx_animation_desc *desc, const amx_alloca
  * *out untouched on failure. */
 amx_result amx_animation_copy(const amx_animation *src, const char *name, const amx_allocator *allocator,
                               amx_animation **out, amx_error *err);
+/* amx_animation_copy with track i (in track order) named track_names[i]
+ * (copied; NULL entries, or a NULL array, keep the name): e.g. tracks bound
+ * to other bone names. Errors besides amx_animation_copy's:
+ * AMX_ERR_DUPLICATE_NAME (two tracks of one name after renaming). */
+amx_result amx_animation_copy_renamed(const amx_animation *src, const char *name, const char *const *track_names,
+                                      const amx_allocator *allocator, amx_animation **out, amx_error *err);
 /* Frees the animation and its tracks; NULL is a no-op. Never free an animation
  * owned by an animation set. */
 void amx_animation_free(amx_animation *anim);

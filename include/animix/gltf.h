@@ -91,6 +91,15 @@ amx_result amx_gltf_load(const void *data, size_t size, const amx_gltf_options *
 amx_result amx_gltf_load_file(const char *path, const amx_gltf_options *options, const amx_allocator *allocator,
                               amx_asset **out, amx_error *err);
 
+/* The names amx_gltf_load gives the document's nodes (the node part of its
+ * channel and bone names), in node order, each followed by a NUL byte, in
+ * *out (free with amx_buffer_free; size counts the NULs), and their number
+ * in *count. Buffers are not read. Errors: amx_gltf_load's for the container,
+ * JSON and nodes, AMX_ERR_INVALID_ARGUMENT (NULL out or count, a half-set
+ * allocator); outputs untouched on failure. */
+amx_result amx_gltf_node_names(const void *data, size_t size, const amx_allocator *allocator, amx_buffer *out,
+                               uint32_t *count, amx_error *err);
+
 /* ---- writing (glTF 2.0: .gltf + .bin, or .glb) ----
  *
  * amx_gltf_write turns an asset into a glTF document:

@@ -181,6 +181,12 @@ amx_result amx_animation_create(const amx_animation_desc *desc, const amx_alloca
 amx_result amx_animation_copy(const amx_animation *src, const char *name, const amx_allocator *allocator,
                               amx_animation **out, amx_error *err)
 {
+    return amx_animation_copy_renamed(src, name, NULL, allocator, out, err);
+}
+
+amx_result amx_animation_copy_renamed(const amx_animation *src, const char *name, const char *const *track_names,
+                                      const amx_allocator *allocator, amx_animation **out, amx_error *err)
+{
     if (!src || !out)
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "amx_animation_copy: NULL animation or out");
     amx_allocator alloc;
@@ -196,7 +202,7 @@ amx_result amx_animation_copy(const amx_animation *src, const char *name, const 
     for (; made < n && r == AMX_OK; made++) {
         amx_track_desc desc;
         amx_track_get_desc(src->entries[made].track, &desc);
-        names[made] = src->entries[made].name;
+        names[made] = track_names && track_names[made] ? track_names[made] : src->entries[made].name;
         r = amx_track_create(&desc, &alloc, &tracks[made], err);
         if (r != AMX_OK)
             break;

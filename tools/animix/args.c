@@ -54,6 +54,9 @@ static const option_info option_table[CLI_OPT_COUNT] = {
     [CLI_OPT_DROP_UNSUPPORTED] = {"drop-unsupported", 0, false, false},
     [CLI_OPT_EULER] = {"euler", 0, true, false},
     [CLI_OPT_ONTO] = {"onto", 0, true, false},
+    [CLI_OPT_MAP] = {"map", 0, true, false},
+    [CLI_OPT_RETARGET] = {"retarget", 0, false, false},
+    [CLI_OPT_BAKE] = {"bake", 0, true, false},
 };
 
 /* ---- numbers ---- */
@@ -321,6 +324,13 @@ static int store_option(const char *command, cli_opt_id id, const char *value, c
         return CLI_EXIT_OK;
     case CLI_OPT_ONTO:
         o->onto = value;
+        return CLI_EXIT_OK;
+    case CLI_OPT_MAP:
+        o->map = value;
+        return CLI_EXIT_OK;
+    case CLI_OPT_RETARGET: return CLI_EXIT_OK; /* a flag */
+    case CLI_OPT_BAKE:
+        o->bake = value;
         return CLI_EXIT_OK;
     case CLI_OPT_COUNT:
         break;

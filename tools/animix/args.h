@@ -53,6 +53,9 @@ typedef enum cli_opt_id {
     CLI_OPT_DROP_UNSUPPORTED, /* animix convert to glTF or BVH */
     CLI_OPT_EULER,            /* animix convert to BVH */
     CLI_OPT_ONTO,             /* animix convert --onto CHARACTER.glb */
+    CLI_OPT_MAP,              /* animix convert --onto ... --map FILE */
+    CLI_OPT_RETARGET,         /* animix convert --onto ... --retarget */
+    CLI_OPT_BAKE,             /* animix mix ... --bake OUT */
     CLI_OPT_COUNT
 } cli_opt_id;
 
@@ -103,7 +106,8 @@ typedef struct cli_opts {
     const char *reference, *reference_anim; /* animix additive: --reference FILE, --reference-anim NAME */
     double reference_time;                  /* --reference-time (seen[CLI_OPT_REFERENCE_TIME]) */
     double mm, deg, units_per_meter, tip_mm, rate; /* animix compress: --mm ... --rate (seen[] tells which) */
-    const char *euler, *onto;                      /* animix convert --euler, --onto */
+    const char *euler, *onto, *map;                /* animix convert --euler, --onto, --map */
+    const char *bake;                              /* animix mix --bake OUT */
     const char *positional[CLI_MAX_POSITIONAL];
     uint32_t positional_count;
 } cli_opts;

@@ -8,13 +8,15 @@
 #include "args.h"
 #include "cli.h"
 #include "load.h"
+#include "onto.h"
 #include "output.h"
 #include "progress.h"
 
 static const char usage[] =
     "usage: animix convert IN OUT [--rate HZ] [--drop-unsupported] [--euler ORDER] [--anim NAME]\n"
     "                     [--skeleton NAME]\n"
-    "       animix convert ANIMS --onto CHARACTER.glb -o OUT.glb [--rate HZ] [--drop-unsupported]\n"
+    "       animix convert ANIMS --onto CHARACTER.glb -o OUT.glb [--map FILE] [--retarget]\n"
+    "                     [--rate HZ] [--drop-unsupported]\n"
     "\n"
     "Reads IN (.amx, .json, .gltf, .glb, .bvh, or a format Assimp reads) and writes its\n"
     "animations and skeletons to OUT:\n"
@@ -39,6 +41,11 @@ static const char usage[] =
     "  --skeleton NAME      BVH: the skeleton to write (default: the first)\n"
     "  --onto CHARACTER.glb add the animations to this glTF character (OUT: -o or the second\n"
     "                       argument, a .glb)\n"
+    "  --map FILE           --onto: rename bones first; FILE has lines 'SOURCE TARGET' (a bone or\n"
+    "                       node of ANIMS, a node of CHARACTER), '#' starts a comment line\n"
+    "  --retarget           --onto: retarget the animations from ANIMS's skeleton to the\n"
+    "                       character's skin (bones paired by name, after --map) when their\n"
+    "                       rest poses differ; ANIMS must have a skeleton\n"
     "  -h, --help           show this help\n";
 
 typedef enum out_kind { OUT_AMX, OUT_JSON, OUT_GLTF, OUT_BVH } out_kind;
@@ -119,6 +126,8 @@ static int check_options(const char *command, const cli_opts *opts, out_kind kin
 {
     if (opts->onto && !cli_has_suffix(out, ".glb"))
         return cli_usage_error(command, "--onto writes a .glb: give OUT.glb");
+    if (!opts->onto && (opts->map || opts->seen[CLI_OPT_RETARGET]))
+        return cli_usage_error(command, "--map and --retarget apply to --onto CHARACTER.glb only");
     bool formats = kind == OUT_GLTF || kind == OUT_BVH;
     if (!formats && (opts->seen[CLI_OPT_RATE] || opts->seen[CLI_OPT_DROP_UNSUPPORTED]))
         return cli_usage_error(command, "--rate and --drop-unsupported apply to glTF and BVH output only");
@@ -132,7 +141,8 @@ static int check_options(const char *command, const cli_opts *opts, out_kind kin
 int cmd_convert(int argc, char **argv)
 {
     static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_RATE,     CLI_OPT_DROP_UNSUPPORTED, CLI_OPT_EULER,
-                                          CLI_OPT_ANIM, CLI_OPT_SKELETON, CLI_OPT_ONTO,             CLI_OPT_OUTPUT};
+                                          CLI_OPT_ANIM, CLI_OPT_SKELETON, CLI_OPT_ONTO,             CLI_OPT_OUTPUT,
+                                          CLI_OPT_MAP,  CLI_OPT_RETARGET};
     const char *command = argv[0];
     cli_opts opts;
     int status = cli_parse_command(argc, argv, usage, accepted, sizeof accepted / sizeof accepted[0], &opts);
@@ -154,6 +164,12 @@ int cmd_convert(int argc, char **argv)
     cli_progress_begin(&bar, "converting", 2);
     if (status == CLI_EXIT_OK)
         status = cli_load_asset(in, &asset, NULL);
+    if (status == CLI_EXIT_OK && opts.onto && (opts.map || opts.seen[CLI_OPT_RETARGET])) {
+        amx_asset *prepared = NULL;
+        status = cli_onto_prepare(in, asset, opts.onto, opts.map, opts.seen[CLI_OPT_RETARGET], &prepared);
+        amx_asset_free(asset);
+        asset = prepared;
+    }
     cli_progress_update(&bar, 1);
     if (status == CLI_EXIT_OK)
         status = kind == OUT_GLTF  ? save_gltf(out, &opts, asset)

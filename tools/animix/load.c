@@ -102,7 +102,7 @@ static amx_result load_by_format(const char *path, amx_format format, const amx_
 
 /* The library's message without a leading "<path>: " or "<file name>: ",
  * since the tool names the file itself. */
-static const char *without_path(const char *message, const char *path)
+const char *cli_without_path(const char *message, const char *path)
 {
     const char *names[] = {path, cli_basename(path)};
     for (int i = 0; i < 2; i++) {
@@ -124,7 +124,7 @@ int cli_load_asset(const char *path, amx_asset **out, amx_format *format)
     if (r == AMX_ERR_LIMIT)
         return cli_data_error(path, "file larger than %zu bytes", CLI_MAX_INPUT_SIZE);
     if (r != AMX_OK)
-        return cli_data_error(path, "cannot read: %s", without_path(cli_error_text(r, &err), path));
+        return cli_data_error(path, "cannot read: %s", cli_without_path(cli_error_text(r, &err), path));
     if (file.size == 0) {
         amx_buffer_free(&file);
         return cli_data_error(path, "empty file");
@@ -140,7 +140,7 @@ int cli_load_asset(const char *path, amx_asset **out, amx_format *format)
     r = load_by_format(path, detected, &file, out, &err);
     amx_buffer_free(&file);
     if (r != AMX_OK)
-        return cli_data_error(path, "%s", without_path(cli_error_text(r, &err), path));
+        return cli_data_error(path, "%s", cli_without_path(cli_error_text(r, &err), path));
     if (format)
         *format = detected;
     return CLI_EXIT_OK;

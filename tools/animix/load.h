@@ -13,4 +13,8 @@
  * Returns CLI_EXIT_OK, or CLI_EXIT_DATA after printing "animix: path: ...". */
 int cli_load_asset(const char *path, amx_asset **out, amx_format *format);
 
+/* message without a leading "<path>: " or "<file name of path>: " (the
+ * library's messages name the file; the tool's error lines name it first). */
+const char *cli_without_path(const char *message, const char *path);
+
 #endif /* ANIMIX_LOAD_H */

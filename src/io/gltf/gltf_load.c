@@ -220,6 +220,49 @@ amx_result amx_gltf_load(const void *data, size_t size, const amx_gltf_options *
     return r;
 }
 
+/* The unique node names, each followed by a NUL, in one buffer. */
+static amx_result names_buffer(amx_gltf_doc *d, amx_buffer *out)
+{
+    size_t total = 1;
+    for (uint32_t i = 0; i < d->node_count; i++)
+        total += strlen(d->node_names[i]) + 1;
+    char *text = (char *)amx__alloc(&d->alloc, total, 1);
+    if (!text)
+        return amx__fail(d->err, AMX_ERR_OUT_OF_MEMORY, "glTF: out of memory for the node names");
+    size_t at = 0;
+    for (uint32_t i = 0; i < d->node_count; i++) {
+        size_t n = strlen(d->node_names[i]) + 1;
+        memcpy(text + at, d->node_names[i], n);
+        at += n;
+    }
+    text[at] = '\0';
+    out->data = text;
+    out->size = at;
+    out->capacity = total;
+    out->allocator = d->alloc;
+    return AMX_OK;
+}
+
+amx_result amx_gltf_node_names(const void *data, size_t size, const amx_allocator *allocator, amx_buffer *out,
+                               uint32_t *count, amx_error *err)
+{
+    amx_gltf_doc d;
+    memset(&d, 0, sizeof d);
+    d.err = err;
+    if (!out || !count || (!data && size > 0))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF node names: NULL data, out or count");
+    if (!amx__allocator_resolve(allocator, &d.alloc))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF: allocator needs both alloc and free");
+    amx__gltf_resolve_options(NULL, &d.opt);
+    amx_result r = amx__gltf_doc_open(&d, (const unsigned char *)data, size);
+    if (r == AMX_OK)
+        r = names_buffer(&d, out);
+    if (r == AMX_OK)
+        *count = d.node_count;
+    amx__gltf_doc_close(&d);
+    return r;
+}
+
 char *amx__gltf_directory_of(const amx_allocator *a, const char *path, size_t *size)
 {
     const char *slash = strrchr(path, '/');
