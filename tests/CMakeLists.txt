@@ -52,6 +52,13 @@ endif()
 set(AMX_GLTF_OUT ${CMAKE_CURRENT_BINARY_DIR}/gltf_write_out)
 file(MAKE_DIRECTORY ${AMX_GLTF_OUT})
 target_compile_definitions(test_gltf_write PRIVATE AMX_GLTF_OUT="${AMX_GLTF_OUT}")
+# test_writers_cli runs the animix tool (tools/, configured later: the
+# generator expression is resolved at generation) and leaves its outputs there too.
+target_compile_definitions(test_writers_cli PRIVATE AMX_GLTF_OUT="${AMX_GLTF_OUT}")
+if(NOT DEFINED AMX_BUILD_TOOLS OR AMX_BUILD_TOOLS) # the option is declared in tools/
+  target_compile_definitions(test_writers_cli PRIVATE AMX_CLI="$<TARGET_FILE:animix_cli>")
+  add_dependencies(test_writers_cli animix_cli)
+endif()
 set(AMX_BVH_OUT ${CMAKE_CURRENT_BINARY_DIR}/bvh_write_out)
 file(MAKE_DIRECTORY ${AMX_BVH_OUT})
 target_compile_definitions(test_bvh_write PRIVATE AMX_BVH_OUT="${AMX_BVH_OUT}")
@@ -65,7 +72,7 @@ if(AMX_NODE)
   set(AMX_NODE_DIR ${CMAKE_BINARY_DIR}/node-checks)
   add_test(NAME node_checks_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/node/install.sh ${AMX_NODE_DIR})
   set_tests_properties(node_checks_install PROPERTIES FIXTURES_SETUP node_packages TIMEOUT 600)
-  set_tests_properties(test_gltf_write PROPERTIES FIXTURES_SETUP gltf_outputs)
+  set_tests_properties(test_gltf_write test_writers_cli PROPERTIES FIXTURES_SETUP gltf_outputs)
   add_test(NAME gltf_validator COMMAND ${AMX_NODE} ${AMX_NODE_DIR}/validate.mjs ${AMX_GLTF_OUT})
   add_test(NAME gltf_three_readback COMMAND ${AMX_NODE} ${AMX_NODE_DIR}/three_readback.mjs ${AMX_GLTF_OUT})
   set_tests_properties(gltf_validator gltf_three_readback PROPERTIES FIXTURES_REQUIRED "node_packages;gltf_outputs"

@@ -61,6 +61,29 @@ check_same() {
     fi
 }
 
+# check_close FILE TOL WHAT: stdout is the CSV table FILE (same rows, times,
+# channels and types) with every value component within TOL, quaternions up to sign.
+check_close() {
+    if awk -F, -v tol="$2" '
+        function worst(a, b, sign,   n, m, i, x, y, d, w) {
+            n = split(a, x, " "); m = split(b, y, " "); if (n != m) return 1e30
+            w = 0; for (i = 1; i <= n; i++) { d = x[i] - sign * y[i]; if (d < 0) d = -d; if (d > w) w = d }
+            return w
+        }
+        NR == FNR { want[FNR] = $0; rows = FNR; next }
+        {
+            if (!(FNR in want)) exit 1
+            split(want[FNR], w, ","); if (w[1] != $1 || w[2] != $2 || w[3] != $3) exit 1
+            d = worst(w[4], $4, 1); if ($3 == "quat") { e = worst(w[4], $4, -1); if (e < d) d = e }
+            if (d > tol) exit 1
+            seen = FNR
+        }
+        END { exit !(seen == rows) }' "$1" "$OUT"; then pass; else
+        fail "$3: output differs beyond $2"
+        diff "$1" "$OUT" | head -6 | sed 's/^/    /'
+    fi
+}
+
 # check_png FILE WHAT
 check_png() {
     if [ -s "$1" ] && [ "$(head -c 4 "$1" | tail -c 3)" = "PNG" ]; then pass; else fail "$2: $1 is not a PNG"; fi
@@ -795,6 +818,49 @@ EOF2
     check_error 1 "^animix: $TMP/no.map: cannot read the bone map: No such file or directory$" "map: missing file"
     run convert "$TMP/nod.json" "$TMP/map-out.glb" --map "$TMP/nod.map"
     check_error 2 "--map and --retarget apply to --onto CHARACTER.glb only" "map without --onto"
+    # --retarget: Fox's clips onto Fox itself (same rest pose: the same
+    # motion, within float rounding); without a skeleton it is refused.
+    run convert "$TMP/fox.amx" --onto "$FOX" --retarget -o "$TMP/fox-retarget.glb"
+    check_ok "onto --retarget"
+    check_contains "^wrote .*fox-retarget.glb: 26 nodes, 0 skins, 3 animations, 63 channels \(63 key for key\)$" "onto --retarget: summary"
+    run sample "$FOX" --anim Run --from 0 --to 1 --step 0.1
+    cp "$OUT" "$TMP/fox-run.csv"
+    run sample "$TMP/fox-retarget.glb" --anim 'Run#5' --from 0 --to 1 --step 0.1
+    check_close "$TMP/fox-run.csv" 1e-4 "onto --retarget onto the same rest pose samples as the source"
+    run convert "$TMP/nod.json" --onto "$FOX" --retarget -o "$TMP/retarget-out.glb"
+    check_error 1 "nod.json: --retarget needs the skeleton the animations were made for, and the file has none" "onto --retarget without a skeleton"
+    if [ -e "$TMP/retarget-out.glb" ]; then fail "onto --retarget without a skeleton: left a file"; else pass; fi
+    # mix --bake: the mixer's pose (slots, weights, sync, masks) as one
+    # animation; read back at its key times it is the mix (the table's
+    # per-channel path and the bake's pose path round differently: 1e-6).
+    MIX="--slot Walk:0.5 --slot Run:0.5 --sync --mask-invert b_Spine01_02@0 --mask b_Spine01_02@1"
+    run mix "$FOX" $MIX --bake "$TMP/fox-mix.glb" --rate 30
+    check_ok "mix --bake"
+    check_contains "^wrote .*fox-mix.glb: 24 nodes, 1 skins, 1 animations, 21 channels \(21 key for key\)$" "mix --bake: summary"
+    run mix "$FOX" $MIX --at 0,0.5,1 --channel 'b_Spine01_02.*' --channel 'b_Hip_01.*' --channel 'b_Head*'
+    cp "$OUT" "$TMP/fox-mix.csv"
+    run sample "$TMP/fox-mix.glb" --at 0,0.5,1 --channel 'b_Spine01_02.*' --channel 'b_Hip_01.*' --channel 'b_Head*'
+    check_close "$TMP/fox-mix.csv" 1e-6 "mix --bake reads back as the mix"
+    run mix "$FOX" $MIX --bake "$TMP/fox-mix.bvh" --rate 30
+    check_ok "mix --bake to BVH"
+    check_contains "^wrote .*fox-mix.bvh: 24 joints, 36 frames at 0.0333333333 s \(30 Hz\)$" "mix --bake to BVH: summary"
+    run mix "$FOX" $MIX --bake "$TMP/fox-mix.gltf" --rate 10 --from 0.5 --to 1
+    check_contains "^wrote .*fox-mix.gltf: .*" "mix --bake to .gltf"
+    run info "$TMP/fox-mix.gltf"
+    check_contains "^  mix +0.5 +1 +21 +126 +no$" "mix --bake --from --to: 6 keys a track from 0.5 to 1"
+    run mix "$FOX" $MIX --bake "$TMP/bake-out.glb" --rate 0
+    check_error 2 "--rate must be a number of Hz in \(0, 1e6\], got 0" "mix --bake --rate 0"
+    run mix "$FOX" $MIX --bake "$TMP/bake-out.txt"
+    check_error 2 "--bake OUT must end in .glb, .gltf, .bvh, .amx or .json" "mix --bake bad extension"
+    run mix "$FOX" $MIX --rate 30
+    check_error 2 "--rate and --skeleton apply to --bake OUT only" "mix --rate without --bake"
+    run mix "$FOX" $MIX --bake "$TMP/bake-out.glb" --at 1
+    check_error 2 "--at, --step, --channel, --format and -o do not apply" "mix --bake --at"
+    run mix "$TMP/nod.json" --slot nod --bake "$TMP/bake-out.glb"
+    check_error 1 "nod.json: --bake needs a skeleton to pose, and the file has none" "mix --bake without a skeleton"
+    run mix "$FOX" $MIX --bake "$TMP/no/such/dir/bake-out.glb"
+    check_error 1 "bake-out.glb: cannot write glTF" "mix --bake unwritable"
+    if ls "$TMP"/bake-out.* "$TMP"/no 2>/dev/null | grep -q .; then fail "mix --bake errors left a file"; else pass; fi
     run convert "$FOX" "$TMP/fox-run.bvh" --anim Run --rate 30 --euler XYZ
     check_ok "convert glb -> bvh"
     check_contains "^wrote .*fox-run.bvh: 24 joints, 36 frames at 0.0333333333 s \(30 Hz\)$" "Fox to BVH: summary"

@@ -6,6 +6,7 @@
 #include "animix/bvh.h"
 #include "animix/gltf.h"
 #include "args.h"
+#include "convert.h"
 #include "cli.h"
 #include "load.h"
 #include "onto.h"
@@ -48,9 +49,7 @@ static const char usage[] =
     "                       rest poses differ; ANIMS must have a skeleton\n"
     "  -h, --help           show this help\n";
 
-typedef enum out_kind { OUT_AMX, OUT_JSON, OUT_GLTF, OUT_BVH } out_kind;
-
-static bool out_kind_of(const char *path, out_kind *kind)
+bool cli_out_kind_of(const char *path, out_kind *kind)
 {
     if (cli_has_suffix(path, ".amx"))
         *kind = OUT_AMX;
@@ -122,6 +121,13 @@ static int save_bvh(const char *path, const cli_opts *opts, const amx_asset *ass
     return CLI_EXIT_OK;
 }
 
+int cli_save_as(const char *path, out_kind kind, const cli_opts *opts, const amx_asset *asset)
+{
+    return kind == OUT_GLTF  ? save_gltf(path, opts, asset)
+           : kind == OUT_BVH ? save_bvh(path, opts, asset)
+                             : cli_save_asset(path, kind == OUT_JSON, asset);
+}
+
 static int check_options(const char *command, const cli_opts *opts, out_kind kind, const char *out)
 {
     if (opts->onto && !cli_has_suffix(out, ".glb"))
@@ -155,7 +161,7 @@ int cmd_convert(int argc, char **argv)
     const char *in = status == CLI_EXIT_OK ? opts.positional[0] : NULL;
     const char *out = status != CLI_EXIT_OK ? NULL : opts.output ? opts.output : opts.positional[1];
     out_kind kind = OUT_AMX;
-    if (status == CLI_EXIT_OK && !out_kind_of(out, &kind))
+    if (status == CLI_EXIT_OK && !cli_out_kind_of(out, &kind))
         status = cli_usage_error(command, "OUT must end in .amx, .json, .gltf, .glb or .bvh, got '%s'", out);
     if (status == CLI_EXIT_OK)
         status = check_options(command, &opts, kind, out);
@@ -172,9 +178,7 @@ int cmd_convert(int argc, char **argv)
     }
     cli_progress_update(&bar, 1);
     if (status == CLI_EXIT_OK)
-        status = kind == OUT_GLTF  ? save_gltf(out, &opts, asset)
-                 : kind == OUT_BVH ? save_bvh(out, &opts, asset)
-                                   : cli_save_asset(out, kind == OUT_JSON, asset);
+        status = cli_save_as(out, kind, &opts, asset);
     cli_progress_end(&bar);
     amx_asset_free(asset);
     cli_opts_free(&opts);

@@ -145,3 +145,28 @@ int cli_load_asset(const char *path, amx_asset **out, amx_format *format)
         *format = detected;
     return CLI_EXIT_OK;
 }
+
+amx_result cli_make_asset(amx_animation **anims, uint32_t count, amx_skeleton **skels, const char *const *skel_names,
+                             uint32_t skel_count, amx_asset **out, amx_error *err)
+{
+    amx_animation_set_desc sd = {0};
+    sd.animations = anims;
+    sd.animation_count = count;
+    amx_animation_set *set = NULL;
+    amx_result r = amx_animation_set_create(&sd, NULL, &set, err);
+    if (r != AMX_OK) {
+        for (uint32_t i = 0; i < count; i++)
+            amx_animation_free(anims[i]);
+        for (uint32_t s = 0; s < skel_count; s++)
+            amx_skeleton_free(skels[s]);
+        return r;
+    }
+    amx_asset_desc ad = {set, skels, skel_names, skel_count};
+    r = amx_asset_create(&ad, NULL, out, err);
+    if (r != AMX_OK) {
+        amx_animation_set_free(set);
+        for (uint32_t s = 0; s < skel_count; s++)
+            amx_skeleton_free(skels[s]);
+    }
+    return r;
+}

@@ -17,4 +17,9 @@ int cli_load_asset(const char *path, amx_asset **out, amx_format *format);
  * library's messages name the file; the tool's error lines name it first). */
 const char *cli_without_path(const char *message, const char *path);
 
+/* An asset of anims[count] and skels[skel_count] named skel_names (all
+ * taken: owned by the asset, or freed on failure); the library's errors. */
+amx_result cli_make_asset(amx_animation **anims, uint32_t count, amx_skeleton **skels, const char *const *skel_names,
+                          uint32_t skel_count, amx_asset **out, amx_error *err);
+
 #endif /* ANIMIX_LOAD_H */

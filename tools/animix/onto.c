@@ -222,43 +222,16 @@ static amx_result rename_animation(const bone_map *map, const amx_animation *src
 static amx_result rename_skeleton(const bone_map *map, const amx_skeleton *src, amx_skeleton **out, amx_error *err)
 {
     uint32_t n = amx_skeleton_bone_count(src);
-    amx_bone_desc *bones = malloc(n * sizeof *bones);
-    if (!bones)
+    const char **names = malloc(n * sizeof *names);
+    if (!names)
         return AMX_ERR_OUT_OF_MEMORY;
     for (uint32_t b = 0; b < n; b++) {
-        amx_skeleton_bone(src, b, &bones[b]);
-        const bone_pair *p = map_find(map, bones[b].name, strlen(bones[b].name));
-        if (p)
-            bones[b].name = p->target;
+        const char *bone = amx_skeleton_bone_name(src, b);
+        const bone_pair *p = map_find(map, bone, strlen(bone));
+        names[b] = p ? p->target : NULL;
     }
-    amx_result r = amx_skeleton_create(bones, n, NULL, out, err);
-    free(bones);
-    return r;
-}
-
-/* An asset of anims[count] (taken, freed on failure) and skeletons (taken). */
-static amx_result make_asset(amx_animation **anims, uint32_t count, amx_skeleton **skels, const char **skel_names,
-                             uint32_t skel_count, amx_asset **out, amx_error *err)
-{
-    amx_animation_set_desc sd = {0};
-    sd.animations = anims;
-    sd.animation_count = count;
-    amx_animation_set *set = NULL;
-    amx_result r = amx_animation_set_create(&sd, NULL, &set, err);
-    if (r != AMX_OK) {
-        for (uint32_t i = 0; i < count; i++)
-            amx_animation_free(anims[i]);
-        for (uint32_t s = 0; s < skel_count; s++)
-            amx_skeleton_free(skels[s]);
-        return r;
-    }
-    amx_asset_desc ad = {set, skels, skel_names, skel_count};
-    r = amx_asset_create(&ad, NULL, out, err);
-    if (r != AMX_OK) {
-        amx_animation_set_free(set);
-        for (uint32_t s = 0; s < skel_count; s++)
-            amx_skeleton_free(skels[s]);
-    }
+    amx_result r = cli_copy_skeleton(src, names, out, err);
+    free(names);
     return r;
 }
 
@@ -292,7 +265,7 @@ static bool parts_alloc(asset_parts *p, uint32_t anims, uint32_t skels)
 /* The parts into an asset (which takes them; the arrays are freed). */
 static amx_result parts_to_asset(asset_parts *p, amx_asset **out, amx_error *err)
 {
-    amx_result r = make_asset(p->anims, p->anim_count, p->skels, p->skel_names, p->skel_count, out, err);
+    amx_result r = cli_make_asset(p->anims, p->anim_count, p->skels, p->skel_names, p->skel_count, out, err);
     p->anim_count = p->skel_count = 0;
     parts_free(p);
     return r;

@@ -371,3 +371,19 @@ const amx_skeleton *cli_pick_skeleton(const amx_asset *asset, const char *name)
     }
     return best;
 }
+
+amx_result cli_copy_skeleton(const amx_skeleton *src, const char *const *names, amx_skeleton **out, amx_error *err)
+{
+    uint32_t n = amx_skeleton_bone_count(src);
+    amx_bone_desc *bones = malloc(n * sizeof *bones);
+    if (!bones)
+        return AMX_ERR_OUT_OF_MEMORY;
+    for (uint32_t b = 0; b < n; b++) {
+        amx_skeleton_bone(src, b, &bones[b]);
+        if (names && names[b])
+            bones[b].name = names[b];
+    }
+    amx_result r = amx_skeleton_create(bones, n, NULL, out, err);
+    free(bones);
+    return r;
+}

@@ -130,4 +130,8 @@ const amx_skeleton *cli_pick_skeleton(const amx_asset *asset, const char *name);
 /* Number of bones of skeleton with a channel in set. */
 uint32_t cli_animated_bone_count(const amx_skeleton *skeleton, const amx_animation_set *set);
 
+/* A copy of src whose bone b is named names[b] (names NULL, or a NULL entry:
+ * the same name), owned by the caller; amx_skeleton_create's errors. */
+amx_result cli_copy_skeleton(const amx_skeleton *src, const char *const *names, amx_skeleton **out, amx_error *err);
+
 #endif /* ANIMIX_RIG_H */

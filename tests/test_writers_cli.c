@@ -1,0 +1,346 @@
+/* The animix tool's writer pipelines against the library called directly:
+ * - `animix convert ANIMS --onto CHARACTER.glb --retarget` on a character
+ *   whose rest pose differs (offset root, longer bones, other rest
+ *   rotations): every track read back from the output equals, at 65 times,
+ *   amx_retarget_animation of the source onto the character's skeleton;
+ * - `animix mix ... --bake OUT.glb --rate 30` with weights, an offset,
+ *   complementary bone masks and an additive slot: the baked file read back
+ *   at every key time gives the pose of a mixer + play list + skeleton
+ *   instance set up here by hand (the masks as an explicit weight template).
+ * The outputs stay in AMX_GLTF_OUT for the validator and three.js (tests/node).
+ * AMX_CLI is the animix program; without it (tools not built) the tests skip. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "anim_fixtures.h"
+#include "animix/amx_format.h"
+#include "animix/animix.h"
+#include "animix/gltf.h"
+#include "harness.h"
+
+#ifndef AMX_GLTF_OUT
+#define AMX_GLTF_OUT "gltf_write_out"
+#endif
+
+/* ---- helpers ---- */
+
+static amx_quat quat_axis(float x, float y, float z, float degrees)
+{
+    float h = 0.5f * degrees * 3.14159265f / 180.0f, s = sinf(h);
+    return amx_quat_make(x * s, y * s, z * s, cosf(h));
+}
+
+static amx_track *linear_track(amx_type type, uint32_t n, const float *times, const void *values)
+{
+    amx_track_desc d = {0};
+    d.kind = AMX_TRACK_KIND_LINEAR;
+    d.type = type;
+    d.key_count = n;
+    d.times = times;
+    if (type == AMX_TYPE_QUAT)
+        d.values.q = values;
+    else
+        d.values.v3 = values;
+    amx_track *t = NULL;
+    fixture_must(amx_track_create(&d, NULL, &t, NULL), "linear track");
+    return t;
+}
+
+/* Hips -> Spine -> Head; `scale` lengthens the bones, `offset` moves the
+ * root, `turn` adds rest rotations (the character's rest pose differs). */
+static amx_skeleton *chain(float scale, amx_vec3 offset, float turn)
+{
+    amx_bone_desc b[3];
+    memset(b, 0, sizeof b);
+    b[0].name = "Hips", b[0].parent = -1;
+    b[0].pos = amx_vec3_make(offset.x, 1.0f * scale + offset.y, offset.z);
+    b[0].rot = quat_axis(0, 1, 0, turn);
+    b[1].name = "Spine", b[1].parent = 0, b[1].pos = amx_vec3_make(0, 0.5f * scale, 0);
+    b[1].rot = quat_axis(0, 0, 1, 1.5f * turn);
+    b[2].name = "Head", b[2].parent = 1, b[2].pos = amx_vec3_make(0, 0.3f * scale, 0);
+    b[2].rot = quat_axis(1, 0, 0, 20.0f - turn);
+    amx_skeleton *s = NULL;
+    fixture_must(amx_skeleton_create(b, 3, NULL, &s, NULL), "skeleton");
+    return s;
+}
+
+static amx_asset *asset_of(amx_animation_set *set, amx_skeleton *skel)
+{
+    const char *name = "body";
+    amx_asset_desc d = {set, &skel, &name, skel ? 1u : 0u};
+    amx_asset *asset = NULL;
+    fixture_must(amx_asset_create(&d, NULL, &asset, NULL), "asset");
+    return asset;
+}
+
+static bool save_amx(const amx_asset *asset, const char *path)
+{
+    amx_buffer b = {0};
+    amx_error err = {0};
+    amx_result r = amx_asset_save_binary(asset, NULL, &b, &err);
+    if (r == AMX_OK)
+        r = amx_write_file(path, b.data, b.size, &err);
+    amx_buffer_free(&b);
+    CHECK_MSG(r == AMX_OK, "%s: %s", path, err.message);
+    return r == AMX_OK;
+}
+
+static bool cli_built(void)
+{
+#ifdef AMX_CLI
+    return true;
+#else
+    printf("  skipped: the animix tool is not built\n");
+    return false;
+#endif
+}
+
+/* Runs `AMX_CLI <args>` (stdout to a log); true on exit status 0. */
+static bool run_cli(const char *args)
+{
+#ifdef AMX_CLI
+    char command[8192];
+    snprintf(command, sizeof command, "'%s' %s >'%s/cli.log' 2>&1", AMX_CLI, args, AMX_GLTF_OUT);
+    int status = system(command);
+    CHECK_MSG(status == 0, "animix %s: status %d (see %s/cli.log)", args, status, AMX_GLTF_OUT);
+    return status == 0;
+#else
+    (void)args;
+    return false;
+#endif
+}
+
+static amx_asset *load_glb(const char *path)
+{
+    amx_asset *asset = NULL;
+    amx_error err = {0};
+    CHECK_MSG(amx_gltf_load_file(path, NULL, NULL, &asset, &err) == AMX_OK, "%s: %s", path, err.message);
+    return asset;
+}
+
+/* Largest component difference of two values (quaternions up to sign). */
+static double value_difference(const amx_value *a, const amx_value *b)
+{
+    const float *x = &a->as.v3.x, *y = &b->as.v3.x;
+    int n = a->type == AMX_TYPE_QUAT ? 4 : 3;
+    double same = 0.0, flipped = 0.0;
+    if (a->type == AMX_TYPE_QUAT)
+        x = &a->as.q.x, y = &b->as.q.x;
+    for (int i = 0; i < n; i++) {
+        same = fmax(same, fabs((double)x[i] - (double)y[i]));
+        flipped = fmax(flipped, fabs((double)x[i] + (double)y[i]));
+    }
+    return a->type == AMX_TYPE_QUAT ? fmin(same, flipped) : same;
+}
+
+static double track_difference(const amx_track *a, const amx_track *b, float t)
+{
+    amx_value va, vb;
+    if (amx_track_eval(a, t, NULL, &va) != AMX_OK || amx_track_eval(b, t, NULL, &vb) != AMX_OK || va.type != vb.type)
+        return INFINITY;
+    return value_difference(&va, &vb);
+}
+
+static const amx_animation *animation_named(const amx_asset *asset, const char *name)
+{
+    const amx_animation_set *set = amx_asset_animation_set(asset);
+    uint32_t index;
+    return amx_animation_set_find_animation(set, name, &index) == AMX_OK ? amx_animation_set_animation(set, index)
+                                                                         : NULL;
+}
+
+/* ---- --onto --retarget ---- */
+
+/* "wave": the root rises and turns, the spine bends and comes back, the head nods. */
+static amx_animation *wave(void)
+{
+    static const float t3[3] = {0.0f, 0.5f, 1.0f};
+    const amx_vec3 pos[3] = {{0, 1, 0}, {0.1f, 1.2f, 0.05f}, {0, 1, 0}};
+    const amx_quat hips[3] = {quat_axis(0, 1, 0, 0), quat_axis(0, 1, 0, 40), quat_axis(0, 1, 0, 10)};
+    const amx_quat spine[3] = {quat_axis(0, 0, 1, 0), quat_axis(0, 0, 1, 30), quat_axis(0, 0, 1, -20)};
+    const amx_quat head[3] = {quat_axis(1, 0, 0, 20), quat_axis(1, 0, 0, -15), quat_axis(1, 0, 0, 35)};
+    const char *names[4] = {"Head.rotquat", "Hips.pos", "Hips.rotquat", "Spine.rotquat"};
+    amx_track *tracks[4] = {linear_track(AMX_TYPE_QUAT, 3, t3, head), linear_track(AMX_TYPE_VEC3, 3, t3, pos),
+                            linear_track(AMX_TYPE_QUAT, 3, t3, hips), linear_track(AMX_TYPE_QUAT, 3, t3, spine)};
+    return fx_animation("wave", 4, names, tracks);
+}
+
+TEST(retarget_onto_a_character_with_another_rest_pose)
+{
+    if (!cli_built())
+        return;
+    amx_animation *src_anim = wave();
+    amx_asset *source = asset_of(fx_set(1, &src_anim, 0, NULL), chain(1.0f, amx_vec3_make(0, 0, 0), 0.0f));
+    amx_skeleton *target = chain(2.0f, amx_vec3_make(0.2f, 0.1f, -0.5f), 25.0f);
+    amx_asset *character = asset_of(fx_set(0, NULL, 0, NULL), target);
+    char src_path[4352], char_path[4352], out_path[4352], args[16384];
+    snprintf(src_path, sizeof src_path, "%s/made_retarget_source.amx", AMX_GLTF_OUT);
+    snprintf(char_path, sizeof char_path, "%s/made_retarget_character.glb", AMX_GLTF_OUT);
+    snprintf(out_path, sizeof out_path, "%s/made_retarget_onto.glb", AMX_GLTF_OUT);
+    amx_error err = {0};
+    CHECK_MSG(amx_gltf_write_file(character, char_path, NULL, NULL, NULL, &err) == AMX_OK, "%s", err.message);
+    snprintf(args, sizeof args, "convert '%s' --onto '%s' --retarget -o '%s'", src_path, char_path, out_path);
+    amx_asset *back = save_amx(source, src_path) && run_cli(args) ? load_glb(out_path) : NULL;
+    /* the API called directly: the same source onto the skeleton built here */
+    amx_retarget_desc d = {0};
+    d.source = amx_asset_skeleton(source, 0);
+    d.target = target;
+    d.animation = src_anim;
+    amx_animation *expected = NULL;
+    CHECK_RESULT(amx_retarget_animation(&d, NULL, &expected, &err), AMX_OK);
+    const amx_animation *got = back ? animation_named(back, "wave") : NULL;
+    CHECK(got != NULL);
+    double worst = 0.0, moved = 0.0;
+    uint32_t compared = 0;
+    for (uint32_t i = 0; got && expected && i < amx_animation_track_count(expected); i++) {
+        uint32_t j;
+        const char *name = amx_animation_track_name(expected, i);
+        CHECK_MSG(amx_animation_find_track(got, name, &j) == AMX_OK, "no track %s read back", name);
+        uint32_t k;
+        amx_animation_find_track(src_anim, name, &k);
+        for (int s = 0; s <= 64 && amx_animation_find_track(got, name, &j) == AMX_OK; s++, compared++) {
+            float t = (float)s / 64.0f;
+            worst = fmax(worst, track_difference(amx_animation_track(expected, i), amx_animation_track(got, j), t));
+            moved = fmax(moved, track_difference(amx_animation_track(src_anim, k), amx_animation_track(got, j), t));
+        }
+    }
+    printf("  retargeted onto the character: %u samples, largest difference from amx_retarget_animation %.3g, "
+           "from the source %.3g\n", compared, worst, moved);
+    CHECK_EQ_INT(compared, 4 * 65);
+    CHECK(worst <= 1e-6);
+    CHECK(moved > 0.05); /* the rest poses differ: retargeting changed the values */
+    amx_animation_free(expected);
+    amx_asset_free(back);
+    amx_asset_free(character);
+    amx_asset_free(source);
+}
+
+/* ---- mix --bake ---- */
+
+/* walk, wave and nod (an additive nod: deltas from the identity) on the chain,
+ * and the template "upper" (the Spine subtree at 1, the Hips at 0). */
+static amx_animation_set *mix_set(void)
+{
+    static const float t3[3] = {0.0f, 0.5f, 1.0f}, t2[2] = {0.0f, 0.8f}, tn[2] = {0.0f, 0.5f};
+    const amx_vec3 walk_pos[3] = {{0, 1, 0}, {0, 1.1f, 0.4f}, {0, 1, 0.8f}};
+    const amx_quat walk_spine[3] = {quat_axis(0, 0, 1, 5), quat_axis(0, 0, 1, -5), quat_axis(0, 0, 1, 5)};
+    const amx_quat walk_head[3] = {quat_axis(1, 0, 0, 20), quat_axis(1, 0, 0, 25), quat_axis(1, 0, 0, 20)};
+    const char *walk_names[3] = {"Head.rotquat", "Hips.pos", "Spine.rotquat"};
+    amx_track *walk_tracks[3] = {linear_track(AMX_TYPE_QUAT, 3, t3, walk_head),
+                                 linear_track(AMX_TYPE_VEC3, 3, t3, walk_pos),
+                                 linear_track(AMX_TYPE_QUAT, 3, t3, walk_spine)};
+    const amx_vec3 wave_pos[2] = {{0.3f, 0.9f, 0}, {-0.3f, 0.9f, 0}};
+    const amx_quat wave_spine[2] = {quat_axis(0, 1, 0, 40), quat_axis(0, 1, 0, -30)};
+    const amx_quat wave_head[2] = {quat_axis(0, 0, 1, -10), quat_axis(0, 0, 1, 30)};
+    const char *wave_names[3] = {"Head.rotquat", "Hips.pos", "Spine.rotquat"};
+    amx_track *wave_tracks[3] = {linear_track(AMX_TYPE_QUAT, 2, t2, wave_head),
+                                 linear_track(AMX_TYPE_VEC3, 2, t2, wave_pos),
+                                 linear_track(AMX_TYPE_QUAT, 2, t2, wave_spine)};
+    amx_animation *anims[3] = {fx_animation("walk", 3, walk_names, walk_tracks),
+                               fx_animation("wave", 3, wave_names, wave_tracks),
+                               fx_animation1("nod", "Head.rotquat",
+                                             fx_linear_quat(tn[0], quat_axis(1, 0, 0, 0), tn[1],
+                                                            quat_axis(1, 0, 0, 30)))};
+    static const char *const channels[] = {"Head.pos",  "Head.rotquat",  "Head.scale",  "Hips.pos",
+                                           "Hips.rotquat", "Hips.scale", "Spine.pos", "Spine.rotquat",
+                                           "Spine.scale"};
+    static const float weights[] = {1, 1, 1, 0, 0, 0, 1, 1, 1};
+    amx_weight_template *upper = fx_template("upper", 9, channels, weights);
+    return fx_set(3, anims, 1, &upper);
+}
+
+/* The mix of the --bake command below, set up by hand on a mixer. */
+typedef struct hand_mix {
+    amx_mixer *mixer;
+    amx_skeleton_instance *instance;
+    amx_playlist pl;
+} hand_mix;
+
+static void hand_mix_init(hand_mix *m, const amx_animation_set *set, const amx_skeleton *skel)
+{
+    amx_mixer_desc md = {0};
+    md.set = set;
+    fixture_must(amx_mixer_create(&md, NULL, &m->mixer), "mixer");
+    fixture_must(amx_skeleton_instance_create(skel, NULL, NULL, &m->instance), "instance");
+    fixture_must(amx_skeleton_instance_register(m->instance, m->mixer, NULL), "register");
+    amx_playlist_init(&m->pl, set);
+    static const float weights[3] = {0.8f, 0.6f, 0.5f};
+    static const double origins[3] = {0.0, 0.25, 0.0};
+    for (uint32_t s = 0; s < 3; s++) {
+        fixture_must(amx_playlist_set_animation(&m->pl, s, (int32_t)s), "slot");
+        fixture_must(amx_playlist_set_weight(&m->pl, s, weights[s]), "weight");
+        fixture_must(amx_playlist_set_time_origin(&m->pl, s, origins[s]), "origin");
+        fixture_must(amx_playlist_set_wrap_mode(&m->pl, s, AMX_WRAP_MODE_REPEAT), "wrap");
+    }
+    fixture_must(amx_playlist_set_template(&m->pl, 0, 0, true), "walk: all but the Spine subtree");
+    fixture_must(amx_playlist_set_template(&m->pl, 1, 0, false), "wave: the Spine subtree");
+    fixture_must(amx_playlist_set_additive(&m->pl, 2, true), "nod: additive");
+}
+
+static void hand_mix_free(hand_mix *m)
+{
+    amx_mixer_free(m->mixer);
+    amx_skeleton_instance_free(m->instance);
+}
+
+/* The bone value the baked animation gives at t (its track, else the rest). */
+static amx_value baked_value(const amx_animation *baked, const amx_skeleton *skel, uint32_t bone, amx_transform_value v,
+                             float t)
+{
+    char name[256];
+    snprintf(name, sizeof name, "%s.%s", amx_skeleton_bone_name(skel, bone), amx_transform_value_name(v));
+    uint32_t index;
+    const amx_track *track = amx_animation_find_track(baked, name, &index) == AMX_OK
+                                 ? amx_animation_track(baked, index)
+                                 : amx_skeleton_default_track(skel, bone, v);
+    amx_value out = {0};
+    (void)amx_track_eval(track, t, NULL, &out);
+    return out;
+}
+
+TEST(baked_mix_reads_back_as_the_mixer_pose)
+{
+    if (!cli_built())
+        return;
+    amx_animation_set *set = mix_set();
+    amx_skeleton *skel = chain(1.0f, amx_vec3_make(0, 0, 0), 0.0f);
+    amx_asset *asset = asset_of(set, skel);
+    char src_path[4352], out_path[4352], args[16384];
+    snprintf(src_path, sizeof src_path, "%s/made_bake_source.amx", AMX_GLTF_OUT);
+    snprintf(out_path, sizeof out_path, "%s/made_bake_mix.glb", AMX_GLTF_OUT);
+    snprintf(args, sizeof args,
+             "mix '%s' --slot walk:0.8 --slot wave:0.6:0.25 --slot nod:0.5 --mask-invert Spine@0 --mask Spine@1 "
+             "--additive 2 --bake '%s' --rate 30",
+             src_path, out_path);
+    amx_asset *back = save_amx(asset, src_path) && run_cli(args) ? load_glb(out_path) : NULL;
+    const amx_animation *baked = back ? animation_named(back, "mix") : NULL;
+    CHECK(baked != NULL);
+    hand_mix m;
+    hand_mix_init(&m, set, skel);
+    double worst = 0.0;
+    uint32_t compared = 0;
+    static const amx_transform_value values[3] = {AMX_TRANSFORM_POS, AMX_TRANSFORM_ROTQUAT, AMX_TRANSFORM_SCALE};
+    for (int k = 0; baked && k <= 30; k++) { /* the longest slot (walk) lasts 1 s: keys at k / 30 */
+        float t = (float)((double)k / 30.0);
+        fixture_must(amx_playlist_setup_mixer(&m.pl, m.mixer, (double)t), "setup");
+        amx_mixer_eval(m.mixer, AMX_EVAL_ALL);
+        for (uint32_t b = 0; b < 3; b++) {
+            const amx_transform *pose = amx_skeleton_instance_bone(m.instance, b);
+            for (int v = 0; v < 3; v++, compared++) {
+                amx_value got = baked_value(baked, skel, b, values[v], t);
+                worst = fmax(worst, value_difference(&pose->values[values[v]], &got));
+            }
+        }
+    }
+    printf("  baked mix: %u values at the 31 key times, largest difference from the mixer %.3g\n", compared, worst);
+    CHECK_EQ_INT(compared, 31 * 9);
+    CHECK(worst <= 1e-5);
+    hand_mix_free(&m);
+    amx_asset_free(back);
+    amx_asset_free(asset);
+}
+
+TEST_MAIN(TEST_ENTRY(retarget_onto_a_character_with_another_rest_pose),
+          TEST_ENTRY(baked_mix_reads_back_as_the_mixer_pose))
