@@ -881,6 +881,38 @@ EOF2
     check_at_most "$(field 'max rotation error')" 0.01 "compress Fox: max deg"
     check_contains "^within tolerances: yes$" "compress Fox: within"
     check_clip_file "$TMP/fox-walk.amxc" "compress Fox"
+    # What animix makes converts too: an additive animation (key for key:
+    # the same samples), a compressed clip decoded on the skeleton it was
+    # made for (exact at its frames: the decoded .amx and the .glb sample
+    # alike; the source Walk within the compression's error).
+    run additive "$FOX" --anim Walk -o "$TMP/fox-add.amx"
+    run convert "$TMP/fox-add.amx" "$TMP/fox-add.glb"
+    check_ok "convert additive output to glTF"
+    run sample "$TMP/fox-add.amx" --anim Walk_additive --from 0 --to 0.7 --step 0.05
+    cp "$OUT" "$TMP/fox-add.csv"
+    run sample "$TMP/fox-add.glb" --anim Walk_additive --from 0 --to 0.7 --step 0.05
+    check_same "$TMP/fox-add.csv" "additive output written as glTF samples the same"
+    run convert "$TMP/fox-walk.amxc" "$TMP/fox-walk-clip.glb" --skeleton-from "$FOX"
+    check_ok "convert a compressed clip to glTF"
+    check_contains "^wrote .*fox-walk-clip.glb: 24 nodes, 1 skins, 1 animations, 21 channels \(21 key for key\)$" "compressed clip to glTF: summary"
+    run convert "$TMP/fox-walk.amxc" "$TMP/fox-walk-clip.amx" --skeleton-from "$FOX"
+    run sample "$TMP/fox-walk-clip.amx" --anim fox-walk --from 0 --to 0.7 --step 0.05
+    cp "$OUT" "$TMP/fox-clip.csv"
+    run sample "$TMP/fox-walk-clip.glb" --anim fox-walk --from 0 --to 0.7 --step 0.05
+    check_same "$TMP/fox-clip.csv" "decoded clip: .glb and .amx sample alike"
+    run sample "$FOX" --anim Walk --from 0 --to 0.7 --step 0.05
+    cp "$OUT" "$TMP/fox-walk.csv"
+    run sample "$TMP/fox-walk-clip.glb" --anim fox-walk --from 0 --to 0.7 --step 0.05
+    check_close "$TMP/fox-walk.csv" 0.01 "decoded clip samples as its source within the compression's error (Fox: cm)"
+    run convert "$TMP/fox-walk.amxc" "$TMP/clip-out.glb"
+    check_error 2 "a compressed clip holds no skeleton: give --skeleton-from FILE" "convert a clip without --skeleton-from"
+    run convert "$TMP/fox-walk.amxc" "$TMP/clip-out.glb" --skeleton-from "$TMP/nod.json"
+    check_error 1 "nod.json: the file has no skeleton to decode the clip on" "convert a clip onto a file without skeleton"
+    run convert "$TMP/fox-walk.amxc" "$TMP/clip-out.glb" --skeleton-from "$CHAR"
+    check_error 1 "fox-walk.amxc: no skeleton of .* is the one the clip was compressed for" "convert a clip onto another skeleton"
+    run convert "$FOX" "$TMP/clip-out.glb" --skeleton-from "$FOX"
+    check_error 2 "--skeleton-from applies to a compressed clip" "convert --skeleton-from a non-clip"
+    if ls "$TMP"/clip-out.* 2>/dev/null | grep -q .; then fail "clip conversion errors left a file"; else pass; fi
     head -c 3000 "$FOX" >"$TMP/fox-cut.glb"
     run info "$TMP/fox-cut.glb"
     check_error 1 "^animix: $TMP/fox-cut.glb: " "truncated Fox.glb"

@@ -285,6 +285,11 @@ TEST(defaults_and_bad_options)
     CHECK(c1 && c2 && amx_compressed_clip_size(c1) == amx_compressed_clip_size(c2));
     CHECK(memcmp(c1->stream, c2->stream, c1->stream_bytes) == 0);
     CHECK_NEAR(amx_compressed_clip_sample_rate(c1), 30.0, 1e-3); /* the source's key rate */
+    amx_compressed_stats st1;
+    amx_compressed_clip_stats(c1, &st1);
+    for (uint32_t f = 0; f < st1.frame_count; f += 7) /* begin + f / 30 */
+        CHECK_NEAR(amx_compressed_clip_frame_time(c1, f), (double)amx_compressed_clip_begin(c1) + f / 30.0, 1e-6);
+    CHECK_NEAR(amx_compressed_clip_frame_time(c1, st1.frame_count - 1), amx_compressed_clip_end(c1), 1e-6);
     amx_compressed_clip_free(c1), amx_compressed_clip_free(c2);
     /* A track of the wrong type, a prefix making names too long. */
     amx_track *wrong = rig_track(AMX_TYPE_QUAT, 0, SHAPE_SMOOTH, 5, false, s);
@@ -1063,6 +1068,12 @@ TEST(keys_closer_than_float_inverse)
     CHECK_RESULT(amx_pose_create(RIG_BONES, s, NULL, &p), AMX_OK);
     if (c && p) {
         CHECK(amx_compressed_clip_sample_rate(c) == 0.0); /* a time table */
+        amx_compressed_stats st;
+        amx_compressed_clip_stats(c, &st);
+        CHECK_EQ_INT(st.frame_count, 4); /* its frames: the key times */
+        for (uint32_t f = 0; f < 4 && st.frame_count == 4; f++)
+            CHECK(amx_compressed_clip_frame_time(c, f) == times[f]);
+        CHECK(amx_compressed_clip_frame_time(c, 4) == 0.0f);
         CHECK(isfinite(rep.max_position_error_mm));
         const float at[5] = {0.0f, 1e-41f, 0.3337f, 0.66685f, 1.0f}, x[5] = {0.0f, 0.5f, 0.6f, 0.8f, 1.0f};
         amx_buffer bytes = round_trip(c, s);

@@ -342,5 +342,66 @@ TEST(baked_mix_reads_back_as_the_mixer_pose)
     amx_asset_free(asset);
 }
 
-TEST_MAIN(TEST_ENTRY(retarget_onto_a_character_with_another_rest_pose),
+/* ---- root motion ---- */
+
+/* The extraction's output (amx_root_motion_extract: Hips' X/Z travel and
+ * yaw in .motion_pos / .motion_yaw, the root's tracks in place) through
+ * `animix convert`: refused with a message saying it is root motion, then
+ * with --drop-unsupported written in place; read back, every track of the
+ * extracted animation but the motion tracks equals its source at 65 times. */
+TEST(root_motion_output_converts_in_place)
+{
+    if (!cli_built())
+        return;
+    static const float t3[3] = {0.0f, 0.5f, 1.0f};
+    const amx_vec3 pos[3] = {{0, 1, 0}, {0.1f, 1.1f, 0.7f}, {0.2f, 1, 1.5f}};
+    const amx_quat yaw[3] = {quat_axis(0, 1, 0, 0), quat_axis(0, 1, 0, 20), quat_axis(0, 1, 0, 45)};
+    const char *names[2] = {"Hips.pos", "Hips.rotquat"};
+    amx_track *tracks[2] = {linear_track(AMX_TYPE_VEC3, 3, t3, pos), linear_track(AMX_TYPE_QUAT, 3, t3, yaw)};
+    amx_animation *walk = fx_animation("walk", 2, names, tracks), *in_place = NULL;
+    amx_root_motion_desc d = {0};
+    d.source = walk;
+    d.root = "Hips";
+    d.axes = AMX_ROOT_MOTION_X | AMX_ROOT_MOTION_Z;
+    d.yaw = true;
+    CHECK_RESULT(amx_root_motion_extract(&d, NULL, &in_place, NULL), AMX_OK);
+    amx_animation_free(walk);
+    amx_asset *asset = asset_of(fx_set(1, &in_place, 0, NULL), chain(1.0f, amx_vec3_make(0, 0, 0), 0.0f));
+    char src_path[4352], out_path[4352], args[16384];
+    snprintf(src_path, sizeof src_path, "%s/made_root_motion.amx", AMX_GLTF_OUT);
+    snprintf(out_path, sizeof out_path, "%s/made_root_motion.glb", AMX_GLTF_OUT);
+    snprintf(args, sizeof args, "convert '%s' '%s' >/dev/null 2>&1", src_path, out_path);
+    CHECK(save_amx(asset, src_path));
+#ifdef AMX_CLI
+    char refused[20480];
+    snprintf(refused, sizeof refused, "'%s' %s", AMX_CLI, args);
+    CHECK(system(refused) != 0); /* the motion tracks have no place in glTF */
+    snprintf(refused, sizeof refused, "'%s' convert '%s' '%s' 2>&1 | grep -q 'Hips.motion_[a-z]*.: root motion'",
+             AMX_CLI, src_path, out_path);
+    CHECK_MSG(system(refused) == 0, "the refusal does not name root motion");
+#endif
+    snprintf(args, sizeof args, "convert '%s' '%s' --drop-unsupported", src_path, out_path);
+    amx_asset *back = run_cli(args) ? load_glb(out_path) : NULL;
+    const amx_animation *got = back ? animation_named(back, "walk") : NULL;
+    CHECK(got != NULL);
+    double worst = 0.0;
+    uint32_t compared = 0;
+    for (uint32_t i = 0; got && i < amx_animation_track_count(in_place); i++) {
+        const char *name = amx_animation_track_name(in_place, i);
+        uint32_t j;
+        if (strstr(name, ".motion_"))
+            continue;
+        CHECK_MSG(amx_animation_find_track(got, name, &j) == AMX_OK, "no track %s read back", name);
+        for (int k = 0; k <= 64 && amx_animation_find_track(got, name, &j) == AMX_OK; k++, compared++)
+            worst = fmax(worst, track_difference(amx_animation_track(in_place, i), amx_animation_track(got, j),
+                                                 (float)k / 64.0f));
+    }
+    printf("  root motion extracted, written in place: %u samples, largest difference %.3g\n", compared, worst);
+    CHECK_EQ_INT(compared, 2 * 65);
+    CHECK(worst == 0.0);
+    amx_asset_free(back);
+    amx_asset_free(asset);
+}
+
+TEST_MAIN(TEST_ENTRY(retarget_onto_a_character_with_another_rest_pose), TEST_ENTRY(root_motion_output_converts_in_place),
           TEST_ENTRY(baked_mix_reads_back_as_the_mixer_pose))

@@ -222,6 +222,11 @@ float amx_compressed_clip_end(const amx_compressed_clip *clip);
 bool amx_compressed_clip_loops(const amx_compressed_clip *clip);
 /* Frames per second of the grid; 0 for a time table (irregular frames). */
 double amx_compressed_clip_sample_rate(const amx_compressed_clip *clip);
+/* Time of frame `frame` (< amx_compressed_stats.frame_count, else 0): the
+ * grid's begin + frame * duration / (frames - 1), or the time table's entry.
+ * At these times the clip holds its (decoded) keys; between them it
+ * interpolates (see "Interpolation" above). */
+float amx_compressed_clip_frame_time(const amx_compressed_clip *clip, uint32_t frame);
 void amx_compressed_clip_stats(const amx_compressed_clip *clip, amx_compressed_stats *out);
 
 /* Forward-playback state of one clip for one user: the decoded segment of

@@ -128,7 +128,9 @@ amx_result amx_gltf_node_names(const void *data, size_t size, const amx_allocato
  *   naming it, unless drop_unsupported leaves it out (counted in the report):
  *   tracks of other values or types (".roteuler", colours, strings, ...),
  *   ".morph<i>" weights (glTF puts them on a mesh, which an asset has none
- *   of), bones with a pivot or without scale inheritance (never dropped).
+ *   of), root motion tracks ".motion_pos" / ".motion_yaw" (root_motion.h:
+ *   they move the character; dropped, the animation plays in place), bones
+ *   with a pivot or without scale inheritance (never dropped).
  * The output is deterministic: writing an asset read from amx_gltf_write's
  * own output gives the same bytes. Errors: AMX_ERR_INVALID_ARGUMENT (NULL
  * asset or out, a half-set allocator, a non-finite or negative sample_rate),

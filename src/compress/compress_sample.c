@@ -42,6 +42,11 @@ double amx_compressed_clip_sample_rate(const amx_compressed_clip *clip)
     return clip && clip->delta > 0.0 ? 1.0 / clip->delta : 0.0;
 }
 
+float amx_compressed_clip_frame_time(const amx_compressed_clip *clip, uint32_t frame)
+{
+    return clip && frame < clip->frame_count ? amx__cframe_time(clip, frame) : 0.0f;
+}
+
 void amx_compressed_clip_stats(const amx_compressed_clip *clip, amx_compressed_stats *out)
 {
     if (!clip || !out)

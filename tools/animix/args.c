@@ -57,6 +57,7 @@ static const option_info option_table[CLI_OPT_COUNT] = {
     [CLI_OPT_MAP] = {"map", 0, true, false},
     [CLI_OPT_RETARGET] = {"retarget", 0, false, false},
     [CLI_OPT_BAKE] = {"bake", 0, true, false},
+    [CLI_OPT_SKELETON_FROM] = {"skeleton-from", 0, true, false},
 };
 
 /* ---- numbers ---- */
@@ -331,6 +332,9 @@ static int store_option(const char *command, cli_opt_id id, const char *value, c
     case CLI_OPT_RETARGET: return CLI_EXIT_OK; /* a flag */
     case CLI_OPT_BAKE:
         o->bake = value;
+        return CLI_EXIT_OK;
+    case CLI_OPT_SKELETON_FROM:
+        o->skeleton_from = value;
         return CLI_EXIT_OK;
     case CLI_OPT_COUNT:
         break;

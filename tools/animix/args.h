@@ -56,6 +56,7 @@ typedef enum cli_opt_id {
     CLI_OPT_MAP,              /* animix convert --onto ... --map FILE */
     CLI_OPT_RETARGET,         /* animix convert --onto ... --retarget */
     CLI_OPT_BAKE,             /* animix mix ... --bake OUT */
+    CLI_OPT_SKELETON_FROM,    /* animix convert CLIP.amxc --skeleton-from FILE */
     CLI_OPT_COUNT
 } cli_opt_id;
 
@@ -108,6 +109,7 @@ typedef struct cli_opts {
     double mm, deg, units_per_meter, tip_mm, rate; /* animix compress: --mm ... --rate (seen[] tells which) */
     const char *euler, *onto, *map;                /* animix convert --euler, --onto, --map */
     const char *bake;                              /* animix mix --bake OUT */
+    const char *skeleton_from;                     /* animix convert CLIP.amxc --skeleton-from FILE */
     const char *positional[CLI_MAX_POSITIONAL];
     uint32_t positional_count;
 } cli_opts;

@@ -15,7 +15,7 @@
 
 static const char usage[] =
     "usage: animix convert IN OUT [--rate HZ] [--drop-unsupported] [--euler ORDER] [--anim NAME]\n"
-    "                     [--skeleton NAME]\n"
+    "                     [--skeleton NAME] [--skeleton-from FILE]\n"
     "       animix convert ANIMS --onto CHARACTER.glb -o OUT.glb [--map FILE] [--retarget]\n"
     "                     [--rate HZ] [--drop-unsupported]\n"
     "\n"
@@ -39,7 +39,11 @@ static const char usage[] =
     "                       values than translation, rotation and, for glTF, scale)\n"
     "  --euler ORDER        BVH: the rotation channels' order, e.g. XYZ (default ZXY: Z outermost)\n"
     "  --anim NAME          BVH: the animation to write (default: the first)\n"
-    "  --skeleton NAME      BVH: the skeleton to write (default: the first)\n"
+    "  --skeleton NAME      BVH: the skeleton to write (default: the first); with\n"
+    "                       --skeleton-from, the skeleton of FILE the clip is for\n"
+    "  --skeleton-from FILE IN is a compressed clip (animix compress, .amxc): FILE holds its\n"
+    "                       skeleton; the clip is decoded at its frames (LINEAR keys, one\n"
+    "                       animation named like IN) and written with that skeleton\n"
     "  --onto CHARACTER.glb add the animations to this glTF character (OUT: -o or the second\n"
     "                       argument, a .glb)\n"
     "  --map FILE           --onto: rename bones first; FILE has lines 'SOURCE TARGET' (a bone or\n"
@@ -128,7 +132,7 @@ int cli_save_as(const char *path, out_kind kind, const cli_opts *opts, const amx
                              : cli_save_asset(path, kind == OUT_JSON, asset);
 }
 
-static int check_options(const char *command, const cli_opts *opts, out_kind kind, const char *out)
+static int check_options(const char *command, const cli_opts *opts, out_kind kind, const char *out, bool clip)
 {
     if (opts->onto && !cli_has_suffix(out, ".glb"))
         return cli_usage_error(command, "--onto writes a .glb: give OUT.glb");
@@ -137,7 +141,12 @@ static int check_options(const char *command, const cli_opts *opts, out_kind kin
     bool formats = kind == OUT_GLTF || kind == OUT_BVH;
     if (!formats && (opts->seen[CLI_OPT_RATE] || opts->seen[CLI_OPT_DROP_UNSUPPORTED]))
         return cli_usage_error(command, "--rate and --drop-unsupported apply to glTF and BVH output only");
-    if (kind != OUT_BVH && (opts->seen[CLI_OPT_EULER] || opts->seen[CLI_OPT_ANIM] || opts->seen[CLI_OPT_SKELETON]))
+    if (clip != (opts->skeleton_from != NULL))
+        return cli_usage_error(command, clip ? "a compressed clip holds no skeleton: give --skeleton-from FILE, the "
+                                               "file it was compressed from"
+                                             : "--skeleton-from applies to a compressed clip (.amxc) only");
+    if (kind != OUT_BVH && (opts->seen[CLI_OPT_EULER] || opts->seen[CLI_OPT_ANIM] ||
+                            (opts->seen[CLI_OPT_SKELETON] && !clip)))
         return cli_usage_error(command, "--euler, --anim and --skeleton apply to BVH output (.bvh) only");
     if (opts->seen[CLI_OPT_RATE] && !(opts->rate > 0.0 && opts->rate <= 1e6 && isfinite(opts->rate)))
         return cli_usage_error(command, "--rate must be a number of Hz in (0, 1e6], got %g", opts->rate);
@@ -148,7 +157,7 @@ int cmd_convert(int argc, char **argv)
 {
     static const cli_opt_id accepted[] = {CLI_OPT_HELP, CLI_OPT_RATE,     CLI_OPT_DROP_UNSUPPORTED, CLI_OPT_EULER,
                                           CLI_OPT_ANIM, CLI_OPT_SKELETON, CLI_OPT_ONTO,             CLI_OPT_OUTPUT,
-                                          CLI_OPT_MAP,  CLI_OPT_RETARGET};
+                                          CLI_OPT_MAP,  CLI_OPT_RETARGET, CLI_OPT_SKELETON_FROM};
     const char *command = argv[0];
     cli_opts opts;
     int status = cli_parse_command(argc, argv, usage, accepted, sizeof accepted / sizeof accepted[0], &opts);
@@ -164,12 +173,13 @@ int cmd_convert(int argc, char **argv)
     if (status == CLI_EXIT_OK && !cli_out_kind_of(out, &kind))
         status = cli_usage_error(command, "OUT must end in .amx, .json, .gltf, .glb or .bvh, got '%s'", out);
     if (status == CLI_EXIT_OK)
-        status = check_options(command, &opts, kind, out);
+        status = check_options(command, &opts, kind, out, cli_is_clip_file(in));
     amx_asset *asset = NULL;
     cli_progress bar;
     cli_progress_begin(&bar, "converting", 2);
     if (status == CLI_EXIT_OK)
-        status = cli_load_asset(in, &asset, NULL);
+        status = opts.skeleton_from ? cli_load_clip(in, opts.skeleton_from, opts.skeleton, &asset)
+                                    : cli_load_asset(in, &asset, NULL);
     if (status == CLI_EXIT_OK && opts.onto && (opts.map || opts.seen[CLI_OPT_RETARGET])) {
         amx_asset *prepared = NULL;
         status = cli_onto_prepare(in, asset, opts.onto, opts.map, opts.seen[CLI_OPT_RETARGET], &prepared);

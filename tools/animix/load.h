@@ -2,6 +2,8 @@
 #ifndef ANIMIX_LOAD_H
 #define ANIMIX_LOAD_H
 
+#include <stdbool.h>
+
 #include "animix/animix.h"
 
 /* Largest input file read, in bytes. */
@@ -21,5 +23,17 @@ const char *cli_without_path(const char *message, const char *path);
  * taken: owned by the asset, or freed on failure); the library's errors. */
 amx_result cli_make_asset(amx_animation **anims, uint32_t count, amx_skeleton **skels, const char *const *skel_names,
                           uint32_t skel_count, amx_asset **out, amx_error *err);
+
+/* True when path is a compressed clip (magic "AMXC", or a name ending in .amxc). */
+bool cli_is_clip_file(const char *path);
+/* A compressed clip (animix compress) decoded: its file holds no skeleton, so
+ * it is loaded on a skeleton of rig_path (the one named `skeleton`, else the
+ * first it was compressed for) and sampled at each of its frames
+ * (amx_compressed_clip_frame_time); *out holds a copy of that skeleton and
+ * one animation named like the file's stem with those poses as LINEAR keys
+ * (bake.h's tracks: exact at the frames; between them glTF's slerp instead of
+ * the clip's corrected nlerp, within 2e-6 rad, and step channels
+ * interpolated). Returns an exit status. */
+int cli_load_clip(const char *path, const char *rig_path, const char *skeleton, amx_asset **out);
 
 #endif /* ANIMIX_LOAD_H */

@@ -87,6 +87,9 @@ static const char *unsupported_reason(const char *name, amx_type type, wpath pat
     const char *dot = strrchr(name, '.');
     if (dot && strncmp(dot + 1, "morph", 5) == 0)
         return "morph target weights belong to a mesh, which the asset does not have (write it onto a character)";
+    if (dot && (strcmp(dot, ".motion_pos") == 0 || strcmp(dot, ".motion_yaw") == 0))
+        return "root motion (amx_root_motion_extract) moves the character, not a node, and glTF has no place for "
+               "it: write the animation before the extraction, or leave it out to write the motion in place";
     if (path == WPATH_COUNT)
         return "glTF animates only the translation, rotation and scale of nodes";
     if (type != path_types[path])
