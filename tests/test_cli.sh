@@ -918,6 +918,20 @@ EOF2
     check_error 1 "^animix: $TMP/fox-cut.glb: " "truncated Fox.glb"
 fi
 
+MORPH=$DATA/gltf/AnimatedMorphCube.gltf
+if [ -f "$MORPH" ]; then
+    # morph weights: refused by a plain conversion with the way out, written onto the file with the mesh
+    run convert "$MORPH" "$TMP/morph.glb"
+    check_error 1 "^animix: $TMP/morph.glb: cannot write glTF: animation 'Square' track 'AnimatedMorphCube.morph0': morph target weights need the meshes, .*animix convert IN --onto CHARACTER.glb -o OUT.glb .*--drop-unsupported$" "convert morph weights without --onto"
+    if [ -e "$TMP/morph.glb" ]; then fail "convert morph weights: left a file"; else pass; fi
+    run convert "$MORPH" --onto "$MORPH" -o "$TMP/morph.glb"
+    check_ok "convert morph weights --onto the file with the mesh"
+    run sample "$MORPH" --anim Square --at 0.5,1.5
+    cp "$OUT" "$TMP/morph.csv"
+    run sample "$TMP/morph.glb" --anim 'Square#1' --at 0.5,1.5
+    check_same "$TMP/morph.csv" "morph weights onto the mesh sample as the source"
+fi
+
 BVH=$DATA/bvh/01_01.bvh
 if [ -f "$BVH" ]; then
     run sample "$BVH" --at 0,1 --channel 'Hips.*'

@@ -84,9 +84,34 @@ static void print_report(const char *path, const amx_gltf_write_report *r, doubl
         printf("  %u animations shifted to start at time 0\n", r->shifted_animations);
 }
 
-/* glTF to path: plain, or onto the --onto character. */
+/* The first ".morph<i>" track of the asset's animations (*anim, *track), false when there is none. */
+static bool first_morph_track(const amx_asset *asset, const char **anim, const char **track)
+{
+    const amx_animation_set *set = amx_asset_animation_set(asset);
+    for (uint32_t a = 0; a < amx_animation_set_animation_count(set); a++) {
+        const amx_animation *animation = amx_animation_set_animation(set, a);
+        for (uint32_t t = 0; t < amx_animation_track_count(animation); t++) {
+            const char *dot = strrchr(amx_animation_track_name(animation, t), '.');
+            if (dot && strncmp(dot, ".morph", 6) == 0 && dot[6] >= '0' && dot[6] <= '9') {
+                *anim = amx_animation_name(animation);
+                *track = amx_animation_track_name(animation, t);
+                return true;
+            }
+        }
+    }
+    return false;
+}
+
+/* glTF to path: plain, or onto the --onto character. A plain file has no
+ * mesh for morph weights: refused here, in the tool's terms. */
 static int save_gltf(const char *path, const cli_opts *opts, const amx_asset *asset)
 {
+    const char *anim = NULL, *track = NULL;
+    if (!opts->onto && !opts->seen[CLI_OPT_DROP_UNSUPPORTED] && first_morph_track(asset, &anim, &track))
+        return cli_data_error(path, "cannot write glTF: animation '%s' track '%s': morph target weights need the "
+                              "meshes, which a plain conversion does not write: put the animations onto the file "
+                              "that has them, animix convert IN --onto CHARACTER.glb -o OUT.glb (IN itself when "
+                              "it has them), or leave the weights out with --drop-unsupported", anim, track);
     amx_gltf_write_options o;
     memset(&o, 0, sizeof o);
     o.drop_unsupported = opts->seen[CLI_OPT_DROP_UNSUPPORTED];
