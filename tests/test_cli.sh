@@ -853,7 +853,13 @@ EOF2
     run mix "$FOX" $MIX --bake "$TMP/bake-out.txt"
     check_error 2 "--bake OUT must end in .glb, .gltf, .bvh, .amx or .json" "mix --bake bad extension"
     run mix "$FOX" $MIX --rate 30
-    check_error 2 "--rate and --skeleton apply to --bake OUT only" "mix --rate without --bake"
+    check_error 2 "--rate, --skeleton and --ik apply to --bake OUT only" "mix --rate without --bake"
+    run mix "$FOX" --slot Walk --ik b_LeftFoot01_017@10,5,20 --at 0
+    check_error 2 "--rate, --skeleton and --ik apply to --bake OUT only" "mix --ik without --bake"
+    run mix "$FOX" --slot Walk --ik b_LeftFoot01_017@10,5,20 --bake "$TMP/fox-ik.glb"
+    check_ok "mix --bake --ik"
+    run mix "$FOX" --slot Walk --ik nope@1,2,3 --bake "$TMP/bake-out.glb"
+    check_error 1 "bone 'nope' not found" "mix --bake --ik unknown bone"
     run mix "$FOX" $MIX --bake "$TMP/bake-out.glb" --at 1
     check_error 2 "--at, --step, --channel, --format and -o do not apply" "mix --bake --at"
     run mix "$TMP/nod.json" --slot nod --bake "$TMP/bake-out.glb"

@@ -342,6 +342,65 @@ TEST(baked_mix_reads_back_as_the_mixer_pose)
     amx_asset_free(asset);
 }
 
+/* q v q^-1 for unit q: v + 2w (u x v) + 2 u x (u x v), u = (x, y, z). */
+static amx_vec3 rotate(amx_quat q, amx_vec3 v)
+{
+    amx_vec3 u = {q.x, q.y, q.z};
+    amx_vec3 c = {u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x};
+    amx_vec3 cc = {u.y * c.z - u.z * c.y, u.z * c.x - u.x * c.z, u.x * c.y - u.y * c.x};
+    return amx_vec3_make(v.x + 2 * (q.w * c.x + cc.x), v.y + 2 * (q.w * c.y + cc.y), v.z + 2 * (q.w * c.z + cc.z));
+}
+
+/* Two-bone IK baked: at every key time where the target is within reach of
+ * the baked Hips joint (bone lengths 0.5 and 0.3), the Head joint composed by
+ * hand from the baked local values (Hips pos + R_hips (Spine pos + R_spine
+ * Head pos); scales 1) is on the target. */
+TEST(baked_ik_puts_the_joint_on_its_target)
+{
+    if (!cli_built())
+        return;
+    amx_animation_set *set = mix_set();
+    amx_skeleton *skel = chain(1.0f, amx_vec3_make(0, 0, 0), 0.0f);
+    amx_asset *asset = asset_of(set, skel);
+    char src_path[4352], out_path[4352], args[16384];
+    snprintf(src_path, sizeof src_path, "%s/made_bake_ik_source.amx", AMX_GLTF_OUT);
+    snprintf(out_path, sizeof out_path, "%s/made_bake_ik.glb", AMX_GLTF_OUT);
+    const amx_vec3 target = {0.2f, 1.5f, 0.3f};
+    snprintf(args, sizeof args, "mix '%s' --slot walk --bake '%s' --rate 30 --ik Head@0.2,1.5,0.3", src_path,
+             out_path);
+    amx_asset *back = save_amx(asset, src_path) && run_cli(args) ? load_glb(out_path) : NULL;
+    const amx_animation *baked = back ? animation_named(back, "mix") : NULL;
+    CHECK(baked != NULL);
+    double worst = 0.0;
+    uint32_t reached = 0;
+    for (int k = 0; baked && k <= 30; k++) {
+        float t = (float)((double)k / 30.0);
+        amx_value hips_pos = baked_value(baked, skel, 0, AMX_TRANSFORM_POS, t);
+        amx_value hips_rot = baked_value(baked, skel, 0, AMX_TRANSFORM_ROTQUAT, t);
+        amx_value spine_pos = baked_value(baked, skel, 1, AMX_TRANSFORM_POS, t);
+        amx_value spine_rot = baked_value(baked, skel, 1, AMX_TRANSFORM_ROTQUAT, t);
+        amx_value head_pos = baked_value(baked, skel, 2, AMX_TRANSFORM_POS, t);
+        amx_vec3 h = hips_pos.as.v3, below = rotate(spine_rot.as.q, head_pos.as.v3);
+        amx_vec3 offset = rotate(hips_rot.as.q, amx_vec3_make(spine_pos.as.v3.x + below.x, spine_pos.as.v3.y + below.y,
+                                                              spine_pos.as.v3.z + below.z));
+        amx_vec3 joint = {h.x + offset.x, h.y + offset.y, h.z + offset.z};
+        double dx = (double)target.x - (double)h.x, dy = (double)target.y - (double)h.y,
+               dz = (double)target.z - (double)h.z;
+        double reach = sqrt(dx * dx + dy * dy + dz * dz);
+        if (reach < 0.21 || reach > 0.79)
+            continue; /* out of reach: the chain points at it, not on it */
+        reached++;
+        dx = (double)joint.x - (double)target.x, dy = (double)joint.y - (double)target.y;
+        dz = (double)joint.z - (double)target.z;
+        worst = fmax(worst, sqrt(dx * dx + dy * dy + dz * dz));
+    }
+    printf("  baked IK: the Head joint on its target at %u of 31 key times, largest distance %.3g\n", reached, worst);
+    CHECK(reached >= 20);
+    CHECK(worst <= 1e-4);
+    amx_asset_free(back);
+    amx_asset_free(asset);
+}
+
 /* ---- root motion ---- */
 
 /* The extraction's output (amx_root_motion_extract: Hips' X/Z travel and
@@ -404,4 +463,4 @@ TEST(root_motion_output_converts_in_place)
 }
 
 TEST_MAIN(TEST_ENTRY(retarget_onto_a_character_with_another_rest_pose), TEST_ENTRY(root_motion_output_converts_in_place),
-          TEST_ENTRY(baked_mix_reads_back_as_the_mixer_pose))
+          TEST_ENTRY(baked_mix_reads_back_as_the_mixer_pose), TEST_ENTRY(baked_ik_puts_the_joint_on_its_target))

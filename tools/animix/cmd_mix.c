@@ -17,6 +17,7 @@ static const char usage[] =
     "                 [--at T1,... | --from T0 --to T1 --step DT]\n"
     "                 [--channel GLOB]... [--format csv|json] [-o OUT]\n"
     "       animix mix FILE --slot ... --bake OUT [--rate HZ] [--from T0] [--to T1] [--skeleton NAME]\n"
+    "                 [--ik BONE@X,Y,Z[:W]]...\n"
     "\n"
     "Mixes animations with the channel mixer. Slot i plays its animation at local time\n"
     "begin + (t - OFFSET), wrapped; WEIGHT defaults to 1, OFFSET to 0.\n"
@@ -41,6 +42,9 @@ static const char usage[] =
     "                         .glb, .gltf, .bvh, .amx or .json (as animix convert writes them)\n"
     "  --rate HZ              --bake: keys per second (default 30)\n"
     "  --skeleton NAME        --bake: the skeleton (default: the one the file animates most)\n"
+    "  --ik BONE@X,Y,Z[:W]    --bake: two-bone IK after the mix: BONE's joint is put on the\n"
+    "                         model-space point X,Y,Z, its parent bends, its grandparent turns,\n"
+    "                         W the IK weight (default 1); up to 4\n"
     "  -h, --help             show this help\n"
     "\n"
     "Example, the upper body shoots while the lower body runs:\n"
@@ -63,8 +67,9 @@ static double longest_slot(const amx_asset *asset, const cli_mix *mix)
 static int check_bake(const char *command, const cli_opts *opts, double from, double to, out_kind *kind)
 {
     if (!opts->bake)
-        return opts->seen[CLI_OPT_RATE] || opts->seen[CLI_OPT_SKELETON]
-                   ? cli_usage_error(command, "--rate and --skeleton apply to --bake OUT only")
+        return opts->seen[CLI_OPT_RATE] || opts->seen[CLI_OPT_SKELETON] || opts->ik_count
+                   ? cli_usage_error(command, "--rate, --skeleton and --ik apply to --bake OUT only (the table "
+                                     "mixes channels, with no skeleton to solve on)")
                    : CLI_EXIT_OK;
     if (opts->seen[CLI_OPT_AT] || opts->seen[CLI_OPT_STEP] || opts->channel_count || opts->format || opts->output)
         return cli_usage_error(command, "--bake writes every bone at --rate: --at, --step, --channel, --format "
@@ -96,8 +101,11 @@ static int bake(const char *path, const amx_asset *asset, const cli_opts *opts, 
         if (amx_asset_skeleton(asset, s) == skel)
             name = amx_asset_skeleton_name(asset, s);
     amx_asset *baked = NULL;
-    int status = cli_bake_mix(path, asset, mix, skel, name, from, to, opts->seen[CLI_OPT_RATE] ? opts->rate : 30.0,
-                              &baked);
+    cli_mix with_ik = *mix;
+    int status = cli_mix_add_ik(path, asset, opts, &with_ik);
+    if (status == CLI_EXIT_OK)
+        status = cli_bake_mix(path, asset, &with_ik, skel, name, from, to,
+                              opts->seen[CLI_OPT_RATE] ? opts->rate : 30.0, &baked);
     if (status == CLI_EXIT_OK)
         status = cli_save_as(opts->bake, kind, opts, baked);
     amx_asset_free(baked);
@@ -110,7 +118,7 @@ int cmd_mix(int argc, char **argv)
                                           CLI_OPT_MASK_INVERT, CLI_OPT_SYNC, CLI_OPT_WRAP, CLI_OPT_AT,
                                           CLI_OPT_FROM, CLI_OPT_TO, CLI_OPT_STEP, CLI_OPT_CHANNEL,
                                           CLI_OPT_FORMAT, CLI_OPT_OUTPUT, CLI_OPT_ADDITIVE, CLI_OPT_BAKE,
-                                          CLI_OPT_RATE, CLI_OPT_SKELETON};
+                                          CLI_OPT_RATE, CLI_OPT_SKELETON, CLI_OPT_IK};
     const char *command = argv[0];
     cli_opts opts;
     int status = cli_parse_command(argc, argv, usage, accepted, sizeof accepted / sizeof accepted[0], &opts);
