@@ -300,6 +300,38 @@ static amx_value baked_value(const amx_animation *baked, const amx_skeleton *ske
     return out;
 }
 
+/* <out>.expect.json for tests/node/three_readback.mjs: the mixer's values of
+ * every bone value (9) at the 31 key times, which three.js must read back. */
+static void write_expectations(const char *path, const char *file, const amx_skeleton *skel,
+                               const amx_value pose[31][9])
+{
+    static const char *const paths[3] = {"translation", "rotation", "scale"};
+    FILE *f = fopen(path, "w");
+    CHECK_MSG(f != NULL, "cannot write %s", path);
+    if (!f)
+        return;
+    fprintf(f, "{\"file\":\"%s\",\"animations\":[{\"name\":\"mix\",\"times\":[", file);
+    for (int k = 0; k <= 30; k++)
+        fprintf(f, "%s%.17g", k ? "," : "", (double)(float)((double)k / 30.0));
+    fprintf(f, "],\"tracks\":[");
+    for (int i = 0; i < 9; i++) {
+        fprintf(f, "%s{\"node\":\"%s\",\"path\":\"%s\",\"values\":[", i ? "," : "",
+                amx_skeleton_bone_name(skel, (uint32_t)i / 3), paths[i % 3]);
+        for (int k = 0; k <= 30; k++) {
+            const amx_value *v = &pose[k][i];
+            if (i % 3 == 1)
+                fprintf(f, "%s[%.9g,%.9g,%.9g,%.9g]", k ? "," : "", (double)v->as.q.x, (double)v->as.q.y,
+                        (double)v->as.q.z, (double)v->as.q.w);
+            else
+                fprintf(f, "%s[%.9g,%.9g,%.9g]", k ? "," : "", (double)v->as.v3.x, (double)v->as.v3.y,
+                        (double)v->as.v3.z);
+        }
+        fprintf(f, "]}");
+    }
+    fprintf(f, "]}]}\n");
+    CHECK(fclose(f) == 0);
+}
+
 TEST(baked_mix_reads_back_as_the_mixer_pose)
 {
     if (!cli_built())
@@ -319,6 +351,7 @@ TEST(baked_mix_reads_back_as_the_mixer_pose)
     CHECK(baked != NULL);
     hand_mix m;
     hand_mix_init(&m, set, skel);
+    static amx_value mixed[31][9];
     double worst = 0.0;
     uint32_t compared = 0;
     static const amx_transform_value values[3] = {AMX_TRANSFORM_POS, AMX_TRANSFORM_ROTQUAT, AMX_TRANSFORM_SCALE};
@@ -331,12 +364,17 @@ TEST(baked_mix_reads_back_as_the_mixer_pose)
             for (int v = 0; v < 3; v++, compared++) {
                 amx_value got = baked_value(baked, skel, b, values[v], t);
                 worst = fmax(worst, value_difference(&pose->values[values[v]], &got));
+                mixed[k][b * 3 + (uint32_t)v] = pose->values[values[v]];
             }
         }
     }
     printf("  baked mix: %u values at the 31 key times, largest difference from the mixer %.3g\n", compared, worst);
     CHECK_EQ_INT(compared, 31 * 9);
     CHECK(worst <= 1e-5);
+    char expect[4352];
+    snprintf(expect, sizeof expect, "%s/made_bake_mix.expect.json", AMX_GLTF_OUT);
+    if (baked)
+        write_expectations(expect, "made_bake_mix.glb", skel, (const amx_value(*)[9])mixed);
     hand_mix_free(&m);
     amx_asset_free(back);
     amx_asset_free(asset);
