@@ -1,12 +1,15 @@
 /* The animix tool's writer pipelines against the library called directly:
- * - `animix convert ANIMS --onto CHARACTER.glb --retarget` on a character
- *   whose rest pose differs (offset root, longer bones, other rest
- *   rotations): every track read back from the output equals, at 65 times,
- *   amx_retarget_animation of the source onto the character's skeleton;
+ * - `animix convert ANIMS --onto CHARACTER.glb --map FILE --retarget` on a
+ *   character whose bones have other names and whose rest pose differs
+ *   (offset root, longer bones, other rest rotations): every track read back
+ *   from the output equals, at 65 times, amx_retarget_animation of the source
+ *   onto the character's skeleton with the same pairs as its bone map;
+ * - root-motion extraction output through `animix convert`;
  * - `animix mix ... --bake OUT.glb --rate 30` with weights, an offset,
  *   complementary bone masks and an additive slot: the baked file read back
  *   at every key time gives the pose of a mixer + play list + skeleton
- *   instance set up here by hand (the masks as an explicit weight template).
+ *   instance set up here by hand (the masks as an explicit weight template),
+ *   and with --ik the joint composed by hand from the baked values is on its target.
  * The outputs stay in AMX_GLTF_OUT for the validator and three.js (tests/node).
  * AMX_CLI is the animix program; without it (tools not built) the tests skip. */
 #include <math.h>
@@ -48,22 +51,30 @@ static amx_track *linear_track(amx_type type, uint32_t n, const float *times, co
     return t;
 }
 
-/* Hips -> Spine -> Head; `scale` lengthens the bones, `offset` moves the
- * root, `turn` adds rest rotations (the character's rest pose differs). */
-static amx_skeleton *chain(float scale, amx_vec3 offset, float turn)
+static const char *const chain_names[3] = {"Hips", "Spine", "Head"};
+static const char *const character_names[3] = {"c:Hips", "c:Spine", "c:Head#1"};
+
+/* Hips -> Spine -> Head (names[3]); `scale` lengthens the bones, `offset`
+ * moves the root, `turn` adds rest rotations (the character's rest pose differs). */
+static amx_skeleton *named_chain(const char *const *names, float scale, amx_vec3 offset, float turn)
 {
     amx_bone_desc b[3];
     memset(b, 0, sizeof b);
-    b[0].name = "Hips", b[0].parent = -1;
+    b[0].name = names[0], b[0].parent = -1;
     b[0].pos = amx_vec3_make(offset.x, 1.0f * scale + offset.y, offset.z);
     b[0].rot = quat_axis(0, 1, 0, turn);
-    b[1].name = "Spine", b[1].parent = 0, b[1].pos = amx_vec3_make(0, 0.5f * scale, 0);
+    b[1].name = names[1], b[1].parent = 0, b[1].pos = amx_vec3_make(0, 0.5f * scale, 0);
     b[1].rot = quat_axis(0, 0, 1, 1.5f * turn);
-    b[2].name = "Head", b[2].parent = 1, b[2].pos = amx_vec3_make(0, 0.3f * scale, 0);
+    b[2].name = names[2], b[2].parent = 1, b[2].pos = amx_vec3_make(0, 0.3f * scale, 0);
     b[2].rot = quat_axis(1, 0, 0, 20.0f - turn);
     amx_skeleton *s = NULL;
     fixture_must(amx_skeleton_create(b, 3, NULL, &s, NULL), "skeleton");
     return s;
+}
+
+static amx_skeleton *chain(float scale, amx_vec3 offset, float turn)
+{
+    return named_chain(chain_names, scale, offset, turn);
 }
 
 static amx_asset *asset_of(amx_animation_set *set, amx_skeleton *skel)
@@ -173,21 +184,37 @@ TEST(retarget_onto_a_character_with_another_rest_pose)
         return;
     amx_animation *src_anim = wave();
     amx_asset *source = asset_of(fx_set(1, &src_anim, 0, NULL), chain(1.0f, amx_vec3_make(0, 0, 0), 0.0f));
-    amx_skeleton *target = chain(2.0f, amx_vec3_make(0.2f, 0.1f, -0.5f), 25.0f);
+    amx_skeleton *target = named_chain(character_names, 2.0f, amx_vec3_make(0.2f, 0.1f, -0.5f), 25.0f);
     amx_asset *character = asset_of(fx_set(0, NULL, 0, NULL), target);
-    char src_path[4352], char_path[4352], out_path[4352], args[16384];
+    char src_path[4352], char_path[4352], out_path[4352], map_path[4352], args[20480];
     snprintf(src_path, sizeof src_path, "%s/made_retarget_source.amx", AMX_GLTF_OUT);
     snprintf(char_path, sizeof char_path, "%s/made_retarget_character.glb", AMX_GLTF_OUT);
     snprintf(out_path, sizeof out_path, "%s/made_retarget_onto.glb", AMX_GLTF_OUT);
+    snprintf(map_path, sizeof map_path, "%s/made_retarget.map", AMX_GLTF_OUT);
     amx_error err = {0};
     CHECK_MSG(amx_gltf_write_file(character, char_path, NULL, NULL, NULL, &err) == AMX_OK, "%s", err.message);
-    snprintf(args, sizeof args, "convert '%s' --onto '%s' --retarget -o '%s'", src_path, char_path, out_path);
+    FILE *map = fopen(map_path, "w");
+    CHECK(map != NULL);
+    if (map) {
+        fprintf(map, "# the chain onto the character\n");
+        for (int b = 0; b < 3; b++)
+            fprintf(map, "%s%s\t%s\n", b == 1 ? "  " : "", chain_names[b], character_names[b]);
+        CHECK(fclose(map) == 0);
+    }
+    snprintf(args, sizeof args, "convert '%s' --onto '%s' --map '%s' --retarget -o '%s'", src_path, char_path,
+             map_path, out_path);
     amx_asset *back = save_amx(source, src_path) && run_cli(args) ? load_glb(out_path) : NULL;
-    /* the API called directly: the same source onto the skeleton built here */
+    /* the API called directly: the same source onto the skeleton built here, paired by its bone map */
+    amx_retarget_bone_pair pairs[3];
+    for (int b = 0; b < 3; b++)
+        pairs[b] = (amx_retarget_bone_pair){chain_names[b], character_names[b]};
     amx_retarget_desc d = {0};
     d.source = amx_asset_skeleton(source, 0);
     d.target = target;
     d.animation = src_anim;
+    d.bone_map = pairs;
+    d.bone_map_count = 3;
+    d.map_only = true;
     amx_animation *expected = NULL;
     CHECK_RESULT(amx_retarget_animation(&d, NULL, &expected, &err), AMX_OK);
     const amx_animation *got = back ? animation_named(back, "wave") : NULL;
@@ -199,7 +226,12 @@ TEST(retarget_onto_a_character_with_another_rest_pose)
         const char *name = amx_animation_track_name(expected, i);
         CHECK_MSG(amx_animation_find_track(got, name, &j) == AMX_OK, "no track %s read back", name);
         uint32_t k;
-        amx_animation_find_track(src_anim, name, &k);
+        char source_name[64] = "";
+        for (int b = 0; b < 3; b++) /* "<character bone>.<value>" -> "<chain bone>.<value>" */
+            if (strncmp(name, character_names[b], strlen(character_names[b])) == 0 &&
+                name[strlen(character_names[b])] == '.')
+                snprintf(source_name, sizeof source_name, "%s%s", chain_names[b], strrchr(name, '.'));
+        CHECK(amx_animation_find_track(src_anim, source_name, &k) == AMX_OK);
         for (int s = 0; s <= 64 && amx_animation_find_track(got, name, &j) == AMX_OK; s++, compared++) {
             float t = (float)s / 64.0f;
             worst = fmax(worst, track_difference(amx_animation_track(expected, i), amx_animation_track(got, j), t));
