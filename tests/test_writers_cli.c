@@ -364,21 +364,30 @@ static void write_expectations(const char *path, const char *file, const amx_ske
     CHECK(fclose(f) == 0);
 }
 
+/* mix_set on the chain (*source) saved as made_<stem>_source.amx and baked by
+ * `animix mix SOURCE <options> --bake made_<stem>.glb --rate 30`: the baked
+ * file read back, NULL on failure. */
+static amx_asset *bake_chain(const char *stem, const char *options, amx_asset **source)
+{
+    *source = asset_of(mix_set(), chain(1.0f, amx_vec3_make(0, 0, 0), 0.0f));
+    char src_path[4352], out_path[4352], args[16384];
+    snprintf(src_path, sizeof src_path, "%s/made_%s_source.amx", AMX_GLTF_OUT, stem);
+    snprintf(out_path, sizeof out_path, "%s/made_%s.glb", AMX_GLTF_OUT, stem);
+    snprintf(args, sizeof args, "mix '%s' %s --bake '%s' --rate 30", src_path, options, out_path);
+    return save_amx(*source, src_path) && run_cli(args) ? load_glb(out_path) : NULL;
+}
+
 TEST(baked_mix_reads_back_as_the_mixer_pose)
 {
     if (!cli_built())
         return;
-    amx_animation_set *set = mix_set();
-    amx_skeleton *skel = chain(1.0f, amx_vec3_make(0, 0, 0), 0.0f);
-    amx_asset *asset = asset_of(set, skel);
-    char src_path[4352], out_path[4352], args[16384];
-    snprintf(src_path, sizeof src_path, "%s/made_bake_source.amx", AMX_GLTF_OUT);
-    snprintf(out_path, sizeof out_path, "%s/made_bake_mix.glb", AMX_GLTF_OUT);
-    snprintf(args, sizeof args,
-             "mix '%s' --slot walk:0.8 --slot wave:0.6:0.25 --slot nod:0.5 --mask-invert Spine@0 --mask Spine@1 "
-             "--additive 2 --bake '%s' --rate 30",
-             src_path, out_path);
-    amx_asset *back = save_amx(asset, src_path) && run_cli(args) ? load_glb(out_path) : NULL;
+    amx_asset *asset = NULL;
+    amx_asset *back = bake_chain("bake_mix",
+                                 "--slot walk:0.8 --slot wave:0.6:0.25 --slot nod:0.5 --mask-invert Spine@0 "
+                                 "--mask Spine@1 --additive 2",
+                                 &asset);
+    const amx_animation_set *set = amx_asset_animation_set(asset);
+    const amx_skeleton *skel = amx_asset_skeleton(asset, 0);
     const amx_animation *baked = back ? animation_named(back, "mix") : NULL;
     CHECK(baked != NULL);
     hand_mix m;
@@ -429,16 +438,9 @@ TEST(baked_ik_puts_the_joint_on_its_target)
 {
     if (!cli_built())
         return;
-    amx_animation_set *set = mix_set();
-    amx_skeleton *skel = chain(1.0f, amx_vec3_make(0, 0, 0), 0.0f);
-    amx_asset *asset = asset_of(set, skel);
-    char src_path[4352], out_path[4352], args[16384];
-    snprintf(src_path, sizeof src_path, "%s/made_bake_ik_source.amx", AMX_GLTF_OUT);
-    snprintf(out_path, sizeof out_path, "%s/made_bake_ik.glb", AMX_GLTF_OUT);
     const amx_vec3 target = {0.2f, 1.5f, 0.3f};
-    snprintf(args, sizeof args, "mix '%s' --slot walk --bake '%s' --rate 30 --ik Head@0.2,1.5,0.3", src_path,
-             out_path);
-    amx_asset *back = save_amx(asset, src_path) && run_cli(args) ? load_glb(out_path) : NULL;
+    amx_asset *asset = NULL, *back = bake_chain("bake_ik", "--slot walk --ik Head@0.2,1.5,0.3", &asset);
+    const amx_skeleton *skel = amx_asset_skeleton(asset, 0);
     const amx_animation *baked = back ? animation_named(back, "mix") : NULL;
     CHECK(baked != NULL);
     double worst = 0.0;
