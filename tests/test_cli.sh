@@ -61,6 +61,29 @@ check_same() {
     fi
 }
 
+# check_close FILE TOL WHAT: stdout is the CSV table FILE (same rows, times,
+# channels and types) with every value component within TOL, quaternions up to sign.
+check_close() {
+    if awk -F, -v tol="$2" '
+        function worst(a, b, sign,   n, m, i, x, y, d, w) {
+            n = split(a, x, " "); m = split(b, y, " "); if (n != m) return 1e30
+            w = 0; for (i = 1; i <= n; i++) { d = x[i] - sign * y[i]; if (d < 0) d = -d; if (d > w) w = d }
+            return w
+        }
+        NR == FNR { want[FNR] = $0; rows = FNR; next }
+        {
+            if (!(FNR in want)) exit 1
+            split(want[FNR], w, ","); if (w[1] != $1 || w[2] != $2 || w[3] != $3) exit 1
+            d = worst(w[4], $4, 1); if ($3 == "quat") { e = worst(w[4], $4, -1); if (e < d) d = e }
+            if (d > tol) exit 1
+            seen = FNR
+        }
+        END { exit !(seen == rows) }' "$1" "$OUT"; then pass; else
+        fail "$3: output differs beyond $2"
+        diff "$1" "$OUT" | head -6 | sed 's/^/    /'
+    fi
+}
+
 # check_png FILE WHAT
 check_png() {
     if [ -s "$1" ] && [ "$(head -c 4 "$1" | tail -c 3)" = "PNG" ]; then pass; else fail "$2: $1 is not a PNG"; fi
@@ -829,6 +852,87 @@ if [ -f "$FOX" ]; then
     check_contains "^animations: 6$" "onto: the character's animations and the added ones"
     run convert "$TMP/fox.amx" --onto "$FOX" -o "$TMP/fox-onto.gltf"
     check_error 2 "--onto writes a .glb" "convert --onto to .gltf"
+    # --map: other bone names bound to Fox's nodes. Expected: the 22.5 degree
+    # half-way slerp of a 45 degree turn about X (sin, cos of 11.25 degrees)
+    # and half of the 10-unit rise.
+    cat >"$TMP/nod.json" <<'EOF2'
+{"format": "animix", "version": 1,
+ "animations": [{"name": "nod", "tracks": {
+   "Head.rotquat": {"kind": "linear", "type": "quat", "keys": [{"t": 0, "v": [0, 0, 0, 1]}, {"t": 1, "v": [0.38268343, 0, 0, 0.92387953]}]},
+   "Hip.pos": {"kind": "linear", "type": "vec3", "keys": [{"t": 0, "v": [0, 0, 0]}, {"t": 1, "v": [0, 10, 0]}]}}}]}
+EOF2
+    printf '# Fox bones\nHead b_Head_05\n\n  Hip\tb_Hip_01\n' >"$TMP/nod.map"
+    run convert "$TMP/nod.json" --onto "$FOX" --map "$TMP/nod.map" -o "$TMP/nod.glb"
+    check_ok "onto --map"
+    check_contains "^wrote .*nod.glb: 26 nodes, 0 skins, 1 animations, 2 channels \(2 key for key\)$" "onto --map: summary"
+    run sample "$TMP/nod.glb" --anim nod --at 0.5 --channel 'b_H*'
+    check_contains "^0.5,b_Head_05.rotquat,quat,0.1950903[0-9]* 0 0 0.980785[0-9]*$" "onto --map: the head turns"
+    check_contains "^0.5,b_Hip_01.pos,vec3,0 5 0$" "onto --map: the hip rises"
+    bad_map() { # bad_map TEXT REGEX WHAT: refused with the line's message, nothing written
+        printf "$1" >"$TMP/bad.map"
+        run convert "$TMP/nod.json" --onto "$FOX" --map "$TMP/bad.map" -o "$TMP/map-out.glb"
+        check_error 1 "^animix: $TMP/bad.map$2" "$3"
+        if [ -e "$TMP/map-out.glb" ] || [ -e "$TMP/map-out.glb.partial" ]; then fail "$3: left a file"; else pass; fi
+    }
+    bad_map 'Head b_Head_05 x\n' ":1: expected 'SOURCE TARGET' \(two names\), got more$" "map: three words"
+    bad_map '# c\nHead\n' ":2: expected 'SOURCE TARGET' \(two names\), got one$" "map: one word"
+    bad_map 'Head b_Head_05\nHead b_Hip_01\n' ":2: 'Head' is mapped twice \(also on line 1\)$" "map: source twice"
+    bad_map 'Head b_Head_05\nHip b_Head_05\n' ":2: two bones onto 'b_Head_05' \('Head' on line 1, 'Hip' here\)$" "map: target twice"
+    bad_map 'Neck b_Head_05\n' ":1: 'Neck' is no bone or animated node of the animations' file$" "map: unknown source"
+    bad_map 'Head b_Nose\n' ":1: the character has no node 'b_Nose'$" "map: unknown target"
+    run convert "$TMP/nod.json" --onto "$FOX" --map "$TMP/no.map" -o "$TMP/map-out.glb"
+    check_error 1 "^animix: $TMP/no.map: cannot read the bone map: No such file or directory$" "map: missing file"
+    run convert "$TMP/nod.json" "$TMP/map-out.glb" --map "$TMP/nod.map"
+    check_error 2 "--map and --retarget apply to --onto CHARACTER.glb only" "map without --onto"
+    # --retarget: Fox's clips onto Fox itself (same rest pose: the same
+    # motion, within float rounding); without a skeleton it is refused.
+    run convert "$TMP/fox.amx" --onto "$FOX" --retarget -o "$TMP/fox-retarget.glb"
+    check_ok "onto --retarget"
+    check_contains "^wrote .*fox-retarget.glb: 26 nodes, 0 skins, 3 animations, 63 channels \(63 key for key\)$" "onto --retarget: summary"
+    run sample "$FOX" --anim Run --from 0 --to 1 --step 0.1
+    cp "$OUT" "$TMP/fox-run.csv"
+    run sample "$TMP/fox-retarget.glb" --anim 'Run#5' --from 0 --to 1 --step 0.1
+    check_close "$TMP/fox-run.csv" 1e-4 "onto --retarget onto the same rest pose samples as the source"
+    run convert "$TMP/nod.json" --onto "$FOX" --retarget -o "$TMP/retarget-out.glb"
+    check_error 1 "nod.json: --retarget needs the skeleton the animations were made for, and the file has none" "onto --retarget without a skeleton"
+    if [ -e "$TMP/retarget-out.glb" ]; then fail "onto --retarget without a skeleton: left a file"; else pass; fi
+    # mix --bake: the mixer's pose (slots, weights, sync, masks) as one
+    # animation; read back at its key times it is the mix (the table's
+    # per-channel path and the bake's pose path round differently: 1e-6).
+    MIX="--slot Walk:0.5 --slot Run:0.5 --sync --mask-invert b_Spine01_02@0 --mask b_Spine01_02@1"
+    run mix "$FOX" $MIX --bake "$TMP/fox-mix.glb" --rate 30
+    check_ok "mix --bake"
+    check_contains "^wrote .*fox-mix.glb: 24 nodes, 1 skins, 1 animations, 21 channels \(21 key for key\)$" "mix --bake: summary"
+    run mix "$FOX" $MIX --at 0,0.5,1 --channel 'b_Spine01_02.*' --channel 'b_Hip_01.*' --channel 'b_Head*'
+    cp "$OUT" "$TMP/fox-mix.csv"
+    run sample "$TMP/fox-mix.glb" --at 0,0.5,1 --channel 'b_Spine01_02.*' --channel 'b_Hip_01.*' --channel 'b_Head*'
+    check_close "$TMP/fox-mix.csv" 1e-6 "mix --bake reads back as the mix"
+    run mix "$FOX" $MIX --bake "$TMP/fox-mix.bvh" --rate 30
+    check_ok "mix --bake to BVH"
+    check_contains "^wrote .*fox-mix.bvh: 24 joints, 36 frames at 0.0333333333 s \(30 Hz\)$" "mix --bake to BVH: summary"
+    run mix "$FOX" $MIX --bake "$TMP/fox-mix.gltf" --rate 10 --from 0.5 --to 1
+    check_contains "^wrote .*fox-mix.gltf: .*" "mix --bake to .gltf"
+    run info "$TMP/fox-mix.gltf"
+    check_contains "^  mix +0.5 +1 +21 +126 +no$" "mix --bake --from --to: 6 keys a track from 0.5 to 1"
+    run mix "$FOX" $MIX --bake "$TMP/bake-out.glb" --rate 0
+    check_error 2 "--rate must be a number of Hz in \(0, 1e6\], got 0" "mix --bake --rate 0"
+    run mix "$FOX" $MIX --bake "$TMP/bake-out.txt"
+    check_error 2 "--bake OUT must end in .glb, .gltf, .bvh, .amx or .json" "mix --bake bad extension"
+    run mix "$FOX" $MIX --rate 30
+    check_error 2 "--rate, --skeleton and --ik apply to --bake OUT only" "mix --rate without --bake"
+    run mix "$FOX" --slot Walk --ik b_LeftFoot01_017@10,5,20 --at 0
+    check_error 2 "--rate, --skeleton and --ik apply to --bake OUT only" "mix --ik without --bake"
+    run mix "$FOX" --slot Walk --ik b_LeftFoot01_017@10,5,20 --bake "$TMP/fox-ik.glb"
+    check_ok "mix --bake --ik"
+    run mix "$FOX" --slot Walk --ik nope@1,2,3 --bake "$TMP/bake-out.glb"
+    check_error 1 "bone 'nope' not found" "mix --bake --ik unknown bone"
+    run mix "$FOX" $MIX --bake "$TMP/bake-out.glb" --at 1
+    check_error 2 "--at, --step, --channel, --format and -o do not apply" "mix --bake --at"
+    run mix "$TMP/nod.json" --slot nod --bake "$TMP/bake-out.glb"
+    check_error 1 "nod.json: --bake needs a skeleton to pose, and the file has none" "mix --bake without a skeleton"
+    run mix "$FOX" $MIX --bake "$TMP/no/such/dir/bake-out.glb"
+    check_error 1 "bake-out.glb: cannot write glTF" "mix --bake unwritable"
+    if ls "$TMP"/bake-out.* "$TMP"/no 2>/dev/null | grep -q .; then fail "mix --bake errors left a file"; else pass; fi
     run convert "$FOX" "$TMP/fox-run.bvh" --anim Run --rate 30 --euler XYZ
     check_ok "convert glb -> bvh"
     check_contains "^wrote .*fox-run.bvh: 24 joints, 36 frames at 0.0333333333 s \(30 Hz\)$" "Fox to BVH: summary"
@@ -849,9 +953,55 @@ if [ -f "$FOX" ]; then
     check_at_most "$(field 'max rotation error')" 0.01 "compress Fox: max deg"
     check_contains "^within tolerances: yes$" "compress Fox: within"
     check_clip_file "$TMP/fox-walk.amxc" "compress Fox"
+    # What animix makes converts too: an additive animation (key for key:
+    # the same samples), a compressed clip decoded on the skeleton it was
+    # made for (exact at its frames: the decoded .amx and the .glb sample
+    # alike; the source Walk within the compression's error).
+    run additive "$FOX" --anim Walk -o "$TMP/fox-add.amx"
+    run convert "$TMP/fox-add.amx" "$TMP/fox-add.glb"
+    check_ok "convert additive output to glTF"
+    run sample "$TMP/fox-add.amx" --anim Walk_additive --from 0 --to 0.7 --step 0.05
+    cp "$OUT" "$TMP/fox-add.csv"
+    run sample "$TMP/fox-add.glb" --anim Walk_additive --from 0 --to 0.7 --step 0.05
+    check_same "$TMP/fox-add.csv" "additive output written as glTF samples the same"
+    run convert "$TMP/fox-walk.amxc" "$TMP/fox-walk-clip.glb" --skeleton-from "$FOX"
+    check_ok "convert a compressed clip to glTF"
+    check_contains "^wrote .*fox-walk-clip.glb: 24 nodes, 1 skins, 1 animations, 21 channels \(21 key for key\)$" "compressed clip to glTF: summary"
+    run convert "$TMP/fox-walk.amxc" "$TMP/fox-walk-clip.amx" --skeleton-from "$FOX"
+    run sample "$TMP/fox-walk-clip.amx" --anim fox-walk --from 0 --to 0.7 --step 0.05
+    cp "$OUT" "$TMP/fox-clip.csv"
+    run sample "$TMP/fox-walk-clip.glb" --anim fox-walk --from 0 --to 0.7 --step 0.05
+    check_same "$TMP/fox-clip.csv" "decoded clip: .glb and .amx sample alike"
+    run sample "$FOX" --anim Walk --from 0 --to 0.7 --step 0.05
+    cp "$OUT" "$TMP/fox-walk.csv"
+    run sample "$TMP/fox-walk-clip.glb" --anim fox-walk --from 0 --to 0.7 --step 0.05
+    check_close "$TMP/fox-walk.csv" 0.01 "decoded clip samples as its source within the compression's error (Fox: cm)"
+    run convert "$TMP/fox-walk.amxc" "$TMP/clip-out.glb"
+    check_error 2 "a compressed clip holds no skeleton: give --skeleton-from FILE" "convert a clip without --skeleton-from"
+    run convert "$TMP/fox-walk.amxc" "$TMP/clip-out.glb" --skeleton-from "$TMP/nod.json"
+    check_error 1 "nod.json: the file has no skeleton to decode the clip on" "convert a clip onto a file without skeleton"
+    run convert "$TMP/fox-walk.amxc" "$TMP/clip-out.glb" --skeleton-from "$CHAR"
+    check_error 1 "fox-walk.amxc: no skeleton of .* is the one the clip was compressed for" "convert a clip onto another skeleton"
+    run convert "$FOX" "$TMP/clip-out.glb" --skeleton-from "$FOX"
+    check_error 2 "--skeleton-from applies to a compressed clip" "convert --skeleton-from a non-clip"
+    if ls "$TMP"/clip-out.* 2>/dev/null | grep -q .; then fail "clip conversion errors left a file"; else pass; fi
     head -c 3000 "$FOX" >"$TMP/fox-cut.glb"
     run info "$TMP/fox-cut.glb"
     check_error 1 "^animix: $TMP/fox-cut.glb: " "truncated Fox.glb"
+fi
+
+MORPH=$DATA/gltf/AnimatedMorphCube.gltf
+if [ -f "$MORPH" ]; then
+    # morph weights: refused by a plain conversion with the way out, written onto the file with the mesh
+    run convert "$MORPH" "$TMP/morph.glb"
+    check_error 1 "^animix: $TMP/morph.glb: cannot write glTF: animation 'Square' track 'AnimatedMorphCube.morph0': morph target weights need the meshes, .*animix convert IN --onto CHARACTER.glb -o OUT.glb .*--drop-unsupported$" "convert morph weights without --onto"
+    if [ -e "$TMP/morph.glb" ]; then fail "convert morph weights: left a file"; else pass; fi
+    run convert "$MORPH" --onto "$MORPH" -o "$TMP/morph.glb"
+    check_ok "convert morph weights --onto the file with the mesh"
+    run sample "$MORPH" --anim Square --at 0.5,1.5
+    cp "$OUT" "$TMP/morph.csv"
+    run sample "$TMP/morph.glb" --anim 'Square#1' --at 0.5,1.5
+    check_same "$TMP/morph.csv" "morph weights onto the mesh sample as the source"
 fi
 
 BVH=$DATA/bvh/01_01.bvh

@@ -54,6 +54,10 @@ typedef enum cli_opt_id {
     CLI_OPT_EULER,            /* animix convert to BVH */
     CLI_OPT_ONTO,             /* animix convert --onto CHARACTER.glb */
     CLI_OPT_ALLOW_OUTSIDE_PATHS, /* every command: glTF buffers outside the file's folder */
+    CLI_OPT_MAP,              /* animix convert --onto ... --map FILE */
+    CLI_OPT_RETARGET,         /* animix convert --onto ... --retarget */
+    CLI_OPT_BAKE,             /* animix mix ... --bake OUT */
+    CLI_OPT_SKELETON_FROM,    /* animix convert CLIP.amxc --skeleton-from FILE */
     CLI_OPT_COUNT
 } cli_opt_id;
 
@@ -104,7 +108,9 @@ typedef struct cli_opts {
     const char *reference, *reference_anim; /* animix additive: --reference FILE, --reference-anim NAME */
     double reference_time;                  /* --reference-time (seen[CLI_OPT_REFERENCE_TIME]) */
     double mm, deg, units_per_meter, tip_mm, rate; /* animix compress: --mm ... --rate (seen[] tells which) */
-    const char *euler, *onto;                      /* animix convert --euler, --onto */
+    const char *euler, *onto, *map;                /* animix convert --euler, --onto, --map */
+    const char *bake;                              /* animix mix --bake OUT */
+    const char *skeleton_from;                     /* animix convert CLIP.amxc --skeleton-from FILE */
     const char *positional[CLI_MAX_POSITIONAL];
     uint32_t positional_count;
 } cli_opts;
