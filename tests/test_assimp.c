@@ -632,7 +632,7 @@ TEST(assimp_garbage_and_arguments)
     for (size_t i = 0; i < sizeof bytes; i++)
         bytes[i] = (unsigned char)amx_test_rand_u32(&state);
     bytes[0] = 'x'; /* not '{' or "glTF" */
-    expect_load_error(bytes, sizeof bytes, NULL, AMX_ERR_PARSE);
+    expect_load_error(bytes, sizeof bytes, NULL, AMX_ERR_BAD_MAGIC); /* no importer of Assimp's knows it */
     expect_load_error(bytes, sizeof bytes, "fbx", AMX_ERR_PARSE);
     expect_load_error(bytes, sizeof bytes, "dae", AMX_ERR_PARSE);
     expect_load_error("Kaydara FBX Binary  \0garbage", 28, "fbx", AMX_ERR_PARSE);

@@ -201,7 +201,11 @@ check_contains '"Box.pos": \[0.5, 1, -2\]' "sample JSON vectors"
 run sample "$TMP/missing.json"
 check_error 1 "^animix: $TMP/missing.json: cannot read: " "missing file"
 run sample "$BOX" --anim Jump
-check_error 1 "^animix: $BOX: animation 'Jump' not found$" "unknown animation"
+# The file's animations, closest first (edit distances, case ignored, counted
+# by hand: Jump-hold 4, Jump-slide 5; nope-hold 3, nope-slide 4; Jump-run 3,
+# Jump-walk 4, Jump-bow 4 (walk comes first in the file), Jump-shoot 5;
+# Jump-Run 3, Jump-Walk 4, Jump-Survey 5).
+check_error 1 "^animix: $BOX: animation 'Jump' not found; the file has 'hold', 'slide' \(closest first\)$" "unknown animation"
 run sample "$BOX" --channel 'Nothing*'
 check_error 1 "no animated channel matches 'Nothing\*'" "no matching channel"
 run sample
@@ -247,7 +251,7 @@ check_error 2 "at least one --slot" "mix without --slot"
 run mix "$BOX" --slot slide --slot hold --slot slide --slot hold --slot slide --slot hold --slot slide --slot hold --slot slide
 check_error 2 "at most 8 --slot" "mix with 9 slots"
 run mix "$BOX" --slot Jump:0.5
-check_error 1 "^animix: $BOX: animation 'Jump' not found$" "mix unknown animation"
+check_error 1 "^animix: $BOX: animation 'Jump' not found; the file has 'hold', 'slide' \(closest first\)$" "mix unknown animation"
 run mix "$BOX" --slot slide --template upper@0
 check_error 1 "template 'upper' not found" "mix unknown template"
 run mix "$BOX" --slot slide --template upper@1
@@ -348,6 +352,10 @@ run convert "$BOX" "$TMP/box.bvh"
 check_error 1 "box.bvh: cannot write BVH: BVH write: the asset has no skeleton" "convert to BVH without a skeleton"
 run convert "$BOX" "$TMP/box.glb" --euler XYZ
 check_error 2 "apply to BVH output" "convert --euler to .glb"
+
+printf 'hello world\n' >"$TMP/notes.txt"
+run info "$TMP/notes.txt"
+check_error 1 "notes.txt: not a file animix reads: neither .amx, .json, .gltf, .glb" "info: a text file"
 
 # ---- hostile files: buffers outside the folder, FIFOs, names that are terminal escapes ----
 # One translation channel of 2 keys: times 0 and 1, values (0,0,0) and (1,2,3),
@@ -492,7 +500,7 @@ check_error 1 "box.json: animation 'slide': track 'Box.color': key 1: rgba delta
 run additive "$BOX" -o "$TMP/add3.json" --reference-anim hold
 check_error 1 "track 'Box.color': the reference animation 'hold' has no such track" "additive missing reference track"
 run additive "$BOX" -o "$TMP/add3.json" --anim nope
-check_error 1 "box.json: no animation named 'nope'" "additive unknown animation"
+check_error 1 "box.json: animation 'nope' not found; the file has 'hold', 'slide' \(closest first\)$" "additive unknown animation"
 run additive "$BOX"
 check_error 2 "missing -o OUT" "additive without -o"
 run additive "$BOX" -o "$TMP/add3.txt"
@@ -599,7 +607,7 @@ check_contains "^tolerances: 0.1 mm, 0.01 deg \(tips at 50 mm, 100 units per met
 # Errors: usage (2), data (1); the output stays untouched.
 echo keep >"$TMP/keep.amxc"
 run compress "$CHAR" -o "$TMP/keep.amxc" --anim Jump
-check_error 1 "^animix: $CHAR: animation 'Jump' not found$" "compress unknown animation"
+check_error 1 "^animix: $CHAR: animation 'Jump' not found; the file has 'run', 'walk', 'bow', 'shoot' \(closest first\)$" "compress unknown animation"
 run compress "$CHAR" -o "$TMP/keep.amxc" --skeleton nope
 check_error 1 "^animix: $CHAR: skeleton 'nope' not found$" "compress unknown skeleton"
 run compress "$BOX" -o "$TMP/keep.amxc"
@@ -823,7 +831,13 @@ fi
 FOX=$DATA/gltf/Fox.glb
 if [ -f "$FOX" ]; then
     run sample "$FOX" --anim Jump
-    check_error 1 "^animix: $FOX: animation 'Jump' not found$" "Fox unknown animation"
+    check_error 1 "^animix: $FOX: animation 'Jump' not found; the file has 'Run', 'Walk', 'Survey' \(closest first\)$" "Fox unknown animation"
+    # Survey ends at 3.41666675 (a float); 3.3 + 2 x 0.058333... = 3.41666667
+    # is that end, listed once.
+    run sample "$FOX" --anim Survey --channel 'b_Hip_01.pos' --from 3.3 --step 0.0583333333333333
+    check_ok "sample --from --step reaching the end"
+    if [ "$(cut -d, -f1 "$OUT" | tail -n +2 | tr '\n' ' ')" = "3.3 3.35833333 3.41666675 " ]; then pass; else
+        fail "sample: times near the end listed twice: $(cut -d, -f1 "$OUT" | tr '\n' ' ')"; fi
     run sample "$FOX" --anim Walk --channel 'b_Hip_01.*' --format json
     check_ok "Fox sample JSON"
     check_json "Fox sample JSON"

@@ -74,6 +74,7 @@ TEST(gltf_bad_json_and_asset)
     EXPECT_FAIL("{\"asset\":{}}", AMX_ERR_INVALID_DATA, "version");
     EXPECT_FAIL("{\"asset\":{\"version\":2}}", AMX_ERR_INVALID_DATA, "version");
     EXPECT_FAIL("{\"asset\":{\"version\":\"1.0\"}}", AMX_ERR_BAD_VERSION, "1.0");
+    EXPECT_FAIL("{\"asset\":{\"version\":1}}", AMX_ERR_BAD_VERSION, "glTF version 1 (a number, as glTF 1.0 wrote it)");
     EXPECT_FAIL("{\"asset\":{\"version\":\"2.0\",\"minVersion\":\"2.1\"}}", AMX_ERR_BAD_VERSION, "minVersion");
     EXPECT_FAIL("{\"asset\":{\"version\":\"2.0\"},\"nodes\":{}}", AMX_ERR_INVALID_DATA, "nodes");
     EXPECT_FAIL("{\"asset\":{\"version\":\"2.0\"},\"nodes\":[1]}", AMX_ERR_INVALID_DATA, "nodes[0]");

@@ -2,6 +2,7 @@
 #include "args.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -512,14 +513,18 @@ int cli_times_resolve(const char *command, const cli_time_spec *spec, double def
     double *times = malloc((n + 1) * sizeof *times);
     if (!times)
         return cli_data_error(command, "out of memory");
+    /* A step time within step / 10^6, or 4 float epsilons of |to|, of `to`
+     * is `to` itself: the end of a float animation (2.20000005) and
+     * 0 + 66 / 30 s (2.2) are one time. */
+    double near = fmax(step * 1e-6, fabs(to) * 4.0 * (double)FLT_EPSILON);
     size_t k = 0;
     for (size_t i = 0; i < n; i++) {
         double t = from + (double)i * step;
-        if (t > to)
+        if (t > to - near && i > 0)
             break;
         times[k++] = t;
     }
-    if (k == 0 || times[k - 1] != to)
+    if (times[k - 1] != to)
         times[k++] = to;
     *out = times;
     *count = k;

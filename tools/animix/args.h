@@ -136,8 +136,9 @@ int cli_expect_positional(const char *command, const cli_opts *opts, uint32_t mi
                           const char *what);
 
 /* The times a selection denotes, given the defaults for --from and --to:
- * --at's list, or from, from + step, ... while <= to, then `to` itself when
- * not yet listed (default step 1/30 s). *out (malloc) and *count on success;
+ * --at's list, or from, from + step, ... while below `to` by more than
+ * max(step / 10^6, 4 float epsilons of |to|), then `to` itself (no
+ * near-duplicate of the end; default step 1/30 s). *out (malloc) and *count on success;
  * CLI_EXIT_USAGE (message printed) for --from after --to or too many times. */
 int cli_times_resolve(const char *command, const cli_time_spec *spec, double default_from, double default_to,
                       double **out, size_t *count);

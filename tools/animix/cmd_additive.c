@@ -6,6 +6,7 @@
 
 #include "args.h"
 #include "cli.h"
+#include "mixspec.h"
 #include "load.h"
 #include "output.h"
 
@@ -29,14 +30,6 @@ static const char usage[] =
     "  --reference-time T      the reference pose's time (default: the reference's begin)\n"
     "  -h, --help              show this help\n";
 
-/* The animation named `name` of set, or a data error naming it. */
-static int find_animation(const char *path, const amx_animation_set *set, const char *name, uint32_t *index)
-{
-    if (amx_animation_set_find_animation(set, name, index) == AMX_OK)
-        return CLI_EXIT_OK;
-    return cli_data_error(path, "no animation named '%s'", name);
-}
-
 /* The reference animation (NULL: each source is its own reference). */
 static int choose_reference(const cli_opts *o, const char *in, const amx_asset *input, const amx_asset *ref_file,
                             const amx_animation **out)
@@ -46,7 +39,7 @@ static int choose_reference(const cli_opts *o, const char *in, const amx_asset *
     uint32_t index = 0;
     *out = NULL;
     if (o->reference_anim) {
-        int status = find_animation(path, set, o->reference_anim, &index);
+        int status = cli_find_animation(path, set, o->reference_anim, &index);
         if (status == CLI_EXIT_OK)
             *out = amx_animation_set_animation(set, index);
         return status;
@@ -66,7 +59,7 @@ static int make_all(const cli_opts *o, const char *in, const amx_asset *input, c
     const amx_animation_set *set = amx_asset_animation_set(input);
     uint32_t first = 0, n = amx_animation_set_animation_count(set);
     if (o->anim) {
-        int status = find_animation(in, set, o->anim, &first);
+        int status = cli_find_animation(in, set, o->anim, &first);
         if (status != CLI_EXIT_OK)
             return status;
         n = first + 1u;

@@ -7,6 +7,7 @@
 #include "animix/compress.h"
 #include "args.h"
 #include "cli.h"
+#include "mixspec.h"
 #include "load.h"
 #include "output.h"
 #include "progress.h"
@@ -104,8 +105,9 @@ static int choose(compress_job *job, const cli_opts *o)
     uint32_t index = 0;
     if (amx_animation_set_animation_count(set) == 0)
         return cli_data_error(job->in, "the file has no animation");
-    if (o->anim && amx_animation_set_find_animation(set, o->anim, &index) != AMX_OK)
-        return cli_data_error(job->in, "animation '%s' not found", o->anim);
+    int status = o->anim ? cli_find_animation(job->in, set, o->anim, &index) : CLI_EXIT_OK;
+    if (status != CLI_EXIT_OK)
+        return status;
     job->anim = amx_animation_set_animation(set, index);
     job->skel = cli_pick_skeleton(job->asset, o->skeleton);
     if (!job->skel)

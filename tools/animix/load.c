@@ -142,8 +142,8 @@ int cli_load_asset(const char *path, amx_asset **out, amx_format *format)
         detected = AMX_FORMAT_ASSIMP;
     if (detected == AMX_FORMAT_UNKNOWN) {
         amx_buffer_free(&file);
-        return cli_data_error(path, "unknown file format (animix reads .amx, .json, .gltf, .glb and .bvh%s)",
-                              amx_assimp_available() ? ", and Assimp's formats" : "");
+        return cli_data_error(path, "not a file animix reads: neither .amx, .json, .gltf, .glb nor .bvh (animix was "
+                                    "built without Assimp, which reads FBX and COLLADA)");
     }
     r = load_by_format(path, detected, &file, out, &err);
     amx_buffer_free(&file);

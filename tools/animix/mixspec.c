@@ -3,16 +3,82 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 
+/* ---- "not found": the file's animations, the closest first ---- */
+
+#define DISTANCE_CHARS 64 /* names compared on their first 64 bytes */
+#define LISTED_NAMES 8
+
+static int lower(int c) { return c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c; }
+
+/* Levenshtein distance of a and b, ignoring ASCII case. */
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t n = strnlen(a, DISTANCE_CHARS), m = strnlen(b, DISTANCE_CHARS);
+    size_t row[DISTANCE_CHARS + 1];
+    for (size_t j = 0; j <= m; j++)
+        row[j] = j;
+    for (size_t i = 1; i <= n; i++) {
+        size_t diagonal = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= m; j++) {
+            size_t above = row[j];
+            size_t substitute = diagonal + (lower((unsigned char)a[i - 1]) != lower((unsigned char)b[j - 1]));
+            size_t best = above + 1 < row[j - 1] + 1 ? above + 1 : row[j - 1] + 1;
+            row[j] = substitute < best ? substitute : best;
+            diagonal = above;
+        }
+    }
+    return row[m];
+}
+
+typedef struct ranked_name {
+    size_t distance;
+    uint32_t index;
+} ranked_name;
+
+static int by_distance(const void *a, const void *b)
+{
+    const ranked_name *x = (const ranked_name *)a, *y = (const ranked_name *)b;
+    if (x->distance != y->distance)
+        return x->distance < y->distance ? -1 : 1;
+    return x->index < y->index ? -1 : x->index > y->index;
+}
+
+/* "animation 'Wlak' not found; the file has Walk, Run, ... (closest first)". */
+static int animation_not_found(const char *path, const amx_animation_set *set, const char *name)
+{
+    uint32_t n = amx_animation_set_animation_count(set);
+    ranked_name *ranks = n ? (ranked_name *)malloc(n * sizeof *ranks) : NULL;
+    if (n == 0 || !ranks) {
+        free(ranks);
+        return cli_data_error(path, "animation '%s' not found%s", name, n ? "" : ": the file has no animation");
+    }
+    for (uint32_t i = 0; i < n; i++)
+        ranks[i] = (ranked_name){edit_distance(name, amx_animation_name(amx_animation_set_animation(set, i))), i};
+    qsort(ranks, n, sizeof *ranks, by_distance);
+    char list[768] = "";
+    size_t used = 0;
+    for (uint32_t i = 0; i < n && i < LISTED_NAMES && used < sizeof list; i++)
+        used += (size_t)snprintf(list + used, sizeof list - used, "%s'%s'", i ? ", " : "",
+                                 amx_animation_name(amx_animation_set_animation(set, ranks[i].index)));
+    free(ranks);
+    if (n > LISTED_NAMES && used < sizeof list)
+        snprintf(list + used, sizeof list - used, " and %u more", n - LISTED_NAMES);
+    return cli_data_error(path, "animation '%s' not found; the file has %s%s", name, list,
+                          n > 1 ? " (closest first)" : "");
+}
+
 int cli_find_animation(const char *path, const amx_animation_set *set, const char *name, uint32_t *index)
 {
     if (amx_animation_set_find_animation(set, name, index) == AMX_OK)
         return CLI_EXIT_OK;
-    return cli_data_error(path, "animation '%s' not found", name);
+    return animation_not_found(path, set, name);
 }
 
 int cli_anim_or_first(const char *path, const amx_animation_set *set, const char *name, uint32_t *index)
@@ -74,7 +140,7 @@ static int resolve_slot_text(const char *path, const amx_animation_set *set, con
     out->weight = stripped == 0 ? 1.0f : (float)numbers[stripped - 1];
     out->origin = stripped == 2 ? numbers[0] : 0.0;
     if (status != CLI_EXIT_OK)
-        cli_data_error(path, "animation '%s' not found", name);
+        animation_not_found(path, set, name);
     free(name);
     return status;
 }

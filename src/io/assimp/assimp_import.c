@@ -170,26 +170,30 @@ static amx_result build_asset(const struct aiScene *scene, const amx_allocator *
 }
 
 /* Runs Assimp on the bytes; NULL with err filled on failure. */
-static const struct aiScene *import_scene(const void *data, size_t size, const char *ext, const char *label,
-                                          amx_error *err)
+/* Assimp's scene of data, or the failure: a file no importer of Assimp's
+ * recognises is AMX_ERR_BAD_MAGIC (Assimp names it "$$$___magic___$$$.<ext>",
+ * its in-memory file, which the message leaves out). */
+static amx_result import_scene(const void *data, size_t size, const char *ext, const char *label,
+                               const struct aiScene **out, amx_error *err)
 {
     struct aiPropertyStore *props = aiCreatePropertyStore();
-    if (!props) {
-        amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s: Assimp could not create its settings", label);
-        return NULL;
-    }
+    if (!props)
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s: Assimp could not create its settings", label);
     aiSetImportPropertyInteger(props, AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, 0);
     aiSetImportPropertyInteger(props, AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
     /* No post-processing: aiProcess_ValidateDataStructure would refuse the
      * scenes without meshes that animation files are. */
-    const struct aiScene *scene =
-        aiImportFileFromMemoryWithProperties((const char *)data, (unsigned int)size, 0u, ext, props);
+    *out = aiImportFileFromMemoryWithProperties((const char *)data, (unsigned int)size, 0u, ext, props);
     aiReleasePropertyStore(props);
-    if (!scene) {
-        const char *why = aiGetErrorString();
-        amx__fail(err, AMX_ERR_PARSE, "%s: Assimp: %s", label, why && why[0] ? why : "import failed");
-    }
-    return scene;
+    if (*out)
+        return AMX_OK;
+    const char *why = aiGetErrorString();
+    if (why && strstr(why, "No suitable reader"))
+        return amx__fail(err, AMX_ERR_BAD_MAGIC,
+                         "%s: not a file animix reads: neither .amx, .json, .gltf, .glb, .bvh nor a format of "
+                         "Assimp's (FBX, COLLADA, OBJ, ...)",
+                         label);
+    return amx__fail(err, AMX_ERR_PARSE, "%s: Assimp: %s", label, why && why[0] ? why : "import failed");
 }
 
 /* The import of data (already checked) with messages prefixed by label. */
@@ -205,9 +209,10 @@ static amx_result load_memory(const void *data, size_t size, const char *ext, co
                          "%s: glTF is not read through Assimp (Assimp 5.2 loses its interpolation modes); use "
                          "amx_gltf_load",
                          label);
-    const struct aiScene *scene = import_scene(data, size, ext, label, err);
-    if (!scene)
-        return AMX_ERR_PARSE;
+    const struct aiScene *scene = NULL;
+    amx_result imported = import_scene(data, size, ext, label, &scene, err);
+    if (imported != AMX_OK)
+        return imported;
     amx_error inner;
     amx_result r = build_asset(scene, a, out, &inner);
     aiReleaseImport(scene);

@@ -85,6 +85,11 @@ static amx_result check_asset(amx_gltf_doc *d)
     if (!cJSON_IsObject(asset))
         return amx__fail(d->err, AMX_ERR_INVALID_DATA, "document: no 'asset' object");
     const char *version = NULL, *min_version = NULL;
+    const cJSON *number = cJSON_GetObjectItemCaseSensitive(asset, "version");
+    if (cJSON_IsNumber(number) && number->valuedouble < 2.0) /* as some glTF 1.0 files wrote it */
+        return amx__fail(d->err, AMX_ERR_BAD_VERSION,
+                         "asset: glTF version %g (a number, as glTF 1.0 wrote it), only 2.0 is supported",
+                         number->valuedouble);
     amx_result r = amx__gltf_string(d, asset, "version", &version, "asset");
     if (r == AMX_OK)
         r = amx__gltf_string(d, asset, "minVersion", &min_version, "asset");
