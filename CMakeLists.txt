@@ -63,7 +63,8 @@ endforeach()
 file(GLOB AMX_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/animix/*.h)
 
 add_library(animix_objects OBJECT ${AMX_SOURCES})
-set_target_properties(animix_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET default)
+# Hidden visibility: the shared library exports exactly the AMX_API functions.
+set_target_properties(animix_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
 target_include_directories(animix_objects PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/base)

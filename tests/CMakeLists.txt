@@ -105,6 +105,11 @@ target_compile_options(header_check PRIVATE $<$<COMPILE_LANGUAGE:C>:${AMX_C_WARN
   $<$<COMPILE_LANGUAGE:CXX>:${AMX_CXX_WARNINGS}>)
 add_test(NAME header_check COMMAND header_check)
 
+# libanimix.so exports exactly the AMX_API functions; libanimix_io.a defines
+# no unprefixed global function.
+add_test(NAME exported_symbols COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${PROJECT_SOURCE_DIR}/include
+  $<TARGET_FILE:animix_shared> $<TARGET_FILE:animix_io>)
+
 # The installed library works from an outside project (CMake package and pkg-config).
 set(AMX_CONSUMER_FLAGS "")
 if(AMX_SANITIZE)

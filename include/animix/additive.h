@@ -56,6 +56,8 @@
 #ifndef AMX_ADDITIVE_H
 #define AMX_ADDITIVE_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -79,7 +81,7 @@ typedef enum amx_delta_op {
 /* The rule above: AMX_DELTA_OP_MULTIPLY for a vec3 channel named "scale" or
  * "<...>.scale", else AMX_DELTA_OP_ADD (also for quaternions, bool, string,
  * a NULL name or an invalid type). Never AMX_DELTA_OP_AUTO. */
-amx_delta_op amx_delta_op_of(const char *channel_name, amx_type type);
+AMX_API amx_delta_op amx_delta_op_of(const char *channel_name, amx_type type);
 
 typedef struct amx_additive_desc {
     const amx_animation *source;           /* the animation to make additive; required */
@@ -107,8 +109,8 @@ typedef struct amx_additive_desc {
  * beyond int32, an rgba delta outside [-128, 127]), AMX_ERR_OUT_OF_MEMORY,
  * and the track and animation builders' errors (a delta key or tangent
  * overflowing a float). */
-amx_result amx_additive_animation(const amx_additive_desc *desc, const amx_allocator *allocator,
-                                  amx_animation **out, amx_error *err);
+AMX_API amx_result amx_additive_animation(const amx_additive_desc *desc, const amx_allocator *allocator,
+                                          amx_animation **out, amx_error *err);
 
 #ifdef __cplusplus
 }

@@ -9,6 +9,8 @@
 #ifndef AMX_ALLOC_H
 #define AMX_ALLOC_H
 
+#include "api.h"
+
 #include <stddef.h>
 
 #ifdef __cplusplus

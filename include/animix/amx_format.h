@@ -22,6 +22,8 @@
 #ifndef AMX_AMX_FORMAT_H
 #define AMX_AMX_FORMAT_H
 
+#include "api.h"
+
 #include <stddef.h>
 
 #include "alloc.h"
@@ -41,8 +43,8 @@ extern "C" {
  * library), owned by the caller (amx_buffer_free). AMX_ERR_INVALID_ARGUMENT
  * (NULL asset or out, half-set allocator), AMX_ERR_LIMIT (a string of 2^32
  * bytes or more), AMX_ERR_OUT_OF_MEMORY. *out untouched on failure. */
-amx_result amx_asset_save_binary(const amx_asset *asset, const amx_allocator *allocator, amx_buffer *out,
-                                 amx_error *err);
+AMX_API amx_result amx_asset_save_binary(const amx_asset *asset, const amx_allocator *allocator, amx_buffer *out,
+                                         amx_error *err);
 
 /* Loads the .amx file data[size] (any alignment; only read, not kept). On
  * success *out owns a new asset (one allocation from allocator), freed with
@@ -65,8 +67,8 @@ amx_result amx_asset_save_binary(const amx_asset *asset, const amx_allocator *al
  *   amx_weight_template_create, amx_animation_set_create, amx_skeleton_create
  *   and amx_asset_create, for content they reject.
  * *out untouched and nothing allocated on failure. */
-amx_result amx_asset_load_binary(const void *data, size_t size, const amx_allocator *allocator, amx_asset **out,
-                                 amx_error *err);
+AMX_API amx_result amx_asset_load_binary(const void *data, size_t size, const amx_allocator *allocator, amx_asset **out,
+                                         amx_error *err);
 
 #ifdef __cplusplus
 }

@@ -18,6 +18,8 @@
 #ifndef AMX_ANIMATABLE_H
 #define AMX_ANIMATABLE_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -67,30 +69,30 @@ typedef struct amx_animatable_desc {
  * 1 + value_count + child_bit_count exceeds UINT32_MAX - 31;
  * AMX_ERR_TYPE_MISMATCH when a default track's type differs from its value's
  * type. a and the values are untouched on failure (err names the value). */
-amx_result amx_animatable_init(amx_animatable *a, const amx_animatable_desc *desc, amx_error *err);
+AMX_API amx_result amx_animatable_init(amx_animatable *a, const amx_animatable_desc *desc, amx_error *err);
 
 /* Attaches child under parent at child bit child_bit (< parent's child_bit_count),
  * or detaches it when parent is NULL (child_bit ignored). When child's owner bit
  * is set the touch propagates from child at once. AMX_ERR_INDEX_RANGE for a bad
  * bit, AMX_ERR_CYCLE when parent is child or below it, AMX_ERR_INVALID_ARGUMENT
  * for a NULL child; nothing changes on failure. */
-amx_result amx_animatable_set_parent(amx_animatable *child, amx_animatable *parent, uint32_t child_bit);
+AMX_API amx_result amx_animatable_set_parent(amx_animatable *child, amx_animatable *parent, uint32_t child_bit);
 
 /* Marks value `value_index` touched (and the owner bit), then propagates.
  * An index >= value_count (or a NULL a) is ignored. */
-void amx_animatable_touch(amx_animatable *a, uint32_t value_index);
+AMX_API void amx_animatable_touch(amx_animatable *a, uint32_t value_index);
 /* Marks child bit `child_bit` touched (and the owner bit), then propagates.
  * A bit >= child_bit_count is ignored. */
-void amx_animatable_touch_child(amx_animatable *a, uint32_t child_bit);
+AMX_API void amx_animatable_touch_child(amx_animatable *a, uint32_t child_bit);
 /* False for an index out of range. */
-bool amx_animatable_is_touched(const amx_animatable *a, uint32_t value_index);
-bool amx_animatable_is_child_touched(const amx_animatable *a, uint32_t child_bit);
+AMX_API bool amx_animatable_is_touched(const amx_animatable *a, uint32_t value_index);
+AMX_API bool amx_animatable_is_child_touched(const amx_animatable *a, uint32_t child_bit);
 /* The owner bit: something in a or below it was touched since the last clear. */
-bool amx_animatable_any_touched(const amx_animatable *a);
+AMX_API bool amx_animatable_any_touched(const amx_animatable *a);
 /* Clears every flag of a (not of its parent or children). Clear an object
  * before (or with) its descendants: a touch stops at the first ancestor whose
  * bit is still set. */
-void amx_animatable_clear_flags(amx_animatable *a);
+AMX_API void amx_animatable_clear_flags(amx_animatable *a);
 
 /* Adds every value to the mixer as channel prefix + value_names[i] (prefix may
  * be NULL or ""), detail or global, owned by a at index i (the mixer touches
@@ -100,8 +102,8 @@ void amx_animatable_clear_flags(amx_animatable *a);
  * error of amx_mixer_add_channel stops the loop and is returned: the values
  * before it stay registered, the later ones keep id -1.
  * AMX_ERR_INVALID_ARGUMENT for a NULL a or mixer. */
-amx_result amx_animatable_register(amx_animatable *a, amx_mixer *mixer, const char *prefix, bool detail,
-                                   int32_t *out_channel_ids);
+AMX_API amx_result amx_animatable_register(amx_animatable *a, amx_mixer *mixer, const char *prefix, bool detail,
+                                           int32_t *out_channel_ids);
 
 #ifdef __cplusplus
 }

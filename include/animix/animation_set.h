@@ -12,6 +12,8 @@
 #ifndef AMX_ANIMATION_SET_H
 #define AMX_ANIMATION_SET_H
 
+#include "api.h"
+
 #include <stdint.h>
 
 #include "alloc.h"
@@ -40,32 +42,32 @@ typedef struct amx_animation_set_desc {
  * (one channel, two types), AMX_ERR_LIMIT (more than AMX_ANIMATION_SET_MAX_CHANNELS
  * channels), AMX_ERR_OUT_OF_MEMORY. *out untouched on failure. Template entries
  * that name no channel are kept and ignored by mixers. */
-amx_result amx_animation_set_create(const amx_animation_set_desc *desc, const amx_allocator *allocator,
-                                    amx_animation_set **out, amx_error *err);
+AMX_API amx_result amx_animation_set_create(const amx_animation_set_desc *desc, const amx_allocator *allocator,
+                                            amx_animation_set **out, amx_error *err);
 /* Frees the set, its animations and templates; NULL is a no-op. */
-void amx_animation_set_free(amx_animation_set *set);
+AMX_API void amx_animation_set_free(amx_animation_set *set);
 
-uint32_t amx_animation_set_animation_count(const amx_animation_set *set);
+AMX_API uint32_t amx_animation_set_animation_count(const amx_animation_set *set);
 /* In the order given at creation; index < animation_count. */
-const amx_animation *amx_animation_set_animation(const amx_animation_set *set, uint32_t index);
-amx_result amx_animation_set_find_animation(const amx_animation_set *set, const char *name, uint32_t *index);
+AMX_API const amx_animation *amx_animation_set_animation(const amx_animation_set *set, uint32_t index);
+AMX_API amx_result amx_animation_set_find_animation(const amx_animation_set *set, const char *name, uint32_t *index);
 
-uint32_t amx_animation_set_template_count(const amx_animation_set *set);
-const amx_weight_template *amx_animation_set_template(const amx_animation_set *set, uint32_t index);
-amx_result amx_animation_set_find_template(const amx_animation_set *set, const char *name, uint32_t *index);
+AMX_API uint32_t amx_animation_set_template_count(const amx_animation_set *set);
+AMX_API const amx_weight_template *amx_animation_set_template(const amx_animation_set *set, uint32_t index);
+AMX_API amx_result amx_animation_set_find_template(const amx_animation_set *set, const char *name, uint32_t *index);
 
-uint32_t amx_animation_set_channel_count(const amx_animation_set *set);
+AMX_API uint32_t amx_animation_set_channel_count(const amx_animation_set *set);
 /* NULL / AMX_TYPE_COUNT for channel >= channel_count. */
-const char *amx_animation_set_channel_name(const amx_animation_set *set, uint32_t channel);
-amx_type amx_animation_set_channel_type(const amx_animation_set *set, uint32_t channel);
+AMX_API const char *amx_animation_set_channel_name(const amx_animation_set *set, uint32_t channel);
+AMX_API amx_type amx_animation_set_channel_type(const amx_animation_set *set, uint32_t channel);
 /* Channel id of name, or AMX_ERR_NOT_FOUND. O(log channels). The find functions
  * return AMX_ERR_INVALID_ARGUMENT for a NULL set, name or output. */
-amx_result amx_animation_set_find_channel(const amx_animation_set *set, const char *name, uint32_t *channel);
+AMX_API amx_result amx_animation_set_find_channel(const amx_animation_set *set, const char *name, uint32_t *channel);
 /* Same for the name prefix + suffix, without building the string (prefix may be NULL). */
-amx_result amx_animation_set_find_channel2(const amx_animation_set *set, const char *prefix, const char *suffix,
-                                           uint32_t *channel);
+AMX_API amx_result amx_animation_set_find_channel2(const amx_animation_set *set, const char *prefix, const char *suffix,
+                                                   uint32_t *channel);
 /* The track animation `anim` has for `channel`, or NULL when it has none. O(log tracks). */
-const amx_track *amx_animation_set_track(const amx_animation_set *set, uint32_t anim, uint32_t channel);
+AMX_API const amx_track *amx_animation_set_track(const amx_animation_set *set, uint32_t anim, uint32_t channel);
 
 #ifdef __cplusplus
 }

@@ -15,6 +15,7 @@
 #ifndef AMX_ANIMIX_H
 #define AMX_ANIMIX_H
 
+#include "api.h"
 #include "alloc.h"
 #include "animatable.h"
 #include "animation.h"

@@ -44,6 +44,8 @@
 #ifndef AMX_ASSIMP_H
 #define AMX_ASSIMP_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 
@@ -56,15 +58,15 @@ extern "C" {
 #endif
 
 /* True when the library was built with Assimp. */
-bool amx_assimp_available(void);
+AMX_API bool amx_assimp_available(void);
 
 /* Imports from memory; hint is the file extension ("fbx", ".dae", or a file
  * name; may be NULL) used to pick Assimp's reader and to name the data in
  * messages. AMX_ERR_UNSUPPORTED when built without Assimp or for glTF. */
-amx_result amx_assimp_load(const void *data, size_t size, const char *hint, const amx_allocator *allocator,
-                           amx_asset **out, amx_error *err);
-amx_result amx_assimp_load_file(const char *path, const amx_allocator *allocator, amx_asset **out,
-                                amx_error *err);
+AMX_API amx_result amx_assimp_load(const void *data, size_t size, const char *hint, const amx_allocator *allocator,
+                                   amx_asset **out, amx_error *err);
+AMX_API amx_result amx_assimp_load_file(const char *path, const amx_allocator *allocator, amx_asset **out,
+                                        amx_error *err);
 
 #ifdef __cplusplus
 }

@@ -46,6 +46,8 @@
 #ifndef AMX_BVH_H
 #define AMX_BVH_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -67,12 +69,12 @@ typedef struct amx_bvh_options {
 
 /* Imports size bytes at data (data may be NULL when size is 0). name: the
  * animation's (and skeleton's) name, e.g. the file's stem; required, non-empty. */
-amx_result amx_bvh_load(const void *data, size_t size, const char *name, const amx_bvh_options *options,
-                        const amx_allocator *allocator, amx_asset **out, amx_error *err);
+AMX_API amx_result amx_bvh_load(const void *data, size_t size, const char *name, const amx_bvh_options *options,
+                                const amx_allocator *allocator, amx_asset **out, amx_error *err);
 /* Reads path; the name is the file's stem ("01_01" for ".../01_01.bvh"; a
  * leading dot does not start an extension). */
-amx_result amx_bvh_load_file(const char *path, const amx_bvh_options *options, const amx_allocator *allocator,
-                             amx_asset **out, amx_error *err);
+AMX_API amx_result amx_bvh_load_file(const char *path, const amx_bvh_options *options, const amx_allocator *allocator,
+                                     amx_asset **out, amx_error *err);
 
 /* ---- writing ----
  *
@@ -131,11 +133,12 @@ typedef struct amx_bvh_write_report {
 
 /* Writes the BVH text into *out (owned by the caller: amx_buffer_free).
  * options, report and err may be NULL. */
-amx_result amx_bvh_write(const amx_asset *asset, const amx_bvh_write_options *options, const amx_allocator *allocator,
-                         amx_buffer *out, amx_bvh_write_report *report, amx_error *err);
+AMX_API amx_result amx_bvh_write(const amx_asset *asset, const amx_bvh_write_options *options,
+                                 const amx_allocator *allocator, amx_buffer *out, amx_bvh_write_report *report,
+                                 amx_error *err);
 /* amx_bvh_write to path, through amx_write_file (no partial file on failure). */
-amx_result amx_bvh_write_file(const amx_asset *asset, const char *path, const amx_bvh_write_options *options,
-                              const amx_allocator *allocator, amx_bvh_write_report *report, amx_error *err);
+AMX_API amx_result amx_bvh_write_file(const amx_asset *asset, const char *path, const amx_bvh_write_options *options,
+                                      const amx_allocator *allocator, amx_bvh_write_report *report, amx_error *err);
 
 #ifdef __cplusplus
 }

@@ -43,6 +43,8 @@
 #ifndef AMX_CHARACTER_H
 #define AMX_CHARACTER_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -78,14 +80,14 @@ typedef struct amx_character_desc {
  * flag or skip bit, a half-set allocator), AMX_ERR_NON_FINITE (LOD blend
  * distance), AMX_ERR_LIMIT (prefix too long), AMX_ERR_OUT_OF_MEMORY; err (may
  * be NULL) says which part failed. *out untouched on failure. */
-amx_result amx_character_create(const amx_character_desc *desc, const amx_allocator *allocator,
-                                amx_character **out, amx_error *err);
-void amx_character_free(amx_character *character);
+AMX_API amx_result amx_character_create(const amx_character_desc *desc, const amx_allocator *allocator,
+                                        amx_character **out, amx_error *err);
+AMX_API void amx_character_free(amx_character *character);
 
 /* The parts, owned by the character (valid until it is freed). */
-amx_playlist *amx_character_playlist(amx_character *character);
-amx_mixer *amx_character_mixer(amx_character *character);
-amx_skeleton_instance *amx_character_instance(amx_character *character);
+AMX_API amx_playlist *amx_character_playlist(amx_character *character);
+AMX_API amx_mixer *amx_character_mixer(amx_character *character);
+AMX_API amx_skeleton_instance *amx_character_instance(amx_character *character);
 
 /* Channel weights for slot `slot` from a weight template that need not be in
  * the set (e.g. amx_weight_template_from_subtree at run time): each frame,
@@ -95,49 +97,49 @@ amx_skeleton_instance *amx_character_instance(amx_character *character);
  * call); mask NULL removes the slot's mask. A slot with a mask ignores the
  * play list's template for the channels the mask lists. AMX_ERR_INDEX_RANGE
  * (slot), AMX_ERR_OUT_OF_MEMORY (the old mask is kept). */
-amx_result amx_character_set_mask(amx_character *character, uint32_t slot, const amx_weight_template *mask,
-                                  bool invert);
+AMX_API amx_result amx_character_set_mask(amx_character *character, uint32_t slot, const amx_weight_template *mask,
+                                          bool invert);
 
 /* Adds a copy of job (its instance field is replaced by the character's) to
  * the jobs run after the mix; *out_index (may be NULL) receives its index for
  * amx_character_two_bone_ik. The job is validated now (its errors, ik.h) and
  * at each frame. AMX_ERR_LIMIT when AMX_CHARACTER_MAX_IK jobs exist. */
-amx_result amx_character_add_two_bone_ik(amx_character *character, const amx_ik_two_bone_job *job,
-                                         uint32_t *out_index);
-amx_result amx_character_add_aim_ik(amx_character *character, const amx_ik_aim_job *job, uint32_t *out_index);
+AMX_API amx_result amx_character_add_two_bone_ik(amx_character *character, const amx_ik_two_bone_job *job,
+                                                 uint32_t *out_index);
+AMX_API amx_result amx_character_add_aim_ik(amx_character *character, const amx_ik_aim_job *job, uint32_t *out_index);
 /* The job added as `index` (set its target, pole and weight before a frame;
  * read `reached` after), or NULL for an index that is not a job of that kind. */
-amx_ik_two_bone_job *amx_character_two_bone_ik(amx_character *character, uint32_t index);
-amx_ik_aim_job *amx_character_aim_ik(amx_character *character, uint32_t index);
+AMX_API amx_ik_two_bone_job *amx_character_two_bone_ik(amx_character *character, uint32_t index);
+AMX_API amx_ik_aim_job *amx_character_aim_ik(amx_character *character, uint32_t index);
 /* Removes every IK job. */
-void amx_character_clear_ik(amx_character *character);
+AMX_API void amx_character_clear_ik(amx_character *character);
 
 /* One frame at global_time (seconds; times must not decrease while slots are
  * synchronised), root_world NULL = identity. Returns the first error of the
  * play list's setup (the frame still evaluates the slots that could be set up)
  * or of an IK job (the jobs after it still run). AMX_ERR_NON_FINITE for a
  * NaN / infinite time: nothing done. */
-amx_result amx_character_advance(amx_character *character, double global_time, const amx_mat34 *root_world);
+AMX_API amx_result amx_character_advance(amx_character *character, double global_time, const amx_mat34 *root_world);
 /* The first half of advance: amx_character_blend, then the matrices (of the animated pose). */
-amx_result amx_character_mix(amx_character *character, double global_time, const amx_mat34 *root_world);
+AMX_API amx_result amx_character_mix(amx_character *character, double global_time, const amx_mat34 *root_world);
 /* The play list's setup, the masks and the mixer's evaluation only: the
  * animated local pose, no matrix (same errors as advance). */
-amx_result amx_character_blend(amx_character *character, double global_time);
+AMX_API amx_result amx_character_blend(amx_character *character, double global_time);
 /* The second half: the IK jobs on the current matrices, then the matrices
  * again (nothing when there is no job). */
-amx_result amx_character_solve(amx_character *character, const amx_mat34 *root_world);
+AMX_API amx_result amx_character_solve(amx_character *character, const amx_mat34 *root_world);
 
 /* The crowd hook: amx_character_advance on characters[begin, end) in order
  * (NULL entries skipped) at one time and root_world (NULL: identity); safe on
  * disjoint ranges from several threads. Returns the first error. */
-amx_result amx_character_advance_range(amx_character *const *characters, uint32_t begin, uint32_t end,
-                                       double global_time, const amx_mat34 *root_world);
+AMX_API amx_result amx_character_advance_range(amx_character *const *characters, uint32_t begin, uint32_t end,
+                                               double global_time, const amx_mat34 *root_world);
 
 /* The matrices of the last frame (amx_skeleton_instance_*_matrices). */
-const amx_mat34 *amx_character_model_matrices(const amx_character *character);
-const amx_mat34 *amx_character_world_matrices(const amx_character *character);
-const amx_mat34 *amx_character_skin_matrices(const amx_character *character);
-uint32_t amx_character_bone_count(const amx_character *character);
+AMX_API const amx_mat34 *amx_character_model_matrices(const amx_character *character);
+AMX_API const amx_mat34 *amx_character_world_matrices(const amx_character *character);
+AMX_API const amx_mat34 *amx_character_skin_matrices(const amx_character *character);
+AMX_API uint32_t amx_character_bone_count(const amx_character *character);
 
 #ifdef __cplusplus
 }

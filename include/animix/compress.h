@@ -127,6 +127,8 @@
 #ifndef AMX_COMPRESS_H
 #define AMX_COMPRESS_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -207,55 +209,55 @@ typedef struct amx_compressed_stats {
  * success *out owns the clip (free with amx_compressed_clip_free); on failure
  * *out and *report are untouched and nothing stays allocated. Curve sources
  * without a sample_rate are built up to 10 times (step 1), each build measured. */
-amx_result amx_compressed_clip_create(const amx_skeleton *skeleton, const amx_animation *animation,
-                                      const char *prefix, const amx_compress_options *options,
-                                      const amx_allocator *allocator, amx_compressed_clip **out,
-                                      amx_compress_report *report, amx_error *err);
+AMX_API amx_result amx_compressed_clip_create(const amx_skeleton *skeleton, const amx_animation *animation,
+                                              const char *prefix, const amx_compress_options *options,
+                                              const amx_allocator *allocator, amx_compressed_clip **out,
+                                              amx_compress_report *report, amx_error *err);
 /* NULL is a no-op. */
-void amx_compressed_clip_free(amx_compressed_clip *clip);
+AMX_API void amx_compressed_clip_free(amx_compressed_clip *clip);
 
-uint32_t amx_compressed_clip_bone_count(const amx_compressed_clip *clip);
+AMX_API uint32_t amx_compressed_clip_bone_count(const amx_compressed_clip *clip);
 /* Bytes of the clip (its one allocation, everything included). */
-size_t amx_compressed_clip_size(const amx_compressed_clip *clip);
-float amx_compressed_clip_begin(const amx_compressed_clip *clip);
-float amx_compressed_clip_end(const amx_compressed_clip *clip);
-bool amx_compressed_clip_loops(const amx_compressed_clip *clip);
+AMX_API size_t amx_compressed_clip_size(const amx_compressed_clip *clip);
+AMX_API float amx_compressed_clip_begin(const amx_compressed_clip *clip);
+AMX_API float amx_compressed_clip_end(const amx_compressed_clip *clip);
+AMX_API bool amx_compressed_clip_loops(const amx_compressed_clip *clip);
 /* Frames per second of the grid; 0 for a time table (irregular frames). */
-double amx_compressed_clip_sample_rate(const amx_compressed_clip *clip);
+AMX_API double amx_compressed_clip_sample_rate(const amx_compressed_clip *clip);
 /* Time of frame `frame` (< amx_compressed_stats.frame_count, else 0): the
  * grid's begin + frame * duration / (frames - 1), or the time table's entry.
  * At these times the clip holds its (decoded) keys; between them it
  * interpolates (see "Interpolation" above). */
-float amx_compressed_clip_frame_time(const amx_compressed_clip *clip, uint32_t frame);
-void amx_compressed_clip_stats(const amx_compressed_clip *clip, amx_compressed_stats *out);
+AMX_API float amx_compressed_clip_frame_time(const amx_compressed_clip *clip, uint32_t frame);
+AMX_API void amx_compressed_clip_stats(const amx_compressed_clip *clip, amx_compressed_stats *out);
 
 /* Forward-playback state of one clip for one user: the decoded segment of
  * every animated channel and an image of the static channels. One allocation
  * (about 116 bytes per animated channel and 40 per bone).
  * AMX_ERR_INVALID_ARGUMENT (NULL clip or out, half-set allocator),
  * AMX_ERR_OUT_OF_MEMORY. The context borrows the clip. */
-amx_result amx_compressed_context_create(const amx_compressed_clip *clip, const amx_allocator *allocator,
-                                         amx_compressed_context **out);
-void amx_compressed_context_free(amx_compressed_context *ctx);
+AMX_API amx_result amx_compressed_context_create(const amx_compressed_clip *clip, const amx_allocator *allocator,
+                                                 amx_compressed_context **out);
+AMX_API void amx_compressed_context_free(amx_compressed_context *ctx);
 /* Forgets the decoded segments (the next sample searches every channel). */
-void amx_compressed_context_reset(amx_compressed_context *ctx);
+AMX_API void amx_compressed_context_reset(amx_compressed_context *ctx);
 
 /* Samples the clip at `time` (seconds, finite) into pose (bone_count equal to
  * the clip's; otherwise, or for a non-finite time, nothing is written).
  * ctx: a context of this clip, or NULL (binary search and decoding every
  * call). Results do not depend on ctx (forward, backward, random: identical). */
-void amx_compressed_clip_sample(const amx_compressed_clip *clip, float time, amx_compressed_context *ctx,
-                                amx_pose *pose);
+AMX_API void amx_compressed_clip_sample(const amx_compressed_clip *clip, float time, amx_compressed_context *ctx,
+                                        amx_pose *pose);
 
 /* Measures the clip against `animation` bound with `prefix` on the clip's
  * skeleton (normally its source) with the units and tip distance of options
  * (may be NULL; the tolerances only decide out->within_tolerance). Working memory is allocated and
  * freed. AMX_ERR_INVALID_ARGUMENT, the option and binding errors of
  * amx_compressed_clip_create, AMX_ERR_OUT_OF_MEMORY; *out untouched on failure. */
-amx_result amx_compressed_clip_measure(const amx_compressed_clip *clip, const amx_animation *animation,
-                                       const char *prefix, const amx_compress_options *options,
-                                       const amx_allocator *allocator, amx_compress_report *out,
-                                       amx_error *err);
+AMX_API amx_result amx_compressed_clip_measure(const amx_compressed_clip *clip, const amx_animation *animation,
+                                               const char *prefix, const amx_compress_options *options,
+                                               const amx_allocator *allocator, amx_compress_report *out,
+                                               amx_error *err);
 
 /* ---- serialised clips ---- */
 
@@ -268,8 +270,8 @@ amx_result amx_compressed_clip_measure(const amx_compressed_clip *clip, const am
  * The skeleton is not stored, only a fingerprint of its bone names and
  * parents. On success *out owns a buffer from allocator (amx_buffer_free).
  * AMX_ERR_INVALID_ARGUMENT, AMX_ERR_OUT_OF_MEMORY; *out untouched on failure. */
-amx_result amx_compressed_clip_save(const amx_compressed_clip *clip, const amx_allocator *allocator,
-                                    amx_buffer *out, amx_error *err);
+AMX_API amx_result amx_compressed_clip_save(const amx_compressed_clip *clip, const amx_allocator *allocator,
+                                            amx_buffer *out, amx_error *err);
 
 /* A clip from bytes written by amx_compressed_clip_save, bound to skeleton
  * (the clip borrows it; its bone names and parents must be the ones the clip
@@ -282,8 +284,8 @@ amx_result amx_compressed_clip_save(const amx_compressed_clip *clip, const amx_a
  * AMX_ERR_INVALID_DATA (another skeleton, inconsistent content, bytes after
  * the clip), AMX_ERR_LIMIT, AMX_ERR_INVALID_ARGUMENT, AMX_ERR_OUT_OF_MEMORY.
  * One allocation for the clip (plus one temporary). *out untouched on failure. */
-amx_result amx_compressed_clip_load(const void *data, size_t size, const amx_skeleton *skeleton,
-                                    const amx_allocator *allocator, amx_compressed_clip **out, amx_error *err);
+AMX_API amx_result amx_compressed_clip_load(const void *data, size_t size, const amx_skeleton *skeleton,
+                                            const amx_allocator *allocator, amx_compressed_clip **out, amx_error *err);
 
 #ifdef __cplusplus
 }

@@ -3,6 +3,8 @@
 #ifndef AMX_FORMATS_H
 #define AMX_FORMATS_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 
@@ -24,9 +26,9 @@ typedef enum amx_format {
 /* The format of a file from its first bytes (magic numbers), then from its
  * name's extension (path may be NULL), then a '{' means JSON.
  * A .json file holding a glTF document is told apart by the reader. */
-amx_format amx_format_detect(const void *data, size_t size, const char *path);
+AMX_API amx_format amx_format_detect(const void *data, size_t size, const char *path);
 /* "amx", "json", "gltf", "glb", "bvh", "assimp" or "unknown". */
-const char *amx_format_name(amx_format format);
+AMX_API const char *amx_format_name(amx_format format);
 
 #ifdef __cplusplus
 }

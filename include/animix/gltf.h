@@ -54,6 +54,8 @@
 #ifndef AMX_GLTF_H
 #define AMX_GLTF_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -94,13 +96,13 @@ typedef struct amx_gltf_options {
  * no NUL terminator needed). options and err may be NULL. On success *out owns
  * a new asset (free with amx_asset_free). AMX_ERR_INVALID_ARGUMENT for NULL
  * out or data, a half-set allocator; AMX_ERR_OUT_OF_MEMORY. */
-amx_result amx_gltf_load(const void *data, size_t size, const amx_gltf_options *options,
-                         const amx_allocator *allocator, amx_asset **out, amx_error *err);
+AMX_API amx_result amx_gltf_load(const void *data, size_t size, const amx_gltf_options *options,
+                                 const amx_allocator *allocator, amx_asset **out, amx_error *err);
 /* Reads path and loads it, resolving external buffers next to it (base_dir is
  * the file's directory, whatever options->base_dir says; read_file, when set,
  * still takes precedence). Messages are prefixed with the path. */
-amx_result amx_gltf_load_file(const char *path, const amx_gltf_options *options, const amx_allocator *allocator,
-                              amx_asset **out, amx_error *err);
+AMX_API amx_result amx_gltf_load_file(const char *path, const amx_gltf_options *options, const amx_allocator *allocator,
+                                      amx_asset **out, amx_error *err);
 
 /* The names amx_gltf_load gives the document's nodes (the node part of its
  * channel and bone names), in node order, each followed by a NUL byte, in
@@ -108,8 +110,8 @@ amx_result amx_gltf_load_file(const char *path, const amx_gltf_options *options,
  * in *count. Buffers are not read. Errors: amx_gltf_load's for the container,
  * JSON and nodes, AMX_ERR_INVALID_ARGUMENT (NULL out or count, a half-set
  * allocator); outputs untouched on failure. */
-amx_result amx_gltf_node_names(const void *data, size_t size, const amx_allocator *allocator, amx_buffer *out,
-                               uint32_t *count, amx_error *err);
+AMX_API amx_result amx_gltf_node_names(const void *data, size_t size, const amx_allocator *allocator, amx_buffer *out,
+                                       uint32_t *count, amx_error *err);
 
 /* ---- writing (glTF 2.0: .gltf + .bin, or .glb) ----
  *
@@ -170,17 +172,17 @@ typedef struct amx_gltf_write_report {
 /* Writes the asset as glTF into *out (and, without options->binary, its
  * buffer into *bin, which may then not be NULL): buffers owned by the caller
  * (amx_buffer_free). options, report and err may be NULL. */
-amx_result amx_gltf_write(const amx_asset *asset, const amx_gltf_write_options *options,
-                          const amx_allocator *allocator, amx_buffer *out, amx_buffer *bin,
-                          amx_gltf_write_report *report, amx_error *err);
+AMX_API amx_result amx_gltf_write(const amx_asset *asset, const amx_gltf_write_options *options,
+                                  const amx_allocator *allocator, amx_buffer *out, amx_buffer *bin,
+                                  amx_gltf_write_report *report, amx_error *err);
 /* amx_gltf_write to path: a .glb path (case-insensitive) gets the GLB form;
  * any other gets the JSON form and its buffer beside it, named like path with
  * its extension replaced by ".bin" (options->bin_uri ignored: the buffer's
  * file name, percent-encoded). Each file is
  * written to "<file>.partial" and renamed at the end: a failure leaves no
  * file behind (AMX_ERR_IO naming the path and the system's reason). */
-amx_result amx_gltf_write_file(const amx_asset *asset, const char *path, const amx_gltf_write_options *options,
-                               const amx_allocator *allocator, amx_gltf_write_report *report, amx_error *err);
+AMX_API amx_result amx_gltf_write_file(const amx_asset *asset, const char *path, const amx_gltf_write_options *options,
+                                       const amx_allocator *allocator, amx_gltf_write_report *report, amx_error *err);
 
 /* Onto a character: the glTF document `character` (size bytes, a GLB or a
  * .gltf with one buffer) with the asset's animations added, as one GLB in
@@ -198,14 +200,14 @@ amx_result amx_gltf_write_file(const amx_asset *asset, const char *path, const a
  * amx_gltf_write's: the character's, as amx_gltf_load reports them (an
  * external buffer needs amx_gltf_write_onto_file); AMX_ERR_UNSUPPORTED for a
  * character with several buffers. */
-amx_result amx_gltf_write_onto(const amx_asset *asset, const void *character, size_t size,
-                               const amx_gltf_write_options *options, const amx_allocator *allocator, amx_buffer *out,
-                               amx_gltf_write_report *report, amx_error *err);
+AMX_API amx_result amx_gltf_write_onto(const amx_asset *asset, const void *character, size_t size,
+                                       const amx_gltf_write_options *options, const amx_allocator *allocator,
+                                       amx_buffer *out, amx_gltf_write_report *report, amx_error *err);
 /* amx_gltf_write_onto with the character read from character_path, written
  * to out_path through amx_write_file. */
-amx_result amx_gltf_write_onto_file(const amx_asset *asset, const char *character_path, const char *out_path,
-                                    const amx_gltf_write_options *options, const amx_allocator *allocator,
-                                    amx_gltf_write_report *report, amx_error *err);
+AMX_API amx_result amx_gltf_write_onto_file(const amx_asset *asset, const char *character_path, const char *out_path,
+                                            const amx_gltf_write_options *options, const amx_allocator *allocator,
+                                            amx_gltf_write_report *report, amx_error *err);
 
 #ifdef __cplusplus
 }

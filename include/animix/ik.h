@@ -91,6 +91,8 @@
 #ifndef AMX_IK_H
 #define AMX_IK_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -161,10 +163,10 @@ typedef struct amx_ik_two_bone_job {
  * AMX_ERR_NON_FINITE (target, pole, mid_axis, twist, softness or weight NaN or
  * infinite), AMX_ERR_VALUE_RANGE (softness outside [0, 1]),
  * AMX_ERR_INVALID_WEIGHT (weight outside [0, 1]). */
-amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job);
+AMX_API amx_result amx_ik_two_bone_validate(const amx_ik_two_bone_job *job);
 /* Validates, then solves and writes the start and mid bones' rotations.
  * Bones not computed at the current LOD distance: nothing written, reached false. */
-amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job);
+AMX_API amx_result amx_ik_two_bone_run(amx_ik_two_bone_job *job);
 
 /* The pose form (see "The pose form" above): the same solve on a pose and its
  * model matrices. */
@@ -190,10 +192,10 @@ typedef struct amx_ik_two_bone_pose_job {
  * start and mid bones' pose rotations, or a number of the model matrices of
  * the three bones and of the start and mid bones' parents),
  * AMX_ERR_VALUE_RANGE (softness outside [0, 1]), AMX_ERR_INVALID_WEIGHT. */
-amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job);
+AMX_API amx_result amx_ik_two_bone_pose_validate(const amx_ik_two_bone_pose_job *job);
 /* Validates, then solves, writes the start and mid bones' pose rotations and
  * recomputes the model matrices of start_bone's sub-tree. */
-amx_result amx_ik_two_bone_pose_run(amx_ik_two_bone_pose_job *job);
+AMX_API amx_result amx_ik_two_bone_pose_run(amx_ik_two_bone_pose_job *job);
 
 /* ---- aim / look-at ----------------------------------------------------------
  * One bone turns about its joint J so that the ray from its offset point along
@@ -230,10 +232,10 @@ typedef struct amx_ik_aim_job {
  * AMX_ERR_NON_FINITE (target, forward, up, pole, offset, twist or weight),
  * AMX_ERR_VALUE_RANGE (zero forward axis), AMX_ERR_INVALID_WEIGHT (weight
  * outside [0, 1]). */
-amx_result amx_ik_aim_validate(const amx_ik_aim_job *job);
+AMX_API amx_result amx_ik_aim_validate(const amx_ik_aim_job *job);
 /* Validates, then solves and writes the bone's rotation (LOD-disabled bone:
  * nothing written, reached false). */
-amx_result amx_ik_aim_run(amx_ik_aim_job *job);
+AMX_API amx_result amx_ik_aim_run(amx_ik_aim_job *job);
 
 /* The pose form. */
 typedef struct amx_ik_aim_pose_job {
@@ -258,10 +260,10 @@ typedef struct amx_ik_aim_pose_job {
  * pole, offset, twist, weight, the bone's pose rotation, or a number of the
  * model matrices of the bone and its parent), AMX_ERR_VALUE_RANGE (zero
  * forward axis), AMX_ERR_INVALID_WEIGHT. */
-amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job);
+AMX_API amx_result amx_ik_aim_pose_validate(const amx_ik_aim_pose_job *job);
 /* Validates, then solves, writes the bone's pose rotation and recomputes the
  * model matrices of its sub-tree. */
-amx_result amx_ik_aim_pose_run(amx_ik_aim_pose_job *job);
+AMX_API amx_result amx_ik_aim_pose_run(amx_ik_aim_pose_job *job);
 
 /* ---- N-bone chain (FABRIK + CCD) with joint limits --------------------------
  * bones[0 .. n-1] from the chain root to the tip, each strictly below the
@@ -335,10 +337,10 @@ typedef struct amx_ik_chain_job {
  * weight or a limit's numbers), AMX_ERR_VALUE_RANGE (negative tolerance, a cone
  * angle outside [0, pi], a hinge with a zero axis or angles outside
  * -pi <= min <= max <= pi), AMX_ERR_INVALID_WEIGHT (weight outside [0, 1]). */
-amx_result amx_ik_chain_validate(const amx_ik_chain_job *job);
+AMX_API amx_result amx_ik_chain_validate(const amx_ik_chain_job *job);
 /* Validates, then solves and writes the rotating joints' rotations
  * (any LOD-disabled chain bone: nothing written, reached false). */
-amx_result amx_ik_chain_run(amx_ik_chain_job *job);
+AMX_API amx_result amx_ik_chain_run(amx_ik_chain_job *job);
 
 /* The pose form. */
 typedef struct amx_ik_chain_pose_job {
@@ -365,16 +367,16 @@ typedef struct amx_ik_chain_pose_job {
  * without AMX_ERR_UNSUPPORTED; AMX_ERR_NON_FINITE also for the rotating
  * joints' pose rotations and the numbers of the model matrices of the chain's
  * bones and their parents. */
-amx_result amx_ik_chain_pose_validate(const amx_ik_chain_pose_job *job);
+AMX_API amx_result amx_ik_chain_pose_validate(const amx_ik_chain_pose_job *job);
 /* Validates, then solves, writes the rotating joints' pose rotations and
  * recomputes the model matrices of bones[0]'s sub-tree. */
-amx_result amx_ik_chain_pose_run(amx_ik_chain_pose_job *job);
+AMX_API amx_result amx_ik_chain_pose_run(amx_ik_chain_pose_job *job);
 
 /* ---- fading -------------------------------------------------------------- */
 
 /* IK weight from a play-list slot's fade: amx_playlist_weight(pl, slot, time)
  * clamped to [0, 1] (0 for a NULL play list or a bad slot). */
-float amx_ik_playlist_weight(const amx_playlist *pl, uint32_t slot, double global_time);
+AMX_API float amx_ik_playlist_weight(const amx_playlist *pl, uint32_t slot, double global_time);
 
 #ifdef __cplusplus
 }

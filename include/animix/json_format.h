@@ -19,6 +19,8 @@
 #ifndef AMX_JSON_FORMAT_H
 #define AMX_JSON_FORMAT_H
 
+#include "api.h"
+
 #include <stddef.h>
 
 #include "alloc.h"
@@ -36,8 +38,8 @@ extern "C" {
  * *out, allocated from allocator (NULL: the C library) and owned by the
  * caller (amx_buffer_free). A NUL follows the text, not counted in size.
  * AMX_ERR_INVALID_ARGUMENT, AMX_ERR_OUT_OF_MEMORY; *out untouched on failure. */
-amx_result amx_asset_save_json(const amx_asset *asset, const amx_allocator *allocator, amx_buffer *out,
-                               amx_error *err);
+AMX_API amx_result amx_asset_save_json(const amx_asset *asset, const amx_allocator *allocator, amx_buffer *out,
+                                       amx_error *err);
 
 /* Reads JSON text[size] (need not be NUL-terminated) into a new asset owned
  * by *out (free with amx_asset_free), built through the public create
@@ -51,8 +53,8 @@ amx_result amx_asset_save_json(const amx_asset *asset, const amx_allocator *allo
  *   and every code of the create functions for content they reject (key
  *   times not increasing, duplicate names, ...), prefixed with the path.
  * *out untouched and nothing left allocated on failure. */
-amx_result amx_asset_load_json(const char *text, size_t size, const amx_allocator *allocator, amx_asset **out,
-                               amx_error *err);
+AMX_API amx_result amx_asset_load_json(const char *text, size_t size, const amx_allocator *allocator, amx_asset **out,
+                                       amx_error *err);
 
 #ifdef __cplusplus
 }

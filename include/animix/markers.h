@@ -22,6 +22,8 @@
 #ifndef AMX_MARKERS_H
 #define AMX_MARKERS_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -49,8 +51,8 @@ typedef struct amx_marker {
  * AMX_ERR_NON_FINITE (NaN/inf times), AMX_ERR_INVALID_RANGE (end < begin),
  * AMX_ERR_LIMIT (the interval spans more than a million periods); outputs
  * untouched on failure (out may hold partial results). */
-amx_result amx_markers_crossed(const amx_track *track, float begin, float end, bool loop, double t0, double t1,
-                               amx_marker *out, size_t capacity, size_t *count);
+AMX_API amx_result amx_markers_crossed(const amx_track *track, float begin, float end, bool loop, double t0, double t1,
+                                       amx_marker *out, size_t capacity, size_t *count);
 
 typedef struct amx_playlist_marker {
     uint32_t slot;
@@ -64,8 +66,8 @@ typedef struct amx_playlist_marker {
  * clamped otherwise. Ordered by slot, then by crossing. Same buffer rule and
  * errors as amx_markers_crossed (AMX_ERR_INVALID_ARGUMENT also for a NULL play
  * list or track name), plus AMX_ERR_NO_ANIMATION_SET. */
-amx_result amx_playlist_markers(const amx_playlist *pl, const char *track_name, double g0, double g1,
-                                amx_playlist_marker *out, size_t capacity, size_t *count);
+AMX_API amx_result amx_playlist_markers(const amx_playlist *pl, const char *track_name, double g0, double g1,
+                                        amx_playlist_marker *out, size_t capacity, size_t *count);
 
 #ifdef __cplusplus
 }

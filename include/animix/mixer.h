@@ -95,6 +95,8 @@
 #ifndef AMX_MIXER_H
 #define AMX_MIXER_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -133,13 +135,13 @@ typedef struct amx_mixer_desc {
 /* desc may be NULL (all defaults). On success *out owns a new mixer.
  * AMX_ERR_INVALID_ARGUMENT for an unknown quat_blend or flag; slots start empty
  * with time 0 and weight 1. */
-amx_result amx_mixer_create(const amx_mixer_desc *desc, const amx_allocator *allocator, amx_mixer **out);
-void amx_mixer_free(amx_mixer *mixer);
+AMX_API amx_result amx_mixer_create(const amx_mixer_desc *desc, const amx_allocator *allocator, amx_mixer **out);
+AMX_API void amx_mixer_free(amx_mixer *mixer);
 
 /* Selects a set (NULL: none): removes every channel and empties every slot.
  * Allocates the per-channel state (AMX_ERR_OUT_OF_MEMORY leaves the mixer as it was). */
-amx_result amx_mixer_set_animation_set(amx_mixer *mixer, const amx_animation_set *set);
-const amx_animation_set *amx_mixer_animation_set(const amx_mixer *mixer);
+AMX_API amx_result amx_mixer_set_animation_set(amx_mixer *mixer, const amx_animation_set *set);
+AMX_API const amx_animation_set *amx_mixer_animation_set(const amx_mixer *mixer);
 
 typedef struct amx_channel_desc {
     const char *prefix;             /* may be NULL; channel name = prefix + name */
@@ -158,60 +160,61 @@ typedef struct amx_channel_desc {
  * the name: nothing added), AMX_ERR_TYPE_MISMATCH (value or default track type
  * differs from the channel's, or delta MULTIPLY on a channel that is not vec3),
  * AMX_ERR_INVALID_ARGUMENT (NULL value/track/name, unknown delta). */
-amx_result amx_mixer_add_channel(amx_mixer *mixer, const amx_channel_desc *desc, uint32_t *out_id);
+AMX_API amx_result amx_mixer_add_channel(amx_mixer *mixer, const amx_channel_desc *desc, uint32_t *out_id);
 /* Removes a channel (its value keeps its last state). AMX_ERR_NOT_FOUND if absent. */
-amx_result amx_mixer_remove_channel(amx_mixer *mixer, uint32_t channel);
+AMX_API amx_result amx_mixer_remove_channel(amx_mixer *mixer, uint32_t channel);
 /* Removes every channel. */
-void amx_mixer_reset_channels(amx_mixer *mixer);
-bool amx_mixer_has_channel(const amx_mixer *mixer, uint32_t channel);
+AMX_API void amx_mixer_reset_channels(amx_mixer *mixer);
+AMX_API bool amx_mixer_has_channel(const amx_mixer *mixer, uint32_t channel);
 
 /* User / LOD enable flags (both default true). AMX_ERR_NOT_FOUND for an absent channel. */
-amx_result amx_mixer_enable_channel(amx_mixer *mixer, uint32_t channel, bool enable);
-amx_result amx_mixer_lod_enable_channel(amx_mixer *mixer, uint32_t channel, bool enable);
-bool amx_mixer_is_channel_enabled(const amx_mixer *mixer, uint32_t channel);
-bool amx_mixer_is_channel_lod_enabled(const amx_mixer *mixer, uint32_t channel);
+AMX_API amx_result amx_mixer_enable_channel(amx_mixer *mixer, uint32_t channel, bool enable);
+AMX_API amx_result amx_mixer_lod_enable_channel(amx_mixer *mixer, uint32_t channel, bool enable);
+AMX_API bool amx_mixer_is_channel_enabled(const amx_mixer *mixer, uint32_t channel);
+AMX_API bool amx_mixer_is_channel_lod_enabled(const amx_mixer *mixer, uint32_t channel);
 /* How additive slots apply to the channel: AMX_DELTA_OP_ADD or
  * AMX_DELTA_OP_MULTIPLY (resolved), AMX_DELTA_OP_AUTO for an absent channel. */
-amx_delta_op amx_mixer_channel_delta_op(const amx_mixer *mixer, uint32_t channel);
+AMX_API amx_delta_op amx_mixer_channel_delta_op(const amx_mixer *mixer, uint32_t channel);
 
 /* Slots. Every function returns AMX_ERR_INDEX_RANGE for slot >= AMX_MIXER_SLOT_COUNT. */
 /* animation: an index in the set (AMX_ERR_INDEX_RANGE otherwise, AMX_ERR_NO_ANIMATION_SET).
  * AMX_ERR_OUT_OF_MEMORY when the animation's clip for a registered skeleton
  * cannot be made (the first time it plays; the slot is unchanged). */
-amx_result amx_mixer_set_slot_animation(amx_mixer *mixer, uint32_t slot, uint32_t animation);
+AMX_API amx_result amx_mixer_set_slot_animation(amx_mixer *mixer, uint32_t slot, uint32_t animation);
 /* Removes the slot's animation; its time, weight and channel weights are kept. */
-amx_result amx_mixer_empty_slot(amx_mixer *mixer, uint32_t slot);
+AMX_API amx_result amx_mixer_empty_slot(amx_mixer *mixer, uint32_t slot);
 /* Empties every slot. */
-void amx_mixer_reset_slots(amx_mixer *mixer);
+AMX_API void amx_mixer_reset_slots(amx_mixer *mixer);
 /* -1 when empty or out of range. */
-int32_t amx_mixer_slot_animation(const amx_mixer *mixer, uint32_t slot);
+AMX_API int32_t amx_mixer_slot_animation(const amx_mixer *mixer, uint32_t slot);
 /* Local time of the slot's animation (seconds). AMX_ERR_NON_FINITE for NaN/inf. */
-amx_result amx_mixer_set_slot_time(amx_mixer *mixer, uint32_t slot, float time);
+AMX_API amx_result amx_mixer_set_slot_time(amx_mixer *mixer, uint32_t slot, float time);
 /* AMX_ERR_NON_FINITE for NaN/inf; <= 0 makes the slot inactive. Default 1. */
-amx_result amx_mixer_set_slot_weight(amx_mixer *mixer, uint32_t slot, float weight);
+AMX_API amx_result amx_mixer_set_slot_weight(amx_mixer *mixer, uint32_t slot, float weight);
 /* Makes the slot additive (its animation's tracks are deltas, applied after
  * the normal blend; semantics above) or normal again. Default false; kept
  * when the slot is emptied or the set changes, like its time and weight. */
-amx_result amx_mixer_set_slot_additive(amx_mixer *mixer, uint32_t slot, bool additive);
+AMX_API amx_result amx_mixer_set_slot_additive(amx_mixer *mixer, uint32_t slot, bool additive);
 /* False for a bad slot. */
-bool amx_mixer_slot_additive(const amx_mixer *mixer, uint32_t slot);
-float amx_mixer_slot_time(const amx_mixer *mixer, uint32_t slot);
-float amx_mixer_slot_weight(const amx_mixer *mixer, uint32_t slot);
+AMX_API bool amx_mixer_slot_additive(const amx_mixer *mixer, uint32_t slot);
+AMX_API float amx_mixer_slot_time(const amx_mixer *mixer, uint32_t slot);
+AMX_API float amx_mixer_slot_weight(const amx_mixer *mixer, uint32_t slot);
 
 /* Per-channel weights of a slot. AMX_ERR_INVALID_WEIGHT for NaN/inf/negative,
  * AMX_ERR_NOT_FOUND for an absent channel. */
-amx_result amx_mixer_set_channel_weight(amx_mixer *mixer, uint32_t slot, uint32_t channel, float weight);
+AMX_API amx_result amx_mixer_set_channel_weight(amx_mixer *mixer, uint32_t slot, uint32_t channel, float weight);
 /* The weight, or 0 for an absent channel or bad slot. */
-float amx_mixer_channel_weight(const amx_mixer *mixer, uint32_t slot, uint32_t channel);
+AMX_API float amx_mixer_channel_weight(const amx_mixer *mixer, uint32_t slot, uint32_t channel);
 /* Sets the slot's channel weights from template `tpl` of the set: w for each
  * listed channel present in the mixer (1 - w when invert), 1 for the others.
  * AMX_ERR_INDEX_RANGE for a bad template index. */
-amx_result amx_mixer_apply_template(amx_mixer *mixer, uint32_t slot, uint32_t tpl, bool invert);
+AMX_API amx_result amx_mixer_apply_template(amx_mixer *mixer, uint32_t slot, uint32_t tpl, bool invert);
 /* Same as apply_template for a template that is not in the mixer's set (one
  * built at run time, e.g. with amx_weight_template_from_subtree): its channels
  * are looked up by name (O(entries log channels); not for every frame). The
  * template is only read during the call. */
-amx_result amx_mixer_apply_weights(amx_mixer *mixer, uint32_t slot, const amx_weight_template *tpl, bool invert);
+AMX_API amx_result amx_mixer_apply_weights(amx_mixer *mixer, uint32_t slot, const amx_weight_template *tpl,
+                                           bool invert);
 /* The entries of tpl (not necessarily in the set) that name channels of the
  * mixer, as channel ids and weights (1 - w when invert), in template order:
  * what amx_mixer_apply_weights sets, resolved once so that a caller can set
@@ -220,16 +223,16 @@ amx_result amx_mixer_apply_weights(amx_mixer *mixer, uint32_t slot, const amx_we
  * and weights may be NULL when capacity is 0); *count receives the number of
  * matching entries. AMX_ERR_INVALID_ARGUMENT (NULL mixer, tpl or count, NULL
  * arrays with capacity > 0), AMX_ERR_NO_ANIMATION_SET. */
-amx_result amx_mixer_template_channels(const amx_mixer *mixer, const amx_weight_template *tpl, bool invert,
-                                       uint32_t *channels, float *weights, size_t capacity, size_t *count);
+AMX_API amx_result amx_mixer_template_channels(const amx_mixer *mixer, const amx_weight_template *tpl, bool invert,
+                                               uint32_t *channels, float *weights, size_t capacity, size_t *count);
 /* Sets every channel weight of the slot back to 1 (and forgets the template). */
-amx_result amx_mixer_reset_template(amx_mixer *mixer, uint32_t slot);
+AMX_API amx_result amx_mixer_reset_template(amx_mixer *mixer, uint32_t slot);
 /* The template applied to the slot (-1: none; *invert receives its flag when
  * invert is non-NULL). Applying the same template again, or resetting weights
  * that are all 1, does nothing (a play list does both every frame); a channel
  * added while a template is applied takes its template weight.
  * amx_mixer_set_channel_weight makes the next apply or reset rewrite the weights. */
-int32_t amx_mixer_slot_template(const amx_mixer *mixer, uint32_t slot, bool *invert);
+AMX_API int32_t amx_mixer_slot_template(const amx_mixer *mixer, uint32_t slot, bool *invert);
 
 /* Compressed clips (compress.h) in slots: when animation `animation` plays
  * in a normal slot, the bones of every registered skeleton instance whose
@@ -243,7 +246,7 @@ int32_t amx_mixer_slot_template(const amx_mixer *mixer, uint32_t slot, bool *inv
  * in it (AMX_ERR_OUT_OF_MEMORY leaves the mixer as it was).
  * AMX_ERR_NO_ANIMATION_SET, AMX_ERR_INDEX_RANGE (animation outside the set). */
 typedef struct amx_compressed_clip amx_compressed_clip;
-amx_result amx_mixer_set_compressed_clip(amx_mixer *mixer, uint32_t animation, const amx_compressed_clip *clip);
+AMX_API amx_result amx_mixer_set_compressed_clip(amx_mixer *mixer, uint32_t animation, const amx_compressed_clip *clip);
 
 /* Which channel lists amx_mixer_eval evaluates. */
 #define AMX_EVAL_GLOBAL 1u
@@ -252,20 +255,20 @@ amx_result amx_mixer_set_compressed_clip(amx_mixer *mixer, uint32_t animation, c
 
 /* Evaluates the enabled channels of the chosen lists (refreshing the list of
  * used channels first if a slot or channel changed). */
-void amx_mixer_eval(amx_mixer *mixer, uint32_t lists);
+AMX_API void amx_mixer_eval(amx_mixer *mixer, uint32_t lists);
 /* Evaluates the detail list once per frame: does nothing when frame equals the
  * frame of the previous call (so several objects sharing a mixer evaluate it
  * once). A negative frame always evaluates and forgets the previous frame. */
-void amx_mixer_eval_detail(amx_mixer *mixer, int64_t frame);
+AMX_API void amx_mixer_eval_detail(amx_mixer *mixer, int64_t frame);
 /* Forces the blended evaluation of the given channels, ignoring enable flags
  * and lists. AMX_ERR_NOT_FOUND (nothing evaluated) if an id is absent. */
-amx_result amx_mixer_eval_channels(amx_mixer *mixer, const uint32_t *channels, size_t count);
+AMX_API amx_result amx_mixer_eval_channels(amx_mixer *mixer, const uint32_t *channels, size_t count);
 
 /* The channels the current slots animate in one list (AMX_EVAL_GLOBAL or
  * AMX_EVAL_DETAIL), in channel-id order, enabled or not. The array belongs to
  * the mixer and changes with it. Refreshes the lists first, as eval does (a
  * channel leaving them is reset then); any other list value gives an empty list. */
-void amx_mixer_used_channels(amx_mixer *mixer, uint32_t list, const uint32_t **channels, size_t *count);
+AMX_API void amx_mixer_used_channels(amx_mixer *mixer, uint32_t list, const uint32_t **channels, size_t *count);
 
 #ifdef __cplusplus
 }

@@ -72,6 +72,8 @@
 #ifndef AMX_PLAYLIST_H
 #define AMX_PLAYLIST_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -126,10 +128,10 @@ typedef struct amx_playlist {
 } amx_playlist;
 
 /* Initialises every slot empty with the defaults above. set may be NULL. */
-void amx_playlist_init(amx_playlist *pl, const amx_animation_set *set);
+AMX_API void amx_playlist_init(amx_playlist *pl, const amx_animation_set *set);
 /* Empties every slot and resets all its fields to the defaults above (wrap
  * modes and sync groups too); stops every sync group. */
-void amx_playlist_clear(amx_playlist *pl);
+AMX_API void amx_playlist_clear(amx_playlist *pl);
 
 /* Setters: AMX_ERR_INDEX_RANGE for a bad slot (or a bad animation/template index,
  * -1 meaning none; without a set only -1 is valid), AMX_ERR_NON_FINITE for NaN/inf
@@ -137,30 +139,30 @@ void amx_playlist_clear(amx_playlist *pl);
  * AMX_ERR_INVALID_ARGUMENT for a bad wrap mode or sync group (< -1 or
  * >= AMX_PLAYLIST_SLOT_COUNT). A failing setter changes nothing. Speeds and
  * weights may be any finite number (a weight <= 0 makes the mixer slot inactive). */
-amx_result amx_playlist_set_animation(amx_playlist *pl, uint32_t slot, int32_t animation);
-amx_result amx_playlist_set_template(amx_playlist *pl, uint32_t slot, int32_t weight_template, bool invert);
-amx_result amx_playlist_set_time_origin(amx_playlist *pl, uint32_t slot, double origin);
-amx_result amx_playlist_set_speed(amx_playlist *pl, uint32_t slot, float speed);
-amx_result amx_playlist_set_start_weight(amx_playlist *pl, uint32_t slot, float weight, double time);
-amx_result amx_playlist_set_end_weight(amx_playlist *pl, uint32_t slot, float weight, double time);
+AMX_API amx_result amx_playlist_set_animation(amx_playlist *pl, uint32_t slot, int32_t animation);
+AMX_API amx_result amx_playlist_set_template(amx_playlist *pl, uint32_t slot, int32_t weight_template, bool invert);
+AMX_API amx_result amx_playlist_set_time_origin(amx_playlist *pl, uint32_t slot, double origin);
+AMX_API amx_result amx_playlist_set_speed(amx_playlist *pl, uint32_t slot, float speed);
+AMX_API amx_result amx_playlist_set_start_weight(amx_playlist *pl, uint32_t slot, float weight, double time);
+AMX_API amx_result amx_playlist_set_end_weight(amx_playlist *pl, uint32_t slot, float weight, double time);
 /* Constant weight: start and end weight w at time 0. */
-amx_result amx_playlist_set_weight(amx_playlist *pl, uint32_t slot, float weight);
-amx_result amx_playlist_set_smoothness(amx_playlist *pl, uint32_t slot, float smoothness);
-amx_result amx_playlist_set_wrap_mode(amx_playlist *pl, uint32_t slot, amx_wrap_mode mode);
-amx_result amx_playlist_set_sync_group(amx_playlist *pl, uint32_t slot, int32_t group);
+AMX_API amx_result amx_playlist_set_weight(amx_playlist *pl, uint32_t slot, float weight);
+AMX_API amx_result amx_playlist_set_smoothness(amx_playlist *pl, uint32_t slot, float smoothness);
+AMX_API amx_result amx_playlist_set_wrap_mode(amx_playlist *pl, uint32_t slot, amx_wrap_mode mode);
+AMX_API amx_result amx_playlist_set_sync_group(amx_playlist *pl, uint32_t slot, int32_t group);
 /* Marks the slot additive: setup_mixer makes the mixer slot additive
  * (amx_mixer_set_slot_additive), so its animation's deltas are applied on top
  * of the other slots' blend, faded by the slot's weight like any slot.
  * Transitions leave additive slots alone: they neither fade them out nor take
  * their slot while a normal one (or a free one) is left. */
-amx_result amx_playlist_set_additive(amx_playlist *pl, uint32_t slot, bool additive);
+AMX_API amx_result amx_playlist_set_additive(amx_playlist *pl, uint32_t slot, bool additive);
 
 /* Local time of a slot's animation at a global time (unsynchronised formula,
  * before DISABLE's emptying; DISABLE returns t unwrapped). 0 for an empty slot
  * or an animation index outside the set. */
-float amx_playlist_local_time(const amx_playlist *pl, uint32_t slot, double global_time);
+AMX_API float amx_playlist_local_time(const amx_playlist *pl, uint32_t slot, double global_time);
 /* The slot's weight at a global time (the formula above; 0 for a bad slot). */
-float amx_playlist_weight(const amx_playlist *pl, uint32_t slot, double global_time);
+AMX_API float amx_playlist_weight(const amx_playlist *pl, uint32_t slot, double global_time);
 
 /* ---- slot states: what a play list plays at one global time ---- */
 
@@ -205,8 +207,8 @@ typedef struct amx_playlist_slot_state {
  * AMX_ERR_INDEX_RANGE; every state is still written and the play list
  * advanced. Never allocates; the states depend only on the play list and
  * the global times it was evaluated at. */
-amx_result amx_playlist_evaluate(amx_playlist *pl, double global_time, amx_playlist_slot_state *states,
-                                 size_t state_count);
+AMX_API amx_result amx_playlist_evaluate(amx_playlist *pl, double global_time, amx_playlist_slot_state *states,
+                                         size_t state_count);
 
 /* Applies states[0 .. count) to mixer slots 0 .. count-1 (count <=
  * AMX_MIXER_SLOT_COUNT; later slots untouched), in the original's order, per
@@ -222,7 +224,7 @@ amx_result amx_playlist_evaluate(amx_playlist *pl, double global_time, amx_playl
  * AMX_ERR_NON_FINITE (time or weight of a playing state). Never allocates
  * (the mixer rebuilds its channel lists when a slot's animation changes, as
  * amx_mixer_set_slot_animation does). */
-amx_result amx_playlist_apply_to_mixer(const amx_playlist_slot_state *states, size_t count, amx_mixer *mixer);
+AMX_API amx_result amx_playlist_apply_to_mixer(const amx_playlist_slot_state *states, size_t count, amx_mixer *mixer);
 
 /* amx_playlist_evaluate + amx_playlist_apply_to_mixer: sets the mixer's slots
  * for the global time, every slot every frame. The mixer must use the play
@@ -231,7 +233,7 @@ amx_result amx_playlist_apply_to_mixer(const amx_playlist_slot_state *states, si
  * (nothing changed). A slot whose animation or template index is outside the
  * set is emptied in the mixer and gives AMX_ERR_INDEX_RANGE; the other slots
  * are still set up. */
-amx_result amx_playlist_setup_mixer(amx_playlist *pl, amx_mixer *mixer, double global_time);
+AMX_API amx_result amx_playlist_setup_mixer(amx_playlist *pl, amx_mixer *mixer, double global_time);
 
 /* Cross-fades from whatever is playing to `animation` over `duration` seconds
  * starting at global_time (duration 0 = cut: the new slot has weight 1 and the
@@ -247,29 +249,29 @@ amx_result amx_playlist_setup_mixer(amx_playlist *pl, amx_mixer *mixer, double g
  * set), AMX_ERR_INDEX_RANGE (animation outside the set), AMX_ERR_NON_FINITE,
  * AMX_ERR_VALUE_RANGE (negative duration), AMX_ERR_INVALID_ARGUMENT (bad wrap
  * mode); nothing changes on failure. */
-amx_result amx_playlist_transition(amx_playlist *pl, uint32_t animation, double global_time, float duration,
-                                   amx_wrap_mode wrap, uint32_t *out_slot);
+AMX_API amx_result amx_playlist_transition(amx_playlist *pl, uint32_t animation, double global_time, float duration,
+                                           amx_wrap_mode wrap, uint32_t *out_slot);
 
 /* ---- manager ---- */
 typedef struct amx_playlist_manager amx_playlist_manager;
 
-amx_result amx_playlist_manager_create(const amx_allocator *allocator, amx_playlist_manager **out);
-void amx_playlist_manager_free(amx_playlist_manager *mgr);
+AMX_API amx_result amx_playlist_manager_create(const amx_allocator *allocator, amx_playlist_manager **out);
+AMX_API void amx_playlist_manager_free(amx_playlist_manager *mgr);
 /* Adds (or, for a play list already added, rebinds to `mixer`) a pair. Both are
  * borrowed: remove the pair before freeing either. Allocates when the pair
  * array grows (AMX_ERR_OUT_OF_MEMORY leaves the manager unchanged). */
-amx_result amx_playlist_manager_add(amx_playlist_manager *mgr, amx_playlist *pl, amx_mixer *mixer);
+AMX_API amx_result amx_playlist_manager_add(amx_playlist_manager *mgr, amx_playlist *pl, amx_mixer *mixer);
 /* AMX_ERR_NOT_FOUND when the play list was not added. */
-amx_result amx_playlist_manager_remove(amx_playlist_manager *mgr, const amx_playlist *pl);
-size_t amx_playlist_manager_count(const amx_playlist_manager *mgr);
+AMX_API amx_result amx_playlist_manager_remove(amx_playlist_manager *mgr, const amx_playlist *pl);
+AMX_API size_t amx_playlist_manager_count(const amx_playlist_manager *mgr);
 /* setup_mixer + amx_mixer_eval(lists) for every pair, in the order added.
  * Returns the first error; a pair whose setup fails is not evaluated, the
  * other pairs are still animated. AMX_ERR_INVALID_ARGUMENT for lists outside
  * AMX_EVAL_ALL, AMX_ERR_NON_FINITE for a NaN/inf time (nothing done). Never
  * allocates. */
-amx_result amx_playlist_manager_animate(amx_playlist_manager *mgr, double global_time, uint32_t lists);
+AMX_API amx_result amx_playlist_manager_animate(amx_playlist_manager *mgr, double global_time, uint32_t lists);
 /* setup_mixer only, for every pair (same errors as animate). */
-amx_result amx_playlist_manager_setup(amx_playlist_manager *mgr, double global_time);
+AMX_API amx_result amx_playlist_manager_setup(amx_playlist_manager *mgr, double global_time);
 
 #ifdef __cplusplus
 }

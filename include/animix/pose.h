@@ -46,6 +46,8 @@
 #ifndef AMX_POSE_H
 #define AMX_POSE_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -73,11 +75,11 @@ typedef struct amx_pose {
 /* One allocation; the pose starts at the skeleton's rest pose when skeleton is
  * non-NULL, else at identity. AMX_ERR_INVALID_ARGUMENT (count 0, NULL out, a
  * skeleton of another bone count, a half-set allocator), AMX_ERR_OUT_OF_MEMORY. */
-amx_result amx_pose_create(uint32_t bone_count, const amx_skeleton *skeleton, const amx_allocator *allocator,
-                           amx_pose **out);
-void amx_pose_free(amx_pose *pose);
+AMX_API amx_result amx_pose_create(uint32_t bone_count, const amx_skeleton *skeleton, const amx_allocator *allocator,
+                                   amx_pose **out);
+AMX_API void amx_pose_free(amx_pose *pose);
 /* The skeleton's rest pose (pose->bone_count must equal the skeleton's). */
-void amx_pose_set_rest(amx_pose *pose, const amx_skeleton *skeleton);
+AMX_API void amx_pose_set_rest(amx_pose *pose, const amx_skeleton *skeleton);
 
 typedef struct amx_pose_clip amx_pose_clip;
 
@@ -86,8 +88,9 @@ typedef struct amx_pose_clip amx_pose_clip;
  * rest value. AMX_ERR_TYPE_MISMATCH (a track of the wrong type, err names it),
  * AMX_ERR_INVALID_ARGUMENT, AMX_ERR_LIMIT (prefix + name longer than 255
  * bytes), AMX_ERR_OUT_OF_MEMORY; *out untouched on failure. */
-amx_result amx_pose_clip_create(const amx_skeleton *skeleton, const amx_animation *animation, const char *prefix,
-                                const amx_allocator *allocator, amx_pose_clip **out, amx_error *err);
+AMX_API amx_result amx_pose_clip_create(const amx_skeleton *skeleton, const amx_animation *animation,
+                                        const char *prefix, const amx_allocator *allocator, amx_pose_clip **out,
+                                        amx_error *err);
 
 /* Key timelines. Keyframe-reduced clips give their tracks different key times;
  * sampling then locates every distinct timeline and scatters short rows. By
@@ -122,28 +125,29 @@ typedef struct amx_pose_clip_options {
 /* amx_pose_clip_create with options (NULL: the defaults, as
  * amx_pose_clip_create with a NULL prefix); AMX_ERR_INVALID_ARGUMENT also for
  * unknown flags. */
-amx_result amx_pose_clip_create_with_options(const amx_skeleton *skeleton, const amx_animation *animation,
-                                             const amx_pose_clip_options *options, const amx_allocator *allocator,
-                                             amx_pose_clip **out, amx_error *err);
-void amx_pose_clip_free(amx_pose_clip *clip);
-uint32_t amx_pose_clip_bone_count(const amx_pose_clip *clip);
+AMX_API amx_result amx_pose_clip_create_with_options(const amx_skeleton *skeleton, const amx_animation *animation,
+                                                     const amx_pose_clip_options *options,
+                                                     const amx_allocator *allocator, amx_pose_clip **out,
+                                                     amx_error *err);
+AMX_API void amx_pose_clip_free(amx_pose_clip *clip);
+AMX_API uint32_t amx_pose_clip_bone_count(const amx_pose_clip *clip);
 /* Number of amx_track_cursor a sampling user keeps for this clip (one per
  * distinct timeline plus one per generic track); any values are valid. */
-uint32_t amx_pose_clip_cursor_count(const amx_pose_clip *clip);
+AMX_API uint32_t amx_pose_clip_cursor_count(const amx_pose_clip *clip);
 /* Number of key timelines: 1 when merged, else the distinct ones (profiling). */
-uint32_t amx_pose_clip_timeline_count(const amx_pose_clip *clip);
+AMX_API uint32_t amx_pose_clip_timeline_count(const amx_pose_clip *clip);
 /* Bytes of the clip's two allocations (profiling). */
-size_t amx_pose_clip_size(const amx_pose_clip *clip);
+AMX_API size_t amx_pose_clip_size(const amx_pose_clip *clip);
 
 /* Samples the clip at `time` (seconds, the tracks' own time; finite) into
  * pose (bone_count equal to the clip's). cursors: amx_pose_clip_cursor_count
  * entries, or NULL (binary search every time). */
-void amx_pose_sample(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose);
+AMX_API void amx_pose_sample(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose);
 /* Same computed with the portable scalar code only (the reference of the SSE2 /
  * NEON path: bit-identical results, tested). */
-void amx_pose_sample_scalar(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose);
+AMX_API void amx_pose_sample_scalar(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose);
 /* Same with amx_track_eval on every track (the exact reference). */
-void amx_pose_sample_reference(const amx_pose_clip *clip, float time, amx_pose *pose);
+AMX_API void amx_pose_sample_reference(const amx_pose_clip *clip, float time, amx_pose *pose);
 
 /* One blend layer: pose, layer weight and optional per-bone weights
  * (bone_weights NULL: 1 for every bone; else bone_count finite values >= 0). */
@@ -156,15 +160,15 @@ typedef struct amx_pose_layer {
 /* out = blend of layers[count] (semantics above; rest for bones no layer
  * contributes to). Every pose has out's bone count; out may not be a layer.
  * Rotations are accumulated 4 bones at a time with SSE2 on x86, NEON on AArch64. */
-void amx_pose_blend(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out);
+AMX_API void amx_pose_blend(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out);
 /* Same computed with the portable scalar code only (bit-identical, tested). */
-void amx_pose_blend_scalar(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out);
+AMX_API void amx_pose_blend_scalar(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out);
 
 /* model[bone_count] = skeleton-space 3x4 matrices of the pose (the matrix
  * products with SSE2 on x86, NEON on AArch64). */
-void amx_pose_to_model(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model);
+AMX_API void amx_pose_to_model(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model);
 /* Same computed with the portable scalar code only (the reference of the SIMD path). */
-void amx_pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model);
+AMX_API void amx_pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model);
 
 /* Shortest-arc interpolation of unit quaternions used by amx_pose_sample: a
  * normalised lerp at a corrected time when cos(half angle) = |dot(a, b)| >=
@@ -173,7 +177,7 @@ void amx_pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose
  * transcendental function). Angle error vs the exact amx_quat_slerp <= 2e-6
  * rad (formula and bound in src/kernel/kernel_quat.h, measured in
  * tests/test_pose.c, docs/performance.md). Unit result. */
-amx_quat amx_pose_slerp(amx_quat a, amx_quat b, float t);
+AMX_API amx_quat amx_pose_slerp(amx_quat a, amx_quat b, float t);
 
 /* ---- additive layers (additive.h) ----
  * An additive animation (amx_additive_animation) bound with
@@ -185,7 +189,8 @@ amx_quat amx_pose_slerp(amx_quat a, amx_quat b, float t);
 /* amx_pose_sample into delta, except that a bone value without a track is
  * the identity delta (translation 0, rotation identity, scale 1), not the
  * rest value. Same arguments as amx_pose_sample. */
-void amx_pose_sample_additive(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *delta);
+AMX_API void amx_pose_sample_additive(const amx_pose_clip *clip, float time, amx_track_cursor *cursors,
+                                      amx_pose *delta);
 
 /* Adds delta on top of pose, per bone with b = weight * bone weight
  * (bone_weights NULL: 1 for every bone; else bone_count finite values >= 0;
@@ -194,7 +199,7 @@ void amx_pose_sample_additive(const amx_pose_clip *clip, float time, amx_track_c
  * in double, with the floating-point operations of the mixer's additive slots
  * (bit-identical to amx_mixer_eval on the same base and delta values). Both
  * poses have the same bone count. Never allocates. */
-void amx_pose_add(amx_pose *pose, const amx_pose *delta, float weight, const float *bone_weights);
+AMX_API void amx_pose_add(amx_pose *pose, const amx_pose *delta, float weight, const float *bone_weights);
 
 #ifdef __cplusplus
 }

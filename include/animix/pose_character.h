@@ -53,6 +53,8 @@
 #ifndef AMX_POSE_CHARACTER_H
 #define AMX_POSE_CHARACTER_H
 
+#include "api.h"
+
 #include <stdint.h>
 
 #include "alloc.h"
@@ -75,11 +77,12 @@ typedef struct amx_pose_workspace amx_pose_workspace;
 /* Temporaries for characters of up to max_bones bones (one allocation).
  * AMX_ERR_INVALID_ARGUMENT (0 bones, NULL out, a half-set allocator),
  * AMX_ERR_OUT_OF_MEMORY. */
-amx_result amx_pose_workspace_create(uint32_t max_bones, const amx_allocator *allocator, amx_pose_workspace **out);
-void amx_pose_workspace_free(amx_pose_workspace *workspace);
+AMX_API amx_result amx_pose_workspace_create(uint32_t max_bones, const amx_allocator *allocator,
+                                             amx_pose_workspace **out);
+AMX_API void amx_pose_workspace_free(amx_pose_workspace *workspace);
 /* The blended local pose of the last character this workspace evaluated (its
  * bone count; valid until the next evaluation with the workspace). */
-const amx_pose *amx_pose_workspace_pose(const amx_pose_workspace *workspace);
+AMX_API const amx_pose *amx_pose_workspace_pose(const amx_pose_workspace *workspace);
 
 typedef struct amx_pose_character_desc {
     const amx_skeleton *skeleton;        /* borrowed; its bone count is every clip's */
@@ -91,8 +94,8 @@ typedef struct amx_pose_character_desc {
  * weights; the model matrices are identities until the first evaluation.
  * AMX_ERR_INVALID_ARGUMENT (NULL, layer count, a NULL clip or one of another
  * bone count, a half-set allocator), AMX_ERR_OUT_OF_MEMORY. *out untouched on failure. */
-amx_result amx_pose_character_create(const amx_pose_character_desc *desc, const amx_allocator *allocator,
-                                     amx_pose_character **out);
+AMX_API amx_result amx_pose_character_create(const amx_pose_character_desc *desc, const amx_allocator *allocator,
+                                             amx_pose_character **out);
 
 /* A character driven by a play list (zero fields are the defaults). */
 typedef struct amx_pose_character_playlist_desc {
@@ -114,9 +117,9 @@ typedef struct amx_pose_character_playlist_desc {
  * AMX_ERR_LIMIT (template_prefix longer than
  * AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME bytes), AMX_ERR_OUT_OF_MEMORY. *out
  * untouched on failure. */
-amx_result amx_pose_character_create_for_playlist(const amx_pose_character_playlist_desc *desc,
-                                                  const amx_allocator *allocator, amx_pose_character **out);
-void amx_pose_character_free(amx_pose_character *character);
+AMX_API amx_result amx_pose_character_create_for_playlist(const amx_pose_character_playlist_desc *desc,
+                                                          const amx_allocator *allocator, amx_pose_character **out);
+AMX_API void amx_pose_character_free(amx_pose_character *character);
 
 /* Inputs of layer `layer` for the next evaluations: clip time (seconds),
  * layer weight (<= 0: the layer is skipped, neither sampled nor blended) and
@@ -126,8 +129,8 @@ void amx_pose_character_free(amx_pose_character *character);
  * unchanged on error. On a character driven by a play list it overrides the
  * layer until the next amx_pose_character_apply_states (clip and additive flag
  * stay those of the last applied state). */
-amx_result amx_pose_character_set_layer(amx_pose_character *character, uint32_t layer, float time, float weight,
-                                        const float *bone_weights);
+AMX_API amx_result amx_pose_character_set_layer(amx_pose_character *character, uint32_t layer, float time, float weight,
+                                                const float *bone_weights);
 
 /* Inputs of every layer from a play list's slot states (amx_playlist_evaluate):
  * states[i] drives layer i for i < count (count <= AMX_PLAYLIST_SLOT_COUNT;
@@ -145,8 +148,8 @@ amx_result amx_pose_character_set_layer(amx_pose_character *character, uint32_t 
  * weight of a playing state), AMX_ERR_UNSUPPORTED (a template whose bone
  * channels have different weights: see amx_weight_template_bone_weights).
  * Never allocates; O(bones log entries) per template change, else O(count). */
-amx_result amx_pose_character_apply_states(amx_pose_character *character, const amx_playlist_slot_state *states,
-                                           size_t count);
+AMX_API amx_result amx_pose_character_apply_states(amx_pose_character *character, const amx_playlist_slot_state *states,
+                                                   size_t count);
 
 /* Makes normal layer `layer` sample a compressed clip (compress.h) instead
  * of its amx_pose_clip (clip NULL: the pose clip again), with the caller's
@@ -158,31 +161,32 @@ amx_result amx_pose_character_apply_states(amx_pose_character *character, const 
  * another bone count). Never allocates. */
 typedef struct amx_compressed_clip amx_compressed_clip;
 typedef struct amx_compressed_context amx_compressed_context;
-amx_result amx_pose_character_set_layer_compressed(amx_pose_character *character, uint32_t layer,
-                                                  const amx_compressed_clip *clip, amx_compressed_context *context);
+AMX_API amx_result amx_pose_character_set_layer_compressed(amx_pose_character *character, uint32_t layer,
+                                                           const amx_compressed_clip *clip,
+                                                           amx_compressed_context *context);
 
 /* One frame: amx_pose_sample of every active normal layer (with its cursors)
  * into the workspace, amx_pose_blend of them over the skeleton's rest pose,
  * amx_pose_sample_additive + amx_pose_add of every active additive layer,
  * amx_pose_to_model into the character. Nothing is done when the character
  * has more bones than the workspace. */
-void amx_pose_character_evaluate(amx_pose_character *character, amx_pose_workspace *workspace);
+AMX_API void amx_pose_character_evaluate(amx_pose_character *character, amx_pose_workspace *workspace);
 
 /* The crowd hook: amx_pose_character_evaluate on characters[begin, end) in
  * order (NULL entries skipped). Safe to call concurrently on disjoint ranges
  * with distinct workspaces. */
-void amx_pose_character_evaluate_range(amx_pose_character *const *characters, uint32_t begin, uint32_t end,
-                                       amx_pose_workspace *workspace);
+AMX_API void amx_pose_character_evaluate_range(amx_pose_character *const *characters, uint32_t begin, uint32_t end,
+                                               amx_pose_workspace *workspace);
 
 /* Range `part` (< parts) of [0, count) cut into `parts` contiguous ranges whose
  * sizes differ by at most 1: [*begin, *end). parts 0 or part >= parts: empty. */
-void amx_pose_range_split(uint32_t count, uint32_t parts, uint32_t part, uint32_t *begin, uint32_t *end);
+AMX_API void amx_pose_range_split(uint32_t count, uint32_t parts, uint32_t part, uint32_t *begin, uint32_t *end);
 
 /* The model matrices of the last evaluation (bone_count skeleton-space
  * matrices owned by the character, valid until the next one). */
-const amx_mat34 *amx_pose_character_model(const amx_pose_character *character);
+AMX_API const amx_mat34 *amx_pose_character_model(const amx_pose_character *character);
 /* Bytes of the character's allocation (a multiple of 64). */
-size_t amx_pose_character_size(const amx_pose_character *character);
+AMX_API size_t amx_pose_character_size(const amx_pose_character *character);
 
 #ifdef __cplusplus
 }

@@ -11,6 +11,8 @@
 #ifndef AMX_RESULT_H
 #define AMX_RESULT_H
 
+#include "api.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -52,10 +54,10 @@ typedef enum amx_result {
 } amx_result;
 
 /* Static, non-empty text for a code ("unknown result" for values not in the list). */
-const char *amx_result_str(amx_result r);
+AMX_API const char *amx_result_str(amx_result r);
 
 /* The identifier of a code, e.g. "AMX_ERR_NOT_FOUND" (static storage). */
-const char *amx_result_name(amx_result r);
+AMX_API const char *amx_result_name(amx_result r);
 
 #define AMX_ERROR_MESSAGE_SIZE 256
 

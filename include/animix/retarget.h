@@ -55,6 +55,8 @@
 #ifndef AMX_RETARGET_H
 #define AMX_RETARGET_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -103,8 +105,8 @@ typedef struct amx_retarget_desc {
  * a float "Hips.pos"), AMX_ERR_OUT_OF_MEMORY, and the track and animation
  * builders' errors (a converted key overflowing a float). err (may be NULL)
  * names the bone or track. */
-amx_result amx_retarget_animation(const amx_retarget_desc *desc, const amx_allocator *allocator,
-                                  amx_animation **out, amx_error *err);
+AMX_API amx_result amx_retarget_animation(const amx_retarget_desc *desc, const amx_allocator *allocator,
+                                          amx_animation **out, amx_error *err);
 
 #ifdef __cplusplus
 }

@@ -36,6 +36,8 @@
 #ifndef AMX_ROOT_MOTION_H
 #define AMX_ROOT_MOTION_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -73,15 +75,15 @@ typedef struct amx_root_motion_desc {
  * (a NaN or infinite up component), AMX_ERR_LIMIT (a root name so long that
  * "<root>.motion_yaw" exceeds 511 bytes), and the codes of amx_track_create /
  * amx_animation_create (e.g. a displacement overflowing a float). */
-amx_result amx_root_motion_extract(const amx_root_motion_desc *desc, const amx_allocator *allocator,
-                                   amx_animation **out, amx_error *err);
+AMX_API amx_result amx_root_motion_extract(const amx_root_motion_desc *desc, const amx_allocator *allocator,
+                                           amx_animation **out, amx_error *err);
 
 /* Motion of `root` in anim between unwrapped local times t0 and t1 (see
  * above). A missing motion track contributes zero. AMX_ERR_INVALID_ARGUMENT
  * for a NULL animation, root or delta_pos, AMX_ERR_NON_FINITE for NaN/inf
  * times or up components; outputs untouched on failure. delta_yaw may be NULL. */
-amx_result amx_root_motion_delta(const amx_animation *anim, const char *root, amx_vec3 up, bool loop, double t0,
-                                 double t1, amx_vec3 *delta_pos, float *delta_yaw);
+AMX_API amx_result amx_root_motion_delta(const amx_animation *anim, const char *root, amx_vec3 up, bool loop, double t0,
+                                         double t1, amx_vec3 *delta_pos, float *delta_yaw);
 
 /* Weighted mean of the deltas of every play list slot with an animation and
  * a weight > 0 at global_t1, between global_t0 and global_t1: each slot's
@@ -89,8 +91,8 @@ amx_result amx_root_motion_delta(const amx_animation *anim, const char *root, am
  * is REPEAT (sync groups are not taken into account). No such slot: zero
  * motion. AMX_ERR_NO_ANIMATION_SET, AMX_ERR_NON_FINITE (times or up, checked
  * whether or not a slot plays); outputs untouched on failure. */
-amx_result amx_playlist_root_motion(const amx_playlist *pl, const char *root, amx_vec3 up, double global_t0,
-                                    double global_t1, amx_vec3 *delta_pos, float *delta_yaw);
+AMX_API amx_result amx_playlist_root_motion(const amx_playlist *pl, const char *root, amx_vec3 up, double global_t0,
+                                            double global_t1, amx_vec3 *delta_pos, float *delta_yaw);
 
 #ifdef __cplusplus
 }

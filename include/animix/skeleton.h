@@ -50,6 +50,8 @@
 #ifndef AMX_SKELETON_H
 #define AMX_SKELETON_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -92,22 +94,22 @@ typedef struct amx_bone_desc {
  * matrix when inverse_bind is NULL), AMX_ERR_OUT_OF_MEMORY.
  * err (may be NULL) names the bone, e.g. "bone 7 'LeftHand': parent 9 does not
  * precede it". *out untouched on failure. */
-amx_result amx_skeleton_create(const amx_bone_desc *bones, uint32_t count, const amx_allocator *allocator,
-                               amx_skeleton **out, amx_error *err);
-void amx_skeleton_free(amx_skeleton *skeleton);
+AMX_API amx_result amx_skeleton_create(const amx_bone_desc *bones, uint32_t count, const amx_allocator *allocator,
+                                       amx_skeleton **out, amx_error *err);
+AMX_API void amx_skeleton_free(amx_skeleton *skeleton);
 
-uint32_t amx_skeleton_bone_count(const amx_skeleton *skeleton);
-const char *amx_skeleton_bone_name(const amx_skeleton *skeleton, uint32_t bone);
+AMX_API uint32_t amx_skeleton_bone_count(const amx_skeleton *skeleton);
+AMX_API const char *amx_skeleton_bone_name(const amx_skeleton *skeleton, uint32_t bone);
 /* -1 for a root. */
-int32_t amx_skeleton_bone_parent(const amx_skeleton *skeleton, uint32_t bone);
-amx_result amx_skeleton_find_bone(const amx_skeleton *skeleton, const char *name, uint32_t *bone);
+AMX_API int32_t amx_skeleton_bone_parent(const amx_skeleton *skeleton, uint32_t bone);
+AMX_API amx_result amx_skeleton_find_bone(const amx_skeleton *skeleton, const char *name, uint32_t *bone);
 /* The bone's description as stored (name, parent, rest pose, clamped LOD
  * distance; inverse_bind points at the stored matrix). */
-void amx_skeleton_bone(const amx_skeleton *skeleton, uint32_t bone, amx_bone_desc *out);
+AMX_API void amx_skeleton_bone(const amx_skeleton *skeleton, uint32_t bone, amx_bone_desc *out);
 /* Rest value of one of the bone's transform values, as a DEFAULT track. */
-const amx_track *amx_skeleton_default_track(const amx_skeleton *skeleton, uint32_t bone, amx_transform_value v);
+AMX_API const amx_track *amx_skeleton_default_track(const amx_skeleton *skeleton, uint32_t bone, amx_transform_value v);
 /* True when `bone` is `ancestor` or below it. */
-bool amx_skeleton_is_descendant(const amx_skeleton *skeleton, uint32_t bone, uint32_t ancestor);
+AMX_API bool amx_skeleton_is_descendant(const amx_skeleton *skeleton, uint32_t bone, uint32_t ancestor);
 
 /* ---- skeleton weight templates from the hierarchy ---- */
 
@@ -120,10 +122,10 @@ bool amx_skeleton_is_descendant(const amx_skeleton *skeleton, uint32_t bone, uin
  * So "upper body" = (skeleton, "upper_body", "", "Spine", 1, 0, 0).
  * inside and outside in [0, 1] (AMX_ERR_INVALID_WEIGHT); AMX_ERR_NOT_FOUND for
  * an unknown root bone. */
-amx_result amx_weight_template_from_subtree(const amx_skeleton *skeleton, const char *name, const char *prefix,
-                                            const char *root_bone, float inside, float outside,
-                                            uint32_t falloff, const amx_allocator *allocator,
-                                            amx_weight_template **out, amx_error *err);
+AMX_API amx_result amx_weight_template_from_subtree(const amx_skeleton *skeleton, const char *name, const char *prefix,
+                                                    const char *root_bone, float inside, float outside,
+                                                    uint32_t falloff, const amx_allocator *allocator,
+                                                    amx_weight_template **out, amx_error *err);
 
 typedef enum amx_template_op {
     AMX_TEMPLATE_OP_MIN,      /* min(a, b) - intersection */
@@ -134,13 +136,13 @@ typedef enum amx_template_op {
 
 /* Template `name` over the union of a's and b's channels; a channel absent
  * from one template counts as weight 1 there (the mixer's default). */
-amx_result amx_weight_template_combine(const amx_weight_template *a, const amx_weight_template *b,
-                                       amx_template_op op, const char *name, const amx_allocator *allocator,
-                                       amx_weight_template **out, amx_error *err);
+AMX_API amx_result amx_weight_template_combine(const amx_weight_template *a, const amx_weight_template *b,
+                                               amx_template_op op, const char *name, const amx_allocator *allocator,
+                                               amx_weight_template **out, amx_error *err);
 /* Template `name` with every weight w replaced by 1 - w. */
-amx_result amx_weight_template_invert(const amx_weight_template *tpl, const char *name,
-                                      const amx_allocator *allocator, amx_weight_template **out,
-                                      amx_error *err);
+AMX_API amx_result amx_weight_template_invert(const amx_weight_template *tpl, const char *name,
+                                              const amx_allocator *allocator, amx_weight_template **out,
+                                              amx_error *err);
 
 /* Longest channel name amx_weight_template_bone_weights builds, in bytes. */
 #define AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME 255u
@@ -158,9 +160,9 @@ amx_result amx_weight_template_invert(const amx_weight_template *tpl, const char
  * than AMX_WEIGHT_TEMPLATE_MAX_CHANNEL_NAME bytes); out is untouched on
  * failure. O(bones log entries), never allocates: call it when the template
  * changes, not every frame. Reads only immutable objects (thread-safe). */
-amx_result amx_weight_template_bone_weights(const amx_weight_template *tpl, bool invert,
-                                            const amx_skeleton *skeleton, const char *prefix, float *out,
-                                            uint32_t count, amx_error *err);
+AMX_API amx_result amx_weight_template_bone_weights(const amx_weight_template *tpl, bool invert,
+                                                    const amx_skeleton *skeleton, const char *prefix, float *out,
+                                                    uint32_t count, amx_error *err);
 
 /* ---- instances ---- */
 
@@ -181,10 +183,10 @@ typedef struct amx_skeleton_instance_desc {
  * matrices are already computed (root_world identity), so a first compute
  * without any change rebuilds nothing. AMX_ERR_INVALID_ARGUMENT (NULL skeleton
  * or out, half-set allocator), AMX_ERR_OUT_OF_MEMORY. */
-amx_result amx_skeleton_instance_create(const amx_skeleton *skeleton, const amx_skeleton_instance_desc *desc,
-                                        const amx_allocator *allocator, amx_skeleton_instance **out);
-void amx_skeleton_instance_free(amx_skeleton_instance *inst);
-const amx_skeleton *amx_skeleton_instance_skeleton(const amx_skeleton_instance *inst);
+AMX_API amx_result amx_skeleton_instance_create(const amx_skeleton *skeleton, const amx_skeleton_instance_desc *desc,
+                                                const amx_allocator *allocator, amx_skeleton_instance **out);
+AMX_API void amx_skeleton_instance_free(amx_skeleton_instance *inst);
+AMX_API const amx_skeleton *amx_skeleton_instance_skeleton(const amx_skeleton_instance *inst);
 
 /* Registers every bone's five values as detail channels "<prefix><bone>.<value>"
  * (prefix may be NULL). Values no animation animates are skipped. The instance
@@ -195,38 +197,38 @@ const amx_skeleton *amx_skeleton_instance_skeleton(const amx_skeleton_instance *
  * longer than AMX_SKELETON_MAX_PREFIX), AMX_ERR_OUT_OF_MEMORY (the channels
  * are registered and evaluated on the per-channel path), else the mixer's
  * errors. */
-amx_result amx_skeleton_instance_register(amx_skeleton_instance *inst, amx_mixer *mixer, const char *prefix);
+AMX_API amx_result amx_skeleton_instance_register(amx_skeleton_instance *inst, amx_mixer *mixer, const char *prefix);
 /* Channel id of a bone value in the registered mixer, or -1. */
-int32_t amx_skeleton_instance_channel(const amx_skeleton_instance *inst, uint32_t bone, amx_transform_value v);
+AMX_API int32_t amx_skeleton_instance_channel(const amx_skeleton_instance *inst, uint32_t bone, amx_transform_value v);
 
 /* The bone's transform (its values; set them directly for procedural poses),
  * brought up to date with what the mixer wrote into the pose. */
-amx_transform *amx_skeleton_instance_bone(amx_skeleton_instance *inst, uint32_t bone);
+AMX_API amx_transform *amx_skeleton_instance_bone(amx_skeleton_instance *inst, uint32_t bone);
 /* Puts every bone back to its rest pose (touching them). */
-void amx_skeleton_instance_reset_pose(amx_skeleton_instance *inst);
+AMX_API void amx_skeleton_instance_reset_pose(amx_skeleton_instance *inst);
 
 /* Sets the camera distance: changes the LOD level (enabling / disabling bone
  * channels in the registered mixer) and the LOD blend factor. AMX_ERR_NON_FINITE
  * for NaN; a negative distance counts as 0. */
-amx_result amx_skeleton_instance_set_distance(amx_skeleton_instance *inst, float distance);
+AMX_API amx_result amx_skeleton_instance_set_distance(amx_skeleton_instance *inst, float distance);
 /* True when the bone is computed at the current distance. */
-bool amx_skeleton_instance_bone_computed(const amx_skeleton_instance *inst, uint32_t bone);
+AMX_API bool amx_skeleton_instance_bone_computed(const amx_skeleton_instance *inst, uint32_t bone);
 
 /* Computes the matrices of the touched bones (root_world NULL = identity; a
  * changed root_world recomputes the world matrices of all bones). A LOD-disabled
  * bone gets its nearest computed ancestor's model, world and skin matrices
  * (its local matrix keeps its last value); a disabled root keeps its last model
  * and skin matrices (world = root_world * model). Never allocates. */
-void amx_skeleton_instance_compute(amx_skeleton_instance *inst, const amx_mat34 *root_world);
+AMX_API void amx_skeleton_instance_compute(amx_skeleton_instance *inst, const amx_mat34 *root_world);
 /* Arrays of bone_count matrices, valid after compute and until the next one. */
-const amx_mat34 *amx_skeleton_instance_local_matrices(const amx_skeleton_instance *inst);
-const amx_mat34 *amx_skeleton_instance_model_matrices(const amx_skeleton_instance *inst);
-const amx_mat34 *amx_skeleton_instance_world_matrices(const amx_skeleton_instance *inst);
-const amx_mat34 *amx_skeleton_instance_skin_matrices(const amx_skeleton_instance *inst);
+AMX_API const amx_mat34 *amx_skeleton_instance_local_matrices(const amx_skeleton_instance *inst);
+AMX_API const amx_mat34 *amx_skeleton_instance_model_matrices(const amx_skeleton_instance *inst);
+AMX_API const amx_mat34 *amx_skeleton_instance_world_matrices(const amx_skeleton_instance *inst);
+AMX_API const amx_mat34 *amx_skeleton_instance_skin_matrices(const amx_skeleton_instance *inst);
 /* Number of bones whose model matrix the last compute rebuilt because they
  * or an ancestor changed (for tests and profiling; when most bones changed,
  * compute may recompute the others too, in one SIMD pass, to the same values). */
-uint32_t amx_skeleton_instance_rebuilt_count(const amx_skeleton_instance *inst);
+AMX_API uint32_t amx_skeleton_instance_rebuilt_count(const amx_skeleton_instance *inst);
 
 #ifdef __cplusplus
 }

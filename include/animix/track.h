@@ -37,6 +37,8 @@
 #ifndef AMX_TRACK_H
 #define AMX_TRACK_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -121,21 +123,21 @@ typedef struct amx_track_desc {
  * On failure returns the specific code, fills err (may be NULL; the message
  * names the key) and leaves *out untouched, nothing left allocated. On success
  * *out owns a new track (one allocation from allocator). */
-amx_result amx_track_create(const amx_track_desc *desc, const amx_allocator *allocator, amx_track **out,
-                            amx_error *err);
+AMX_API amx_result amx_track_create(const amx_track_desc *desc, const amx_allocator *allocator, amx_track **out,
+                                    amx_error *err);
 
 /* Shortcut for a DEFAULT track holding value (a string is copied). */
-amx_result amx_track_create_default(const amx_value *value, const amx_allocator *allocator, amx_track **out);
+AMX_API amx_result amx_track_create_default(const amx_value *value, const amx_allocator *allocator, amx_track **out);
 
 /* Frees a track created by amx_track_create*; NULL is a no-op. Never free a
  * track owned by an animation or a loaded file. */
-void amx_track_free(amx_track *track);
+AMX_API void amx_track_free(amx_track *track);
 
 /* Library-owned constant DEFAULT tracks (static storage, never freed). */
-const amx_track *amx_track_default_zero_vec3(void);     /* (0, 0, 0) */
-const amx_track *amx_track_default_one_vec3(void);      /* (1, 1, 1) */
-const amx_track *amx_track_default_identity_quat(void); /* (0, 0, 0, 1) */
-const amx_track *amx_track_default_zero_float(void);    /* 0 */
+AMX_API const amx_track *amx_track_default_zero_vec3(void);     /* (0, 0, 0) */
+AMX_API const amx_track *amx_track_default_one_vec3(void);      /* (1, 1, 1) */
+AMX_API const amx_track *amx_track_default_identity_quat(void); /* (0, 0, 0, 1) */
+AMX_API const amx_track *amx_track_default_zero_float(void);    /* 0 */
 
 /* Caller-owned evaluation state for forward playback; zero-initialise it. One
  * cursor per (track, user); any cursor value is safe with any track. */
@@ -145,25 +147,25 @@ typedef struct amx_track_cursor {
 
 /* Evaluates the track at time t into *out (type and value). cursor may be NULL.
  * AMX_ERR_NON_FINITE (out untouched) when t is NaN or infinite. */
-amx_result amx_track_eval(const amx_track *track, float t, amx_track_cursor *cursor, amx_value *out);
+AMX_API amx_result amx_track_eval(const amx_track *track, float t, amx_track_cursor *cursor, amx_value *out);
 
-amx_track_kind amx_track_get_kind(const amx_track *track);
-amx_type amx_track_get_type(const amx_track *track);
-uint32_t amx_track_key_count(const amx_track *track);
+AMX_API amx_track_kind amx_track_get_kind(const amx_track *track);
+AMX_API amx_type amx_track_get_type(const amx_track *track);
+AMX_API uint32_t amx_track_key_count(const amx_track *track);
 /* Range begin / end (0, 0 for DEFAULT tracks). */
-float amx_track_begin(const amx_track *track);
-float amx_track_end(const amx_track *track);
-bool amx_track_loops(const amx_track *track);
-bool amx_track_range_locked(const amx_track *track);
+AMX_API float amx_track_begin(const amx_track *track);
+AMX_API float amx_track_end(const amx_track *track);
+AMX_API bool amx_track_loops(const amx_track *track);
+AMX_API bool amx_track_range_locked(const amx_track *track);
 /* Time of key k (< key_count). */
-float amx_track_key_time(const amx_track *track, uint32_t k);
+AMX_API float amx_track_key_time(const amx_track *track, uint32_t k);
 /* Key times t with t0 <= t <= t1 (closed interval): first index and count. */
-void amx_track_keys_in_range(const amx_track *track, float t0, float t1, uint32_t *first, uint32_t *count);
+AMX_API void amx_track_keys_in_range(const amx_track *track, float t0, float t1, uint32_t *first, uint32_t *count);
 /* Reads back the key data the track was built from into a desc whose arrays
  * point into the track (valid while it lives); for serialisation and tools. */
-void amx_track_get_desc(const amx_track *track, amx_track_desc *out);
+AMX_API void amx_track_get_desc(const amx_track *track, amx_track_desc *out);
 /* "default", "constant", "linear", "bezier", "tcb"; NULL for an invalid value. */
-const char *amx_track_kind_name(amx_track_kind kind);
+AMX_API const char *amx_track_kind_name(amx_track_kind kind);
 
 #ifdef __cplusplus
 }

@@ -36,6 +36,8 @@
 #ifndef AMX_TRANSFORM_H
 #define AMX_TRANSFORM_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -96,40 +98,40 @@ typedef struct amx_transform_desc {
  * builds the local matrix (local_version 1, flags clear). desc may be NULL.
  * AMX_ERR_TYPE_MISMATCH when a default track has the wrong type,
  * AMX_ERR_INVALID_ARGUMENT for a NULL t, a bad mode or order; t untouched on failure. */
-amx_result amx_transform_init(amx_transform *t, const amx_transform_desc *desc, amx_error *err);
+AMX_API amx_result amx_transform_init(amx_transform *t, const amx_transform_desc *desc, amx_error *err);
 
 /* Changes the rotation mode and Euler order (components are kept; the
  * rotation value the new mode uses is touched, so the matrix is rebuilt).
  * AMX_ERR_INVALID_ARGUMENT for bad values or a NULL t (t unchanged). */
-amx_result amx_transform_set_mode(amx_transform *t, amx_rotation_mode mode, amx_euler_order order);
+AMX_API amx_result amx_transform_set_mode(amx_transform *t, amx_rotation_mode mode, amx_euler_order order);
 /* Sets (or clears, with NULL) the parent; the world matrix is rebuilt at the
  * next query. AMX_ERR_CYCLE (unchanged) if parent is t or below t. */
-amx_result amx_transform_set_parent(amx_transform *t, amx_transform *parent);
+AMX_API amx_result amx_transform_set_parent(amx_transform *t, amx_transform *parent);
 
 /* Setters store the value as given (a quaternion is normalised only when the
  * matrix is built) and touch it. Non-finite components: AMX_ERR_NON_FINITE,
  * unchanged and not touched. NULL t: AMX_ERR_INVALID_ARGUMENT. */
-amx_result amx_transform_set_pos(amx_transform *t, amx_vec3 pos);
-amx_result amx_transform_set_rot_euler(amx_transform *t, amx_vec3 angles);
-amx_result amx_transform_set_rot_quat(amx_transform *t, amx_quat q);
-amx_result amx_transform_set_scale(amx_transform *t, amx_vec3 scale);
-amx_result amx_transform_set_pivot(amx_transform *t, amx_vec3 pivot);
+AMX_API amx_result amx_transform_set_pos(amx_transform *t, amx_vec3 pos);
+AMX_API amx_result amx_transform_set_rot_euler(amx_transform *t, amx_vec3 angles);
+AMX_API amx_result amx_transform_set_rot_quat(amx_transform *t, amx_quat q);
+AMX_API amx_result amx_transform_set_scale(amx_transform *t, amx_vec3 scale);
+AMX_API amx_result amx_transform_set_pivot(amx_transform *t, amx_vec3 pivot);
 
 /* The local matrix, rebuilt first if a value was touched since the last build
  * (the touch flags are then cleared). */
-const amx_mat34 *amx_transform_local_matrix(amx_transform *t);
+AMX_API const amx_mat34 *amx_transform_local_matrix(amx_transform *t);
 /* The world matrix, updating the parent chain first (root to t, iteratively:
  * any depth); rebuilt only when the local matrix or the parent's world matrix
  * changed. The pointers stay valid as long as t. */
-const amx_mat34 *amx_transform_world_matrix(amx_transform *t);
+AMX_API const amx_mat34 *amx_transform_world_matrix(amx_transform *t);
 
 /* Registers the five values with the mixer as prefix + "pos", ... (global
  * channels unless detail). out_channel_ids: NULL or 5 entries (-1 = not added). */
-amx_result amx_transform_register(amx_transform *t, amx_mixer *mixer, const char *prefix, bool detail,
-                                  int32_t *out_channel_ids);
+AMX_API amx_result amx_transform_register(amx_transform *t, amx_mixer *mixer, const char *prefix, bool detail,
+                                          int32_t *out_channel_ids);
 
 /* Value names: "pos", "roteuler", "rotquat", "scale", "pivot"; NULL if invalid. */
-const char *amx_transform_value_name(amx_transform_value v);
+AMX_API const char *amx_transform_value_name(amx_transform_value v);
 
 #ifdef __cplusplus
 }

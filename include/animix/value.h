@@ -22,6 +22,8 @@
 #ifndef AMX_VALUE_H
 #define AMX_VALUE_H
 
+#include "api.h"
+
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -61,31 +63,31 @@ typedef struct amx_value {
 } amx_value;
 
 /* "float", "vec3", "quat", "int", "rgba", "bool", "string"; NULL for an invalid type. */
-const char *amx_type_name(amx_type type);
+AMX_API const char *amx_type_name(amx_type type);
 /* True for the types blend() interpolates (all but bool and string). */
-bool amx_type_is_blendable(amx_type type);
+AMX_API bool amx_type_is_blendable(amx_type type);
 
-amx_value amx_value_float(float f);
-amx_value amx_value_vec3(amx_vec3 v);
-amx_value amx_value_quat(amx_quat q);
-amx_value amx_value_int(int32_t i);
-amx_value amx_value_rgba(amx_rgba c);
-amx_value amx_value_bool(bool b);
-amx_value amx_value_string(const char *s); /* NULL becomes "" */
+AMX_API amx_value amx_value_float(float f);
+AMX_API amx_value amx_value_vec3(amx_vec3 v);
+AMX_API amx_value amx_value_quat(amx_quat q);
+AMX_API amx_value amx_value_int(int32_t i);
+AMX_API amx_value amx_value_rgba(amx_rgba c);
+AMX_API amx_value amx_value_bool(bool b);
+AMX_API amx_value amx_value_string(const char *s); /* NULL becomes "" */
 
 /* *dst = *src. AMX_ERR_TYPE_MISMATCH (dst untouched) when the types differ,
  * AMX_ERR_INVALID_ARGUMENT for a NULL pointer. */
-amx_result amx_value_affect(amx_value *dst, const amx_value *src);
+AMX_API amx_result amx_value_affect(amx_value *dst, const amx_value *src);
 
 /* dst = dst * f + src * (1 - f) with the per-type rules above.
  * AMX_ERR_TYPE_MISMATCH when the types differ (checked first), AMX_ERR_NON_FINITE
  * when f is NaN, AMX_ERR_INVALID_ARGUMENT for a NULL pointer or an invalid type;
  * dst is untouched on failure. */
-amx_result amx_value_blend(amx_value *dst, const amx_value *src, float f);
+AMX_API amx_result amx_value_blend(amx_value *dst, const amx_value *src, float f);
 
 /* True when both have the same type and the same value (bitwise for floats,
  * by content for strings). */
-bool amx_value_equal(const amx_value *a, const amx_value *b);
+AMX_API bool amx_value_equal(const amx_value *a, const amx_value *b);
 
 #ifdef __cplusplus
 }

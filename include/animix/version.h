@@ -7,6 +7,8 @@
 #ifndef AMX_VERSION_H
 #define AMX_VERSION_H
 
+#include "api.h"
+
 #define AMX_VERSION_MAJOR 0
 #define AMX_VERSION_MINOR 1
 #define AMX_VERSION_PATCH 0
@@ -18,10 +20,10 @@ extern "C" {
 #endif
 
 /* The linked library's AMX_VERSION_NUMBER. */
-unsigned amx_version(void);
+AMX_API unsigned amx_version(void);
 
 /* The linked library's AMX_VERSION_STRING (static storage). */
-const char *amx_version_string(void);
+AMX_API const char *amx_version_string(void);
 
 #ifdef __cplusplus
 }

@@ -11,6 +11,8 @@
 #ifndef AMX_WEIGHT_TEMPLATE_H
 #define AMX_WEIGHT_TEMPLATE_H
 
+#include "api.h"
+
 #include <stdint.h>
 
 #include "alloc.h"
@@ -31,15 +33,15 @@ typedef struct amx_weight_template_desc {
 
 /* AMX_ERR_INVALID_ARGUMENT (missing name or arrays), AMX_ERR_DUPLICATE_NAME,
  * AMX_ERR_INVALID_WEIGHT (NaN, infinite or outside [0, 1]); *out untouched on failure. */
-amx_result amx_weight_template_create(const amx_weight_template_desc *desc, const amx_allocator *allocator,
-                                      amx_weight_template **out, amx_error *err);
-void amx_weight_template_free(amx_weight_template *tpl);
+AMX_API amx_result amx_weight_template_create(const amx_weight_template_desc *desc, const amx_allocator *allocator,
+                                              amx_weight_template **out, amx_error *err);
+AMX_API void amx_weight_template_free(amx_weight_template *tpl);
 
-const char *amx_weight_template_name(const amx_weight_template *tpl);
-uint32_t amx_weight_template_count(const amx_weight_template *tpl);
+AMX_API const char *amx_weight_template_name(const amx_weight_template *tpl);
+AMX_API uint32_t amx_weight_template_count(const amx_weight_template *tpl);
 /* Entries sorted by channel name; index < count. */
-const char *amx_weight_template_channel(const amx_weight_template *tpl, uint32_t index);
-float amx_weight_template_weight(const amx_weight_template *tpl, uint32_t index);
+AMX_API const char *amx_weight_template_channel(const amx_weight_template *tpl, uint32_t index);
+AMX_API float amx_weight_template_weight(const amx_weight_template *tpl, uint32_t index);
 
 #ifdef __cplusplus
 }

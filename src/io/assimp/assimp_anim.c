@@ -62,14 +62,14 @@ static amx_result build_begin(ai_anim_build *b, amx_error *err)
         const struct aiNodeAnim *ch = channel_at(anim, c);
         if (!ch)
             continue;
-        if (ch->mNodeName.length == 0 && ai_map_find(b->map, &ch->mNodeName) < 0)
+        if (ch->mNodeName.length == 0 && amx__assimp_map_find(b->map, &ch->mNodeName) < 0)
             return amx__fail(err, AMX_ERR_INVALID_DATA, "animation '%s': channel %u names no node", b->anim_name, c);
         if (max_keys_of(ch) > AMX_TRACK_MAX_KEYS)
             return amx__fail(err, AMX_ERR_LIMIT, "animation '%s': channel '%s' has %u keys, more than %u",
                              b->anim_name, ch->mNodeName.data, max_keys_of(ch), AMX_TRACK_MAX_KEYS);
         if (max_keys_of(ch) > max_keys)
             max_keys = max_keys_of(ch);
-        text += 3u * (strlen(ai_map_channel_node_name(b->map, &ch->mNodeName)) + sizeof(".rotquat"));
+        text += 3u * (strlen(amx__assimp_map_channel_node_name(b->map, &ch->mNodeName)) + sizeof(".rotquat"));
     }
     size_t offset = 0, times_at = 0, values_at = 0, tracks_at = 0, names_at = 0, text_at = 0;
     if (!amx__size_carve(&offset, (size_t)max_keys * sizeof(float), 16, &times_at) ||
@@ -221,7 +221,7 @@ static const char *put_name(char **cursor, const char *node, const char *suffix)
 
 static amx_result add_channel(ai_anim_build *b, const struct aiNodeAnim *ch, char **cursor, amx_error *err)
 {
-    const char *node = ai_map_channel_node_name(b->map, &ch->mNodeName);
+    const char *node = amx__assimp_map_channel_node_name(b->map, &ch->mNodeName);
     const char *pos = put_name(cursor, node, ".pos");
     const char *rot = put_name(cursor, node, ".rotquat");
     const char *scale = put_name(cursor, node, ".scale");
@@ -254,7 +254,7 @@ static amx_result create_animation(ai_anim_build *b, amx_animation **out, amx_er
     return r;
 }
 
-amx_result ai_build_animation(const ai_scene_map *map, uint32_t index, const char *name, amx_animation **out,
+amx_result amx__assimp_build_animation(const ai_scene_map *map, uint32_t index, const char *name, amx_animation **out,
                               amx_error *err)
 {
     ai_anim_build b;

@@ -59,7 +59,7 @@ static bool is_gltf(const unsigned char *data, size_t size, const char *ext)
 static void animation_name(const struct aiScene *scene, uint32_t i, char *const *names, char *out, size_t cap)
 {
     const struct aiString *name = &scene->mAnimations[i]->mName;
-    const int len = (int)ai_string_length(name);
+    const int len = (int)amx__assimp_string_length(name);
     if (len == 0)
         snprintf(out, cap, "animation%u", i);
     else
@@ -91,7 +91,7 @@ static amx_result asset_begin(ai_asset_build *b, const struct aiScene *scene, am
             return amx__fail(err, AMX_ERR_INVALID_DATA, "assimp: animation %u is missing", i);
     size_t offset = 0, anims_at = 0, names_at = 0, text_at = 0, text = 0;
     for (uint32_t i = 0; i < b->count; i++)
-        text += (size_t)ai_string_length(&scene->mAnimations[i]->mName) + 24u;
+        text += (size_t)amx__assimp_string_length(&scene->mAnimations[i]->mName) + 24u;
     if (!amx__size_carve(&offset, (size_t)b->count * sizeof(void *), 16, &anims_at) ||
         !amx__size_carve(&offset, (size_t)b->count * sizeof(char *), 16, &names_at) ||
         !amx__size_carve(&offset, text + 1u, 1, &text_at))
@@ -104,7 +104,7 @@ static amx_result asset_begin(ai_asset_build *b, const struct aiScene *scene, am
     b->names = (char **)(void *)(b->block + names_at);
     char *cursor = (char *)(b->block + text_at);
     for (uint32_t i = 0; i < b->count; i++) {
-        size_t cap = (size_t)ai_string_length(&scene->mAnimations[i]->mName) + 24u;
+        size_t cap = (size_t)amx__assimp_string_length(&scene->mAnimations[i]->mName) + 24u;
         b->names[i] = cursor;
         animation_name(scene, i, b->names, cursor, cap);
         cursor += cap;
@@ -118,7 +118,7 @@ static void asset_end(ai_asset_build *b)
         amx_animation_free(b->anims[i]);
     amx_skeleton_free(b->skeleton);
     amx__free(&b->map.allocator, b->block, b->block_size);
-    ai_map_free(&b->map);
+    amx__assimp_map_free(&b->map);
 }
 
 static amx_result assemble(ai_asset_build *b, amx_asset **out, amx_error *err)
@@ -153,13 +153,13 @@ static amx_result build_asset(const struct aiScene *scene, const amx_allocator *
 {
     ai_asset_build b;
     memset(&b, 0, sizeof b);
-    amx_result r = ai_map_build(&b.map, scene, a, err);
+    amx_result r = amx__assimp_map_build(&b.map, scene, a, err);
     if (r == AMX_OK)
-        r = ai_build_skeleton(&b.map, &b.skeleton, err);
+        r = amx__assimp_build_skeleton(&b.map, &b.skeleton, err);
     if (r == AMX_OK)
         r = asset_begin(&b, scene, err);
     for (uint32_t i = 0; r == AMX_OK && i < b.count; i++) {
-        r = ai_build_animation(&b.map, i, b.names[i], &b.anims[i], err);
+        r = amx__assimp_build_animation(&b.map, i, b.names[i], &b.anims[i], err);
         if (r == AMX_OK)
             b.created++;
     }

@@ -48,24 +48,24 @@ typedef struct ai_scene_map {
 
 /* Flattens the hierarchy, marks animated nodes and mesh bones, chooses the
  * skeleton's nodes and names them. */
-amx_result ai_map_build(ai_scene_map *map, const struct aiScene *scene, const amx_allocator *allocator,
+amx_result amx__assimp_map_build(ai_scene_map *map, const struct aiScene *scene, const amx_allocator *allocator,
                         amx_error *err);
-void ai_map_free(ai_scene_map *map);
+void amx__assimp_map_free(ai_scene_map *map);
 /* The first node (in pre-order) of that name, or -1. */
-int32_t ai_map_find(const ai_scene_map *map, const struct aiString *name);
+int32_t amx__assimp_map_find(const ai_scene_map *map, const struct aiString *name);
 /* The skeleton of the chosen nodes (*out NULL when there is none). */
-amx_result ai_build_skeleton(const ai_scene_map *map, amx_skeleton **out, amx_error *err);
+amx_result amx__assimp_build_skeleton(const ai_scene_map *map, amx_skeleton **out, amx_error *err);
 
 /* The channel name prefix for an animated node: its bone name, or the raw name. */
-const char *ai_map_channel_node_name(const ai_scene_map *map, const struct aiString *name);
+const char *amx__assimp_map_channel_node_name(const ai_scene_map *map, const struct aiString *name);
 
 /* Animation `index` of the scene named `name`. */
-amx_result ai_build_animation(const ai_scene_map *map, uint32_t index, const char *name, amx_animation **out,
+amx_result amx__assimp_build_animation(const ai_scene_map *map, uint32_t index, const char *name, amx_animation **out,
                               amx_error *err);
 
 /* An Assimp string's length, never beyond its buffer. */
-uint32_t ai_string_length(const struct aiString *s);
+uint32_t amx__assimp_string_length(const struct aiString *s);
 /* Equality of two Assimp strings (by length and bytes). */
-bool ai_string_equal(const struct aiString *a, const struct aiString *b);
+bool amx__assimp_string_equal(const struct aiString *a, const struct aiString *b);
 
 #endif /* AMX_ASSIMP_INTERNAL_H */

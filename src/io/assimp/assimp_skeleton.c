@@ -22,19 +22,19 @@
 #include "assimp_internal.h"
 #include "internal.h"
 
-uint32_t ai_string_length(const struct aiString *s)
+uint32_t amx__assimp_string_length(const struct aiString *s)
 {
     return s->length < (uint32_t)sizeof s->data ? s->length : (uint32_t)sizeof s->data - 1u;
 }
 
-bool ai_string_equal(const struct aiString *a, const struct aiString *b)
+bool amx__assimp_string_equal(const struct aiString *a, const struct aiString *b)
 {
-    return ai_string_length(a) == ai_string_length(b) && memcmp(a->data, b->data, ai_string_length(a)) == 0;
+    return amx__assimp_string_length(a) == amx__assimp_string_length(b) && memcmp(a->data, b->data, amx__assimp_string_length(a)) == 0;
 }
 
 static int compare_names(const struct aiString *a, const struct aiString *b)
 {
-    uint32_t na = ai_string_length(a), nb = ai_string_length(b);
+    uint32_t na = amx__assimp_string_length(a), nb = amx__assimp_string_length(b);
     int c = memcmp(a->data, b->data, na < nb ? na : nb);
     if (c != 0)
         return c;
@@ -64,23 +64,23 @@ static uint32_t lower_bound(const ai_scene_map *map, const struct aiString *name
     return lo;
 }
 
-int32_t ai_map_find(const ai_scene_map *map, const struct aiString *name)
+int32_t amx__assimp_map_find(const ai_scene_map *map, const struct aiString *name)
 {
     uint32_t at = lower_bound(map, name);
-    if (at < map->node_count && ai_string_equal(map->by_name[at].name, name))
+    if (at < map->node_count && amx__assimp_string_equal(map->by_name[at].name, name))
         return (int32_t)map->by_name[at].index;
     return -1;
 }
 
-const char *ai_map_channel_node_name(const ai_scene_map *map, const struct aiString *name)
+const char *amx__assimp_map_channel_node_name(const ai_scene_map *map, const struct aiString *name)
 {
-    int32_t node = ai_map_find(map, name);
+    int32_t node = amx__assimp_map_find(map, name);
     if (node >= 0 && map->nodes[node].bone >= 0)
         return map->nodes[node].bone_name;
     return name->data;
 }
 
-void ai_map_free(ai_scene_map *map)
+void amx__assimp_map_free(ai_scene_map *map)
 {
     amx__free(&map->allocator, map->nodes, (size_t)map->node_capacity * sizeof(ai_node_entry));
     amx__free(&map->allocator, map->by_name, (size_t)map->node_count * sizeof(ai_name_entry));
@@ -184,7 +184,7 @@ static void mark_nodes(ai_scene_map *map)
     for (uint32_t a = 0; scene->mAnimations && a < scene->mNumAnimations; a++) {
         const struct aiAnimation *anim = scene->mAnimations[a];
         for (uint32_t c = 0; anim && anim->mChannels && c < anim->mNumChannels; c++) {
-            int32_t node = anim->mChannels[c] ? ai_map_find(map, &anim->mChannels[c]->mNodeName) : -1;
+            int32_t node = anim->mChannels[c] ? amx__assimp_map_find(map, &anim->mChannels[c]->mNodeName) : -1;
             if (node >= 0)
                 map->nodes[node].marked = true;
         }
@@ -193,7 +193,7 @@ static void mark_nodes(ai_scene_map *map)
         const struct aiMesh *mesh = scene->mMeshes[m];
         for (uint32_t b = 0; mesh && mesh->mBones && b < mesh->mNumBones; b++) {
             const struct aiBone *bone = mesh->mBones[b];
-            int32_t node = bone ? ai_map_find(map, &bone->mName) : -1;
+            int32_t node = bone ? amx__assimp_map_find(map, &bone->mName) : -1;
             if (node < 0)
                 continue;
             map->nodes[node].marked = true;
@@ -237,7 +237,7 @@ static void choose_bones(ai_scene_map *map)
 static bool name_taken_before(const ai_scene_map *map, uint32_t i)
 {
     const struct aiString *name = &map->nodes[i].node->mName;
-    for (uint32_t k = lower_bound(map, name); k < map->node_count && ai_string_equal(map->by_name[k].name, name);
+    for (uint32_t k = lower_bound(map, name); k < map->node_count && amx__assimp_string_equal(map->by_name[k].name, name);
          k++) {
         uint32_t other = map->by_name[k].index;
         if (other >= i)
@@ -254,7 +254,7 @@ static amx_result name_bones(ai_scene_map *map, amx_error *err)
     size_t size = 0;
     for (uint32_t i = 0; i < map->node_count; i++)
         if (map->nodes[i].bone >= 0)
-            size += (size_t)ai_string_length(&map->nodes[i].node->mName) + 16u;
+            size += (size_t)amx__assimp_string_length(&map->nodes[i].node->mName) + 16u;
     map->names = (char *)amx__alloc(&map->allocator, size, 1);
     if (!map->names)
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "assimp: out of memory (%zu bytes)", size);
@@ -265,7 +265,7 @@ static amx_result name_bones(ai_scene_map *map, amx_error *err)
         if (e->bone < 0)
             continue;
         const struct aiString *name = &e->node->mName;
-        const int len = (int)ai_string_length(name);
+        const int len = (int)amx__assimp_string_length(name);
         size_t room = (size_t)len + 16u;
         int n;
         if (len == 0)
@@ -280,7 +280,7 @@ static amx_result name_bones(ai_scene_map *map, amx_error *err)
     return AMX_OK;
 }
 
-amx_result ai_map_build(ai_scene_map *map, const struct aiScene *scene, const amx_allocator *allocator,
+amx_result amx__assimp_map_build(ai_scene_map *map, const struct aiScene *scene, const amx_allocator *allocator,
                         amx_error *err)
 {
     memset(map, 0, sizeof *map);
@@ -332,7 +332,7 @@ static void decompose_trs(const amx_mat34 *m, amx_vec3 *t, amx_quat *q, amx_vec3
     *q = amx_quat_from_mat34(&rot);
 }
 
-amx_result ai_build_skeleton(const ai_scene_map *map, amx_skeleton **out, amx_error *err)
+amx_result amx__assimp_build_skeleton(const ai_scene_map *map, amx_skeleton **out, amx_error *err)
 {
     *out = NULL;
     if (map->skeleton_root < 0 || map->bone_count == 0)

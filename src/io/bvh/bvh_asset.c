@@ -254,7 +254,7 @@ static amx_result assemble(bvh_build *b, const char *name, amx_skeleton *skeleto
     return r;
 }
 
-amx_result bvh_build_asset(const bvh_document *doc, const char *name, amx_asset **out, amx_error *err)
+amx_result amx__bvh_build_asset(const bvh_document *doc, const char *name, amx_asset **out, amx_error *err)
 {
     bvh_build b;
     amx_result r = build_begin(&b, doc, err);

@@ -18,7 +18,7 @@
 #include "bvh_internal.h"
 #include "internal.h"
 
-void bvh_document_init(bvh_document *doc, const amx_allocator *allocator, uint32_t max_joints,
+void amx__bvh_document_init(bvh_document *doc, const amx_allocator *allocator, uint32_t max_joints,
                        uint32_t max_frames)
 {
     memset(doc, 0, sizeof *doc);
@@ -27,7 +27,7 @@ void bvh_document_init(bvh_document *doc, const amx_allocator *allocator, uint32
     doc->max_frames = max_frames;
 }
 
-void bvh_document_free(bvh_document *doc)
+void amx__bvh_document_free(bvh_document *doc)
 {
     amx__free(&doc->allocator, doc->joints, (size_t)doc->joint_capacity * sizeof(bvh_joint));
     amx__free(&doc->allocator, doc->values, doc->values_size);
@@ -66,16 +66,16 @@ static amx_result fail_eof(const bvh_lexer *lx, const char *expected, amx_error 
 static amx_result fail_found(const bvh_token *tok, const char *expected, amx_error *err)
 {
     return amx__fail(err, AMX_ERR_PARSE, "line %u: expected %s, found '%.*s'", tok->line, expected,
-                     bvh_token_print_len(tok), tok->text);
+                     amx__bvh_token_print_len(tok), tok->text);
 }
 
 /* Reads one token that must be `keyword`; `quoted` is how messages name it. */
 static amx_result expect_keyword(bvh_lexer *lx, const char *keyword, const char *quoted, amx_error *err)
 {
     bvh_token tok;
-    if (!bvh_next_token(lx, &tok))
+    if (!amx__bvh_next_token(lx, &tok))
         return fail_eof(lx, quoted, err);
-    if (!bvh_token_is(&tok, keyword))
+    if (!amx__bvh_token_is(&tok, keyword))
         return fail_found(&tok, quoted, err);
     return AMX_OK;
 }
@@ -86,13 +86,13 @@ static amx_result read_offset(bvh_lexer *lx, double offset[3], amx_error *err)
     amx_result r = expect_keyword(lx, "OFFSET", "'OFFSET'", err);
     for (int i = 0; r == AMX_OK && i < 3; i++) {
         bvh_token tok;
-        if (!bvh_next_token(lx, &tok))
+        if (!amx__bvh_next_token(lx, &tok))
             return fail_eof(lx, "an OFFSET value", err);
-        if (!bvh_parse_double(tok.text, tok.len, &offset[i]))
+        if (!amx__bvh_parse_double(tok.text, tok.len, &offset[i]))
             return fail_found(&tok, "a number for OFFSET", err);
         if (!isfinite(offset[i]) || !isfinite((float)offset[i]))
             return amx__fail(err, AMX_ERR_NON_FINITE, "line %u: OFFSET value '%.*s' is not a finite float",
-                             tok.line, bvh_token_print_len(&tok), tok.text);
+                             tok.line, amx__bvh_token_print_len(&tok), tok.text);
     }
     return r;
 }
@@ -102,7 +102,7 @@ static bool channel_from_token(const bvh_token *tok, uint8_t *channel)
     static const char *const names[BVH_MAX_CHANNELS] = {"Xposition", "Yposition", "Zposition",
                                                         "Xrotation", "Yrotation", "Zrotation"};
     for (uint8_t c = 0; c < BVH_MAX_CHANNELS; c++) {
-        if (bvh_token_is(tok, names[c])) {
+        if (amx__bvh_token_is(tok, names[c])) {
             *channel = c;
             return true;
         }
@@ -118,25 +118,25 @@ static amx_result read_channels(bvh_document *doc, bvh_lexer *lx, bvh_joint *joi
         return r;
     bvh_token tok;
     uint64_t count = 0;
-    if (!bvh_next_token(lx, &tok))
+    if (!amx__bvh_next_token(lx, &tok))
         return fail_eof(lx, "the number of channels", err);
-    if (!bvh_parse_uint(tok.text, tok.len, &count))
+    if (!amx__bvh_parse_uint(tok.text, tok.len, &count))
         return fail_found(&tok, "the number of channels", err);
     if (count > BVH_MAX_CHANNELS)
         return amx__fail(err, AMX_ERR_INVALID_DATA, "line %u: joint '%.*s' has %.*s channels, at most %u",
-                         tok.line, (int)joint->name_len, joint->name, bvh_token_print_len(&tok), tok.text,
+                         tok.line, (int)joint->name_len, joint->name, amx__bvh_token_print_len(&tok), tok.text,
                          BVH_MAX_CHANNELS);
     bool seen[BVH_MAX_CHANNELS] = {false};
     for (uint64_t i = 0; i < count; i++) {
         uint8_t channel = 0;
-        if (!bvh_next_token(lx, &tok))
+        if (!amx__bvh_next_token(lx, &tok))
             return fail_eof(lx, "a channel name", err);
         if (!channel_from_token(&tok, &channel))
             return amx__fail(err, AMX_ERR_PARSE, "line %u: unknown channel '%.*s' (expected Xposition ... Zrotation)",
-                             tok.line, bvh_token_print_len(&tok), tok.text);
+                             tok.line, amx__bvh_token_print_len(&tok), tok.text);
         if (seen[channel])
             return amx__fail(err, AMX_ERR_INVALID_DATA, "line %u: channel '%.*s' listed twice for joint '%.*s'",
-                             tok.line, bvh_token_print_len(&tok), tok.text, (int)joint->name_len, joint->name);
+                             tok.line, amx__bvh_token_print_len(&tok), tok.text, (int)joint->name_len, joint->name);
         seen[channel] = true;
         joint->channels[joint->channel_count++] = channel;
     }
@@ -153,13 +153,13 @@ static amx_result read_joint_name(bvh_lexer *lx, const bvh_token *keyword, bvh_j
                                   amx_error *err)
 {
     bvh_token tok;
-    if (!bvh_next_token_on_line(lx, &tok) || is_brace(&tok))
+    if (!amx__bvh_next_token_on_line(lx, &tok) || is_brace(&tok))
         return amx__fail(err, AMX_ERR_PARSE, "line %u: '%.*s' without a joint name", keyword->line,
-                         bvh_token_print_len(keyword), keyword->text);
+                         amx__bvh_token_print_len(keyword), keyword->text);
     joint->name = tok.text;
     joint->name_len = tok.len;
     *brace_read = false;
-    while (bvh_next_token_on_line(lx, &tok)) {
+    while (amx__bvh_next_token_on_line(lx, &tok)) {
         if (tok.len == 1 && tok.text[0] == '{') {
             *brace_read = true;
             break;
@@ -249,9 +249,9 @@ static amx_result check_unique_names(const bvh_document *doc, amx_error *err)
 static amx_result parse_in_joint(bvh_document *doc, bvh_lexer *lx, const bvh_token *tok, int32_t *current,
                                  amx_error *err)
 {
-    if (bvh_token_is(tok, "JOINT"))
+    if (amx__bvh_token_is(tok, "JOINT"))
         return parse_joint_header(doc, lx, tok, *current, current, err);
-    if (bvh_token_is(tok, "End"))
+    if (amx__bvh_token_is(tok, "End"))
         return parse_end_site(lx, err);
     if (tok->len == 1 && tok->text[0] == '}') {
         *current = doc->joints[*current].parent;
@@ -260,7 +260,7 @@ static amx_result parse_in_joint(bvh_document *doc, bvh_lexer *lx, const bvh_tok
     return fail_found(tok, "'JOINT', 'End Site' or '}'", err);
 }
 
-amx_result bvh_parse_hierarchy(bvh_document *doc, bvh_lexer *lx, amx_error *err)
+amx_result amx__bvh_parse_hierarchy(bvh_document *doc, bvh_lexer *lx, amx_error *err)
 {
     amx_result r = expect_keyword(lx, "HIERARCHY", "'HIERARCHY'", err);
     int32_t current = -1; /* the open joint, -1 between root blocks */
@@ -269,13 +269,13 @@ amx_result bvh_parse_hierarchy(bvh_document *doc, bvh_lexer *lx, amx_error *err)
         const char *expected = current >= 0 ? "'JOINT', 'End Site' or '}'"
                                : doc->joint_count ? "'ROOT' or 'MOTION'"
                                                   : "'ROOT'";
-        if (!bvh_next_token(lx, &tok))
+        if (!amx__bvh_next_token(lx, &tok))
             return fail_eof(lx, expected, err);
         if (current >= 0)
             r = parse_in_joint(doc, lx, &tok, &current, err);
-        else if (bvh_token_is(&tok, "ROOT"))
+        else if (amx__bvh_token_is(&tok, "ROOT"))
             r = parse_joint_header(doc, lx, &tok, -1, &current, err);
-        else if (doc->joint_count && bvh_token_is(&tok, "MOTION"))
+        else if (doc->joint_count && amx__bvh_token_is(&tok, "MOTION"))
             return check_unique_names(doc, err);
         else
             r = fail_found(&tok, expected, err);

@@ -32,29 +32,29 @@ typedef struct bvh_token {
     uint32_t line;
 } bvh_token;
 
-void bvh_lexer_init(bvh_lexer *lx, const void *data, size_t size);
+void amx__bvh_lexer_init(bvh_lexer *lx, const void *data, size_t size);
 /* Next token, across line breaks; false at the end of the input. */
-bool bvh_next_token(bvh_lexer *lx, bvh_token *tok);
+bool amx__bvh_next_token(bvh_lexer *lx, bvh_token *tok);
 /* Next token on the current line; false at a line break (not consumed) or at
  * the end of the input. */
-bool bvh_next_token_on_line(bvh_lexer *lx, bvh_token *tok);
+bool amx__bvh_next_token_on_line(bvh_lexer *lx, bvh_token *tok);
 /* Skips the rest of the current line and its line break; false at the end of the input. */
-bool bvh_skip_line(bvh_lexer *lx);
+bool amx__bvh_skip_line(bvh_lexer *lx);
 /* Skips blank lines; false when only whitespace remains. On true lx->line is
  * the line of the next token. */
-bool bvh_skip_blank_lines(bvh_lexer *lx);
+bool amx__bvh_skip_blank_lines(bvh_lexer *lx);
 /* Bytes not yet read. */
-size_t bvh_remaining(const bvh_lexer *lx);
+size_t amx__bvh_remaining(const bvh_lexer *lx);
 
 /* Case-insensitive comparison of the token with a keyword. */
-bool bvh_token_is(const bvh_token *tok, const char *keyword);
+bool amx__bvh_token_is(const bvh_token *tok, const char *keyword);
 /* Decimal number with optional sign, fraction and exponent (locale-independent),
  * or nan / inf / infinity (any case, signed). False when the token is not a number. */
-bool bvh_parse_double(const char *text, size_t len, double *out);
+bool amx__bvh_parse_double(const char *text, size_t len, double *out);
 /* Unsigned decimal integer, saturated at UINT64_MAX; false when not digits only. */
-bool bvh_parse_uint(const char *text, size_t len, uint64_t *out);
+bool amx__bvh_parse_uint(const char *text, size_t len, uint64_t *out);
 /* Length to print for a token in messages (longer ones are cut). */
-int bvh_token_print_len(const bvh_token *tok);
+int amx__bvh_token_print_len(const bvh_token *tok);
 
 /* ---- document ---- */
 
@@ -93,14 +93,14 @@ typedef struct bvh_document {
     float *times;      /* [frame_count]: k * frame_time, strictly increasing */
 } bvh_document;
 
-void bvh_document_init(bvh_document *doc, const amx_allocator *allocator, uint32_t max_joints,
+void amx__bvh_document_init(bvh_document *doc, const amx_allocator *allocator, uint32_t max_joints,
                        uint32_t max_frames);
-void bvh_document_free(bvh_document *doc);
+void amx__bvh_document_free(bvh_document *doc);
 
 /* Parses "HIERARCHY ... " up to and including the MOTION keyword. */
-amx_result bvh_parse_hierarchy(bvh_document *doc, bvh_lexer *lx, amx_error *err);
+amx_result amx__bvh_parse_hierarchy(bvh_document *doc, bvh_lexer *lx, amx_error *err);
 /* Parses the frame count, the frame time and the frames that follow MOTION. */
-amx_result bvh_parse_motion(bvh_document *doc, bvh_lexer *lx, amx_error *err);
+amx_result amx__bvh_parse_motion(bvh_document *doc, bvh_lexer *lx, amx_error *err);
 /* The rotation of `degrees` about a rotation channel's axis (X, Y or Z), in double. */
 amx__dquat amx__bvh_channel_rotation(uint8_t channel, double degrees);
 /* The rotation of channels[count] (position channels skipped) at values
@@ -110,6 +110,6 @@ amx__dquat amx__bvh_channel_rotation(uint8_t channel, double degrees);
  * quaternion) one formula. */
 amx_quat amx__bvh_rotation(const uint8_t *channels, uint8_t count, const float *values);
 /* Builds the skeleton, the animation, the set and the asset named `name`. */
-amx_result bvh_build_asset(const bvh_document *doc, const char *name, amx_asset **out, amx_error *err);
+amx_result amx__bvh_build_asset(const bvh_document *doc, const char *name, amx_asset **out, amx_error *err);
 
 #endif /* AMX_BVH_INTERNAL_H */

@@ -19,14 +19,14 @@ static bool is_break_at(const bvh_lexer *lx, const char *p)
 
 static bool is_blank_at(const bvh_lexer *lx, const char *p) { return is_space(*p) || *p == '\r' || is_break_at(lx, p); }
 
-void bvh_lexer_init(bvh_lexer *lx, const void *data, size_t size)
+void amx__bvh_lexer_init(bvh_lexer *lx, const void *data, size_t size)
 {
     lx->p = (const char *)data;
     lx->end = lx->p ? lx->p + size : lx->p;
     lx->line = 1;
 }
 
-size_t bvh_remaining(const bvh_lexer *lx) { return (size_t)(lx->end - lx->p); }
+size_t amx__bvh_remaining(const bvh_lexer *lx) { return (size_t)(lx->end - lx->p); }
 
 /* Skips blanks on the current line only. */
 static void skip_spaces(bvh_lexer *lx)
@@ -51,7 +51,7 @@ static void read_word(bvh_lexer *lx, bvh_token *tok)
     tok->len = (size_t)(lx->p - tok->text);
 }
 
-bool bvh_next_token(bvh_lexer *lx, bvh_token *tok)
+bool amx__bvh_next_token(bvh_lexer *lx, bvh_token *tok)
 {
     for (;;) {
         skip_spaces(lx);
@@ -65,7 +65,7 @@ bool bvh_next_token(bvh_lexer *lx, bvh_token *tok)
     return true;
 }
 
-bool bvh_next_token_on_line(bvh_lexer *lx, bvh_token *tok)
+bool amx__bvh_next_token_on_line(bvh_lexer *lx, bvh_token *tok)
 {
     skip_spaces(lx);
     if (lx->p == lx->end || is_break_at(lx, lx->p))
@@ -74,7 +74,7 @@ bool bvh_next_token_on_line(bvh_lexer *lx, bvh_token *tok)
     return true;
 }
 
-bool bvh_skip_line(bvh_lexer *lx)
+bool amx__bvh_skip_line(bvh_lexer *lx)
 {
     while (lx->p < lx->end && !is_break_at(lx, lx->p))
         lx->p++;
@@ -84,7 +84,7 @@ bool bvh_skip_line(bvh_lexer *lx)
     return true;
 }
 
-bool bvh_skip_blank_lines(bvh_lexer *lx)
+bool amx__bvh_skip_blank_lines(bvh_lexer *lx)
 {
     for (;;) {
         skip_spaces(lx);
@@ -109,9 +109,9 @@ static bool equals_nocase(const char *text, size_t len, const char *word)
     return true;
 }
 
-bool bvh_token_is(const bvh_token *tok, const char *keyword) { return equals_nocase(tok->text, tok->len, keyword); }
+bool amx__bvh_token_is(const bvh_token *tok, const char *keyword) { return equals_nocase(tok->text, tok->len, keyword); }
 
-int bvh_token_print_len(const bvh_token *tok) { return tok->len > 40 ? 40 : (int)tok->len; }
+int amx__bvh_token_print_len(const bvh_token *tok) { return tok->len > 40 ? 40 : (int)tok->len; }
 
 /* "nan", "inf", "infinity" (after the sign): the non-finite spellings. */
 static bool parse_special(const char *text, size_t len, double sign, double *out)
@@ -181,7 +181,7 @@ static bool read_exponent(const char *text, size_t len, size_t *i, long *exponen
     return *i > start;
 }
 
-bool bvh_parse_double(const char *text, size_t len, double *out)
+bool amx__bvh_parse_double(const char *text, size_t len, double *out)
 {
     size_t i = 0;
     double sign = 1.0;
@@ -218,7 +218,7 @@ bool bvh_parse_double(const char *text, size_t len, double *out)
     return true;
 }
 
-bool bvh_parse_uint(const char *text, size_t len, uint64_t *out)
+bool amx__bvh_parse_uint(const char *text, size_t len, uint64_t *out)
 {
     if (len == 0)
         return false;

@@ -35,15 +35,15 @@ amx_result amx_bvh_load(const void *data, size_t size, const char *name, const a
     effective_limits(options, &max_joints, &max_frames);
 
     bvh_document doc;
-    bvh_document_init(&doc, &a, max_joints, max_frames);
+    amx__bvh_document_init(&doc, &a, max_joints, max_frames);
     bvh_lexer lx;
-    bvh_lexer_init(&lx, data, size);
-    amx_result r = bvh_parse_hierarchy(&doc, &lx, err);
+    amx__bvh_lexer_init(&lx, data, size);
+    amx_result r = amx__bvh_parse_hierarchy(&doc, &lx, err);
     if (r == AMX_OK)
-        r = bvh_parse_motion(&doc, &lx, err);
+        r = amx__bvh_parse_motion(&doc, &lx, err);
     if (r == AMX_OK)
-        r = bvh_build_asset(&doc, name, out, err);
-    bvh_document_free(&doc);
+        r = amx__bvh_build_asset(&doc, name, out, err);
+    amx__bvh_document_free(&doc);
     return r;
 }
 

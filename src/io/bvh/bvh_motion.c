@@ -20,7 +20,7 @@ static bool keyword_prefix(const bvh_token *tok, const char *keyword, bvh_token 
     if (tok->len < n)
         return false;
     bvh_token head = {tok->text, n, tok->line};
-    if (!bvh_token_is(&head, keyword))
+    if (!amx__bvh_token_is(&head, keyword))
         return false;
     rest->text = tok->text + n;
     rest->len = tok->len - n;
@@ -32,13 +32,13 @@ static bool keyword_prefix(const bvh_token *tok, const char *keyword, bvh_token 
 static amx_result read_keyword_value(bvh_lexer *lx, const char *keyword, bvh_token *value, amx_error *err)
 {
     bvh_token tok;
-    if (!bvh_next_token(lx, &tok))
+    if (!amx__bvh_next_token(lx, &tok))
         return amx__fail(err, AMX_ERR_TRUNCATED, "line %u: unexpected end of data, expected '%s'", lx->line, keyword);
     if (!keyword_prefix(&tok, keyword, value))
         return amx__fail(err, AMX_ERR_PARSE, "line %u: expected '%s', found '%.*s'", tok.line, keyword,
-                         bvh_token_print_len(&tok), tok.text);
-    if (value->len == 0 && !bvh_next_token_on_line(lx, value))
-        return amx__fail(err, bvh_remaining(lx) ? AMX_ERR_PARSE : AMX_ERR_TRUNCATED,
+                         amx__bvh_token_print_len(&tok), tok.text);
+    if (value->len == 0 && !amx__bvh_next_token_on_line(lx, value))
+        return amx__fail(err, amx__bvh_remaining(lx) ? AMX_ERR_PARSE : AMX_ERR_TRUNCATED,
                          "line %u: '%s' without a value", tok.line, keyword);
     return AMX_OK;
 }
@@ -50,14 +50,14 @@ static amx_result read_frame_count(bvh_document *doc, bvh_lexer *lx, amx_error *
     if (r != AMX_OK)
         return r;
     uint64_t frames = 0;
-    if (!bvh_parse_uint(value.text, value.len, &frames))
+    if (!amx__bvh_parse_uint(value.text, value.len, &frames))
         return amx__fail(err, AMX_ERR_PARSE, "line %u: frame count '%.*s' is not a whole number", value.line,
-                         bvh_token_print_len(&value), value.text);
+                         amx__bvh_token_print_len(&value), value.text);
     if (frames == 0)
         return amx__fail(err, AMX_ERR_NO_KEYS, "line %u: the file has no frames", value.line);
     if (frames > doc->max_frames)
         return amx__fail(err, AMX_ERR_LIMIT, "line %u: %.*s frames, more than the limit of %u", value.line,
-                         bvh_token_print_len(&value), value.text, doc->max_frames);
+                         amx__bvh_token_print_len(&value), value.text, doc->max_frames);
     doc->frame_count = (uint32_t)frames;
     return AMX_OK;
 }
@@ -65,27 +65,27 @@ static amx_result read_frame_count(bvh_document *doc, bvh_lexer *lx, amx_error *
 static amx_result read_frame_time(bvh_document *doc, bvh_lexer *lx, amx_error *err)
 {
     bvh_token tok, value;
-    if (!bvh_next_token(lx, &tok))
+    if (!amx__bvh_next_token(lx, &tok))
         return amx__fail(err, AMX_ERR_TRUNCATED, "line %u: unexpected end of data, expected 'Frame Time:'", lx->line);
-    if (!bvh_token_is(&tok, "Frame"))
+    if (!amx__bvh_token_is(&tok, "Frame"))
         return amx__fail(err, AMX_ERR_PARSE, "line %u: expected 'Frame Time:', found '%.*s'", tok.line,
-                         bvh_token_print_len(&tok), tok.text);
+                         amx__bvh_token_print_len(&tok), tok.text);
     amx_result r = read_keyword_value(lx, "Time:", &value, err);
     if (r != AMX_OK)
         return r;
     double dt = 0.0;
-    if (!bvh_parse_double(value.text, value.len, &dt))
+    if (!amx__bvh_parse_double(value.text, value.len, &dt))
         return amx__fail(err, AMX_ERR_PARSE, "line %u: frame time '%.*s' is not a number", value.line,
-                         bvh_token_print_len(&value), value.text);
+                         amx__bvh_token_print_len(&value), value.text);
     if (!isfinite(dt))
         return amx__fail(err, AMX_ERR_NON_FINITE, "line %u: frame time '%.*s' is not finite", value.line,
-                         bvh_token_print_len(&value), value.text);
+                         amx__bvh_token_print_len(&value), value.text);
     if (!(dt > 0.0))
         return amx__fail(err, AMX_ERR_VALUE_RANGE, "line %u: frame time %g is not positive", value.line, dt);
     bvh_token extra;
-    if (bvh_next_token_on_line(lx, &extra))
+    if (amx__bvh_next_token_on_line(lx, &extra))
         return amx__fail(err, AMX_ERR_PARSE, "line %u: unexpected '%.*s' after the frame time", extra.line,
-                         bvh_token_print_len(&extra), extra.text);
+                         amx__bvh_token_print_len(&extra), extra.text);
     doc->frame_time = dt;
     return AMX_OK;
 }
@@ -111,13 +111,13 @@ static amx_result fill_times(bvh_document *doc, uint32_t line, amx_error *err)
 static amx_result parse_value(const bvh_token *tok, uint32_t frame, uint32_t index, float *out, amx_error *err)
 {
     double v = 0.0;
-    if (!bvh_parse_double(tok->text, tok->len, &v))
+    if (!amx__bvh_parse_double(tok->text, tok->len, &v))
         return amx__fail(err, AMX_ERR_PARSE, "line %u: frame %u value %u '%.*s' is not a number", tok->line, frame,
-                         index, bvh_token_print_len(tok), tok->text);
+                         index, amx__bvh_token_print_len(tok), tok->text);
     float f = (float)v;
     if (!isfinite(f))
         return amx__fail(err, AMX_ERR_NON_FINITE, "line %u: frame %u value %u '%.*s' is not a finite float",
-                         tok->line, frame, index, bvh_token_print_len(tok), tok->text);
+                         tok->line, frame, index, amx__bvh_token_print_len(tok), tok->text);
     *out = f;
     return AMX_OK;
 }
@@ -127,13 +127,13 @@ static amx_result parse_value(const bvh_token *tok, uint32_t frame, uint32_t ind
 static amx_result parse_frame(const bvh_document *doc, bvh_lexer *lx, uint32_t frame, float *dest, amx_error *err)
 {
     const uint32_t expected = doc->values_per_frame;
-    if (!bvh_skip_blank_lines(lx))
+    if (!amx__bvh_skip_blank_lines(lx))
         return amx__fail(err, AMX_ERR_TRUNCATED, "line %u: end of data after %u of %u frames", lx->line, frame,
                          doc->frame_count);
     const uint32_t line = lx->line;
     uint32_t count = 0;
     bvh_token tok;
-    while (bvh_next_token_on_line(lx, &tok)) {
+    while (amx__bvh_next_token_on_line(lx, &tok)) {
         if (count < expected) {
             float value = 0.0f;
             amx_result r = parse_value(&tok, frame, count, &value, err);
@@ -145,7 +145,7 @@ static amx_result parse_frame(const bvh_document *doc, bvh_lexer *lx, uint32_t f
         if (count < UINT32_MAX)
             count++;
     }
-    if (count < expected && bvh_remaining(lx) == 0)
+    if (count < expected && amx__bvh_remaining(lx) == 0)
         return amx__fail(err, AMX_ERR_TRUNCATED, "line %u: end of data in frame %u after %u of %u values", line,
                          frame, count, expected);
     if (count != expected)
@@ -174,7 +174,7 @@ static bool frames_can_fit(const bvh_document *doc, const bvh_lexer *lx)
     size_t need = 0;
     if (!amx__size_mad((size_t)doc->frame_count, 2u * (size_t)doc->values_per_frame, 0, &need))
         return false;
-    return need - 1u <= bvh_remaining(lx);
+    return need - 1u <= amx__bvh_remaining(lx);
 }
 
 static amx_result allocate_frames(bvh_document *doc, amx_error *err)
@@ -195,7 +195,7 @@ static amx_result allocate_frames(bvh_document *doc, amx_error *err)
     return AMX_OK;
 }
 
-amx_result bvh_parse_motion(bvh_document *doc, bvh_lexer *lx, amx_error *err)
+amx_result amx__bvh_parse_motion(bvh_document *doc, bvh_lexer *lx, amx_error *err)
 {
     const uint32_t motion_line = lx->line;
     if (doc->values_per_frame == 0)

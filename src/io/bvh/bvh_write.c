@@ -423,7 +423,7 @@ static double key_spacing(const writer *w)
         char buf[40];
         format_number(buf, sizeof buf, digits, estimate);
         double ft = 0.0;
-        if (!bvh_parse_double(buf, strlen(buf), &ft) || !(ft > 0.0))
+        if (!amx__bvh_parse_double(buf, strlen(buf), &ft) || !(ft > 0.0))
             continue;
         bool all = true;
         for (uint32_t i = 0; i < w->bones && all; i++)
