@@ -28,13 +28,30 @@ static bool reads_back(const char *text, float f)
            same_bits(via_double, f);
 }
 
+/* "%.<digits>g" of f into buf; true when it reads back as f. */
+static bool format_reads_back(float f, int digits, char buf[AMX__JSON_NUMBER_SIZE], int *n)
+{
+    *n = snprintf(buf, AMX__JSON_NUMBER_SIZE, "%.*g", digits, (double)f);
+    return reads_back(buf, f);
+}
+
+/* The fewest digits that read back, by bisection over 1..9: if p digits read
+ * back, p + 1 do too (the nearest (p+1)-digit decimal is at least as close to
+ * f as the p-digit one, which is also a (p+1)-digit decimal), and 9 always do
+ * (a float has at most 9 significant decimal digits). About 3 tries instead
+ * of up to 9. */
 size_t amx__json_format_float(float f, char buf[AMX__JSON_NUMBER_SIZE])
 {
-    int n = 0;
-    for (int digits = 1; digits <= 9; digits++) {
-        n = snprintf(buf, AMX__JSON_NUMBER_SIZE, "%.*g", digits, (double)f);
-        if (reads_back(buf, f))
-            break; /* 9 digits always read back (a float has at most 9 significant decimal digits) */
+    int lo = 1, hi = 9, n = 0, in_buf = 0; /* in_buf: the digits of buf's text */
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        in_buf = mid;
+        if (format_reads_back(f, mid, buf, &n))
+            hi = mid;
+        else
+            lo = mid + 1;
     }
+    if (in_buf != hi)
+        n = snprintf(buf, AMX__JSON_NUMBER_SIZE, "%.*g", hi, (double)f);
     return n > 0 ? (size_t)n : 0;
 }
