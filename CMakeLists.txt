@@ -91,7 +91,8 @@ find_package(cJSON REQUIRED)
 # src/io/assimp/*.c is always compiled; it calls Assimp only when AMX_HAVE_ASSIMP.
 file(GLOB AMX_ASSIMP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/assimp/*.c)
 file(GLOB AMX_IO_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/src/io/gltf/*.c ${PROJECT_SOURCE_DIR}/src/io/bvh/*.c ${PROJECT_SOURCE_DIR}/src/io/json/*.c)
+  ${PROJECT_SOURCE_DIR}/src/io/gltf/*.c ${PROJECT_SOURCE_DIR}/src/io/bvh/*.c ${PROJECT_SOURCE_DIR}/src/io/json/*.c
+  ${PROJECT_SOURCE_DIR}/src/io/import/*.c)
 # The formats library: JSON, glTF, BVH (and Assimp) readers and writers.
 add_library(animix_io STATIC ${AMX_IO_SOURCES} ${AMX_ASSIMP_SOURCES})
 target_include_directories(animix_io PUBLIC

@@ -16,6 +16,7 @@
 #include "animix/gltf.h"
 #include "compress/compress_internal.h"
 #include "demo_character.h"
+#include "animix/load.h"
 #include "harness.h"
 #include "io/binary_internal.h"
 
@@ -1398,15 +1399,13 @@ static void check_file(const char *dir, const real_file *rf)
     amx_asset *asset = NULL;
     amx_error e;
     amx_result r;
-    if (strcmp(path + n - 4, ".bvh") == 0)
-        r = amx_bvh_load_file(path, NULL, NULL, &asset, &e);
-    else if (strcmp(path + n - 4, ".glb") == 0 || strcmp(path + n - 5, ".gltf") == 0)
-        r = amx_gltf_load_file(path, NULL, NULL, &asset, &e);
-    else if (!amx_assimp_available()) {
+    bool fbx_or_dae = strcmp(path + n - 4, ".bvh") != 0 && strcmp(path + n - 4, ".glb") != 0 &&
+                      strcmp(path + n - 5, ".gltf") != 0;
+    if (fbx_or_dae && !amx_assimp_available()) {
         amx_test_skip("built without Assimp (FBX / COLLADA files)");
         return;
-    } else
-        r = amx_assimp_load_file(path, NULL, &asset, &e);
+    }
+    r = amx_asset_load_file(path, NULL, &asset, &e);
     CHECK_MSG(r == AMX_OK, "%s: %s", rf->path, e.message);
     if (r != AMX_OK)
         return;

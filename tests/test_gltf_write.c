@@ -24,6 +24,7 @@
 #include "animix/assimp.h"
 #include "animix/bvh.h"
 #include "animix/gltf.h"
+#include "animix/load.h"
 #include "harness.h"
 
 #ifndef AMX_GLTF_OUT
@@ -36,10 +37,7 @@ static amx_asset *import(const char *path)
 {
     amx_asset *asset = NULL;
     amx_error err = {0};
-    amx_format f = amx_format_detect(NULL, 0, path);
-    amx_result r = f == AMX_FORMAT_BVH                             ? amx_bvh_load_file(path, NULL, NULL, &asset, &err)
-                   : f == AMX_FORMAT_GLTF || f == AMX_FORMAT_GLB ? amx_gltf_load_file(path, NULL, NULL, &asset, &err)
-                                                                 : amx_assimp_load_file(path, NULL, &asset, &err);
+    amx_result r = amx_asset_load_file(path, NULL, &asset, &err);
     CHECK_MSG(r == AMX_OK, "%s: %s", path, err.message);
     return r == AMX_OK ? asset : NULL;
 }

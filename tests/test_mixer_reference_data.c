@@ -60,6 +60,7 @@
 #include "animix/assimp.h"
 #include "animix/bvh.h"
 #include "animix/gltf.h"
+#include "animix/load.h"
 #include "harness.h"
 
 #define ITERATIONS 10000
@@ -555,10 +556,7 @@ static void check_file(const char *path, const char *name)
     amx_error err;
     memset(&err, 0, sizeof err);
     amx_asset *asset = NULL;
-    amx_format fmt = amx_format_detect(NULL, 0, path);
-    amx_result r = fmt == AMX_FORMAT_BVH                             ? amx_bvh_load_file(path, NULL, NULL, &asset, &err)
-                   : fmt == AMX_FORMAT_GLTF || fmt == AMX_FORMAT_GLB ? amx_gltf_load_file(path, NULL, NULL, &asset, &err)
-                                                                     : amx_assimp_load_file(path, NULL, &asset, &err);
+    amx_result r = amx_asset_load_file(path, NULL, &asset, &err);
     CHECK_MSG(r == AMX_OK, "%s: %s", path, err.message);
     if (r != AMX_OK)
         return;

@@ -11,15 +11,13 @@
 #include "animix/bvh.h"
 #include "animix/gltf.h"
 #include "animix/json_format.h"
+#include "animix/load.h"
 #include "harness.h"
 
 static amx_asset *import(const char *path, amx_error *err)
 {
     amx_asset *asset = NULL;
-    amx_format f = amx_format_detect(NULL, 0, path);
-    amx_result r = f == AMX_FORMAT_BVH                             ? amx_bvh_load_file(path, NULL, NULL, &asset, err)
-                   : f == AMX_FORMAT_GLTF || f == AMX_FORMAT_GLB ? amx_gltf_load_file(path, NULL, NULL, &asset, err)
-                                                                 : amx_assimp_load_file(path, NULL, &asset, err);
+    amx_result r = amx_asset_load_file(path, NULL, &asset, err);
     CHECK_MSG(r == AMX_OK, "%s: %s", path, err->message);
     return r == AMX_OK ? asset : NULL;
 }

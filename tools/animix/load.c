@@ -6,12 +6,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "animix/amx_format.h"
-#include "animix/assimp.h"
-#include "animix/bvh.h"
 #include "animix/compress.h"
-#include "animix/gltf.h"
-#include "animix/json_format.h"
+#include "animix/load.h"
 #include "bake.h"
 #include "cli.h"
 #include "rig.h"
@@ -19,21 +15,6 @@
 static bool allow_outside_paths; /* cli_load_allow_outside_paths */
 
 void cli_load_allow_outside_paths(bool allow) { allow_outside_paths = allow; }
-
-/* The directory part of path ("." when it has none), in a malloc'd string. */
-static char *directory_of(const char *path)
-{
-    const char *slash = strrchr(path, '/');
-    size_t len = slash ? (size_t)(slash - path) : 1;
-    if (slash == path)
-        len = 1; /* "/file" lives in "/" */
-    char *dir = malloc(len + 1);
-    if (!dir)
-        return NULL;
-    memcpy(dir, slash ? path : ".", len);
-    dir[len] = '\0';
-    return dir;
-}
 
 /* The file name without its directory and last extension, e.g. "01_01". */
 static void stem_of(const char *path, char *out, size_t size)
@@ -47,65 +28,6 @@ static void stem_of(const char *path, char *out, size_t size)
     out[len] = '\0';
     if (out[0] == '\0')
         snprintf(out, size, "animation");
-}
-
-static amx_result load_gltf(const char *path, const amx_buffer *file, amx_asset **out, amx_error *err)
-{
-    char *dir = directory_of(path);
-    if (!dir)
-        return AMX_ERR_OUT_OF_MEMORY;
-    amx_gltf_options options = {0};
-    options.base_dir = dir;
-    options.allow_outside_paths = allow_outside_paths;
-    amx_result r = amx_gltf_load(file->data, file->size, &options, NULL, out, err);
-    free(dir);
-    return r;
-}
-
-/* True when the text has an "asset" key, which every glTF document has. */
-static bool mentions_gltf_asset(const amx_buffer *file)
-{
-    static const char key[] = "\"asset\"";
-    const char *text = (const char *)file->data;
-    size_t n = sizeof key - 1;
-    for (size_t i = 0; i + n <= file->size; i++)
-        if (memcmp(text + i, key, n) == 0)
-            return true;
-    return false;
-}
-
-/* A .json file is either the native JSON format or a glTF document. */
-static amx_result load_json(const char *path, const amx_buffer *file, amx_asset **out, amx_error *err)
-{
-    amx_result r = amx_asset_load_json((const char *)file->data, file->size, NULL, out, err);
-    if (r != AMX_ERR_BAD_MAGIC || !mentions_gltf_asset(file))
-        return r;
-    memset(err, 0, sizeof *err);
-    return load_gltf(path, file, out, err);
-}
-
-static amx_result load_by_format(const char *path, amx_format format, const amx_buffer *file,
-                                 amx_asset **out, amx_error *err)
-{
-    char stem[256];
-    switch (format) {
-    case AMX_FORMAT_BINARY:
-        return amx_asset_load_binary(file->data, file->size, NULL, out, err);
-    case AMX_FORMAT_JSON:
-        return load_json(path, file, out, err);
-    case AMX_FORMAT_GLTF:
-    case AMX_FORMAT_GLB:
-        return load_gltf(path, file, out, err);
-    case AMX_FORMAT_BVH:
-        stem_of(path, stem, sizeof stem);
-        return amx_bvh_load(file->data, file->size, stem, NULL, NULL, out, err);
-    case AMX_FORMAT_ASSIMP:
-        return amx_assimp_load(file->data, file->size, cli_basename(path), NULL, out, err);
-    case AMX_FORMAT_UNKNOWN:
-    case AMX_FORMAT_COUNT:
-        break;
-    }
-    return AMX_ERR_UNSUPPORTED;
 }
 
 /* The library's message without a leading "<path>: " or "<file name>: ",
@@ -138,14 +60,10 @@ int cli_load_asset(const char *path, amx_asset **out, amx_format *format)
         return cli_data_error(path, "empty file");
     }
     amx_format detected = amx_format_detect(file.data, file.size, path);
-    if (detected == AMX_FORMAT_UNKNOWN && amx_assimp_available())
-        detected = AMX_FORMAT_ASSIMP;
-    if (detected == AMX_FORMAT_UNKNOWN) {
-        amx_buffer_free(&file);
-        return cli_data_error(path, "not a file animix reads: neither .amx, .json, .gltf, .glb nor .bvh (animix was "
-                                    "built without Assimp, which reads FBX and COLLADA)");
-    }
-    r = load_by_format(path, detected, &file, out, &err);
+    amx_load_options options = {0};
+    options.path = path;
+    options.allow_outside_paths = allow_outside_paths;
+    r = amx_asset_load_memory(file.data, file.size, &options, out, &err);
     amx_buffer_free(&file);
     if (r != AMX_OK)
         return cli_data_error(path, "%s", cli_without_path(cli_error_text(r, &err), path));
