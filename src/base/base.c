@@ -144,3 +144,14 @@ bool amx__all_finite(const float *v, size_t count)
             return false;
     return true;
 }
+
+int amx__hex_digit(int c)
+{
+    if (c >= '0' && c <= '9')
+        return c - '0';
+    if (c >= 'a' && c <= 'f')
+        return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F')
+        return c - 'A' + 10;
+    return -1;
+}

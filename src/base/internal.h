@@ -34,6 +34,9 @@ bool amx__size_carve(size_t *offset, size_t size, size_t align, size_t *start);
 /* Fills err (when non-NULL) with code and a formatted message; returns code. */
 amx_result amx__fail(amx_error *err, amx_result code, const char *fmt, ...) AMX_PRINTF_LIKE(3, 4);
 
+/* 0..15 for a hexadecimal digit (either case), -1 otherwise. */
+int amx__hex_digit(int c);
+
 /* Copy of a NUL-terminated string into allocator memory (size strlen + 1). */
 char *amx__strdup(const amx_allocator *a, const char *s, size_t *out_size);
 

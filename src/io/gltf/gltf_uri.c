@@ -62,17 +62,6 @@ bool amx__gltf_data_uri_payload(const char *uri, const char **payload, size_t *l
     return true;
 }
 
-static int hex_value(char c)
-{
-    if (c >= '0' && c <= '9')
-        return c - '0';
-    if (c >= 'a' && c <= 'f')
-        return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F')
-        return c - 'A' + 10;
-    return -1;
-}
-
 bool amx__gltf_percent_decode(const char *uri, char *out)
 {
     size_t o = 0;
@@ -81,7 +70,7 @@ bool amx__gltf_percent_decode(const char *uri, char *out)
             out[o++] = uri[i];
             continue;
         }
-        int hi = hex_value(uri[i + 1]), lo = hi < 0 ? -1 : hex_value(uri[i + 2]);
+        int hi = amx__hex_digit((unsigned char)uri[i + 1]), lo = hi < 0 ? -1 : amx__hex_digit((unsigned char)uri[i + 2]);
         if (hi < 0 || lo < 0 || (hi == 0 && lo == 0))
             return false;
         out[o++] = (char)(hi * 16 + lo);

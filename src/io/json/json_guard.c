@@ -61,17 +61,6 @@ static amx_result syntax_error(scanner *s, const char *expected)
 
 /* ---- scalars ---- */
 
-static int hex_digit(int c)
-{
-    if (c >= '0' && c <= '9')
-        return c - '0';
-    if (c >= 'a' && c <= 'f')
-        return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F')
-        return c - 'A' + 10;
-    return -1;
-}
-
 /* The 4 hex digits after "\u" at the cursor (moved past them), or -1. */
 static long hex4(scanner *s)
 {
@@ -79,7 +68,7 @@ static long hex4(scanner *s)
         return -1;
     long v = 0;
     for (int i = 0; i < 4; i++) {
-        int h = hex_digit(s->text[s->at + (size_t)i]);
+        int h = amx__hex_digit(s->text[s->at + (size_t)i]);
         if (h < 0)
             return -1;
         v = v * 16 + h;
