@@ -70,7 +70,8 @@ bool amx__gltf_percent_decode(const char *uri, char *out)
             out[o++] = uri[i];
             continue;
         }
-        int hi = amx__hex_digit((unsigned char)uri[i + 1]), lo = hi < 0 ? -1 : amx__hex_digit((unsigned char)uri[i + 2]);
+        int hi = amx__hex_digit((unsigned char)uri[i + 1]);
+        int lo = hi < 0 ? -1 : amx__hex_digit((unsigned char)uri[i + 2]);
         if (hi < 0 || lo < 0 || (hi == 0 && lo == 0))
             return false;
         out[o++] = (char)(hi * 16 + lo);
