@@ -25,7 +25,7 @@ struct amx_asset {
     uint32_t skeleton_count;
 };
 
-amx_result amx__asset_validate(const amx_asset_desc *desc, amx_error *err)
+amx_result amx__asset_validate(const amx_asset_desc *desc, amx__name_ref *scratch, amx_error *err)
 {
     if (!desc || !desc->set)
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "asset: no animation set");
@@ -34,11 +34,13 @@ amx_result amx__asset_validate(const amx_asset_desc *desc, amx_error *err)
     for (uint32_t i = 0; i < desc->skeleton_count; i++) {
         if (!desc->skeletons[i] || !desc->skeleton_names[i] || !desc->skeleton_names[i][0])
             return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "asset: skeleton %u has no object or name", i);
-        for (uint32_t j = 0; j < i; j++)
-            if (strcmp(desc->skeleton_names[i], desc->skeleton_names[j]) == 0)
-                return amx__fail(err, AMX_ERR_DUPLICATE_NAME, "asset: two skeletons named '%s'",
-                                 desc->skeleton_names[i]);
+        scratch[i] = (amx__name_ref){desc->skeleton_names[i], i};
     }
+    uint32_t first, second;
+    amx__name_refs_sort(scratch, desc->skeleton_count);
+    if (amx__name_refs_first_duplicate(scratch, desc->skeleton_count, &first, &second))
+        return amx__fail(err, AMX_ERR_DUPLICATE_NAME, "asset: two skeletons named '%s'",
+                         desc->skeleton_names[second]);
     return AMX_OK;
 }
 
@@ -98,7 +100,16 @@ amx_result amx_asset_create(const amx_asset_desc *desc, const amx_allocator *all
     amx__asset_layout layout;
     if (!amx__allocator_resolve(allocator, &a))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "asset: allocator needs both alloc and free");
-    amx_result r = amx__asset_validate(desc, err);
+    size_t scratch_size = 0;
+    amx__name_ref *scratch = NULL;
+    if (desc && desc->skeleton_count > 0) {
+        scratch_size = (size_t)desc->skeleton_count * sizeof *scratch;
+        scratch = (amx__name_ref *)amx__alloc(&a, scratch_size, _Alignof(amx__name_ref));
+        if (!scratch)
+            return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "asset: out of memory (%zu bytes)", scratch_size);
+    }
+    amx_result r = amx__asset_validate(desc, scratch, err);
+    amx__free(&a, scratch, scratch_size);
     if (r != AMX_OK)
         return r;
     size_t names;

@@ -9,14 +9,17 @@
 #include <stdint.h>
 
 #include "animix/asset.h"
+#include "internal.h"
 
 /* Offsets of the skeleton pointers, name pointers and name bytes, and the size. */
 typedef struct amx__asset_layout {
     size_t skeletons, names, strings, size;
 } amx__asset_layout;
 
-/* Every check of amx_asset_create on desc (AMX_ERR_INVALID_ARGUMENT, AMX_ERR_DUPLICATE_NAME). */
-amx_result amx__asset_validate(const amx_asset_desc *desc, amx_error *err);
+/* Every check of amx_asset_create on desc (AMX_ERR_INVALID_ARGUMENT, AMX_ERR_DUPLICATE_NAME
+ * naming the first name an in-order scan finds again). scratch: desc->skeleton_count
+ * entries (NULL when 0). O(n log n). */
+amx_result amx__asset_validate(const amx_asset_desc *desc, amx__name_ref *scratch, amx_error *err);
 /* name_bytes: every skeleton name with its NUL. False on overflow. */
 bool amx__asset_layout_compute(uint32_t skeleton_count, size_t name_bytes, amx__asset_layout *out);
 /* Builds the asset in mem (layout->size bytes aligned to max_align_t) from a

@@ -312,7 +312,13 @@ static amx_result read_asset(amx__bin_loader *ld, amx_animation_set *set, amx_as
 {
     amx__asset_layout l;
     unsigned char *mem = NULL;
+    bool ok = true;
+    ld->transient_used = 0;
     amx__bin_at(ld, "asset", AMX__BIN_NO_INDEX, (amx__bin_string_ref){NULL, 0});
+    amx__name_ref *scratch = (amx__name_ref *)amx__bin_take_transient(ld, ld->plan.skeletons, sizeof *scratch,
+                                                                      alignof(amx__name_ref), &ok);
+    if (!ok)
+        return amx__bin_fail(ld, AMX_ERR_LIMIT, "asset too large");
     if (!amx__asset_layout_compute(ld->plan.skeletons, ld->skeleton_name_used, &l))
         return amx__bin_fail(ld, AMX_ERR_LIMIT, "asset too large");
     AMX__TRY(amx__bin_take_object(ld, l.size, &mem));
@@ -320,7 +326,7 @@ static amx_result read_asset(amx__bin_loader *ld, amx_animation_set *set, amx_as
         return AMX_OK;
     amx_asset_desc d = {set, ld->skeletons, ld->skeleton_names, ld->plan.skeletons};
     amx_error inner = {AMX_OK, ""};
-    AMX__TRY(amx__bin_rethrow(ld, amx__asset_validate(&d, &inner), &inner));
+    AMX__TRY(amx__bin_rethrow(ld, amx__asset_validate(&d, scratch, &inner), &inner));
     *out = amx__asset_build_at(mem, &d, &l, ld->alloc, ld->block, ld->block_size);
     return AMX_OK;
 }

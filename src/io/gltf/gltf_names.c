@@ -1,7 +1,6 @@
 /* Object names: the glTF name, or "<fallback><index>" when there is none, made
  * unique by appending "#<index>" to every name that several objects share. */
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "gltf_internal.h"
@@ -26,27 +25,15 @@ amx_result amx__gltf_base_name(amx_gltf_doc *d, const char *name, const char *fa
     return AMX_OK;
 }
 
-typedef struct name_ref {
-    const char *name;
-    uint32_t index;
-} name_ref;
-
-static int compare_refs(const void *a, const void *b)
-{
-    const name_ref *x = (const name_ref *)a, *y = (const name_ref *)b;
-    int c = strcmp(x->name, y->name);
-    return c != 0 ? c : (x->index > y->index) - (x->index < y->index);
-}
-
 /* Marks in dup[] every name equal to another one; returns the number of equal pairs. */
-static uint32_t mark_duplicates(char *const *names, uint32_t count, name_ref *refs, bool *dup)
+static uint32_t mark_duplicates(char *const *names, uint32_t count, amx__name_ref *refs, bool *dup)
 {
     for (uint32_t i = 0; i < count; i++) {
         refs[i].name = names[i];
         refs[i].index = i;
         dup[i] = false;
     }
-    qsort(refs, count, sizeof *refs, compare_refs);
+    amx__name_refs_sort(refs, count);
     uint32_t marked = 0;
     for (uint32_t i = 1; i < count; i++) {
         if (strcmp(refs[i - 1].name, refs[i].name) != 0)
@@ -78,7 +65,7 @@ amx_result amx__gltf_dedupe_names(amx_gltf_doc *d, char **names, size_t *sizes, 
 {
     if (count < 2)
         return AMX_OK;
-    name_ref *refs = (name_ref *)amx__gltf_alloc_array(d, count, sizeof *refs);
+    amx__name_ref *refs = (amx__name_ref *)amx__gltf_alloc_array(d, count, sizeof *refs);
     bool *dup = (bool *)amx__gltf_alloc_array(d, count, sizeof *dup);
     amx_result r = refs && dup ? AMX_OK : amx__fail(d->err, AMX_ERR_OUT_OF_MEMORY, "%s names: out of memory", what);
     for (int round = 0; r == AMX_OK; round++) {
