@@ -1,21 +1,28 @@
 /* Skins -> skeletons. The parent of a joint is its nearest ancestor node that
- * is a joint of the same skin (-1 when there is none). Joints are emitted in
+ * is a joint of the same skin (-1 when there is none): found from the nodes'
+ * preorder intervals (numbered once per document), the skin's joints sorted
+ * by preorder and swept with a stack of open ancestors, O(k log k) per skin
+ * of k joints whatever the depth of the hierarchy. Joints are emitted in
  * their skin order, except that a joint's parent chain is emitted before it,
  * so parents precede children and an already ordered skin keeps its order.
  * Rest pose: the node's TRS; inverse bind matrices: the skin's MAT4 accessor
  * (column-major, last row dropped), identity when absent. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "gltf_internal.h"
 
 #define GLTF_UNKNOWN (AMX_GLTF_NONE - 1u)
 
-/* Per-document scratch, indexed by node. */
+/* Per-document scratch, indexed by node. A node's descendants are the nodes
+ * numbered in [enter, leave) of the preorder. */
 typedef struct skin_scratch {
     uint32_t *joint_of; /* joint index in the current skin, or AMX_GLTF_NONE */
-    uint32_t *nearest;  /* nearest joint ancestor (memo), GLTF_UNKNOWN before computed */
+    uint32_t *enter;    /* preorder number */
+    uint32_t *leave;    /* enter + the size of the node's subtree */
     uint32_t *stack;
+    uint64_t *keys;     /* a skin's (enter << 32 | joint), sorted */
 } skin_scratch;
 
 /* Per-skin arrays, indexed by joint. */
@@ -29,24 +36,87 @@ typedef struct skin_joints {
     amx_bone_desc *bones;
 } skin_joints;
 
+/* children[first[p] .. first[p + 1]) are the children of node p (CSR). */
+static void list_children(const amx_gltf_doc *d, uint32_t *first, uint32_t *children)
+{
+    size_t n = d->node_count;
+    memset(first, 0, (n + 1) * sizeof *first);
+    for (size_t i = 0; i < n; i++)
+        if (d->nodes[i].parent != AMX_GLTF_NONE)
+            first[d->nodes[i].parent + 1]++;
+    for (size_t p = 0; p < n; p++)
+        first[p + 1] += first[p];
+    for (size_t i = 0; i < n; i++) { /* first[p] moves past p's children, then is restored */
+        uint32_t p = d->nodes[i].parent;
+        if (p != AMX_GLTF_NONE)
+            children[first[p]++] = (uint32_t)i;
+    }
+    for (size_t p = n; p > 0; p--)
+        first[p] = first[p - 1];
+    first[0] = 0;
+}
+
+/* Preorder numbers of the forest (acyclic: checked with the nodes), by an
+ * explicit stack: no recursion however deep. next[] is scratch. */
+static void number_preorder(const amx_gltf_doc *d, skin_scratch *s, const uint32_t *first, const uint32_t *children,
+                            uint32_t *next)
+{
+    uint32_t counter = 0;
+    for (uint32_t root = 0; root < d->node_count; root++) {
+        if (d->nodes[root].parent != AMX_GLTF_NONE)
+            continue;
+        uint32_t top = 0;
+        s->stack[top++] = root;
+        s->enter[root] = counter++;
+        next[root] = first[root];
+        while (top > 0) {
+            uint32_t n = s->stack[top - 1];
+            if (next[n] == first[n + 1]) {
+                s->leave[n] = counter;
+                top--;
+                continue;
+            }
+            uint32_t c = children[next[n]++];
+            s->enter[c] = counter++;
+            next[c] = first[c];
+            s->stack[top++] = c;
+        }
+    }
+}
+
 static amx_result scratch_init(amx_gltf_doc *d, skin_scratch *s)
 {
     size_t n = d->node_count;
     s->joint_of = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
-    s->nearest = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
+    s->enter = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
+    s->leave = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
     s->stack = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
-    if (!s->joint_of || !s->nearest || !s->stack)
-        return amx__gltf_oom(d, "skins");
-    for (size_t i = 0; i < n; i++)
-        s->joint_of[i] = AMX_GLTF_NONE;
-    return AMX_OK;
+    s->keys = (uint64_t *)amx__gltf_alloc_array(d, n, sizeof(uint64_t));
+    uint32_t *first = (uint32_t *)amx__gltf_alloc_array(d, n + 1, sizeof(uint32_t));
+    uint32_t *children = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
+    uint32_t *next = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
+    amx_result r = AMX_OK;
+    if (!s->joint_of || !s->enter || !s->leave || !s->stack || !s->keys || !first || !children || !next)
+        r = amx__gltf_oom(d, "skins");
+    if (r == AMX_OK) {
+        for (size_t i = 0; i < n; i++)
+            s->joint_of[i] = AMX_GLTF_NONE;
+        list_children(d, first, children);
+        number_preorder(d, s, first, children, next);
+    }
+    amx__gltf_free_array(d, first, n + 1, sizeof(uint32_t));
+    amx__gltf_free_array(d, children, n, sizeof(uint32_t));
+    amx__gltf_free_array(d, next, n, sizeof(uint32_t));
+    return r;
 }
 
 static void scratch_free(amx_gltf_doc *d, skin_scratch *s)
 {
     amx__gltf_free_array(d, s->joint_of, d->node_count, sizeof(uint32_t));
-    amx__gltf_free_array(d, s->nearest, d->node_count, sizeof(uint32_t));
+    amx__gltf_free_array(d, s->enter, d->node_count, sizeof(uint32_t));
+    amx__gltf_free_array(d, s->leave, d->node_count, sizeof(uint32_t));
     amx__gltf_free_array(d, s->stack, d->node_count, sizeof(uint32_t));
+    amx__gltf_free_array(d, s->keys, d->node_count, sizeof(uint64_t));
 }
 
 static amx_result joints_alloc(amx_gltf_doc *d, skin_joints *j, uint32_t count)
@@ -101,20 +171,28 @@ static amx_result read_joints(amx_gltf_doc *d, const cJSON *array, skin_joints *
     return r;
 }
 
-/* Nearest ancestor of node n that is a joint (joint index), memoised. O(1) amortised. */
-static uint32_t nearest_joint(const amx_gltf_doc *d, skin_scratch *s, uint32_t n)
+static int compare_keys(const void *a, const void *b)
 {
-    uint32_t top = 0, p = d->nodes[n].parent;
-    while (p != AMX_GLTF_NONE && s->joint_of[p] == AMX_GLTF_NONE && s->nearest[p] == GLTF_UNKNOWN) {
-        s->stack[top++] = p;
-        p = d->nodes[p].parent;
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* j->parent of every joint: the joints in preorder, each one's nearest joint
+ * ancestor is the innermost open one on the stack (those whose interval does
+ * not hold it are closed first). */
+static void find_parents(skin_scratch *s, skin_joints *j)
+{
+    for (uint32_t k = 0; k < j->count; k++)
+        s->keys[k] = (uint64_t)s->enter[j->node[k]] << 32 | k;
+    qsort(s->keys, j->count, sizeof *s->keys, compare_keys);
+    uint32_t top = 0;
+    for (uint32_t e = 0; e < j->count; e++) {
+        uint32_t k = (uint32_t)(s->keys[e] & 0xFFFFFFFFu), at = s->enter[j->node[k]];
+        while (top > 0 && s->leave[j->node[s->stack[top - 1]]] <= at)
+            top--;
+        j->parent[k] = top > 0 ? s->stack[top - 1] : AMX_GLTF_NONE;
+        s->stack[top++] = k;
     }
-    uint32_t result = p == AMX_GLTF_NONE               ? AMX_GLTF_NONE
-                      : s->joint_of[p] != AMX_GLTF_NONE ? s->joint_of[p]
-                                                        : s->nearest[p];
-    while (top > 0)
-        s->nearest[s->stack[--top]] = result;
-    return result;
 }
 
 /* Emission order: each joint after its parent chain. */
@@ -210,10 +288,7 @@ static amx_result build_skin(amx_gltf_doc *d, const cJSON *skin, uint32_t index,
     if (r == AMX_OK)
         r = read_inverse_binds(d, skin, &j, what);
     if (r == AMX_OK) {
-        for (uint32_t n = 0; n < d->node_count; n++)
-            s->nearest[n] = GLTF_UNKNOWN;
-        for (uint32_t k = 0; k < count; k++)
-            j.parent[k] = nearest_joint(d, s, j.node[k]);
+        find_parents(s, &j);
         order_joints(&j, s->stack);
         fill_bones(d, &j);
         amx_error inner = {AMX_OK, ""};
