@@ -12,6 +12,15 @@
  *
  *   bench_load [--bones 67] [--fps 30] [--seconds 60] [--runs 21] [--kind linear|tcb|both] [--out file.amx]
  *   bench_load --file walk.glb [--runs 21]
+ *
+ * With --scaling, the hostile-size inputs of tests/scaling_cases.h instead:
+ * for each dimension (animations, tracks, skeletons, bones, nodes, skins,
+ * names, masks, BVH joints) a file of size n and one of 10 n, each built in
+ * memory, loaded and checked `runs` times (default 5; median). The ratio
+ * time(10 n) / time(n) is about 10 for linear costs, 100 for quadratic ones
+ * (issue 14's target: <= 15). --only SUBSTRING keeps the matching dimensions.
+ *
+ *   bench_load --scaling [--runs 5] [--only gltf]
  */
 #include <math.h>
 #include <stdio.h>
@@ -27,10 +36,12 @@
 #include "animix/json_format.h"
 #include "io/binary_internal.h"
 #include "bench_stats.h"
+#include "scaling_cases.h"
 
 typedef struct options {
     unsigned bones, fps, seconds, runs;
-    const char *kind, *out, *file;
+    const char *kind, *out, *file, *only;
+    bool scaling, runs_given;
 } options;
 
 /* ---- timing ---- */
@@ -295,6 +306,51 @@ static void run_synthetic(bool tcb, const options *o)
     amx_asset_free(asset);
 }
 
+/* ---- --scaling ---- */
+
+/* Median seconds of `runs` loads + checks of case c at size n; exits on failure. */
+static double scaling_time(const scale_case *c, uint32_t n, unsigned runs, size_t *bytes)
+{
+    scale_input in;
+    if (!c->build(n, &in)) {
+        fprintf(stderr, "bench_load: %s: cannot build n = %u\n", c->dimension, n);
+        exit(1);
+    }
+    double *t = (double *)malloc(runs * sizeof *t);
+    char msg[320];
+    for (unsigned r = 0; r < runs; r++) {
+        double t0 = now_seconds();
+        const char *problem = scale_run(c, &in, n, msg, sizeof msg);
+        t[r] = now_seconds() - t0;
+        if (problem) {
+            fprintf(stderr, "bench_load: %s, n = %u: %s\n", c->dimension, n, problem);
+            exit(1);
+        }
+    }
+    double m = median(t, runs);
+    *bytes = in.size;
+    free(t);
+    scale_input_free(&in);
+    return m;
+}
+
+static void run_scaling(const options *o)
+{
+    printf("%-26s %8s %10s %11s %8s %11s %7s\n", "dimension", "n", "bytes(n)", "time(n) ms", "10n", "time(10n) ms",
+           "ratio");
+    for (size_t i = 0; i < SCALE_CASE_COUNT; i++) {
+        const scale_case *c = &scale_cases[i];
+        if (o->only && !strstr(c->dimension, o->only))
+            continue;
+        size_t small_bytes, big_bytes;
+        double small = scaling_time(c, c->bench_n, o->runs, &small_bytes);
+        double big = scaling_time(c, c->bench_n * 10u, o->runs, &big_bytes);
+        printf("%-26s %8u %10zu %11.3f %8u %11.3f %7.1f\n", c->dimension, c->bench_n, small_bytes, small * 1e3,
+               c->bench_n * 10u, big * 1e3, big / small);
+        fflush(stdout);
+    }
+}
+
 /* Imports path with the reader its content or name calls for. */
 static amx_asset *import_file(const char *path)
 {
@@ -342,16 +398,25 @@ static unsigned parse_unsigned(const char *s, const char *what)
 
 static options parse(int argc, char **argv)
 {
-    options o = {67, 30, 60, 21, "both", NULL, NULL};
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (strcmp(argv[i], "--bones") == 0)
+    options o = {67, 30, 60, 21, "both", NULL, NULL, NULL, false, false};
+    for (int i = 1; i < argc; i += 2) {
+        if (strcmp(argv[i], "--scaling") == 0) {
+            o.scaling = true;
+            i--; /* no value */
+        } else if (i + 1 >= argc) {
+            fprintf(stderr, "bench_load: %s needs a value\n", argv[i]);
+            exit(2);
+        } else if (strcmp(argv[i], "--bones") == 0)
             o.bones = parse_unsigned(argv[i + 1], "bone count");
         else if (strcmp(argv[i], "--fps") == 0)
             o.fps = parse_unsigned(argv[i + 1], "fps");
         else if (strcmp(argv[i], "--seconds") == 0)
             o.seconds = parse_unsigned(argv[i + 1], "duration");
-        else if (strcmp(argv[i], "--runs") == 0)
+        else if (strcmp(argv[i], "--runs") == 0) {
             o.runs = parse_unsigned(argv[i + 1], "run count");
+            o.runs_given = true;
+        } else if (strcmp(argv[i], "--only") == 0)
+            o.only = argv[i + 1];
         else if (strcmp(argv[i], "--kind") == 0)
             o.kind = argv[i + 1];
         else if (strcmp(argv[i], "--out") == 0)
@@ -360,8 +425,8 @@ static options parse(int argc, char **argv)
             o.file = argv[i + 1];
         else {
             fprintf(stderr, "usage: %s [--bones N] [--fps N] [--seconds N] [--runs N] [--kind linear|tcb|both] "
-                            "[--out file.amx] [--file any-animation-file]\n",
-                    argv[0]);
+                            "[--out file.amx] [--file any-animation-file]\n       %s --scaling [--runs N] [--only SUBSTRING]\n",
+                    argv[0], argv[0]);
             exit(2);
         }
     }
@@ -371,11 +436,17 @@ static options parse(int argc, char **argv)
 int main(int argc, char **argv)
 {
     options o = parse(argc, argv);
+    if (o.scaling && !o.runs_given)
+        o.runs = 5;
     printf("command:");
     for (int i = 0; i < argc; i++)
         printf(" %s", argv[i]);
     printf("\nanimix %s, .amx format version %u, %u runs per measurement\n", amx_version_string(),
            AMX_BINARY_FORMAT_VERSION, o.runs);
+    if (o.scaling) {
+        run_scaling(&o);
+        return 0;
+    }
     if (o.file) {
         amx_asset *asset = import_file(o.file);
         run(asset, o.file, &o);
