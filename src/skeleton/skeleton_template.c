@@ -72,16 +72,14 @@ static amx_result resolve_allocator(const amx_allocator *allocator, amx_allocato
 
 /* ---- from a subtree ---- */
 
-/* Depth of bone below root (0 = root itself), or -1 when bone is not in root's subtree. */
-static int64_t subtree_depth(const amx_skeleton *s, uint32_t bone, uint32_t root)
+/* depth[i]: depth of bone i below root (0 = root itself), -1 outside root's
+ * subtree. One pass: parents precede their children. */
+static void subtree_depths(const amx_skeleton *s, uint32_t root, int64_t *depth)
 {
-    int64_t depth = 0;
-    int32_t b = (int32_t)bone;
-    while (b > (int32_t)root) {
-        b = s->bones[b].parent;
-        depth++;
+    for (uint32_t i = 0; i < s->bone_count; i++) {
+        int32_t p = s->bones[i].parent;
+        depth[i] = i == root ? 0 : i < root || p < 0 || depth[p] < 0 ? -1 : depth[p] + 1;
     }
-    return b == (int32_t)root ? depth : -1;
 }
 
 /* The formula of skeleton.h: inside at depth >= falloff, a linear ramp from
@@ -153,15 +151,21 @@ amx_result amx_weight_template_from_subtree(const amx_skeleton *skeleton, const 
     size_t string_bytes = channel_name_bytes(skeleton, strlen(prefix));
     size_t count = (size_t)skeleton->bone_count * AMX_TRANSFORM_VALUE_COUNT;
     entry_list list;
-    if (string_bytes == 0 || !entry_list_alloc(&list, &alloc, count, string_bytes))
+    size_t depth_bytes = (size_t)skeleton->bone_count * sizeof(int64_t);
+    int64_t *depth = string_bytes ? (int64_t *)amx__alloc(&alloc, depth_bytes, _Alignof(int64_t)) : NULL;
+    if (!depth || !entry_list_alloc(&list, &alloc, count, string_bytes)) {
+        amx__free(&alloc, depth, depth_bytes);
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "weight template '%s': out of memory", name ? name : "");
+    }
+    subtree_depths(skeleton, root, depth);
     for (uint32_t i = 0; i < skeleton->bone_count; i++) {
-        float w = subtree_weight(subtree_depth(skeleton, i, root), inside, outside, falloff);
+        float w = subtree_weight(depth[i], inside, outside, falloff);
         for (unsigned v = 0; v < AMX_TRANSFORM_VALUE_COUNT; v++) {
             const char *value = amx_transform_value_name((amx_transform_value)v);
             entry_list_push(&list, append_channel_name(&list, prefix, skeleton->bones[i].name, value), w);
         }
     }
+    amx__free(&alloc, depth, depth_bytes);
     return entry_list_build(&list, name, allocator, out, err);
 }
 
