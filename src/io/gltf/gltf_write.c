@@ -109,7 +109,9 @@ amx_result amx__gltf_waccessor(amx_gltf_writer *w, const float *data, uint32_t c
               add_number(view, "byteLength", (double)bytes) && cJSON_AddItemToArray(w->views, view);
     if (!ok)
         cJSON_Delete(view);
-    ok = ok && add_number(accessor, "bufferView", cJSON_GetArraySize(w->views) - 1) &&
+    if (ok)
+        w->view_count++;
+    ok = ok && add_number(accessor, "bufferView", w->view_count - 1u) &&
          add_number(accessor, "componentType", AMX_GLTF_FLOAT) && add_number(accessor, "count", count) &&
          cJSON_AddStringToObject(accessor, "type", type);
     if (ok && with_bounds) {
@@ -121,62 +123,65 @@ amx_result amx__gltf_waccessor(amx_gltf_writer *w, const float *data, uint32_t c
         cJSON_Delete(accessor);
         return oom(w, "accessor");
     }
-    *out = (uint32_t)cJSON_GetArraySize(w->accessors) - 1u;
+    *out = w->accessor_count++;
     return AMX_OK;
 }
 
 /* ---- nodes ---- */
 
-static int compare_wnodes(const void *a, const void *b)
-{
-    return strcmp(((const amx_gltf_wnode *)a)->name, ((const amx_gltf_wnode *)b)->name);
-}
+static uint64_t name_hash(const char *name) { return amx__hash_bytes(name, strlen(name)); }
 
 uint32_t amx__gltf_wnode_find(const amx_gltf_writer *w, const char *name)
 {
-    amx_gltf_wnode key = {name, 0};
-    const amx_gltf_wnode *hit = w->node_count ? (const amx_gltf_wnode *)bsearch(&key, w->by_name, w->node_count,
-                                                                                 sizeof key, compare_wnodes)
-                                              : NULL;
-    return hit ? hit->index : AMX_GLTF_NONE;
+    uint64_t h = name_hash(name);
+    size_t cursor = AMX__HASH_START;
+    for (uint32_t i; (i = amx__hash_index_next(&w->by_name, h, &cursor)) != AMX__HASH_EMPTY;)
+        if (strcmp(w->node_names[i], name) == 0)
+            return i;
+    return AMX_GLTF_NONE;
 }
 
-/* Room for one more node in the name table and the parent array. */
+/* Moves count elements of elem bytes from *array (capacity old) to fresh, freeing *array. */
+static void *move_array(amx_gltf_writer *w, void *array, void *fresh, size_t elem, uint32_t count, uint32_t old)
+{
+    if (count)
+        memcpy(fresh, array, (size_t)count * elem);
+    amx__free(&w->alloc, array, (size_t)old * elem);
+    return fresh;
+}
+
+/* Room for one more node in the per-node arrays. */
 static amx_result reserve_node(amx_gltf_writer *w)
 {
     if (w->node_count < w->node_capacity)
         return AMX_OK;
-    uint32_t capacity = w->node_capacity ? 2u * w->node_capacity : 64u;
-    amx_gltf_wnode *names = (amx_gltf_wnode *)amx__alloc(&w->alloc, capacity * sizeof *names, _Alignof(amx_gltf_wnode));
+    uint32_t capacity = w->node_capacity ? 2u * w->node_capacity : 64u, n = w->node_count, old = w->node_capacity;
+    const char **names = (const char **)amx__alloc(&w->alloc, capacity * sizeof *names, _Alignof(const char *));
+    cJSON **objects = (cJSON **)amx__alloc(&w->alloc, capacity * sizeof *objects, _Alignof(cJSON *));
     uint32_t *parents = (uint32_t *)amx__alloc(&w->alloc, capacity * sizeof *parents, _Alignof(uint32_t));
-    if (!names || !parents) {
+    if (!names || !objects || !parents) {
         amx__free(&w->alloc, names, capacity * sizeof *names);
+        amx__free(&w->alloc, objects, capacity * sizeof *objects);
         amx__free(&w->alloc, parents, capacity * sizeof *parents);
         return oom(w, "nodes");
     }
-    if (w->node_count) {
-        memcpy(names, w->by_name, w->node_count * sizeof *names);
-        memcpy(parents, w->parent, w->node_count * sizeof *parents);
-    }
-    amx__free(&w->alloc, w->by_name, w->node_capacity * sizeof *names);
-    amx__free(&w->alloc, w->parent, w->node_capacity * sizeof *parents);
-    w->by_name = names;
-    w->parent = parents;
+    w->node_names = (const char **)move_array(w, (void *)w->node_names, (void *)names, sizeof *names, n, old);
+    w->node_objects = (cJSON **)move_array(w, w->node_objects, objects, sizeof *objects, n, old);
+    w->parent = (uint32_t *)move_array(w, w->parent, parents, sizeof *parents, n, old);
     w->node_capacity = capacity;
     return AMX_OK;
 }
 
-/* Adds name -> index (the next node) to the sorted table: insertion, as
- * nodes are few (the asset's skeletons are validated, <= 65535 bones each). */
-static void index_node(amx_gltf_writer *w, const char *name, uint32_t index)
+/* Adds node `index` (the next one): its name (kept, not copied) and object. */
+static amx_result index_node(amx_gltf_writer *w, const char *name, uint32_t index, cJSON *object)
 {
-    uint32_t at = w->node_count;
-    while (at > 0 && strcmp(w->by_name[at - 1].name, name) > 0)
-        at--;
-    memmove(&w->by_name[at + 1], &w->by_name[at], (w->node_count - at) * sizeof *w->by_name);
-    w->by_name[at] = (amx_gltf_wnode){name, index};
+    if (!amx__hash_index_insert(&w->by_name, &w->alloc, name_hash(name), index))
+        return oom(w, "node names");
+    w->node_names[index] = name;
+    w->node_objects[index] = object;
     w->parent[index] = AMX_GLTF_NONE;
     w->node_count++;
+    return AMX_OK;
 }
 
 static bool is_zero3(amx_vec3 v) { return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f; }
@@ -209,9 +214,8 @@ static amx_result add_node(amx_gltf_writer *w, const char *name, amx_vec3 t, amx
         cJSON_Delete(node);
         return oom(w, "node");
     }
-    *out = (uint32_t)cJSON_GetArraySize(w->nodes) - 1u;
-    index_node(w, cJSON_GetObjectItem(node, "name")->valuestring, *out); /* the tree's copy */
-    return AMX_OK;
+    *out = w->node_count;
+    return index_node(w, cJSON_GetObjectItem(node, "name")->valuestring, *out, node); /* the tree's copy */
 }
 
 amx_result amx__gltf_wnode_add_root(amx_gltf_writer *w, const char *name, uint32_t *out)
@@ -227,7 +231,7 @@ static amx_result add_child(amx_gltf_writer *w, uint32_t parent, uint32_t child)
     if (w->parent[child] != AMX_GLTF_NONE || child == parent)
         return AMX_OK;
     w->parent[child] = parent;
-    cJSON *node = cJSON_GetArrayItem(w->nodes, (int)parent), *children = cJSON_GetObjectItem(node, "children");
+    cJSON *node = w->node_objects[parent], *children = cJSON_GetObjectItem(node, "children");
     if (!children)
         children = cJSON_AddArrayToObject(node, "children");
     cJSON *index = cJSON_CreateNumber(child);
@@ -536,8 +540,10 @@ static void writer_free(amx_gltf_writer *w)
 {
     cJSON_Delete(w->root);
     amx__free(&w->alloc, w->bin, w->bin_capacity);
-    amx__free(&w->alloc, w->by_name, w->node_capacity * sizeof *w->by_name);
+    amx__free(&w->alloc, w->node_names, w->node_capacity * sizeof *w->node_names);
+    amx__free(&w->alloc, w->node_objects, w->node_capacity * sizeof *w->node_objects);
     amx__free(&w->alloc, w->parent, w->node_capacity * sizeof *w->parent);
+    amx__hash_index_free(&w->by_name, &w->alloc);
 }
 
 static amx_result check_options(const amx_gltf_write_options *o, amx_error *err)
@@ -711,10 +717,13 @@ static amx_result onto_setup(amx_gltf_writer *w, amx_gltf_doc *d)
         return oom(w, "document");
     size_t at = 0;
     r = size ? bin_append(w, bytes, size, &at) : AMX_OK;
-    for (uint32_t i = 0; r == AMX_OK && i < d->node_count; i++) {
+    w->view_count = (uint32_t)cJSON_GetArraySize(w->views);
+    w->accessor_count = (uint32_t)cJSON_GetArraySize(w->accessors);
+    cJSON *object = w->nodes->child;
+    for (uint32_t i = 0; r == AMX_OK && i < d->node_count; i++, object = object ? object->next : NULL) {
         r = reserve_node(w);
         if (r == AMX_OK)
-            index_node(w, d->node_names[i], i);
+            r = index_node(w, d->node_names[i], i, object);
     }
     return r;
 }

@@ -29,7 +29,6 @@ static const amx_type path_types[WPATH_COUNT] = {AMX_TYPE_VEC3, AMX_TYPE_QUAT, A
 typedef struct input_entry {
     uint32_t accessor, count;
     size_t offset;
-    uint64_t hash;
 } input_entry;
 
 typedef struct anim_scope {
@@ -41,6 +40,8 @@ typedef struct anim_scope {
     bool *done;  /* [track count] written with an earlier track (morph weights) */
     input_entry *inputs;
     uint32_t input_count, input_capacity;
+    amx__hash_index by_times; /* inputs[] under the hash of their times' bytes */
+    uint32_t sampler_count;
 } anim_scope;
 
 /* Keys of one sampler, owned by the scope's caller (freed with keys_free). */
@@ -284,15 +285,6 @@ static amx_result track_keys(anim_scope *s, const amx_track *track, uint32_t dim
 
 /* ---- accessors ---- */
 
-/* FNV-1a of n bytes. */
-static uint64_t hash_bytes(const unsigned char *p, size_t n)
-{
-    uint64_t h = 1469598103934665603ull;
-    for (size_t i = 0; i < n; i++)
-        h = (h ^ p[i]) * 1099511628211ull;
-    return h;
-}
-
 /* The input accessor of times[count] (shifted), shared with an earlier
  * sampler of the animation that has the same times. */
 static amx_result input_accessor(anim_scope *s, float *times, uint32_t count, uint32_t *out)
@@ -305,10 +297,11 @@ static amx_result input_accessor(anim_scope *s, float *times, uint32_t count, ui
                              "%.9g become equal when shifted to start at 0", s->name,
                              (double)times[k - 1] - (double)s->shift, (double)times[k] - (double)s->shift);
     size_t bytes = (size_t)count * sizeof(float);
-    uint64_t h = hash_bytes((const unsigned char *)times, bytes);
-    for (uint32_t i = 0; i < s->input_count; i++) {
+    uint64_t h = amx__hash_bytes(times, bytes);
+    size_t cursor = AMX__HASH_START;
+    for (uint32_t i; (i = amx__hash_index_next(&s->by_times, h, &cursor)) != AMX__HASH_EMPTY;) {
         const input_entry *e = &s->inputs[i];
-        if (e->hash == h && e->count == count && memcmp(s->w->bin + e->offset, times, bytes) == 0) {
+        if (e->count == count && memcmp(s->w->bin + e->offset, times, bytes) == 0) {
             *out = e->accessor;
             return AMX_OK;
         }
@@ -328,7 +321,9 @@ static amx_result input_accessor(anim_scope *s, float *times, uint32_t count, ui
     if (r != AMX_OK)
         return r;
     size_t offset = s->w->bin_size - bytes; /* amx__gltf_waccessor appended it last */
-    s->inputs[s->input_count++] = (input_entry){*out, count, offset, h};
+    if (!amx__hash_index_insert(&s->by_times, &s->w->alloc, h, s->input_count))
+        return oom(s, "inputs");
+    s->inputs[s->input_count++] = (input_entry){*out, count, offset};
     return AMX_OK;
 }
 
@@ -352,7 +347,9 @@ static amx_result add_channel(anim_scope *s, uint32_t node, wpath path, const ke
               cJSON_AddNumberToObject(sampler, "output", output) && cJSON_AddItemToArray(s->samplers, sampler);
     if (!ok)
         cJSON_Delete(sampler);
-    ok = ok && cJSON_AddNumberToObject(channel, "sampler", cJSON_GetArraySize(s->samplers) - 1) &&
+    else
+        s->sampler_count++;
+    ok = ok && cJSON_AddNumberToObject(channel, "sampler", s->sampler_count - 1u) &&
          cJSON_AddNumberToObject(target, "node", node) && cJSON_AddStringToObject(target, "path", path_names[path]) &&
          cJSON_AddItemToArray(s->channels, channel);
     if (!ok) {
@@ -402,17 +399,15 @@ static amx_result node_of(anim_scope *s, const char *track, size_t length, uint3
  * default weights (mesh.weights, else 0) into defaults[targets] when non-NULL. */
 static uint32_t morph_targets(const amx_gltf_writer *w, uint32_t node, float *defaults, uint32_t capacity)
 {
-    const cJSON *n = cJSON_GetArrayItem(w->nodes, (int)node), *mesh_index = cJSON_GetObjectItem(n, "mesh");
+    const cJSON *n = w->node_objects[node], *mesh_index = cJSON_GetObjectItem(n, "mesh");
     const cJSON *mesh = cJSON_IsNumber(mesh_index)
                             ? cJSON_GetArrayItem(cJSON_GetObjectItem(w->root, "meshes"), mesh_index->valueint)
                             : NULL;
     const cJSON *prim = cJSON_GetArrayItem(cJSON_GetObjectItem(mesh, "primitives"), 0);
     int targets = cJSON_GetArraySize(cJSON_GetObjectItem(prim, "targets"));
-    const cJSON *weights = cJSON_GetObjectItem(mesh, "weights");
-    for (int t = 0; defaults && t < targets && (uint32_t)t < capacity; t++) {
-        const cJSON *v = cJSON_GetArrayItem(weights, t);
+    const cJSON *weights = cJSON_GetObjectItem(mesh, "weights"), *v = cJSON_IsArray(weights) ? weights->child : NULL;
+    for (int t = 0; defaults && t < targets && (uint32_t)t < capacity; t++, v = v ? v->next : NULL)
         defaults[t] = cJSON_IsNumber(v) ? (float)v->valuedouble : 0.0f;
-    }
     return targets > 0 ? (uint32_t)targets : 0u;
 }
 
@@ -598,6 +593,7 @@ static amx_result write_animation(amx_gltf_writer *w, const amx_animation *anim)
     cJSON_Delete(s.samplers);
     cJSON_Delete(s.channels);
     amx__free(&w->alloc, s.inputs, s.input_capacity * sizeof *s.inputs);
+    amx__hash_index_free(&s.by_times, &w->alloc);
     amx__free(&w->alloc, s.done, track_count ? track_count : 1u);
     return r;
 }

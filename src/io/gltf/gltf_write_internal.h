@@ -16,12 +16,6 @@
 
 #include "gltf_internal.h"
 
-/* A node's name and index, sorted by name for lookups. */
-typedef struct amx_gltf_wnode {
-    const char *name; /* the node object's copy (in the cJSON tree), or the character doc's unique name */
-    uint32_t index;
-} amx_gltf_wnode;
-
 typedef struct amx_gltf_writer {
     amx_allocator alloc;
     amx_error *err;
@@ -31,9 +25,13 @@ typedef struct amx_gltf_writer {
     cJSON *root, *nodes, *accessors, *views, *animations;
     unsigned char *bin; /* the buffer, 4-byte aligned entries */
     size_t bin_size, bin_capacity;
-    amx_gltf_wnode *by_name; /* [node_count], sorted by name */
-    uint32_t *parent;        /* [node_count] by node index, AMX_GLTF_NONE for a root */
+    /* By node index, [node_count] of node_capacity: */
+    const char **node_names; /* the node object's copy (in the cJSON tree), or the character doc's unique name */
+    cJSON **node_objects;    /* the node's object in w->nodes */
+    uint32_t *parent;        /* AMX_GLTF_NONE for a root */
+    amx__hash_index by_name; /* node indices under the hash of their name */
     uint32_t node_count, node_capacity;
+    uint32_t view_count, accessor_count; /* entries of w->views and w->accessors */
     bool onto; /* writing onto a character's document: its nodes only, names borrowed from its doc */
 } amx_gltf_writer;
 
