@@ -22,6 +22,10 @@
  *
  *   bench_load --scaling [--runs 5] [--only gltf]
  */
+#if defined(__GLIBC__) || defined(__linux__)
+#include <malloc.h>
+#endif
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -336,6 +340,15 @@ static double scaling_time(const scale_case *c, uint32_t n, unsigned runs, size_
 
 static void run_scaling(const options *o)
 {
+#if defined(M_MMAP_MAX) && defined(M_TRIM_THRESHOLD)
+    /* Large blocks from the heap, kept when freed: every run but the first
+     * reuses memory already touched, so the medians compare the loaders'
+     * work and not the page faults of fresh memory (several times the work
+     * on a virtual machine, and only past malloc's mmap threshold: 10 n). */
+    mallopt(M_MMAP_MAX, 0);
+    mallopt(M_TRIM_THRESHOLD, INT_MAX);
+    printf("malloc: no mmap, no trimming (memory reused between runs)\n");
+#endif
     printf("%-26s %8s %10s %11s %8s %11s %7s\n", "dimension", "n", "bytes(n)", "time(n) ms", "10n", "time(10n) ms",
            "ratio");
     for (size_t i = 0; i < SCALE_CASE_COUNT; i++) {

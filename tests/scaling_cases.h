@@ -107,10 +107,10 @@ static inline amx_result scale_load(const scale_input *in, amx_asset **out, amx_
 
 /* ---- assets built through the API, saved as .amx or JSON ---- */
 
-/* A 2-key LINEAR vec3 track (0 at t 0, (1, 2, 3) at t 1). */
-static inline amx_track *scale_track(void)
+/* A 2-key LINEAR vec3 track: 0 at t 0, (1, 2, 3) at t 1 + shift. */
+static inline amx_track *scale_track(float shift)
 {
-    static const float times[2] = {0.0f, 1.0f};
+    const float times[2] = {0.0f, 1.0f + shift};
     static const amx_vec3 values[2] = {{0.0f, 0.0f, 0.0f}, {1.0f, 2.0f, 3.0f}};
     amx_track_desc d;
     memset(&d, 0, sizeof d);
@@ -125,10 +125,11 @@ static inline amx_track *scale_track(void)
 
 /* What an API-built asset holds: anims x tracks, skeletons x bones (a chain
  * when chain, else all roots). Names: "anim<i>", "bone<j>.pos",
- * "skel<k>", "bone<j>". */
+ * "skel<k>", "bone<j>". Track j ends at 1 + j / 2^16 when distinct_times
+ * (each needs its own glTF input accessor), else at 1. */
 typedef struct scale_shape {
     uint32_t anims, tracks, skeletons, bones;
-    bool chain;
+    bool chain, distinct_times;
 } scale_shape;
 
 /* n names "<prefix><i><suffix>" in one block (*ptrs: malloc'd pointers to them). */
@@ -143,13 +144,14 @@ static inline char *scale_names(uint32_t n, const char *prefix, const char *suff
     return names;
 }
 
-static inline amx_animation *scale_animation(uint32_t index, uint32_t tracks, const char *const *track_names)
+static inline amx_animation *scale_animation(uint32_t index, uint32_t tracks, const char *const *track_names,
+                                             bool distinct_times)
 {
     char name[24];
     snprintf(name, sizeof name, "anim%u", index);
     amx_track **list = (amx_track **)malloc(((size_t)tracks + 1) * sizeof *list);
     for (uint32_t t = 0; list && t < tracks; t++)
-        list[t] = scale_track();
+        list[t] = scale_track(distinct_times ? (float)t / 65536.0f : 0.0f);
     amx_animation_desc d = {name, track_names, list, tracks, false, 0.0f};
     amx_animation *a = NULL;
     if (amx_animation_create(&d, NULL, &a, NULL) != AMX_OK)
@@ -185,7 +187,7 @@ static inline amx_asset *scale_asset(const scale_shape *sh)
     amx_asset *asset = NULL;
     bool ok = tn && bn && sn && anims && skels;
     for (uint32_t a = 0; ok && a < sh->anims; a++)
-        ok = (anims[a] = scale_animation(a, sh->tracks, track_names)) != NULL;
+        ok = (anims[a] = scale_animation(a, sh->tracks, track_names, sh->distinct_times)) != NULL;
     for (uint32_t s = 0; ok && s < sh->skeletons; s++)
         ok = (skels[s] = scale_skeleton(sh->bones, sh->chain, bone_names)) != NULL;
     amx_animation_set_desc sd = {anims, sh->anims, NULL, 0};
@@ -550,15 +552,16 @@ typedef struct scale_case {
         return scale_check_shape(a, &s);                                                                         \
     }
 
-SCALE_SHAPE_CASE(amx_anims, SCALE_AMX, {n, 1, 1, 1, false})
-SCALE_SHAPE_CASE(amx_tracks, SCALE_AMX, {1, n, 1, 1, false})
-SCALE_SHAPE_CASE(amx_skels, SCALE_AMX, {1, 1, n, 1, false})
-SCALE_SHAPE_CASE(amx_depth, SCALE_AMX, {1, 1, 1, n, true})
-SCALE_SHAPE_CASE(amx_flat, SCALE_AMX, {1, 1, 1, n, false})
-SCALE_SHAPE_CASE(json_anims, SCALE_JSON, {n, 1, 1, 1, false})
-SCALE_SHAPE_CASE(json_tracks, SCALE_JSON, {1, n, 1, 1, false})
-SCALE_SHAPE_CASE(json_skels, SCALE_JSON, {1, 1, n, 1, false})
-SCALE_SHAPE_CASE(json_depth, SCALE_JSON, {1, 1, 1, n, true})
+SCALE_SHAPE_CASE(amx_anims, SCALE_AMX, {n, 1, 1, 1, false, false})
+SCALE_SHAPE_CASE(amx_tracks, SCALE_AMX, {1, n, 1, 1, false, false})
+SCALE_SHAPE_CASE(amx_skels, SCALE_AMX, {1, 1, n, 1, false, false})
+SCALE_SHAPE_CASE(amx_depth, SCALE_AMX, {1, 1, 1, n, true, false})
+SCALE_SHAPE_CASE(amx_flat, SCALE_AMX, {1, 1, 1, n, false, false})
+SCALE_SHAPE_CASE(json_anims, SCALE_JSON, {n, 1, 1, 1, false, false})
+SCALE_SHAPE_CASE(json_tracks, SCALE_JSON, {1, n, 1, 1, false, false})
+SCALE_SHAPE_CASE(json_skels, SCALE_JSON, {1, 1, n, 1, false, false})
+SCALE_SHAPE_CASE(json_depth, SCALE_JSON, {1, 1, 1, n, true, false})
+SCALE_SHAPE_CASE(write_bones, SCALE_AMX, {1, n, 1, n, true, true})
 
 #define SCALE_GLTF_CASE(fn, kind)                                                                                \
     static inline bool fn##_build(uint32_t n, scale_input *out) { return scale_gltf(kind, n, out); }            \
@@ -575,6 +578,33 @@ static inline bool bvh_flat_build(uint32_t n, scale_input *out) { return scale_b
 static inline const char *bvh_flat_check(const amx_asset *a, uint32_t n) { return scale_check_bvh(a, n, false); }
 static inline bool bvh_depth_build(uint32_t n, scale_input *out) { return scale_bvh(n, true, out); }
 static inline const char *bvh_depth_check(const amx_asset *a, uint32_t n) { return scale_check_bvh(a, n, true); }
+
+/* The asset written as GLB (a node per bone, a channel and an input per
+ * track), then read back: the same bones and tracks. */
+static inline const char *write_check(const amx_asset *a, uint32_t n)
+{
+    const char *problem = write_bones_check(a, n);
+    amx_gltf_write_options opt;
+    memset(&opt, 0, sizeof opt);
+    opt.binary = true;
+    amx_gltf_write_report report;
+    amx_buffer glb;
+    if (problem)
+        return problem;
+    if (amx_gltf_write(a, &opt, NULL, &glb, NULL, &report, NULL) != AMX_OK)
+        return "writing glTF";
+    if (report.nodes != n || report.skins != 1 || report.channels != n || report.exact_channels != n)
+        problem = "the write report's counts";
+    amx_asset *back = NULL;
+    if (!problem && amx_gltf_load(glb.data, glb.size, NULL, NULL, &back, NULL) != AMX_OK)
+        problem = "reading the written glTF back";
+    if (!problem && (amx_asset_skeleton_count(back) != 1 || amx_skeleton_bone_count(amx_asset_skeleton(back, 0)) != n ||
+                     amx_animation_track_count(amx_animation_set_animation(amx_asset_animation_set(back), 0)) != n))
+        problem = "the written glTF's bones or tracks";
+    amx_asset_free(back);
+    amx_buffer_free(&glb);
+    return problem;
+}
 
 static inline const char *masks_check(const amx_asset *a, uint32_t n)
 {
@@ -603,6 +633,7 @@ static const scale_case scale_cases[] = {
     {"bvh joints (flat)", bvh_flat_build, bvh_flat_check, 6000, 65000},
     {"bvh depth", bvh_depth_build, bvh_depth_check, 6000, 65000},
     {"masks chain (4)", amx_depth_build, masks_check, 6000, 65000},
+    {"gltf write bones+tracks", write_bones_build, write_check, 6000, 65000},
 };
 
 #define SCALE_CASE_COUNT (sizeof scale_cases / sizeof scale_cases[0])
