@@ -55,8 +55,10 @@ static bool is_gltf(const unsigned char *data, size_t size, const char *ext)
     return false;
 }
 
-/* "<name>", "animation<i>" when unnamed, "<name>#<i>" when an earlier one has it. */
-static void animation_name(const struct aiScene *scene, uint32_t i, char *const *names, char *out, size_t cap)
+/* "<name>", "animation<i>" when unnamed, "<name>#<i>" when an earlier one has it
+ * (the earlier names are found through `seen`, names[j] under their hash). */
+static void animation_name(const struct aiScene *scene, uint32_t i, char *const *names, const amx__hash_index *seen,
+                           char *out, size_t cap)
 {
     const struct aiString *name = &scene->mAnimations[i]->mName;
     const int len = (int)ai_string_length(name);
@@ -64,7 +66,9 @@ static void animation_name(const struct aiScene *scene, uint32_t i, char *const 
         snprintf(out, cap, "animation%u", i);
     else
         snprintf(out, cap, "%.*s", len, name->data);
-    for (uint32_t j = 0; j < i; j++) {
+    size_t cursor = AMX__HASH_START;
+    uint64_t h = amx__hash_bytes(out, strlen(out));
+    for (uint32_t j; (j = amx__hash_index_next(seen, h, &cursor)) != AMX__HASH_EMPTY;) {
         if (strcmp(names[j], out) == 0) {
             snprintf(out, cap, "%.*s#%u", len, name->data, i);
             break;
@@ -103,12 +107,18 @@ static amx_result asset_begin(ai_asset_build *b, const struct aiScene *scene, am
     b->anims = (amx_animation **)(void *)(b->block + anims_at);
     b->names = (char **)(void *)(b->block + names_at);
     char *cursor = (char *)(b->block + text_at);
+    amx__hash_index seen = {0};
     for (uint32_t i = 0; i < b->count; i++) {
         size_t cap = (size_t)ai_string_length(&scene->mAnimations[i]->mName) + 24u;
         b->names[i] = cursor;
-        animation_name(scene, i, b->names, cursor, cap);
+        animation_name(scene, i, b->names, &seen, cursor, cap);
+        if (!amx__hash_index_insert(&seen, &b->map.allocator, amx__hash_bytes(cursor, strlen(cursor)), i)) {
+            amx__hash_index_free(&seen, &b->map.allocator);
+            return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "assimp: out of memory (animation names)");
+        }
         cursor += cap;
     }
+    amx__hash_index_free(&seen, &b->map.allocator);
     return AMX_OK;
 }
 
