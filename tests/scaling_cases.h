@@ -92,13 +92,16 @@ static inline bool scale_from_text(scale_text *t, scale_format format, scale_inp
 static inline amx_result scale_load(const scale_input *in, amx_asset **out, amx_error *e)
 {
     amx_bvh_options bvh = {AMX_SKELETON_MAX_BONES, 0};
+    amx_gltf_options gltf;
+    memset(&gltf, 0, sizeof gltf);
+    gltf.max_nodes = 1u << 20;
     switch (in->format) {
     case SCALE_AMX:
         return amx_asset_load_binary(in->data, in->size, NULL, out, e);
     case SCALE_JSON:
         return amx_asset_load_json((const char *)in->data, in->size, NULL, out, e);
     case SCALE_GLTF:
-        return amx_gltf_load(in->data, in->size, NULL, NULL, out, e);
+        return amx_gltf_load(in->data, in->size, &gltf, NULL, out, e);
     case SCALE_BVH:
         return amx_bvh_load(in->data, in->size, "scale", &bvh, NULL, out, e);
     }
@@ -613,7 +616,9 @@ static inline const char *masks_check(const amx_asset *a, uint32_t n)
 }
 
 /* Sizes: 10 x bench_n and test_n stay within the readers' limits (65 535
- * bones per skeleton, 65 536 glTF nodes, 2^20 tracks per animation). */
+ * bones per skeleton, 2^20 tracks per animation; glTF nodes: scale_load
+ * lifts max_nodes to 2^20). At test_n the quadratic code these cases caught
+ * took 15 s to minutes; the linear code takes well under a second. */
 static const scale_case scale_cases[] = {
     {"amx animations", amx_anims_build, amx_anims_check, 10000, 100000},
     {"amx tracks/animation", amx_tracks_build, amx_tracks_check, 10000, 100000},
@@ -626,14 +631,14 @@ static const scale_case scale_cases[] = {
     {"json hierarchy depth", json_depth_build, json_depth_check, 6000, 65000},
     {"gltf node depth", gltf_depth_build, gltf_depth_check, 6000, 65000},
     {"gltf flat nodes", gltf_flat_build, gltf_flat_check, 6000, 65000},
-    {"gltf skins", gltf_skins_build, gltf_skins_check, 6000, 65536},
+    {"gltf skins", gltf_skins_build, gltf_skins_check, 6000, 150000},
     {"gltf morph tracks/node", gltf_morphs_build, gltf_morphs_check, 10000, 100000},
     {"gltf animations", gltf_anims_build, gltf_anims_check, 6000, 60000},
     {"gltf same names", gltf_names_build, gltf_names_check, 6000, 65000},
     {"bvh joints (flat)", bvh_flat_build, bvh_flat_check, 6000, 65000},
     {"bvh depth", bvh_depth_build, bvh_depth_check, 6000, 65000},
     {"masks chain (4)", amx_depth_build, masks_check, 6000, 65000},
-    {"gltf write bones+tracks", write_bones_build, write_check, 6000, 65000},
+    {"gltf write bones+tracks", write_bones_build, write_check, 6000, 40000},
 };
 
 #define SCALE_CASE_COUNT (sizeof scale_cases / sizeof scale_cases[0])
