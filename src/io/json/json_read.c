@@ -132,17 +132,11 @@ static amx_result read_template(amx__json_reader *jr, const cJSON *obj, amx_weig
 
 /* ---- skeletons ---- */
 
-/* A bone's name and index, sorted by name to find parents in O(log n). */
-typedef struct named_bone {
-    const char *name;
-    uint32_t index;
-} named_bone;
-
 /* Bones and inverse binds being read, with the name index. */
 typedef struct bone_list {
     amx_bone_desc *bones;
     amx_mat34 *inverse_binds;
-    named_bone *sorted;
+    amx__name_ref *sorted; /* by name, to find parents in O(log n) */
     void *block;
     size_t size;
 } bone_list;
@@ -155,8 +149,8 @@ static amx_result bone_list_alloc(amx__json_reader *jr, bone_list *l, uint32_t c
         !amx__size_carve(&at, bytes, alignof(amx_bone_desc), &bones) ||
         !amx__size_mad(count, sizeof(amx_mat34), 0, &bytes) ||
         !amx__size_carve(&at, bytes, alignof(amx_mat34), &binds) ||
-        !amx__size_mad(count, sizeof(named_bone), 0, &bytes) ||
-        !amx__size_carve(&at, bytes, alignof(named_bone), &sorted))
+        !amx__size_mad(count, sizeof(amx__name_ref), 0, &bytes) ||
+        !amx__size_carve(&at, bytes, alignof(amx__name_ref), &sorted))
         return amx__json_fail(jr, AMX_ERR_LIMIT, "too many bones");
     if (at == 0)
         return AMX_OK; /* no bones: the skeleton create reports it */
@@ -167,21 +161,15 @@ static amx_result bone_list_alloc(amx__json_reader *jr, bone_list *l, uint32_t c
     l->size = at;
     l->bones = (amx_bone_desc *)(void *)(block + bones);
     l->inverse_binds = (amx_mat34 *)(void *)(block + binds);
-    l->sorted = (named_bone *)(void *)(block + sorted);
+    l->sorted = (amx__name_ref *)(void *)(block + sorted);
     return AMX_OK;
-}
-
-static int compare_names(const void *a, const void *b)
-{
-    return strcmp(((const named_bone *)a)->name, ((const named_bone *)b)->name);
 }
 
 /* Index of the bone named name, or -1. */
 static int32_t find_bone(const bone_list *l, uint32_t count, const char *name)
 {
-    named_bone key = {name, 0};
-    const named_bone *hit = (const named_bone *)bsearch(&key, l->sorted, count, sizeof *l->sorted, compare_names);
-    return hit ? (int32_t)hit->index : -1;
+    uint32_t index = 0;
+    return amx__name_refs_find(l->sorted, count, name, &index) ? (int32_t)index : -1;
 }
 
 static amx_result read_vec3(amx__json_reader *jr, const cJSON *obj, const char *name, amx_vec3 *v)
@@ -227,8 +215,7 @@ static amx_result read_bones(amx__json_reader *jr, const cJSON *bones, bone_list
         l->sorted[i].name = l->bones[i].name;
         l->sorted[i].index = i;
     }
-    if (count > 1)
-        qsort(l->sorted, count, sizeof *l->sorted, compare_names);
+    amx__name_refs_sort(l->sorted, count);
     i = 0;
     for (const cJSON *b = bones->child; b; b = b->next, i++) {
         const char *parent = NULL;
