@@ -692,6 +692,50 @@ while [ "$n" -lt "$size" ]; do
 done
 if [ "$crashes" -eq 0 ]; then pass; else fail "$crashes truncated inputs crashed"; fi
 
+# ---- hostile sizes (issue 14; the big ones are in test_scaling.c): answered, not hung ----
+# glTF head: buffer 0 = times {0, 1}, translations (0,0,0), (1,2,3) (accessors 0 and 1).
+GLTF_HEAD='{"asset":{"version":"2.0"},"buffers":[{"byteLength":32,"uri":"data:application/octet-stream;base64,AAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAQAAAQEA="}],"bufferViews":[{"buffer":0,"byteLength":8},{"buffer":0,"byteOffset":8,"byteLength":24}],"accessors":[{"bufferView":0,"componentType":5126,"count":2,"type":"SCALAR","min":[0],"max":[1]},{"bufferView":1,"componentType":5126,"count":2,"type":"VEC3"}]'
+SAMPLER='"samplers":[{"input":0,"output":1}]'
+# A 2000-node chain n0 > n1 > ... (one skin of all), a translation channel on n1999.
+awk -v head="$GLTF_HEAD" -v sampler="$SAMPLER" 'BEGIN {
+    n = 2000; printf "%s,\"nodes\":[", head
+    for (i = 0; i < n; i++) printf "%s{\"name\":\"n%d\"%s}", i ? "," : "", i, i + 1 < n ? ",\"children\":[" i + 1 "]" : ""
+    printf "],\"skins\":[{\"name\":\"chain\",\"joints\":["
+    for (i = 0; i < n; i++) printf "%s%d", i ? "," : "", i
+    printf "]}],\"animations\":[{\"name\":\"a0\",%s,\"channels\":[{\"sampler\":0,\"target\":{\"node\":%d,\"path\":\"translation\"}}]}]}", sampler, n - 1
+}' >"$TMP/chain.gltf"
+# Four masks multiplied: n1999 lies under all four roots, so slot 0 keeps weight 1 there.
+run mix "$TMP/chain.gltf" --slot a0 --mask n0@0 --mask n500@0 --mask n1000@0 --mask n1500@0 --at 0.5
+check_ok "mix: 4 masks on a 2000-bone chain"
+check_contains "^0.5,n1999.pos,vec3,0.5 1 1.5$" "mix: 4 masks on a 2000-bone chain"
+# 3000 skins of one joint each.
+awk -v head="$GLTF_HEAD" 'BEGIN {
+    n = 3000; printf "%s,\"nodes\":[", head
+    for (i = 0; i < n; i++) printf "%s{\"name\":\"n%d\"}", i ? "," : "", i
+    printf "],\"skins\":["
+    for (i = 0; i < n; i++) printf "%s{\"joints\":[%d]}", i ? "," : "", i
+    printf "]}"
+}' >"$TMP/skins.gltf"
+run info "$TMP/skins.gltf"
+check_ok "info: 3000 skins"
+check_contains "^skeletons: 3000$" "info: 3000 skins"
+# 2000 channels on one node: refused at the second.
+awk -v head="$GLTF_HEAD" -v sampler="$SAMPLER" 'BEGIN {
+    printf "%s,\"nodes\":[{\"name\":\"n0\"}],\"animations\":[{%s,\"channels\":[", head, sampler
+    for (i = 0; i < 2000; i++) printf "%s{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"translation\"}}", i ? "," : ""
+    printf "]}]}"
+}' >"$TMP/channels.gltf"
+run info "$TMP/channels.gltf"
+check_error 1 "channel 1: node 0 translation is already animated by another channel" "info: 2000 channels on one node"
+# A BVH frame line of 1 000 000 values for 6 channels.
+{
+    printf 'HIERARCHY\nROOT j0\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n'
+    printf 'End Site\n{\n OFFSET 0 1 0\n}\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n'
+    awk 'BEGIN { for (i = 0; i < 1000000; i++) printf "0 "; printf "\n" }'
+} >"$TMP/longline.bvh"
+run info "$TMP/longline.bvh"
+check_error 1 "frame 0 has 1000000 values, expected 6" "info: a BVH line of 1 000 000 values"
+
 # ---------------------------------------------------------------------------
 # Part two: the shared test files.
 
