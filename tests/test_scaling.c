@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "harness.h"
+#include "internal.h"
 #include "scaling_cases.h"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -69,6 +70,99 @@ TEST(bvh_depth) { run_case("bvh depth"); }
 TEST(masks_chain) { run_case("masks chain (4)"); }
 TEST(gltf_write) { run_case("gltf write bones+tracks"); }
 
+/* ---- the name index against the pairwise scans it replaced ---- */
+
+/* Random names from a small alphabet (many repeats): the sorted index's first
+ * duplicate is the one the old scan "for i, for j < i" reported, and every
+ * lookup finds the lowest index of its name, as a scan from 0 does. */
+TEST(name_index_matches_scans)
+{
+    uint64_t seed = amx_test_seed();
+    enum { N = 300 };
+    char names[N][4];
+    amx__name_ref refs[N];
+    for (int round = 0; round < 50; round++) {
+        uint32_t n = 1 + amx_test_rand_u32(&seed) % N, letters = 2 + amx_test_rand_u32(&seed) % 20;
+        for (uint32_t i = 0; i < n; i++) {
+            for (int c = 0; c < 3; c++)
+                names[i][c] = (char)('a' + amx_test_rand_u32(&seed) % letters);
+            names[i][3] = 0;
+            refs[i] = (amx__name_ref){names[i], i};
+        }
+        uint32_t scan_first = 0, scan_second = UINT32_MAX;
+        for (uint32_t i = 0; i < n && scan_second == UINT32_MAX; i++)
+            for (uint32_t j = 0; j < i; j++)
+                if (strcmp(names[i], names[j]) == 0) {
+                    scan_first = j, scan_second = i;
+                    break;
+                }
+        amx__name_refs_sort(refs, n);
+        uint32_t first = 0, second = UINT32_MAX;
+        bool found = amx__name_refs_first_duplicate(refs, n, &first, &second);
+        CHECK_EQ_INT(found, scan_second != UINT32_MAX);
+        if (found)
+            CHECK_MSG(first == scan_first && second == scan_second, "duplicate (%u, %u), the scan says (%u, %u)",
+                      first, second, scan_first, scan_second);
+        for (uint32_t i = 0; i < n; i++) {
+            uint32_t lowest = i, at = UINT32_MAX;
+            for (uint32_t j = 0; j < i; j++)
+                if (strcmp(names[j], names[i]) == 0) {
+                    lowest = j;
+                    break;
+                }
+            CHECK(amx__name_refs_find(refs, n, names[i], &at) && at == lowest);
+        }
+        CHECK(!amx__name_refs_find(refs, n, "zzzz", &first));
+    }
+}
+
+/* The hash index returns every item stored under a hash, collisions included. */
+TEST(hash_index_finds_every_item)
+{
+    amx_allocator a;
+    amx__allocator_resolve(NULL, &a);
+    amx__hash_index h = {0};
+    enum { N = 5000 };
+    for (uint32_t i = 0; i < N; i++)
+        CHECK(amx__hash_index_insert(&h, &a, i % 700, i)); /* hashes 0..699, about 7 items each */
+    for (uint64_t k = 0; k < 700; k++) {
+        uint32_t seen = 0, expected = 0;
+        size_t cursor = AMX__HASH_START;
+        for (uint32_t item; (item = amx__hash_index_next(&h, k, &cursor)) != AMX__HASH_EMPTY;) {
+            CHECK_EQ_INT(item % 700, k);
+            seen++;
+        }
+        for (uint32_t i = 0; i < N; i++)
+            expected += i % 700 == k;
+        CHECK_EQ_INT(seen, expected);
+    }
+    size_t cursor = AMX__HASH_START;
+    CHECK_EQ_INT(amx__hash_index_next(&h, 700, &cursor), AMX__HASH_EMPTY);
+    amx__hash_index_free(&h, &a);
+}
+
+/* The asset's duplicate-skeleton message names what the old pairwise scan did:
+ * in x, y, y, x the first name met again is y (index 2), not x (index 3). */
+TEST(asset_duplicate_named_as_before)
+{
+    amx_animation_set_desc sd = {NULL, 0, NULL, 0};
+    amx_animation_set *set = NULL;
+    const char *bone_names[1] = {"b"};
+    amx_skeleton *skels[4] = {NULL, NULL, NULL, NULL};
+    const char *names[4] = {"x", "y", "y", "x"};
+    CHECK_EQ_INT(amx_animation_set_create(&sd, NULL, &set, NULL), AMX_OK);
+    for (int i = 0; i < 4; i++)
+        skels[i] = scale_skeleton(1, false, bone_names);
+    amx_asset_desc ad = {set, skels, names, 4};
+    amx_asset *asset = NULL;
+    amx_error e = {AMX_OK, ""};
+    CHECK_EQ_INT(amx_asset_create(&ad, NULL, &asset, &e), AMX_ERR_DUPLICATE_NAME);
+    CHECK_MSG(strcmp(e.message, "asset: two skeletons named 'y'") == 0, "message: %s", e.message);
+    for (int i = 0; i < 4; i++)
+        amx_skeleton_free(skels[i]);
+    amx_animation_set_free(set);
+}
+
 /* Every case of the catalogue has its TEST above. */
 TEST(catalogue_covered) { CHECK_EQ_INT(SCALE_CASE_COUNT, 19); }
 
@@ -77,4 +171,5 @@ TEST_MAIN(TEST_ENTRY(amx_animations), TEST_ENTRY(amx_tracks), TEST_ENTRY(amx_ske
           TEST_ENTRY(json_skeletons), TEST_ENTRY(json_depth), TEST_ENTRY(gltf_depth), TEST_ENTRY(gltf_flat),
           TEST_ENTRY(gltf_skins), TEST_ENTRY(gltf_morphs), TEST_ENTRY(gltf_animations),
           TEST_ENTRY(gltf_same_names), TEST_ENTRY(bvh_flat), TEST_ENTRY(bvh_depth), TEST_ENTRY(masks_chain),
-          TEST_ENTRY(gltf_write), TEST_ENTRY(catalogue_covered))
+          TEST_ENTRY(gltf_write), TEST_ENTRY(catalogue_covered), TEST_ENTRY(name_index_matches_scans),
+          TEST_ENTRY(hash_index_finds_every_item), TEST_ENTRY(asset_duplicate_named_as_before))
