@@ -101,38 +101,51 @@ static void subtree_sizes(const amx_skeleton *skel, uint32_t *sizes)
     }
 }
 
-/* The child of root holding 3/4 of the bones when root has several children, or -1. */
-static int32_t dominant_child(const amx_skeleton *skel, uint32_t root, const uint32_t *sizes)
+/* dominant[r] for every root r: its child holding 3/4 of the bones when r has
+ * several children, else -1 (-1 for the other bones too). One pass. */
+static void dominant_children(const amx_skeleton *skel, const uint32_t *sizes, uint32_t *children, int32_t *dominant)
 {
-    uint32_t n = amx_skeleton_bone_count(skel), children = 0;
-    int32_t best = -1;
-    for (uint32_t b = root + 1; b < n; b++)
-        if (amx_skeleton_bone_parent(skel, b) == (int32_t)root) {
-            children++;
-            if (4 * sizes[b] >= 3 * n)
-                best = (int32_t)b;
-        }
-    return children >= 2 ? best : -1;
+    uint32_t n = amx_skeleton_bone_count(skel);
+    for (uint32_t b = 0; b < n; b++) {
+        children[b] = 0;
+        dominant[b] = -1;
+    }
+    for (uint32_t b = 0; b < n; b++) {
+        int32_t p = amx_skeleton_bone_parent(skel, b);
+        if (p < 0 || amx_skeleton_bone_parent(skel, (uint32_t)p) >= 0)
+            continue;
+        children[p]++;
+        if (4 * sizes[b] >= 3 * n)
+            dominant[p] = (int32_t)b;
+    }
+    for (uint32_t b = 0; b < n; b++)
+        if (children[b] < 2)
+            dominant[b] = -1;
 }
 
+/* A root with a dominant child draws that child's subtree only (the rest of
+ * the root's tree, e.g. a camera or props beside the character, is hidden).
+ * In parent-before-child order: top[b] is b's root, kept[b] whether b lies in
+ * the dominant child's subtree of its root. O(n). */
 void cli_pose_drawn_bones(const amx_skeleton *skel, bool *drawn)
 {
     uint32_t n = amx_skeleton_bone_count(skel);
-    uint32_t *sizes = malloc(n * sizeof *sizes);
+    uint32_t *sizes = malloc(n * sizeof *sizes), *top = malloc(n * sizeof *top);
+    int32_t *dominant = malloc(n * sizeof *dominant);
+    bool *kept = malloc(n * sizeof *kept);
     for (uint32_t b = 0; b < n; b++)
         drawn[b] = true;
-    if (!sizes)
-        return;
-    subtree_sizes(skel, sizes);
-    for (uint32_t root = 0; root < n; root++) {
-        int32_t keep = amx_skeleton_bone_parent(skel, root) < 0 ? dominant_child(skel, root, sizes) : -1;
-        if (keep < 0)
-            continue;
-        for (uint32_t b = 0; b < n; b++)
-            if (amx_skeleton_is_descendant(skel, b, root) && !amx_skeleton_is_descendant(skel, b, (uint32_t)keep))
-                drawn[b] = false;
+    if (sizes && top && dominant && kept) {
+        subtree_sizes(skel, sizes);
+        dominant_children(skel, sizes, top, dominant); /* top[] as the child counts' scratch */
+        for (uint32_t b = 0; b < n; b++) {
+            int32_t p = amx_skeleton_bone_parent(skel, b);
+            top[b] = p < 0 ? b : top[p];
+            kept[b] = dominant[top[b]] == (int32_t)b || (p >= 0 && kept[p]);
+            drawn[b] = dominant[top[b]] < 0 || kept[b];
+        }
     }
-    free(sizes);
+    free(sizes), free(top), free(dominant), free(kept);
 }
 
 void cli_pose_bounds(const amx_vec3 *joints, const bool *drawn, uint32_t count, cli_view view, float *x_min,
