@@ -233,19 +233,19 @@ static void choose_bones(ai_scene_map *map)
     map->bone_count = count;
 }
 
-/* True when a node before node i with the same name is a bone. */
-static bool name_taken_before(const ai_scene_map *map, uint32_t i)
+/* taken[i]: a node before node i with the same name is a bone. One pass over
+ * by_name, whose entries of one name are sorted by index. */
+static void names_taken_before(const ai_scene_map *map, bool *taken)
 {
-    const struct aiString *name = &map->nodes[i].node->mName;
-    for (uint32_t k = lower_bound(map, name); k < map->node_count && ai_string_equal(map->by_name[k].name, name);
-         k++) {
-        uint32_t other = map->by_name[k].index;
-        if (other >= i)
-            break; /* entries of one name are sorted by index */
-        if (map->nodes[other].bone >= 0)
-            return true;
+    bool bone_seen = false;
+    for (uint32_t k = 0; k < map->node_count; k++) {
+        if (k == 0 || !ai_string_equal(map->by_name[k - 1].name, map->by_name[k].name))
+            bone_seen = false;
+        uint32_t i = map->by_name[k].index;
+        taken[i] = bone_seen;
+        if (map->nodes[i].bone >= 0)
+            bone_seen = true;
     }
-    return false;
 }
 
 /* Writes the bone names into one block: "<name>", "node<i>" or "<name>#<i>". */
@@ -255,10 +255,15 @@ static amx_result name_bones(ai_scene_map *map, amx_error *err)
     for (uint32_t i = 0; i < map->node_count; i++)
         if (map->nodes[i].bone >= 0)
             size += (size_t)ai_string_length(&map->nodes[i].node->mName) + 16u;
-    map->names = (char *)amx__alloc(&map->allocator, size, 1);
-    if (!map->names)
+    size_t taken_size = (size_t)map->node_count * sizeof(bool);
+    bool *taken = (bool *)amx__alloc(&map->allocator, taken_size, _Alignof(bool));
+    map->names = taken ? (char *)amx__alloc(&map->allocator, size, 1) : NULL;
+    if (!map->names) {
+        amx__free(&map->allocator, taken, taken_size);
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "assimp: out of memory (%zu bytes)", size);
+    }
     map->names_size = size;
+    names_taken_before(map, taken);
     char *cursor = map->names;
     for (uint32_t i = 0; i < map->node_count; i++) {
         ai_node_entry *e = &map->nodes[i];
@@ -270,13 +275,14 @@ static amx_result name_bones(ai_scene_map *map, amx_error *err)
         int n;
         if (len == 0)
             n = snprintf(cursor, room, "node%u", i);
-        else if (name_taken_before(map, i))
+        else if (taken[i])
             n = snprintf(cursor, room, "%.*s#%u", len, name->data, i);
         else
             n = snprintf(cursor, room, "%.*s", len, name->data);
         e->bone_name = cursor;
         cursor += n > 0 ? (size_t)n + 1u : 1u;
     }
+    amx__free(&map->allocator, taken, taken_size);
     return AMX_OK;
 }
 
