@@ -411,17 +411,35 @@ static uint32_t morph_targets(const amx_gltf_writer *w, uint32_t node, float *de
     return targets > 0 ? (uint32_t)targets : 0u;
 }
 
+/* The first track whose name does not sort below the prefix name[0, length)
+ * (tracks are sorted by name: those starting with the prefix follow it). */
+static uint32_t first_with_prefix(const amx_animation *anim, const char *name, size_t length)
+{
+    uint32_t lo = 0, hi = amx_animation_track_count(anim);
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2u;
+        if (strncmp(amx_animation_track_name(anim, mid), name, length) < 0)
+            lo = mid + 1u;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
 /* The node's morph tracks of the animation, by target (NULL where none),
  * each marked done; tracks for targets the mesh does not have are dropped
- * or refused. */
+ * or refused. Only the tracks named "<node>." are looked at. */
 static amx_result morph_group(anim_scope *s, const char *name, size_t node_length, uint32_t targets,
                               const amx_track **tracks)
 {
     amx_result r = AMX_OK;
-    for (uint32_t j = 0; r == AMX_OK && j < amx_animation_track_count(s->anim); j++) {
+    uint32_t count = amx_animation_track_count(s->anim);
+    for (uint32_t j = first_with_prefix(s->anim, name, node_length + 1); r == AMX_OK && j < count; j++) {
         const char *other = amx_animation_track_name(s->anim, j);
+        if (strncmp(other, name, node_length + 1) != 0)
+            break;
         long t = morph_index(other);
-        if (t < 0 || strncmp(other, name, node_length) != 0 || other[node_length] != '.')
+        if (t < 0)
             continue;
         s->done[j] = true;
         if ((uint32_t)t >= targets || amx_track_get_type(amx_animation_track(s->anim, j)) != AMX_TYPE_FLOAT)
