@@ -292,20 +292,26 @@ static inline void scale_gltf_head(scale_text *t)
                  SCALE_GLTF_BUFFER0, SCALE_GLTF_VIEWS01, SCALE_GLTF_ACCESSORS01);
 }
 
-/* The head plus buffer 1 of 2 n zero weights (base64 "A" = 6 zero bits) as
- * accessor 2, and mesh 0 with n morph targets. */
-static inline void scale_gltf_morph_head(scale_text *t, uint32_t n)
+/* One buffer (a character for amx_gltf_write_onto has one): buffer 0's 32
+ * bytes and a zero byte (44 base64 characters, no padding), then zeros up to
+ * 36 + 8 x targets bytes (base64 "AAAA" = 3 zero bytes); view 2 (offset 36) and
+ * accessor 2 the 2 x targets zero weights; mesh 0 with `targets` morph targets. */
+static inline void scale_gltf_morph_head(scale_text *t, uint32_t targets)
 {
-    size_t bytes = (size_t)n * 8, padded = (bytes + 2) / 3 * 3;
-    scale_printf(t, "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[%s,", SCALE_GLTF_BUFFER0);
-    scale_printf(t, "{\"byteLength\":%zu,\"uri\":\"data:application/octet-stream;base64,", padded);
-    for (size_t i = 0; i < padded / 3 * 4; i++)
-        scale_printf(t, "A");
-    scale_printf(t, "\"}],\"bufferViews\":[%s,{\"buffer\":1,\"byteLength\":%zu}]", SCALE_GLTF_VIEWS01, bytes);
+    size_t weights = (size_t)targets * 8, total = 33 + (36 + weights - 33 + 2) / 3 * 3;
+    scale_printf(t, "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":%zu,\"uri\":"
+                    "\"data:application/octet-stream;base64,AAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAQAAAQEAA", total);
+    for (size_t i = 33; i < total; i += 3)
+        scale_printf(t, "AAAA");
+    scale_printf(t, "\"}],\"bufferViews\":[%s,{\"buffer\":0,\"byteOffset\":36,\"byteLength\":%zu}]",
+                 SCALE_GLTF_VIEWS01, weights);
     scale_printf(t, ",\"accessors\":[%s,{\"bufferView\":2,\"componentType\":5126,\"count\":%zu,\"type\":\"SCALAR\"}]",
-                 SCALE_GLTF_ACCESSORS01, (size_t)n * 2);
-    scale_printf(t, ",\"meshes\":[{\"primitives\":[{\"attributes\":{}}],\"weights\":[");
-    for (uint32_t i = 0; i < n; i++)
+                 SCALE_GLTF_ACCESSORS01, (size_t)targets * 2);
+    scale_printf(t, ",\"meshes\":[{\"primitives\":[{\"attributes\":{},\"targets\":[");
+    for (uint32_t i = 0; i < targets; i++)
+        scale_printf(t, "%s{}", i ? "," : "");
+    scale_printf(t, "]}],\"weights\":[");
+    for (uint32_t i = 0; i < targets; i++)
         scale_printf(t, "%s0", i ? "," : "");
     scale_printf(t, "]}]");
 }
@@ -315,6 +321,7 @@ typedef enum scale_gltf_kind {
     GLTF_FLAT,      /* n root nodes, one animation with a channel on each */
     GLTF_SKINS,     /* n root nodes, n one-joint skins */
     GLTF_MORPHS,    /* one node with a mesh of n morph targets, one weights channel (n tracks) */
+    GLTF_MORPH_NODES, /* n nodes sharing a mesh of 2 morph targets, a weights channel on each (2 n tracks) */
     GLTF_ANIMS,     /* one node, n animations of one channel */
     GLTF_SAME_NAME  /* n root nodes all named "same", a channel on each */
 } scale_gltf_kind;
@@ -326,8 +333,8 @@ static inline void scale_gltf_nodes(scale_text *t, scale_gltf_kind kind, uint32_
     for (uint32_t i = 0; i < nodes; i++) {
         if (kind == GLTF_SAME_NAME)
             scale_printf(t, "%s{\"name\":\"same\"}", i ? "," : "");
-        else if (kind == GLTF_MORPHS)
-            scale_printf(t, "{\"name\":\"n0\",\"mesh\":0}");
+        else if (kind == GLTF_MORPHS || kind == GLTF_MORPH_NODES)
+            scale_printf(t, "%s{\"name\":\"n%u\",\"mesh\":0}", i ? "," : "", i);
         else if (kind == GLTF_CHAIN && i + 1 < nodes)
             scale_printf(t, "%s{\"name\":\"n%u\",\"children\":[%u]}", i ? "," : "", i, i + 1);
         else
@@ -340,16 +347,19 @@ static inline void scale_gltf_animations(scale_text *t, scale_gltf_kind kind, ui
 {
     const char *sampler = "\"samplers\":[{\"input\":0,\"output\":1}]";
     uint32_t anims = kind == GLTF_ANIMS ? n : kind == GLTF_SKINS ? 0 : 1;
-    uint32_t channels = kind == GLTF_FLAT || kind == GLTF_SAME_NAME ? n : 1;
+    uint32_t channels = kind == GLTF_FLAT || kind == GLTF_SAME_NAME || kind == GLTF_MORPH_NODES ? n : 1;
+    bool morphs = kind == GLTF_MORPHS || kind == GLTF_MORPH_NODES;
     scale_printf(t, ",\"animations\":[");
     for (uint32_t a = 0; a < anims; a++) {
-        if (kind == GLTF_MORPHS)
+        if (morphs)
             sampler = "\"samplers\":[{\"input\":0,\"output\":2}]";
         scale_printf(t, "%s{\"name\":\"a%u\",%s,\"channels\":[", a ? "," : "", a, sampler);
         for (uint32_t c = 0; c < channels; c++) {
-            uint32_t node = kind == GLTF_CHAIN ? n - 1 : kind == GLTF_FLAT || kind == GLTF_SAME_NAME ? c : 0;
+            uint32_t node = kind == GLTF_CHAIN                                                   ? n - 1
+                            : kind == GLTF_FLAT || kind == GLTF_SAME_NAME || kind == GLTF_MORPH_NODES ? c
+                                                                                                   : 0;
             scale_printf(t, "%s{\"sampler\":0,\"target\":{\"node\":%u,\"path\":\"%s\"}}", c ? "," : "", node,
-                         kind == GLTF_MORPHS ? "weights" : "translation");
+                         morphs ? "weights" : "translation");
         }
         scale_printf(t, "]}");
     }
@@ -359,8 +369,8 @@ static inline void scale_gltf_animations(scale_text *t, scale_gltf_kind kind, ui
 static inline bool scale_gltf(scale_gltf_kind kind, uint32_t n, scale_input *out)
 {
     scale_text t = {0};
-    if (kind == GLTF_MORPHS)
-        scale_gltf_morph_head(&t, n);
+    if (kind == GLTF_MORPHS || kind == GLTF_MORPH_NODES)
+        scale_gltf_morph_head(&t, kind == GLTF_MORPHS ? n : 2);
     else
         scale_gltf_head(&t);
     scale_gltf_nodes(&t, kind, n);
@@ -399,7 +409,9 @@ static inline const char *scale_check_gltf(const amx_asset *asset, scale_gltf_ki
 {
     const amx_animation_set *set = amx_asset_animation_set(asset);
     uint32_t anims = kind == GLTF_ANIMS ? n : kind == GLTF_SKINS ? 0 : 1;
-    uint32_t tracks = kind == GLTF_FLAT || kind == GLTF_SAME_NAME || kind == GLTF_MORPHS ? n : 1;
+    uint32_t tracks = kind == GLTF_FLAT || kind == GLTF_SAME_NAME || kind == GLTF_MORPHS ? n
+                      : kind == GLTF_MORPH_NODES                                          ? 2 * n
+                                                                                          : 1;
     char name[32];
     if (amx_animation_set_animation_count(set) != anims)
         return "animation count";
@@ -414,6 +426,8 @@ static inline const char *scale_check_gltf(const amx_asset *asset, scale_gltf_ki
             snprintf(name, sizeof name, "same#%u.pos", n - 1);
         if (kind == GLTF_MORPHS)
             snprintf(name, sizeof name, "n0.morph%u", n - 1);
+        if (kind == GLTF_MORPH_NODES)
+            snprintf(name, sizeof name, "n%u.morph1", n - 1);
         if (!scale_track_ok(anim, name))
             return "a track's name or values";
     }
@@ -533,7 +547,7 @@ static inline const char *scale_masks(const amx_asset *asset, uint32_t n)
 typedef struct scale_case {
     const char *dimension;
     bool (*build)(uint32_t n, scale_input *out);
-    const char *(*check)(const amx_asset *asset, uint32_t n);
+    const char *(*check)(const amx_asset *asset, const scale_input *in, uint32_t n);
     uint32_t bench_n; /* the benchmark times n and 10 n */
     uint32_t test_n;  /* quadratic would take minutes there */
 } scale_case;
@@ -549,9 +563,10 @@ typedef struct scale_case {
         scale_shape s = fn##_shape(n);                                                                           \
         return scale_saved(&s, fmt, out);                                                                        \
     }                                                                                                            \
-    static inline const char *fn##_check(const amx_asset *a, uint32_t n)                                         \
+    static inline const char *fn##_check(const amx_asset *a, const scale_input *in, uint32_t n)                  \
     {                                                                                                            \
         scale_shape s = fn##_shape(n);                                                                           \
+        (void)in;                                                                                                \
         return scale_check_shape(a, &s);                                                                         \
     }
 
@@ -568,25 +583,38 @@ SCALE_SHAPE_CASE(write_bones, SCALE_AMX, {1, n, 1, n, true, true})
 
 #define SCALE_GLTF_CASE(fn, kind)                                                                                \
     static inline bool fn##_build(uint32_t n, scale_input *out) { return scale_gltf(kind, n, out); }            \
-    static inline const char *fn##_check(const amx_asset *a, uint32_t n) { return scale_check_gltf(a, kind, n); }
+    static inline const char *fn##_check(const amx_asset *a, const scale_input *in, uint32_t n)                  \
+    {                                                                                                            \
+        (void)in;                                                                                                \
+        return scale_check_gltf(a, kind, n);                                                                     \
+    }
 
 SCALE_GLTF_CASE(gltf_depth, GLTF_CHAIN)
 SCALE_GLTF_CASE(gltf_flat, GLTF_FLAT)
 SCALE_GLTF_CASE(gltf_skins, GLTF_SKINS)
 SCALE_GLTF_CASE(gltf_morphs, GLTF_MORPHS)
+SCALE_GLTF_CASE(gltf_morph_nodes, GLTF_MORPH_NODES)
 SCALE_GLTF_CASE(gltf_anims, GLTF_ANIMS)
 SCALE_GLTF_CASE(gltf_names, GLTF_SAME_NAME)
 
 static inline bool bvh_flat_build(uint32_t n, scale_input *out) { return scale_bvh(n, false, out); }
-static inline const char *bvh_flat_check(const amx_asset *a, uint32_t n) { return scale_check_bvh(a, n, false); }
+static inline const char *bvh_flat_check(const amx_asset *a, const scale_input *in, uint32_t n)
+{
+    (void)in;
+    return scale_check_bvh(a, n, false);
+}
 static inline bool bvh_depth_build(uint32_t n, scale_input *out) { return scale_bvh(n, true, out); }
-static inline const char *bvh_depth_check(const amx_asset *a, uint32_t n) { return scale_check_bvh(a, n, true); }
+static inline const char *bvh_depth_check(const amx_asset *a, const scale_input *in, uint32_t n)
+{
+    (void)in;
+    return scale_check_bvh(a, n, true);
+}
 
 /* The asset written as GLB (a node per bone, a channel and an input per
  * track), then read back: the same bones and tracks. */
-static inline const char *write_check(const amx_asset *a, uint32_t n)
+static inline const char *write_check(const amx_asset *a, const scale_input *in, uint32_t n)
 {
-    const char *problem = write_bones_check(a, n);
+    const char *problem = write_bones_check(a, in, n);
     amx_gltf_write_options opt;
     memset(&opt, 0, sizeof opt);
     opt.binary = true;
@@ -609,9 +637,37 @@ static inline const char *write_check(const amx_asset *a, uint32_t n)
     return problem;
 }
 
-static inline const char *masks_check(const amx_asset *a, uint32_t n)
+/* The loaded animation written back onto the file it came from (the
+ * character): one weights channel per animated node, key for key. */
+static inline const char *onto_check(const amx_asset *a, const scale_input *in, uint32_t n, scale_gltf_kind kind)
 {
-    const char *problem = amx_depth_check(a, n);
+    const char *problem = scale_check_gltf(a, kind, n);
+    amx_gltf_write_report report;
+    amx_buffer glb;
+    if (problem)
+        return problem;
+    if (amx_gltf_write_onto(a, in->data, in->size, NULL, NULL, &glb, &report, NULL) != AMX_OK)
+        return "writing onto the character";
+    uint32_t channels = kind == GLTF_MORPH_NODES ? n : 1;
+    if (report.channels != channels || report.exact_channels != channels)
+        problem = "the onto write report's counts";
+    amx_buffer_free(&glb);
+    return problem;
+}
+
+static inline const char *onto_morphs_check(const amx_asset *a, const scale_input *in, uint32_t n)
+{
+    return onto_check(a, in, n, GLTF_MORPHS);
+}
+
+static inline const char *onto_morph_nodes_check(const amx_asset *a, const scale_input *in, uint32_t n)
+{
+    return onto_check(a, in, n, GLTF_MORPH_NODES);
+}
+
+static inline const char *masks_check(const amx_asset *a, const scale_input *in, uint32_t n)
+{
+    const char *problem = amx_depth_check(a, in, n);
     return problem ? problem : scale_masks(a, n);
 }
 
@@ -639,6 +695,9 @@ static const scale_case scale_cases[] = {
     {"bvh depth", bvh_depth_build, bvh_depth_check, 6000, 65000},
     {"masks chain (4)", amx_depth_build, masks_check, 6000, 65000},
     {"gltf write bones+tracks", write_bones_build, write_check, 6000, 40000},
+    {"gltf morph nodes", gltf_morph_nodes_build, gltf_morph_nodes_check, 6000, 65000},
+    {"gltf onto, morph targets", gltf_morphs_build, onto_morphs_check, 10000, 100000},
+    {"gltf onto, morph nodes", gltf_morph_nodes_build, onto_morph_nodes_check, 6000, 65000},
 };
 
 #define SCALE_CASE_COUNT (sizeof scale_cases / sizeof scale_cases[0])
@@ -654,7 +713,7 @@ static inline const char *scale_run(const scale_case *c, const scale_input *in, 
         snprintf(msg, size, "%s: %s", amx_result_name(r), e.message);
         return msg;
     }
-    const char *problem = c->check(asset, n);
+    const char *problem = c->check(asset, in, n);
     amx_asset_free(asset);
     return problem;
 }
