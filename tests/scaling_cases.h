@@ -637,6 +637,35 @@ static inline const char *write_check(const amx_asset *a, const scale_input *in,
     return problem;
 }
 
+/* The asset (an n-bone chain) written as BVH, then read back: n joints, each
+ * the child of the previous; the text at most 1000 bytes a joint (indentation
+ * capped: a tab per level would make it grow with the square of the depth). */
+static inline const char *bvh_write_check(const amx_asset *a, const scale_input *in, uint32_t n)
+{
+    const char *problem = amx_depth_check(a, in, n);
+    amx_bvh_write_report report;
+    amx_buffer text;
+    if (problem)
+        return problem;
+    if (amx_bvh_write(a, NULL, NULL, &text, &report, NULL) != AMX_OK)
+        return "writing BVH";
+    if (report.joints != n || text.size > (size_t)n * 1000u)
+        problem = "the BVH's joint count or size";
+    amx_bvh_options opt = {AMX_SKELETON_MAX_BONES, 0};
+    amx_asset *back = NULL;
+    if (!problem && amx_bvh_load(text.data, text.size, "back", &opt, NULL, &back, NULL) != AMX_OK)
+        problem = "reading the written BVH back";
+    const amx_skeleton *skel = back ? amx_asset_skeleton(back, 0) : NULL;
+    if (!problem && amx_skeleton_bone_count(skel) != n)
+        problem = "the written BVH's joint count";
+    for (uint32_t b = 0; !problem && b < n; b++)
+        if (amx_skeleton_bone_parent(skel, b) != (int32_t)b - 1)
+            problem = "a written joint's parent";
+    amx_asset_free(back);
+    amx_buffer_free(&text);
+    return problem;
+}
+
 /* The loaded animation written back onto the file it came from (the
  * character): one weights channel per animated node, key for key. */
 static inline const char *onto_check(const amx_asset *a, const scale_input *in, uint32_t n, scale_gltf_kind kind)
@@ -698,6 +727,7 @@ static const scale_case scale_cases[] = {
     {"gltf morph nodes", gltf_morph_nodes_build, gltf_morph_nodes_check, 6000, 65000},
     {"gltf onto, morph targets", gltf_morphs_build, onto_morphs_check, 10000, 100000},
     {"gltf onto, morph nodes", gltf_morph_nodes_build, onto_morph_nodes_check, 6000, 65000},
+    {"bvh write depth", amx_depth_build, bvh_write_check, 6000, 65000},
 };
 
 #define SCALE_CASE_COUNT (sizeof scale_cases / sizeof scale_cases[0])

@@ -72,6 +72,7 @@ TEST(gltf_write) { run_case("gltf write bones+tracks"); }
 TEST(gltf_morph_nodes) { run_case("gltf morph nodes"); }
 TEST(gltf_onto_morph_targets) { run_case("gltf onto, morph targets"); }
 TEST(gltf_onto_morph_nodes) { run_case("gltf onto, morph nodes"); }
+TEST(bvh_write_depth) { run_case("bvh write depth"); }
 
 /* ---- the name index against the pairwise scans it replaced ---- */
 
@@ -167,7 +168,7 @@ TEST(asset_duplicate_named_as_before)
 }
 
 /* Every case of the catalogue has its TEST above. */
-TEST(catalogue_covered) { CHECK_EQ_INT(SCALE_CASE_COUNT, 22); }
+TEST(catalogue_covered) { CHECK_EQ_INT(SCALE_CASE_COUNT, 23); }
 
 TEST_MAIN(TEST_ENTRY(amx_animations), TEST_ENTRY(amx_tracks), TEST_ENTRY(amx_skeletons), TEST_ENTRY(amx_depth),
           TEST_ENTRY(amx_flat_bones), TEST_ENTRY(json_animations), TEST_ENTRY(json_tracks),
@@ -175,5 +176,5 @@ TEST_MAIN(TEST_ENTRY(amx_animations), TEST_ENTRY(amx_tracks), TEST_ENTRY(amx_ske
           TEST_ENTRY(gltf_skins), TEST_ENTRY(gltf_morphs), TEST_ENTRY(gltf_animations),
           TEST_ENTRY(gltf_same_names), TEST_ENTRY(bvh_flat), TEST_ENTRY(bvh_depth), TEST_ENTRY(masks_chain),
           TEST_ENTRY(gltf_write), TEST_ENTRY(gltf_morph_nodes), TEST_ENTRY(gltf_onto_morph_targets),
-          TEST_ENTRY(gltf_onto_morph_nodes), TEST_ENTRY(catalogue_covered), TEST_ENTRY(name_index_matches_scans),
+          TEST_ENTRY(gltf_onto_morph_nodes), TEST_ENTRY(bvh_write_depth), TEST_ENTRY(catalogue_covered), TEST_ENTRY(name_index_matches_scans),
           TEST_ENTRY(hash_index_finds_every_item), TEST_ENTRY(asset_duplicate_named_as_before))

@@ -82,7 +82,9 @@ amx_result amx_bvh_load_file(const char *path, const amx_bvh_options *options, c
  *   rotation channels in euler_order (first listed = outermost, as the
  *   importer reads them), roots and joints with a ".pos" track also the
  *   three position channels (Xposition Yposition Zposition) before them.
- *   Leaves get no End Site.
+ *   Leaves get no End Site. One tab of indentation per level, at most 64
+ *   (deeper joints are indented as level 64: the text stays linear in the
+ *   number of joints).
  * - Channel order: euler_order for every joint; NULL: the order of the six
  *   whose angles read back exactly most often on test frames, ZXY first (a
  *   BVH source's own order wins; other sources' rotations get ZXY).

@@ -43,9 +43,14 @@ static void put_number(text *t, double v)
     put(t, buf);
 }
 
+/* Indentation: one tab per level, at most BVH_MAX_INDENT (a deeper joint is
+ * indented like one at that level, so the text grows linearly with the number
+ * of joints however deep the hierarchy). */
+#define BVH_MAX_INDENT 64u
+
 static void put_tabs(text *t, uint32_t depth)
 {
-    for (uint32_t i = 0; i < depth; i++)
+    for (uint32_t i = 0; i < depth && i < BVH_MAX_INDENT; i++)
         put(t, "\t");
 }
 
@@ -560,31 +565,67 @@ static void put_joint_header(writer *w, text *t, uint32_t bone, uint32_t depth)
     put(t, "\n");
 }
 
-/* The joints below bone (its children in bone order, depth first). */
-static void put_children(writer *w, text *t, uint32_t bone, uint32_t depth);
+/* Per-bone scratch of the hierarchy walk: first child and next sibling (in
+ * bone order; NO_BONE for none) and depth. */
+#define NO_BONE UINT32_MAX
 
-static void put_joint(writer *w, text *t, uint32_t bone, uint32_t depth)
+typedef struct joint_tree {
+    uint32_t *first_child, *next_sibling, *depth;
+} joint_tree;
+
+/* Children lists in one pass from the last bone down (parents precede
+ * children, so each list comes out in bone order). */
+static void build_tree(const writer *w, joint_tree *tree)
 {
-    put_joint_header(w, t, bone, depth);
-    put_children(w, t, bone, depth + 1);
-    put_tabs(t, depth);
-    put(t, "}\n");
+    for (uint32_t b = 0; b < w->bones; b++)
+        tree->first_child[b] = tree->next_sibling[b] = NO_BONE;
+    for (uint32_t b = w->bones; b-- > 0;) {
+        int32_t p = amx_skeleton_bone_parent(w->skeleton, b);
+        if (p >= 0) {
+            tree->next_sibling[b] = tree->first_child[p];
+            tree->first_child[p] = b;
+        }
+    }
 }
 
-static void put_children(writer *w, text *t, uint32_t bone, uint32_t depth)
+/* The next bone of root's tree in depth-first order after b, or NO_BONE. */
+static uint32_t next_in_tree(const writer *w, const joint_tree *tree, uint32_t root, uint32_t b)
 {
-    for (uint32_t c = bone + 1; c < w->bones; c++)
-        if (amx_skeleton_bone_parent(w->skeleton, c) == (int32_t)bone)
-            put_joint(w, t, c, depth);
+    if (tree->first_child[b] != NO_BONE)
+        return tree->first_child[b];
+    while (b != root && tree->next_sibling[b] == NO_BONE)
+        b = (uint32_t)amx_skeleton_bone_parent(w->skeleton, b);
+    return b == root ? NO_BONE : tree->next_sibling[b];
 }
 
-/* Depth-first order of the joints as the hierarchy lists them, into order[bones]. */
-static void joint_order(const writer *w, uint32_t bone, uint32_t *order, uint32_t *n)
+/* Closes the joints open above `until` (an open joint or NO_BONE: all) down from `open`. */
+static uint32_t close_joints(const writer *w, const joint_tree *tree, text *t, uint32_t open, uint32_t until)
 {
-    order[(*n)++] = bone;
-    for (uint32_t c = bone + 1; c < w->bones; c++)
-        if (amx_skeleton_bone_parent(w->skeleton, c) == (int32_t)bone)
-            joint_order(w, c, order, n);
+    while (open != until) {
+        put_tabs(t, tree->depth[open]);
+        put(t, "}\n");
+        int32_t p = amx_skeleton_bone_parent(w->skeleton, open);
+        open = p < 0 ? NO_BONE : (uint32_t)p;
+    }
+    return open;
+}
+
+/* The tree of root as ROOT / JOINT blocks, depth first with children in bone
+ * order (as a recursive walk writes them, without the recursion: a 65 535-deep
+ * chain costs what a flat list does), its bones appended to order[*n]. */
+static void put_tree(writer *w, const joint_tree *tree, text *t, uint32_t root, uint32_t *order, uint32_t *n)
+{
+    uint32_t open = NO_BONE; /* the innermost joint whose block is open */
+    for (uint32_t b = root; b != NO_BONE; b = next_in_tree(w, tree, root, b)) {
+        int32_t p = amx_skeleton_bone_parent(w->skeleton, b);
+        uint32_t parent = b == root || p < 0 ? NO_BONE : (uint32_t)p;
+        open = close_joints(w, tree, t, open, parent);
+        tree->depth[b] = parent == NO_BONE ? 0 : tree->depth[parent] + 1u;
+        put_joint_header(w, t, b, tree->depth[b]);
+        order[(*n)++] = b;
+        open = b;
+    }
+    close_joints(w, tree, t, open, NO_BONE);
 }
 
 static void put_frame(writer *w, text *t, const uint32_t *order, uint32_t k)
@@ -614,15 +655,15 @@ static void put_frame(writer *w, text *t, const uint32_t *order, uint32_t k)
     }
 }
 
-static void put_document(writer *w, text *t, uint32_t *order)
+/* order: [bones] for the joints' order; tree: its scratch. */
+static void put_document(writer *w, text *t, uint32_t *order, joint_tree *tree)
 {
     put(t, "HIERARCHY\n");
     uint32_t n = 0;
+    build_tree(w, tree);
     for (uint32_t i = 0; i < w->bones; i++)
-        if (amx_skeleton_bone_parent(w->skeleton, i) < 0) {
-            put_joint(w, t, i, 0);
-            joint_order(w, i, order, &n);
-        }
+        if (amx_skeleton_bone_parent(w->skeleton, i) < 0)
+            put_tree(w, tree, t, i, order, &n);
     char buf[96];
     snprintf(buf, sizeof buf, "MOTION\nFrames: %u\nFrame Time: ", w->frames);
     put(t, buf);
@@ -712,11 +753,14 @@ amx_result amx_bvh_write(const amx_asset *asset, const amx_bvh_write_options *op
     if (r == AMX_OK)
         choose_order(&w);
     text t = {w.alloc, NULL, 0, 0, false};
-    uint32_t *order = r == AMX_OK ? (uint32_t *)amx__alloc(&w.alloc, (size_t)w.bones * sizeof *order, 4) : NULL;
+    size_t order_bytes = (size_t)w.bones * 4u * sizeof(uint32_t); /* order, then the tree's three arrays */
+    uint32_t *order = r == AMX_OK ? (uint32_t *)amx__alloc(&w.alloc, order_bytes, 4) : NULL;
     if (r == AMX_OK && !order)
         r = amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "BVH write: out of memory");
-    if (r == AMX_OK)
-        put_document(&w, &t, order);
+    if (r == AMX_OK) {
+        joint_tree tree = {order + w.bones, order + 2u * (size_t)w.bones, order + 3u * (size_t)w.bones};
+        put_document(&w, &t, order, &tree);
+    }
     if (r == AMX_OK && t.failed)
         r = amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "BVH write: out of memory (%zu bytes of text)", t.size);
     if (r == AMX_OK) {
@@ -729,7 +773,7 @@ amx_result amx_bvh_write(const amx_asset *asset, const amx_bvh_write_options *op
             *report = w.report;
     }
     amx__free(&w.alloc, t.data, t.capacity);
-    amx__free(&w.alloc, order, (size_t)w.bones * sizeof *order);
+    amx__free(&w.alloc, order, order_bytes);
     amx__free(&w.alloc, (void *)w.pos, bone_bytes(w.bones));
     return r;
 }
