@@ -2149,6 +2149,9 @@ DOC_CASE(gltf_external_without_reader, READER_GLTF,
                    "\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}]}]}")
 DOC_CASE(gltf_skin_joint_out_of_range, READER_GLTF, GLTF_HEAD "\"nodes\":[{}],\"skins\":[{\"joints\":[0,3]}]}")
 DOC_CASE(gltf_skin_duplicate_joint, READER_GLTF, GLTF_HEAD "\"nodes\":[{}],\"skins\":[{\"joints\":[0,0]}]}")
+DOC_CASE(gltf_skin_no_common_root, READER_GLTF, GLTF_HEAD "\"nodes\":[{},{}],\"skins\":[{\"joints\":[0,1]}]}")
+DOC_CASE(gltf_skin_skeleton_not_ancestor, READER_GLTF,
+         GLTF_HEAD "\"nodes\":[{\"children\":[1]},{},{}],\"skins\":[{\"joints\":[0,1],\"skeleton\":2}]}")
 
 /* ---- hostile documents: traversal, blow-ups from tiny files, limits ---- */
 
@@ -2815,6 +2818,8 @@ static const bad_case catalogue[] = {
     E("json", "JSON nested 200 deep (limit 128)", LIMIT, json_deep),
     E("file", "read_file of /dev/zero (a device)", IO, read_file_device),
     E("file", "read_file of a FIFO (must not block)", IO, read_file_fifo),
+    E("gltf", "skin joints without a common root", INVALID_DATA, gltf_skin_no_common_root),
+    E("gltf", "skin.skeleton not an ancestor of the joints", INVALID_DATA, gltf_skin_skeleton_not_ancestor),
 };
 #define CATALOGUE_SIZE (sizeof catalogue / sizeof catalogue[0])
 

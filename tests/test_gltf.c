@@ -598,6 +598,35 @@ TEST(gltf_skin_errors)
     json = skin_doc("{\"joints\":[1],\"inverseBindMatrices\":4}");
     EXPECT_FAIL(json, AMX_ERR_INDEX_RANGE, "inverseBindMatrices");
     free(json);
+    /* glTF's hierarchy rules: joints with a common root; skin.skeleton an
+     * ancestor (or one) of every joint. Preorder of skin_doc: Armature 0,
+     * Hips 1, Mid 2, Spine 3, Head 4, Mirror 5 (Spine's subtree: Spine, Head). */
+    EXPECT_FAIL("{\"asset\":{\"version\":\"2.0\"},\"nodes\":[{\"children\":[1]},{},{}],"
+                "\"skins\":[{\"joints\":[1,2]}]}",
+                AMX_ERR_INVALID_DATA, "skin 0: joints 0 and 1 (nodes 1 and 2) have no common root");
+    static const struct {
+        const char *skin, *message; /* NULL: loads */
+    } skeletons[] = {
+        {"{\"joints\":[3,4],\"skeleton\":0}", NULL},  /* Armature: an ancestor, no joint */
+        {"{\"joints\":[3,4],\"skeleton\":3}", NULL},  /* the first joint itself */
+        {"{\"joints\":[3,5],\"skeleton\":1}", NULL},  /* Hips holds Spine and Mirror */
+        {"{\"joints\":[3,4],\"skeleton\":5}", "skeleton node 5 is not an ancestor of joint 0 (node 3)"},
+        {"{\"joints\":[4,1],\"skeleton\":3}", "skeleton node 3 is not an ancestor of joint 1 (node 1)"},
+        {"{\"joints\":[3,5],\"skeleton\":3}", "skeleton node 3 is not an ancestor of joint 1 (node 5)"},
+        {"{\"joints\":[3],\"skeleton\":9}", "skeleton"},
+    };
+    for (size_t i = 0; i < sizeof skeletons / sizeof skeletons[0]; i++) {
+        json = skin_doc(skeletons[i].skin);
+        if (skeletons[i].message) {
+            EXPECT_FAIL(json, i + 1 < sizeof skeletons / sizeof skeletons[0] ? AMX_ERR_INVALID_DATA : AMX_ERR_INDEX_RANGE,
+                        skeletons[i].message);
+        } else {
+            amx_test_allocator ta;
+            amx_test_allocator_init(&ta, 0);
+            amx_asset_free(LOAD_OK(json, &ta));
+        }
+        free(json);
+    }
 }
 
 /* ---- external buffers ---- */

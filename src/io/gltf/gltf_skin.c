@@ -21,6 +21,7 @@ typedef struct skin_scratch {
     uint32_t *joint_of; /* joint index in the current skin, or AMX_GLTF_NONE */
     uint32_t *enter;    /* preorder number */
     uint32_t *leave;    /* enter + the size of the node's subtree */
+    uint32_t *root_of;  /* the root of the node's tree */
     uint32_t *stack;
     uint64_t *keys;     /* a skin's (enter << 32 | joint), sorted */
 } skin_scratch;
@@ -67,6 +68,7 @@ static void number_preorder(const amx_gltf_doc *d, skin_scratch *s, const uint32
             continue;
         uint32_t top = 0;
         s->stack[top++] = root;
+        s->root_of[root] = root;
         s->enter[root] = counter++;
         next[root] = first[root];
         while (top > 0) {
@@ -77,6 +79,7 @@ static void number_preorder(const amx_gltf_doc *d, skin_scratch *s, const uint32
                 continue;
             }
             uint32_t c = children[next[n]++];
+            s->root_of[c] = root;
             s->enter[c] = counter++;
             next[c] = first[c];
             s->stack[top++] = c;
@@ -90,13 +93,15 @@ static amx_result scratch_init(amx_gltf_doc *d, skin_scratch *s)
     s->joint_of = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
     s->enter = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
     s->leave = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
+    s->root_of = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
     s->stack = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
     s->keys = (uint64_t *)amx__gltf_alloc_array(d, n, sizeof(uint64_t));
     uint32_t *first = (uint32_t *)amx__gltf_alloc_array(d, n + 1, sizeof(uint32_t));
     uint32_t *children = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
     uint32_t *next = (uint32_t *)amx__gltf_alloc_array(d, n, sizeof(uint32_t));
     amx_result r = AMX_OK;
-    if (!s->joint_of || !s->enter || !s->leave || !s->stack || !s->keys || !first || !children || !next)
+    if (!s->joint_of || !s->enter || !s->leave || !s->root_of || !s->stack || !s->keys || !first || !children ||
+        !next)
         r = amx__gltf_oom(d, "skins");
     if (r == AMX_OK) {
         for (size_t i = 0; i < n; i++)
@@ -115,6 +120,7 @@ static void scratch_free(amx_gltf_doc *d, skin_scratch *s)
     amx__gltf_free_array(d, s->joint_of, d->node_count, sizeof(uint32_t));
     amx__gltf_free_array(d, s->enter, d->node_count, sizeof(uint32_t));
     amx__gltf_free_array(d, s->leave, d->node_count, sizeof(uint32_t));
+    amx__gltf_free_array(d, s->root_of, d->node_count, sizeof(uint32_t));
     amx__gltf_free_array(d, s->stack, d->node_count, sizeof(uint32_t));
     amx__gltf_free_array(d, s->keys, d->node_count, sizeof(uint64_t));
 }
@@ -193,6 +199,32 @@ static void find_parents(skin_scratch *s, skin_joints *j)
         j->parent[k] = top > 0 ? s->stack[top - 1] : AMX_GLTF_NONE;
         s->stack[top++] = k;
     }
+}
+
+/* glTF's rules on the hierarchy (as the Khronos validator checks them), the
+ * joints sorted in preorder by find_parents: they share a root when the
+ * first and the last lie in one tree (a tree's preorder numbers are one
+ * interval), and skin.skeleton, when given, holds every joint in its subtree
+ * when it holds the first and the last. */
+static amx_result check_hierarchy(amx_gltf_doc *d, const cJSON *skin, const skin_scratch *s, const skin_joints *j,
+                                  const char *what)
+{
+    uint32_t first_k = (uint32_t)(s->keys[0] & 0xFFFFFFFFu), last_k = (uint32_t)(s->keys[j->count - 1] & 0xFFFFFFFFu);
+    uint32_t first = j->node[first_k], last = j->node[last_k];
+    if (s->root_of[first] != s->root_of[last])
+        return amx__fail(d->err, AMX_ERR_INVALID_DATA,
+                         "%s: joints %u and %u (nodes %u and %u) have no common root: they are in different trees",
+                         what, first_k, last_k, first, last);
+    uint32_t root;
+    amx_result r = amx__gltf_index(d, skin, "skeleton", d->node_count, false, &root, what);
+    if (r != AMX_OK || root == AMX_GLTF_NONE)
+        return r;
+    bool holds_first = s->enter[root] <= s->enter[first], holds_last = s->enter[last] < s->leave[root];
+    if (holds_first && holds_last)
+        return AMX_OK;
+    uint32_t k = holds_first ? last_k : first_k;
+    return amx__fail(d->err, AMX_ERR_INVALID_DATA, "%s: skeleton node %u is not an ancestor of joint %u (node %u)",
+                     what, root, k, j->node[k]);
 }
 
 /* Emission order: each joint after its parent chain. */
@@ -289,6 +321,9 @@ static amx_result build_skin(amx_gltf_doc *d, const cJSON *skin, uint32_t index,
         r = read_inverse_binds(d, skin, &j, what);
     if (r == AMX_OK) {
         find_parents(s, &j);
+        r = check_hierarchy(d, skin, s, &j, what);
+    }
+    if (r == AMX_OK) {
         order_joints(&j, s->stack);
         fill_bones(d, &j);
         amx_error inner = {AMX_OK, ""};
