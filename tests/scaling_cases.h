@@ -30,6 +30,9 @@ typedef struct scale_text {
     bool failed;
 } scale_text;
 
+#if defined(__GNUC__) || defined(__clang__)
+static inline void scale_printf(scale_text *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+#endif
 static inline void scale_printf(scale_text *t, const char *fmt, ...)
 {
     for (;;) {

@@ -150,7 +150,7 @@ static double track_difference(const amx_track *a, const amx_track *b, float t)
 {
     amx_value va, vb;
     if (amx_track_eval(a, t, NULL, &va) != AMX_OK || amx_track_eval(b, t, NULL, &vb) != AMX_OK || va.type != vb.type)
-        return INFINITY;
+        return (double)INFINITY;
     return value_difference(&va, &vb);
 }
 
