@@ -1,6 +1,6 @@
 /* Compressed clips (compress.h): the stated quantisation bounds, the
  * tolerances on synthetic and real data measured independently (float pose
- * path: amx_pose_sample_reference and amx_pose_to_model_scalar, not the
+ * path: amx_pose_sample_reference and amx__pose_to_model_scalar, not the
  * builder's double code), exact constant and rest channels, the chain
  * criterion of keyframe reduction, forward / backward / random sampling
  * giving identical poses, loops, grids, bad options and allocation failures,
@@ -18,6 +18,7 @@
 #include "demo_character.h"
 #include "animix/load.h"
 #include "harness.h"
+#include "pose/pose_internal.h" /* the scalar references */
 #include "io/binary_internal.h"
 
 #define PI_F 3.14159265f
@@ -94,8 +95,8 @@ static measured measure(const amx_skeleton *s, const amx_animation *a, const amx
     for (uint32_t i = 0; i < count; i++) {
         amx_pose_sample_reference(pc, times[i], ref);
         amx_compressed_clip_sample(c, times[i], NULL, got);
-        amx_pose_to_model_scalar(s, ref, mr);
-        amx_pose_to_model_scalar(s, got, mg);
+        amx__pose_to_model_scalar(s, ref, mr);
+        amx__pose_to_model_scalar(s, got, mg);
         model_rotations(s, ref, qr);
         model_rotations(s, got, qg);
         for (uint32_t b = 0; b < n; b++) {

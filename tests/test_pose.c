@@ -10,6 +10,7 @@
 #include "animix/pose.h"
 #include "animix/pose_character.h"
 #include "harness.h"
+#include "pose/pose_internal.h" /* the scalar references */
 #include "kernel/kernel_simd.h" /* AMX__SIMD_NAME: the SIMD path under test */
 
 /* Which SIMD path amx_pose_sample / _blend / _to_model take on this build
@@ -243,14 +244,14 @@ TEST(simd_matches_scalar)
     for (int i = 0; i < 2000; i++) {
         float t = (float)i * 0.00071f;
         amx_pose_sample(clip, t, NULL, a);
-        amx_pose_sample_scalar(clip, t, NULL, b);
+        amx__pose_sample_scalar(clip, t, NULL, b);
         differ += memcmp(a->rotations, b->rotations, BONES * sizeof(amx_quat)) != 0;
         differ += memcmp(a->translations, b->translations, BONES * sizeof(amx_vec3)) != 0;
         amx_pose_sample_reference(clip, t, b);
         for (unsigned k = 0; k < BONES; k++)
             worst = fmax(worst, arc_between(a->rotations[k], b->rotations[k]));
         amx_pose_to_model(s, a, ma);
-        amx_pose_to_model_scalar(s, a, mb);
+        amx__pose_to_model_scalar(s, a, mb);
         differ += memcmp(ma, mb, sizeof ma) != 0;
     }
     printf("simd_matches_scalar: %s == scalar (amx_pose_sample, amx_pose_to_model) at 2000 times: %d differ\n",
@@ -313,7 +314,7 @@ TEST(blend_and_model_match_mixer)
         amx_mixer_eval(mixer, AMX_EVAL_DETAIL);
         amx_skeleton_instance_compute(inst, NULL);
         amx_pose_blend(layers, 3, rest, out);
-        amx_pose_blend_scalar(layers, 3, rest, out_scalar);
+        amx__pose_blend_scalar(layers, 3, rest, out_scalar);
         differ += memcmp(out->rotations, out_scalar->rotations, BONES * sizeof(amx_quat)) != 0;
         differ += memcmp(out->translations, out_scalar->translations, BONES * sizeof(amx_vec3)) != 0;
         amx_pose_to_model(s, out, model);
@@ -548,7 +549,7 @@ TEST(merged_timelines_match_track_eval)
         float t = i < 3000 ? -0.05f + (float)i * 0.0003f : amx_test_rand_float(&rng, -0.1f, 0.9f);
         bool no_cursor = i >= 6000;
         amx_pose_sample(merged, t, no_cursor ? NULL : cursors, fast);
-        amx_pose_sample_scalar(merged, t, no_cursor ? NULL : scalar_cursors, scalar);
+        amx__pose_sample_scalar(merged, t, no_cursor ? NULL : scalar_cursors, scalar);
         simd_differ += memcmp(fast->rotations, scalar->rotations, REDUCED_BONES * sizeof(amx_quat)) != 0;
         simd_differ += memcmp(fast->translations, scalar->translations, REDUCED_BONES * sizeof(amx_vec3)) != 0;
         simd_differ += memcmp(fast->scales, scalar->scales, REDUCED_BONES * sizeof(amx_vec3)) != 0;
@@ -669,7 +670,7 @@ TEST(model_simd_matches_scalar_large)
         }
         memset(simd, 0xff, sizeof simd); /* NaN patterns: every element must be written */
         amx_pose_to_model(s, pose, simd);
-        amx_pose_to_model_scalar(s, pose, scalar);
+        amx__pose_to_model_scalar(s, pose, scalar);
         differ += memcmp(simd, scalar, sizeof simd) != 0;
         /* Independent check of ordinary bones: M_parent * TRS with amx_mat34_from_trs / amx_mat34_mul. */
         for (unsigned b = 1; b < N; b++) {
@@ -775,7 +776,7 @@ TEST(simd_blend_edge_cases_match_scalar)
             for (int l = 0; l < 3; l++)
                 layers[l] = (amx_pose_layer){layer_pose[l], layer_w[l], l == 1 && round % 3 == 0 ? NULL : bone_w[l]};
             amx_pose_blend(layers, 3, rest, out);
-            amx_pose_blend_scalar(layers, 3, rest, out_scalar);
+            amx__pose_blend_scalar(layers, 3, rest, out_scalar);
             differ += !same_pose(out, out_scalar);
             cases++;
         }
@@ -826,7 +827,7 @@ TEST(simd_model_edge_cases_match_scalar)
             memset(simd, 0xff, sizeof simd);
             memset(scalar, 0xff, sizeof scalar);
             amx_pose_to_model(s, pose, simd);
-            amx_pose_to_model_scalar(s, pose, scalar);
+            amx__pose_to_model_scalar(s, pose, scalar);
             differ += memcmp(simd, scalar, n * sizeof(amx_mat34)) != 0;
             cases++;
         }
@@ -899,7 +900,7 @@ TEST(simd_sample_edge_cases_match_scalar)
             for (int i = 0; i < 300; i++) {
                 float t = i < 100 ? (float)i * 0.031f : amx_test_rand_float(&rng, -0.2f, 3.2f);
                 amx_pose_sample(clip, t, NULL, fast);
-                amx_pose_sample_scalar(clip, t, NULL, scalar);
+                amx__pose_sample_scalar(clip, t, NULL, scalar);
                 differ += !same_pose(fast, scalar);
                 cases++;
             }

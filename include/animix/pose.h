@@ -17,9 +17,10 @@
  *   amx_pose_blend  layers with a weight and optional per-bone weights.
  *   amx_pose_to_model  3x4 model matrices, parents first.
  * SIMD: SSE2 on x86, NEON (Advanced SIMD) on AArch64, in the quaternion
- * interpolation, the blend and the matrices; the *_scalar functions are the
- * portable reference, bit-identical on both (tests/test_pose.c; NEON tested
- * under qemu-aarch64 by scripts/ci-neon.sh).
+ * interpolation, the blend and the matrices; the portable scalar code is
+ * their reference, bit-identical on both (the internal amx__pose_*_scalar of
+ * src/pose/pose_internal.h, compared in tests/test_pose.c; NEON tested under
+ * qemu-aarch64 by scripts/ci-neon.sh).
  *
  * Semantics, compared with the generic path (mixer.h, skeleton.h):
  * - sampling equals amx_track_eval on each track, except that LINEAR rotation
@@ -143,9 +144,6 @@ AMX_API size_t amx_pose_clip_size(const amx_pose_clip *clip);
  * pose (bone_count equal to the clip's). cursors: amx_pose_clip_cursor_count
  * entries, or NULL (binary search every time). */
 AMX_API void amx_pose_sample(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose);
-/* Same computed with the portable scalar code only (the reference of the SSE2 /
- * NEON path: bit-identical results, tested). */
-AMX_API void amx_pose_sample_scalar(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose);
 /* Same with amx_track_eval on every track (the exact reference). */
 AMX_API void amx_pose_sample_reference(const amx_pose_clip *clip, float time, amx_pose *pose);
 
@@ -161,14 +159,10 @@ typedef struct amx_pose_layer {
  * contributes to). Every pose has out's bone count; out may not be a layer.
  * Rotations are accumulated 4 bones at a time with SSE2 on x86, NEON on AArch64. */
 AMX_API void amx_pose_blend(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out);
-/* Same computed with the portable scalar code only (bit-identical, tested). */
-AMX_API void amx_pose_blend_scalar(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out);
 
 /* model[bone_count] = skeleton-space 3x4 matrices of the pose (the matrix
  * products with SSE2 on x86, NEON on AArch64). */
 AMX_API void amx_pose_to_model(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model);
-/* Same computed with the portable scalar code only (the reference of the SIMD path). */
-AMX_API void amx_pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model);
 
 /* Shortest-arc interpolation of unit quaternions used by amx_pose_sample: a
  * normalised lerp at a corrected time when cos(half angle) = |dot(a, b)| >=

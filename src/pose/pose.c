@@ -292,7 +292,7 @@ void amx_pose_blend(const amx_pose_layer *layers, uint32_t count, const amx_pose
     blend(layers, count, rest, out, true);
 }
 
-void amx_pose_blend_scalar(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out)
+void amx__pose_blend_scalar(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out)
 {
     blend(layers, count, rest, out, false);
 }
@@ -490,7 +490,7 @@ void amx_pose_to_model(const amx_skeleton *skeleton, const amx_pose *pose, amx_m
 #endif
 }
 
-void amx_pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
+void amx__pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model)
 {
     if (skeleton && pose && model && pose->bone_count == skeleton->bone_count)
         to_model_scalar(skeleton, pose, model);

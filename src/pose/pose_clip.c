@@ -539,7 +539,7 @@ void amx_pose_sample(const amx_pose_clip *clip, float time, amx_track_cursor *cu
     sample(clip, time, cursors, true, pose);
 }
 
-void amx_pose_sample_scalar(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose)
+void amx__pose_sample_scalar(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose)
 {
     sample(clip, time, cursors, false, pose);
 }

@@ -83,4 +83,13 @@ void amx__pose_bone_model(const amx_skeleton *skeleton, const amx_pose *pose, ui
 void amx__pose_to_model_bones(const amx_skeleton *skeleton, const amx_pose *pose, const uint32_t *bones,
                               uint32_t count, amx_mat34 *model);
 
+/* ---- the portable scalar references of the SIMD paths (bit-identical, tests/test_pose.c) ---- */
+
+/* amx_pose_sample with the scalar code only. */
+void amx__pose_sample_scalar(const amx_pose_clip *clip, float time, amx_track_cursor *cursors, amx_pose *pose);
+/* amx_pose_blend with the scalar code only. */
+void amx__pose_blend_scalar(const amx_pose_layer *layers, uint32_t count, const amx_pose *rest, amx_pose *out);
+/* amx_pose_to_model with the scalar code only. */
+void amx__pose_to_model_scalar(const amx_skeleton *skeleton, const amx_pose *pose, amx_mat34 *model);
+
 #endif /* AMX_POSE_INTERNAL_H */
