@@ -2,128 +2,22 @@
  * grid, keyframe reduction whose error is measured on the whole bone chain,
  * allocation-free sampling into an amx_pose (pose.h).
  *
- * Compared with the original engine's sampled tracks (16-bit quaternion
- * components and raw float vectors, 9 and 13 bytes per key, every frame kept),
- * a compressed clip stores fewer keys at fewer bits, within stated errors.
+ * amx_compressed_clip_create binds an animation to a skeleton as
+ * amx_pose_clip_create does, samples it on a frame grid (or a time table),
+ * stores rest and constant channels once and the others quantised per
+ * component, then removes the keys whose loss keeps every joint below (and
+ * virtual tips 100 mm away) within the tolerances in model space: 0.1 mm and
+ * 0.01 degree by default. Sampling interpolates the kept keys (vectors
+ * linearly, rotations with amx_pose_slerp's corrected nlerp); a caller-owned
+ * context makes forward playback O(1) amortised. The full contract (frames,
+ * channels, quantisation and its error bounds, reduction, interpolation, the
+ * error measure, the bytes counted) is docs/compression.md.
  *
- * Building (amx_compressed_clip_create) binds an animation to a skeleton as
- * amx_pose_clip_create does (bone i: tracks "<prefix><bone>.pos", ".rotquat",
- * ".scale"; no track: the bone's rest value), then:
- * 1. Frames. The bound tracks are sampled (amx_track_eval) on a frame grid
- *    over [amx_animation_begin, amx_animation_end]: F = round(duration * rate)
- *    + 1 frames, frame f at begin + f * duration / (F - 1) (the rate is
- *    adjusted so that the last frame falls on the end). The rate is
- *    options->sample_rate, or by default the source's own key rate when every
- *    key lies within 1e-4 frames of one uniform grid (<= 1000 Hz); otherwise,
- *    for LINEAR and CONSTANT tracks, the frames are the sorted union of the
- *    key times (a time table, 4 bytes per frame: exact at every source key).
- *    Sources with curves (BEZIER or TCB tracks) are sampled at the first of
- *    30, 60, 120, 240, 480 Hz whose clip (all the steps below) measures within
- *    the tolerances at the frames and between them (the report's measure); a
- *    rate whose error exceeds them by at most 2x is first built again with the
- *    tolerances scaled by 0.97 tol / error (reduction checks the frames only;
- *    curves add a little between them). When even 480 Hz (the cap) does not
- *    meet them, or a rate would exceed F <= 65536, the clip of the last rate
- *    built at the tolerances is kept and the report says so
- *    (within_tolerance false). Step tracks (CONSTANT, and BEZIER whose every
- *    key is a step; a BEZIER track with only some step keys is a curve) hold
- *    each key until the next one: every time where one changes value (its
- *    key times and their loop repeats, to the float at which amx_track_eval
- *    changes) must be a frame, and when one is not on the grid chosen above
- *    the grid becomes a time table holding both. F <= 65536.
- * 2. Channels. A channel whose frames all equal its rest value (bit for bit)
- *    is REST (0 bytes); one whose frames are all equal is CONSTANT (its value
- *    stored once, exactly: 0 bytes per key); the others are animated. A
- *    CONSTANT channel that may take the rest value within the tolerances (the
- *    chain check of step 4; exporters often round the rest pose) becomes REST.
- * 3. Quantisation (animated channels). Per channel and component c, over the
- *    frames: min m_c and extent e_c, a width b_c in 0..24 bits, code
- *    q = round((v - m_c) / s_c) with step s_c = e_c / (2^b_c - 1), decoded
- *    v' = m_c + q s_c. Error bounds, with h = sqrt(sum_c (s_c / 2)^2)
- *    (tested in tests/test_compress.c):
- *      vectors (pos, scale): |v - v'| <= h;
- *      rotations: stored relative to a per-channel reference rotation g
- *        (the normalised mean of the frames): r = conj(g) q with r.w >= 0,
- *        x, y, z quantised, w' = sqrt(max(0, 1 - x'^2 - y'^2 - z'^2)),
- *        q' = normalise(g r'); rotation angle error theta <= 1.05 * 2 h / w_min
- *        (first order, 5 % for the second), w_min the smallest r.w of the
- *        channel. A channel that needs more than 24 bits, or whose w_min is
- *        below 0.05, keeps raw floats (32 bits per component; rotations as
- *        4 absolute components: exact).
- *    Widths come from per-channel budgets: a rotation error theta at joint j
- *    moves a point at distance R by <= theta R and adds theta to the model
- *    rotation of every joint below, so a channel's share of the tolerances is
- *    divided by the number of animated channels on the longest path through
- *    it and (rotations, scales) by the largest distance R_j from its joint to
- *    a point below it (joints and tips, over the clip). Each channel is then
- *    widened until its measured error at every frame is within its budget.
- *    The budgets are halved until the quantised clip's chain error (below) is
- *    within 80 % of the tolerances, then grown by 1.5x while it stays so (the
- *    budgets add worst cases; measured errors are smaller).
- * 4. Keyframe reduction (unless options->no_reduction), per channel, top-down
- *    (Ramer-Douglas-Peucker): a segment between two kept frames a, b replaces
- *    the frames between them by the interpolation of the two decoded keys
- *    (the sampler's; for a step channel, key a held: only frames equal to it
- *    within the tolerances go), and it is accepted only when, at every frame in (a, b),
- *    every joint of the channel's bone's subtree and its virtual tips stay
- *    within the tolerances in model space, the other channels being in their
- *    current (quantised, reduced) state; else it is split at the kept frame of
- *    largest deviation. So removing a key of a joint that moves a distant
- *    child too far is refused. Holding the channel at its rest value, then at
- *    its first value, is tried first (CONSTANT or REST when accepted). Three
- *    passes (at 50 %, 75 % and 95 % of the tolerances) share the slack between
- *    joints. Rotation keys more than 36 degrees apart are never joined.
- *    A channel keeping so many frames that storing all of them without frame
- *    numbers is smaller becomes dense (every frame a key, the restored frames
- *    checked on the chain again).
- * The tolerances hold at every frame (checked); between frames the result is
- * the interpolation of the same keys (step channels: the key at or before the
- * time, as their source, whose changes are frames), and the report measures
- * it there too.
- *
- * Interpolation (channels of step tracks are held: key a until key b, no
- * interpolation): vectors a + (b - a) s; rotations, for unit keys a, b with
- * d = dot(a, b), e = 1 - |d|: when |d| >= 0.95 (keys up to 36 degrees apart)
- * t' = s + s (s - 1/2) (s - 1) e (2/3 + 0.19 e), q = normalise((1 - t') a +
- * sign(d) t' b) (amx_pose_slerp's corrected nlerp, within 2e-6 rad of slerp),
- * else the same after amx_pose_slerp's arc halving (one kernel for both,
- * src/kernel/kernel_quat.h).
- *
- * Error measure (build and report). For every joint j, with M_j its model
- * matrix (skeleton.h formulas, computed in double) and Q_j = Q_parent q_j its
- * model rotation (the product of local rotations): position error
- * |o'_j - o_j| of the origin and of three tips o_j + d n_k (n_k the
- * normalised model axes X, Y, Z of the joint, d = options->tip_distance_mm),
- * against the source sampled with amx_track_eval; rotation error = the angle
- * of conj(Q_j) Q'_j, in model space (the local errors of a chain add up).
- *
- * Sampling (amx_compressed_clip_sample): time clamped to [begin, end] (a
- * looping clip wraps it into [begin, end) as looping tracks do); per animated
- * channel the segment of kept keys containing the time (the time's frame
- * found once, then a binary search on each channel's key frames, O(log keys);
- * direct for dense channels), its two keys decoded and interpolated (a step
- * channel decodes key a only). A caller-owned context keeps each channel's
- * decoded segment: forward playback seeks and decodes only the channels whose
- * segment the time has left (O(1) amortised), random access costs a search
- * per channel. With a context the static channels are one copy of the
- * context's image of them, the new keys are decoded together (quantised
- * rotations 4 at a time) and the rotations interpolated 4 at a time with the
- * pose path's SIMD kernels (src/kernel/), with the same results bit for bit
- * as without one. Never allocates.
- *
- * Bytes: the clip is one allocation; amx_compressed_clip_size() is its size,
- * everything included (header, channel descriptors and ranges, reference
- * rotations, constant values, the rest lists, key frame numbers (2 bytes per
- * stored key of a channel that is not dense), the time table, the bit stream
- * and its 8 bytes of padding). The rest pose is the skeleton's (not counted).
- * Bytes per source key = size / keys of the source tracks bound (every track
- * of the animation named after a bone's channel); bytes per stored key =
- * size / keys kept in animated channels.
- *
- * Ownership and threading: the clip borrows the skeleton (it must outlive the
- * clip), not the animation. A clip is immutable after creation and may be
- * sampled by any number of threads at once, each with its own context (a
- * context belongs to one clip and one thread at a time). */
+ * Ownership and threading: the clip is one allocation and borrows the
+ * skeleton (it must outlive the clip), not the animation. A clip is immutable
+ * after creation and may be sampled by any number of threads at once, each
+ * with its own context (a context belongs to one clip and one thread at a
+ * time). Never allocates while sampling. */
 #ifndef AMX_COMPRESS_H
 #define AMX_COMPRESS_H
 
@@ -227,7 +121,7 @@ AMX_API double amx_compressed_clip_sample_rate(const amx_compressed_clip *clip);
 /* Time of frame `frame` (< amx_compressed_stats.frame_count, else 0): the
  * grid's begin + frame * duration / (frames - 1), or the time table's entry.
  * At these times the clip holds its (decoded) keys; between them it
- * interpolates (see "Interpolation" above). */
+ * interpolates (docs/compression.md, "Interpolation"). */
 AMX_API float amx_compressed_clip_frame_time(const amx_compressed_clip *clip, uint32_t frame);
 AMX_API void amx_compressed_clip_stats(const amx_compressed_clip *clip, amx_compressed_stats *out);
 
