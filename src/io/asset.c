@@ -93,9 +93,11 @@ amx_result amx_asset_create(const amx_asset_desc *desc, const amx_allocator *all
     amx__asset_layout layout;
     if (!amx__allocator_resolve(allocator, &a))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "asset: allocator needs both alloc and free");
+    if (!desc) /* here, not only in amx__asset_validate, for the analyzer's sake: desc is read below */
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "asset: no animation set");
     size_t scratch_size = 0;
     amx__name_ref *scratch = NULL;
-    if (desc && desc->set && desc->skeleton_count > 0 && desc->skeletons && desc->skeleton_names) {
+    if (desc->set && desc->skeleton_count > 0 && desc->skeletons && desc->skeleton_names) {
         scratch_size = (size_t)desc->skeleton_count * sizeof *scratch;
         scratch = (amx__name_ref *)amx__alloc(&a, scratch_size, _Alignof(amx__name_ref));
         if (!scratch)
