@@ -6,14 +6,14 @@ target_compile_definitions(amx_harness PRIVATE AMX_SOURCE_DIR="${PROJECT_SOURCE_
 target_compile_options(amx_harness PRIVATE ${AMX_C_WARNINGS})
 
 file(GLOB AMX_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
-# AMX_CORE_ONLY: the tests calling nothing of animix_io (no glTF, BVH, Assimp or
-# JSON function in their source).
+# AMX_CORE_ONLY: the tests calling nothing of animix_io (no glTF, BVH, Assimp,
+# JSON or load.h function in their source, nor the scaling cases).
 set(AMX_TEST_IO_LIBRARY animix_io)
 if(AMX_CORE_ONLY)
   set(AMX_TEST_IO_LIBRARY "")
   set(core_sources "")
   foreach(src IN LISTS AMX_TEST_SOURCES)
-    file(STRINGS ${src} io_calls REGEX "amx_(gltf|bvh|assimp)_|amx_asset_(load|save)_json|amx__(json|gltf)_")
+    file(STRINGS ${src} io_calls REGEX "amx_(gltf|bvh|assimp)_|amx_asset_(load|save)_json|amx_asset_load_(file|memory)|amx__(json|gltf)_|scaling_cases[.]h")
     if(NOT io_calls)
       list(APPEND core_sources ${src})
     endif()
