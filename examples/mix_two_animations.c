@@ -61,7 +61,7 @@ static amx_weight_template *make_upper_body(void)
 /* Signed rotation angle about X in degrees. */
 static float x_angle_degrees(const amx_transform *t)
 {
-    amx_quat q = t->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    amx_quat q = amx_transform_rot_quat(t);
     amx_vec3 axis;
     float angle;
     amx_quat_to_angle_axis(q, &axis, &angle);

@@ -878,7 +878,7 @@ static void transform_nan_pos(bad_ctx *c)
     amx_transform t;
     CHECK_RESULT(amx_transform_init(&t, NULL, NULL), AMX_OK);
     c->result = amx_transform_set_pos(&t, amx_vec3_make(0.0f, NAN, 0.0f));
-    c->untouched = t.values[AMX_TRANSFORM_POS].as.v3.y == 0.0f;
+    c->untouched = amx_transform_pos(&t).y == 0.0f;
 }
 
 static void transform_inf_rot(bad_ctx *c)
@@ -886,7 +886,7 @@ static void transform_inf_rot(bad_ctx *c)
     amx_transform t;
     CHECK_RESULT(amx_transform_init(&t, NULL, NULL), AMX_OK);
     c->result = amx_transform_set_rot_quat(&t, amx_quat_make(INFINITY, 0, 0, 1));
-    c->untouched = t.values[AMX_TRANSFORM_ROTQUAT].as.q.x == 0.0f;
+    c->untouched = amx_transform_rot_quat(&t).x == 0.0f;
 }
 
 static void transform_parent_cycle(bad_ctx *c)
@@ -993,13 +993,13 @@ static void ik_open(bad_ctx *c, ik_fixture *f)
     CHECK_RESULT(amx_skeleton_instance_create(f->skeleton, NULL, A(c), &f->inst), AMX_OK);
     amx_skeleton_instance_compute(f->inst, NULL);
     for (uint32_t b = 0; b < SD_BONES; b++)
-        f->rot[b] = amx_skeleton_instance_bone(f->inst, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        f->rot[b] = amx_transform_rot_quat(amx_skeleton_instance_bone(f->inst, b));
 }
 
 static bool ik_pose_unchanged(ik_fixture *f)
 {
     for (uint32_t b = 0; b < SD_BONES; b++) {
-        amx_quat q = amx_skeleton_instance_bone(f->inst, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        amx_quat q = amx_transform_rot_quat(amx_skeleton_instance_bone(f->inst, b));
         if (memcmp(&q, &f->rot[b], sizeof q) != 0)
             return false;
     }

@@ -184,7 +184,7 @@ TEST(equals_its_parts)
                        BONES * sizeof(amx_mat34)) == 0 &&
                 memcmp(amx_skeleton_instance_skin_matrices(inst), amx_character_skin_matrices(c),
                        BONES * sizeof(amx_mat34)) == 0;
-        amx_quat q = amx_skeleton_instance_bone(amx_character_instance(c), LUP)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        amx_quat q = amx_transform_rot_quat(amx_skeleton_instance_bone(amx_character_instance(c), LUP));
         swing_max = fabsf(q.x) > swing_max ? fabsf(q.x) : swing_max;
     }
     CHECK_EQ_INT(same, frames);

@@ -102,7 +102,7 @@ static dvec joint_of(const rig *r, uint32_t bone)
 
 static amx_quat rot_of(const rig *r, uint32_t bone)
 {
-    return amx_skeleton_instance_bone(r->inst, bone)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    return amx_transform_rot_quat(amx_skeleton_instance_bone(r->inst, bone));
 }
 
 static bool pose_finite(const rig *r)

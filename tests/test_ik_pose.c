@@ -305,7 +305,7 @@ TEST(two_bone_pose_agrees_with_instance_form)
         CHECK_RESULT(amx_ik_two_bone_run(&ij), AMX_OK);
         CHECK(pj.reached == ij.reached);
         for (uint32_t b = UPPER; b <= LOWER; b++) {
-            amx_quat q = amx_skeleton_instance_bone(inst, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+            amx_quat q = amx_transform_rot_quat(amx_skeleton_instance_bone(inst, b));
             CHECK_MSG(memcmp(&q, &r.pose->rotations[b], sizeof q) == 0, "case %d bone %u: forms differ", i, b);
         }
         /* the pose's own matrices: within rounding */
@@ -313,7 +313,7 @@ TEST(two_bone_pose_agrees_with_instance_form)
         pj.model = r.model, pj.flags = 0;
         CHECK_RESULT(amx_ik_two_bone_pose_run(&pj), AMX_OK);
         for (uint32_t b = UPPER; b <= LOWER; b++) {
-            amx_quat q = amx_skeleton_instance_bone(inst, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+            amx_quat q = amx_transform_rot_quat(amx_skeleton_instance_bone(inst, b));
             double e = quat_angle_between(q, r.pose->rotations[b]);
             worst = e > worst ? e : worst;
         }
@@ -464,7 +464,7 @@ TEST(aim_pose_points_at_target)
         ij.instance = inst, ij.bone = HAND, ij.target = job.target, ij.forward = job.forward, ij.up = job.up;
         ij.pole = job.pole, ij.offset = job.offset, ij.weight = 1.0f;
         CHECK_RESULT(amx_ik_aim_run(&ij), AMX_OK);
-        amx_quat q = amx_skeleton_instance_bone(inst, HAND)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        amx_quat q = amx_transform_rot_quat(amx_skeleton_instance_bone(inst, HAND));
         CHECK(memcmp(&q, &r.pose->rotations[HAND], sizeof q) == 0);
         CHECK(quat_angle_between(q, pose_solved) < 1e-4);
     }
@@ -547,7 +547,7 @@ TEST(chain_pose_reaches_and_agrees_with_instance_form)
         CHECK_RESULT(amx_ik_chain_run(&ij), AMX_OK);
         CHECK(ij.reached == job.reached && ij.distance == job.distance && ij.iterations_used == job.iterations_used);
         for (uint32_t k = 0; k < 3; k++) {
-            amx_quat q = amx_skeleton_instance_bone(inst, bones[k])->values[AMX_TRANSFORM_ROTQUAT].as.q;
+            amx_quat q = amx_transform_rot_quat(amx_skeleton_instance_bone(inst, bones[k]));
             CHECK(memcmp(&q, &r.pose->rotations[bones[k]], sizeof q) == 0);
         }
     }

@@ -115,7 +115,7 @@ static void fixture_free(fixture *f)
 
 static amx_quat bone_rot(fixture *f, uint32_t bone)
 {
-    return amx_skeleton_instance_bone(f->inst, bone)->animatable.values[AMX_TRANSFORM_ROTQUAT].as.q;
+    return amx_transform_rot_quat(amx_skeleton_instance_bone(f->inst, bone));
 }
 
 /* Model matrices composed by hand from the transforms' current values (all bones inherit scale). */
@@ -780,10 +780,10 @@ static void later_write_wins(bool wave)
     CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.3f), AMX_OK);
     amx_transform *chest = amx_skeleton_instance_bone(inst, CHEST); /* a pointer kept across frames */
     amx_quat user = axis_angle(0, 0, 1, 77.0);
-    amx_vec3 pos = chest->values[AMX_TRANSFORM_POS].as.v3, scale = chest->values[AMX_TRANSFORM_SCALE].as.v3;
+    amx_vec3 pos = amx_transform_pos(chest), scale = amx_transform_scale(chest);
     amx_mixer_eval(m, AMX_EVAL_ALL);
-    pos = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_POS].as.v3;
-    scale = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_SCALE].as.v3;
+    pos = amx_transform_pos(amx_skeleton_instance_bone(inst, CHEST));
+    scale = amx_transform_scale(amx_skeleton_instance_bone(inst, CHEST));
     hmat user_local = h_local(pos, user, scale, amx_vec3_make(0, 0, 0));
     hmat mixed_local;
 
@@ -793,24 +793,24 @@ static void later_write_wins(bool wave)
     amx_mixer_eval(m, AMX_EVAL_ALL); /* a new value, not synced into the transform yet */
     (void)amx_skeleton_instance_bone(inst, HIPS); /* another bone read */
     CHECK_RESULT(amx_transform_set_rot_quat(chest, user), AMX_OK);
-    amx_quat got = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
-    pos = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_POS].as.v3;
-    scale = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_SCALE].as.v3;
+    amx_quat got = amx_transform_rot_quat(amx_skeleton_instance_bone(inst, CHEST));
+    pos = amx_transform_pos(amx_skeleton_instance_bone(inst, CHEST));
+    scale = amx_transform_scale(amx_skeleton_instance_bone(inst, CHEST));
     user_local = h_local(pos, user, scale, amx_vec3_make(0, 0, 0));
     CHECK_MSG(memcmp(&got, &user, sizeof got) == 0, "user's write after the eval lost: (%g %g %g %g)", (double)got.x,
               (double)got.y, (double)got.z, (double)got.w);
     amx_skeleton_instance_compute(inst, NULL);
     CHECK_MAT(&amx_skeleton_instance_local_matrices(inst)[CHEST], user_local, 1e-5);
-    got = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    got = amx_transform_rot_quat(amx_skeleton_instance_bone(inst, CHEST));
     CHECK(memcmp(&got, &user, sizeof got) == 0);
 
     /* 2. Before the eval, with a new mixer value: the mixer's wins. */
     CHECK_RESULT(amx_mixer_set_slot_time(m, 0, 0.3f), AMX_OK);
     CHECK_RESULT(amx_transform_set_rot_quat(chest, user), AMX_OK);
     amx_mixer_eval(m, AMX_EVAL_ALL);
-    amx_quat want = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
-    pos = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_POS].as.v3;
-    scale = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_SCALE].as.v3;
+    amx_quat want = amx_transform_rot_quat(amx_skeleton_instance_bone(inst, CHEST));
+    pos = amx_transform_pos(amx_skeleton_instance_bone(inst, CHEST));
+    scale = amx_transform_scale(amx_skeleton_instance_bone(inst, CHEST));
     CHECK(memcmp(&want, &user, sizeof want) != 0);
     amx_skeleton_instance_compute(inst, NULL);
     mixed_local = h_local(pos, want, scale, amx_vec3_make(0, 0, 0));
@@ -819,7 +819,7 @@ static void later_write_wins(bool wave)
     /* 3. Before the eval, the mixer's value unchanged since the last frame: still the mixer's. */
     CHECK_RESULT(amx_transform_set_rot_quat(chest, user), AMX_OK);
     amx_mixer_eval(m, AMX_EVAL_ALL);
-    got = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    got = amx_transform_rot_quat(amx_skeleton_instance_bone(inst, CHEST));
     CHECK_MSG(memcmp(&got, &want, sizeof got) == 0, "a write before the eval survived it (unchanged mixer value)");
     amx_skeleton_instance_compute(inst, NULL);
     CHECK_MAT(&amx_skeleton_instance_local_matrices(inst)[CHEST], mixed_local, 1e-5);
@@ -828,7 +828,7 @@ static void later_write_wins(bool wave)
     amx_mixer_eval(m, AMX_EVAL_ALL);
     amx_skeleton_instance_compute(inst, NULL);
     CHECK_MAT(&amx_skeleton_instance_local_matrices(inst)[CHEST], mixed_local, 1e-5);
-    got = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    got = amx_transform_rot_quat(amx_skeleton_instance_bone(inst, CHEST));
     CHECK(memcmp(&got, &want, sizeof got) == 0);
     /* 4. Written and computed (the pose holds the user's value), then an eval
      * whose mixer value is unchanged: the mixer's value again, as every eval
@@ -842,7 +842,7 @@ static void later_write_wins(bool wave)
         amx_skeleton_instance_compute(inst, NULL);
         CHECK_MSG(h_max_diff(&amx_skeleton_instance_local_matrices(inst)[CHEST], mixed_local) < 1e-5,
                   "%s, round %d: the user's gathered value survived an eval", wave ? "wave" : "walk", round);
-        got = amx_skeleton_instance_bone(inst, CHEST)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        got = amx_transform_rot_quat(amx_skeleton_instance_bone(inst, CHEST));
         CHECK(memcmp(&got, &want, sizeof got) == 0);
     }
     amx_mixer_free(m);
@@ -933,8 +933,8 @@ TEST(bone_path_two_instances_with_prefixes)
         check_against_generic(b, &gb, "instance B:");
     }
     /* The two prefixes' keys differ: so do the instances. */
-    amx_quat qa = amx_skeleton_instance_bone(a, HEAD)->values[AMX_TRANSFORM_ROTQUAT].as.q;
-    amx_quat qb = amx_skeleton_instance_bone(b, HEAD)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+    amx_quat qa = amx_transform_rot_quat(amx_skeleton_instance_bone(a, HEAD));
+    amx_quat qb = amx_transform_rot_quat(amx_skeleton_instance_bone(b, HEAD));
     CHECK(fabs((double)qa.x - (double)qb.x) + fabs((double)qa.y - (double)qb.y) > 1e-3);
     amx_mixer_free(m);
     amx_mixer_free(ga.mixer);

@@ -204,6 +204,28 @@ TEST(init_defaults_and_names)
     CHECK(strcmp(t.animatable.value_names[AMX_TRANSFORM_SCALE], "scale") == 0);
 }
 
+TEST(getters_read_what_setters_stored)
+{
+    amx_transform t;
+    CHECK_RESULT(amx_transform_init(&t, NULL, NULL), AMX_OK);
+    /* The defaults: pos 0, euler 0, identity, scale 1, pivot 0. */
+    CHECK(amx_transform_pos(&t).x == 0.0f && amx_transform_rot_quat(&t).w == 1.0f);
+    CHECK(amx_transform_scale(&t).y == 1.0f && amx_transform_pivot(&t).z == 0.0f);
+    CHECK_RESULT(amx_transform_set_pos(&t, amx_vec3_make(1.0f, 2.0f, 3.0f)), AMX_OK);
+    CHECK_RESULT(amx_transform_set_rot_euler(&t, amx_vec3_make(0.1f, 0.2f, 0.3f)), AMX_OK);
+    CHECK_RESULT(amx_transform_set_rot_quat(&t, amx_quat_make(0.0f, 0.0f, 2.0f, 0.0f)), AMX_OK);
+    CHECK_RESULT(amx_transform_set_scale(&t, amx_vec3_make(4.0f, 5.0f, 6.0f)), AMX_OK);
+    CHECK_RESULT(amx_transform_set_pivot(&t, amx_vec3_make(7.0f, 8.0f, 9.0f)), AMX_OK);
+    amx_vec3 p = amx_transform_pos(&t), e = amx_transform_rot_euler(&t), s = amx_transform_scale(&t);
+    amx_vec3 v = amx_transform_pivot(&t);
+    amx_quat q = amx_transform_rot_quat(&t);
+    CHECK(p.x == 1.0f && p.y == 2.0f && p.z == 3.0f);
+    CHECK(e.x == 0.1f && e.y == 0.2f && e.z == 0.3f);
+    CHECK(q.x == 0.0f && q.y == 0.0f && q.z == 2.0f && q.w == 0.0f); /* stored as given, not normalised */
+    CHECK(s.x == 4.0f && s.y == 5.0f && s.z == 6.0f);
+    CHECK(v.x == 7.0f && v.y == 8.0f && v.z == 9.0f);
+}
+
 TEST(init_with_custom_default_tracks)
 {
     amx_value pos = amx_value_vec3(amx_vec3_make(5.0f, 6.0f, 7.0f));
@@ -217,7 +239,7 @@ TEST(init_with_custom_default_tracks)
     CHECK_RESULT(amx_transform_init(&t, &desc, NULL), AMX_OK);
     CHECK(!t.inherit_scale);
     CHECK(t.defaults[AMX_TRANSFORM_POS] == track);
-    CHECK(t.values[AMX_TRANSFORM_POS].as.v3.y == 6.0f);
+    CHECK(amx_transform_pos(&t).y == 6.0f);
     CHECK_MATRIX(amx_transform_local_matrix(&t), T(5.0, 6.0, 7.0), 0.0);
     amx_track_free(track);
 }
@@ -565,9 +587,9 @@ TEST(setters_reject_non_finite)
         CHECK_RESULT(amx_transform_set_pivot(&t, amx_vec3_make(bad[i], bad[i], bad[i])), AMX_ERR_NON_FINITE);
     }
     CHECK(!amx_animatable_any_touched(&t.animatable));
-    CHECK(t.values[AMX_TRANSFORM_POS].as.v3.y == 0.0f);
-    CHECK(t.values[AMX_TRANSFORM_ROTQUAT].as.q.w == 1.0f);
-    CHECK(t.values[AMX_TRANSFORM_SCALE].as.v3.z == 1.0f);
+    CHECK(amx_transform_pos(&t).y == 0.0f);
+    CHECK(amx_transform_rot_quat(&t).w == 1.0f);
+    CHECK(amx_transform_scale(&t).z == 1.0f);
     CHECK_RESULT(amx_transform_set_pos(NULL, amx_vec3_make(0.0f, 0.0f, 0.0f)), AMX_ERR_INVALID_ARGUMENT);
     CHECK_RESULT(amx_transform_set_rot_quat(NULL, amx_quat_make(0.0f, 0.0f, 0.0f, 1.0f)), AMX_ERR_INVALID_ARGUMENT);
 }
@@ -584,7 +606,7 @@ TEST(setters_touch_their_value)
     CHECK_RESULT(amx_transform_set_pivot(&t, amx_vec3_make(0.0f, 1.0f, 0.0f)), AMX_OK);
     CHECK(amx_animatable_is_touched(&t.animatable, AMX_TRANSFORM_PIVOT));
     CHECK(!amx_animatable_is_touched(&t.animatable, AMX_TRANSFORM_SCALE));
-    CHECK(t.values[AMX_TRANSFORM_ROTEULER].as.v3.z == 0.3f);
+    CHECK(amx_transform_rot_euler(&t).z == 0.3f);
 }
 
 /* ---- mixer registration ---- */
@@ -675,7 +697,7 @@ TEST(register_names_and_mixer_drive)
     uint64_t version = t.local_version;
     amx_mixer_eval(mixer, AMX_EVAL_GLOBAL);
     CHECK(amx_animatable_is_touched(&t.animatable, AMX_TRANSFORM_POS));
-    CHECK(t.values[AMX_TRANSFORM_POS].as.v3.x == 4.0f);
+    CHECK(amx_transform_pos(&t).x == 4.0f);
     mat4 want = mat4_mul(T(4.0, 5.0, 6.0), pose_rotation(&child_pose));
     CHECK_MATRIX(amx_transform_local_matrix(&t), want, 1e-5);
     CHECK(t.local_version == version + 1);
@@ -691,7 +713,7 @@ TEST(register_names_and_mixer_drive)
     amx_animation_set_free(set);
 }
 
-TEST_MAIN(TEST_ENTRY(init_defaults_and_names), TEST_ENTRY(init_with_custom_default_tracks),
+TEST_MAIN(TEST_ENTRY(init_defaults_and_names), TEST_ENTRY(getters_read_what_setters_stored), TEST_ENTRY(init_with_custom_default_tracks),
           TEST_ENTRY(init_rejects_bad_desc), TEST_ENTRY(local_matrix_quat_mode_with_pivot),
           TEST_ENTRY(local_matrix_non_unit_quat_is_normalised), TEST_ENTRY(local_matrix_euler_all_orders),
           TEST_ENTRY(set_mode_switches_rotation_and_keeps_components), TEST_ENTRY(world_matrix_inherit_scale),

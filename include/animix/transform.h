@@ -117,6 +117,14 @@ AMX_API amx_result amx_transform_set_rot_quat(amx_transform *t, amx_quat q);
 AMX_API amx_result amx_transform_set_scale(amx_transform *t, amx_vec3 scale);
 AMX_API amx_result amx_transform_set_pivot(amx_transform *t, amx_vec3 pivot);
 
+/* The current values (the fields of amx_transform are private: read them
+ * through these). t must not be NULL. */
+AMX_API amx_vec3 amx_transform_pos(const amx_transform *t);
+AMX_API amx_vec3 amx_transform_rot_euler(const amx_transform *t);
+AMX_API amx_quat amx_transform_rot_quat(const amx_transform *t);
+AMX_API amx_vec3 amx_transform_scale(const amx_transform *t);
+AMX_API amx_vec3 amx_transform_pivot(const amx_transform *t);
+
 /* The local matrix, rebuilt first if a value was touched since the last build
  * (the touch flags are then cleared). */
 AMX_API const amx_mat34 *amx_transform_local_matrix(amx_transform *t);

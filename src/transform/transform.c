@@ -267,6 +267,12 @@ static amx_result set_vec3(amx_transform *t, amx_transform_value v, amx_vec3 x)
     return AMX_OK;
 }
 
+amx_vec3 amx_transform_pos(const amx_transform *t) { return t->values[AMX_TRANSFORM_POS].as.v3; }
+amx_vec3 amx_transform_rot_euler(const amx_transform *t) { return t->values[AMX_TRANSFORM_ROTEULER].as.v3; }
+amx_quat amx_transform_rot_quat(const amx_transform *t) { return t->values[AMX_TRANSFORM_ROTQUAT].as.q; }
+amx_vec3 amx_transform_scale(const amx_transform *t) { return t->values[AMX_TRANSFORM_SCALE].as.v3; }
+amx_vec3 amx_transform_pivot(const amx_transform *t) { return t->values[AMX_TRANSFORM_PIVOT].as.v3; }
+
 amx_result amx_transform_set_pos(amx_transform *t, amx_vec3 pos) { return set_vec3(t, AMX_TRANSFORM_POS, pos); }
 
 amx_result amx_transform_set_rot_euler(amx_transform *t, amx_vec3 angles)

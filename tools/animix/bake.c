@@ -60,8 +60,8 @@ static amx_result sample_frames(cli_rig *rig, cli_frames *f)
             return r;
         for (uint32_t b = 0; b < f->bones; b++) {
             const amx_transform *t = amx_skeleton_instance_bone(rig->instance, b);
-            cli_frames_set(f, k, b, t->values[AMX_TRANSFORM_POS].as.v3, t->values[AMX_TRANSFORM_ROTQUAT].as.q,
-                           t->values[AMX_TRANSFORM_SCALE].as.v3);
+            cli_frames_set(f, k, b, amx_transform_pos(t), amx_transform_rot_quat(t),
+                           amx_transform_scale(t));
         }
     }
     return AMX_OK;

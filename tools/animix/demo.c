@@ -290,8 +290,8 @@ static void compare_with_solos(const demo_scene *s, demo_panel *p, cli_rig *mix,
     for (uint32_t b = 0; b < s->bone_count; b++) {
         bool upper = amx_skeleton_is_descendant(s->skel, b, s->upper_bone);
         cli_rig *ref = upper ? solo->upper : solo->lower;
-        amx_quat q = amx_skeleton_instance_bone(mix->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
-        amx_quat r = amx_skeleton_instance_bone(ref->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        amx_quat q = amx_transform_rot_quat(amx_skeleton_instance_bone(mix->instance, b));
+        amx_quat r = amx_transform_rot_quat(amx_skeleton_instance_bone(ref->instance, b));
         double diff = demo_rotation_difference_degrees(q, r);
         double *worst = upper ? &p->max_upper_error : &p->max_lower_error;
         if (diff > *worst)
@@ -307,8 +307,8 @@ static void compare_with_first(const demo_scene *s, demo_panel *p, cli_rig *mix,
     if (cli_rig_eval(solo->first, t) != AMX_OK)
         return;
     for (uint32_t b = 0; b < s->bone_count; b++) {
-        amx_quat q = amx_skeleton_instance_bone(mix->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
-        amx_quat r = amx_skeleton_instance_bone(solo->first->instance, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        amx_quat q = amx_transform_rot_quat(amx_skeleton_instance_bone(mix->instance, b));
+        amx_quat r = amx_transform_rot_quat(amx_skeleton_instance_bone(solo->first->instance, b));
         p->max_rest_error = fmax(p->max_rest_error, demo_rotation_difference_degrees(q, r));
     }
 }

@@ -97,7 +97,7 @@ void demo_check_layer(const demo_scene *s, demo_panel *p, const cli_rig *rig)
         quat_mul_d(r, l, delta);
         quat_mul_d(a, delta, expected);
         amx_quat want = {(float)expected[0], (float)expected[1], (float)expected[2], (float)expected[3]};
-        amx_quat got = amx_skeleton_instance_bone(inst, b)->values[AMX_TRANSFORM_ROTQUAT].as.q;
+        amx_quat got = amx_transform_rot_quat(amx_skeleton_instance_bone(inst, b));
         p->max_layer_error = fmax(p->max_layer_error, demo_rotation_difference_degrees(got, want));
     }
     p->layer_full++;
