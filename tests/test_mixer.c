@@ -331,6 +331,41 @@ TEST(seed_three_slot_example_linear_types)
     amx_track_free(rgba_rest);
 }
 
+TEST(reset_slots_resets_everything)
+{
+    amx_animation *anims[2] = {fx_animation1("a", "x", fx_linear_float(0.0f, 0.0f, 1.0f, 10.0f, false)),
+                               fx_animation1("b", "x", fx_linear_float(0.0f, 5.0f, 1.0f, 5.0f, false))};
+    amx_animation_set *set = fx_set(2, anims, 0, NULL);
+    amx_mixer *mixer = make_mixer(set, AMX_QUAT_BLEND_WEIGHTED_SUM, 0);
+    amx_value x = amx_value_float(0.0f);
+    amx_track *rest = fx_default(amx_value_float(-1.0f));
+    uint32_t channel = add_value(mixer, "x", &x, rest);
+    for (uint32_t s = 0; s < 2; s++) {
+        CHECK_RESULT(amx_mixer_set_slot_animation(mixer, s, s), AMX_OK);
+        CHECK_RESULT(amx_mixer_set_slot_time(mixer, s, 0.75f), AMX_OK);
+        CHECK_RESULT(amx_mixer_set_slot_weight(mixer, s, 0.25f), AMX_OK);
+        CHECK_RESULT(amx_mixer_set_channel_weight(mixer, s, channel, 0.5f), AMX_OK);
+    }
+    CHECK_RESULT(amx_mixer_set_slot_additive(mixer, 1, true), AMX_OK);
+    amx_mixer_reset_slots(mixer);
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
+        CHECK_EQ_INT(amx_mixer_slot_animation(mixer, s), -1);
+        CHECK(amx_mixer_slot_time(mixer, s) == 0.0f && amx_mixer_slot_weight(mixer, s) == 1.0f);
+        CHECK(!amx_mixer_slot_additive(mixer, s) && amx_mixer_channel_weight(mixer, s, channel) == 1.0f);
+        CHECK_EQ_INT(amx_mixer_slot_template(mixer, s, NULL), -1);
+    }
+    /* As a new mixer: animation a alone at its time 0 gives x = 0, at 1 gives 10. */
+    CHECK_RESULT(amx_mixer_set_slot_animation(mixer, 0, 0), AMX_OK);
+    amx_mixer_eval(mixer, AMX_EVAL_ALL);
+    CHECK(x.as.f == 0.0f);
+    CHECK_RESULT(amx_mixer_set_slot_time(mixer, 0, 1.0f), AMX_OK);
+    amx_mixer_eval(mixer, AMX_EVAL_ALL);
+    CHECK(x.as.f == 10.0f);
+    amx_mixer_free(mixer);
+    amx_animation_set_free(set);
+    amx_track_free(rest);
+}
+
 TEST(bool_and_string_winner_rule)
 {
     /* the new value wins iff its weight exceeds the sum of the earlier ones */
@@ -1089,7 +1124,7 @@ TEST(mixer_allocation_failures)
     amx_animation_set_free(set);
 }
 
-TEST_MAIN(TEST_ENTRY(add_channel_unknown_name_adds_nothing), TEST_ENTRY(add_channel_applies_default_and_touches),
+TEST_MAIN(TEST_ENTRY(add_channel_unknown_name_adds_nothing), TEST_ENTRY(reset_slots_resets_everything), TEST_ENTRY(add_channel_applies_default_and_touches),
           TEST_ENTRY(remove_and_reset_channels_keep_values), TEST_ENTRY(single_slot_gives_track_value_whatever_weight),
           TEST_ENTRY(seed_three_slot_example_linear_types), TEST_ENTRY(bool_and_string_winner_rule),
           TEST_ENTRY(quat_weighted_sum_is_normalised_mean_and_order_independent),

@@ -183,7 +183,9 @@ AMX_API amx_delta_op amx_mixer_channel_delta_op(const amx_mixer *mixer, uint32_t
 AMX_API amx_result amx_mixer_set_slot_animation(amx_mixer *mixer, uint32_t slot, uint32_t animation);
 /* Removes the slot's animation; its time, weight and channel weights are kept. */
 AMX_API amx_result amx_mixer_empty_slot(amx_mixer *mixer, uint32_t slot);
-/* Empties every slot. */
+/* Every slot back to its state in a new mixer: empty, time 0, weight 1, not
+ * additive, every channel weight 1 and no template (nothing of a slot is
+ * kept, unlike amx_mixer_empty_slot). NULL mixer: no-op. */
 AMX_API void amx_mixer_reset_slots(amx_mixer *mixer);
 /* -1 when empty or out of range. */
 AMX_API int32_t amx_mixer_slot_animation(const amx_mixer *mixer, uint32_t slot);

@@ -312,8 +312,13 @@ void amx_mixer_reset_slots(amx_mixer *mixer)
 {
     if (!mixer)
         return;
-    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++)
+    for (uint32_t s = 0; s < AMX_MIXER_SLOT_COUNT; s++) {
         (void)amx_mixer_empty_slot(mixer, s);
+        (void)amx_mixer_set_slot_time(mixer, s, 0.0f);
+        (void)amx_mixer_set_slot_weight(mixer, s, 1.0f);
+        (void)amx_mixer_set_slot_additive(mixer, s, false);
+        (void)amx_mixer_reset_template(mixer, s);
+    }
 }
 
 int32_t amx_mixer_slot_animation(const amx_mixer *mixer, uint32_t slot)
