@@ -38,6 +38,7 @@
 #include "animix/bvh.h"
 #include "animix/gltf.h"
 #include "animix/json_format.h"
+#include "animix/load.h"
 #include "io/binary_internal.h"
 #include "bench_stats.h"
 #include "scaling_cases.h"
@@ -364,37 +365,12 @@ static void run_scaling(const options *o)
     }
 }
 
-/* Imports path with the reader its content or name calls for. */
+/* Imports path with the reader its content or name calls for (load.h). */
 static amx_asset *import_file(const char *path)
 {
-    amx_buffer data;
     amx_error e;
     amx_asset *asset = NULL;
-    must(amx_read_file(path, 0, NULL, &data, &e), &e, path);
-    amx_result r;
-    switch (amx_format_detect(data.data, data.size, path)) {
-    case AMX_FORMAT_BINARY:
-        r = amx_asset_load_binary(data.data, data.size, NULL, &asset, &e);
-        break;
-    case AMX_FORMAT_JSON:
-        r = amx_asset_load_json((const char *)data.data, data.size, NULL, &asset, &e);
-        break;
-    case AMX_FORMAT_GLTF:
-    case AMX_FORMAT_GLB:
-        r = amx_gltf_load_file(path, NULL, NULL, &asset, &e);
-        break;
-    case AMX_FORMAT_BVH:
-        r = amx_bvh_load_file(path, NULL, NULL, &asset, &e);
-        break;
-    case AMX_FORMAT_ASSIMP:
-    case AMX_FORMAT_UNKNOWN:
-    case AMX_FORMAT_COUNT:
-    default:
-        r = amx_assimp_load_file(path, NULL, &asset, &e);
-        break;
-    }
-    amx_buffer_free(&data);
-    must(r, &e, path);
+    must(amx_asset_load_file(path, NULL, &asset, &e), &e, path);
     return asset;
 }
 
