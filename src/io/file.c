@@ -25,6 +25,33 @@ void amx_buffer_free(amx_buffer *buffer)
     buffer->capacity = 0;
 }
 
+char *amx__path_directory(const amx_allocator *a, const char *path, size_t *size)
+{
+    const char *slash = strrchr(path, '/');
+    size_t len = !slash ? 0 : slash == path ? 1 : (size_t)(slash - path);
+    *size = len ? len + 1 : 2;
+    char *dir = (char *)amx__alloc(a, *size, 1);
+    if (!dir)
+        return NULL;
+    if (len)
+        memcpy(dir, path, len);
+    else
+        dir[len++] = '.';
+    dir[len] = 0;
+    return dir;
+}
+
+void amx__path_stem(const char *path, const char **stem, size_t *len)
+{
+    const char *base = path;
+    for (const char *p = path; *p; p++)
+        if (*p == '/' || *p == '\\')
+            base = p + 1;
+    const char *dot = strrchr(base, '.');
+    *stem = base;
+    *len = dot && dot != base ? (size_t)(dot - base) : strlen(base);
+}
+
 /* The bytes to read of a file of file_size bytes, checked against max_size. */
 static amx_result read_size(const char *path, unsigned long long file_size, size_t length, size_t max_size,
                             size_t *out, amx_error *err)

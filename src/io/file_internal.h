@@ -19,4 +19,11 @@
 amx_result amx__read_file_part(const char *path, size_t length, size_t max_size, const amx_allocator *allocator,
                                amx_buffer *out, amx_error *err);
 
+/* The directory part of path ("." when there is none, "/" for a file in
+ * the root), allocated with a (*size bytes); NULL when out of memory. */
+char *amx__path_directory(const amx_allocator *a, const char *path, size_t *size);
+/* The file name without directories ('/' or '\\') and without its last
+ * extension ("a/b/01_01.bvh" -> "01_01"); a leading dot is not an extension. */
+void amx__path_stem(const char *path, const char **stem, size_t *len);
+
 #endif /* AMX_FILE_INTERNAL_H */

@@ -6,6 +6,7 @@
 #include "animix/skeleton.h"
 #include "animix/track.h"
 #include "bvh_internal.h"
+#include "io/file_internal.h"
 #include "internal.h"
 
 #define BVH_DEFAULT_MAX_JOINTS 1024u
@@ -47,19 +48,6 @@ amx_result amx_bvh_load(const void *data, size_t size, const char *name, const a
     return r;
 }
 
-/* The file name without directories and without its last extension
- * ("a/b/01_01.bvh" -> "01_01"); a leading dot is not an extension. */
-static void path_stem(const char *path, const char **stem, size_t *len)
-{
-    const char *base = path;
-    for (const char *p = path; *p; p++)
-        if (*p == '/' || *p == '\\')
-            base = p + 1;
-    const char *dot = strrchr(base, '.');
-    *stem = base;
-    *len = dot && dot != base ? (size_t)(dot - base) : strlen(base);
-}
-
 amx_result amx_bvh_load_file(const char *path, const amx_bvh_options *options, const amx_allocator *allocator,
                              amx_asset **out, amx_error *err)
 {
@@ -70,7 +58,7 @@ amx_result amx_bvh_load_file(const char *path, const amx_bvh_options *options, c
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "bvh: %s", path ? "no output" : "no path");
     const char *stem = NULL;
     size_t stem_len = 0;
-    path_stem(path, &stem, &stem_len);
+    amx__path_stem(path, &stem, &stem_len);
     if (stem_len == 0)
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "%s: no file name to name the animation", path);
     char *name = (char *)amx__alloc(&a, stem_len + 1, 1);

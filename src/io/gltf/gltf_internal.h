@@ -146,8 +146,6 @@ void amx__gltf_resolve_options(const amx_gltf_options *options, amx_gltf_options
  * the caller took it: set it to NULL). */
 amx_result amx__gltf_doc_open(amx_gltf_doc *d, const unsigned char *data, size_t size);
 void amx__gltf_doc_close(amx_gltf_doc *d);
-/* The directory part of path ("." when there is none), allocated (*size bytes). */
-char *amx__gltf_directory_of(const amx_allocator *a, const char *path, size_t *size);
 
 /* ---- JSON helpers (gltf_json.c) ---- */
 

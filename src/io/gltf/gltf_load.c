@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "gltf_internal.h"
+#include "io/file_internal.h"
 
 void amx__gltf_resolve_options(const amx_gltf_options *in, amx_gltf_options *out)
 {
@@ -288,22 +289,6 @@ amx_result amx_gltf_node_names(const void *data, size_t size, const amx_allocato
     return r;
 }
 
-char *amx__gltf_directory_of(const amx_allocator *a, const char *path, size_t *size)
-{
-    const char *slash = strrchr(path, '/');
-    size_t len = !slash ? 0 : slash == path ? 1 : (size_t)(slash - path);
-    *size = len ? len + 1 : 2;
-    char *dir = (char *)amx__alloc(a, *size, 1);
-    if (!dir)
-        return NULL;
-    if (len)
-        memcpy(dir, path, len);
-    else
-        dir[len++] = '.';
-    dir[len] = 0;
-    return dir;
-}
-
 amx_result amx_gltf_load_file(const char *path, const amx_gltf_options *options, const amx_allocator *allocator,
                               amx_asset **out, amx_error *err)
 {
@@ -319,7 +304,7 @@ amx_result amx_gltf_load_file(const char *path, const amx_gltf_options *options,
     if (r != AMX_OK)
         return r;
     size_t dir_size = 0;
-    char *dir = amx__gltf_directory_of(&a, path, &dir_size);
+    char *dir = amx__path_directory(&a, path, &dir_size);
     amx_error inner = {AMX_OK, ""};
     if (!dir) {
         r = amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s: out of memory", path);

@@ -8,6 +8,7 @@
 
 #include "animix/version.h"
 #include "gltf_write_internal.h"
+#include "io/file_internal.h"
 
 #define DEFAULT_SAMPLE_RATE 30.0f
 #define GLB_HEADER_SIZE 12u
@@ -807,7 +808,7 @@ amx_result amx_gltf_write_onto_file(const amx_asset *asset, const char *characte
     if (!amx__allocator_resolve(allocator, &a))
         return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "glTF write: allocator with only one of alloc / free");
     size_t dir_size = 0;
-    char *dir = amx__gltf_directory_of(&a, character_path, &dir_size);
+    char *dir = amx__path_directory(&a, character_path, &dir_size);
     if (!dir)
         return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "%s: out of memory", character_path);
     amx_buffer in = {0}, out = {0};

@@ -11,6 +11,7 @@
 #include "animix/json_format.h"
 #include "animix/load.h"
 #include "internal.h"
+#include "io/file_internal.h"
 
 #define DEFAULT_MAX_FILE_SIZE ((size_t)1 << 30)
 
@@ -21,37 +22,39 @@ static const char *base_name(const char *path)
     return slash ? slash + 1 : path;
 }
 
-/* The BVH name: options->name, else the path's stem ("01_01" of
- * ".../01_01.bvh"; a leading dot starts no extension), else "animation". */
+/* The BVH name: options->name, else the path's stem, else "animation". */
 static void bvh_name(const amx_load_options *o, char *out, size_t size)
 {
-    if (o->name) {
-        snprintf(out, size, "%s", o->name);
-        return;
-    }
-    const char *base = o->path ? base_name(o->path) : "";
-    const char *dot = strrchr(base, '.');
-    size_t len = dot && dot != base ? (size_t)(dot - base) : strlen(base);
-    snprintf(out, size, "%.*s", (int)(len < size ? len : size - 1), base);
-    if (out[0] == 0)
-        snprintf(out, size, "animation");
+    const char *stem = "";
+    size_t len = 0;
+    if (o->name)
+        stem = o->name, len = strlen(o->name);
+    else if (o->path)
+        amx__path_stem(o->path, &stem, &len);
+    if (len == 0)
+        stem = "animation", len = strlen(stem);
+    snprintf(out, size, "%.*s", (int)(len < size ? len : size - 1), stem);
 }
 
-/* glTF with external buffers resolved in path's folder. */
+/* glTF with external buffers resolved in path's folder (the current one
+ * without a path). */
 static amx_result load_gltf(const void *data, size_t size, const amx_load_options *o, amx_asset **out,
                             amx_error *err)
 {
+    amx_allocator a;
+    if (!amx__allocator_resolve(o->allocator, &a))
+        return amx__fail(err, AMX_ERR_INVALID_ARGUMENT, "load: allocator needs both alloc and free");
+    size_t dir_size = 0;
+    char *dir = amx__path_directory(&a, o->path ? o->path : "", &dir_size);
+    if (!dir)
+        return amx__fail(err, AMX_ERR_OUT_OF_MEMORY, "glTF: out of memory");
     amx_gltf_options g;
     memset(&g, 0, sizeof g);
     g.allow_outside_paths = o->allow_outside_paths;
-    char dir[4096] = ".";
-    const char *slash = o->path ? strrchr(o->path, '/') : NULL;
-    if (slash && (size_t)(slash - o->path) >= sizeof dir)
-        return amx__fail(err, AMX_ERR_LIMIT, "glTF: the folder of '%.60s...' is too long", o->path);
-    if (slash)
-        snprintf(dir, sizeof dir, "%.*s", slash == o->path ? 1 : (int)(slash - o->path), o->path);
     g.base_dir = dir;
-    return amx_gltf_load(data, size, &g, o->allocator, out, err);
+    amx_result r = amx_gltf_load(data, size, &g, o->allocator, out, err);
+    amx__free(&a, dir, dir_size);
+    return r;
 }
 
 /* True when the text has an "asset" key, which every glTF document has. */
